@@ -1,0 +1,75 @@
+//! The `Material` trait: what the MPM core asks of a constitutive law.
+//!
+//! The core rotates the old stress with the Jaumann (Hughes–Winget) rotation
+//! (see [`crate::jaumann`]) before calling [`Material::update`], so a law only
+//! sees the strain increment in the rotated frame (EQUATIONS.md §Objective
+//! stress rate) and never knows about meshes or kinematics.
+
+use crate::Sym3;
+
+/// What a stress update did, for the counters a run reports.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Update {
+    /// The trial (or rate) stress was admissible.
+    Elastic,
+    /// The stress was returned to (or flowed towards) the yield surface.
+    Plastic,
+    /// Tension on a cohesionless material: the stress was set to zero
+    /// (EQUATIONS.md §Drucker–Prager, step 4, **choice**).
+    Apex,
+}
+
+/// Counts of [`Update`] outcomes, summed over particles and steps.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize)]
+pub struct UpdateCounts {
+    pub elastic: u64,
+    pub plastic: u64,
+    pub apex: u64,
+}
+
+impl UpdateCounts {
+    pub fn record(&mut self, u: Update) {
+        match u {
+            Update::Elastic => self.elastic += 1,
+            Update::Plastic => self.plastic += 1,
+            Update::Apex => self.apex += 1,
+        }
+    }
+
+    pub fn merge(self, o: UpdateCounts) -> UpdateCounts {
+        UpdateCounts {
+            elastic: self.elastic + o.elastic,
+            plastic: self.plastic + o.plastic,
+            apex: self.apex + o.apex,
+        }
+    }
+}
+
+/// A constitutive law with per-particle history `State`.
+///
+/// Implementations must be deterministic and free of interior mutability:
+/// the core calls `update` in parallel over particles.
+pub trait Material: Send + Sync + 'static {
+    /// Per-particle history (e.g. `ε_vol` for the filling model).
+    type State: Clone + Send + Sync + 'static;
+
+    /// A short name for reports (`"linear_elastic"`, `"drucker_prager"`, …).
+    fn name(&self) -> &'static str;
+
+    /// The state of a particle created with `stress` at mass density
+    /// `density` (the filling model derives its `ε_vol` from the density).
+    fn init(&self, stress: &Sym3, density: f64) -> Self::State;
+
+    /// Advance `stress` over one step of length `dt` by the strain increment
+    /// `de` (extension positive, already in the Jaumann-rotated frame).
+    fn update(&self, state: &mut Self::State, stress: &mut Sym3, de: &Sym3, dt: f64) -> Update;
+
+    /// Dilatational wave speed `sqrt((K + 4G/3)/ρ)` at this state, for the
+    /// stable time step.
+    fn wave_speed(&self, state: &Self::State, stress: &Sym3, density: f64) -> f64;
+
+    /// Recoverable (elastic) energy per unit volume at this stress, for the
+    /// energy observers. Laws without a closed form may return the linear
+    /// elastic complementary energy of their elastic part.
+    fn stored_energy_density(&self, state: &Self::State, stress: &Sym3) -> f64;
+}

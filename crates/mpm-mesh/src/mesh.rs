@@ -1,0 +1,42 @@
+//! The `Mesh` trait: what the MPM core needs of a computational mesh.
+
+use crate::Vec2;
+
+/// Index of a cell (element) of a mesh.
+pub type CellId = u32;
+/// Index of a node of a mesh.
+pub type NodeId = u32;
+
+/// The nodes a point interacts with, their shape function values `N_I(x)`
+/// and gradients `∇N_I(x)`, as fixed-size arrays behind slices so that the
+/// core's loops are monomorphised and unrolled.
+pub trait ShapeStencil: Copy + Send + Sync {
+    fn nodes(&self) -> &[NodeId];
+    fn values(&self) -> &[f64];
+    fn gradients(&self) -> &[Vec2];
+}
+
+/// A fixed (Eulerian) computational mesh.
+pub trait Mesh: Send + Sync {
+    type Stencil: ShapeStencil;
+
+    fn node_count(&self) -> usize;
+    fn cell_count(&self) -> usize;
+    /// Node coordinates, indexed by [`NodeId`].
+    fn nodes(&self) -> &[Vec2];
+    /// The cell containing `x`, walking from `hint` (the particle's previous
+    /// cell) when given, else from a bucket-grid guess. `None` if `x` lies
+    /// outside the mesh.
+    fn locate(&self, x: Vec2, hint: Option<CellId>) -> Option<CellId>;
+    /// Shape functions of `cell` evaluated at `x` (which should lie in it).
+    fn stencil(&self, cell: CellId, x: Vec2) -> Self::Stencil;
+    /// Boundary edges `[a, b]` oriented so that the domain lies to their
+    /// left (counter-clockwise around the domain): the outward normal of
+    /// `a → b` is `(dy, −dx)/len`.
+    fn boundary_edges(&self) -> &[[NodeId; 2]];
+    /// The smallest altitude over all cells: the length in the stable time
+    /// step `Δt ≤ C h_min / c`.
+    fn min_height(&self) -> f64;
+    /// Area of one cell.
+    fn cell_area(&self, cell: CellId) -> f64;
+}
