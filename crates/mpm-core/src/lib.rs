@@ -1,1 +1,34 @@
-//! The explicit MPM step.
+//! Explicit material point method on a fixed mesh of linear triangles
+//! (Więckowski 2003; EQUATIONS.md), generic over plane-strain and
+//! axisymmetric kinematics.
+//!
+//! The step is assembled in [`simulation`]; each phase lives in its own
+//! module: [`p2g`] (particle to grid), [`grid_update`], [`g2p`] (grid to
+//! particle), the stress update in [`group`].
+
+pub mod constraints;
+pub mod damping;
+pub mod error;
+pub mod g2p;
+pub mod grid;
+pub mod grid_update;
+pub mod group;
+pub mod kinematics;
+pub mod observers;
+pub mod p2g;
+pub mod particles;
+pub mod simulation;
+pub mod solver;
+pub mod traction;
+
+pub use constraints::NodeConstraints;
+pub use damping::Damping;
+pub use error::{SetupError, StepError};
+pub use group::{Group, MaterialGroup};
+pub use kinematics::{Axisymmetric, Kinematics, PlaneStrain};
+pub use observers::Observables;
+pub use particles::{ParticleInit, Particles};
+pub use simulation::{LostParticles, Scheme, Simulation, SolverParams, StepReport};
+pub use solver::Solver;
+
+pub use mpm_mesh::Vec2;

@@ -1,0 +1,93 @@
+//! Grid-to-particle update (EQUATIONS.md §One explicit time step, 3–4):
+//! particle velocity (PIC/FLIP blend), position, and the strain and spin
+//! increments from the nodal velocities.
+
+use mpm_constitutive::Sym3;
+use mpm_mesh::{ShapeStencil, Vec2};
+use rayon::prelude::*;
+
+use crate::particles::Particles;
+use crate::Kinematics;
+
+/// Strain increment `Δε = Δt sym(Σ v_I ⊗ ∇N_I)` (plus `Δt Σ N_I v_xI / x_P`
+/// in the hoop component) and spin increment
+/// `Δω_xy = Δt ½(∂v_x/∂y − ∂v_y/∂x)` at a particle at `x`.
+#[inline]
+pub fn increments<K: Kinematics, S: ShapeStencil>(
+    st: &S,
+    nodal_velocity: &[Vec2],
+    x: Vec2,
+    dt: f64,
+) -> (Sym3, f64) {
+    // L_ij = ∂v_i/∂x_j
+    let (mut lxx, mut lxy, mut lyx, mut lyy, mut hoop) = (0.0, 0.0, 0.0, 0.0, 0.0);
+    for ((&node, &n), g) in st.nodes().iter().zip(st.values()).zip(st.gradients()) {
+        let v = nodal_velocity[node as usize];
+        lxx += v.x * g.x;
+        lxy += v.x * g.y;
+        lyx += v.y * g.x;
+        lyy += v.y * g.y;
+        hoop += v.x * K::hoop_row(n, x);
+    }
+    (
+        Sym3::new(lxx * dt, lyy * dt, hoop * dt, 0.5 * (lxy + lyx) * dt),
+        0.5 * (lxy - lyx) * dt,
+    )
+}
+
+/// `Σ N_I a_I` for a stencil.
+#[inline]
+fn interpolate<S: ShapeStencil>(st: &S, field: &[Vec2]) -> Vec2 {
+    st.nodes()
+        .iter()
+        .zip(st.values())
+        .fold(Vec2::zeros(), |acc, (&k, &n)| acc + field[k as usize] * n)
+}
+
+/// Particle velocities from the grid:
+/// `V ← flip (V + Δt Σ N a) + (1 − flip) Σ N v*`.
+pub fn update_velocities<S: ShapeStencil>(
+    p: &mut Particles,
+    stencils: &[S],
+    velocity: &[Vec2],
+    acceleration: &[Vec2],
+    dt: f64,
+    flip: f64,
+) {
+    p.velocity
+        .par_iter_mut()
+        .zip(stencils.par_iter())
+        .for_each(|(vp, st)| {
+            let vg = interpolate(st, velocity);
+            let ag = interpolate(st, acceleration);
+            *vp = (*vp + ag * dt) * flip + vg * (1.0 - flip);
+        });
+}
+
+/// Strain and spin increments from the nodal velocities `strain_field`
+/// (USL: `v*`; MUSL: the re-mapped `v**`), evaluated where the stencils were
+/// built, then the move `X ← X + Δt Σ N v*` with `v* = move_field`.
+pub fn strain_and_move<K: Kinematics, S: ShapeStencil>(
+    p: &mut Particles,
+    stencils: &[S],
+    strain_field: &[Vec2],
+    move_field: &[Vec2],
+    dt: f64,
+) {
+    p.position
+        .par_iter_mut()
+        .zip(p.strain_increment.par_iter_mut().zip(p.spin_increment.par_iter_mut()))
+        .zip(stencils.par_iter())
+        .for_each(|((xp, (de, dw)), st)| {
+            (*de, *dw) = increments::<K, S>(st, strain_field, *xp, dt);
+            *xp += interpolate(st, move_field) * dt;
+        });
+}
+
+/// `V ← V exp(tr Δε)` (EQUATIONS.md §One explicit time step, 5).
+pub fn update_volumes(p: &mut Particles) {
+    p.volume
+        .par_iter_mut()
+        .zip(p.strain_increment.par_iter())
+        .for_each(|(v, de)| *v *= de.trace().exp());
+}

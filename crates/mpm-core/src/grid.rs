@@ -1,0 +1,89 @@
+//! Nodal arrays of the computational grid. The mesh never moves in storage
+//! (EQUATIONS.md §One explicit time step, 6); these arrays are reset and
+//! re-accumulated every step.
+
+use mpm_mesh::Vec2;
+use rayon::prelude::*;
+
+/// What particles scatter to nodes: lumped mass, momentum and force.
+#[derive(Clone, Debug, Default)]
+pub struct NodalSums {
+    pub mass: Vec<f64>,
+    pub momentum: Vec<Vec2>,
+    pub force: Vec<Vec2>,
+}
+
+impl NodalSums {
+    pub fn zeros(n: usize) -> Self {
+        NodalSums {
+            mass: vec![0.0; n],
+            momentum: vec![Vec2::zeros(); n],
+            force: vec![Vec2::zeros(); n],
+        }
+    }
+
+    pub fn reset(&mut self) {
+        self.mass.fill(0.0);
+        self.momentum.fill(Vec2::zeros());
+        self.force.fill(Vec2::zeros());
+    }
+
+    /// `self = Σ_k parts[k]`, summed in the order of `parts` at every node,
+    /// so the result does not depend on how rayon schedules the work.
+    pub fn sum_of(&mut self, parts: &[NodalSums]) {
+        self.mass.par_iter_mut().enumerate().for_each(|(i, m)| {
+            *m = parts.iter().map(|p| p.mass[i]).sum();
+        });
+        self.momentum
+            .par_iter_mut()
+            .zip(self.force.par_iter_mut())
+            .enumerate()
+            .for_each(|(i, (mv, f))| {
+                let mut a = Vec2::zeros();
+                let mut b = Vec2::zeros();
+                for p in parts {
+                    a += p.momentum[i];
+                    b += p.force[i];
+                }
+                *mv = a;
+                *f = b;
+            });
+    }
+}
+
+/// The grid state of one step.
+#[derive(Clone, Debug, Default)]
+pub struct Grid {
+    pub sums: NodalSums,
+    /// `v*`: the updated nodal velocity (after contact and constraints).
+    pub velocity: Vec<Vec2>,
+    /// MUSL: the velocity re-mapped from the updated particle momentum.
+    pub remapped: Vec<Vec2>,
+    /// `(v* − v)/Δt`: the nodal acceleration the particles receive (FLIP).
+    pub acceleration: Vec<Vec2>,
+    /// Nodes with mass above the cutoff this step.
+    pub active: Vec<bool>,
+    /// Per-chunk partial sums for the deterministic parallel scatter.
+    pub(crate) partials: Vec<NodalSums>,
+}
+
+impl Grid {
+    pub fn new(nodes: usize) -> Self {
+        Grid {
+            sums: NodalSums::zeros(nodes),
+            velocity: vec![Vec2::zeros(); nodes],
+            remapped: Vec::new(),
+            acceleration: vec![Vec2::zeros(); nodes],
+            active: vec![false; nodes],
+            partials: Vec::new(),
+        }
+    }
+
+    pub fn len(&self) -> usize {
+        self.velocity.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.velocity.is_empty()
+    }
+}

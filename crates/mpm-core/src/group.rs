@@ -1,0 +1,114 @@
+//! Particles grouped by material. Each group owns its particles and their
+//! material history; the solver holds `Box<dyn MaterialGroup>` so that there
+//! is one virtual call per group per phase and the per-particle loops inside
+//! are monomorphised over the concrete [`Material`] (ARCHITECTURE.md
+//! §Traits).
+
+use mpm_constitutive::{jaumann_rotate, Material, UpdateCounts};
+use rayon::prelude::*;
+
+use crate::particles::{ParticleInit, Particles};
+use mpm_mesh::CellId;
+
+/// A set of particles of one material, as the solver sees it.
+pub trait MaterialGroup: Send + Sync {
+    /// The law's report name.
+    fn law_name(&self) -> &'static str;
+    /// The scenario's index of this material (written as `material_id`).
+    fn material_id(&self) -> u32;
+    fn particles(&self) -> &Particles;
+    fn particles_mut(&mut self) -> &mut Particles;
+    /// Add a particle, initialising its material state from its stress and
+    /// density.
+    fn push(&mut self, id: u32, p: &ParticleInit, cell: CellId);
+    /// Keep the flagged particles (and their history), in order.
+    fn retain(&mut self, keep: &[bool]);
+    /// Rotate each stress objectively by its spin increment and advance it
+    /// by its strain increment (EQUATIONS.md §One explicit time step, 5).
+    fn update_stress(&mut self, dt: f64) -> UpdateCounts;
+    /// The largest dilatational wave speed over the group's particles.
+    fn max_wave_speed(&self) -> f64;
+    /// `Σ V_P w(σ_P)`: the stored elastic energy of the group.
+    fn stored_energy(&self) -> f64;
+}
+
+/// The concrete group for a material `M`.
+pub struct Group<M: Material> {
+    pub material: M,
+    pub material_id: u32,
+    pub particles: Particles,
+    pub state: Vec<M::State>,
+}
+
+impl<M: Material> Group<M> {
+    pub fn new(material: M, material_id: u32) -> Self {
+        Group {
+            material,
+            material_id,
+            particles: Particles::default(),
+            state: Vec::new(),
+        }
+    }
+}
+
+impl<M: Material> MaterialGroup for Group<M> {
+    fn law_name(&self) -> &'static str {
+        self.material.name()
+    }
+
+    fn material_id(&self) -> u32 {
+        self.material_id
+    }
+
+    fn particles(&self) -> &Particles {
+        &self.particles
+    }
+
+    fn particles_mut(&mut self) -> &mut Particles {
+        &mut self.particles
+    }
+
+    fn push(&mut self, id: u32, p: &ParticleInit, cell: CellId) {
+        self.state
+            .push(self.material.init(&p.stress, p.mass / p.volume));
+        self.particles.push(id, p, cell);
+    }
+
+    fn retain(&mut self, keep: &[bool]) {
+        self.particles.retain(keep);
+        let mut k = keep.iter();
+        self.state.retain(|_| *k.next().unwrap());
+    }
+
+    fn update_stress(&mut self, dt: f64) -> UpdateCounts {
+        let material = &self.material;
+        let p = &mut self.particles;
+        p.stress
+            .par_iter_mut()
+            .zip(self.state.par_iter_mut())
+            .zip(p.strain_increment.par_iter().zip(p.spin_increment.par_iter()))
+            .fold(UpdateCounts::default, |mut counts, ((stress, state), (de, dw))| {
+                *stress = jaumann_rotate(stress, *dw);
+                counts.record(material.update(state, stress, de, dt));
+                counts
+            })
+            .reduce(UpdateCounts::default, UpdateCounts::merge)
+    }
+
+    fn max_wave_speed(&self) -> f64 {
+        let p = &self.particles;
+        (0..p.len())
+            .map(|i| {
+                self.material
+                    .wave_speed(&self.state[i], &p.stress[i], p.mass[i] / p.volume[i])
+            })
+            .fold(0.0, f64::max)
+    }
+
+    fn stored_energy(&self) -> f64 {
+        let p = &self.particles;
+        (0..p.len())
+            .map(|i| p.volume[i] * self.material.stored_energy_density(&self.state[i], &p.stress[i]))
+            .sum()
+    }
+}

@@ -1,0 +1,54 @@
+//! Whole-body observers: mass, momentum, energies and centre of mass.
+
+use mpm_mesh::Vec2;
+
+use crate::group::MaterialGroup;
+
+/// Global figures of the particle system at one instant.
+#[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize)]
+pub struct Observables {
+    pub time: f64,
+    pub mass: f64,
+    pub momentum: Vec2,
+    /// `Σ ½ M V²`.
+    pub kinetic_energy: f64,
+    /// `Σ V w(σ)`, the recoverable energy the laws report.
+    pub strain_energy: f64,
+    /// `−Σ M b · X` (`Σ M g y` for gravity `(0, −g)`).
+    pub potential_energy: f64,
+    pub centre_of_mass: Vec2,
+    /// Velocity of the centre of mass, `Σ M V / Σ M`.
+    pub centre_of_mass_velocity: Vec2,
+}
+
+impl Observables {
+    pub fn total_energy(&self) -> f64 {
+        self.kinetic_energy + self.strain_energy + self.potential_energy
+    }
+}
+
+/// Observe all groups under body force `gravity` at `time`.
+pub fn observe(groups: &[Box<dyn MaterialGroup>], gravity: Vec2, time: f64) -> Observables {
+    let mut o = Observables {
+        time,
+        ..Default::default()
+    };
+    let mut first_moment = Vec2::zeros();
+    for g in groups {
+        let p = g.particles();
+        for i in 0..p.len() {
+            let (m, v, x) = (p.mass[i], p.velocity[i], p.position[i]);
+            o.mass += m;
+            o.momentum += v * m;
+            o.kinetic_energy += 0.5 * m * v.norm_squared();
+            o.potential_energy -= m * gravity.dot(&x);
+            first_moment += x * m;
+        }
+        o.strain_energy += g.stored_energy();
+    }
+    if o.mass > 0.0 {
+        o.centre_of_mass = first_moment / o.mass;
+        o.centre_of_mass_velocity = o.momentum / o.mass;
+    }
+    o
+}

@@ -1,0 +1,114 @@
+//! Particle-to-grid mapping (seed eqs. 17–23, EQUATIONS.md §Discrete
+//! equations): lumped mass, momentum, body force and internal force.
+//!
+//! The scatter runs in parallel over a fixed number of chunks, each into its
+//! own partial grid, and the partials are summed in chunk order: for a given
+//! thread count the result is identical from run to run.
+
+use std::ops::Range;
+
+use mpm_mesh::{ShapeStencil, Vec2};
+use rayon::prelude::*;
+
+use crate::grid::{Grid, NodalSums};
+use crate::particles::Particles;
+use crate::Kinematics;
+
+/// Scatter mass, momentum and force of particles `range` of `p`.
+///
+/// `f_I += M_P N_I b − V_P B_Iᵀ σ_P`, where the hoop row of `B` (axisymmetry)
+/// adds `−V_P σ_θθ N_I / x_P` to the radial force.
+pub fn scatter_all<K: Kinematics, S: ShapeStencil>(
+    out: &mut NodalSums,
+    p: &Particles,
+    stencils: &[S],
+    range: Range<usize>,
+    gravity: Vec2,
+) {
+    for i in range {
+        let st = &stencils[i];
+        let (m, v, vol, s, x) = (p.mass[i], p.velocity[i], p.volume[i], p.stress[i], p.position[i]);
+        let mv = v * m;
+        let mb = gravity * m;
+        for ((&node, &n), g) in st.nodes().iter().zip(st.values()).zip(st.gradients()) {
+            let k = node as usize;
+            out.mass[k] += m * n;
+            out.momentum[k] += mv * n;
+            let hoop = K::hoop_row(n, x);
+            let fint = Vec2::new(
+                s.xx * g.x + s.xy * g.y + s.zz * hoop,
+                s.xy * g.x + s.yy * g.y,
+            );
+            out.force[k] += mb * n - fint * vol;
+        }
+    }
+}
+
+/// Scatter mass and momentum (the MUSL re-map of the updated particle
+/// velocity; the mass is the same as in the first scatter).
+pub fn scatter_momentum<S: ShapeStencil>(
+    out: &mut NodalSums,
+    p: &Particles,
+    stencils: &[S],
+    range: Range<usize>,
+) {
+    for i in range {
+        let st = &stencils[i];
+        let m = p.mass[i];
+        let mv = p.velocity[i] * m;
+        for (&node, &n) in st.nodes().iter().zip(st.values()) {
+            out.mass[node as usize] += m * n;
+            out.momentum[node as usize] += mv * n;
+        }
+    }
+}
+
+/// The `c`-th of `chunks` contiguous ranges of `0..len`.
+pub fn chunk_range(len: usize, chunks: usize, c: usize) -> Range<usize> {
+    let size = len.div_ceil(chunks.max(1));
+    let start = (c * size).min(len);
+    start..((c + 1) * size).min(len)
+}
+
+/// Run `f(partial, set, range)` over every particle set split into `chunks`
+/// ranges, each chunk into its own partial grid, then sum the partials into
+/// `grid.sums` in chunk order (with one chunk, straight into `grid.sums`).
+/// `grid.sums` is reset first.
+pub fn parallel_scatter<F>(grid: &mut Grid, sets: &[&Particles], chunks: usize, f: F)
+where
+    F: Fn(&mut NodalSums, usize, Range<usize>) + Sync,
+{
+    let n = grid.len();
+    if chunks <= 1 {
+        grid.sums.reset();
+        for (s, set) in sets.iter().enumerate() {
+            f(&mut grid.sums, s, 0..set.len());
+        }
+        return;
+    }
+    grid.partials.resize_with(chunks, || NodalSums::zeros(n));
+    grid.partials.par_iter_mut().enumerate().for_each(|(c, part)| {
+        part.reset();
+        for (s, set) in sets.iter().enumerate() {
+            f(part, s, chunk_range(set.len(), chunks, c));
+        }
+    });
+    let partials = std::mem::take(&mut grid.partials);
+    grid.sums.sum_of(&partials);
+    grid.partials = partials;
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn chunks_cover_the_range_once() {
+        for len in [0, 1, 7, 100] {
+            for chunks in 1..5 {
+                let total: usize = (0..chunks).map(|c| chunk_range(len, chunks, c).len()).sum();
+                assert_eq!(total, len);
+            }
+        }
+    }
+}

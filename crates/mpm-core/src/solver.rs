@@ -1,0 +1,64 @@
+//! `Solver`: the object-safe face of a [`Simulation`], so that the run loop,
+//! writers and the CLI hold one `Box<dyn Solver>` whatever the kinematics
+//! and mesh type (one virtual call per step, none per particle).
+
+use mpm_constitutive::UpdateCounts;
+use mpm_mesh::Mesh;
+
+use crate::error::StepError;
+use crate::group::MaterialGroup;
+use crate::observers::Observables;
+use crate::simulation::{Simulation, StepReport};
+use crate::Kinematics;
+
+pub trait Solver: Send {
+    fn step(&mut self) -> Result<StepReport, StepError>;
+    fn time(&self) -> f64;
+    fn steps(&self) -> u64;
+    fn dt(&self) -> f64;
+    fn observe(&self) -> Observables;
+    fn groups(&self) -> &[Box<dyn MaterialGroup>];
+    fn counts(&self) -> UpdateCounts;
+    fn mass_removed(&self) -> f64;
+    fn particle_count(&self) -> usize;
+    /// `"plane_strain"` or `"axisymmetric"`.
+    fn kinematics(&self) -> &'static str;
+    /// `C h_min / c_max` at the current state.
+    fn stable_dt(&self, courant: f64) -> f64;
+}
+
+impl<K: Kinematics, M: Mesh> Solver for Simulation<K, M> {
+    fn step(&mut self) -> Result<StepReport, StepError> {
+        Simulation::step(self)
+    }
+    fn time(&self) -> f64 {
+        Simulation::time(self)
+    }
+    fn steps(&self) -> u64 {
+        Simulation::steps(self)
+    }
+    fn dt(&self) -> f64 {
+        self.params().dt
+    }
+    fn observe(&self) -> Observables {
+        Simulation::observe(self)
+    }
+    fn groups(&self) -> &[Box<dyn MaterialGroup>] {
+        Simulation::groups(self)
+    }
+    fn counts(&self) -> UpdateCounts {
+        Simulation::counts(self)
+    }
+    fn mass_removed(&self) -> f64 {
+        Simulation::mass_removed(self)
+    }
+    fn particle_count(&self) -> usize {
+        Simulation::particle_count(self)
+    }
+    fn kinematics(&self) -> &'static str {
+        K::NAME
+    }
+    fn stable_dt(&self, courant: f64) -> f64 {
+        Simulation::stable_dt(self, courant)
+    }
+}
