@@ -4,13 +4,32 @@
 //! meshes, kinematics or files (ARCHITECTURE.md). Stress is Cauchy, tension
 //! positive, stored as a [`Sym3`] whose third diagonal component is `zz`
 //! (plane strain) or `θθ` (axisymmetry).
+//!
+//! Laws (each with a parameter struct in physical units, angles in degrees):
+//! [`LinearElastic`] ([`LinearElasticParams`]), [`DruckerPrager`]
+//! ([`DruckerPragerParams`]), [`Perzyna`] ([`PerzynaParams`]), [`Kolymbas`]
+//! ([`KolymbasParams`]) and the filling model [`Filling`]
+//! ([`FillingParams`]). [`driver`] runs one material point along laboratory
+//! paths.
 
+pub mod driver;
+pub mod drucker_prager;
+pub mod filling;
 pub mod jaumann;
+pub mod kolymbas;
 pub mod linear_elastic;
 pub mod material;
+pub mod params;
+pub mod perzyna;
 pub mod sym3;
 
+pub use driver::{run_path, ElementRow, Path, PathSpec};
+pub use drucker_prager::{return_to_cone, DruckerPrager, DruckerPragerParams};
+pub use filling::{Filling, FillingParams, FillingState};
 pub use jaumann::jaumann_rotate;
+pub use kolymbas::{Kolymbas, KolymbasParams};
 pub use linear_elastic::{Elasticity, ElasticityError, LinearElastic};
 pub use material::{Material, Update, UpdateCounts};
+pub use params::{dp_slope, LinearElasticParams, ParamError};
+pub use perzyna::{overstress_q, perzyna_return, Perzyna, PerzynaParams};
 pub use sym3::Sym3;

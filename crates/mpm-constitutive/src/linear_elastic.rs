@@ -128,8 +128,14 @@ mod tests {
 
     #[test]
     fn refuses_incompressible_and_negative_modulus() {
-        assert!(matches!(Elasticity::new(1e6, 0.5), Err(ElasticityError::Poisson(_))));
-        assert!(matches!(Elasticity::new(-1.0, 0.3), Err(ElasticityError::Young(_))));
+        assert!(matches!(
+            Elasticity::new(1e6, 0.5),
+            Err(ElasticityError::Poisson(_))
+        ));
+        assert!(matches!(
+            Elasticity::new(-1.0, 0.3),
+            Err(ElasticityError::Young(_))
+        ));
         assert!(Elasticity::new(1e6, 0.499).is_ok());
     }
 }

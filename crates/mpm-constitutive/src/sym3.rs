@@ -114,14 +114,24 @@ impl Sym3 {
 impl Add for Sym3 {
     type Output = Sym3;
     fn add(self, o: Sym3) -> Sym3 {
-        Sym3::new(self.xx + o.xx, self.yy + o.yy, self.zz + o.zz, self.xy + o.xy)
+        Sym3::new(
+            self.xx + o.xx,
+            self.yy + o.yy,
+            self.zz + o.zz,
+            self.xy + o.xy,
+        )
     }
 }
 
 impl Sub for Sym3 {
     type Output = Sym3;
     fn sub(self, o: Sym3) -> Sym3 {
-        Sym3::new(self.xx - o.xx, self.yy - o.yy, self.zz - o.zz, self.xy - o.xy)
+        Sym3::new(
+            self.xx - o.xx,
+            self.yy - o.yy,
+            self.zz - o.zz,
+            self.xy - o.xy,
+        )
     }
 }
 
@@ -194,6 +204,9 @@ mod tests {
             }
         }
         let p = a.sym_product(&b);
-        assert_eq!([p.xx, p.yy, p.zz, p.xy], [ab[0][0], ab[1][1], ab[2][2], ab[0][1]]);
+        assert_eq!(
+            [p.xx, p.yy, p.zz, p.xy],
+            [ab[0][0], ab[1][1], ab[2][2], ab[0][1]]
+        );
     }
 }

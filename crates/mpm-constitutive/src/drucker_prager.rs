@@ -1,0 +1,148 @@
+//! Drucker–Prager elastic–perfectly plastic, cohesionless (seed eqs. 5–8,
+//! EQUATIONS.md §Drucker–Prager).
+//!
+//! Yield `f = q − m p ≤ 0`, `m = 18 sin φ / (9 − sin² φ)`; plastic potential
+//! `g = q` (non-associative, plastically incompressible). Because the flow
+//! `∂q/∂σ = 3/2 s/q` is purely deviatoric and radial in the deviatoric plane,
+//! the backward-Euler return has a closed form: `p` is kept and the trial
+//! deviator is scaled onto the cone.
+
+use crate::params::{cone_slope, ParamError};
+use crate::{Elasticity, Material, Sym3, Update};
+
+/// `DruckerPrager(young: 1e6, poisson: 0.3, friction_angle: 29.38)`.
+#[derive(Debug, Clone, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DruckerPragerParams {
+    /// Young's modulus `E` (Pa).
+    pub young: f64,
+    /// Poisson's ratio `ν`.
+    pub poisson: f64,
+    /// Angle of internal friction `φ` in degrees, `0 < φ < 90`.
+    pub friction_angle: f64,
+}
+
+impl DruckerPragerParams {
+    pub fn build(&self) -> Result<DruckerPrager, ParamError> {
+        Ok(DruckerPrager {
+            elasticity: Elasticity::new(self.young, self.poisson)?,
+            m: cone_slope(self.friction_angle)?,
+        })
+    }
+}
+
+/// Elastic–perfectly plastic Drucker–Prager law.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct DruckerPrager {
+    pub elasticity: Elasticity,
+    /// Cone slope `m` in `f = q − m p`.
+    pub m: f64,
+}
+
+/// Closed-form backward-Euler return of `trial` to the cone `q = m p`
+/// (EQUATIONS.md §Drucker–Prager, steps 2–4).
+///
+/// - `f(trial) ≤ 0`: elastic, the trial is returned unchanged;
+/// - `p_tr > 0`: `p = p_tr`, `s = s_tr · m p_tr / q_tr` (so `q = m p_tr`);
+///   the consistency parameter is `Δλ = (q_tr − m p_tr)/(3G)`, not needed
+///   for the stress;
+/// - `p_tr ≤ 0`: tension on a cohesionless material, stress-free apex
+///   **(choice)**, `σ = 0`.
+pub fn return_to_cone(trial: &Sym3, m: f64) -> (Sym3, Update) {
+    let p = trial.pressure();
+    let q = trial.q();
+    if q - m * p <= 0.0 {
+        return (*trial, Update::Elastic);
+    }
+    if p <= 0.0 {
+        return (Sym3::ZERO, Update::Apex);
+    }
+    let s = trial.deviator() * (m * p / q);
+    (s - Sym3::isotropic(p), Update::Plastic)
+}
+
+impl Material for DruckerPrager {
+    type State = ();
+
+    fn name(&self) -> &'static str {
+        "drucker_prager"
+    }
+
+    fn init(&self, _stress: &Sym3, _density: f64) -> Self::State {}
+
+    fn update(&self, _state: &mut (), stress: &mut Sym3, de: &Sym3, _dt: f64) -> Update {
+        // Trial σ_tr = σ_n + D : Δε (σ_n already Jaumann-rotated by the core).
+        let trial = *stress + self.elasticity.stress_increment(de);
+        let (s, u) = return_to_cone(&trial, self.m);
+        *stress = s;
+        u
+    }
+
+    fn wave_speed(&self, _state: &(), _stress: &Sym3, density: f64) -> f64 {
+        (self.elasticity.constrained() / density).sqrt()
+    }
+
+    fn stored_energy_density(&self, _state: &(), stress: &Sym3) -> f64 {
+        self.elasticity.energy_density(stress)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn seed_dp() -> DruckerPrager {
+        DruckerPragerParams {
+            young: 1e6,
+            poisson: 0.3,
+            friction_angle: 29.38,
+        }
+        .build()
+        .unwrap()
+    }
+
+    #[test]
+    fn return_lands_on_cone_and_keeps_pressure() {
+        let m = seed_dp().m;
+        let trial = Sym3::new(-300e3, -50e3, -100e3, 40e3);
+        let (s, u) = return_to_cone(&trial, m);
+        assert_eq!(u, Update::Plastic);
+        // EQUATIONS.md §Drucker–Prager: q = m p_tr exactly, p unchanged.
+        assert!((s.pressure() - trial.pressure()).abs() < 1e-9);
+        assert!((s.q() - m * s.pressure()).abs() < 1e-9);
+    }
+
+    #[test]
+    fn tension_goes_to_apex() {
+        let (s, u) = return_to_cone(&Sym3::new(10.0, -1.0, -1.0, 3.0), 1.0);
+        assert_eq!((s, u), (Sym3::ZERO, Update::Apex));
+    }
+
+    #[test]
+    fn inside_cone_is_elastic() {
+        let t = Sym3::new(-110e3, -100e3, -100e3, 0.0);
+        assert_eq!(return_to_cone(&t, 1.0), (t, Update::Elastic));
+    }
+
+    #[test]
+    fn params_refuse_unphysical_values() {
+        let p = |young, poisson, friction_angle| {
+            DruckerPragerParams {
+                young,
+                poisson,
+                friction_angle,
+            }
+            .build()
+        };
+        assert!(matches!(
+            p(1e6, 0.3, 0.0),
+            Err(ParamError::FrictionAngle(_))
+        ));
+        assert!(matches!(
+            p(1e6, 0.3, 90.0),
+            Err(ParamError::FrictionAngle(_))
+        ));
+        assert!(matches!(p(0.0, 0.3, 30.0), Err(ParamError::Elasticity(_))));
+        assert!(matches!(p(1e6, 0.5, 30.0), Err(ParamError::Elasticity(_))));
+    }
+}

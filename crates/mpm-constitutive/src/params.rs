@@ -1,0 +1,137 @@
+//! Parameter structs in physical units, as the RON scenario files hold them,
+//! and the typed error that says which value is refused and what to change.
+//!
+//! Each struct has `build(&self) -> Result<Law, ParamError>`. Angles are in
+//! **degrees**, moduli and pressures in Pa, fluidity in 1/s, viscosity in
+//! Pa·s, density in kg/m³.
+
+use crate::linear_elastic::{ElasticityError, LinearElastic};
+
+/// Why a set of material parameters is refused. Every message says what to
+/// change.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum ParamError {
+    #[error(transparent)]
+    Elasticity(#[from] ElasticityError),
+    #[error(
+        "friction angle must lie strictly between 0 and 90 degrees (got {0}°): give `friction_angle` in degrees, e.g. 30.0"
+    )]
+    FrictionAngle(f64),
+    #[error(
+        "fluidity γ must be positive and finite (got {0} 1/s): give `fluidity` > 0; a large value (1e12) approaches Drucker–Prager, a small one stiff elasticity"
+    )]
+    Fluidity(f64),
+    #[error(
+        "Perzyna exponent N must be positive and finite (got {0}): give `exponent` > 0, e.g. 1.0"
+    )]
+    Exponent(f64),
+    #[error(
+        "compression index κ must be positive and finite (got {0}): give `kappa` > 0, e.g. 0.02"
+    )]
+    Kappa(f64),
+    #[error(
+        "reference void ratio e0 must be positive and finite (got {0}): give `e0` > 0, e.g. 0.9"
+    )]
+    VoidRatio(f64),
+    #[error(
+        "reference pressure p0 must be positive and finite (got {0} Pa): give `p0` > 0, e.g. 600.0"
+    )]
+    ReferencePressure(f64),
+    #[error(
+        "bulk viscosity μ must be non-negative and finite (got {0} Pa·s): give `bulk_viscosity` ≥ 0 (0 switches it off)"
+    )]
+    BulkViscosity(f64),
+    #[error(
+        "solid (grain) density must be positive and finite (got {0} kg/m³): give `solid_density` > 0, e.g. 2850.0"
+    )]
+    SolidDensity(f64),
+    #[error(
+        "Poisson's ratio must lie in (-1, 0.5) (got {0}); ν ≥ 0.5 makes the shear modulus vanish or turn negative: use at most 0.499"
+    )]
+    Poisson(f64),
+    #[error("Kolymbas constant {name} must be finite (got {value}): give a number")]
+    KolymbasConstant { name: &'static str, value: f64 },
+    #[error(
+        "Kolymbas constants make isotropic compression produce tension (C1 + 3 C2 − √3 C3 − C4/√3 = {0} must be negative): the law is written for tension-positive stress and extension-positive d (seed eq. 16), check the signs, e.g. C1 = −208.2, C2 = 7.450, C3 = 233.1, C4 = −671.8"
+    )]
+    KolymbasNotCompressive(f64),
+    #[error(
+        "`floor_pressure` must be non-negative and finite (got {0} Pa): give ≥ 0 (0 switches the floor off)"
+    )]
+    FloorPressure(f64),
+    #[error("`max_substeps` must be at least 1 (got {0})")]
+    MaxSubsteps(usize),
+}
+
+/// Check a friction angle in degrees and return `m = 18 sin φ / (9 − sin² φ)`
+/// (EQUATIONS.md §Drucker–Prager).
+pub(crate) fn cone_slope(friction_angle_deg: f64) -> Result<f64, ParamError> {
+    if !(friction_angle_deg.is_finite() && friction_angle_deg > 0.0 && friction_angle_deg < 90.0) {
+        return Err(ParamError::FrictionAngle(friction_angle_deg));
+    }
+    Ok(dp_slope(friction_angle_deg))
+}
+
+/// `m = 18 sin φ / (9 − sin² φ)` for `φ` in degrees: the mean of the
+/// triaxial-compression and extension cones (EQUATIONS.md §Drucker–Prager).
+pub fn dp_slope(friction_angle_deg: f64) -> f64 {
+    let s = friction_angle_deg.to_radians().sin();
+    18.0 * s / (9.0 - s * s)
+}
+
+pub(crate) fn positive(v: f64, err: fn(f64) -> ParamError) -> Result<f64, ParamError> {
+    if v.is_finite() && v > 0.0 {
+        Ok(v)
+    } else {
+        Err(err(v))
+    }
+}
+
+/// `LinearElastic(young: 1e6, poisson: 0.3)`.
+#[derive(Debug, Clone, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LinearElasticParams {
+    /// Young's modulus `E` (Pa).
+    pub young: f64,
+    /// Poisson's ratio `ν`.
+    pub poisson: f64,
+}
+
+impl LinearElasticParams {
+    pub fn build(&self) -> Result<LinearElastic, ParamError> {
+        Ok(LinearElastic::new(self.young, self.poisson)?)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn slope_of_seed_angle_is_1_00816() {
+        // SCENARIOS.md, Drucker–Prager single point: m = 1.00816 at φ = 29.38°.
+        assert!((dp_slope(29.38) - 1.00816).abs() < 5e-6);
+    }
+
+    #[test]
+    fn refuses_angles_outside_open_interval() {
+        for a in [0.0, -5.0, 90.0, 120.0, f64::NAN] {
+            assert!(matches!(cone_slope(a), Err(ParamError::FrictionAngle(_))));
+        }
+        assert!(cone_slope(0.5).is_ok() && cone_slope(89.9).is_ok());
+    }
+
+    #[test]
+    fn messages_say_what_to_change() {
+        let e = cone_slope(0.0).unwrap_err().to_string();
+        assert!(e.contains("degrees") && e.contains("friction_angle"), "{e}");
+        let e = LinearElasticParams {
+            young: 1e6,
+            poisson: 0.5,
+        }
+        .build()
+        .unwrap_err()
+        .to_string();
+        assert!(e.contains("0.499"), "{e}");
+    }
+}
