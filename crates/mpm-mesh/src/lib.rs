@@ -1,8 +1,31 @@
 //! Linear-triangle meshes for the material point method.
+//!
+//! - [`Mesh`]: what the MPM core needs of a mesh (point location, shape
+//!   functions, boundary edges, the stable-step length).
+//! - [`TriMesh`]: linear triangles with precomputed areas, gradients and
+//!   neighbours; point location by neighbour walking ([`locate`]) with a
+//!   [`BucketGrid`] fallback.
+//! - [`rectangle`]: structured meshes of a box.
+//! - [`mesh_polygon`]: constrained-Delaunay meshes of polygonal domains
+//!   with holes and interior walls.
 
+pub mod bucket_grid;
+pub mod error;
+pub mod locate;
 pub mod mesh;
+pub mod polygon;
+pub mod structured;
+pub mod tri_mesh;
 
+pub use bucket_grid::BucketGrid;
+pub use error::MeshError;
+pub use locate::{cells_containing, walk, WalkOutcome, LOCATE_TOL, MAX_WALK_STEPS};
 pub use mesh::{CellId, Mesh, NodeId, ShapeStencil};
+pub use polygon::{
+    mesh_polygon, point_in_loop, signed_area, MeshOptions, PolygonDomain, MAX_MIN_ANGLE_DEG,
+};
+pub use structured::{rectangle, Diagonal};
+pub use tri_mesh::{MeshStats, TriMesh, TriStencil, DEGENERATE_TOL};
 
 /// A point or vector in the plane (`x` = radius in axisymmetry).
 pub type Vec2 = nalgebra::Vector2<f64>;

@@ -1,0 +1,112 @@
+//! Typed errors for mesh construction and mesh generation.
+//!
+//! Every message says what was wrong and, where it helps, what to change.
+//! These are errors in *input* (user data, scenario files); bugs are asserts.
+
+use crate::{CellId, NodeId};
+
+/// Why a mesh could not be built or generated.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum MeshError {
+    /// The cell list is empty.
+    #[error("the mesh has no cells: give at least one triangle")]
+    NoCells,
+
+    /// A node coordinate is NaN or infinite.
+    #[error(
+        "node {node} has a non-finite coordinate ({x}, {y}): every node must be a finite point"
+    )]
+    NonFiniteNode { node: NodeId, x: f64, y: f64 },
+
+    /// A cell refers to a node that does not exist.
+    #[error(
+        "cell {cell} refers to node {node}, but there are only {node_count} nodes \
+         (valid ids are 0..{node_count})"
+    )]
+    NodeOutOfRange {
+        cell: CellId,
+        node: NodeId,
+        node_count: usize,
+    },
+
+    /// A cell has (numerically) zero area: repeated or collinear nodes.
+    #[error(
+        "cell {cell} with nodes {nodes:?} is degenerate (area {area:e} relative to its longest \
+         edge squared is below {tolerance:e}): remove it or move its nodes apart"
+    )]
+    DegenerateCell {
+        cell: CellId,
+        nodes: [NodeId; 3],
+        area: f64,
+        tolerance: f64,
+    },
+
+    /// An edge is shared by more than two cells (the cells overlap).
+    #[error(
+        "edge ({a}, {b}) is shared by {count} cells; a conforming triangle mesh shares each \
+         edge between at most two cells (the cells overlap)"
+    )]
+    NonManifoldEdge { a: NodeId, b: NodeId, count: usize },
+
+    /// A scalar parameter is out of its admissible range.
+    #[error("invalid {name} = {value}: {expected}")]
+    InvalidParameter {
+        name: &'static str,
+        value: f64,
+        expected: &'static str,
+    },
+
+    /// A structured grid was asked for zero divisions.
+    #[error(
+        "a structured grid needs at least one division in each direction, got nx = {nx}, ny = {ny}"
+    )]
+    ZeroDivisions { nx: usize, ny: usize },
+
+    /// A polygon (outline, hole or constraint) has too few points.
+    #[error("{what} has {count} points, needs at least {min}")]
+    TooFewPoints {
+        what: String,
+        count: usize,
+        min: usize,
+    },
+
+    /// A polygon point is NaN or infinite.
+    #[error("{what}: point {index} = ({x}, {y}) is not finite")]
+    NonFinitePoint {
+        what: String,
+        index: usize,
+        x: f64,
+        y: f64,
+    },
+
+    /// A closed loop (outline or hole) encloses no area.
+    #[error("{what} encloses zero area: its points are collinear or repeated")]
+    ZeroAreaLoop { what: String },
+
+    /// A hole does not lie inside the outline.
+    #[error("hole {hole}: point {index} = ({x}, {y}) lies outside the outline; holes must be strictly inside it")]
+    HoleOutsideOutline {
+        hole: usize,
+        index: usize,
+        x: f64,
+        y: f64,
+    },
+
+    /// Two input segments overlap (are collinear and share more than a point).
+    #[error(
+        "input segments overlap or cross in a way that cannot be resolved near ({x}, {y}): \
+         {detail}; make outline, holes and constraints meet only at points"
+    )]
+    ConflictingSegments { x: f64, y: f64, detail: String },
+
+    /// spade refused a vertex (coordinate out of its supported range).
+    #[error("the triangulator refused point ({x}, {y}): {reason}")]
+    Triangulation { x: f64, y: f64, reason: String },
+
+    /// Delaunay refinement ran out of its budget of extra vertices.
+    #[error(
+        "mesh refinement stopped after {vertices} vertices without meeting the size and angle \
+         limits: increase target_size or lower min_angle_deg (limits above ~30° may not terminate)"
+    )]
+    RefinementIncomplete { vertices: usize },
+}
