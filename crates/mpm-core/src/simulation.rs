@@ -189,6 +189,13 @@ impl<K: Kinematics, M: Mesh> Simulation<K, M> {
         self.external = Some(forces);
     }
 
+    /// Change the time step (e.g. once the wave speed of the particles is
+    /// known).
+    pub fn set_dt(&mut self, dt: f64) {
+        assert!(dt.is_finite() && dt > 0.0, "dt must be positive and finite");
+        self.params.dt = dt;
+    }
+
     pub fn mesh(&self) -> &M {
         &self.mesh
     }
