@@ -1,0 +1,188 @@
+//! Property tests of the constitutive laws (EQUATIONS.md §Drucker–Prager
+//! invariants, §Objective stress rate). 256 cases each.
+
+use mpm_constitutive::jaumann::rotate;
+use mpm_constitutive::*;
+use proptest::prelude::*;
+
+fn config() -> ProptestConfig {
+    ProptestConfig {
+        cases: 256,
+        ..ProptestConfig::default()
+    }
+}
+
+/// A number of either sign with a magnitude spread over `10^lo..10^hi`.
+fn wide(lo: i32, hi: i32) -> impl Strategy<Value = f64> {
+    (-1.0f64..1.0, lo..hi).prop_map(|(a, k)| a * 10f64.powi(k))
+}
+
+fn stress(lo: i32, hi: i32) -> impl Strategy<Value = Sym3> {
+    (wide(lo, hi), wide(lo, hi), wide(lo, hi), wide(lo, hi))
+        .prop_map(|(a, b, c, d)| Sym3::new(a, b, c, d))
+}
+
+/// A compressive stress: pressure in `[1 kPa, 1 MPa]` plus a deviator up to
+/// `2 p` in each component.
+fn compressive() -> impl Strategy<Value = Sym3> {
+    (
+        1e3f64..1e6,
+        -2.0f64..2.0,
+        -2.0f64..2.0,
+        -2.0f64..2.0,
+        -2.0f64..2.0,
+    )
+        .prop_map(|(p, a, b, c, d)| {
+            let dev = Sym3::new(a, b, c, d).deviator() * p;
+            dev - Sym3::isotropic(p)
+        })
+}
+
+fn strain(scale: f64) -> impl Strategy<Value = Sym3> {
+    (-1.0f64..1.0, -1.0f64..1.0, -1.0f64..1.0, -1.0f64..1.0)
+        .prop_map(move |(a, b, c, d)| Sym3::new(a, b, c, d) * scale)
+}
+
+fn dp_law(phi: f64) -> DruckerPrager {
+    DruckerPragerParams {
+        young: 1e7,
+        poisson: 0.3,
+        friction_angle: phi,
+    }
+    .build()
+    .unwrap()
+}
+
+fn perzyna_law(n: f64) -> Perzyna {
+    PerzynaParams {
+        young: 1e7,
+        poisson: 0.3,
+        friction_angle: 30.0,
+        fluidity: 50.0,
+        exponent: n,
+    }
+    .build()
+    .unwrap()
+}
+
+/// `update(RσRᵀ, R Δε Rᵀ) = R update(σ, Δε) Rᵀ` for a rigid in-plane
+/// rotation by `theta`, to `tol` relative to the larger of the stress norms.
+fn check_objective<M: Material>(
+    law: &M,
+    state: M::State,
+    s: Sym3,
+    de: Sym3,
+    dt: f64,
+    theta: f64,
+    tol: f64,
+) -> Result<(), TestCaseError> {
+    let r = (theta.cos(), theta.sin());
+    let (mut st_a, mut a) = (state.clone(), s);
+    let ua = law.update(&mut st_a, &mut a, &de, dt);
+    let (mut st_b, mut b) = (state, rotate(&s, r));
+    let ub = law.update(&mut st_b, &mut b, &rotate(&de, r), dt);
+    let scale = a.norm().max(s.norm()).max(1.0);
+    let err = (rotate(&a, r) - b).norm() / scale;
+    prop_assert!(err <= tol, "{}: err {err:e}, {ua:?} vs {ub:?}", law.name());
+    Ok(())
+}
+
+proptest! {
+    #![proptest_config(config())]
+
+    #[test]
+    fn dp_return_is_admissible_keeps_pressure_and_deviator_direction(
+        trial in stress(-3, 7), phi in 0.5f64..60.0,
+    ) {
+        let m = dp_slope(phi);
+        let (s, u) = return_to_cone(&trial, m);
+        let p = s.pressure();
+        // EQUATIONS.md §Drucker–Prager: f ≤ tol·(m p + 1 Pa), tol = 1e-10.
+        prop_assert!(s.q() - m * p <= 1e-10 * (m * p.abs() + 1.0));
+        if u == Update::Apex {
+            prop_assert_eq!(s, Sym3::ZERO);
+            prop_assert!(trial.pressure() <= 0.0);
+        } else {
+            prop_assert!((p - trial.pressure()).abs() <= 1e-12 * trial.norm());
+            // s = λ s_tr with 0 ≤ λ ≤ 1: the residual off the s_tr line is zero.
+            let (sd, td) = (s.deviator(), trial.deviator());
+            let tt = td.ddot(&td);
+            if tt > 0.0 {
+                let lambda = sd.ddot(&td) / tt;
+                prop_assert!((0.0..=1.0 + 1e-12).contains(&lambda));
+                prop_assert!((sd - td * lambda).norm() <= 1e-12 * td.norm());
+            }
+        }
+    }
+
+    #[test]
+    fn dp_return_of_a_stress_on_the_cone_is_the_identity(
+        p in 1.0f64..1e7, dir in strain(1.0), phi in 0.5f64..60.0,
+    ) {
+        let m = dp_slope(phi);
+        let d = dir.deviator();
+        prop_assume!(d.norm() > 1e-3);
+        let on_cone = d * (m * p / d.q()) - Sym3::isotropic(p);
+        let (s, _) = return_to_cone(&on_cone, m);
+        prop_assert!((s - on_cone).norm() <= 1e-12 * on_cone.norm());
+    }
+
+    #[test]
+    fn every_law_is_objective_under_in_plane_rotation(
+        s in compressive(), de in strain(1e-3), theta in -3.2f64..3.2,
+        dt in 1e-5f64..1e-2, eps_vol in -0.05f64..0.05,
+    ) {
+        // Isotropic laws commute with rigid rotations; only rounding differs
+        // (relative 1e-9: Kolymbas chains up to a few hundred sub-steps).
+        let tol = 1e-9;
+        check_objective(&LinearElastic::new(1e7, 0.3).unwrap(), (), s, de, dt, theta, tol)?;
+        check_objective(&dp_law(30.0), (), s, de, dt, theta, tol)?;
+        check_objective(&perzyna_law(1.0), (), s, de, dt, theta, tol)?;
+        check_objective(&perzyna_law(2.5), (), s, de, dt, theta, tol)?;
+        check_objective(&KolymbasParams::seed().build().unwrap(), (), s, de, dt, theta, tol)?;
+        let f = FillingParams::seed().build().unwrap();
+        check_objective(&f, FillingState { eps_vol }, s * 1e-2, de, dt, theta, tol)?;
+    }
+
+    #[test]
+    fn no_law_returns_nan_for_finite_input(
+        s in stress(-6, 8), de in (stress(-8, 0)), dt in 1e-9f64..1.0,
+        eps_vol in -2.0f64..2.0,
+    ) {
+        fn go<M: Material>(law: &M, mut st: M::State, mut s: Sym3, de: &Sym3, dt: f64)
+            -> Result<(), TestCaseError> {
+            law.update(&mut st, &mut s, de, dt);
+            prop_assert!(s.is_finite(), "{}: {s:?}", law.name());
+            let c = law.wave_speed(&st, &s, 1500.0);
+            prop_assert!(c.is_finite() && c >= 0.0, "{}: c = {c}", law.name());
+            prop_assert!(law.stored_energy_density(&st, &s).is_finite());
+            Ok(())
+        }
+        go(&dp_law(30.0), (), s, &de, dt)?;
+        go(&perzyna_law(1.0), (), s, &de, dt)?;
+        go(&perzyna_law(0.3), (), s, &de, dt)?;
+        go(&perzyna_law(10.0), (), s, &de, dt)?;
+        go(&KolymbasParams::seed().build().unwrap(), (), s, &de, dt)?;
+        go(&FillingParams::seed().build().unwrap(), FillingState { eps_vol }, s, &de, dt)?;
+    }
+
+    #[test]
+    fn zero_increment_leaves_rate_independent_stress_unchanged(
+        s in compressive(), phi in 0.5f64..60.0,
+    ) {
+        let zero = Sym3::ZERO;
+        let mut a = s;
+        LinearElastic::new(1e7, 0.3).unwrap().update(&mut (), &mut a, &zero, 1e-3);
+        prop_assert_eq!(a, s);
+        // Drucker–Prager: for an admissible stress (returned first).
+        let law = dp_law(phi);
+        let (adm, _) = return_to_cone(&s, law.m);
+        let mut b = adm;
+        law.update(&mut (), &mut b, &zero, 1e-3);
+        prop_assert!((b - adm).norm() <= 1e-12 * adm.norm());
+        // Kolymbas: ‖d‖ = 0 makes every term of seed eq. 16 vanish.
+        let mut c = s;
+        KolymbasParams::seed().build().unwrap().update(&mut (), &mut c, &zero, 1e-3);
+        prop_assert_eq!(c, s);
+    }
+}
