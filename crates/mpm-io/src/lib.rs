@@ -1,1 +1,34 @@
-//! Scenarios and output.
+//! Scenarios and output: the RON scenario schema and its validation,
+//! building a simulation from it, the run loop, and the VTK/CSV/JSON/PNG
+//! writers. Physics lives below this crate; here we only wire, read and
+//! write (ARCHITECTURE.md).
+
+pub mod build;
+pub mod error;
+pub mod fill;
+pub mod output;
+pub mod registry;
+pub mod run;
+pub mod scenario;
+
+pub use build::{build, parse, BuildInfo, Built};
+pub use error::{Location, ScenarioError};
+pub use registry::{LawError, MaterialRegistry};
+pub use run::{run, Progress, Summary};
+
+use std::path::Path;
+
+/// Read, parse and build the scenario in `path` with `registry`'s laws.
+/// Returns the built scenario and the file's text.
+pub fn load(path: &Path, registry: &MaterialRegistry) -> Result<(Built, String), ScenarioError> {
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| ScenarioError::new(path, None, format!("cannot read the scenario: {e}")))?;
+    let built = load_str(&text, path, registry)?;
+    Ok((built, text))
+}
+
+/// Parse and build scenario `text` (named `file` in errors).
+pub fn load_str(text: &str, file: &Path, registry: &MaterialRegistry) -> Result<Built, ScenarioError> {
+    let scenario = parse(text, file)?;
+    build(&scenario, text, file, registry)
+}

@@ -1,0 +1,138 @@
+//! Filling a body's shape with particles: by sub-dividing the mesh
+//! triangles that lie in it, or by a square lattice.
+
+use mpm_mesh::{Mesh, TriMesh, Vec2};
+
+use crate::scenario::{FillSpec, ShapeSpec};
+
+/// A particle position and the area of the section it represents.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Seed {
+    pub position: Vec2,
+    pub area: f64,
+}
+
+/// The shape as a closed polygon (counter-clockwise or not).
+pub fn shape_polygon(shape: &ShapeSpec) -> Vec<Vec2> {
+    match shape {
+        ShapeSpec::Rectangle { x, y } => vec![
+            Vec2::new(x.0, y.0),
+            Vec2::new(x.1, y.0),
+            Vec2::new(x.1, y.1),
+            Vec2::new(x.0, y.1),
+        ],
+        ShapeSpec::Polygon(pts) => pts.iter().map(|&(x, y)| Vec2::new(x, y)).collect(),
+    }
+}
+
+/// Even–odd point-in-polygon test.
+pub fn contains(poly: &[Vec2], p: Vec2) -> bool {
+    let mut inside = false;
+    let n = poly.len();
+    for i in 0..n {
+        let (a, b) = (poly[i], poly[(i + 1) % n]);
+        if (a.y > p.y) != (b.y > p.y) {
+            let x = a.x + (p.y - a.y) * (b.x - a.x) / (b.y - a.y);
+            if p.x < x {
+                inside = !inside;
+            }
+        }
+    }
+    inside
+}
+
+/// Particle seeds for `fill` inside `poly` on `mesh`.
+pub fn seeds(mesh: &TriMesh, poly: &[Vec2], fill: FillSpec) -> Vec<Seed> {
+    match fill {
+        FillSpec::PerElement(n) => per_element(mesh, poly, n as usize),
+        FillSpec::Spacing(h) => lattice(poly, h),
+    }
+}
+
+/// `n²` particles per triangle whose centroid is inside `poly`, at the
+/// centroids of the `n²` congruent sub-triangles, each with `A / n²`.
+fn per_element(mesh: &TriMesh, poly: &[Vec2], n: usize) -> Vec<Seed> {
+    let nodes = mesh.nodes();
+    let nf = n as f64;
+    let mut out = Vec::new();
+    for (c, tri) in mesh.cells().iter().enumerate() {
+        let [a, b, d] = tri.map(|k| nodes[k as usize]);
+        if !contains(poly, (a + b + d) / 3.0) {
+            continue;
+        }
+        let area = mesh.cell_area(c as u32) / (nf * nf);
+        let at = |u: f64, v: f64| a + (b - a) * u + (d - a) * v;
+        for i in 0..n {
+            for j in 0..n - i {
+                let (fi, fj) = (i as f64, j as f64);
+                out.push(Seed {
+                    position: at((3.0 * fi + 1.0) / (3.0 * nf), (3.0 * fj + 1.0) / (3.0 * nf)),
+                    area,
+                });
+                if i + j + 2 <= n {
+                    out.push(Seed {
+                        position: at((3.0 * fi + 2.0) / (3.0 * nf), (3.0 * fj + 2.0) / (3.0 * nf)),
+                        area,
+                    });
+                }
+            }
+        }
+    }
+    out
+}
+
+/// Cell centres of a square lattice of spacing `h` that lie in `poly`.
+fn lattice(poly: &[Vec2], h: f64) -> Vec<Seed> {
+    let (mut lo, mut hi) = (poly[0], poly[0]);
+    for p in poly {
+        lo = lo.inf(p);
+        hi = hi.sup(p);
+    }
+    let nx = ((hi.x - lo.x) / h).round().max(1.0) as usize;
+    let ny = ((hi.y - lo.y) / h).round().max(1.0) as usize;
+    let mut out = Vec::new();
+    for j in 0..ny {
+        for i in 0..nx {
+            let p = Vec2::new(lo.x + (i as f64 + 0.5) * h, lo.y + (j as f64 + 0.5) * h);
+            if contains(poly, p) {
+                out.push(Seed {
+                    position: p,
+                    area: h * h,
+                });
+            }
+        }
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use mpm_mesh::structured::{rectangle, Diagonal};
+
+    #[test]
+    fn per_element_fill_covers_the_area_with_n_squared_points() {
+        let mesh = rectangle(0.0, 0.0, 1.0, 2.0, 4, 8, Diagonal::Alternating).unwrap();
+        let poly = shape_polygon(&ShapeSpec::Rectangle {
+            x: (0.0, 1.0),
+            y: (0.0, 2.0),
+        });
+        for n in 1..4 {
+            let s = seeds(&mesh, &poly, FillSpec::PerElement(n));
+            assert_eq!(s.len(), 64 * (n * n) as usize);
+            let area: f64 = s.iter().map(|s| s.area).sum();
+            assert!((area - 2.0).abs() < 1e-12);
+            // The first moment of a uniform fill is the centroid (1/2, 1).
+            let c = s.iter().fold(Vec2::zeros(), |acc, s| acc + s.position * s.area) / area;
+            assert!((c - Vec2::new(0.5, 1.0)).norm() < 1e-12);
+        }
+    }
+
+    #[test]
+    fn lattice_counts_points_in_a_triangle() {
+        let poly = vec![Vec2::new(0.0, 0.0), Vec2::new(1.0, 0.0), Vec2::new(0.0, 1.0)];
+        let s = lattice(&poly, 0.1);
+        // Centres (i+½)/10 with i + j ≤ 8 (strictly below x + y = 1): 45.
+        assert_eq!(s.len(), 45);
+    }
+}

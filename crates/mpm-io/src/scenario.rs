@@ -1,0 +1,310 @@
+//! The RON scenario schema. Every struct refuses unknown fields, so a typo
+//! is an error with its line and column, never a silently ignored key.
+//!
+//! Material laws are not part of this schema: each `law:` is kept as raw RON
+//! text and handed to the constructor the [`crate::registry`] holds for its
+//! name, so a downstream crate can add laws without touching this file.
+
+use ron::value::RawValue;
+use serde::Deserialize;
+
+/// `(x, y)` in metres.
+pub type Point = (f64, f64);
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Scenario<'a> {
+    /// A short title for reports.
+    #[serde(default)]
+    pub name: String,
+    pub kinematics: KinematicsKind,
+    /// Body force per unit mass (m/s²).
+    #[serde(default = "default_gravity")]
+    pub gravity: Point,
+    pub mesh: MeshSpec,
+    #[serde(borrow)]
+    pub materials: Vec<MaterialSpec<'a>>,
+    pub bodies: Vec<BodySpec>,
+    #[serde(default)]
+    pub boundaries: Vec<BoundarySpec>,
+    #[serde(default)]
+    pub tractions: Vec<TractionSpec>,
+    #[serde(default)]
+    pub solver: SolverSpec,
+    pub time: TimeSpec,
+    #[serde(default)]
+    pub output: OutputSpec,
+}
+
+fn default_gravity() -> Point {
+    (0.0, -9.81)
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+pub enum KinematicsKind {
+    PlaneStrain,
+    /// `x` is the radius, `y` the axis; masses are of whole rings.
+    Axisymmetric,
+}
+
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub enum MeshSpec {
+    /// A rectangle split into `cells.0 × cells.1` quads, two (or four)
+    /// triangles each.
+    Structured {
+        x: (f64, f64),
+        y: (f64, f64),
+        cells: (usize, usize),
+        #[serde(default)]
+        diagonal: DiagonalKind,
+    },
+    /// Constrained Delaunay triangulation of a polygon, refined to a target
+    /// element size and minimum angle.
+    Polygon {
+        outline: Vec<Point>,
+        #[serde(default)]
+        holes: Vec<Vec<Point>>,
+        /// Interior polylines that must be mesh edges (walls, partitions).
+        #[serde(default)]
+        constraints: Vec<Vec<Point>>,
+        size: f64,
+        #[serde(default = "default_min_angle")]
+        min_angle: f64,
+    },
+}
+
+fn default_min_angle() -> f64 {
+    25.0
+}
+
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Deserialize)]
+pub enum DiagonalKind {
+    Right,
+    Left,
+    #[default]
+    Alternating,
+    Crossed,
+}
+
+/// A named material: density and a law from the registry.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct MaterialSpec<'a> {
+    pub name: String,
+    /// Mass density (kg/m³).
+    pub density: f64,
+    /// `LawName(parameters…)`, e.g. `LinearElastic(young: 1e6, poisson: 0.3)`.
+    #[serde(borrow)]
+    pub law: &'a RawValue,
+}
+
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BodySpec {
+    /// Name of one of `materials`.
+    pub material: String,
+    pub shape: ShapeSpec,
+    pub fill: FillSpec,
+    #[serde(default)]
+    pub velocity: VelocitySpec,
+    /// Number of horizontal layers to tag by initial height (flow-pattern
+    /// pictures colour by layer).
+    #[serde(default = "one")]
+    pub layers: u32,
+}
+
+fn one() -> u32 {
+    1
+}
+
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub enum ShapeSpec {
+    Rectangle { x: (f64, f64), y: (f64, f64) },
+    Polygon(Vec<Point>),
+}
+
+#[derive(Debug, Clone, Copy, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub enum FillSpec {
+    /// `n × n` particles in every mesh triangle whose centroid lies in the
+    /// shape (`n = 2` gives the seed's 4 particles per element).
+    PerElement(u32),
+    /// A square lattice of the given spacing (m), clipped to the shape.
+    Spacing(f64),
+}
+
+#[derive(Debug, Clone, Copy, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub enum VelocitySpec {
+    #[default]
+    Rest,
+    /// A rigid motion: translation plus rotation `ω` (rad/s,
+    /// counter-clockwise) about `centre`.
+    Rigid {
+        #[serde(default)]
+        translation: Point,
+        #[serde(default)]
+        angular: f64,
+        #[serde(default)]
+        centre: Point,
+    },
+    /// `v_x = amplitude · sin(wavenumber · x)`, `v_y = 0` (the vibrating
+    /// bar's mode shape).
+    AxialSine { amplitude: f64, wavenumber: f64 },
+}
+
+/// A set of mesh nodes, or of boundary edges whose two ends are in it.
+#[derive(Debug, Clone, Copy, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub enum Region {
+    /// Nodes on the vertical line `x = value`.
+    X(f64),
+    /// Nodes on the horizontal line `y = value`.
+    Y(f64),
+    /// Nodes inside the box (inclusive).
+    Box { min: Point, max: Point },
+    /// Nodes on the segment from `a` to `b`.
+    Segment { a: Point, b: Point },
+    /// Nodes on the circle of `radius` about `centre`.
+    Circle { centre: Point, radius: f64 },
+}
+
+#[derive(Debug, Clone, Copy, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BoundarySpec {
+    pub at: Region,
+    pub condition: Condition,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+pub enum Condition {
+    /// `v = 0`.
+    Fixed,
+    /// `v_x = 0` (a roller on a vertical wall).
+    FixX,
+    /// `v_y = 0` (a roller on a horizontal wall).
+    FixY,
+}
+
+#[derive(Debug, Clone, Copy, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub enum TractionSpec {
+    /// A normal pressure (Pa, compression positive) on the boundary edges
+    /// in the region: `t = −p n`.
+    Pressure { on: Region, pressure: f64 },
+    /// A traction vector (Pa) on the boundary edges in the region.
+    Vector { on: Region, traction: Point },
+}
+
+#[derive(Debug, Clone, Copy, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SolverSpec {
+    #[serde(default)]
+    pub scheme: SchemeKind,
+    /// PIC/FLIP blend: `0` = PIC, `1` = FLIP.
+    #[serde(default = "default_flip")]
+    pub flip: f64,
+    #[serde(default)]
+    pub damping: DampingSpec,
+    /// Damping acts while `t <` this (s); default: the whole run.
+    #[serde(default)]
+    pub damping_until: Option<f64>,
+    /// Small-mass cutoff relative to the largest nodal mass.
+    #[serde(default = "default_mass_cutoff")]
+    pub mass_cutoff: f64,
+    #[serde(default)]
+    pub lost_particles: LostKind,
+}
+
+impl Default for SolverSpec {
+    fn default() -> Self {
+        SolverSpec {
+            scheme: SchemeKind::Usl,
+            flip: default_flip(),
+            damping: DampingSpec::None,
+            damping_until: None,
+            mass_cutoff: default_mass_cutoff(),
+            lost_particles: LostKind::Error,
+        }
+    }
+}
+
+fn default_flip() -> f64 {
+    1.0
+}
+
+fn default_mass_cutoff() -> f64 {
+    1e-9
+}
+
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Deserialize)]
+pub enum SchemeKind {
+    #[default]
+    Usl,
+    Musl,
+}
+
+#[derive(Debug, Clone, Copy, Default, PartialEq, Deserialize)]
+pub enum DampingSpec {
+    #[default]
+    None,
+    /// Local non-viscous damping with coefficient `α ∈ [0, 1)`.
+    Local(f64),
+    /// Mass-proportional viscous damping (1/s).
+    Viscous(f64),
+}
+
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Deserialize)]
+pub enum LostKind {
+    #[default]
+    Error,
+    Remove,
+}
+
+#[derive(Debug, Clone, Copy, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TimeSpec {
+    pub t_end: f64,
+    pub dt: DtSpec,
+    /// Accept a fixed `dt` above the stable limit (at your own risk).
+    #[serde(default)]
+    pub allow_unstable_dt: bool,
+}
+
+#[derive(Debug, Clone, Copy, Deserialize)]
+pub enum DtSpec {
+    /// A fixed step (s).
+    Fixed(f64),
+    /// `C h_min / c` from the initial wave speed, `0 < C ≤ 1`.
+    Courant(f64),
+}
+
+#[derive(Debug, Clone, Copy, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct OutputSpec {
+    /// Particle snapshots (VTU) every this many seconds (`0`: only the
+    /// first and last).
+    #[serde(default)]
+    pub every: f64,
+    /// Rows of `series.csv` every this many seconds (`0`: every step).
+    #[serde(default)]
+    pub series_every: f64,
+    #[serde(default = "yes")]
+    pub particles: bool,
+}
+
+impl Default for OutputSpec {
+    fn default() -> Self {
+        OutputSpec {
+            every: 0.0,
+            series_every: 0.0,
+            particles: true,
+        }
+    }
+}
+
+fn yes() -> bool {
+    true
+}
