@@ -1,1 +1,132 @@
-fn main() {}
+//! `mpm`: run, check and benchmark silo MPM scenarios.
+
+mod bench;
+mod progress;
+
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+use anyhow::{Context, Result};
+use clap::{Parser, Subcommand};
+use mpm_io::{MaterialRegistry, ScenarioError};
+
+/// The scenario `mpm run` runs when given none.
+const DEFAULT_SCENARIO: &str = include_str!("../../../scenarios/verification/self-weight-column.ron");
+const DEFAULT_NAME: &str = "built-in:self-weight-column.ron";
+
+#[derive(Parser)]
+#[command(name = "mpm", version, about = "Material point simulations of silo discharge and filling")]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Run a scenario (the built-in default when none is given).
+    Run {
+        /// A RON scenario file.
+        scenario: Option<PathBuf>,
+        /// Output folder (default: runs/<scenario name>).
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Worker threads (default: all cores).
+        #[arg(long)]
+        threads: Option<usize>,
+    },
+    /// Validate a scenario and print what would run.
+    Check {
+        scenario: PathBuf,
+    },
+    /// Particle-steps per second of a ~20 000-particle elastic column at 1
+    /// and 2 threads.
+    Bench {
+        /// Steps per measurement.
+        #[arg(long, default_value_t = 200)]
+        steps: u64,
+    },
+}
+
+fn main() -> ExitCode {
+    match real_main() {
+        Ok(code) => code,
+        Err(e) => {
+            eprintln!("error: {e:#}");
+            ExitCode::FAILURE
+        }
+    }
+}
+
+fn real_main() -> Result<ExitCode> {
+    let cli = Cli::parse();
+    let registry = MaterialRegistry::with_builtin();
+    match cli.command {
+        Command::Run {
+            scenario,
+            out,
+            threads,
+        } => {
+            if let Some(n) = threads {
+                rayon::ThreadPoolBuilder::new()
+                    .num_threads(n)
+                    .build_global()
+                    .context("cannot set up the thread pool")?;
+            }
+            let (text, file) = read_scenario(scenario.as_deref())?;
+            let mut built = scenario_or_exit(mpm_io::load_str(&text, &file, &registry))?;
+            let out = out.unwrap_or_else(|| default_out(&file));
+            println!("{}", mpm_io::run::describe(&built.info));
+            println!("  output      {}", out.display());
+            let mut bar = progress::Bar::new(built.info.steps);
+            let (summary, failure) = mpm_io::run(&mut built, &text, &out, &mut |p| bar.update(p))?;
+            bar.finish();
+            if let Some(e) = failure {
+                eprintln!("error: {e}");
+                eprintln!("what was written so far is kept in {}", out.display());
+                return Ok(ExitCode::FAILURE);
+            }
+            println!(
+                "done: {} steps, t = {:.4} s, {:.1} s wall, {:.3e} particle-steps/s on {} thread(s)",
+                summary.steps, summary.t_end, summary.wall_s, summary.particle_steps_per_s, summary.threads
+            );
+            Ok(ExitCode::SUCCESS)
+        }
+        Command::Check { scenario } => {
+            let (text, file) = read_scenario(Some(&scenario))?;
+            let built = scenario_or_exit(mpm_io::load_str(&text, &file, &registry))?;
+            println!("{}", mpm_io::run::describe(&built.info));
+            println!("ok");
+            Ok(ExitCode::SUCCESS)
+        }
+        Command::Bench { steps } => {
+            bench::run(steps)?;
+            Ok(ExitCode::SUCCESS)
+        }
+    }
+}
+
+/// The scenario's text and the name errors use for it.
+fn read_scenario(path: Option<&Path>) -> Result<(String, PathBuf)> {
+    match path {
+        None => Ok((DEFAULT_SCENARIO.to_string(), PathBuf::from(DEFAULT_NAME))),
+        Some(p) => {
+            let text = std::fs::read_to_string(p)
+                .with_context(|| format!("cannot read the scenario {}", p.display()))?;
+            Ok((text, p.to_path_buf()))
+        }
+    }
+}
+
+/// A scenario error is the user's to fix: print it plainly.
+fn scenario_or_exit<T>(r: Result<T, ScenarioError>) -> Result<T> {
+    r.map_err(|e| anyhow::anyhow!("{e}"))
+}
+
+fn default_out(file: &Path) -> PathBuf {
+    let stem = file
+        .file_stem()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_else(|| "run".into());
+    let stem = stem.trim_start_matches("built-in:").to_string();
+    PathBuf::from("runs").join(stem)
+}

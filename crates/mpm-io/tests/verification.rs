@@ -136,7 +136,8 @@ fn vibrating_bar_loses_energy_with_pic() {
     assert!(loss > 0.05, "PIC should dissipate, lost {loss}");
 }
 
-/// Lamé cylinder under inner pressure p, plane strain along the axis:
+/// Lamé cylinder under inner pressure p, plane strain along the axis, at
+/// E = 1e8 Pa (small strain; see the scenario file for E = 1e7):
 /// σ_θ = A + B/r², u_r = C r + D/r. The particle values are fitted to these
 /// forms by least squares and evaluated at r = a, b.
 #[test]
@@ -177,11 +178,11 @@ fn lame_cylinder_hoop_stress_and_displacement() {
         "Lamé: σ_θ(a) = {s_a:.0} Pa ({:+.2} %), σ_θ(b) = {s_b:.0} Pa ({:+.2} %), u_r(a) = {u_a:.5e} m ({:+.2} %)",
         100.0 * e(s_a, 166_666.7),
         100.0 * e(s_b, 66_666.7),
-        100.0 * e(u_a, 1.9067e-3)
+        100.0 * e(u_a, 1.9067e-4)
     );
     assert!(e(s_a, 166_666.7).abs() < 0.03);
     assert!(e(s_b, 66_666.7).abs() < 0.03);
-    assert!(e(u_a, 1.9067e-3).abs() < 0.03);
+    assert!(e(u_a, 1.9067e-4).abs() < 0.03);
 }
 
 /// Free fall: with symplectic Euler the centre of mass after n steps has

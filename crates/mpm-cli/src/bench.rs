@@ -1,0 +1,53 @@
+//! `mpm bench`: particle-steps per second of a ~20 000-particle elastic
+//! column on triangles, at 1 and 2 threads in the same process, so the ratio
+//! is meaningful on a shared, noisy machine.
+
+use std::path::Path;
+use std::time::Instant;
+
+use anyhow::{Context, Result};
+use mpm_io::MaterialRegistry;
+
+/// 36 × 70 quads → 5 040 triangles × 4 particles = 20 160 particles.
+pub const BENCH_SCENARIO: &str = r#"
+Scenario(
+    name: "bench: elastic column",
+    kinematics: PlaneStrain,
+    mesh: Structured(x: (0.0, 1.0), y: (0.0, 2.2), cells: (36, 77), diagonal: Alternating),
+    materials: [(name: "sand", density: 1500.0, law: LinearElastic(young: 1.0e6, poisson: 0.3))],
+    bodies: [(material: "sand", shape: Rectangle(x: (0.0, 1.0), y: (0.0, 2.0)), fill: PerElement(2))],
+    boundaries: [(at: X(0.0), condition: FixX), (at: X(1.0), condition: FixX), (at: Y(0.0), condition: FixY)],
+    time: (t_end: 1.0, dt: Courant(0.5)),
+)
+"#;
+
+pub fn run(steps: u64) -> Result<()> {
+    let registry = MaterialRegistry::with_builtin();
+    let mut baseline = None;
+    for threads in [1, 2] {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .context("cannot build a thread pool")?;
+        let rate = pool.install(|| -> Result<f64> {
+            let mut built = mpm_io::load_str(BENCH_SCENARIO, Path::new("bench"), &registry)
+                .map_err(|e| anyhow::anyhow!("{e}"))?;
+            let solver = built.solver.as_mut();
+            let n = solver.particle_count() as f64;
+            for _ in 0..10 {
+                solver.step()?; // warm-up
+            }
+            let t0 = Instant::now();
+            for _ in 0..steps {
+                solver.step()?;
+            }
+            Ok(n * steps as f64 / t0.elapsed().as_secs_f64())
+        })?;
+        let base = *baseline.get_or_insert(rate);
+        println!(
+            "{threads} thread(s): {rate:.4e} particle-steps/s  ({:.2}× the 1-thread run)",
+            rate / base
+        );
+    }
+    Ok(())
+}
