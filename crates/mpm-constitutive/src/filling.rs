@@ -115,32 +115,35 @@ const MAX_LN_PRESSURE_RATIO: f64 = 300.0;
 const MAX_ABS_EPS_VOL: f64 = 700.0;
 
 impl Filling {
-    /// `ln(p_el/p0) = (1+e0)/κ (1 − exp ε_vol)` (seed eq. 14), capped.
-    fn ln_pressure_ratio(&self, eps_vol: f64) -> f64 {
-        let e = eps_vol.clamp(-MAX_ABS_EPS_VOL, MAX_ABS_EPS_VOL);
-        ((1.0 + self.e0) / self.kappa * (1.0 - e.exp())).min(MAX_LN_PRESSURE_RATIO)
+    /// `(p_el, K)`: the elastic pressure `p0 exp((1+e0)/κ (1 − exp ε_vol))`
+    /// (seed eq. 14, exponent capped) and the tangent bulk modulus
+    /// `K = −dp/dε_vol = p_el (1+e0)/κ exp ε_vol`. Two `exp` calls; `K`
+    /// cannot be `0 · ∞` because `exp ε_vol ≤ e^700` is finite.
+    pub fn pressure_and_bulk(&self, eps_vol: f64) -> (f64, f64) {
+        let c = (1.0 + self.e0) / self.kappa;
+        let x = eps_vol.clamp(-MAX_ABS_EPS_VOL, MAX_ABS_EPS_VOL).exp();
+        let p_el = self.p0 * (c * (1.0 - x)).min(MAX_LN_PRESSURE_RATIO).exp();
+        (p_el, (p_el * c * x).min(f64::MAX))
     }
 
-    /// Elastic part of the pressure, `p0 exp((1+e0)/κ (1 − exp ε_vol))`
-    /// (seed eq. 14).
+    /// Elastic part of the pressure (seed eq. 14).
     pub fn elastic_pressure(&self, eps_vol: f64) -> f64 {
-        self.p0 * self.ln_pressure_ratio(eps_vol).exp()
+        self.pressure_and_bulk(eps_vol).0
     }
 
-    /// Tangent bulk modulus `K = −dp/dε_vol = p (1+e0)/κ exp ε_vol`, computed
-    /// in logarithms so that `0 · ∞` cannot occur.
+    /// Tangent bulk modulus `K = −dp/dε_vol`.
     pub fn tangent_bulk(&self, eps_vol: f64) -> f64 {
-        let e = eps_vol.clamp(-MAX_ABS_EPS_VOL, MAX_ABS_EPS_VOL);
-        let ln_k = self.p0.ln()
-            + self.ln_pressure_ratio(eps_vol)
-            + ((1.0 + self.e0) / self.kappa).ln()
-            + e;
-        ln_k.min(MAX_LN_PRESSURE_RATIO + self.p0.ln()).exp()
+        self.pressure_and_bulk(eps_vol).1
+    }
+
+    /// `G = 3/2 (1 − 2ν)/(1 + ν) K` for the tangent bulk modulus `K`.
+    fn shear_of_bulk(&self, k: f64) -> f64 {
+        1.5 * (1.0 - 2.0 * self.poisson) / (1.0 + self.poisson) * k
     }
 
     /// `G = 3/2 (1 − 2ν)/(1 + ν) K` (EQUATIONS.md §Filling model).
     pub fn shear_modulus(&self, eps_vol: f64) -> f64 {
-        1.5 * (1.0 - 2.0 * self.poisson) / (1.0 + self.poisson) * self.tangent_bulk(eps_vol)
+        self.shear_of_bulk(self.tangent_bulk(eps_vol))
     }
 
     /// `ε_vol = ln((1+e)/(1+e0))` with `e = ρ_s/ρ − 1`, i.e.
@@ -181,10 +184,11 @@ impl Material for Filling {
         } else {
             0.0
         };
-        let p = self.elastic_pressure(eps) + p_visc;
+        let (p_el, k) = self.pressure_and_bulk(eps);
+        let p = p_el + p_visc;
         // Seed eq. 15: s° = 2G (e − eᵛᵖ); G **(choice)** at the end-of-step
         // ε_vol, from the elastic pressure only (the tangent of eq. 14).
-        let g = self.shear_modulus(eps);
+        let g = self.shear_of_bulk(k);
         let s_tr = stress.deviator() + de.deviator() * (2.0 * g);
         let trial = s_tr - Sym3::isotropic(p);
         // **(choice)** The static cone uses the total pressure p of the
@@ -200,7 +204,7 @@ impl Material for Filling {
     /// which the core has to check separately).
     fn wave_speed(&self, state: &FillingState, _stress: &Sym3, density: f64) -> f64 {
         let k = self.tangent_bulk(state.eps_vol);
-        let g = self.shear_modulus(state.eps_vol);
+        let g = self.shear_of_bulk(k);
         ((k + 4.0 / 3.0 * g) / density).sqrt()
     }
 
@@ -208,7 +212,7 @@ impl Material for Filling {
     /// energy of the linearised elastic part).
     fn stored_energy_density(&self, state: &FillingState, stress: &Sym3) -> f64 {
         let k = self.tangent_bulk(state.eps_vol);
-        let g = self.shear_modulus(state.eps_vol);
+        let g = self.shear_of_bulk(k);
         let p = stress.pressure();
         let dev = stress.deviator();
         let vol = if k > 0.0 { 0.5 * p * p / k } else { 0.0 };

@@ -157,11 +157,12 @@ impl Material for Kolymbas {
 
     fn update(&self, _state: &mut (), stress: &mut Sym3, de: &Sym3, _dt: f64) -> Update {
         if de.norm() == 0.0 {
-            return if stress.trace() < 0.0 {
-                Update::Elastic
-            } else {
-                Update::Apex
-            };
+            // ‖d‖ = 0 makes every term of seed eq. 16 vanish.
+            if stress.trace() < 0.0 {
+                return Update::Elastic;
+            }
+            *stress = Sym3::ZERO;
+            return Update::Apex;
         }
         let mut s = if stress.trace() < 0.0 {
             *stress

@@ -70,6 +70,11 @@ pub fn overstress_q(q_tr: f64, mp: f64, a: f64, n: f64) -> f64 {
 }
 
 fn overstress_root(y_tr: f64, mp: f64, a: f64, n: f64) -> f64 {
+    overstress_root_counted(y_tr, mp, a, n).0
+}
+
+/// The root and the number of residual evaluations it took.
+fn overstress_root_counted(y_tr: f64, mp: f64, a: f64, n: f64) -> (f64, usize) {
     let phi = |y: f64| a * (y / mp).powf(n);
     let r = |y: f64| y_tr - y - phi(y);
     // At the root a (y/mp)^N ≤ y_tr, so y ≤ mp (y_tr/a)^(1/N): a tighter
@@ -77,13 +82,13 @@ fn overstress_root(y_tr: f64, mp: f64, a: f64, n: f64) -> f64 {
     let mut hi = y_tr.min((mp.ln() + (y_tr.ln() - a.ln()) / n).exp());
     let mut lo = 0.0_f64;
     if hi.is_nan() || hi <= 0.0 {
-        return 0.0;
+        return (0.0, 0);
     }
     let mut y = hi;
-    for _ in 0..200 {
+    for it in 1..=200 {
         let ry = r(y);
         if ry == 0.0 {
-            return y;
+            return (y, it);
         }
         if ry > 0.0 {
             lo = y;
@@ -95,7 +100,13 @@ fn overstress_root(y_tr: f64, mp: f64, a: f64, n: f64) -> f64 {
         }
         // r'(y) = −1 − a N (y/mp)^(N−1) / mp
         let dr = -1.0 - a * n * (y / mp).powf(n - 1.0) / mp;
-        let newton = y - ry / dr;
+        let step = ry / dr;
+        // Newton converges one-sidedly (the residual is convex or concave),
+        // so the bracket may never close: stop on a step of a few ulps.
+        if step.abs() <= 4.0 * f64::EPSILON * y {
+            return (y, it);
+        }
+        let newton = y - step;
         y = if newton.is_finite() && newton > lo && newton < hi {
             newton
         } else {
@@ -103,11 +114,7 @@ fn overstress_root(y_tr: f64, mp: f64, a: f64, n: f64) -> f64 {
         };
     }
     let y = y.clamp(lo, hi);
-    if y.is_finite() {
-        y
-    } else {
-        0.5 * (lo + hi)
-    }
+    (if y.is_finite() { y } else { 0.5 * (lo + hi) }, 200)
 }
 
 /// Backward-Euler Perzyna return of `trial` with `a = 3GΔtγ`: keeps `p`,
@@ -186,6 +193,18 @@ mod tests {
                     r.abs() <= 1e-12 * q_tr * slope.max(1.0),
                     "n={n} a={a} r={r}"
                 );
+            }
+        }
+    }
+
+    #[test]
+    fn newton_needs_few_iterations() {
+        // Quadratic convergence from the upper bound: at most 12 residual
+        // evaluations over a wide range (bisection alone would need ~50).
+        for n in [0.3, 0.5, 2.0, 2.5, 10.0] {
+            for (y_tr, a) in [(11.5, 7.2e3), (1e5, 1e5), (1e3, 1e12), (1e5, 1e-3)] {
+                let (_, it) = overstress_root_counted(y_tr, 1e5, a, n);
+                assert!(it <= 12, "n={n} y_tr={y_tr} a={a}: {it} evaluations");
             }
         }
     }
