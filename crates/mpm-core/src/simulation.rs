@@ -161,7 +161,11 @@ impl<K: Kinematics, M: Mesh> Simulation<K, M> {
     }
 
     /// Add particles to group `group`, locating each in the mesh.
-    pub fn add_particles(&mut self, group: usize, particles: &[ParticleInit]) -> Result<(), SetupError> {
+    pub fn add_particles(
+        &mut self,
+        group: usize,
+        particles: &[ParticleInit],
+    ) -> Result<(), SetupError> {
         for p in particles {
             if !(p.mass > 0.0 && p.volume > 0.0 && p.mass.is_finite() && p.volume.is_finite()) {
                 return Err(SetupError::BadParticle {
@@ -355,7 +359,7 @@ impl<K: Kinematics, M: Mesh> Simulation<K, M> {
             if let Some(i) = bad {
                 let reason = if !p.stress[i].is_finite() {
                     "its stress is not finite".to_string()
-                } else if !(p.volume[i] > 0.0) {
+                } else if p.volume[i].is_nan() || p.volume[i] <= 0.0 {
                     format!("its volume collapsed to {:e}", p.volume[i])
                 } else {
                     format!(

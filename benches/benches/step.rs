@@ -1,0 +1,41 @@
+//! Throughput of the whole explicit step, in particle-steps per second
+//! (criterion's "elements"), for the 20 160-particle elastic column of
+//! `mpm bench`, at 1 and 2 threads, USL and MUSL.
+
+use std::path::Path;
+
+use criterion::{criterion_group, criterion_main, Criterion, Throughput};
+use mpm_io::MaterialRegistry;
+
+const COLUMN: &str = r#"
+Scenario(
+    kinematics: PlaneStrain,
+    mesh: Structured(x: (0.0, 1.0), y: (0.0, 2.2), cells: (36, 77), diagonal: Alternating),
+    materials: [(name: "sand", density: 1500.0, law: LinearElastic(young: 1.0e6, poisson: 0.3))],
+    bodies: [(material: "sand", shape: Rectangle(x: (0.0, 1.0), y: (0.0, 2.0)), fill: PerElement(2))],
+    boundaries: [(at: X(0.0), condition: FixX), (at: X(1.0), condition: FixX), (at: Y(0.0), condition: FixY)],
+    solver: (scheme: SCHEME),
+    time: (t_end: 1.0, dt: Courant(0.5)),
+)
+"#;
+
+fn step(c: &mut Criterion) {
+    let registry = MaterialRegistry::with_builtin();
+    let mut group = c.benchmark_group("step");
+    group.sample_size(20);
+    for scheme in ["Usl", "Musl"] {
+        for threads in [1, 2] {
+            let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+            let text = COLUMN.replace("SCHEME", scheme);
+            let mut built = pool.install(|| mpm_io::load_str(&text, Path::new("bench"), &registry).unwrap());
+            group.throughput(Throughput::Elements(built.solver.particle_count() as u64));
+            group.bench_function(format!("column_20k/{scheme}/{threads}t"), |b| {
+                b.iter(|| pool.install(|| built.solver.step().unwrap()))
+            });
+        }
+    }
+    group.finish();
+}
+
+criterion_group!(benches, step);
+criterion_main!(benches);
