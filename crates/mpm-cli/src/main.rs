@@ -11,11 +11,16 @@ use clap::{Parser, Subcommand};
 use mpm_io::{MaterialRegistry, ScenarioError};
 
 /// The scenario `mpm run` runs when given none.
-const DEFAULT_SCENARIO: &str = include_str!("../../../scenarios/verification/self-weight-column.ron");
+const DEFAULT_SCENARIO: &str =
+    include_str!("../../../scenarios/verification/self-weight-column.ron");
 const DEFAULT_NAME: &str = "built-in:self-weight-column.ron";
 
 #[derive(Parser)]
-#[command(name = "mpm", version, about = "Material point simulations of silo discharge and filling")]
+#[command(
+    name = "mpm",
+    version,
+    about = "Material point simulations of silo discharge and filling"
+)]
 struct Cli {
     #[command(subcommand)]
     command: Command,
@@ -35,9 +40,7 @@ enum Command {
         threads: Option<usize>,
     },
     /// Validate a scenario and print what would run.
-    Check {
-        scenario: PathBuf,
-    },
+    Check { scenario: PathBuf },
     /// Particle-steps per second of a ~20 000-particle elastic column at 1
     /// and 2 threads.
     Bench {

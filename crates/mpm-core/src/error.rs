@@ -42,7 +42,9 @@ pub enum SetupError {
         mass: f64,
         volume: f64,
     },
-    #[error("axisymmetric particle at x = {0:.6} m: particles must lie at x > 0 (the axis is x = 0)")]
+    #[error(
+        "axisymmetric particle at x = {0:.6} m: particles must lie at x > 0 (the axis is x = 0)"
+    )]
     ParticleOnAxis(f64),
     #[error("the time step must be positive and finite (got {0})")]
     BadTimeStep(f64),

@@ -76,7 +76,11 @@ pub fn strain_and_move<K: Kinematics, S: ShapeStencil>(
 ) {
     p.position
         .par_iter_mut()
-        .zip(p.strain_increment.par_iter_mut().zip(p.spin_increment.par_iter_mut()))
+        .zip(
+            p.strain_increment
+                .par_iter_mut()
+                .zip(p.spin_increment.par_iter_mut()),
+        )
         .zip(stencils.par_iter())
         .for_each(|((xp, (de, dw)), st)| {
             (*de, *dw) = increments::<K, S>(st, strain_field, *xp, dt);

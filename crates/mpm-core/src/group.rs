@@ -86,12 +86,19 @@ impl<M: Material> MaterialGroup for Group<M> {
         p.stress
             .par_iter_mut()
             .zip(self.state.par_iter_mut())
-            .zip(p.strain_increment.par_iter().zip(p.spin_increment.par_iter()))
-            .fold(UpdateCounts::default, |mut counts, ((stress, state), (de, dw))| {
-                *stress = jaumann_rotate(stress, *dw);
-                counts.record(material.update(state, stress, de, dt));
-                counts
-            })
+            .zip(
+                p.strain_increment
+                    .par_iter()
+                    .zip(p.spin_increment.par_iter()),
+            )
+            .fold(
+                UpdateCounts::default,
+                |mut counts, ((stress, state), (de, dw))| {
+                    *stress = jaumann_rotate(stress, *dw);
+                    counts.record(material.update(state, stress, de, dt));
+                    counts
+                },
+            )
             .reduce(UpdateCounts::default, UpdateCounts::merge)
     }
 
@@ -108,7 +115,12 @@ impl<M: Material> MaterialGroup for Group<M> {
     fn stored_energy(&self) -> f64 {
         let p = &self.particles;
         (0..p.len())
-            .map(|i| p.volume[i] * self.material.stored_energy_density(&self.state[i], &p.stress[i]))
+            .map(|i| {
+                p.volume[i]
+                    * self
+                        .material
+                        .stored_energy_density(&self.state[i], &p.stress[i])
+            })
             .sum()
     }
 }

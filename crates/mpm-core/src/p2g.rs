@@ -27,7 +27,13 @@ pub fn scatter_all<K: Kinematics, S: ShapeStencil>(
 ) {
     for i in range {
         let st = &stencils[i];
-        let (m, v, vol, s, x) = (p.mass[i], p.velocity[i], p.volume[i], p.stress[i], p.position[i]);
+        let (m, v, vol, s, x) = (
+            p.mass[i],
+            p.velocity[i],
+            p.volume[i],
+            p.stress[i],
+            p.position[i],
+        );
         let mv = v * m;
         let mb = gravity * m;
         for ((&node, &n), g) in st.nodes().iter().zip(st.values()).zip(st.gradients()) {
@@ -87,12 +93,15 @@ where
         return;
     }
     grid.partials.resize_with(chunks, || NodalSums::zeros(n));
-    grid.partials.par_iter_mut().enumerate().for_each(|(c, part)| {
-        part.reset();
-        for (s, set) in sets.iter().enumerate() {
-            f(part, s, chunk_range(set.len(), chunks, c));
-        }
-    });
+    grid.partials
+        .par_iter_mut()
+        .enumerate()
+        .for_each(|(c, part)| {
+            part.reset();
+            for (s, set) in sets.iter().enumerate() {
+                f(part, s, chunk_range(set.len(), chunks, c));
+            }
+        });
     let partials = std::mem::take(&mut grid.partials);
     grid.sums.sum_of(&partials);
     grid.partials = partials;

@@ -77,10 +77,16 @@ fn rigid_rotation_rotates_stress_and_creates_none() {
         for (a, b) in s.eigenvalues().iter().zip(s0.eigenvalues()) {
             assert!((a - b).abs() < 1e-9 * s0.norm());
         }
-        assert!((*s - expect).norm() < 1e-9 * s0.norm(), "{s:?} vs {expect:?}");
+        assert!(
+            (*s - expect).norm() < 1e-9 * s0.norm(),
+            "{s:?} vs {expect:?}"
+        );
         assert!(z.norm() < 1e-9, "stress from nothing: {z:?}");
     }
-    assert!((angle - std::f64::consts::FRAC_PI_2).abs() < 1e-3, "turned {angle}");
+    assert!(
+        (angle - std::f64::consts::FRAC_PI_2).abs() < 1e-3,
+        "turned {angle}"
+    );
 }
 
 fn scatter_conserves<K: Kinematics>(points: &[(f64, f64, f64, f64)]) {
@@ -96,7 +102,10 @@ fn scatter_conserves<K: Kinematics>(points: &[(f64, f64, f64, f64)]) {
         NodeConstraints::new(n),
     )
     .unwrap();
-    let g = sim.add_group(Box::new(Group::new(LinearElastic::new(1e6, 0.3).unwrap(), 0)));
+    let g = sim.add_group(Box::new(Group::new(
+        LinearElastic::new(1e6, 0.3).unwrap(),
+        0,
+    )));
     let inits: Vec<ParticleInit> = points
         .iter()
         .map(|&(x, y, vx, vy)| ParticleInit {
@@ -112,10 +121,22 @@ fn scatter_conserves<K: Kinematics>(points: &[(f64, f64, f64, f64)]) {
     let before = sim.observe();
     sim.step().unwrap();
     let grid_mass: f64 = sim.grid().sums.mass.iter().sum();
-    let grid_momentum = sim.grid().sums.momentum.iter().fold(Vec2::zeros(), |a, b| a + b);
+    let grid_momentum = sim
+        .grid()
+        .sums
+        .momentum
+        .iter()
+        .fold(Vec2::zeros(), |a, b| a + b);
     assert!((grid_mass - before.mass).abs() < 1e-12 * before.mass);
-    assert!((grid_momentum - before.momentum).norm() < 1e-12 * (1.0 + before.momentum.norm()) * before.mass);
-    assert_eq!(sim.observe().mass, before.mass, "particle masses never change");
+    assert!(
+        (grid_momentum - before.momentum).norm()
+            < 1e-12 * (1.0 + before.momentum.norm()) * before.mass
+    );
+    assert_eq!(
+        sim.observe().mass,
+        before.mass,
+        "particle masses never change"
+    );
 }
 
 proptest! {

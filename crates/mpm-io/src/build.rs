@@ -127,7 +127,10 @@ fn build_with<K: Kinematics>(
             ));
         }
         if sc.materials[..id].iter().any(|o| o.name == m.name) {
-            return Err(ctx.err_at(ctx.offset_of(raw), format!("material `{}` is defined twice", m.name)));
+            return Err(ctx.err_at(
+                ctx.offset_of(raw),
+                format!("material `{}` is defined twice", m.name),
+            ));
         }
         let group = law_group(&ctx, registry, raw, id as u32)?;
         sim.add_group(group);
@@ -161,7 +164,9 @@ fn build_with<K: Kinematics>(
         }
         let (ymin, ymax) = poly
             .iter()
-            .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), p| (lo.min(p.y), hi.max(p.y)));
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), p| {
+                (lo.min(p.y), hi.max(p.y))
+            });
         let rho = densities[mid];
         let inits: Vec<ParticleInit> = seeds
             .iter()
@@ -207,7 +212,9 @@ fn build_with<K: Kinematics>(
         }
         DtSpec::Fixed(dt) => {
             if !(dt.is_finite() && dt > 0.0) {
-                return Err(ctx.err(format!("time.dt: the time step must be positive (got {dt} s)")));
+                return Err(ctx.err(format!(
+                    "time.dt: the time step must be positive (got {dt} s)"
+                )));
             }
             if dt > dt_stable && !sc.time.allow_unstable_dt {
                 return Err(ctx.err(format!(
@@ -222,7 +229,10 @@ fn build_with<K: Kinematics>(
         }
     };
     if !(sc.time.t_end.is_finite() && sc.time.t_end > 0.0) {
-        return Err(ctx.err(format!("time.t_end must be positive (got {} s)", sc.time.t_end)));
+        return Err(ctx.err(format!(
+            "time.t_end must be positive (got {} s)",
+            sc.time.t_end
+        )));
     }
     sim.set_dt(dt);
 
@@ -240,7 +250,14 @@ fn build_with<K: Kinematics>(
             .groups()
             .iter()
             .zip(&sc.materials)
-            .map(|(g, m)| format!("{} ({}, {} particles)", m.name, g.law_name(), g.particles().len()))
+            .map(|(g, m)| {
+                format!(
+                    "{} ({}, {} particles)",
+                    m.name,
+                    g.law_name(),
+                    g.particles().len()
+                )
+            })
             .collect(),
         dt,
         dt_stable,
@@ -273,14 +290,27 @@ fn law_group(
     let params = &trimmed[name_len..];
     let known = || registry.names().collect::<Vec<_>>().join(", ");
     if name.is_empty() {
-        return Err(ctx.err_at(start, format!("expected a law such as `LinearElastic(young: 1e6, poisson: 0.3)`; known laws: {}", known())));
+        return Err(ctx.err_at(
+            start,
+            format!(
+                "expected a law such as `LinearElastic(young: 1e6, poisson: 0.3)`; known laws: {}",
+                known()
+            ),
+        ));
     }
     match registry.group(name, params, id) {
-        None => Err(ctx.err_at(start, format!("unknown law `{name}`; known laws: {}", known()))),
+        None => Err(ctx.err_at(
+            start,
+            format!("unknown law `{name}`; known laws: {}", known()),
+        )),
         Some(Ok(g)) => Ok(g),
         Some(Err(LawError::Parse(e))) => {
             let at = shift(location_of(ctx.text, ctx.offset_of(params)), e.span.start);
-            Err(ScenarioError::new(&ctx.file, Some(at), format!("in `{name}`: {}", e.code)))
+            Err(ScenarioError::new(
+                &ctx.file,
+                Some(at),
+                format!("in `{name}`: {}", e.code),
+            ))
         }
         Some(Err(LawError::Invalid(m))) => Err(ctx.err_at(start, format!("`{name}`: {m}"))),
     }
@@ -289,7 +319,12 @@ fn law_group(
 fn build_mesh(spec: &MeshSpec) -> Result<TriMesh, String> {
     let pt = |p: &Point| Vec2::new(p.0, p.1);
     match spec {
-        MeshSpec::Structured { x, y, cells, diagonal } => {
+        MeshSpec::Structured {
+            x,
+            y,
+            cells,
+            diagonal,
+        } => {
             let d = match diagonal {
                 DiagonalKind::Right => Diagonal::Right,
                 DiagonalKind::Left => Diagonal::Left,
@@ -308,7 +343,10 @@ fn build_mesh(spec: &MeshSpec) -> Result<TriMesh, String> {
             let domain = PolygonDomain {
                 outline: outline.iter().map(pt).collect(),
                 holes: holes.iter().map(|h| h.iter().map(pt).collect()).collect(),
-                constraints: constraints.iter().map(|c| c.iter().map(pt).collect()).collect(),
+                constraints: constraints
+                    .iter()
+                    .map(|c| c.iter().map(pt).collect())
+                    .collect(),
             };
             mesh_polygon(
                 &domain,
@@ -330,17 +368,24 @@ fn solver_params(s: &SolverSpec, gravity: Point) -> Result<SolverParams, String>
         ));
     }
     if !(s.mass_cutoff >= 0.0 && s.mass_cutoff < 1.0) {
-        return Err(format!("solver.mass_cutoff must lie in [0, 1) (got {})", s.mass_cutoff));
+        return Err(format!(
+            "solver.mass_cutoff must lie in [0, 1) (got {})",
+            s.mass_cutoff
+        ));
     }
     let damping = match s.damping {
         DampingSpec::None => Damping::None,
         DampingSpec::Local(a) if (0.0..1.0).contains(&a) => Damping::Local { alpha: a },
         DampingSpec::Local(a) => {
-            return Err(format!("solver.damping: Local(α) needs 0 ≤ α < 1 (got {a})"))
+            return Err(format!(
+                "solver.damping: Local(α) needs 0 ≤ α < 1 (got {a})"
+            ))
         }
         DampingSpec::Viscous(c) if c >= 0.0 && c.is_finite() => Damping::Viscous { coefficient: c },
         DampingSpec::Viscous(c) => {
-            return Err(format!("solver.damping: Viscous(c) needs c ≥ 0 in 1/s (got {c})"))
+            return Err(format!(
+                "solver.damping: Viscous(c) needs c ≥ 0 in 1/s (got {c})"
+            ))
         }
     };
     Ok(SolverParams {
@@ -384,9 +429,10 @@ fn initial_velocity(v: VelocitySpec, x: Vec2) -> Vec2 {
             let r = x - Vec2::new(centre.0, centre.1);
             Vec2::new(translation.0 - angular * r.y, translation.1 + angular * r.x)
         }
-        VelocitySpec::AxialSine { amplitude, wavenumber } => {
-            Vec2::new(amplitude * (wavenumber * x.x).sin(), 0.0)
-        }
+        VelocitySpec::AxialSine {
+            amplitude,
+            wavenumber,
+        } => Vec2::new(amplitude * (wavenumber * x.x).sin(), 0.0),
     }
 }
 
@@ -440,7 +486,10 @@ fn constraints(mesh: &TriMesh, specs: &[BoundarySpec]) -> Result<NodeConstraints
     Ok(c)
 }
 
-fn traction_forces<K: Kinematics>(mesh: &TriMesh, specs: &[TractionSpec]) -> Result<Vec<Vec2>, String> {
+fn traction_forces<K: Kinematics>(
+    mesh: &TriMesh,
+    specs: &[TractionSpec],
+) -> Result<Vec<Vec2>, String> {
     let tol = tolerance(mesh);
     let nodes = mesh.nodes();
     let mut f = vec![Vec2::zeros(); mesh.node_count()];

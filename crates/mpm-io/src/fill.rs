@@ -123,14 +123,21 @@ mod tests {
             let area: f64 = s.iter().map(|s| s.area).sum();
             assert!((area - 2.0).abs() < 1e-12);
             // The first moment of a uniform fill is the centroid (1/2, 1).
-            let c = s.iter().fold(Vec2::zeros(), |acc, s| acc + s.position * s.area) / area;
+            let c = s
+                .iter()
+                .fold(Vec2::zeros(), |acc, s| acc + s.position * s.area)
+                / area;
             assert!((c - Vec2::new(0.5, 1.0)).norm() < 1e-12);
         }
     }
 
     #[test]
     fn lattice_counts_points_in_a_triangle() {
-        let poly = vec![Vec2::new(0.0, 0.0), Vec2::new(1.0, 0.0), Vec2::new(0.0, 1.0)];
+        let poly = vec![
+            Vec2::new(0.0, 0.0),
+            Vec2::new(1.0, 0.0),
+            Vec2::new(0.0, 1.0),
+        ];
         let s = lattice(&poly, 0.1);
         // Centres (i+½)/10 with i + j ≤ 8 (strictly below x + y = 1): 45.
         assert_eq!(s.len(), 45);

@@ -28,7 +28,11 @@ pub fn load(path: &Path, registry: &MaterialRegistry) -> Result<(Built, String),
 }
 
 /// Parse and build scenario `text` (named `file` in errors).
-pub fn load_str(text: &str, file: &Path, registry: &MaterialRegistry) -> Result<Built, ScenarioError> {
+pub fn load_str(
+    text: &str,
+    file: &Path,
+    registry: &MaterialRegistry,
+) -> Result<Built, ScenarioError> {
     let scenario = parse(text, file)?;
     build(&scenario, text, file, registry)
 }

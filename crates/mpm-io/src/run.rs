@@ -97,7 +97,11 @@ pub fn run(
             source,
         }
     })?;
-    write_mesh_vtu(&out.join("mesh.vtu"), built.mesh.nodes(), built.mesh.cells())?;
+    write_mesh_vtu(
+        &out.join("mesh.vtu"),
+        built.mesh.nodes(),
+        built.mesh.cells(),
+    )?;
 
     let solver = built.solver.as_mut();
     let info = built.info.clone();

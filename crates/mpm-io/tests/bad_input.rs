@@ -18,7 +18,11 @@ const GOOD: &str = r#"Scenario(
 )"#;
 
 fn load(text: &str) -> Result<mpm_io::Built, ScenarioError> {
-    mpm_io::load_str(text, Path::new("test.ron"), &MaterialRegistry::with_builtin())
+    mpm_io::load_str(
+        text,
+        Path::new("test.ron"),
+        &MaterialRegistry::with_builtin(),
+    )
 }
 
 fn error(text: &str) -> ScenarioError {
@@ -47,7 +51,10 @@ fn malformed_ron_names_file_line_and_column() {
 
 #[test]
 fn unknown_field_is_refused_with_its_position() {
-    let e = error(&GOOD.replace("kinematics: PlaneStrain,", "kinematics: PlaneStrain,\n    gravty: (0.0, -9.81),"));
+    let e = error(&GOOD.replace(
+        "kinematics: PlaneStrain,",
+        "kinematics: PlaneStrain,\n    gravty: (0.0, -9.81),",
+    ));
     assert_eq!(e.location.map(|l| l.line), Some(3));
     assert!(e.message.contains("gravty"), "{e}");
 }
@@ -67,7 +74,10 @@ fn a_typo_inside_a_law_points_into_the_law() {
 #[test]
 fn unknown_law_lists_the_known_ones() {
     let e = error(&GOOD.replace("LinearElastic(", "Elastic("));
-    assert!(e.message.contains("unknown law `Elastic`") && e.message.contains("LinearElastic"), "{e}");
+    assert!(
+        e.message.contains("unknown law `Elastic`") && e.message.contains("LinearElastic"),
+        "{e}"
+    );
     assert_eq!(e.location.map(|l| l.line), Some(5));
 }
 
@@ -99,8 +109,14 @@ fn a_time_step_above_the_stable_limit_needs_an_override() {
     // h_min = 0.25/√2 m, c = 30 m/s: the limit is about 5.9e-3 s.
     let text = GOOD.replace("dt: Courant(0.5)", "dt: Fixed(0.01)");
     let e = error(&text);
-    assert!(e.message.contains("stable limit") && e.message.contains("allow_unstable_dt"), "{e}");
-    let ok = text.replace("dt: Fixed(0.01))", "dt: Fixed(0.01), allow_unstable_dt: true)");
+    assert!(
+        e.message.contains("stable limit") && e.message.contains("allow_unstable_dt"),
+        "{e}"
+    );
+    let ok = text.replace(
+        "dt: Fixed(0.01))",
+        "dt: Fixed(0.01), allow_unstable_dt: true)",
+    );
     assert!(load(&ok).is_ok());
     assert!(load(&GOOD.replace("dt: Courant(0.5)", "dt: Fixed(0.001)")).is_ok());
     let e = error(&GOOD.replace("Courant(0.5)", "Courant(1.5)"));
@@ -109,7 +125,14 @@ fn a_time_step_above_the_stable_limit_needs_an_override() {
 
 #[test]
 fn a_body_outside_the_mesh_is_refused() {
-    let e = error(&GOOD.replace("fill: PerElement(2)", "fill: Spacing(0.1)").replace("x: (0.0, 1.0), y: (0.0, 0.5)", "x: (0.5, 1.5), y: (0.0, 0.5)"));
+    let e = error(
+        &GOOD
+            .replace("fill: PerElement(2)", "fill: Spacing(0.1)")
+            .replace(
+                "x: (0.0, 1.0), y: (0.0, 0.5)",
+                "x: (0.5, 1.5), y: (0.0, 0.5)",
+            ),
+    );
     assert!(e.message.contains("outside the mesh"), "{e}");
 }
 
@@ -127,10 +150,15 @@ fn particles_leaving_the_mesh_error_or_are_removed() {
         .replace("    boundaries: [(at: Y(0.0), condition: Fixed)],\n", "")
         .replace("t_end: 0.1", "t_end: 1.0");
     let mut b = load(&falling).unwrap();
-    let err = (0..b.info.steps).find_map(|_| b.solver.step().err()).expect("it falls out");
+    let err = (0..b.info.steps)
+        .find_map(|_| b.solver.step().err())
+        .expect("it falls out");
     let msg = err.to_string();
     println!("{msg}");
-    assert!(msg.contains("left the mesh") && msg.contains("particle") && msg.contains("step"), "{msg}");
+    assert!(
+        msg.contains("left the mesh") && msg.contains("particle") && msg.contains("step"),
+        "{msg}"
+    );
 
     let removing = falling.replace("time:", "solver: (lost_particles: Remove),\n    time:");
     let mut b = load(&removing).unwrap();
@@ -147,7 +175,10 @@ fn particles_leaving_the_mesh_error_or_are_removed() {
 #[test]
 fn an_unstable_run_stops_with_the_reason_and_keeps_its_output() {
     let text = GOOD
-        .replace("dt: Courant(0.5))", "dt: Fixed(0.05), allow_unstable_dt: true)")
+        .replace(
+            "dt: Courant(0.5))",
+            "dt: Fixed(0.05), allow_unstable_dt: true)",
+        )
         .replace("t_end: 0.1", "t_end: 20.0");
     let mut b = load(&text).unwrap();
     let dir = tempfile::tempdir().unwrap();
@@ -155,9 +186,18 @@ fn an_unstable_run_stops_with_the_reason_and_keeps_its_output() {
     let e = failure.expect("the run goes unstable");
     let msg = e.to_string();
     println!("{msg}");
-    assert!(msg.contains("unstable") && msg.contains("particle"), "{msg}");
+    assert!(
+        msg.contains("unstable") && msg.contains("particle"),
+        "{msg}"
+    );
     assert!(!summary.completed);
-    for f in ["summary.json", "series.csv", "mesh.vtu", "particles.pvd", "scenario.ron"] {
+    for f in [
+        "summary.json",
+        "series.csv",
+        "mesh.vtu",
+        "particles.pvd",
+        "scenario.ron",
+    ] {
         assert!(dir.path().join(f).exists(), "{f} missing");
     }
 }

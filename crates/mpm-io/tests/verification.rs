@@ -79,7 +79,10 @@ fn check_column(file: &str) {
     // It is at rest: the kinetic energy is a negligible part of the strain
     // energy.
     let o = b.solver.observe();
-    assert!(o.kinetic_energy < 1e-4 * o.strain_energy, "not at rest: {o:?}");
+    assert!(
+        o.kinetic_energy < 1e-4 * o.strain_energy,
+        "not at rest: {o:?}"
+    );
 }
 
 #[test]
@@ -128,11 +131,19 @@ fn vibrating_bar_loses_energy_with_pic() {
         .unwrap()
         .replace("flip: 1.0", "flip: 0.0")
         .replace("t_end: 50.0", "t_end: 20.0");
-    let mut b = mpm_io::load_str(&text, &scenario("vibrating-bar.ron"), &MaterialRegistry::with_builtin()).unwrap();
+    let mut b = mpm_io::load_str(
+        &text,
+        &scenario("vibrating-bar.ron"),
+        &MaterialRegistry::with_builtin(),
+    )
+    .unwrap();
     let e0 = b.solver.observe().total_energy();
     run_to_end(&mut b);
     let loss = 1.0 - b.solver.observe().total_energy() / e0;
-    println!("vibrating bar, PIC: energy loss over 2 periods {:.2} %", 100.0 * loss);
+    println!(
+        "vibrating bar, PIC: energy loss over 2 periods {:.2} %",
+        100.0 * loss
+    );
     assert!(loss > 0.05, "PIC should dissipate, lost {loss}");
 }
 
@@ -199,7 +210,10 @@ fn free_fall_follows_gravity_and_conserves_mass() {
         let o = b.solver.observe();
         let expected = 9.81 * dt * dt * (n * (n + 1)) as f64 / 2.0;
         let fallen = o0.centre_of_mass.y - o.centre_of_mass.y;
-        assert!(((fallen - expected) / expected).abs() < 1e-9, "step {n}: {fallen} vs {expected}");
+        assert!(
+            ((fallen - expected) / expected).abs() < 1e-9,
+            "step {n}: {fallen} vs {expected}"
+        );
         assert!((o.centre_of_mass.x - o0.centre_of_mass.x).abs() < 1e-12);
         assert_eq!(o.mass, o0.mass);
     }
@@ -216,7 +230,10 @@ fn free_fall_follows_gravity_and_conserves_mass() {
 /// results (deterministic parallel scatter).
 #[test]
 fn runs_are_deterministic_for_a_thread_count() {
-    let pool = rayon::ThreadPoolBuilder::new().num_threads(2).build().unwrap();
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(2)
+        .build()
+        .unwrap();
     let run = || {
         pool.install(|| {
             let mut b = load("self-weight-column.ron");
