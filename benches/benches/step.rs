@@ -25,9 +25,13 @@ fn step(c: &mut Criterion) {
     group.sample_size(20);
     for scheme in ["Usl", "Musl"] {
         for threads in [1, 2] {
-            let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+            let pool = rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .build()
+                .unwrap();
             let text = COLUMN.replace("SCHEME", scheme);
-            let mut built = pool.install(|| mpm_io::load_str(&text, Path::new("bench"), &registry).unwrap());
+            let mut built =
+                pool.install(|| mpm_io::load_str(&text, Path::new("bench"), &registry).unwrap());
             group.throughput(Throughput::Elements(built.solver.particle_count() as u64));
             group.bench_function(format!("column_20k/{scheme}/{threads}t"), |b| {
                 b.iter(|| pool.install(|| built.solver.step().unwrap()))
