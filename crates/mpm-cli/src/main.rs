@@ -1,6 +1,7 @@
 //! `mpm`: run, check and benchmark silo MPM scenarios.
 
 mod bench;
+mod element;
 mod progress;
 
 use std::path::{Path, PathBuf};
@@ -48,6 +49,9 @@ enum Command {
         #[arg(long, default_value_t = 200)]
         steps: u64,
     },
+    /// Drive one material point of a law file's law along a laboratory
+    /// path; writes element.csv and element.png.
+    Element(element::ElementArgs),
 }
 
 fn main() -> ExitCode {
@@ -103,6 +107,10 @@ fn real_main() -> Result<ExitCode> {
         }
         Command::Bench { steps } => {
             bench::run(steps)?;
+            Ok(ExitCode::SUCCESS)
+        }
+        Command::Element(args) => {
+            element::run(&args, &registry)?;
             Ok(ExitCode::SUCCESS)
         }
     }

@@ -1,0 +1,269 @@
+//! The single-element driver wired to the registry (`mpm element`): read a
+//! law file holding one material entry, drive one material point of its law
+//! along a laboratory path ([`mpm_constitutive::run_path`]) and write
+//! `element.csv` and `element.png`.
+//!
+//! A law file is one [`MaterialSpec`] in RON, e.g.
+//! `(name: "sand", density: 1500.0, law: DruckerPrager(young: 1.0e6,
+//! poisson: 0.3, friction_angle: 29.38))`; its errors name the file, line and
+//! column as a scenario's do. Everything written is compression positive
+//! (the lab habit, as the driver's rows are).
+
+use std::path::Path;
+
+use mpm_constitutive::{ElementRow, Path as LoadPath, PathSpec};
+
+use crate::error::{location_of, Location, ScenarioError};
+use crate::output::{draw_two_panel, LineChart, LineStyle, OutputError, Series, Series2};
+use crate::registry::{resolve, MaterialRegistry};
+use crate::scenario::MaterialSpec;
+
+/// Columns of `element.csv`; the simple-shear path adds
+/// [`SHEAR_COLUMNS`] after them.
+pub const ELEMENT_COLUMNS: &[&str] = &[
+    "strain_axial",
+    "strain_vol",
+    "sigma_axial",
+    "sigma_radial",
+    "p",
+    "q",
+];
+
+/// Extra columns of `element.csv` on the simple-shear path (engineering
+/// shear strain `γ` and shear stress `σ_xy`).
+pub const SHEAR_COLUMNS: &[&str] = &["strain_shear", "sigma_shear"];
+
+/// Why an element test could not run or be written.
+#[derive(Debug, thiserror::Error)]
+pub enum ElementError {
+    /// The law file does not parse, names an unknown law, or its law
+    /// refuses its parameters.
+    #[error(transparent)]
+    LawFile(#[from] ScenarioError),
+    /// The path is not one the driver can follow.
+    #[error("{0}")]
+    Path(String),
+    #[error(transparent)]
+    Output(#[from] OutputError),
+}
+
+/// One element test: which material, along which path, and the rows.
+#[derive(Debug, Clone)]
+pub struct ElementRun {
+    /// The material's `name`.
+    pub material: String,
+    /// The law's registered name (`DruckerPrager`, …).
+    pub law: String,
+    /// The path, in increments, at the material's density.
+    pub spec: PathSpec,
+    /// The initial state, then one row per increment.
+    pub rows: Vec<ElementRow>,
+}
+
+/// The path's name as the CLI spells it (`triaxial`, `plane-strain`, …).
+pub fn path_name(path: &LoadPath) -> &'static str {
+    match path {
+        LoadPath::Triaxial { .. } => "triaxial",
+        LoadPath::PlaneStrain { .. } => "plane-strain",
+        LoadPath::Isotropic { .. } => "isotropic",
+        LoadPath::Oedometric { .. } => "oedometric",
+        LoadPath::SimpleShear { .. } => "simple-shear",
+    }
+}
+
+/// Refuse a path the driver cannot follow meaningfully, saying what to
+/// change.
+fn check_path(path: &LoadPath, steps: usize) -> Result<(), ElementError> {
+    let (confining, strain, rate) = match *path {
+        LoadPath::Triaxial {
+            confining,
+            axial_strain,
+            rate,
+        }
+        | LoadPath::PlaneStrain {
+            confining,
+            axial_strain,
+            rate,
+        }
+        | LoadPath::Oedometric {
+            confining,
+            axial_strain,
+            rate,
+        } => (confining, axial_strain, rate),
+        LoadPath::Isotropic {
+            confining,
+            vol_strain,
+            rate,
+        } => (confining, vol_strain, rate),
+        LoadPath::SimpleShear {
+            confining,
+            shear_strain,
+            rate,
+        } => (confining, shear_strain, rate),
+    };
+    let bad = |m: String| Err(ElementError::Path(m));
+    if steps == 0 {
+        return bad("the path needs at least one step (`--steps` ≥ 1)".into());
+    }
+    if !(confining.is_finite() && confining >= 0.0) {
+        return bad(format!(
+            "the confining pressure must be non-negative and finite (got {confining} Pa, compression positive), e.g. 100e3"
+        ));
+    }
+    if !(strain.is_finite() && strain != 0.0) {
+        return bad(format!(
+            "the strain to reach must be finite and non-zero (got {strain}; compression positive), e.g. 0.1"
+        ));
+    }
+    if !(rate.is_finite() && rate > 0.0) {
+        return bad(format!(
+            "the strain rate must be positive and finite (got {rate} 1/s), e.g. 0.01"
+        ));
+    }
+    Ok(())
+}
+
+/// Run the element test of the material entry in `text` (the law file,
+/// named `file` in errors) along `path` in `steps` increments, building its
+/// law with `registry`.
+pub fn run_element(
+    text: &str,
+    file: &Path,
+    registry: &MaterialRegistry,
+    path: LoadPath,
+    steps: usize,
+) -> Result<ElementRun, ElementError> {
+    check_path(&path, steps)?;
+    let entry: MaterialSpec = ron::Options::default().from_str(text).map_err(|e| {
+        ScenarioError::new(
+            file,
+            Some(Location {
+                line: e.span.start.line,
+                col: e.span.start.col,
+            }),
+            format!("{}", e.code),
+        )
+    })?;
+    let raw = entry.law.get_ron();
+    if !(entry.density.is_finite() && entry.density > 0.0) {
+        let offset = (raw.as_ptr() as usize).saturating_sub(text.as_ptr() as usize);
+        return Err(ScenarioError::new(
+            file,
+            Some(location_of(text, offset)),
+            format!(
+                "material `{}`: density must be positive (got {} kg/m³); give the bulk density, e.g. 1500.0",
+                entry.name, entry.density
+            ),
+        )
+        .into());
+    }
+    let spec = PathSpec {
+        path,
+        steps,
+        density: entry.density,
+    };
+    let mut law = String::new();
+    let rows = resolve(registry, text, file, raw, |name, params| {
+        law = name.to_string();
+        registry.element(name, params, &spec)
+    })?;
+    Ok(ElementRun {
+        material: entry.name,
+        law,
+        spec,
+        rows,
+    })
+}
+
+/// The rows as the `element.csv` table.
+pub fn element_series(run: &ElementRun) -> Series {
+    let shear = matches!(run.spec.path, LoadPath::SimpleShear { .. });
+    let mut columns = ELEMENT_COLUMNS.to_vec();
+    if shear {
+        columns.extend_from_slice(SHEAR_COLUMNS);
+    }
+    let mut s = Series::new(&columns);
+    for r in &run.rows {
+        let base = [
+            r.strain_axial,
+            r.strain_vol,
+            r.sigma_axial,
+            r.sigma_radial,
+            r.p,
+            r.q,
+        ];
+        if shear {
+            let mut row = base.to_vec();
+            row.extend([r.strain_shear, r.sigma_shear]);
+            s.push_row(&row);
+        } else {
+            s.push_row(&base);
+        }
+    }
+    s
+}
+
+/// Write `element.csv` and `element.png` into `out` (created if needed),
+/// each atomically. The figure has `q/p` (top) and `ε_vol` (bottom) against
+/// the axial strain, or against the shear strain `γ` on the simple-shear
+/// path (where the axial strain stays zero); strains in per cent.
+pub fn write_element(out: &Path, run: &ElementRun) -> Result<(), ElementError> {
+    std::fs::create_dir_all(out).map_err(|source| OutputError::Write {
+        path: out.to_path_buf(),
+        source,
+    })?;
+    element_series(run).write(&out.join("element.csv"))?;
+
+    let shear = matches!(run.spec.path, LoadPath::SimpleShear { .. });
+    let (x_label, x_of): (&str, fn(&ElementRow) -> f64) = if shear {
+        ("shear strain γ (%)", |r| 100.0 * r.strain_shear)
+    } else {
+        ("axial strain ε_a (%)", |r| 100.0 * r.strain_axial)
+    };
+    let curve = |y_of: fn(&ElementRow) -> f64| -> Vec<(f64, f64)> {
+        run.rows.iter().map(|r| (x_of(r), y_of(r))).collect()
+    };
+    let title = format!(
+        "{} ({}): {} path, confining {} kPa",
+        run.material,
+        run.law,
+        path_name(&run.spec.path),
+        confining(&run.spec.path) / 1e3
+    );
+    let top = LineChart {
+        title,
+        x_label: x_label.into(),
+        y_label: "stress ratio q/p".into(),
+        // q/p is undefined at p = 0 (the stress-free apex): those samples
+        // are NaN and the plot leaves a gap there.
+        series: vec![Series2::new(
+            "",
+            curve(|r| if r.p > 0.0 { r.q / r.p } else { f64::NAN }),
+            LineStyle::Solid,
+            0,
+        )],
+    };
+    let bottom = LineChart {
+        title: String::new(),
+        x_label: x_label.into(),
+        y_label: "volumetric strain ε_vol (%, compaction +)".into(),
+        series: vec![Series2::new(
+            "",
+            curve(|r| 100.0 * r.strain_vol),
+            LineStyle::Solid,
+            1,
+        )],
+    };
+    draw_two_panel(&out.join("element.png"), &top, &bottom, (900, 900))?;
+    Ok(())
+}
+
+fn confining(path: &LoadPath) -> f64 {
+    match *path {
+        LoadPath::Triaxial { confining, .. }
+        | LoadPath::PlaneStrain { confining, .. }
+        | LoadPath::Isotropic { confining, .. }
+        | LoadPath::Oedometric { confining, .. }
+        | LoadPath::SimpleShear { confining, .. } => confining,
+    }
+}

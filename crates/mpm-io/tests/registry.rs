@@ -1,0 +1,401 @@
+//! The material registry: every shipped law builds from RON by name with
+//! physical units, refused values come back with the law's own sentence,
+//! parse errors point into the file, and a downstream crate can add or
+//! replace laws (ISSUE 3).
+
+use std::path::Path;
+
+use mpm_constitutive::{
+    ElasticityError, LinearElastic, ParamError, Path as LoadPath, PathSpec, Update,
+};
+use mpm_io::element::{run_element, write_element, ELEMENT_COLUMNS};
+use mpm_io::output::read_csv;
+use mpm_io::{Location, MaterialRegistry, ScenarioError};
+
+/// The seed's parameter sets (SCENARIOS.md common data, EQUATIONS.md).
+const LAWS: &[(&str, &str)] = &[
+    ("LinearElastic", "(young: 1.0e6, poisson: 0.3)"),
+    (
+        "DruckerPrager",
+        "(young: 1.0e6, poisson: 0.3, friction_angle: 29.38)",
+    ),
+    (
+        "Perzyna",
+        "(young: 1.0e6, poisson: 0.3, friction_angle: 29.38, fluidity: 50.0, exponent: 1.0)",
+    ),
+    ("Kolymbas", "(c1: -208.2, c2: 7.450, c3: 233.1, c4: -671.8)"),
+    (
+        "Filling",
+        "(kappa: 0.02, poisson: 0.3, e0: 0.9, p0: 600.0, friction_angle: 30.0, \
+         bulk_viscosity: 1.0e4, fluidity: 1.0e4, exponent: 1.0, solid_density: 2850.0)",
+    ),
+];
+
+const SCENARIO: &str = r#"Scenario(
+    kinematics: PlaneStrain,
+    mesh: Structured(x: (0.0, 1.0), y: (0.0, 1.0), cells: (4, 4)),
+    materials: [
+        (name: "sand", density: 1500.0, law: LAW),
+    ],
+    bodies: [(material: "sand", shape: Rectangle(x: (0.0, 1.0), y: (0.0, 0.5)), fill: PerElement(2))],
+    boundaries: [(at: Y(0.0), condition: Fixed)],
+    time: (t_end: 0.1, dt: Courant(0.5)),
+)"#;
+
+fn scenario(law: &str) -> String {
+    SCENARIO.replace("LAW", law)
+}
+
+fn load(text: &str, registry: &MaterialRegistry) -> Result<mpm_io::Built, ScenarioError> {
+    mpm_io::load_str(text, Path::new("test.ron"), registry)
+}
+
+fn error(text: &str, registry: &MaterialRegistry) -> ScenarioError {
+    match load(text, registry) {
+        Ok(_) => panic!("expected an error"),
+        Err(e) => {
+            println!("{e}");
+            e
+        }
+    }
+}
+
+/// The 1-based line and column of the first `needle` in `text`.
+fn position_of(text: &str, needle: &str) -> Location {
+    let offset = text.find(needle).expect("needle in text");
+    mpm_io::error::location_of(text, offset)
+}
+
+#[test]
+fn each_builtin_law_parses_and_builds_from_ron() {
+    let r = MaterialRegistry::with_builtin();
+    let names: Vec<_> = r.names().collect();
+    assert_eq!(
+        names,
+        [
+            "DruckerPrager",
+            "Filling",
+            "Kolymbas",
+            "LinearElastic",
+            "Perzyna"
+        ]
+    );
+    for (name, params) in LAWS {
+        assert!(r.contains(name));
+        let g = r.group(name, params, 0).expect("registered");
+        assert!(g.is_ok(), "{name}: {:?}", g.err());
+        let text = scenario(&format!("{name}{params}"));
+        let b = load(&text, &r).unwrap_or_else(|e| panic!("{name}: {e}"));
+        assert_eq!(b.info.particles, 16 * 4, "{name}");
+    }
+    // Optional Kolymbas fields are accepted too.
+    let kolymbas =
+        "(c1: -208.2, c2: 7.450, c3: 233.1, c4: -671.8, floor_pressure: 1.0, max_substeps: 50)";
+    assert!(r.group("Kolymbas", kolymbas, 0).unwrap().is_ok());
+    assert!(r.group("Elastic", "(young: 1.0)", 0).is_none());
+}
+
+#[test]
+fn a_friction_angle_of_95_degrees_is_refused_with_the_law_s_sentence() {
+    let r = MaterialRegistry::with_builtin();
+    let law = "DruckerPrager(young: 1.0e6, poisson: 0.3, friction_angle: 95.0)";
+    let text = scenario(law);
+    let e = error(&text, &r);
+    assert!(
+        e.message
+            .contains(&ParamError::FrictionAngle(95.0).to_string()),
+        "{e}"
+    );
+    assert!(e.message.starts_with("`DruckerPrager`: "), "{e}");
+    assert_eq!(e.location, Some(position_of(&text, "DruckerPrager")));
+    for other in ["Perzyna", "Filling"] {
+        let params = LAWS.iter().find(|(n, _)| *n == other).unwrap().1;
+        let bad = params
+            .replace("friction_angle: 29.38", "friction_angle: 95.0")
+            .replace("friction_angle: 30.0", "friction_angle: 95.0");
+        let e = error(&scenario(&format!("{other}{bad}")), &r);
+        assert!(e.message.contains("between 0 and 90 degrees"), "{e}");
+    }
+}
+
+#[test]
+fn a_poisson_ratio_of_one_half_is_refused_with_the_law_s_sentence() {
+    let r = MaterialRegistry::with_builtin();
+    for (name, params) in LAWS {
+        if !params.contains("poisson: 0.3") {
+            continue;
+        }
+        let e = error(
+            &scenario(&format!(
+                "{name}{}",
+                params.replace("poisson: 0.3", "poisson: 0.5")
+            )),
+            &r,
+        );
+        let sentence = if *name == "Filling" {
+            ParamError::Poisson(0.5).to_string()
+        } else {
+            ElasticityError::Poisson(0.5).to_string()
+        };
+        assert!(e.message.contains(&sentence), "{name}: {e}");
+        assert!(e.message.contains("0.499"), "{name}: {e}");
+        assert_eq!(e.location.map(|l| l.line), Some(5), "{name}");
+    }
+}
+
+#[test]
+fn an_unknown_field_inside_a_law_points_at_it_in_the_file() {
+    let r = MaterialRegistry::with_builtin();
+    // On the material's line.
+    let text = scenario("DruckerPrager(young: 1.0e6, poisson: 0.3, frction_angle: 29.38)");
+    let e = error(&text, &r);
+    assert_eq!(e.location, Some(position_of(&text, "frction_angle")));
+    assert!(
+        e.message.contains("in `DruckerPrager`") && e.message.contains("frction_angle"),
+        "{e}"
+    );
+    assert!(e.to_string().starts_with("test.ron:5:"), "{e}");
+    // A law written over several lines: the position is on the field's own
+    // line, at its column.
+    let text = scenario(
+        "Perzyna(\n            young: 1.0e6,\n            poisson: 0.3,\n            friction_angle: 29.38,\n            fluidty: 50.0,\n            exponent: 1.0,\n        )",
+    );
+    let e = error(&text, &r);
+    assert_eq!(e.location, Some(position_of(&text, "fluidty")));
+    assert_eq!(e.location.map(|l| (l.line, l.col)), Some((9, 13)));
+    // A missing field names it.
+    let e = error(&scenario("Kolymbas(c1: -208.2, c2: 7.450, c3: 233.1)"), &r);
+    assert!(e.message.contains("c4"), "{e}");
+}
+
+/// `LinearElastic` from the bulk and shear moduli: a law a downstream crate
+/// might register under its own name and parameter struct.
+#[derive(serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+struct BulkShear {
+    bulk: f64,
+    shear: f64,
+}
+
+fn from_bulk_shear(p: BulkShear) -> Result<LinearElastic, ElasticityError> {
+    // E = 9KG/(3K + G), ν = (3K − 2G)/(2(3K + G)).
+    let young = 9.0 * p.bulk * p.shear / (3.0 * p.bulk + p.shear);
+    let poisson = (3.0 * p.bulk - 2.0 * p.shear) / (2.0 * (3.0 * p.bulk + p.shear));
+    LinearElastic::new(young, poisson)
+}
+
+#[test]
+fn a_downstream_registration_extends_and_replaces() {
+    let mut r = MaterialRegistry::with_builtin();
+    r.register("BulkShear", from_bulk_shear);
+    assert!(r.contains("BulkShear") && r.contains("DruckerPrager"));
+    // K = 833 333 Pa, G = 384 615 Pa: the seed's E = 1e6, ν = 0.3.
+    let b = load(&scenario("BulkShear(bulk: 833333.3, shear: 384615.4)"), &r).unwrap();
+    assert_eq!(b.info.particles, 64);
+    assert!(
+        b.info.materials[0].contains("linear_elastic"),
+        "{:?}",
+        b.info.materials
+    );
+    // The stock registry does not know it, and says which laws it knows.
+    let e = error(
+        &scenario("BulkShear(bulk: 833333.3, shear: 384615.4)"),
+        &MaterialRegistry::with_builtin(),
+    );
+    assert!(
+        e.message.contains("unknown law `BulkShear`") && e.message.contains("DruckerPrager"),
+        "{e}"
+    );
+    // The new law's struct refuses unknown fields like the built-in ones.
+    let text = scenario("BulkShear(bulk: 833333.3, shaer: 384615.4)");
+    let e = error(&text, &r);
+    assert_eq!(e.location, Some(position_of(&text, "shaer")));
+
+    // Replacing a built-in name: the later registration wins.
+    fn refuse(_: mpm_constitutive::LinearElasticParams) -> Result<LinearElastic, String> {
+        Err("this project does not allow linear elasticity".into())
+    }
+    r.register("LinearElastic", refuse);
+    let e = error(&scenario("LinearElastic(young: 1.0e6, poisson: 0.3)"), &r);
+    assert!(
+        e.message.contains("does not allow linear elasticity"),
+        "{e}"
+    );
+    assert_eq!(r.names().filter(|n| *n == "LinearElastic").count(), 1);
+}
+
+#[test]
+fn drucker_prager_through_the_registry_fails_at_151_84_kpa() {
+    // SCENARIOS.md, Drucker–Prager single point: q_f = 3 m σ3/(3 − m) with
+    // m = 1.00816, 151.84 kPa at σ3 = 100 kPa; tolerance 0.5 %.
+    let r = MaterialRegistry::with_builtin();
+    let spec = PathSpec::new(
+        LoadPath::Triaxial {
+            confining: 100e3,
+            axial_strain: 0.3,
+            rate: 1.0,
+        },
+        3000,
+    );
+    let rows = r
+        .element("DruckerPrager", LAWS[1].1, &spec)
+        .unwrap()
+        .unwrap();
+    let last = rows.last().unwrap();
+    assert!((last.q / 151.84e3 - 1.0).abs() < 5e-3, "q_f = {}", last.q);
+    assert_eq!(last.update, Update::Plastic);
+    // Parse errors come back unshifted (the caller shifts them).
+    let e = r
+        .element("DruckerPrager", "(young: 1.0e6)", &spec)
+        .unwrap()
+        .unwrap_err();
+    assert!(e.to_string().contains("poisson"), "{e}");
+}
+
+fn law_file(name: &str) -> (String, std::path::PathBuf) {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../scenarios/laws")
+        .join(name);
+    (std::fs::read_to_string(&path).unwrap(), path)
+}
+
+#[test]
+fn the_shipped_law_files_run_along_every_path() {
+    let r = MaterialRegistry::with_builtin();
+    for file in [
+        "drucker-prager.ron",
+        "perzyna.ron",
+        "kolymbas.ron",
+        "filling.ron",
+    ] {
+        let (text, path) = law_file(file);
+        let confining = if file == "filling.ron" { 600.0 } else { 100e3 };
+        let paths = [
+            LoadPath::Triaxial {
+                confining,
+                axial_strain: 0.05,
+                rate: 0.01,
+            },
+            LoadPath::PlaneStrain {
+                confining,
+                axial_strain: 0.05,
+                rate: 0.01,
+            },
+            LoadPath::Isotropic {
+                confining,
+                vol_strain: 0.01,
+                rate: 0.01,
+            },
+            LoadPath::Oedometric {
+                confining,
+                axial_strain: 0.01,
+                rate: 0.01,
+            },
+            LoadPath::SimpleShear {
+                confining,
+                shear_strain: 0.05,
+                rate: 0.01,
+            },
+        ];
+        for p in paths {
+            let run = run_element(&text, &path, &r, p, 200)
+                .unwrap_or_else(|e| panic!("{file} {p:?}: {e}"));
+            assert_eq!(run.material, "sand");
+            assert_eq!(run.rows.len(), 201);
+            assert_eq!(run.spec.density, 1500.0);
+            let last = run.rows.last().unwrap();
+            assert!(
+                last.stress.is_finite() && last.p > 0.0,
+                "{file} {p:?}: {last:?}"
+            );
+        }
+    }
+}
+
+#[test]
+fn law_file_errors_name_the_file_line_and_column() {
+    let r = MaterialRegistry::with_builtin();
+    let spec = LoadPath::Triaxial {
+        confining: 100e3,
+        axial_strain: 0.1,
+        rate: 1.0,
+    };
+    let (good, _) = law_file("drucker-prager.ron");
+    let file = Path::new("sand.ron");
+    let err = |text: &str| match run_element(text, file, &r, spec, 10) {
+        Ok(_) => panic!("expected an error"),
+        Err(e) => {
+            println!("{e}");
+            e.to_string()
+        }
+    };
+    // A typo inside the law: its own line and column in the file.
+    let text = good.replace("poisson:", "poison:");
+    let at = position_of(&text, "poison:");
+    assert!(
+        err(&text).starts_with(&format!(
+            "sand.ron:{}:{}: in `DruckerPrager`",
+            at.line, at.col
+        )),
+        "{}",
+        err(&text)
+    );
+    // A typo in the entry itself.
+    let text = good.replace("density:", "densty:");
+    let at = position_of(&text, "densty");
+    assert!(err(&text).starts_with(&format!("sand.ron:{}:", at.line)));
+    assert!(err(&text).contains("densty"));
+    // An unknown law, at its name.
+    let text = good.replace("DruckerPrager(", "MohrCoulomb(");
+    let at = position_of(&text, "MohrCoulomb");
+    let m = err(&text);
+    assert!(
+        m.starts_with(&format!(
+            "sand.ron:{}:{}: unknown law `MohrCoulomb`",
+            at.line, at.col
+        )),
+        "{m}"
+    );
+    // A refused value, with the law's sentence.
+    let m = err(&good.replace("friction_angle: 29.38", "friction_angle: 95.0"));
+    assert!(
+        m.contains(&ParamError::FrictionAngle(95.0).to_string()),
+        "{m}"
+    );
+    // A path the driver cannot follow.
+    let m = match run_element(&good, file, &r, spec, 0) {
+        Err(e) => e.to_string(),
+        Ok(_) => panic!("zero steps accepted"),
+    };
+    assert!(m.contains("--steps"), "{m}");
+}
+
+#[test]
+fn write_element_writes_the_csv_and_the_figure() {
+    let r = MaterialRegistry::with_builtin();
+    let (text, path) = law_file("drucker-prager.ron");
+    let run = run_element(
+        &text,
+        &path,
+        &r,
+        LoadPath::Triaxial {
+            confining: 100e3,
+            axial_strain: 0.3,
+            rate: 0.01,
+        },
+        300,
+    )
+    .unwrap();
+    let dir = tempfile::tempdir().unwrap();
+    write_element(dir.path(), &run).unwrap();
+    let (header, rows) = read_csv(&dir.path().join("element.csv")).unwrap();
+    assert_eq!(header, ELEMENT_COLUMNS);
+    assert_eq!(rows.len(), 301);
+    let last = rows.last().unwrap();
+    assert!((last[5] / 151.84e3 - 1.0).abs() < 5e-3, "q_f = {}", last[5]);
+    // σ_r held at the confining pressure; p = (σ_a + 2σ_r)/3 (compression +).
+    assert!((last[3] - 100e3).abs() < 1e-3);
+    assert!((last[4] - (last[2] + 2.0 * last[3]) / 3.0).abs() < 1e-6 * last[4]);
+    let png = std::fs::read(dir.path().join("element.png")).unwrap();
+    assert!(png.starts_with(b"\x89PNG\r\n\x1a\n"));
+}
