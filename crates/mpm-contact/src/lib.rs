@@ -1,41 +1,39 @@
-//! Wall contact at mesh nodes (EQUATIONS.md §Frictional wall contact).
+//! Frictional wall contact at mesh nodes (EQUATIONS.md §Frictional wall
+//! contact; seed §2.3 and §3.4).
 //!
-//! Only the trait lives here for now; the laws arrive with the walls issue.
+//! Walls lie on the boundary of the (fixed) mesh: the outline, the boundary
+//! of holes (inserts), and partitions made boundary by
+//! [`mpm_mesh::split_along`]. A wall node's normal is therefore the outward
+//! normal of the mesh boundary, pointing from the granular body into the
+//! wall, with no side to specify.
+//!
+//! - [`wall_nodes`] finds a wall's nodes on a mesh, with normals, tributary
+//!   lengths, arc lengths and the corner rule ([`WallNode`]).
+//! - [`ContactLaw`] corrects one node's free momentum `p* = m v + Δt F` for
+//!   the wall and returns the [`ContactForce`] it took. Laws:
+//!   [`PenaltyCoulomb`] (the seed's stick/slip penalty law),
+//!   [`MomentumCoulomb`] (Bardenhagen et al. 2000), [`Smooth`] (free slip,
+//!   optionally bilateral for symmetry lines) and [`Rough`] (no slip).
+//! - [`WallPass`] is the object-safe per-wall pass the core calls once per
+//!   step, implemented by [`Wall<L>`] with a generic inner loop; it also
+//!   recovers [`WallTraction`]s for the wall diagrams.
 
-use mpm_mesh::Vec2;
+pub mod error;
+pub mod law;
+pub mod momentum_coulomb;
+pub mod pass;
+pub mod penalty_coulomb;
+pub mod rough;
+pub mod smooth;
+pub mod wall_nodes;
 
-/// A mesh node on a wall, with the wall's outward unit normal (from the
-/// granular body into the wall) and its tributary wall area.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct WallNode {
-    pub node: u32,
-    pub normal: Vec2,
-    pub area: f64,
-}
+pub use error::WallError;
+pub use law::{tangent, ContactForce, ContactLaw};
+pub use momentum_coulomb::MomentumCoulomb;
+pub use pass::{Wall, WallPass, WallTraction};
+pub use penalty_coulomb::{PenaltyCoulomb, PenaltyState, SlipVelocity, DEFAULT_PENALTY_RATIO};
+pub use rough::Rough;
+pub use smooth::Smooth;
+pub use wall_nodes::{wall_nodes, Corner, WallNode, CORNER_ANGLE_DEG};
 
-/// The force a wall exerted on a node over a step, split along the wall.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct ContactForce {
-    /// Normal component (`≤ 0`: the wall pushes; walls never pull).
-    pub normal: f64,
-    /// Tangential component along `t = (−n_y, n_x)`.
-    pub tangential: f64,
-}
-
-/// A contact law acting on the grid momentum of a wall node.
-pub trait ContactLaw: Send + Sync {
-    /// Per-node history (stick/slip state, the previous tangential force).
-    type NodeState: Clone + Send + Sync + Default;
-
-    /// Correct `momentum` (the node's `m v*` after the free grid update) for
-    /// the wall; `force` is the node's total force this step.
-    fn apply(
-        &self,
-        wall: &WallNode,
-        state: &mut Self::NodeState,
-        mass: f64,
-        momentum: &mut Vec2,
-        force: Vec2,
-        dt: f64,
-    ) -> ContactForce;
-}
+pub use mpm_mesh::Vec2;

@@ -1,0 +1,181 @@
+//! The per-wall contact pass the core calls once per step.
+//!
+//! [`WallPass`] is object-safe: the core holds `Vec<Box<dyn WallPass>>` and
+//! makes one virtual call per wall per step; [`Wall<L>`] implements it with
+//! a loop monomorphised over its [`ContactLaw`].
+//!
+//! The core calls [`WallPass::apply`] after the free grid update
+//! (`p* = m v + Δt F`, EQUATIONS.md §One explicit time step, step 2) and
+//! before kinematic conditions, for the walls with
+//! [`WallPass::is_active`]. Entries are enforced in their order, so the two
+//! entries of a corner node act in turn on the same momentum (see
+//! [`crate::wall_nodes`]).
+
+use mpm_mesh::{TriMesh, Vec2};
+
+use crate::{wall_nodes, ContactForce, ContactLaw, WallError, WallNode};
+
+/// Traction at one wall entry (EQUATIONS.md §Frictional wall contact:
+/// `σ_N = F_cN / A`, `τ = F_T / A`). `σ_N ≤ 0` is compression (tension
+/// positive); `τ` is along `t = (−n_y, n_x)`.
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct WallTraction {
+    /// Arc length along the wall polyline.
+    pub s: f64,
+    pub x: f64,
+    pub y: f64,
+    pub sigma_n: f64,
+    pub tau: f64,
+}
+
+/// One wall's contact pass (object-safe; module docs).
+pub trait WallPass: Send + Sync {
+    fn name(&self) -> &str;
+
+    /// Correct the free momenta `momentum[node]` (indexed by mesh node) of
+    /// this wall's nodes. Nodes with `mass[node] ≤ mass_cutoff` are skipped:
+    /// their force is 0 and their history is reset to separated.
+    fn apply(&mut self, mass: &[f64], momentum: &mut [Vec2], mass_cutoff: f64, dt: f64);
+
+    /// Whether the wall acts at time `t` (a gate acts while `t < t_open`).
+    fn is_active(&self, t: f64) -> bool;
+
+    /// The wall's entries (one per node, two at a corner).
+    fn nodes(&self) -> &[WallNode];
+
+    /// The contact force of each entry at the last [`WallPass::apply`].
+    fn forces(&self) -> &[ContactForce];
+
+    /// Tractions of each entry from [`WallPass::forces`] (a corner node gives
+    /// two rows).
+    fn tractions(&self, axisymmetric: bool) -> Vec<WallTraction> {
+        self.nodes()
+            .iter()
+            .zip(self.forces())
+            .map(|(w, f)| {
+                let a = w.area(axisymmetric);
+                WallTraction {
+                    s: w.arc_length,
+                    x: w.position.x,
+                    y: w.position.y,
+                    sigma_n: f.normal / a,
+                    tau: f.tangential / a,
+                }
+            })
+            .collect()
+    }
+
+    /// The total force of the wall on the body, `Σ (F_cN n + F_T t)`
+    /// (per metre in plane strain; per radian × 2π, i.e. whole ring, in
+    /// axisymmetry since nodal masses are whole rings there).
+    fn resultant(&self) -> Vec2 {
+        self.nodes()
+            .iter()
+            .zip(self.forces())
+            .map(|(w, f)| f.vector(w.normal))
+            .sum()
+    }
+
+    /// Forget all history and forces (e.g. when a gate opens).
+    fn reset(&mut self);
+}
+
+/// A wall with contact law `L`: its entries, their per-node law state and
+/// the last forces.
+#[derive(Clone, Debug)]
+pub struct Wall<L: ContactLaw> {
+    name: String,
+    law: L,
+    nodes: Vec<WallNode>,
+    states: Vec<L::NodeState>,
+    forces: Vec<ContactForce>,
+    /// A gate: active while `t < t_open`.
+    active_until: Option<f64>,
+}
+
+impl<L: ContactLaw> Wall<L> {
+    /// A wall acting on `nodes` (from [`wall_nodes`]) with `law`, always
+    /// active, all entries separated.
+    pub fn new(name: impl Into<String>, law: L, nodes: Vec<WallNode>) -> Wall<L> {
+        let n = nodes.len();
+        Wall {
+            name: name.into(),
+            law,
+            nodes,
+            states: vec![L::NodeState::default(); n],
+            forces: vec![ContactForce::default(); n],
+            active_until: None,
+        }
+    }
+
+    /// The wall of `polyline` on `mesh` ([`wall_nodes`] with `tol`).
+    pub fn on_mesh(
+        name: impl Into<String>,
+        law: L,
+        mesh: &TriMesh,
+        polyline: &[Vec2],
+        tol: f64,
+    ) -> Result<Wall<L>, WallError> {
+        Ok(Wall::new(name, law, wall_nodes(mesh, polyline, tol)?))
+    }
+
+    /// Make the wall a gate that opens (stops acting) at `t_open`.
+    pub fn opening_at(mut self, t_open: f64) -> Wall<L> {
+        self.active_until = Some(t_open);
+        self
+    }
+
+    pub fn law(&self) -> &L {
+        &self.law
+    }
+
+    /// Per-entry law state (stick/slip history).
+    pub fn states(&self) -> &[L::NodeState] {
+        &self.states
+    }
+
+    pub fn active_until(&self) -> Option<f64> {
+        self.active_until
+    }
+}
+
+impl<L: ContactLaw> WallPass for Wall<L> {
+    fn name(&self) -> &str {
+        &self.name
+    }
+
+    fn apply(&mut self, mass: &[f64], momentum: &mut [Vec2], mass_cutoff: f64, dt: f64) {
+        for ((w, st), f) in self
+            .nodes
+            .iter()
+            .zip(self.states.iter_mut())
+            .zip(self.forces.iter_mut())
+        {
+            let i = w.node as usize;
+            let m = mass[i];
+            if m <= mass_cutoff {
+                *f = ContactForce::default();
+                *st = L::NodeState::default();
+            } else {
+                *f = self.law.apply(w.normal, st, m, &mut momentum[i], dt);
+            }
+        }
+    }
+
+    fn is_active(&self, t: f64) -> bool {
+        self.active_until.is_none_or(|t_open| t < t_open)
+    }
+
+    fn nodes(&self) -> &[WallNode] {
+        &self.nodes
+    }
+
+    fn forces(&self) -> &[ContactForce] {
+        &self.forces
+    }
+
+    fn reset(&mut self) {
+        self.states.fill(L::NodeState::default());
+        self.forces.fill(ContactForce::default());
+    }
+}

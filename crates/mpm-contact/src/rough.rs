@@ -1,0 +1,33 @@
+//! Perfectly rough (no-slip) walls: a node moving into the wall
+//! (`p*_N > 0`) is stopped, `p = 0`; a node moving away separates freely.
+//! Unbounded friction: `|F_T|` is not limited by `μ |F_cN|`.
+
+use crate::law::{approach, tangent};
+use crate::{ContactForce, ContactLaw, Vec2};
+
+/// No slip while in contact.
+#[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct Rough;
+
+impl ContactLaw for Rough {
+    type NodeState = ();
+
+    fn apply(
+        &self,
+        normal: Vec2,
+        _state: &mut (),
+        _mass: f64,
+        momentum: &mut Vec2,
+        dt: f64,
+    ) -> ContactForce {
+        let Some(pn) = approach(normal, *momentum) else {
+            return ContactForce::default();
+        };
+        let pt = momentum.dot(&tangent(normal));
+        *momentum = Vec2::zeros();
+        ContactForce {
+            normal: -pn / dt,
+            tangential: -pt / dt,
+        }
+    }
+}

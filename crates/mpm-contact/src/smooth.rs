@@ -1,0 +1,46 @@
+//! Frictionless walls: free slip, `F_T = 0`.
+//!
+//! Unilateral (`bilateral = false`): the normal momentum is cancelled only
+//! when the node moves into the wall (`p*_N > 0`), like every other law.
+//! Bilateral (`bilateral = true`): a symmetry line or the axis of an
+//! axisymmetric model (EQUATIONS.md §Kinematics: `v_x = 0` on `x = 0`;
+//! ARCHITECTURE.md: symmetry lines are roller walls) — `v_N = 0` always, so
+//! the returned `F_cN` may be positive there: such a line can pull.
+
+use crate::law::approach;
+use crate::{ContactForce, ContactLaw, Vec2};
+
+/// Free slip; `bilateral` keeps `v_N = 0` in both directions.
+#[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Smooth {
+    #[serde(default)]
+    pub bilateral: bool,
+}
+
+impl ContactLaw for Smooth {
+    type NodeState = ();
+
+    fn apply(
+        &self,
+        normal: Vec2,
+        _state: &mut (),
+        _mass: f64,
+        momentum: &mut Vec2,
+        dt: f64,
+    ) -> ContactForce {
+        let pn = if self.bilateral {
+            momentum.dot(&normal)
+        } else {
+            match approach(normal, *momentum) {
+                Some(pn) => pn,
+                None => return ContactForce::default(),
+            }
+        };
+        *momentum -= normal * pn;
+        ContactForce {
+            normal: -pn / dt,
+            tangential: 0.0,
+        }
+    }
+}

@@ -1,0 +1,311 @@
+//! Wall nodes on a fixed mesh: which nodes a wall polyline acts on, with
+//! their normals, tributary lengths and arc lengths.
+//!
+//! # Wall edges
+//!
+//! Walls lie on the mesh boundary (outline, holes, and partitions split with
+//! [`mpm_mesh::split_along`]). A boundary edge `a → b` belongs to the wall
+//! when `a`, `b` and its midpoint are all within `tol` of the polyline. Its
+//! outward normal `(dy, −dx)/ℓ` (the boundary runs counter-clockwise, the
+//! domain on its left) points from the granular body into the wall, so a
+//! wall needs no side: both faces of a split partition are found, each with
+//! its own normal.
+//!
+//! # Wall nodes and the corner rule
+//!
+//! Each node of a wall edge gets half of each adjacent wall edge's length
+//! (`ℓ_I = ∫ N_I ds`, the tributary length). Where a node has two adjacent
+//! wall edges, one ending and one starting there:
+//!
+//! - if their normals differ by at most [`CORNER_ANGLE_DEG`] (20°) — a
+//!   polyline discretising a smooth curve — the node gets **one** entry with
+//!   the length-weighted mean normal `(ℓ₁ n₁ + ℓ₂ n₂)/|ℓ₁ n₁ + ℓ₂ n₂|` and
+//!   length `(ℓ₁ + ℓ₂)/2` ([`Corner::None`]);
+//! - otherwise it is a true corner (a bin's bottom corner, a hopper
+//!   transition, the tip of a partition) and the node gets **two** entries,
+//!   one per side, each with that side's edge normal and half-length, the
+//!   incoming edge's first ([`Corner::Convex`] when the boundary turns left
+//!   there, i.e. the material's interior angle is below 180°, else
+//!   [`Corner::Reflex`]). The pass enforces the entries in turn, so the
+//!   node ends with no velocity into either wall. Two sequential
+//!   half-plane projections give exactly the corner's feasible cone when
+//!   the normals are at most 90° apart (interior angle ≥ 90°); at a sharper
+//!   convex corner the second may leave a small velocity into the first
+//!   wall. At a reflex corner (the corner of an insert, seen from the
+//!   material; a partition's tip, 360°) the pair keeps the node out of both
+//!   half-planes, which is stricter than the geometry (the material could
+//!   move past the corner) but never lets it into the wall.
+//!
+//! A node with one wall edge (the end of an open polyline) gets one entry
+//! with that edge's normal and half-length; where two walls given as
+//! separate polylines meet, each wall enforces its own side. Nodes with
+//! more than two wall edges (pinched boundaries) get one entry per edge.
+//!
+//! Entries are sorted by their arc length `s` along the polyline (the
+//! distance from its first point along it to the node's closest point).
+//!
+//! # Tributary area
+//!
+//! For tractions `σ_N = F_cN/A`, `τ = F_T/A` (EQUATIONS.md §Frictional wall
+//! contact): `A = ℓ × 1 m` in plane strain; in axisymmetry
+//! `A = 2π ℓ x̄` with `x̄ = ∫ N_I x ds / ∫ N_I ds` the entry's ring radius
+//! ([`WallNode::ring_radius`]). `x̄ = x_I` on a wall parallel to the axis;
+//! on a floor it is the consistent ring area (`2π ℓ x̄ = ∫ N_I 2π x ds`),
+//! which stays positive at a node on the axis (`x̄ = h/3` there) where
+//! `2π x_I ℓ` would vanish.
+
+use std::collections::BTreeMap;
+
+use mpm_mesh::{Mesh, NodeId, TriMesh, Vec2};
+
+use crate::WallError;
+
+/// Normals differing by more than this make a node a corner (module docs).
+pub const CORNER_ANGLE_DEG: f64 = 20.0;
+
+/// Whether a [`WallNode`] entry is one side of a corner.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
+pub enum Corner {
+    /// The node's only entry on this wall.
+    None,
+    /// One of two entries at a corner where the boundary turns left (the
+    /// material's interior angle is below `180° − CORNER_ANGLE_DEG`).
+    Convex,
+    /// One of two entries at a corner where the boundary turns right (the
+    /// interior angle is above `180° + CORNER_ANGLE_DEG`: insert corners,
+    /// partition tips), or of several at a pinched node.
+    Reflex,
+}
+
+/// A mesh node on a wall (one entry per side at a corner; module docs).
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct WallNode {
+    pub node: NodeId,
+    /// Outward unit normal, from the granular body into the wall.
+    pub normal: Vec2,
+    /// Tributary wall length `∫ N_I ds` (half of each adjacent wall edge).
+    pub length: f64,
+    /// Arc length `s` along the wall polyline from its first point.
+    pub arc_length: f64,
+    /// The node's position.
+    pub position: Vec2,
+    /// Mean radius `∫ N_I x ds / ∫ N_I ds` of the tributary wall, for the
+    /// axisymmetric ring area (module docs).
+    pub ring_radius: f64,
+    pub corner: Corner,
+}
+
+impl WallNode {
+    /// Tributary wall area: `length × 1 m` (plane strain) or
+    /// `2π × length × ring_radius` (axisymmetric; module docs).
+    pub fn area(&self, axisymmetric: bool) -> f64 {
+        if axisymmetric {
+            2.0 * std::f64::consts::PI * self.length * self.ring_radius
+        } else {
+            self.length
+        }
+    }
+}
+
+/// The polyline with cumulative arc lengths, for projections.
+struct Polyline<'a> {
+    points: &'a [Vec2],
+    start_s: Vec<f64>,
+}
+
+impl<'a> Polyline<'a> {
+    fn new(points: &'a [Vec2]) -> Polyline<'a> {
+        let mut start_s = Vec::with_capacity(points.len());
+        let mut s = 0.0;
+        for w in points.windows(2) {
+            start_s.push(s);
+            s += (w[1] - w[0]).norm();
+        }
+        Polyline { points, start_s }
+    }
+
+    /// `(distance, arc length, segment)` of the closest point to `p`; the
+    /// first segment wins ties.
+    fn project(&self, p: Vec2) -> (f64, f64, usize) {
+        let mut best = (f64::INFINITY, 0.0, 0);
+        for (k, w) in self.points.windows(2).enumerate() {
+            let d = w[1] - w[0];
+            let len2 = d.norm_squared();
+            let t = if len2 > 0.0 {
+                ((p - w[0]).dot(&d) / len2).clamp(0.0, 1.0)
+            } else {
+                0.0
+            };
+            let dist = (p - (w[0] + d * t)).norm();
+            if dist < best.0 {
+                best = (dist, self.start_s[k] + t * len2.sqrt(), k);
+            }
+        }
+        best
+    }
+}
+
+/// A boundary edge on the wall.
+struct WallEdge {
+    a: NodeId,
+    b: NodeId,
+    length: f64,
+    normal: Vec2,
+}
+
+/// Finds the wall nodes of `polyline` (open; repeat the first point to
+/// close it) on `mesh`, with the corner rule of the module docs.
+///
+/// Errors: fewer than 2 points, non-finite points or `tol`, no boundary
+/// edge on the polyline, or a polyline segment only partly covered by
+/// boundary edges (part of the wall is not on the mesh boundary).
+pub fn wall_nodes(mesh: &TriMesh, polyline: &[Vec2], tol: f64) -> Result<Vec<WallNode>, WallError> {
+    if polyline.len() < 2 {
+        return Err(WallError::TooFewPoints {
+            count: polyline.len(),
+        });
+    }
+    if let Some((index, p)) = polyline
+        .iter()
+        .enumerate()
+        .find(|(_, p)| !(p.x.is_finite() && p.y.is_finite()))
+    {
+        return Err(WallError::NonFinitePoint {
+            index,
+            x: p.x,
+            y: p.y,
+        });
+    }
+    if !(tol.is_finite() && tol > 0.0) {
+        return Err(WallError::InvalidTolerance { tol });
+    }
+    let line = Polyline::new(polyline);
+    let xs = mesh.nodes();
+
+    let mut edges = Vec::new();
+    let mut covered = vec![0.0; polyline.len() - 1];
+    for &[a, b] in mesh.boundary_edges() {
+        let (pa, pb) = (xs[a as usize], xs[b as usize]);
+        let (dm, _, seg) = line.project((pa + pb) * 0.5);
+        if dm > tol || line.project(pa).0 > tol || line.project(pb).0 > tol {
+            continue;
+        }
+        let d = pb - pa;
+        let length = d.norm();
+        let w = polyline[seg + 1] - polyline[seg];
+        if w.norm() > 0.0 {
+            covered[seg] += d.dot(&w).abs() / w.norm();
+        }
+        edges.push(WallEdge {
+            a,
+            b,
+            length,
+            normal: Vec2::new(d.y, -d.x) / length,
+        });
+    }
+    if edges.is_empty() {
+        let (p0, p1) = (polyline[0], polyline[polyline.len() - 1]);
+        return Err(WallError::NoBoundaryEdges {
+            x0: p0.x,
+            y0: p0.y,
+            x1: p1.x,
+            y1: p1.y,
+            tol,
+        });
+    }
+    for (segment, w) in polyline.windows(2).enumerate() {
+        let length = (w[1] - w[0]).norm();
+        // Each end may fall short by up to `tol` (mesh vertex off the
+        // polyline vertex); a split partition is covered twice.
+        if length > 0.0 && covered[segment] < length - 2.0 * tol - 1e-9 * length {
+            return Err(WallError::PartlyOffBoundary {
+                segment,
+                x0: w[0].x,
+                y0: w[0].y,
+                x1: w[1].x,
+                y1: w[1].y,
+                length,
+                covered: covered[segment],
+            });
+        }
+    }
+
+    // Edges at each node: (edge, the node is the edge's end `b`).
+    let mut at_node: BTreeMap<NodeId, Vec<(usize, bool)>> = BTreeMap::new();
+    for (i, e) in edges.iter().enumerate() {
+        at_node.entry(e.a).or_default().push((i, false));
+        at_node.entry(e.b).or_default().push((i, true));
+    }
+    let cos_corner = CORNER_ANGLE_DEG.to_radians().cos();
+    let mut out: Vec<(WallNode, usize)> = Vec::new();
+    for (&node, list) in &at_node {
+        let x = xs[node as usize];
+        let s = line.project(x).1;
+        let other_x = |e: &WallEdge| xs[if e.a == node { e.b } else { e.a } as usize].x;
+        // ∫ N_I x ds over one edge = ℓ (2 x_I + x_other) / 6.
+        let moment = |e: &WallEdge| e.length * (2.0 * x.x + other_x(e)) / 6.0;
+        let entry = |normal: Vec2, length: f64, moment: f64, corner: Corner| WallNode {
+            node,
+            normal,
+            length,
+            arc_length: s,
+            position: x,
+            ring_radius: moment / length,
+            corner,
+        };
+        let single =
+            |e: &WallEdge, corner: Corner| entry(e.normal, 0.5 * e.length, moment(e), corner);
+        match list.as_slice() {
+            [(i, _)] => out.push((single(&edges[*i], Corner::None), 0)),
+            [(i, ei), (j, ej)] if ei != ej => {
+                // Incoming edge (node is its end) first.
+                let (e_in, e_out) = if *ei {
+                    (&edges[*i], &edges[*j])
+                } else {
+                    (&edges[*j], &edges[*i])
+                };
+                if e_in.normal.dot(&e_out.normal) >= cos_corner {
+                    let sum = e_in.normal * e_in.length + e_out.normal * e_out.length;
+                    out.push((
+                        entry(
+                            sum.normalize(),
+                            0.5 * (e_in.length + e_out.length),
+                            moment(e_in) + moment(e_out),
+                            Corner::None,
+                        ),
+                        0,
+                    ));
+                } else {
+                    // Outward normals n = R(d) with R a rotation by −90°, so
+                    // n_in × n_out = d_in × d_out: > 0 for a left turn (a
+                    // convex corner); exactly 0 at a partition tip, where
+                    // the edges run back over the same nodes.
+                    let corner = if cross(e_in.normal, e_out.normal) > 0.0 {
+                        Corner::Convex
+                    } else {
+                        Corner::Reflex
+                    };
+                    out.push((single(e_in, corner), 0));
+                    out.push((single(e_out, corner), 1));
+                }
+            }
+            many => {
+                for (k, (i, _)) in many.iter().enumerate() {
+                    out.push((single(&edges[*i], Corner::Reflex), k));
+                }
+            }
+        }
+    }
+    out.sort_by(|(p, k), (q, l)| {
+        p.arc_length
+            .total_cmp(&q.arc_length)
+            .then(p.node.cmp(&q.node))
+            .then(k.cmp(l))
+    });
+    Ok(out.into_iter().map(|(w, _)| w).collect())
+}
+
+#[inline]
+fn cross(a: Vec2, b: Vec2) -> f64 {
+    a.x * b.y - a.y * b.x
+}
