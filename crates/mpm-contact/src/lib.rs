@@ -7,7 +7,7 @@
 //! normal of the mesh boundary, pointing from the granular body into the
 //! wall, with no side to specify.
 //!
-//! - [`wall_nodes`] finds a wall's nodes on a mesh, with normals, tributary
+//! - [`wall_nodes()`] finds a wall's nodes on a mesh, with normals, tributary
 //!   lengths, arc lengths and the corner rule ([`WallNode`]).
 //! - [`ContactLaw`] corrects one node's free momentum `p* = m v + Δt F` for
 //!   the wall and returns the [`ContactForce`] it took. Laws:

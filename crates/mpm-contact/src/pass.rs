@@ -9,7 +9,7 @@
 //! before kinematic conditions, for the walls with
 //! [`WallPass::is_active`]. Entries are enforced in their order, so the two
 //! entries of a corner node act in turn on the same momentum (see
-//! [`crate::wall_nodes`]).
+//! [`mod@crate::wall_nodes`]).
 
 use mpm_mesh::{TriMesh, Vec2};
 
@@ -94,7 +94,7 @@ pub struct Wall<L: ContactLaw> {
 }
 
 impl<L: ContactLaw> Wall<L> {
-    /// A wall acting on `nodes` (from [`wall_nodes`]) with `law`, always
+    /// A wall acting on `nodes` (from [`wall_nodes()`]) with `law`, always
     /// active, all entries separated.
     pub fn new(name: impl Into<String>, law: L, nodes: Vec<WallNode>) -> Wall<L> {
         let n = nodes.len();
@@ -108,7 +108,7 @@ impl<L: ContactLaw> Wall<L> {
         }
     }
 
-    /// The wall of `polyline` on `mesh` ([`wall_nodes`] with `tol`).
+    /// The wall of `polyline` on `mesh` ([`wall_nodes()`] with `tol`).
     pub fn on_mesh(
         name: impl Into<String>,
         law: L,
