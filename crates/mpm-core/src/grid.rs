@@ -57,6 +57,8 @@ pub struct Grid {
     pub sums: NodalSums,
     /// `v*`: the updated nodal velocity (after contact and constraints).
     pub velocity: Vec<Vec2>,
+    /// `p* = m v + Δt f`, corrected by the walls (scratch of the update).
+    pub momentum: Vec<Vec2>,
     /// MUSL: the velocity re-mapped from the updated particle momentum.
     pub remapped: Vec<Vec2>,
     /// `(v* − v)/Δt`: the nodal acceleration the particles receive (FLIP).
@@ -73,6 +75,7 @@ impl Grid {
             sums: NodalSums::zeros(nodes),
             velocity: vec![Vec2::zeros(); nodes],
             remapped: Vec::new(),
+            momentum: Vec::new(),
             acceleration: vec![Vec2::zeros(); nodes],
             active: vec![false; nodes],
             partials: Vec::new(),

@@ -8,6 +8,7 @@ use rayon::prelude::*;
 use crate::constraints::NodeConstraints;
 use crate::damping::Damping;
 use crate::grid::Grid;
+use mpm_contact::WallPass;
 
 /// What the grid update needs besides the grid.
 pub struct GridUpdate<'a> {
@@ -20,39 +21,70 @@ pub struct GridUpdate<'a> {
     pub constraints: &'a NodeConstraints,
 }
 
-pub fn update_grid(grid: &mut Grid, u: &GridUpdate) {
+/// `p* = m v + Δt f` at every node with enough mass (zero elsewhere), then
+/// the walls correct `p*` (contact, `mpm-contact`), then
+/// `v* = p*/m` with the kinematic conditions, and `a = (v* − v)/Δt`.
+pub fn update_grid(grid: &mut Grid, u: &GridUpdate, walls: &mut [&mut dyn WallPass]) {
     let Grid {
         sums,
         velocity,
         acceleration,
         active,
+        momentum,
         ..
     } = grid;
-    velocity
+    momentum.resize(sums.mass.len(), Vec2::zeros());
+    momentum
         .par_iter_mut()
-        .zip(acceleration.par_iter_mut())
         .zip(active.par_iter_mut())
         .enumerate()
-        .for_each(|(i, ((vs, a), act))| {
+        .for_each(|(i, (p, act))| {
             let m = sums.mass[i];
-            if m <= u.mass_cutoff {
-                *vs = Vec2::zeros();
-                *a = Vec2::zeros();
-                *act = false;
+            *act = m > u.mass_cutoff;
+            if !*act {
+                *p = Vec2::zeros();
                 return;
             }
-            let v = sums.momentum[i] / m;
             let mut f = sums.force[i];
             if let Some(ext) = u.external {
                 f += ext[i];
             }
-            let f = u.damping.apply(f, m, v);
-            let mut v_new = v + f * (u.dt / m);
+            *p = sums.momentum[i] + u.damping.apply(f, m, sums.momentum[i] / m) * u.dt;
+        });
+    for w in walls.iter_mut() {
+        w.apply(&sums.mass, momentum, u.mass_cutoff, u.dt);
+    }
+    velocity
+        .par_iter_mut()
+        .zip(acceleration.par_iter_mut())
+        .enumerate()
+        .for_each(|(i, (vs, a))| {
+            if !active[i] {
+                *vs = Vec2::zeros();
+                *a = Vec2::zeros();
+                return;
+            }
+            let m = sums.mass[i];
+            let mut v_new = momentum[i] / m;
             u.constraints.apply(i, &mut v_new);
             *vs = v_new;
-            *a = (v_new - v) / u.dt;
-            *act = true;
+            *a = (v_new - sums.momentum[i] / m) / u.dt;
         });
+}
+
+/// Remove the velocity component into each wall at its nodes (a
+/// frictionless, history-free projection: the MUSL re-map must not carry
+/// material into a wall that the contact pass had stopped).
+pub fn project_off_walls(velocity: &mut [Vec2], walls: &[&mut dyn WallPass]) {
+    for w in walls {
+        for node in w.nodes() {
+            let v = &mut velocity[node.node as usize];
+            let vn = v.dot(&node.normal);
+            if vn > 0.0 {
+                *v -= node.normal * vn;
+            }
+        }
+    }
 }
 
 /// Turn re-mapped momentum into constrained nodal velocities (MUSL), in

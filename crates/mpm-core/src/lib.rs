@@ -6,6 +6,7 @@
 //! module: [`p2g`] (particle to grid), [`grid_update`], [`g2p`] (grid to
 //! particle), the stress update in [`group`].
 
+pub mod beverloo;
 pub mod constraints;
 pub mod damping;
 pub mod error;
@@ -15,6 +16,7 @@ pub mod grid_update;
 pub mod group;
 pub mod kinematics;
 pub mod observers;
+pub mod outlet;
 pub mod p2g;
 pub mod particles;
 pub mod simulation;
@@ -27,6 +29,7 @@ pub use error::{SetupError, StepError};
 pub use group::{Group, MaterialGroup};
 pub use kinematics::{Axisymmetric, Kinematics, PlaneStrain};
 pub use observers::Observables;
+pub use outlet::Outlet;
 pub use particles::{ParticleInit, Particles};
 pub use simulation::{LostParticles, Scheme, Simulation, SolverParams, StepReport};
 pub use solver::Solver;

@@ -20,9 +20,11 @@ use crate::grid::Grid;
 use crate::grid_update::{self, GridUpdate};
 use crate::group::MaterialGroup;
 use crate::observers::{self, Observables};
+use crate::outlet::Outlet;
 use crate::p2g;
 use crate::particles::ParticleInit;
 use crate::Kinematics;
+use mpm_contact::WallPass;
 
 /// When the strain increment is computed (EQUATIONS.md §One explicit time
 /// step, 4).
@@ -60,6 +62,10 @@ pub struct SolverParams {
     pub damping: Damping,
     /// Damping acts while `t < damping_until`.
     pub damping_until: f64,
+    /// Gravity grows linearly from zero to its full value over this time
+    /// (s; `0`: full from the start). A slow ramp loads a body
+    /// monotonically, as the seed's gravity in increments does.
+    pub gravity_ramp: f64,
     pub lost_particles: LostParticles,
 }
 
@@ -73,6 +79,7 @@ impl Default for SolverParams {
             relative_mass_cutoff: 1e-9,
             damping: Damping::None,
             damping_until: f64::INFINITY,
+            gravity_ramp: 0.0,
             lost_particles: LostParticles::Error,
         }
     }
@@ -94,6 +101,10 @@ pub struct Simulation<K: Kinematics, M: Mesh> {
     constraints: NodeConstraints,
     /// Constant nodal forces from surface tractions (`None`: no pass).
     external: Option<Vec<Vec2>>,
+    /// Walls with contact (empty: no pass).
+    walls: Vec<Box<dyn WallPass>>,
+    /// Regions where particles are removed as discharge (empty: no pass).
+    outlets: Vec<Outlet>,
     grid: Grid,
     stencils: Vec<Vec<M::Stencil>>,
     time: f64,
@@ -101,6 +112,7 @@ pub struct Simulation<K: Kinematics, M: Mesh> {
     counts: UpdateCounts,
     next_id: u32,
     mass_removed: f64,
+    mass_discharged: f64,
     _kinematics: PhantomData<K>,
 }
 
@@ -136,12 +148,15 @@ impl<K: Kinematics, M: Mesh> Simulation<K, M> {
             groups: Vec::new(),
             constraints,
             external: None,
+            walls: Vec::new(),
+            outlets: Vec::new(),
             stencils: Vec::new(),
             time: 0.0,
             steps: 0,
             counts: UpdateCounts::default(),
             next_id: 0,
             mass_removed: 0.0,
+            mass_discharged: 0.0,
             _kinematics: PhantomData,
         })
     }
@@ -191,6 +206,26 @@ impl<K: Kinematics, M: Mesh> Simulation<K, M> {
     pub fn set_external_forces(&mut self, forces: Vec<Vec2>) {
         assert_eq!(forces.len(), self.mesh.node_count(), "one force per node");
         self.external = Some(forces);
+    }
+
+    /// Add a wall; its contact pass runs every step while it is active.
+    pub fn add_wall(&mut self, wall: Box<dyn WallPass>) {
+        self.walls.push(wall);
+    }
+
+    /// Add an outlet region: particles entering it are removed and their
+    /// mass counted as discharged.
+    pub fn add_outlet(&mut self, outlet: Outlet) {
+        self.outlets.push(outlet);
+    }
+
+    pub fn walls(&self) -> &[Box<dyn WallPass>] {
+        &self.walls
+    }
+
+    /// Mass removed through the outlets so far.
+    pub fn mass_discharged(&self) -> f64 {
+        self.mass_discharged
     }
 
     /// Change the time step (e.g. once the wave speed of the particles is
@@ -281,7 +316,12 @@ impl<K: Kinematics, M: Mesh> Simulation<K, M> {
         // P2G: mass, momentum, body and internal forces.
         let sets: Vec<_> = self.groups.iter().map(|g| g.particles()).collect();
         let stencils = &self.stencils;
-        let gravity = self.params.gravity;
+        let ramp = self.params.gravity_ramp;
+        let gravity = if ramp > 0.0 && self.time < ramp {
+            self.params.gravity * (self.time / ramp)
+        } else {
+            self.params.gravity
+        };
         p2g::parallel_scatter(&mut self.grid, &sets, chunks, |out, s, range| {
             p2g::scatter_all::<K, _>(out, sets[s], &stencils[s], range, gravity)
         });
@@ -293,6 +333,13 @@ impl<K: Kinematics, M: Mesh> Simulation<K, M> {
         } else {
             Damping::None
         };
+        let time = self.time;
+        let mut walls: Vec<&mut dyn WallPass> = self
+            .walls
+            .iter_mut()
+            .filter(|w| w.is_active(time))
+            .map(|w| &mut **w as &mut dyn WallPass)
+            .collect();
         grid_update::update_grid(
             &mut self.grid,
             &GridUpdate {
@@ -302,6 +349,7 @@ impl<K: Kinematics, M: Mesh> Simulation<K, M> {
                 damping,
                 constraints: &self.constraints,
             },
+            &mut walls,
         );
 
         // G2P: velocities, [MUSL re-map], strain increments, positions.
@@ -321,7 +369,9 @@ impl<K: Kinematics, M: Mesh> Simulation<K, M> {
                 p2g::scatter_momentum(out, sets[s], &stencils[s], range)
             });
             grid_update::remap_velocity(&mut self.grid, mass_cutoff, &self.constraints);
+            grid_update::project_off_walls(&mut self.grid.remapped, &walls);
         }
+        drop(walls);
         let strain_field = match self.params.scheme {
             Scheme::Usl => &self.grid.velocity,
             Scheme::Musl => &self.grid.remapped,
@@ -344,6 +394,9 @@ impl<K: Kinematics, M: Mesh> Simulation<K, M> {
         self.counts = self.counts.merge(report.counts);
         self.check_stability()?;
         report.removed = self.relocate()?;
+        if !self.outlets.is_empty() {
+            report.removed += self.discharge();
+        }
         Ok(report)
     }
 
@@ -377,6 +430,33 @@ impl<K: Kinematics, M: Mesh> Simulation<K, M> {
             }
         }
         Ok(())
+    }
+
+    /// Remove the particles inside an outlet; returns how many.
+    fn discharge(&mut self) -> usize {
+        let mut removed = 0;
+        for group in self.groups.iter_mut() {
+            let p = group.particles();
+            let keep: Vec<bool> = p
+                .position
+                .iter()
+                .map(|&x| !self.outlets.iter().any(|o| o.contains(x)))
+                .collect();
+            let gone = keep.iter().filter(|k| !**k).count();
+            if gone == 0 {
+                continue;
+            }
+            self.mass_discharged += p
+                .mass
+                .iter()
+                .zip(&keep)
+                .filter(|(_, k)| !**k)
+                .map(|(m, _)| m)
+                .sum::<f64>();
+            removed += gone;
+            group.retain(&keep);
+        }
+        removed
     }
 
     /// Find each particle's new cell, walking from its old one; handle the

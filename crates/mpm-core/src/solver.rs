@@ -3,6 +3,7 @@
 //! and mesh type (one virtual call per step, none per particle).
 
 use mpm_constitutive::UpdateCounts;
+use mpm_contact::WallPass;
 use mpm_mesh::Mesh;
 
 use crate::error::StepError;
@@ -21,6 +22,8 @@ pub trait Solver: Send {
     fn counts(&self) -> UpdateCounts;
     fn mass_removed(&self) -> f64;
     fn particle_count(&self) -> usize;
+    fn mass_discharged(&self) -> f64;
+    fn walls(&self) -> &[Box<dyn WallPass>];
     /// `"plane_strain"` or `"axisymmetric"`.
     fn kinematics(&self) -> &'static str;
     /// `C h_min / c_max` at the current state.
@@ -54,6 +57,12 @@ impl<K: Kinematics, M: Mesh> Solver for Simulation<K, M> {
     }
     fn particle_count(&self) -> usize {
         Simulation::particle_count(self)
+    }
+    fn mass_discharged(&self) -> f64 {
+        Simulation::mass_discharged(self)
+    }
+    fn walls(&self) -> &[Box<dyn WallPass>] {
+        Simulation::walls(self)
     }
     fn kinematics(&self) -> &'static str {
         K::NAME

@@ -6,6 +6,7 @@
 use std::path::{Path, PathBuf};
 
 use mpm_constitutive::Sym3;
+use mpm_contact::WallPass;
 use mpm_core::{
     Axisymmetric, Damping, Kinematics, LostParticles, NodeConstraints, ParticleInit, PlaneStrain,
     Scheme, Simulation, Solver, SolverParams,
@@ -14,9 +15,9 @@ use mpm_mesh::polygon::{mesh_polygon, MeshOptions, PolygonDomain};
 use mpm_mesh::structured::{rectangle, Diagonal};
 use mpm_mesh::{Mesh, TriMesh, Vec2};
 
-use crate::error::{location_of, shift, Location, ScenarioError};
+use crate::error::{location_of, Location, ScenarioError};
 use crate::fill::{seeds, shape_polygon};
-use crate::registry::{LawError, MaterialRegistry};
+use crate::registry::MaterialRegistry;
 use crate::scenario::*;
 
 /// A scenario ready to run.
@@ -26,8 +27,32 @@ pub struct Built {
     pub mesh: TriMesh,
     pub t_end: f64,
     pub output: OutputSpec,
+    pub outlet: Option<OutletSpec>,
+    pub reference: Option<ReferenceSpec>,
+    /// Wall polylines and the outlet box, for pictures.
+    pub geometry: Geometry,
+    /// Beverloo's rate for the outlet (whole silo), if it has an opening.
+    pub beverloo: Option<f64>,
     /// What `mpm check` prints.
     pub info: BuildInfo,
+}
+
+/// What pictures need of the scene: walls and the outlet.
+#[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
+pub struct Geometry {
+    pub kinematics: &'static str,
+    pub walls: Vec<WallGeometry>,
+    /// `(min, max)` of the outlet box.
+    pub outlet: Option<(Point, Point)>,
+    /// `(min, max)` of the mesh.
+    pub bounding_box: (Point, Point),
+}
+
+#[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
+pub struct WallGeometry {
+    pub name: String,
+    pub path: Vec<Point>,
+    pub open_at: Option<f64>,
 }
 
 /// Counts and figures of a built scenario.
@@ -51,6 +76,7 @@ pub struct BuildInfo {
 /// Parse a scenario's text. Errors carry the line and column.
 pub fn parse<'a>(text: &'a str, file: &Path) -> Result<Scenario<'a>, ScenarioError> {
     ron::Options::default()
+        .with_default_extension(ron::extensions::Extensions::IMPLICIT_SOME)
         .from_str::<Scenario>(text)
         .map_err(|e| {
             ScenarioError::new(
@@ -107,7 +133,7 @@ fn build_with<K: Kinematics>(
         text,
         file: file.to_path_buf(),
     };
-    let mesh = build_mesh(&sc.mesh).map_err(|m| ctx.err(m))?;
+    let mesh = build_mesh(&sc.mesh, &sc.walls, &sc.partitions).map_err(|m| ctx.err(m))?;
     let solver_params = solver_params(&sc.solver, sc.gravity).map_err(|m| ctx.err(m))?;
     let constraints = constraints(&mesh, &sc.boundaries).map_err(|m| ctx.err(m))?;
     let mut sim = Simulation::<K, TriMesh>::new(mesh.clone(), solver_params, constraints)
@@ -236,7 +262,37 @@ fn build_with<K: Kinematics>(
     }
     sim.set_dt(dt);
 
+    // Walls (after the time step: the default penalty depends on it) and
+    // the outlet.
+    for (k, w) in sc.walls.iter().enumerate() {
+        let wall = build_wall::<K>(&mesh, w, dt, &sim)
+            .map_err(|m| ctx.err(format!("walls[{k}] `{}`: {m}", w.name)))?;
+        sim.add_wall(wall);
+    }
+    if let Some(o) = &sc.outlet {
+        if !(o.flow_window > 0.0 && o.symmetry_factor > 0.0) {
+            return Err(ctx.err("outlet: flow_window and symmetry_factor must be positive"));
+        }
+        sim.add_outlet(mpm_core::Outlet {
+            min: Vec2::new(o.min.0, o.min.1),
+            max: Vec2::new(o.max.0, o.max.1),
+        });
+    }
+
+    let beverloo = sc.outlet.and_then(|o| o.opening).map(|b| {
+        let rho = densities.first().copied().unwrap_or(0.0);
+        let g = (sc.gravity.0.powi(2) + sc.gravity.1.powi(2)).sqrt();
+        if K::AXISYMMETRIC {
+            mpm_core::beverloo::beverloo_circle(rho, b, g, 0.0)
+        } else {
+            mpm_core::beverloo::beverloo_slot(rho, b, g, 0.0)
+        }
+    });
     let stats = mesh.stats();
+    let bounding_box = {
+        let (lo, hi) = mesh.bounding_box();
+        ((lo.x, lo.y), (hi.x, hi.y))
+    };
     let steps = (sc.time.t_end / dt - 1e-9).ceil().max(1.0) as u64;
     let particles = sim.particle_count();
     let info = BuildInfo {
@@ -270,53 +326,71 @@ fn build_with<K: Kinematics>(
         mesh,
         t_end: sc.time.t_end,
         output: sc.output,
+        outlet: sc.outlet,
+        reference: sc.reference.clone(),
+        geometry: Geometry {
+            kinematics: K::NAME,
+            walls: sc
+                .walls
+                .iter()
+                .map(|w| WallGeometry {
+                    name: w.name.clone(),
+                    path: w.path.clone(),
+                    open_at: w.open_at,
+                })
+                .collect(),
+            outlet: sc.outlet.map(|o| (o.min, o.max)),
+            bounding_box,
+        },
+        beverloo,
         info,
     })
 }
 
-/// Split `Name(params…)` and build the group from the registry.
+/// Build the group of law `raw` (`Name(params…)`) from the registry,
+/// with errors placed in the file.
 fn law_group(
     ctx: &Ctx,
     registry: &MaterialRegistry,
     raw: &str,
     id: u32,
 ) -> Result<Box<dyn mpm_core::MaterialGroup>, ScenarioError> {
-    let trimmed = raw.trim_start();
-    let start = ctx.offset_of(trimmed);
-    let name_len = trimmed
-        .find(|c: char| !(c.is_alphanumeric() || c == '_'))
-        .unwrap_or(trimmed.len());
-    let name = &trimmed[..name_len];
-    let params = &trimmed[name_len..];
-    let known = || registry.names().collect::<Vec<_>>().join(", ");
-    if name.is_empty() {
-        return Err(ctx.err_at(
-            start,
-            format!(
-                "expected a law such as `LinearElastic(young: 1e6, poisson: 0.3)`; known laws: {}",
-                known()
-            ),
-        ));
-    }
-    match registry.group(name, params, id) {
-        None => Err(ctx.err_at(
-            start,
-            format!("unknown law `{name}`; known laws: {}", known()),
-        )),
-        Some(Ok(g)) => Ok(g),
-        Some(Err(LawError::Parse(e))) => {
-            let at = shift(location_of(ctx.text, ctx.offset_of(params)), e.span.start);
-            Err(ScenarioError::new(
-                &ctx.file,
-                Some(at),
-                format!("in `{name}`: {}", e.code),
-            ))
-        }
-        Some(Err(LawError::Invalid(m))) => Err(ctx.err_at(start, format!("`{name}`: {m}"))),
-    }
+    crate::registry::resolve(registry, ctx.text, &ctx.file, raw, |n, p| {
+        registry.group(n, p, id)
+    })
 }
 
-fn build_mesh(spec: &MeshSpec) -> Result<TriMesh, String> {
+/// The mesh of the scenario: walls and partitions become mesh edges
+/// (constraints of a polygon mesh), then the mesh is split along each
+/// partition so that it has a boundary on both faces.
+fn build_mesh(
+    spec: &MeshSpec,
+    walls: &[WallSpec],
+    partitions: &[Vec<Point>],
+) -> Result<TriMesh, String> {
+    let mut mesh = base_mesh(spec, walls, partitions)?;
+    let tol = tolerance(&mesh);
+    for (k, p) in partitions.iter().enumerate() {
+        if p.len() < 2 {
+            return Err(format!(
+                "partitions[{k}]: a partition needs at least two points"
+            ));
+        }
+        mesh = mpm_mesh::split_along(&mesh, &points(p), tol)
+            .map_err(|e| format!("partitions[{k}]: {e}"))?;
+    }
+    Ok(mesh)
+}
+
+fn points(p: &[Point]) -> Vec<Vec2> {
+    p.iter().map(|&(x, y)| Vec2::new(x, y)).collect()
+}
+
+fn base_mesh(
+    spec: &MeshSpec,
+    walls: &[WallSpec],
+    partitions: &[Vec<Point>],
+) -> Result<TriMesh, String> {
     let pt = |p: &Point| Vec2::new(p.0, p.1);
     match spec {
         MeshSpec::Structured {
@@ -325,6 +399,8 @@ fn build_mesh(spec: &MeshSpec) -> Result<TriMesh, String> {
             cells,
             diagonal,
         } => {
+            // Walls and partitions must lie on mesh edges; a structured mesh
+            // cannot be told, so wall_nodes / split_along check it.
             let d = match diagonal {
                 DiagonalKind::Right => Diagonal::Right,
                 DiagonalKind::Left => Diagonal::Left,
@@ -345,6 +421,8 @@ fn build_mesh(spec: &MeshSpec) -> Result<TriMesh, String> {
                 holes: holes.iter().map(|h| h.iter().map(pt).collect()).collect(),
                 constraints: constraints
                     .iter()
+                    .chain(walls.iter().map(|w| &w.path))
+                    .chain(partitions)
                     .map(|c| c.iter().map(pt).collect())
                     .collect(),
             };
@@ -365,6 +443,12 @@ fn solver_params(s: &SolverSpec, gravity: Point) -> Result<SolverParams, String>
         return Err(format!(
             "solver.flip must lie in [0, 1] (got {}): 0 is PIC, 1 is FLIP",
             s.flip
+        ));
+    }
+    if !(s.gravity_ramp >= 0.0 && s.gravity_ramp.is_finite()) {
+        return Err(format!(
+            "solver.gravity_ramp must be ≥ 0 s (got {})",
+            s.gravity_ramp
         ));
     }
     if !(s.mass_cutoff >= 0.0 && s.mass_cutoff < 1.0) {
@@ -399,6 +483,7 @@ fn solver_params(s: &SolverSpec, gravity: Point) -> Result<SolverParams, String>
         relative_mass_cutoff: s.mass_cutoff,
         damping,
         damping_until: s.damping_until.unwrap_or(f64::INFINITY),
+        gravity_ramp: s.gravity_ramp,
         lost_particles: match s.lost_particles {
             LostKind::Error => LostParticles::Error,
             LostKind::Remove => LostParticles::Remove,
@@ -519,4 +604,82 @@ fn traction_forces<K: Kinematics>(
         }
     }
     Ok(f)
+}
+
+/// A wall's nodes on the mesh and its contact law.
+fn build_wall<K: Kinematics>(
+    mesh: &TriMesh,
+    w: &WallSpec,
+    dt: f64,
+    sim: &Simulation<K, TriMesh>,
+) -> Result<Box<dyn WallPass>, String> {
+    use mpm_contact::{MomentumCoulomb, PenaltyCoulomb, Rough, Smooth, Wall};
+    if w.path.len() < 2 {
+        return Err("a wall needs at least two points".into());
+    }
+    let nodes = mpm_contact::wall_nodes(mesh, &points(&w.path), tolerance(mesh))
+        .map_err(|e| e.to_string())?;
+    let mu = |phi: f64| -> Result<f64, String> {
+        if (0.0..90.0).contains(&phi) {
+            Ok(phi.to_radians().tan())
+        } else {
+            Err(format!(
+                "friction_angle must lie in [0, 90)° (got {phi}°); the seed's walls have 20°"
+            ))
+        }
+    };
+    let name = w.name.clone();
+    let gate = w.open_at;
+    Ok(match w.law {
+        WallLawSpec::PenaltyCoulomb {
+            friction_angle,
+            c_t,
+            slip_velocity,
+        } => {
+            let c_t = match c_t {
+                Some(c) => c,
+                None => PenaltyCoulomb::default_c_t(typical_node_mass::<K>(mesh, sim), dt),
+            };
+            let law = PenaltyCoulomb::new(mu(friction_angle)?, c_t)
+                .map_err(|e| e.to_string())?
+                .with_slip_velocity(slip_velocity);
+            gated(Wall::new(name, law, nodes), gate)
+        }
+        WallLawSpec::MomentumCoulomb { friction_angle } => {
+            let law = MomentumCoulomb::new(mu(friction_angle)?).map_err(|e| e.to_string())?;
+            gated(Wall::new(name, law, nodes), gate)
+        }
+        WallLawSpec::Smooth => gated(Wall::new(name, Smooth { bilateral: false }, nodes), gate),
+        WallLawSpec::Symmetry => gated(Wall::new(name, Smooth { bilateral: true }, nodes), gate),
+        WallLawSpec::Rough => gated(Wall::new(name, Rough, nodes), gate),
+    })
+}
+
+fn gated<L: mpm_contact::ContactLaw + 'static>(
+    w: mpm_contact::Wall<L>,
+    open_at: Option<f64>,
+) -> Box<dyn WallPass> {
+    match open_at {
+        Some(t) => Box::new(w.opening_at(t)),
+        None => Box::new(w),
+    }
+}
+
+/// The mass of a node whose surrounding cells are full: the mean particle
+/// density times the mean cell area (per metre, or per ring at the mesh's
+/// mean radius in axisymmetry).
+fn typical_node_mass<K: Kinematics>(mesh: &TriMesh, sim: &Simulation<K, TriMesh>) -> f64 {
+    let (mut m, mut v) = (0.0, 0.0);
+    for g in sim.groups() {
+        let p = g.particles();
+        m += p.mass.iter().sum::<f64>();
+        v += p.volume.iter().sum::<f64>();
+    }
+    let stats = mesh.stats();
+    let area = stats.area / stats.cells as f64;
+    let (lo, hi) = mesh.bounding_box();
+    let centre = (lo + hi) / 2.0;
+    // A node carries about two cells' worth of mass on a triangle mesh
+    // (six cells share it, each giving a third).
+    2.0 * (m / v) * K::volume_of_area(area, centre)
 }

@@ -15,6 +15,7 @@ use crate::output::{
     write_atomic_bytes, write_json, write_mesh_vtu, write_particles_vtu, OutputError,
     ParticleFrame, PvdCollection, Series,
 };
+use crate::scenario::ReferenceSpec;
 
 /// Columns of `series.csv`.
 pub const SERIES_COLUMNS: &[&str] = &[
@@ -29,6 +30,8 @@ pub const SERIES_COLUMNS: &[&str] = &[
     "vcom_y",
     "mass",
     "mass_removed",
+    "mass_discharged",
+    "flow_rate",
 ];
 
 /// Where the run stands, for a progress display.
@@ -68,6 +71,30 @@ pub struct Summary {
     pub mass_removed: f64,
     pub updates: UpdateCounts,
     pub snapshots: usize,
+    /// Mass through the outlet (scaled to the whole silo).
+    pub mass_discharged: f64,
+    /// Mean flow rate over the scenario's window: kg/(m s) in plane
+    /// strain (per metre of depth), kg/s in axisymmetry; scaled to the
+    /// whole silo by the outlet's symmetry factor.
+    pub flow_rate_mean: Option<f64>,
+    pub flow_rate_unit: &'static str,
+    /// The outlet's factor from the model to the whole silo (2 for a half
+    /// model).
+    pub symmetry_factor: f64,
+    /// Largest wall tractions (Pa, compression positive) at each output.
+    pub traction_max: Vec<TractionMax>,
+    /// Beverloo's rate for the outlet (same unit as the flow rate).
+    pub beverloo: Option<f64>,
+    /// Figures to compare with (from the scenario).
+    pub reference: Option<ReferenceSpec>,
+}
+
+/// `σ_max` and `τ_max` over all walls at one output time.
+#[derive(Debug, Clone, Copy, serde::Serialize)]
+pub struct TractionMax {
+    pub t: f64,
+    pub sigma_max: f64,
+    pub tau_max: f64,
 }
 
 /// A run that could not write its files (a failed step is not an error of
@@ -111,14 +138,20 @@ pub fn run(
     let snap_every = built.output.every;
     let series_every = built.output.series_every;
 
+    let factor = built.outlet.map_or(1.0, |o| o.symmetry_factor);
     let mut writer = Writer {
         out: out.to_path_buf(),
         pvd: PvdCollection::new(out.join("particles.pvd")),
         series: Series::new(SERIES_COLUMNS),
         particles: built.output.particles,
+        flow: FlowRate::new(built.outlet.map_or(0.1, |o| o.flow_window), factor),
+        tractions: String::from("t,wall,s,x,y,sigma_n,tau\n"),
+        traction_max: Vec::new(),
+        axisymmetric: solver.kinematics() == "axisymmetric",
     };
     let first = solver.observe();
-    writer.record(&first, solver.mass_removed());
+    writer.flow.sample(0.0, 0.0);
+    writer.record(&first, solver);
     writer.snapshot(solver)?;
     let mut next_snap = snap_every;
     let mut next_row = series_every;
@@ -137,9 +170,10 @@ pub fn run(
             break;
         }
         let t = solver.time();
+        writer.flow.sample(t, solver.mass_discharged());
         let last = k == steps;
         if last || series_every <= 0.0 || t >= next_row - 0.5 * dt {
-            writer.record(&solver.observe(), solver.mass_removed());
+            writer.record(&solver.observe(), solver);
             next_row += series_every;
         }
         if last || (snap_every > 0.0 && t >= next_snap - 0.5 * dt) {
@@ -156,12 +190,16 @@ pub fn run(
     }
     if failure.is_some() {
         // Keep the state the run reached: one last row and snapshot.
-        writer.record(&solver.observe(), solver.mass_removed());
+        writer.record(&solver.observe(), solver);
         writer.snapshot(solver)?;
     }
     writer.series.write(&out.join("series.csv"))?;
 
     let last = solver.observe();
+    let mean_window = built
+        .outlet
+        .and_then(|o| o.mean_over)
+        .unwrap_or((0.5 * t_end, t_end));
     let summary = Summary {
         name: info.name.clone(),
         kinematics: info.kinematics,
@@ -187,6 +225,17 @@ pub fn run(
         mass_removed: solver.mass_removed(),
         updates: solver.counts(),
         snapshots: writer.pvd.entries().len(),
+        mass_discharged: factor * solver.mass_discharged(),
+        flow_rate_mean: built.outlet.and_then(|_| writer.flow.mean(mean_window)),
+        flow_rate_unit: if writer.axisymmetric {
+            "kg/s"
+        } else {
+            "kg/(m s)"
+        },
+        symmetry_factor: factor,
+        traction_max: writer.traction_max.clone(),
+        beverloo: built.beverloo,
+        reference: built.reference.clone(),
     };
     write_json(&out.join("summary.json"), &summary)?;
     Ok((summary, failure))
@@ -198,10 +247,18 @@ struct Writer {
     pvd: PvdCollection,
     series: Series,
     particles: bool,
+    flow: FlowRate,
+    /// `wall_tractions.csv` so far.
+    tractions: String,
+    traction_max: Vec<TractionMax>,
+    axisymmetric: bool,
 }
 
 impl Writer {
-    fn record(&mut self, o: &Observables, removed: f64) {
+    fn record(&mut self, o: &Observables, solver: &dyn Solver) {
+        let removed = solver.mass_removed();
+        let discharged = self.flow.factor * solver.mass_discharged();
+        let rate = self.flow.rate();
         self.series.push_row(&[
             o.time,
             o.kinetic_energy,
@@ -214,10 +271,47 @@ impl Writer {
             o.centre_of_mass_velocity.y,
             o.mass,
             removed,
+            discharged,
+            rate,
         ]);
     }
 
+    /// Append the wall tractions at this instant and rewrite the file.
+    fn wall_tractions(&mut self, solver: &dyn Solver) -> Result<(), OutputError> {
+        if solver.walls().is_empty() {
+            return Ok(());
+        }
+        let t = solver.time();
+        let (mut smax, mut tmax) = (0.0f64, 0.0f64);
+        for w in solver.walls() {
+            for r in w.tractions(self.axisymmetric) {
+                // Reported compression positive, as the seed's diagrams.
+                let sigma = -r.sigma_n;
+                smax = smax.max(sigma);
+                tmax = tmax.max(r.tau.abs());
+                self.tractions.push_str(&format!(
+                    "{t},{},{},{},{},{},{}\n",
+                    w.name(),
+                    r.s,
+                    r.x,
+                    r.y,
+                    sigma,
+                    r.tau
+                ));
+            }
+        }
+        self.traction_max.push(TractionMax {
+            t,
+            sigma_max: smax,
+            tau_max: tmax,
+        });
+        let path = self.out.join("wall_tractions.csv");
+        write_atomic_bytes(&path, self.tractions.as_bytes())
+            .map_err(|source| OutputError::Write { path, source })
+    }
+
     fn snapshot(&mut self, solver: &dyn Solver) -> Result<(), OutputError> {
+        self.wall_tractions(solver)?;
         if !self.particles {
             return Ok(());
         }
@@ -234,6 +328,56 @@ impl Writer {
             },
         )?;
         self.pvd.push(solver.time(), name)
+    }
+}
+
+/// The discharge rate over a moving window, from the discharged mass
+/// sampled every step.
+struct FlowRate {
+    window: f64,
+    /// Model → whole silo (2 for a half model).
+    factor: f64,
+    /// `(t, discharged mass of the model)`, every step.
+    history: Vec<(f64, f64)>,
+}
+
+impl FlowRate {
+    fn new(window: f64, factor: f64) -> Self {
+        FlowRate {
+            window,
+            factor,
+            history: Vec::new(),
+        }
+    }
+
+    fn sample(&mut self, t: f64, discharged: f64) {
+        self.history.push((t, discharged));
+    }
+
+    /// The first sample at or after `t` (the last one if none).
+    fn at(&self, t: f64) -> Option<(f64, f64)> {
+        let k = self.history.partition_point(|s| s.0 < t - 1e-12);
+        self.history.get(k).or(self.history.last()).copied()
+    }
+
+    /// `factor × (M(t) − M(t − w)) / w` at the last sample (over the time
+    /// covered so far while `t < w`).
+    fn rate(&self) -> f64 {
+        let Some(&(t, m)) = self.history.last() else {
+            return 0.0;
+        };
+        match self.at(t - self.window) {
+            Some((ta, ma)) if t > ta => self.factor * (m - ma) / (t - ta),
+            _ => 0.0,
+        }
+    }
+
+    /// The mean discharge rate over `(t0, t1)`: the mass discharged between
+    /// the two instants over their distance.
+    fn mean(&self, (t0, t1): (f64, f64)) -> Option<f64> {
+        let (ta, ma) = self.at(t0)?;
+        let (tb, mb) = self.at(t1)?;
+        (tb > ta).then(|| self.factor * (mb - ma) / (tb - ta))
     }
 }
 

@@ -29,6 +29,19 @@ pub struct Scenario<'a> {
     pub boundaries: Vec<BoundarySpec>,
     #[serde(default)]
     pub tractions: Vec<TractionSpec>,
+    /// Walls with contact laws. Each lies on the mesh boundary: the outline,
+    /// a hole's outline (an insert), or a partition.
+    #[serde(default)]
+    pub walls: Vec<WallSpec>,
+    /// Thin interior walls with material on both sides: the mesh is split
+    /// along each (give them a wall too, for contact on both faces).
+    #[serde(default)]
+    pub partitions: Vec<Vec<Point>>,
+    #[serde(default)]
+    pub outlet: Option<OutletSpec>,
+    /// Figures to compare with in `mpm report`.
+    #[serde(default)]
+    pub reference: Option<ReferenceSpec>,
     #[serde(default)]
     pub solver: SolverSpec,
     pub time: TimeSpec,
@@ -198,6 +211,96 @@ pub enum TractionSpec {
     Vector { on: Region, traction: Point },
 }
 
+/// A wall: a polyline on the mesh boundary and its contact law.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct WallSpec {
+    pub name: String,
+    pub path: Vec<Point>,
+    pub law: WallLawSpec,
+    /// A gate: the wall acts while `t <` this, then opens (s).
+    #[serde(default)]
+    pub open_at: Option<f64>,
+}
+
+#[derive(Debug, Clone, Copy, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub enum WallLawSpec {
+    /// The seed's penalty stick/slip Coulomb law (§3.4). `c_t` (N/m per
+    /// node) defaults to a tenth of the stability limit `m / Δt²` of a
+    /// typical wall node.
+    PenaltyCoulomb {
+        friction_angle: f64,
+        #[serde(default)]
+        c_t: Option<f64>,
+        /// Which tangential velocity drives the penalty spring: `Final`
+        /// (after the contact force, the default: a sticking node does not
+        /// creep) or `Free` (before it, as EQUATIONS.md states the seed's
+        /// law; a sticking node creeps by Δt F_T / m per step).
+        #[serde(default = "final_slip")]
+        slip_velocity: mpm_contact::SlipVelocity,
+    },
+    /// Momentum-exchange Coulomb friction (Bardenhagen et al. 2000).
+    MomentumCoulomb { friction_angle: f64 },
+    /// Free slip; the material may leave the wall.
+    Smooth,
+    /// Free slip, bilateral: a symmetry line.
+    Symmetry,
+    /// No slip while in contact.
+    Rough,
+}
+
+/// Where particles leave the model, and how the flow rate is reported.
+#[derive(Debug, Clone, Copy, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct OutletSpec {
+    /// Particles inside this box are removed as discharge.
+    pub min: Point,
+    pub max: Point,
+    /// The flow rate is the discharged mass over this moving window (s).
+    #[serde(default = "default_flow_window")]
+    pub flow_window: f64,
+    /// The summary's mean flow rate is taken over `(t0, t1)` (default: the
+    /// second half of the run).
+    #[serde(default)]
+    pub mean_over: Option<(f64, f64)>,
+    /// Factor from the model to the whole silo: 2 for a half model cut at a
+    /// symmetry line (plane strain); 1 otherwise (axisymmetric models
+    /// already hold whole rings).
+    #[serde(default = "one_f64")]
+    pub symmetry_factor: f64,
+    /// The opening for Beverloo's rate: the slot's width (plane strain) or
+    /// the outlet's radius (axisymmetry), m.
+    #[serde(default)]
+    pub opening: Option<f64>,
+}
+
+/// Figures to compare a run with (e.g. the seed's), for `mpm report`.
+#[derive(Debug, Clone, Default, Deserialize, serde::Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct ReferenceSpec {
+    /// Where the figures come from.
+    pub source: String,
+    /// A reference mean flow rate (kg/(m s) or kg/s).
+    #[serde(default)]
+    pub flow_rate: Option<f64>,
+    /// `(t, σ_max, τ_max)` of the wall tractions (Pa).
+    #[serde(default)]
+    pub tractions: Vec<(f64, f64, f64)>,
+}
+
+fn final_slip() -> mpm_contact::SlipVelocity {
+    mpm_contact::SlipVelocity::Final
+}
+
+fn default_flow_window() -> f64 {
+    0.1
+}
+
+fn one_f64() -> f64 {
+    1.0
+}
+
 #[derive(Debug, Clone, Copy, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct SolverSpec {
@@ -211,6 +314,10 @@ pub struct SolverSpec {
     /// Damping acts while `t <` this (s); default: the whole run.
     #[serde(default)]
     pub damping_until: Option<f64>,
+    /// Gravity grows linearly from zero over this time (s): a slow,
+    /// monotonic loading (the seed applies gravity in increments).
+    #[serde(default)]
+    pub gravity_ramp: f64,
     /// Small-mass cutoff relative to the largest nodal mass.
     #[serde(default = "default_mass_cutoff")]
     pub mass_cutoff: f64,
@@ -225,6 +332,7 @@ impl Default for SolverSpec {
             flip: default_flip(),
             damping: DampingSpec::None,
             damping_until: None,
+            gravity_ramp: 0.0,
             mass_cutoff: default_mass_cutoff(),
             lost_particles: LostKind::Error,
         }
