@@ -133,8 +133,12 @@ fn build_with<K: Kinematics>(
         text,
         file: file.to_path_buf(),
     };
-    let mesh = build_mesh(&sc.mesh, &sc.walls, &sc.partitions).map_err(|m| ctx.err(m))?;
-    let solver_params = solver_params(&sc.solver, sc.gravity).map_err(|m| ctx.err(m))?;
+    let scene = scene(sc, K::AXISYMMETRIC).map_err(|m| ctx.err(m))?;
+    let mesh = build_mesh(&scene.mesh, &scene.walls, &scene.partitions).map_err(|m| ctx.err(m))?;
+    let mut solver_params = solver_params(&sc.solver, sc.gravity).map_err(|m| ctx.err(m))?;
+    if let Some(lost) = scene.lost_particles {
+        solver_params.lost_particles = lost;
+    }
     let constraints = constraints(&mesh, &sc.boundaries).map_err(|m| ctx.err(m))?;
     let mut sim = Simulation::<K, TriMesh>::new(mesh.clone(), solver_params, constraints)
         .map_err(|e| ctx.err(e.to_string()))?;
@@ -164,8 +168,9 @@ fn build_with<K: Kinematics>(
     }
 
     // Bodies.
+    let g_abs = (sc.gravity.0.powi(2) + sc.gravity.1.powi(2)).sqrt();
     let mut seeded = 0usize;
-    for (b, body) in sc.bodies.iter().enumerate() {
+    for (b, body) in scene.bodies.iter().enumerate() {
         let Some(mid) = sc.materials.iter().position(|m| m.name == body.material) else {
             let known: Vec<_> = sc.materials.iter().map(|m| m.name.as_str()).collect();
             return Err(ctx.err(format!(
@@ -194,6 +199,7 @@ fn build_with<K: Kinematics>(
                 (lo.min(p.y), hi.max(p.y))
             });
         let rho = densities[mid];
+        check_stress(body.stress).map_err(|m| ctx.err(format!("body {b}: {m}")))?;
         let inits: Vec<ParticleInit> = seeds
             .iter()
             .map(|s| {
@@ -206,7 +212,7 @@ fn build_with<K: Kinematics>(
                     velocity: initial_velocity(body.velocity, s.position),
                     mass: rho * volume,
                     volume,
-                    stress: Sym3::ZERO,
+                    stress: initial_stress(body.stress, rho, g_abs, ymax, s.position.y),
                     layer,
                 }
             })
@@ -264,12 +270,15 @@ fn build_with<K: Kinematics>(
 
     // Walls (after the time step: the default penalty depends on it) and
     // the outlet.
-    for (k, w) in sc.walls.iter().enumerate() {
+    for (k, w) in scene.walls.iter().enumerate() {
         let wall = build_wall::<K>(&mesh, w, dt, &sim)
             .map_err(|m| ctx.err(format!("walls[{k}] `{}`: {m}", w.name)))?;
         sim.add_wall(wall);
     }
-    if let Some(o) = &sc.outlet {
+    if let Some((a, b, t_open)) = scene.gate {
+        sim.add_wall(gate(&mesh, a, b, t_open).map_err(|m| ctx.err(m))?);
+    }
+    if let Some(o) = &scene.outlet {
         if !(o.flow_window > 0.0 && o.symmetry_factor > 0.0) {
             return Err(ctx.err("outlet: flow_window and symmetry_factor must be positive"));
         }
@@ -279,7 +288,7 @@ fn build_with<K: Kinematics>(
         });
     }
 
-    let beverloo = sc.outlet.and_then(|o| o.opening).map(|b| {
+    let beverloo = scene.outlet.and_then(|o| o.opening).map(|b| {
         let rho = densities.first().copied().unwrap_or(0.0);
         let g = (sc.gravity.0.powi(2) + sc.gravity.1.powi(2)).sqrt();
         if K::AXISYMMETRIC {
@@ -326,11 +335,11 @@ fn build_with<K: Kinematics>(
         mesh,
         t_end: sc.time.t_end,
         output: sc.output,
-        outlet: sc.outlet,
+        outlet: scene.outlet,
         reference: sc.reference.clone(),
         geometry: Geometry {
             kinematics: K::NAME,
-            walls: sc
+            walls: scene
                 .walls
                 .iter()
                 .map(|w| WallGeometry {
@@ -339,7 +348,7 @@ fn build_with<K: Kinematics>(
                     open_at: w.open_at,
                 })
                 .collect(),
-            outlet: sc.outlet.map(|o| (o.min, o.max)),
+            outlet: scene.outlet.map(|o| (o.min, o.max)),
             bounding_box,
         },
         beverloo,
@@ -682,4 +691,114 @@ fn typical_node_mass<K: Kinematics>(mesh: &TriMesh, sim: &Simulation<K, TriMesh>
     // A node carries about two cells' worth of mass on a triangle mesh
     // (six cells share it, each giving a third).
     2.0 * (m / v) * K::volume_of_area(area, centre)
+}
+
+/// The parts of a scenario after a silo (if any) has been expanded.
+struct Scene {
+    mesh: MeshSpec,
+    walls: Vec<WallSpec>,
+    partitions: Vec<Vec<Point>>,
+    bodies: Vec<BodySpec>,
+    outlet: Option<OutletSpec>,
+    lost_particles: Option<LostParticles>,
+    gate: Option<(Point, Point, f64)>,
+}
+
+fn scene(sc: &Scenario, axisymmetric: bool) -> Result<Scene, String> {
+    let mesh = match (&sc.silo, &sc.mesh) {
+        (Some(_), Some(_)) => {
+            return Err("give either `silo` or `mesh`: a silo makes its own mesh".into())
+        }
+        (None, None) => return Err("the scenario needs a `mesh` (or a `silo`)".into()),
+        (None, Some(m)) => m.clone(),
+        (Some(_), None) => MeshSpec::Polygon {
+            outline: Vec::new(),
+            holes: Vec::new(),
+            constraints: Vec::new(),
+            size: 0.0,
+            min_angle: 0.0,
+        }, // replaced by the silo's below
+    };
+    let mut scene = Scene {
+        mesh,
+        walls: sc.walls.clone(),
+        partitions: sc.partitions.clone(),
+        bodies: sc.bodies.clone(),
+        outlet: sc.outlet,
+        lost_particles: None,
+        gate: None,
+    };
+    if let Some(silo) = &sc.silo {
+        let e = crate::silo::expand(silo, axisymmetric)?;
+        if scene.outlet.is_some() {
+            return Err("a silo makes its own outlet: remove `outlet`".into());
+        }
+        scene.mesh = e.mesh;
+        scene.walls.splice(0..0, e.walls);
+        scene.partitions.extend(e.partitions);
+        scene.bodies.insert(0, e.body);
+        scene.outlet = Some(e.outlet);
+        scene.lost_particles = Some(LostParticles::Remove);
+        scene.gate = e.gate;
+    }
+    Ok(scene)
+}
+
+/// A gate across the outlet: the mesh nodes on the segment `a → b` (an
+/// interior line of the mesh) act as a smooth floor for the material above
+/// until `t_open`.
+fn gate(mesh: &TriMesh, a: Point, b: Point, t_open: f64) -> Result<Box<dyn WallPass>, String> {
+    let (a, b) = (Vec2::new(a.0, a.1), Vec2::new(b.0, b.1));
+    let ids = mesh.nodes_near_segment(a, b, tolerance(mesh));
+    if ids.len() < 2 {
+        return Err("the outlet's gate meets no mesh edge".into());
+    }
+    let x: Vec<Vec2> = ids.iter().map(|&i| mesh.nodes()[i as usize]).collect();
+    let nodes = (0..ids.len())
+        .map(|k| {
+            // Half of each adjacent segment, and the mean radius ∫N x ds / ∫N ds.
+            let (mut len, mut moment) = (0.0, 0.0);
+            for j in [k.wrapping_sub(1), k + 1] {
+                if let Some(&other) = x.get(j) {
+                    let l = (other - x[k]).norm();
+                    len += 0.5 * l;
+                    moment += l * (2.0 * x[k].x + other.x) / 6.0;
+                }
+            }
+            mpm_contact::WallNode {
+                node: ids[k],
+                normal: Vec2::new(0.0, -1.0),
+                length: len,
+                arc_length: (x[k] - a).norm(),
+                position: x[k],
+                ring_radius: moment / len,
+                corner: mpm_contact::Corner::None,
+            }
+        })
+        .collect();
+    let wall = mpm_contact::Wall::new("gate", mpm_contact::Smooth { bilateral: false }, nodes);
+    Ok(Box::new(wall.opening_at(t_open)))
+}
+
+fn check_stress(s: InitialStress) -> Result<(), String> {
+    match s {
+        InitialStress::Zero => Ok(()),
+        InitialStress::Geostatic { k0: Some(k), friction_angle: None } if (0.0..=10.0).contains(&k) => Ok(()),
+        InitialStress::Geostatic { k0: None, friction_angle: Some(f) } if f > 0.0 && f < 90.0 => Ok(()),
+        InitialStress::Geostatic { .. } => Err(
+            "Geostatic needs exactly one of k0 (0 to 10) or friction_angle (0 to 90°, for Jaky's K0 = 1 − sin φ)".into(),
+        ),
+    }
+}
+
+/// EQUATIONS.md: `σ_v = −ρ g (y_top − y)`, `σ_h = K0 σ_v` (tension positive).
+fn initial_stress(s: InitialStress, rho: f64, g: f64, top: f64, y: f64) -> Sym3 {
+    match s {
+        InitialStress::Zero => Sym3::ZERO,
+        InitialStress::Geostatic { k0, friction_angle } => {
+            let k0 = k0.unwrap_or_else(|| 1.0 - friction_angle.unwrap_or(0.0).to_radians().sin());
+            let sv = -rho * g * (top - y).max(0.0);
+            Sym3::new(k0 * sv, sv, k0 * sv, 0.0)
+        }
+    }
 }

@@ -6,11 +6,14 @@
 pub mod build;
 pub mod element;
 pub mod error;
+pub mod figures;
 pub mod fill;
 pub mod output;
 pub mod registry;
+pub mod report;
 pub mod run;
 pub mod scenario;
+pub mod silo;
 
 pub use build::{build, parse, BuildInfo, Built};
 pub use error::{Location, ScenarioError};

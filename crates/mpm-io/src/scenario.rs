@@ -21,9 +21,16 @@ pub struct Scenario<'a> {
     /// Body force per unit mass (m/s²).
     #[serde(default = "default_gravity")]
     pub gravity: Point,
-    pub mesh: MeshSpec,
+    /// The computational mesh; a `silo` makes its own.
+    #[serde(default)]
+    pub mesh: Option<MeshSpec>,
+    /// A silo built from a few numbers: its mesh, walls, outlet and fill
+    /// (see `silo.rs`); `mesh`, `walls`, `bodies`, … add to it.
+    #[serde(default)]
+    pub silo: Option<crate::silo::SiloSpec>,
     #[serde(borrow)]
     pub materials: Vec<MaterialSpec<'a>>,
+    #[serde(default)]
     pub bodies: Vec<BodySpec>,
     #[serde(default)]
     pub boundaries: Vec<BoundarySpec>,
@@ -125,6 +132,26 @@ pub struct BodySpec {
     /// pictures colour by layer).
     #[serde(default = "one")]
     pub layers: u32,
+    /// The initial stress.
+    #[serde(default)]
+    pub stress: InitialStress,
+}
+
+/// The stress a body starts with.
+#[derive(Debug, Clone, Copy, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub enum InitialStress {
+    #[default]
+    Zero,
+    /// At rest under gravity: `σ_v = −ρ g (y_top − y)` from the overburden
+    /// (`y_top` the shape's top), `σ_h = K0 σ_v` in-plane and out of plane.
+    /// Give `k0`, or `friction_angle` (°) for Jaky's `K0 = 1 − sin φ`.
+    Geostatic {
+        #[serde(default)]
+        k0: Option<f64>,
+        #[serde(default)]
+        friction_angle: Option<f64>,
+    },
 }
 
 fn one() -> u32 {

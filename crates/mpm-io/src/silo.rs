@@ -1,0 +1,384 @@
+//! The silo builder: a few numbers (bin width and height, flat bottom or
+//! hopper, outlet, catch region, inserts, partitions, symmetry) expand into
+//! the mesh outline, the walls, the outlet box and the fill body of a
+//! scenario. Raw polygons stay available for any other shape.
+//!
+//! Coordinates: the outlet is centred on `x = 0` at `y = 0`; the bin rises
+//! from `y = 0` (flat bottom) or from the top of the hopper. A whole model
+//! spans `−half_width ≤ x ≤ half_width`; a half model (plane strain, a
+//! symmetry line at `x = 0`) and an axisymmetric model (`x` = radius) span
+//! `0 ≤ x ≤ half_width`. Below the outlet the mesh continues into a catch
+//! region `|x| ≤ outlet` of depth `catch_depth`, where particles fall freely
+//! and are removed in its lower two thirds (the discharge).
+
+use serde::Deserialize;
+
+use crate::scenario::{
+    BodySpec, FillSpec, InitialStress, MeshSpec, OutletSpec, Point, ShapeSpec, VelocitySpec,
+    WallLawSpec, WallSpec,
+};
+
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SiloSpec {
+    /// `Whole`, `Half` (plane strain, symmetric about `x = 0`) or
+    /// `Axisymmetric` (must match the scenario's kinematics).
+    pub model: SiloModel,
+    /// Half the bin's width, or its radius (m).
+    pub half_width: f64,
+    /// Height of the vertical walls' top above the outlet level (m).
+    pub height: f64,
+    /// Half the outlet slot's width, or the outlet's radius (m).
+    pub outlet: f64,
+    /// A hopper between the outlet and the vertical walls; flat bottom if
+    /// absent.
+    #[serde(default)]
+    pub hopper: Option<HopperSpec>,
+    /// Depth of the catch region below the outlet (m).
+    pub catch_depth: f64,
+    /// Inserts: polygons that are holes in the domain, with walls. In a
+    /// half or axisymmetric model an insert may stand on the axis (an edge
+    /// on `x = 0`).
+    #[serde(default)]
+    pub inserts: Vec<Vec<Point>>,
+    /// Thin partitions (silo-in-silo tubes): polylines with walls on both
+    /// faces.
+    #[serde(default)]
+    pub partitions: Vec<Vec<Point>>,
+    /// Target element size (m) and smallest angle (°) of the mesh.
+    pub size: f64,
+    #[serde(default = "default_min_angle")]
+    pub min_angle: f64,
+    /// The contact law of every wall (bin, hopper, bottom, inserts,
+    /// partitions).
+    pub wall: WallLawSpec,
+    /// A gate closes the outlet until this time (s).
+    #[serde(default)]
+    pub gate_open_at: Option<f64>,
+    pub fill: SiloFill,
+    /// Flow-rate window and averaging interval (see `OutletSpec`).
+    #[serde(default = "default_flow_window")]
+    pub flow_window: f64,
+    #[serde(default)]
+    pub mean_over: Option<(f64, f64)>,
+}
+
+fn default_min_angle() -> f64 {
+    25.0
+}
+
+fn default_flow_window() -> f64 {
+    0.1
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+pub enum SiloModel {
+    Whole,
+    Half,
+    Axisymmetric,
+}
+
+#[derive(Debug, Clone, Copy, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct HopperSpec {
+    /// Height of the hopper's top (the transition) above the outlet (m).
+    pub height: f64,
+}
+
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SiloFill {
+    pub material: String,
+    /// Height of the fill's level surface above the outlet (m).
+    pub height: f64,
+    pub fill: FillSpec,
+    #[serde(default = "ten")]
+    pub layers: u32,
+    #[serde(default)]
+    pub stress: InitialStress,
+}
+
+fn ten() -> u32 {
+    10
+}
+
+/// What a silo expands into.
+pub struct Expanded {
+    pub mesh: MeshSpec,
+    pub walls: Vec<WallSpec>,
+    pub partitions: Vec<Vec<Point>>,
+    pub body: BodySpec,
+    pub outlet: OutletSpec,
+    /// The gate across the outlet, if it is closed at first:
+    /// `(a, b, open_at)`.
+    pub gate: Option<(Point, Point, f64)>,
+}
+
+/// Check and expand a silo description.
+pub fn expand(s: &SiloSpec, axisymmetric: bool) -> Result<Expanded, String> {
+    let positive = |name: &str, v: f64| {
+        if v.is_finite() && v > 0.0 {
+            Ok(())
+        } else {
+            Err(format!("silo.{name} must be positive (got {v} m)"))
+        }
+    };
+    positive("half_width", s.half_width)?;
+    positive("height", s.height)?;
+    positive("outlet", s.outlet)?;
+    positive("catch_depth", s.catch_depth)?;
+    positive("size", s.size)?;
+    positive("fill.height", s.fill.height)?;
+    if (s.model == SiloModel::Axisymmetric) != axisymmetric {
+        return Err(format!(
+            "silo.model {:?} does not match the scenario's kinematics ({}): use Axisymmetric with Axisymmetric kinematics, Whole or Half with PlaneStrain",
+            s.model,
+            if axisymmetric { "Axisymmetric" } else { "PlaneStrain" }
+        ));
+    }
+    if s.outlet >= s.half_width {
+        return Err(format!(
+            "silo.outlet ({} m) must be smaller than half_width ({} m)",
+            s.outlet, s.half_width
+        ));
+    }
+    let transition = match s.hopper {
+        None => 0.0,
+        Some(h) => {
+            positive("hopper.height", h.height)?;
+            if h.height >= s.height {
+                return Err("silo.hopper.height must be below the walls' top (silo.height)".into());
+            }
+            h.height
+        }
+    };
+    if s.fill.height > s.height {
+        return Err(format!(
+            "silo.fill.height ({} m) is above the walls' top ({} m)",
+            s.fill.height, s.height
+        ));
+    }
+    let (w, b, d, h) = (s.half_width, s.outlet, s.catch_depth, s.height);
+    let half = s.model != SiloModel::Whole;
+
+    // The right half of the outline, from the catch region's bottom up to
+    // the wall's top, counter-clockwise.
+    let mut right = vec![(b, -d), (b, 0.0)];
+    if transition > 0.0 {
+        right.push((w, transition));
+    } else {
+        right.push((w, 0.0));
+    }
+    right.push((w, h));
+    let outline: Vec<Point> = if half {
+        let mut o = vec![(0.0, -d)];
+        o.extend(right.iter().copied());
+        o.push((0.0, h));
+        o
+    } else {
+        let mut o = right.clone();
+        o.extend(right.iter().rev().map(|&(x, y)| (-x, y)));
+        o
+    };
+
+    // Inserts: holes, or notches in the outline where they stand on the
+    // axis of a half model.
+    let mut outline = outline;
+    let mut holes = Vec::new();
+    for (k, ins) in s.inserts.iter().enumerate() {
+        if ins.len() < 3 {
+            return Err(format!(
+                "silo.inserts[{k}]: an insert needs at least three points"
+            ));
+        }
+        let on_axis: Vec<usize> = (0..ins.len()).filter(|&i| ins[i].0.abs() < 1e-12).collect();
+        if on_axis.is_empty() {
+            holes.push(ins.clone());
+        } else if half && on_axis.len() == 2 {
+            outline = notch(&outline, ins).ok_or_else(|| {
+                format!("silo.inserts[{k}]: an insert on the axis must have exactly one edge on x = 0, inside the bin")
+            })?;
+        } else {
+            return Err(format!(
+                "silo.inserts[{k}]: an insert may touch x = 0 only in a half or axisymmetric model, with one edge on the axis"
+            ));
+        }
+    }
+
+    // Walls: the bin (from the outlet's edge over the bottom or hopper up
+    // the vertical wall), on both sides of a whole model.
+    let bin = right[1..].to_vec();
+    let bins = if half {
+        vec![bin]
+    } else {
+        vec![bin.iter().map(|&(x, y)| (-x, y)).collect(), bin]
+    };
+    finish(s, outline, holes, bins, half, axisymmetric, transition)
+}
+
+/// The faces of an insert that stands on the axis: its points from the
+/// upper axis point round to the lower one, not across the axis edge.
+/// `None` unless exactly one edge lies on `x = 0`.
+fn off_axis_path(insert: &[Point]) -> Option<Vec<Point>> {
+    let n = insert.len();
+    let axis: Vec<usize> = (0..n).filter(|&i| insert[i].0.abs() < 1e-12).collect();
+    if axis.len() != 2 {
+        return None;
+    }
+    let (i0, i1) = (axis[0], axis[1]);
+    if (i1 + 1) % n != i0 && (i0 + 1) % n != i1 {
+        return None; // the two axis points are not one edge
+    }
+    let (lo, hi) = if insert[i0].1 < insert[i1].1 {
+        (i0, i1)
+    } else {
+        (i1, i0)
+    };
+    let step = if (hi + 1) % n == lo { n - 1 } else { 1 };
+    let mut around = Vec::new();
+    let mut i = hi;
+    loop {
+        around.push(insert[i]);
+        if i == lo {
+            break;
+        }
+        i = (i + step) % n;
+    }
+    Some(around)
+}
+
+/// Put an insert standing on the axis into the outline of a half model:
+/// the outline runs up the axis (`x = 0`) from its bottom to its top; the
+/// insert's edge on the axis replaces that stretch by the rest of the
+/// insert.
+fn notch(outline: &[Point], insert: &[Point]) -> Option<Vec<Point>> {
+    let around = off_axis_path(insert)?;
+    let (lo_y, hi_y) = (around[around.len() - 1].1, around[0].1);
+    // The outline of a half model ends with (0, top) and starts with
+    // (0, bottom): the axis runs from the last point back to the first,
+    // downwards. Insert the notch (from high to low) there.
+    let (bottom, top) = (outline[0].1, outline[outline.len() - 1].1);
+    if !(lo_y > bottom && hi_y < top) {
+        return None;
+    }
+    let mut o = outline.to_vec();
+    o.extend(around);
+    Some(o)
+}
+
+fn finish(
+    s: &SiloSpec,
+    outline: Vec<Point>,
+    holes: Vec<Vec<Point>>,
+    bin_walls: Vec<Vec<Point>>,
+    half: bool,
+    axisymmetric: bool,
+    transition: f64,
+) -> Result<Expanded, String> {
+    let (w, b, d, h) = (s.half_width, s.outlet, s.catch_depth, s.height);
+    let mut walls: Vec<WallSpec> = bin_walls
+        .into_iter()
+        .enumerate()
+        .map(|(i, path)| WallSpec {
+            name: if half {
+                "bin".into()
+            } else if i == 0 {
+                "left".into()
+            } else {
+                "right".into()
+            },
+            path,
+            law: s.wall,
+            open_at: None,
+        })
+        .collect();
+    for (k, ins) in s.inserts.iter().enumerate() {
+        let path = if ins.iter().any(|p| p.0.abs() < 1e-12) {
+            off_axis_path(ins)
+                .ok_or_else(|| format!("silo.inserts[{k}]: one edge must lie on x = 0"))?
+        } else {
+            let mut closed = ins.clone();
+            closed.push(ins[0]);
+            closed
+        };
+        walls.push(WallSpec {
+            name: format!("insert{k}"),
+            path,
+            law: s.wall,
+            open_at: None,
+        });
+    }
+    for (k, part) in s.partitions.iter().enumerate() {
+        walls.push(WallSpec {
+            name: format!("partition{k}"),
+            path: part.clone(),
+            law: s.wall,
+            open_at: None,
+        });
+    }
+    if half && !axisymmetric {
+        walls.push(WallSpec {
+            name: "symmetry".into(),
+            path: vec![(0.0, h), (0.0, -d)],
+            law: WallLawSpec::Symmetry,
+            open_at: None,
+        });
+    }
+
+    // The fill: the bin below the fill level (the hopper's slopes if any).
+    let fh = s.fill.height;
+    let mut right: Vec<Point> = vec![(b, 0.0)];
+    if transition > 0.0 {
+        if fh <= transition {
+            let x = b + (w - b) * fh / transition;
+            right.push((x, fh));
+        } else {
+            right.push((w, transition));
+            right.push((w, fh));
+        }
+    } else {
+        right.push((w, 0.0));
+        right.push((w, fh));
+    }
+    let shape: Vec<Point> = if half {
+        let mut p = vec![(0.0, 0.0)];
+        p.extend(right.iter().copied());
+        p.push((0.0, fh));
+        p
+    } else {
+        let mut p = right.clone();
+        p.extend(right.iter().rev().map(|&(x, y)| (-x, y)));
+        p
+    };
+    let body = BodySpec {
+        material: s.fill.material.clone(),
+        shape: ShapeSpec::Polygon(shape),
+        fill: s.fill.fill,
+        velocity: VelocitySpec::Rest,
+        layers: s.fill.layers,
+        stress: s.fill.stress,
+    };
+    let x0 = if half { 0.0 } else { -b };
+    let outlet = OutletSpec {
+        min: (x0 - 1e-9, -d - 1e-9),
+        max: (b + 1e-9, -d / 3.0),
+        flow_window: s.flow_window,
+        mean_over: s.mean_over,
+        symmetry_factor: if half && !axisymmetric { 2.0 } else { 1.0 },
+        opening: Some(if axisymmetric { b } else { 2.0 * b }),
+    };
+    Ok(Expanded {
+        mesh: MeshSpec::Polygon {
+            outline,
+            holes,
+            constraints: vec![vec![(x0, 0.0), (b, 0.0)]],
+            size: s.size,
+            min_angle: s.min_angle,
+        },
+        walls,
+        partitions: s.partitions.clone(),
+        body,
+        outlet,
+        gate: s.gate_open_at.map(|t| ((x0, 0.0), (b, 0.0), t)),
+    })
+}
