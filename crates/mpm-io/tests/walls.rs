@@ -62,7 +62,10 @@ fn slide_acceleration(text: &str, dir: (f64, f64)) -> (f64, f64) {
 
 fn solve3(m: [[f64; 3]; 3], r: [f64; 3]) -> [f64; 3] {
     let m = nalgebra::Matrix3::from_fn(|i, j| m[i][j]);
-    let x = m.lu().solve(&nalgebra::Vector3::from(r)).expect("a regular fit");
+    let x = m
+        .lu()
+        .solve(&nalgebra::Vector3::from(r))
+        .expect("a regular fit");
     [x[0], x[1], x[2]]
 }
 
