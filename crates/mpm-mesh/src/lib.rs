@@ -11,6 +11,7 @@
 
 pub mod bucket_grid;
 pub mod error;
+pub mod gmsh;
 pub mod locate;
 pub mod mesh;
 pub mod polygon;
@@ -20,6 +21,7 @@ pub mod tri_mesh;
 
 pub use bucket_grid::BucketGrid;
 pub use error::MeshError;
+pub use gmsh::{read_msh, read_msh_file, GmshError, GmshMesh};
 pub use locate::{cells_containing, walk, WalkOutcome, LOCATE_TOL, MAX_WALK_STEPS};
 pub use mesh::{CellId, Mesh, NodeId, ShapeStencil};
 pub use polygon::{
