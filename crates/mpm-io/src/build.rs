@@ -134,7 +134,9 @@ fn build_with<K: Kinematics>(
         file: file.to_path_buf(),
     };
     let scene = scene(sc, K::AXISYMMETRIC).map_err(|m| ctx.err(m))?;
-    let mesh = build_mesh(&scene.mesh, &scene.walls, &scene.partitions).map_err(|m| ctx.err(m))?;
+    let base = file.parent().unwrap_or(Path::new("."));
+    let mesh =
+        build_mesh(&scene.mesh, &scene.walls, &scene.partitions, base).map_err(|m| ctx.err(m))?;
     let mut solver_params = solver_params(&sc.solver, sc.gravity).map_err(|m| ctx.err(m))?;
     if let Some(lost) = scene.lost_particles {
         solver_params.lost_particles = lost;
@@ -376,8 +378,9 @@ fn build_mesh(
     spec: &MeshSpec,
     walls: &[WallSpec],
     partitions: &[Vec<Point>],
+    base: &Path,
 ) -> Result<TriMesh, String> {
-    let mut mesh = base_mesh(spec, walls, partitions)?;
+    let mut mesh = base_mesh(spec, walls, partitions, base)?;
     let tol = tolerance(&mesh);
     for (k, p) in partitions.iter().enumerate() {
         if p.len() < 2 {
@@ -399,9 +402,13 @@ fn base_mesh(
     spec: &MeshSpec,
     walls: &[WallSpec],
     partitions: &[Vec<Point>],
+    base: &Path,
 ) -> Result<TriMesh, String> {
     let pt = |p: &Point| Vec2::new(p.0, p.1);
     match spec {
+        MeshSpec::Gmsh(path) => mpm_mesh::read_msh_file(&base.join(path))
+            .map(|g| g.mesh)
+            .map_err(|e| format!("mesh: {e}")),
         MeshSpec::Structured {
             x,
             y,

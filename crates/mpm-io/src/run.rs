@@ -85,8 +85,49 @@ pub struct Summary {
     pub traction_max: Vec<TractionMax>,
     /// Beverloo's rate for the outlet (same unit as the flow rate).
     pub beverloo: Option<f64>,
+    /// The flow pattern in numbers: at each output time, the mean vertical
+    /// velocity of the particles above the outlet level (`y > 0`) in eight
+    /// vertical strips across the bin. Funnel flow shows as outer strips
+    /// at rest; mass flow as all strips moving.
+    pub velocity_profile: Vec<VelocityProfile>,
     /// Figures to compare with (from the scenario).
     pub reference: Option<ReferenceSpec>,
+}
+
+/// Mean vertical velocity per vertical strip at one output time.
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct VelocityProfile {
+    pub t: f64,
+    /// `(x of the strip's centre, mean v_y (m/s), particles in it)`.
+    pub strips: Vec<(f64, f64, usize)>,
+}
+
+/// The strips of [`VelocityProfile`] for the particles in `g` that lie
+/// above `y = 0`, across the bounding box `(x0, x1)`.
+fn velocity_profile(t: f64, g: &GatheredParticles, (x0, x1): (f64, f64)) -> VelocityProfile {
+    const STRIPS: usize = 8;
+    let width = (x1 - x0) / STRIPS as f64;
+    let mut sum = [(0.0, 0usize); STRIPS];
+    for (x, v) in g.positions.iter().zip(&g.velocities) {
+        if x.y > 0.0 {
+            let k = (((x.x - x0) / width) as usize).min(STRIPS - 1);
+            sum[k].0 += v.y;
+            sum[k].1 += 1;
+        }
+    }
+    VelocityProfile {
+        t,
+        strips: (0..STRIPS)
+            .map(|k| {
+                let (s, n) = sum[k];
+                (
+                    x0 + (k as f64 + 0.5) * width,
+                    if n > 0 { s / n as f64 } else { 0.0 },
+                    n,
+                )
+            })
+            .collect(),
+    }
 }
 
 /// `σ_max` and `τ_max` over all walls at one output time.
@@ -147,6 +188,11 @@ pub fn run(
         flow: FlowRate::new(built.outlet.map_or(0.1, |o| o.flow_window), factor),
         tractions: String::from("t,wall,s,x,y,sigma_n,tau\n"),
         traction_max: Vec::new(),
+        profiles: Vec::new(),
+        x_range: {
+            let ((x0, _), (x1, _)) = built.geometry.bounding_box;
+            (x0, x1)
+        },
         axisymmetric: solver.kinematics() == "axisymmetric",
     };
     let first = solver.observe();
@@ -235,6 +281,7 @@ pub fn run(
         symmetry_factor: factor,
         traction_max: writer.traction_max.clone(),
         beverloo: built.beverloo,
+        velocity_profile: writer.profiles.clone(),
         reference: built.reference.clone(),
     };
     write_json(&out.join("summary.json"), &summary)?;
@@ -251,6 +298,9 @@ struct Writer {
     /// `wall_tractions.csv` so far.
     tractions: String,
     traction_max: Vec<TractionMax>,
+    profiles: Vec<VelocityProfile>,
+    /// The x range of the velocity profile's strips.
+    x_range: (f64, f64),
     axisymmetric: bool,
 }
 
@@ -312,11 +362,13 @@ impl Writer {
 
     fn snapshot(&mut self, solver: &dyn Solver) -> Result<(), OutputError> {
         self.wall_tractions(solver)?;
+        let frame = gather(solver);
+        self.profiles
+            .push(velocity_profile(solver.time(), &frame, self.x_range));
         if !self.particles {
             return Ok(());
         }
         let name = format!("particles_{:04}.vtu", self.pvd.entries().len());
-        let frame = gather(solver);
         write_particles_vtu(
             &self.out.join(&name),
             &ParticleFrame {

@@ -92,6 +92,10 @@ pub enum MeshSpec {
         #[serde(default = "default_min_angle")]
         min_angle: f64,
     },
+    /// A mesh of linear triangles from Gmsh (`.msh` 2.2 or 4.1 ASCII),
+    /// the path relative to the scenario file. Walls are then given by
+    /// `walls` paths that follow its boundary edges.
+    Gmsh(String),
 }
 
 fn default_min_angle() -> f64 {
