@@ -49,15 +49,24 @@ pub struct DruckerPrager {
 /// - `p_tr ≤ 0`: tension on a cohesionless material, stress-free apex
 ///   **(choice)**, `σ = 0`.
 pub fn return_to_cone(trial: &Sym3, m: f64) -> (Sym3, Update) {
+    radial_return(trial, m, |_q_tr, mp| mp)
+}
+
+/// The return shared by the cohesionless cone laws (Drucker–Prager here,
+/// Perzyna and the filling model): elastic inside the cone `q ≤ m p`,
+/// stress-free apex for `p ≤ 0`, otherwise `p` kept and the deviator scaled
+/// radially to `q = target(q_tr, m p)` (the flow `g = q` is purely
+/// deviatoric and radial in the deviatoric plane).
+pub fn radial_return(trial: &Sym3, m: f64, target: impl FnOnce(f64, f64) -> f64) -> (Sym3, Update) {
     let p = trial.pressure();
-    let q = trial.q();
-    if q - m * p <= 0.0 {
+    let q_tr = trial.q();
+    if q_tr - m * p <= 0.0 {
         return (*trial, Update::Elastic);
     }
     if p <= 0.0 {
         return (Sym3::ZERO, Update::Apex);
     }
-    let s = trial.deviator() * (m * p / q);
+    let s = trial.deviator() * (target(q_tr, m * p) / q_tr);
     (s - Sym3::isotropic(p), Update::Plastic)
 }
 

@@ -122,17 +122,7 @@ fn overstress_root_counted(y_tr: f64, mp: f64, a: f64, n: f64) -> (f64, usize) {
 /// `p ≤ 0` (as for Drucker–Prager, **choice**). Shared by the filling model
 /// (seed eq. 15 uses the same `Φ`).
 pub fn perzyna_return(trial: &Sym3, m: f64, a: f64, n: f64) -> (Sym3, Update) {
-    let p = trial.pressure();
-    let q_tr = trial.q();
-    if q_tr - m * p <= 0.0 {
-        return (*trial, Update::Elastic);
-    }
-    if p <= 0.0 {
-        return (Sym3::ZERO, Update::Apex);
-    }
-    let q = overstress_q(q_tr, m * p, a, n);
-    let s = trial.deviator() * (q / q_tr);
-    (s - Sym3::isotropic(p), Update::Plastic)
+    crate::drucker_prager::radial_return(trial, m, |q_tr, mp| overstress_q(q_tr, mp, a, n))
 }
 
 impl Material for Perzyna {
