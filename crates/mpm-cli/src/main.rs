@@ -2,7 +2,9 @@
 
 mod bench;
 mod element;
+mod plot;
 mod progress;
+mod report;
 
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -52,6 +54,12 @@ enum Command {
     /// Drive one material point of a law file's law along a laboratory
     /// path; writes element.csv and element.png.
     Element(element::ElementArgs),
+    /// Redraw a run folder's figures (flow rate, flow patterns, wall
+    /// tractions) from its files.
+    Plot { run_dir: PathBuf },
+    /// Compare a run with its reference figures; prints Markdown and
+    /// writes RUN_DIR/report.md.
+    Report { run_dir: PathBuf },
 }
 
 fn main() -> ExitCode {
@@ -111,6 +119,14 @@ fn real_main() -> Result<ExitCode> {
         }
         Command::Element(args) => {
             element::run(&args, &registry)?;
+            Ok(ExitCode::SUCCESS)
+        }
+        Command::Plot { run_dir } => {
+            plot::run(&run_dir)?;
+            Ok(ExitCode::SUCCESS)
+        }
+        Command::Report { run_dir } => {
+            report::run(&run_dir)?;
             Ok(ExitCode::SUCCESS)
         }
     }

@@ -25,7 +25,7 @@ use super::OutputError;
 
 const FONT_BYTES: &[u8] = include_bytes!("../../assets/DejaVuSans.ttf");
 /// The family name the bundled font is registered under.
-const FAMILY: &str = "sans-serif";
+pub(crate) const FAMILY: &str = "sans-serif";
 
 /// How a series is drawn.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -87,7 +87,7 @@ const PALETTE: [RGBColor; 7] = [
     RGBColor(0, 0, 0),       // black
 ];
 
-fn palette(i: usize) -> RGBColor {
+pub(crate) fn palette(i: usize) -> RGBColor {
     PALETTE[i % PALETTE.len()]
 }
 
@@ -126,7 +126,7 @@ fn padded_range(values: impl Iterator<Item = f64>) -> (f64, f64) {
 
 /// Tick text: up to four significant digits, no float noise
 /// (`0.30000000000000004` → `0.3`), scientific beyond `[1e-3, 1e4)`.
-fn tick_label(v: f64) -> String {
+pub(crate) fn tick_label(v: f64) -> String {
     let a = v.abs();
     if a < 1e-12 {
         return "0".into();
@@ -366,7 +366,7 @@ fn draw_run<'a, 'b, DB: DrawingBackend + 'a>(
 
 /// Render with `draw` into a white `size` RGB image and write it as PNG,
 /// atomically.
-fn render_png(
+pub(crate) fn render_png(
     path: &Path,
     size: (u32, u32),
     draw: impl FnOnce(&DrawingArea<BitMapBackend<'_>, Shift>) -> Result<(), String>,

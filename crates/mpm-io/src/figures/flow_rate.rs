@@ -1,0 +1,76 @@
+//! `flow_rate.png`: the discharge rate (the moving-window rate of
+//! `series.csv`) against time, with Beverloo's rate, the reference's rate
+//! and the run's mean as dashed horizontal lines, each labelled with its
+//! value.
+
+use std::path::Path;
+
+use super::data::SummaryFile;
+use super::FigureError;
+use crate::output::plot::tick_label;
+use crate::output::{draw_line_chart, LineChart, LineStyle, Series2};
+
+/// The size of `flow_rate.png`.
+pub const FLOW_RATE_SIZE: (u32, u32) = (900, 560);
+
+/// A horizontal line across the time span of `rate`.
+fn level(rate: &[(f64, f64)], v: f64) -> Vec<(f64, f64)> {
+    let t0 = rate.iter().map(|p| p.0).fold(f64::INFINITY, f64::min);
+    let t1 = rate.iter().map(|p| p.0).fold(f64::NEG_INFINITY, f64::max);
+    if t0 <= t1 {
+        vec![(t0, v), (t1, v)]
+    } else {
+        Vec::new()
+    }
+}
+
+/// Draw the flow rate `rate` (`(t, W)` samples) to `path`.
+pub fn draw_flow_rate(
+    path: &Path,
+    rate: &[(f64, f64)],
+    summary: &SummaryFile,
+    name: &str,
+) -> Result<(), FigureError> {
+    let unit = summary.unit();
+    let mut series = vec![Series2::new(
+        "flow rate (moving window)",
+        rate.to_vec(),
+        LineStyle::Solid,
+        0,
+    )];
+    if let Some(b) = summary.beverloo.filter(|b| b.is_finite()) {
+        series.push(Series2::new(
+            format!("Beverloo: {} {unit}", tick_label(b)),
+            level(rate, b),
+            LineStyle::Dashed,
+            6,
+        ));
+    }
+    if let Some(r) = &summary.reference {
+        if let Some(w) = r.flow_rate.filter(|w| w.is_finite()) {
+            let source = r.source.as_deref().unwrap_or("reference");
+            series.push(Series2::new(
+                format!("{source}: {} {unit}", tick_label(w)),
+                level(rate, w),
+                LineStyle::Dashed,
+                1,
+            ));
+        }
+    }
+    if let Some(m) = summary.flow_rate_mean.filter(|m| m.is_finite()) {
+        series.push(Series2::new(
+            format!("run mean: {} {unit}", tick_label(m)),
+            level(rate, m),
+            LineStyle::Dashed,
+            2,
+        ));
+    }
+    let chart = LineChart {
+        title: format!("{name}: discharge flow rate"),
+        x_label: "time t (s)".into(),
+        y_label: format!("flow rate W ({unit})"),
+        series,
+    };
+    draw_line_chart(path, &chart, FLOW_RATE_SIZE)?;
+    Ok(())
+}

@@ -1,0 +1,323 @@
+//! The pictures of a run, redrawn from the files in its folder (so they can
+//! be drawn again, or for a run that was interrupted, without running
+//! anything): [`draw_all`].
+//!
+//! | file | shows | needs |
+//! |---|---|---|
+//! | `flow_rate.png` | the discharge rate against time, with Beverloo's rate, the reference's and the run's mean as labelled dashed lines ([`flow_rate`]) | `series.csv` with `flow_rate`, and an outlet (`geometry.json`) or a mean flow rate (`summary.json`) |
+//! | `flow_pattern_NNNN.png` | snapshot `NNNN`: particles as dots coloured by layer, walls thick black, open gates and the outlet dashed grey, equal scale ([`flow_pattern`]) | `particles.pvd` and its `.vtu` files |
+//! | `wall_tractions_NNNN.png` | the `NNNN`-th output time's `σ_n` (thick) and `τ` (thin) drawn along the walls, into the material, with a scale bar in Pa ([`wall_tractions`]) | `wall_tractions.csv` (walls from `geometry.json`, else from the nodes; sides from `mesh.vtu`) |
+//! | `wall_tractions_profile_NNNN.png` | `σ_n` and `τ` against the arc length along each wall ([`traction_profile`]) | `wall_tractions.csv` |
+//!
+//! A figure whose inputs are absent is skipped, not an error; a file that
+//! is there but malformed is an error naming it. Snapshots are drawn in
+//! parallel on rayon's pool.
+
+pub mod canvas;
+pub mod data;
+pub mod flow_pattern;
+pub mod flow_rate;
+pub mod traction_profile;
+pub mod wall_tractions;
+
+use std::io;
+use std::path::{Path, PathBuf};
+
+use rayon::prelude::*;
+
+use crate::output::{read_particles_vtu, OutputError};
+use canvas::{extent, pad, world_image_size};
+use data::{
+    existing, frame_number, read_geometry, read_mesh, read_pvd, read_series_column, read_summary,
+    read_tractions, GeometryFile, Point, TractionSnapshot, WallPath,
+};
+use wall_tractions::{diagram_points, SidedWall, DIAGRAM_FRACTION};
+
+pub use canvas::world_image_size as equal_scale_image_size;
+pub use flow_rate::FLOW_RATE_SIZE;
+pub use traction_profile::PROFILE_SIZE;
+pub use wall_tractions::TRACTION_FOOTER;
+
+/// What can go wrong redrawing a run's figures.
+#[derive(Debug, thiserror::Error)]
+pub enum FigureError {
+    /// Writing a PNG (or drawing it) failed.
+    #[error(transparent)]
+    Output(#[from] OutputError),
+    #[error("cannot read {}: {source}", path.display())]
+    Read {
+        path: PathBuf,
+        #[source]
+        source: io::Error,
+    },
+    /// An input file is there but does not read as expected.
+    #[error("{}:{line}: {message}", path.display())]
+    Parse {
+        path: PathBuf,
+        line: usize,
+        message: String,
+    },
+}
+
+/// What the spatial pictures of one run share: the scene, the world box
+/// shown and the particle spacing (for the dot size).
+#[derive(Clone, Debug)]
+pub(crate) struct View {
+    pub geometry: GeometryFile,
+    pub kinematics: Option<String>,
+    pub x: (f64, f64),
+    pub y: (f64, f64),
+    /// The particles' initial spacing (m).
+    pub spacing: f64,
+}
+
+impl View {
+    pub fn size(&self, footer: u32) -> (u32, u32) {
+        world_image_size(self.x, self.y, footer)
+    }
+}
+
+/// Axis titles: `r` for the radius of an axisymmetric model.
+pub(crate) fn axis_labels(kinematics: Option<&str>) -> (&'static str, &'static str) {
+    if kinematics == Some("axisymmetric") {
+        ("radius r (m)", "y (m)")
+    } else {
+        ("x (m)", "y (m)")
+    }
+}
+
+/// Walls named in the tractions but missing from the geometry, with their
+/// nodes (in the order of `s`) as the path.
+fn walls_from_nodes(snapshots: &[TractionSnapshot], known: &[WallPath]) -> Vec<WallPath> {
+    let mut out: Vec<WallPath> = Vec::new();
+    for snap in snapshots {
+        for name in snap.walls() {
+            if known.iter().chain(&out).any(|w| w.name == name) {
+                continue;
+            }
+            out.push(WallPath {
+                name: name.to_string(),
+                path: snap.rows_of(name).iter().map(|r| (r.x, r.y)).collect(),
+                open_at: None,
+            });
+        }
+    }
+    out
+}
+
+/// The file of `run_dir` named `name`, if it is there.
+fn input(run_dir: &Path, name: &str) -> Option<PathBuf> {
+    existing(run_dir.join(name))
+}
+
+/// Redraw every figure of the run in `run_dir` from its files (see the
+/// module documentation for which), overwriting earlier ones. Returns the
+/// files written, sorted.
+pub fn draw_all(run_dir: &Path) -> Result<Vec<PathBuf>, FigureError> {
+    let summary = input(run_dir, "summary.json")
+        .map(|p| read_summary(&p))
+        .transpose()?
+        .unwrap_or_default();
+    let mut geometry = input(run_dir, "geometry.json")
+        .map(|p| read_geometry(&p))
+        .transpose()?;
+    let pvd = input(run_dir, "particles.pvd")
+        .map(|p| read_pvd(&p))
+        .transpose()?
+        .unwrap_or_default();
+    let tractions = input(run_dir, "wall_tractions.csv")
+        .map(|p| read_tractions(&p))
+        .transpose()?
+        .unwrap_or_default();
+    let name = summary
+        .name
+        .clone()
+        .filter(|n| !n.is_empty())
+        .or_else(|| {
+            run_dir
+                .file_name()
+                .map(|n| n.to_string_lossy().into_owned())
+        })
+        .unwrap_or_else(|| "run".into());
+    let kinematics = summary
+        .kinematics
+        .clone()
+        .or_else(|| geometry.as_ref().and_then(|g| g.kinematics.clone()));
+    let mut written = Vec::new();
+
+    // Flow rate.
+    let has_outlet =
+        geometry.as_ref().is_some_and(|g| g.outlet.is_some()) || summary.flow_rate_mean.is_some();
+    if has_outlet {
+        if let Some(series) = input(run_dir, "series.csv") {
+            if let Some(rate) = read_series_column(&series, "flow_rate")? {
+                let path = run_dir.join("flow_rate.png");
+                flow_rate::draw_flow_rate(&path, &rate, &summary, &name)?;
+                written.push(path);
+            }
+        }
+    }
+
+    // The scene: walls (completed from the tractions' nodes), the box shown,
+    // the particle spacing.
+    let frames: Vec<(usize, data::PvdEntry, PathBuf)> = pvd
+        .into_iter()
+        .enumerate()
+        .filter_map(|(i, e)| {
+            let p = run_dir.join(&e.file);
+            p.is_file().then_some((i, e, p))
+        })
+        .collect();
+    let first: Option<Vec<Point>> = match frames.first() {
+        Some((_, _, p)) => Some(
+            read_particles_vtu(p)?
+                .positions
+                .iter()
+                .map(|v| (v.x, v.y))
+                .collect(),
+        ),
+        None => None,
+    };
+    let g = geometry.get_or_insert_with(GeometryFile::default);
+    let extra = walls_from_nodes(&tractions.snapshots, &g.walls);
+    g.walls.extend(extra);
+    let geometry = geometry.unwrap_or_default();
+    let particles0 = first.as_deref().unwrap_or(&[]);
+    let scene = geometry
+        .bounding_box
+        .map(|(a, b)| ((a.0, b.0), (a.1, b.1)))
+        .or_else(|| {
+            extent(
+                particles0
+                    .iter()
+                    .copied()
+                    .chain(geometry.walls.iter().flat_map(|w| w.path.iter().copied())),
+            )
+        });
+    let Some(((x0, x1), (y0, y1))) = scene else {
+        written.sort();
+        return Ok(written);
+    };
+    let scene_pts = [(x0, y0), (x1, y1)]
+        .into_iter()
+        .chain(geometry.walls.iter().flat_map(|w| w.path.iter().copied()))
+        .chain(geometry.outlet.into_iter().flat_map(|(a, b)| [a, b]));
+    let (bx, by) = extent(scene_pts).expect("the scene has corners");
+    let (vx, vy) = pad(bx, by, 0.03);
+    let spacing = match extent(particles0.iter().copied()) {
+        Some((px, py)) if particles0.len() > 1 => {
+            let area = (px.1 - px.0).max(0.0) * (py.1 - py.0).max(0.0);
+            (area / particles0.len() as f64).sqrt()
+        }
+        _ => 0.0,
+    };
+    let spacing = if spacing > 0.0 {
+        spacing
+    } else {
+        (vx.1 - vx.0).max(vy.1 - vy.0) / 200.0
+    };
+    let view = View {
+        geometry,
+        kinematics,
+        x: vx,
+        y: vy,
+        spacing,
+    };
+
+    // Tractions: wall sides, one scale for the whole run, a box that holds
+    // every diagram.
+    let centre = (0.5 * (x0 + x1), 0.5 * (y0 + y1));
+    let mesh = if view.geometry.walls.is_empty() {
+        Vec::new()
+    } else {
+        input(run_dir, "mesh.vtu")
+            .map(|p| read_mesh(&p))
+            .transpose()?
+            .unwrap_or_default()
+    };
+    let sided: Vec<SidedWall> = view
+        .geometry
+        .walls
+        .iter()
+        .map(|w| SidedWall::new(w, &mesh, particles0, centre))
+        .collect();
+    let (smax, tmax) = tractions.max_abs();
+    let run_max = smax.max(tmax);
+    let k = if run_max > 0.0 {
+        DIAGRAM_FRACTION * (vx.1 - vx.0).max(vy.1 - vy.0) / run_max
+    } else {
+        0.0
+    };
+    let tips = tractions.snapshots.iter().flat_map(|s| {
+        diagram_points(s, &sided, k)
+            .into_iter()
+            .flatten()
+            .flat_map(|(_, a, b)| [a, b])
+    });
+    let traction_view = match extent(tips.chain([(vx.0, vy.0), (vx.1, vy.1)])) {
+        Some((tx, ty)) => {
+            let (tx, ty) = pad(tx, ty, 0.02);
+            View {
+                x: tx,
+                y: ty,
+                ..view.clone()
+            }
+        }
+        None => view.clone(),
+    };
+
+    let same_time = |a: f64, b: f64| (a - b).abs() <= 1e-9 * a.abs().max(b.abs()).max(1.0);
+    let traction_figures =
+        |j: usize, particles: Option<&[Point]>| -> Result<Vec<PathBuf>, FigureError> {
+            let snap = &tractions.snapshots[j];
+            let diagram = run_dir.join(format!("wall_tractions_{j:04}.png"));
+            wall_tractions::draw_wall_tractions(
+                &diagram,
+                snap,
+                &sided,
+                particles,
+                &traction_view,
+                k,
+                run_max,
+                &name,
+            )?;
+            let profile = run_dir.join(format!("wall_tractions_profile_{j:04}.png"));
+            traction_profile::draw_traction_profile(&profile, snap, &name)?;
+            Ok(vec![diagram, profile])
+        };
+
+    // Snapshots with particles: the flow pattern, and the tractions at the
+    // same time over the particles.
+    let matched: Vec<Option<usize>> = frames
+        .iter()
+        .map(|(_, e, _)| tractions.snapshots.iter().position(|s| same_time(s.t, e.t)))
+        .collect();
+    let per_frame: Vec<Result<Vec<PathBuf>, FigureError>> = frames
+        .par_iter()
+        .zip(matched.par_iter())
+        .map(|((i, e, p), j)| {
+            let frame = read_particles_vtu(p)?;
+            let path = run_dir.join(format!("flow_pattern_{}.png", frame_number(&e.file, *i)));
+            flow_pattern::draw_flow_pattern(&path, &frame, e.t, &view, &name)?;
+            let mut out = vec![path];
+            if let Some(j) = *j {
+                let pts: Vec<Point> = frame.positions.iter().map(|v| (v.x, v.y)).collect();
+                out.extend(traction_figures(j, Some(&pts))?);
+            }
+            Ok(out)
+        })
+        .collect();
+    // Output times without a particle snapshot.
+    let rest: Vec<usize> = (0..tractions.snapshots.len())
+        .filter(|j| !matched.contains(&Some(*j)))
+        .collect();
+    let per_time: Vec<Result<Vec<PathBuf>, FigureError>> = rest
+        .par_iter()
+        .map(|&j| traction_figures(j, None))
+        .collect();
+    for r in per_frame.into_iter().chain(per_time) {
+        written.extend(r?);
+    }
+    written.sort();
+    Ok(written)
+}

@@ -1,0 +1,288 @@
+//! `report.md`: a run compared with its reference figures, in Markdown,
+//! from the run folder's `summary.json` (and the PNGs beside it): the run's
+//! state and cost, its mass balance, its mean flow rate against Beverloo's
+//! and the reference's, and its largest wall tractions against the
+//! reference's at the reference's times (each matched to the nearest output
+//! time). Fields missing from the summary show as "—".
+
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+
+use crate::figures::data::{read_summary, SummaryFile, TractionMaxRow};
+use crate::figures::FigureError;
+use crate::output::plot::tick_label;
+use crate::output::write_atomic_bytes;
+
+/// What can go wrong writing a report.
+#[derive(Debug, thiserror::Error)]
+pub enum ReportError {
+    #[error("no summary.json in {}: is it a run folder?", .0.display())]
+    NoSummary(PathBuf),
+    #[error(transparent)]
+    Read(#[from] FigureError),
+    #[error("cannot write {}: {source}", path.display())]
+    Write {
+        path: PathBuf,
+        #[source]
+        source: std::io::Error,
+    },
+}
+
+/// A number for a table: four significant digits, "—" when absent.
+fn num(v: Option<f64>) -> String {
+    match v {
+        Some(v) if v.is_finite() => tick_label(v),
+        Some(v) => format!("{v}"),
+        None => "—".into(),
+    }
+}
+
+/// Pascals: whole numbers from 100 Pa up.
+fn pa(v: Option<f64>) -> String {
+    v.map_or("—".into(), crate::figures::canvas::pa_text)
+}
+
+/// `a / b` to three decimals, "—" when either is missing or `b` is zero.
+fn ratio(a: Option<f64>, b: Option<f64>) -> String {
+    match (a, b) {
+        (Some(a), Some(b)) if b != 0.0 && a.is_finite() && b.is_finite() => {
+            format!("{:.3}", a / b)
+        }
+        _ => "—".into(),
+    }
+}
+
+/// The output time nearest to `t`.
+fn nearest(rows: &[TractionMaxRow], t: f64) -> Option<&TractionMaxRow> {
+    rows.iter()
+        .min_by(|a, b| (a.t - t).abs().total_cmp(&(b.t - t).abs()))
+}
+
+/// The Markdown report of the run whose `summary.json` is `s`.
+pub fn render(s: &SummaryFile, figures: &[String]) -> String {
+    let mut md = String::new();
+    let name = s
+        .name
+        .as_deref()
+        .filter(|n| !n.is_empty())
+        .unwrap_or("(unnamed scenario)");
+    let _ = writeln!(md, "# Run report: {name}\n");
+    match (s.completed, &s.error) {
+        (Some(true), _) => {
+            let _ = writeln!(md, "**Completed** at t = {} s.\n", num(s.t_end));
+        }
+        (_, Some(e)) => {
+            let _ = writeln!(md, "**Stopped early** at t = {} s: {e}\n", num(s.t_end));
+        }
+        (Some(false), None) => {
+            let _ = writeln!(md, "**Stopped early** at t = {} s.\n", num(s.t_end));
+        }
+        (None, None) => {
+            let _ = writeln!(md, "Completion unknown (not in summary.json).\n");
+        }
+    }
+
+    let _ = writeln!(md, "## Run\n\n| | |\n|---|---|");
+    let u = |v: Option<u64>| v.map_or("—".to_string(), |v| v.to_string());
+    let _ = writeln!(
+        md,
+        "| kinematics | {} |",
+        s.kinematics.as_deref().unwrap_or("—")
+    );
+    let _ = writeln!(
+        md,
+        "| particles | {} (at the end: {}) |",
+        u(s.particles),
+        u(s.particles_final)
+    );
+    let _ = writeln!(md, "| steps | {} (Δt = {} s) |", u(s.steps), num(s.dt));
+    let _ = writeln!(md, "| time reached | {} s |", num(s.t_end));
+    let _ = writeln!(
+        md,
+        "| wall time | {} s (stepping: {} s) |",
+        num(s.wall_s),
+        num(s.step_wall_s)
+    );
+    let _ = writeln!(md, "| particle-steps/s | {} |", num(s.particle_steps_per_s));
+    let _ = writeln!(md, "| threads | {} |\n", u(s.threads));
+
+    let _ = writeln!(md, "## Mass balance\n\n| | kg |\n|---|---|");
+    let _ = writeln!(md, "| initial | {} |", num(s.mass_initial));
+    let _ = writeln!(md, "| final | {} |", num(s.mass_final));
+    let _ = writeln!(
+        md,
+        "| discharged (whole silo) | {} |",
+        num(s.mass_discharged)
+    );
+    if let Some(r) = s.mass_removed.filter(|r| *r != 0.0) {
+        let _ = writeln!(md, "| removed (lost particles) | {} |", num(Some(r)));
+    }
+    if let (Some(m0), Some(m1), Some(d)) = (s.mass_initial, s.mass_final, s.mass_discharged) {
+        // The discharge is scaled to the whole silo; the model's share is
+        // what left the model.
+        let f = s.symmetry_factor.filter(|f| *f > 0.0).unwrap_or(1.0);
+        let balance = m0 - m1 - d / f - s.mass_removed.unwrap_or(0.0);
+        let _ = writeln!(
+            md,
+            "| initial − final − discharged/{} − removed | {} ({} of initial) |",
+            tick_label(f),
+            num(Some(balance)),
+            if m0 != 0.0 {
+                format!("{:.2e}", balance / m0)
+            } else {
+                "—".into()
+            }
+        );
+    }
+    md.push('\n');
+
+    let unit = s.unit().to_string();
+    let reference = s.reference.clone().unwrap_or_default();
+    let source = reference.source.as_deref().unwrap_or("reference");
+    let _ = writeln!(md, "## Flow rate\n");
+    if s.flow_rate_mean.is_none() && s.beverloo.is_none() && reference.flow_rate.is_none() {
+        let _ = writeln!(md, "No outlet: no flow rate.\n");
+    } else {
+        let _ = writeln!(
+            md,
+            "| | {unit} | run / this |\n|---|---|---|\n| run (mean) | {} | |",
+            num(s.flow_rate_mean)
+        );
+        let _ = writeln!(
+            md,
+            "| Beverloo | {} | {} |",
+            num(s.beverloo),
+            ratio(s.flow_rate_mean, s.beverloo)
+        );
+        if reference.flow_rate.is_some() {
+            let _ = writeln!(
+                md,
+                "| {source} | {} | {} |",
+                num(reference.flow_rate),
+                ratio(s.flow_rate_mean, reference.flow_rate)
+            );
+        }
+        md.push('\n');
+    }
+
+    let _ = writeln!(md, "## Wall tractions\n");
+    if !reference.tractions.is_empty() {
+        let _ = writeln!(
+            md,
+            "Largest wall tractions (Pa, σ compression positive) at the times of {source}, \
+             each at the nearest output time of the run:\n"
+        );
+        let _ = writeln!(
+            md,
+            "| t ref (s) | t run (s) | σ_max run | σ_max ref | σ ratio | τ_max run | τ_max ref | τ ratio |\n|---|---|---|---|---|---|---|---|"
+        );
+        for &(t, sig, tau) in &reference.tractions {
+            let run = nearest(&s.traction_max, t);
+            let _ = writeln!(
+                md,
+                "| {} | {} | {} | {} | {} | {} | {} | {} |",
+                num(Some(t)),
+                num(run.map(|r| r.t)),
+                pa(run.map(|r| r.sigma_max)),
+                pa(Some(sig)),
+                ratio(run.map(|r| r.sigma_max), Some(sig)),
+                pa(run.map(|r| r.tau_max)),
+                pa(Some(tau)),
+                ratio(run.map(|r| r.tau_max), Some(tau)),
+            );
+        }
+        md.push('\n');
+    }
+    if s.traction_max.is_empty() {
+        let _ = writeln!(md, "No walls: no wall tractions.\n");
+    } else {
+        let _ = writeln!(
+            md,
+            "Largest wall tractions of the run at each output (Pa):\n\n| t (s) | σ_max | τ_max |\n|---|---|---|"
+        );
+        for r in &s.traction_max {
+            let _ = writeln!(
+                md,
+                "| {} | {} | {} |",
+                num(Some(r.t)),
+                pa(Some(r.sigma_max)),
+                pa(Some(r.tau_max))
+            );
+        }
+        md.push('\n');
+    }
+
+    if !figures.is_empty() {
+        let _ = writeln!(md, "## Figures\n");
+        for f in figures {
+            let _ = writeln!(md, "![{f}]({f})");
+        }
+        md.push('\n');
+    }
+    md
+}
+
+/// Write `report.md` into `run_dir` (atomically) and return its text.
+pub fn report(run_dir: &Path) -> Result<String, ReportError> {
+    let path = run_dir.join("summary.json");
+    if !path.is_file() {
+        return Err(ReportError::NoSummary(run_dir.to_path_buf()));
+    }
+    let summary = read_summary(&path)?;
+    let mut figures: Vec<String> = std::fs::read_dir(run_dir)
+        .map(|d| {
+            d.filter_map(|e| e.ok())
+                .map(|e| e.file_name().to_string_lossy().into_owned())
+                .filter(|n| n.ends_with(".png") && !n.starts_with('.'))
+                .collect()
+        })
+        .unwrap_or_default();
+    figures.sort();
+    let md = render(&summary, &figures);
+    let out = run_dir.join("report.md");
+    write_atomic_bytes(&out, md.as_bytes()).map_err(|source| ReportError::Write {
+        path: out.clone(),
+        source,
+    })?;
+    Ok(md)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::figures::data::ReferenceFile;
+
+    #[test]
+    fn missing_fields_show_as_dashes_and_ratios_use_the_nearest_time() {
+        let s = SummaryFile {
+            name: Some("silo".into()),
+            completed: Some(true),
+            traction_max: vec![
+                TractionMaxRow {
+                    t: 0.0,
+                    sigma_max: 100.0,
+                    tau_max: 10.0,
+                },
+                TractionMaxRow {
+                    t: 0.49,
+                    sigma_max: 200.0,
+                    tau_max: 30.0,
+                },
+            ],
+            reference: Some(ReferenceFile {
+                source: Some("seed".into()),
+                flow_rate: Some(1000.0),
+                tractions: vec![(0.5, 400.0, 60.0)],
+            }),
+            ..Default::default()
+        };
+        let md = render(&s, &[]);
+        assert!(
+            md.contains("| 0.5 | 0.49 | 200 | 400 | 0.500 | 30 | 60 | 0.500 |"),
+            "{md}"
+        );
+        assert!(md.contains("| run (mean) | — | |"), "{md}");
+        assert!(md.contains("| seed | 1000 | — |"), "{md}");
+        assert!(md.contains("| particles | — (at the end: —) |"), "{md}");
+    }
+}

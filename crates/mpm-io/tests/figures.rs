@@ -1,0 +1,324 @@
+//! The figures and the report, drawn from a real (tiny) run folder: an
+//! L-shaped bin whose block slides and falls through a channel into the
+//! outlet, with frictional walls, so that there are flow rates, wall
+//! tractions and particle snapshots to draw.
+
+use std::path::{Path, PathBuf};
+use std::sync::OnceLock;
+
+use mpm_io::figures::{
+    draw_all, equal_scale_image_size, FLOW_RATE_SIZE, PROFILE_SIZE, TRACTION_FOOTER,
+};
+use mpm_io::MaterialRegistry;
+
+const SCENARIO: &str = r#"Scenario(
+    name: "figure test bin",
+    kinematics: PlaneStrain,
+    mesh: Polygon(
+        outline: [(0.0, -0.4), (0.2, -0.4), (0.2, 0.0), (1.0, 0.0), (1.0, 1.0), (0.0, 1.0)],
+        size: 0.06,
+    ),
+    materials: [(name: "sand", density: 1500.0, law: DruckerPrager(young: 1.0e6, poisson: 0.3, friction_angle: 25.0))],
+    bodies: [(material: "sand", shape: Rectangle(x: (0.0, 0.6), y: (0.0, 0.4)), fill: PerElement(2), layers: 4)],
+    walls: [
+        (name: "left", path: [(0.0, 1.0), (0.0, -0.4)], law: MomentumCoulomb(friction_angle: 20.0)),
+        (name: "floor", path: [(0.2, -0.4), (0.2, 0.0), (1.0, 0.0)], law: MomentumCoulomb(friction_angle: 20.0)),
+        (name: "right", path: [(1.0, 0.0), (1.0, 1.0)], law: MomentumCoulomb(friction_angle: 20.0)),
+    ],
+    outlet: (min: (0.0, -0.4), max: (0.2, -0.2), opening: 0.2, flow_window: 0.05),
+    reference: (source: "made-up figures", flow_rate: 300.0, tractions: [(0.0, 5000.0, 1000.0), (0.24, 6000.0, 1500.0)]),
+    solver: (scheme: Musl, flip: 1.0),
+    time: (t_end: 0.4, dt: Fixed(2.5e-4)),
+    output: (every: 0.1, series_every: 0.01),
+)"#;
+
+/// The run folder, run once for all tests of this file.
+fn run_dir() -> &'static Path {
+    static DIR: OnceLock<tempfile::TempDir> = OnceLock::new();
+    DIR.get_or_init(|| {
+        let dir = tempfile::tempdir().unwrap();
+        let mut built = mpm_io::load_str(
+            SCENARIO,
+            Path::new("figures.ron"),
+            &MaterialRegistry::with_builtin(),
+        )
+        .unwrap_or_else(|e| panic!("{e}"));
+        let (summary, failure) = mpm_io::run(&mut built, SCENARIO, dir.path(), &mut |_| {})
+            .unwrap_or_else(|e| panic!("{e}"));
+        assert!(failure.is_none(), "{failure:?}");
+        assert!(summary.mass_discharged > 0.0, "nothing was discharged");
+        // Until the run loop writes it itself.
+        let geometry = dir.path().join("geometry.json");
+        if !geometry.exists() {
+            std::fs::write(&geometry, serde_json::to_string(&built.geometry).unwrap()).unwrap();
+        }
+        dir
+    })
+    .path()
+}
+
+/// A copy of the run folder, to take files away from.
+fn copy_of_run() -> tempfile::TempDir {
+    let dir = tempfile::tempdir().unwrap();
+    for e in std::fs::read_dir(run_dir()).unwrap() {
+        let e = e.unwrap();
+        let name = e.file_name();
+        let name = name.to_string_lossy();
+        if !name.ends_with(".png") && !name.starts_with('.') {
+            std::fs::copy(e.path(), dir.path().join(e.file_name())).unwrap();
+        }
+    }
+    dir
+}
+
+/// Width, height and RGB(A) pixels of a PNG, after checking its signature.
+fn read_png(path: &Path) -> (u32, u32, Vec<[u8; 3]>) {
+    let bytes = std::fs::read(path).unwrap();
+    assert_eq!(
+        &bytes[..8],
+        b"\x89PNG\r\n\x1a\n",
+        "{} is not a PNG",
+        path.display()
+    );
+    let decoder = png::Decoder::new(std::io::Cursor::new(bytes));
+    let mut reader = decoder.read_info().unwrap();
+    let mut buf = vec![0; reader.output_buffer_size()];
+    let info = reader.next_frame(&mut buf).unwrap();
+    let channels = info.color_type.samples();
+    let pixels = buf[..info.buffer_size()]
+        .chunks_exact(channels)
+        .map(|c| [c[0], c[1], c[2]])
+        .collect();
+    (info.width, info.height, pixels)
+}
+
+/// Share of the pixels that are not white.
+fn ink(pixels: &[[u8; 3]]) -> f64 {
+    pixels.iter().filter(|p| **p != [255, 255, 255]).count() as f64 / pixels.len() as f64
+}
+
+fn count_colour(pixels: &[[u8; 3]], c: [u8; 3]) -> usize {
+    pixels.iter().filter(|p| **p == c).count()
+}
+
+fn file_names(files: &[PathBuf]) -> Vec<String> {
+    files
+        .iter()
+        .map(|f| f.file_name().unwrap().to_string_lossy().into_owned())
+        .collect()
+}
+
+#[test]
+fn draw_all_writes_every_figure_and_they_are_not_blank() {
+    let dir = run_dir();
+    let files = draw_all(dir).unwrap_or_else(|e| panic!("{e}"));
+    let names = file_names(&files);
+    let snapshots = 5; // t = 0, 0.1, …, 0.4
+    let count = |prefix: &str| names.iter().filter(|n| n.starts_with(prefix)).count();
+    assert!(names.contains(&"flow_rate.png".to_string()), "{names:?}");
+    assert_eq!(count("flow_pattern_"), snapshots, "{names:?}");
+    assert_eq!(count("wall_tractions_profile_"), snapshots, "{names:?}");
+    assert_eq!(count("wall_tractions_"), 2 * snapshots, "{names:?}");
+    assert_eq!(files.len(), 1 + 3 * snapshots);
+    assert!(names.contains(&"flow_pattern_0004.png".to_string()));
+    assert!(names.contains(&"wall_tractions_0004.png".to_string()));
+
+    let (w, h, px) = read_png(&dir.join("flow_rate.png"));
+    assert_eq!((w, h), FLOW_RATE_SIZE);
+    assert!(ink(&px) > 0.02, "flow_rate.png is nearly blank");
+
+    // The scene: the mesh's box, 3 % margins of its larger side.
+    let pattern_size = equal_scale_image_size((-0.042, 1.042), (-0.442, 1.042), 0);
+    for n in names.iter().filter(|n| n.starts_with("flow_pattern_")) {
+        let (w, h, px) = read_png(&dir.join(n));
+        assert_eq!((w, h), pattern_size, "{n}");
+        assert!(ink(&px) > 0.02, "{n} is nearly blank");
+        assert!(count_colour(&px, [0, 0, 0]) > 500, "{n}: no walls");
+    }
+    // Both layer colours at the start.
+    let (_, _, px) = read_png(&dir.join("flow_pattern_0000.png"));
+    assert!(count_colour(&px, [0, 85, 160]) > 200, "no blue layers");
+    assert!(count_colour(&px, [240, 150, 0]) > 200, "no orange layers");
+
+    for n in names
+        .iter()
+        .filter(|n| n.starts_with("wall_tractions_") && !n.contains("profile"))
+    {
+        let (w, h, px) = read_png(&dir.join(n));
+        assert!(
+            w >= pattern_size.0 && h >= pattern_size.1 + TRACTION_FOOTER,
+            "{n}: {w} × {h}"
+        );
+        assert!(ink(&px) > 0.02, "{n} is nearly blank");
+    }
+    // At rest on the floor at the start: a σ_n diagram (thick blue).
+    let (_, _, px) = read_png(&dir.join("wall_tractions_0001.png"));
+    assert!(count_colour(&px, [0, 114, 178]) > 100, "no σ_n diagram");
+    for n in names.iter().filter(|n| n.contains("profile")) {
+        let (w, h, px) = read_png(&dir.join(n));
+        assert_eq!((w, h), PROFILE_SIZE, "{n}");
+        assert!(ink(&px) > 0.02, "{n} is nearly blank");
+    }
+}
+
+#[test]
+fn a_folder_without_tractions_or_outlet_draws_the_rest() {
+    let copy = copy_of_run();
+    std::fs::remove_file(copy.path().join("wall_tractions.csv")).unwrap();
+    let names = file_names(&draw_all(copy.path()).unwrap_or_else(|e| panic!("{e}")));
+    assert!(
+        names.iter().all(|n| !n.starts_with("wall_tractions")),
+        "{names:?}"
+    );
+    assert!(names.contains(&"flow_rate.png".to_string()));
+    assert_eq!(
+        names
+            .iter()
+            .filter(|n| n.starts_with("flow_pattern_"))
+            .count(),
+        5
+    );
+
+    // No outlet (in the geometry or the summary): no flow-rate figure. No
+    // geometry at all: the particles alone set the scene.
+    for f in ["geometry.json", "particles_0002.vtu"] {
+        std::fs::remove_file(copy.path().join(f)).unwrap();
+    }
+    let summary_path = copy.path().join("summary.json");
+    let mut summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&summary_path).unwrap()).unwrap();
+    summary["flow_rate_mean"] = serde_json::Value::Null;
+    summary.as_object_mut().unwrap().remove("reference");
+    std::fs::write(&summary_path, summary.to_string()).unwrap();
+    for f in std::fs::read_dir(copy.path()).unwrap() {
+        let p = f.unwrap().path();
+        if p.extension().is_some_and(|e| e == "png") {
+            std::fs::remove_file(p).unwrap();
+        }
+    }
+    let names = file_names(&draw_all(copy.path()).unwrap_or_else(|e| panic!("{e}")));
+    assert_eq!(
+        names,
+        [
+            "flow_pattern_0000.png",
+            "flow_pattern_0001.png",
+            "flow_pattern_0003.png",
+            "flow_pattern_0004.png"
+        ]
+    );
+
+    // An empty folder draws nothing.
+    let empty = tempfile::tempdir().unwrap();
+    assert!(draw_all(empty.path()).unwrap().is_empty());
+}
+
+#[test]
+fn the_report_compares_with_the_reference() {
+    let dir = run_dir();
+    let md = mpm_io::report::report(dir).unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(std::fs::read_to_string(dir.join("report.md")).unwrap(), md);
+    assert!(md.starts_with("# Run report: figure test bin\n"), "{md}");
+    assert!(md.contains("**Completed** at t = 0.4 s."), "{md}");
+    assert!(md.contains("| threads |"), "{md}");
+    assert!(md.contains("| discharged (whole silo) |"), "{md}");
+    // Beverloo's line and the reference's, each with a ratio.
+    let beverloo = md
+        .lines()
+        .find(|l| l.starts_with("| Beverloo | "))
+        .unwrap_or_else(|| panic!("{md}"));
+    assert!(
+        beverloo.ends_with(" |") && !beverloo.contains("—"),
+        "{beverloo}"
+    );
+    assert!(md.contains("| made-up figures | 300 | "), "{md}");
+    // One row per reference time, at the nearest output time (0.24 → 0.2).
+    assert!(md.contains("\n| 0 | 0 | "), "{md}");
+    let row = md
+        .lines()
+        .find(|l| l.starts_with("| 0.24 | 0.2 | "))
+        .unwrap_or_else(|| panic!("{md}"));
+    assert_eq!(row.matches('|').count(), 9, "{row}");
+    assert!(
+        row.contains(" | 6000 | ") && row.contains(" | 1500 | "),
+        "{row}"
+    );
+    // The run's own list: one row per output (5).
+    let own = md.split("at each output (Pa):").nth(1).unwrap();
+    assert_eq!(
+        own.lines().filter(|l| l.starts_with("| 0")).count(),
+        5,
+        "{own}"
+    );
+}
+
+#[test]
+fn a_report_needs_a_summary() {
+    let empty = tempfile::tempdir().unwrap();
+    let e = mpm_io::report::report(empty.path()).unwrap_err();
+    assert!(e.to_string().contains("no summary.json"), "{e}");
+}
+
+/// 30 000 particles × 10 snapshots, as the seed's axisymmetric runs: the
+/// flow patterns and traction figures of a whole run in seconds.
+/// `cargo test --release -p mpm-io --test figures -- --ignored`.
+#[test]
+#[ignore = "timing; run in release"]
+fn thirty_thousand_particles_times_ten_snapshots_draw_quickly() {
+    use mpm_core::Vec2;
+    use mpm_io::output::{write_particles_vtu, ParticleFrame, PvdCollection};
+    let dir = tempfile::tempdir().unwrap();
+    let (nx, ny) = (150, 200);
+    let mut pvd = PvdCollection::new(dir.path().join("particles.pvd"));
+    let mut tractions = String::from("t,wall,s,x,y,sigma_n,tau\n");
+    for k in 0..10 {
+        let t = 0.1 * k as f64;
+        let positions: Vec<Vec2> = (0..nx * ny)
+            .map(|i| {
+                let (x, y) = ((i % nx) as f64 + 0.5, (i / nx) as f64 + 0.5);
+                Vec2::new(0.01 * x, 0.01 * y - 0.5 * t * t * (1.5 - 0.01 * x).max(0.0))
+            })
+            .collect();
+        let layer: Vec<u32> = (0..nx * ny).map(|i| (i / nx / 20) as u32).collect();
+        let zeros = vec![Vec2::zeros(); nx * ny];
+        let stress = vec![mpm_constitutive::Sym3::ZERO; nx * ny];
+        let name = format!("particles_{k:04}.vtu");
+        write_particles_vtu(
+            &dir.path().join(&name),
+            &ParticleFrame {
+                positions: &positions,
+                velocities: &zeros,
+                stress: &stress,
+                material_id: &vec![0; nx * ny],
+                layer_id: &layer,
+            },
+        )
+        .unwrap();
+        pvd.push(t, name).unwrap();
+        for j in 0..=100 {
+            let y = 0.02 * j as f64;
+            let sigma = 1.0e4 * (1.0 - y / 2.0) * (1.0 - t);
+            tractions.push_str(&format!("{t},right,{y},1.5,{y},{sigma},{}\n", 0.3 * sigma));
+        }
+    }
+    std::fs::write(dir.path().join("wall_tractions.csv"), tractions).unwrap();
+    std::fs::write(
+        dir.path().join("geometry.json"),
+        r#"{"kinematics":"axisymmetric","walls":[{"name":"right","path":[[1.5,0.0],[1.5,2.0]],"open_at":null},{"name":"bottom","path":[[0.3,0.0],[1.5,0.0]],"open_at":null}],"outlet":null,"bounding_box":[[0.0,-0.5],[1.5,2.0]]}"#,
+    )
+    .unwrap();
+    let t0 = std::time::Instant::now();
+    let files = draw_all(dir.path()).unwrap();
+    let wall = t0.elapsed().as_secs_f64();
+    println!(
+        "{} figures of 30 000 particles × 10 snapshots in {wall:.2} s on {} threads",
+        files.len(),
+        rayon::current_num_threads()
+    );
+    assert_eq!(files.len(), 30);
+    assert!(wall < 20.0, "{wall} s");
+    if let Ok(keep) = std::env::var("FIGURES_KEEP") {
+        for f in &files {
+            std::fs::copy(f, Path::new(&keep).join(f.file_name().unwrap())).unwrap();
+        }
+    }
+}
