@@ -14,9 +14,8 @@ use clap::{Parser, Subcommand};
 use mpm_io::{MaterialRegistry, ScenarioError};
 
 /// The scenario `mpm run` runs when given none.
-const DEFAULT_SCENARIO: &str =
-    include_str!("../../../scenarios/verification/self-weight-column.ron");
-const DEFAULT_NAME: &str = "built-in:self-weight-column.ron";
+const DEFAULT_SCENARIO: &str = include_str!("../../../scenarios/plane-discharge-dp.ron");
+const DEFAULT_NAME: &str = "built-in:plane-discharge-dp.ron";
 
 #[derive(Parser)]
 #[command(
@@ -95,6 +94,14 @@ fn real_main() -> Result<ExitCode> {
             let mut bar = progress::Bar::new(built.info.steps);
             let (summary, failure) = mpm_io::run(&mut built, &text, &out, &mut |p| bar.update(p))?;
             bar.finish();
+            match mpm_io::figures::draw_all(&out) {
+                Ok(files) => println!(
+                    "  figures     {} PNG files (redraw with `mpm plot {}`)",
+                    files.len(),
+                    out.display()
+                ),
+                Err(e) => eprintln!("warning: the figures could not be drawn: {e}"),
+            }
             if let Some(e) = failure {
                 eprintln!("error: {e}");
                 eprintln!("what was written so far is kept in {}", out.display());

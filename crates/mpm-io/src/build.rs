@@ -242,7 +242,14 @@ fn build_with<K: Kinematics>(
                     "time.dt: the Courant number must lie in (0, 1] (got {c}); 0.1–0.5 is usual"
                 )));
             }
-            c * dt_stable
+            // Rounded down so that a whole number of steps ends at t_end.
+            let t_end = sc.time.t_end;
+            let dt = c * dt_stable;
+            if t_end.is_finite() && t_end > 0.0 {
+                t_end / (t_end / dt).ceil()
+            } else {
+                dt
+            }
         }
         DtSpec::Fixed(dt) => {
             if !(dt.is_finite() && dt > 0.0) {
