@@ -4,7 +4,9 @@
 
 use std::path::Path;
 
-use criterion::{criterion_group, criterion_main, Criterion, Throughput};
+use criterion::{criterion_group, criterion_main, BatchSize, Criterion, Throughput};
+
+const STEPS: u64 = 50;
 use mpm_io::MaterialRegistry;
 
 const COLUMN: &str = r#"
@@ -30,11 +32,24 @@ fn step(c: &mut Criterion) {
                 .build()
                 .unwrap();
             let text = COLUMN.replace("SCHEME", scheme);
-            let mut built =
-                pool.install(|| mpm_io::load_str(&text, Path::new("bench"), &registry).unwrap());
-            group.throughput(Throughput::Elements(built.solver.particle_count() as u64));
+            let load =
+                || pool.install(|| mpm_io::load_str(&text, Path::new("bench"), &registry).unwrap());
+            let particles = load().solver.particle_count() as u64;
+            // Each sample steps a fresh column STEPS times (USL with FLIP goes
+            // unstable at the free top after a few hundred steps).
+            group.throughput(Throughput::Elements(particles * STEPS));
             group.bench_function(format!("column_20k/{scheme}/{threads}t"), |b| {
-                b.iter(|| pool.install(|| built.solver.step().unwrap()))
+                b.iter_batched(
+                    load,
+                    |mut built| {
+                        pool.install(|| {
+                            for _ in 0..STEPS {
+                                built.solver.step().unwrap();
+                            }
+                        })
+                    },
+                    BatchSize::LargeInput,
+                )
             });
         }
     }
