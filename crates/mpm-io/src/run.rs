@@ -177,6 +177,7 @@ pub fn run(
     let dt = solver.dt();
     let steps = info.steps;
     let snap_every = built.output.every;
+    let window = built.output.traction_window.max(0.0);
     let series_every = built.output.series_every;
 
     let factor = built.outlet.map_or(1.0, |o| o.symmetry_factor);
@@ -188,6 +189,8 @@ pub fn run(
         flow: FlowRate::new(built.outlet.map_or(0.1, |o| o.flow_window), factor),
         tractions: String::from("t,wall,s,x,y,sigma_n,tau\n"),
         traction_max: Vec::new(),
+        force_sum: Vec::new(),
+        force_steps: 0,
         profiles: Vec::new(),
         x_range: {
             let ((x0, _), (x1, _)) = built.geometry.bounding_box;
@@ -217,6 +220,14 @@ pub fn run(
         }
         let t = solver.time();
         writer.flow.sample(t, solver.mass_discharged());
+        let next_output = if snap_every > 0.0 {
+            next_snap.min(t_end)
+        } else {
+            t_end
+        };
+        if t >= next_output - window - 0.5 * dt {
+            writer.accumulate_forces(solver);
+        }
         let last = k == steps;
         if last || series_every <= 0.0 || t >= next_row - 0.5 * dt {
             writer.record(&solver.observe(), solver);
@@ -298,6 +309,10 @@ struct Writer {
     /// `wall_tractions.csv` so far.
     tractions: String,
     traction_max: Vec<TractionMax>,
+    /// Per wall and entry, `Σ (F_cN, F_T)` over the steps of the averaging
+    /// window before the next output, and how many steps.
+    force_sum: Vec<Vec<(f64, f64)>>,
+    force_steps: usize,
     profiles: Vec<VelocityProfile>,
     /// The x range of the velocity profile's strips.
     x_range: (f64, f64),
@@ -327,29 +342,52 @@ impl Writer {
     }
 
     /// Append the wall tractions at this instant and rewrite the file.
+    /// Add this step's wall forces to the averaging window.
+    fn accumulate_forces(&mut self, solver: &dyn Solver) {
+        let walls = solver.walls();
+        self.force_sum.resize_with(walls.len(), Vec::new);
+        for (sum, w) in self.force_sum.iter_mut().zip(walls) {
+            sum.resize(w.forces().len(), (0.0, 0.0));
+            for (s, f) in sum.iter_mut().zip(w.forces()) {
+                s.0 += f.normal;
+                s.1 += f.tangential;
+            }
+        }
+        self.force_steps += 1;
+    }
+
+    /// Append the wall tractions at this instant (averaged over the window
+    /// before it) and rewrite the file.
     fn wall_tractions(&mut self, solver: &dyn Solver) -> Result<(), OutputError> {
         if solver.walls().is_empty() {
             return Ok(());
         }
         let t = solver.time();
         let (mut smax, mut tmax) = (0.0f64, 0.0f64);
-        for w in solver.walls() {
-            for r in w.tractions(self.axisymmetric) {
+        for (k, w) in solver.walls().iter().enumerate() {
+            for (i, (node, f)) in w.nodes().iter().zip(w.forces()).enumerate() {
+                let (normal, tangential) = match self.force_sum.get(k).and_then(|s| s.get(i)) {
+                    Some(&(n, t)) if self.force_steps > 0 => {
+                        (n / self.force_steps as f64, t / self.force_steps as f64)
+                    }
+                    _ => (f.normal, f.tangential),
+                };
+                let area = node.area(self.axisymmetric);
                 // Reported compression positive, as the seed's diagrams.
-                let sigma = -r.sigma_n;
+                let (sigma, tau) = (-normal / area, tangential / area);
                 smax = smax.max(sigma);
-                tmax = tmax.max(r.tau.abs());
+                tmax = tmax.max(tau.abs());
                 self.tractions.push_str(&format!(
-                    "{t},{},{},{},{},{},{}\n",
+                    "{t},{},{},{},{},{sigma},{tau}\n",
                     w.name(),
-                    r.s,
-                    r.x,
-                    r.y,
-                    sigma,
-                    r.tau
+                    node.arc_length,
+                    node.position.x,
+                    node.position.y,
                 ));
             }
         }
+        self.force_sum.clear();
+        self.force_steps = 0;
         self.traction_max.push(TractionMax {
             t,
             sigma_max: smax,

@@ -432,6 +432,15 @@ pub struct OutputSpec {
     pub series_every: f64,
     #[serde(default = "yes")]
     pub particles: bool,
+    /// Wall tractions are averaged over this time before each output (s):
+    /// nodal contact forces fluctuate from step to step. `0`: the last
+    /// step's.
+    #[serde(default = "default_traction_window")]
+    pub traction_window: f64,
+}
+
+fn default_traction_window() -> f64 {
+    0.01
 }
 
 impl Default for OutputSpec {
@@ -440,6 +449,7 @@ impl Default for OutputSpec {
             every: 0.0,
             series_every: 0.0,
             particles: true,
+            traction_window: default_traction_window(),
         }
     }
 }
