@@ -30,7 +30,12 @@ pub fn increments<K: Kinematics, S: ShapeStencil>(
         hoop += v.x * K::hoop_row(n, x);
     }
     (
-        Sym3::new(lxx * dt, lyy * dt, hoop * dt, 0.5 * (lxy + lyx) * dt),
+        Sym3::new(
+            lxx * dt,
+            lyy * dt,
+            K::hoop_increment(hoop * dt),
+            0.5 * (lxy + lyx) * dt,
+        ),
         0.5 * (lxy - lyx) * dt,
     )
 }

@@ -19,6 +19,15 @@ pub trait Kinematics: Copy + Default + Send + Sync + 'static {
     /// (axisymmetry, `d_θθ = v_x / x`).
     fn hoop_row(n: f64, x: Vec2) -> f64;
 
+    /// The out-of-plane strain increment from `Δt Σ N_I v_xI hoop_row`:
+    /// `0` in plane strain; in axisymmetry the exact ring strain
+    /// `ln(x_new / x_old) = ln(1 + Δt v_x / x)` of the particle's move, so
+    /// that its volume `2π x A` and its radius stay consistent however
+    /// large the step (the linear `Δt v_x / x` is its first-order part).
+    /// A step that would carry the particle across the axis gives `−∞`,
+    /// which the stability check reports.
+    fn hoop_increment(linear: f64) -> f64;
+
     /// The length factor of a boundary integral `∫ N t ds` at radius `r`:
     /// `1` (per metre of depth) or `2π r` (around the ring).
     fn ring_factor(r: f64) -> f64;
@@ -48,6 +57,11 @@ impl Kinematics for PlaneStrain {
     }
 
     #[inline(always)]
+    fn hoop_increment(_linear: f64) -> f64 {
+        0.0
+    }
+
+    #[inline(always)]
     fn ring_factor(_r: f64) -> f64 {
         1.0
     }
@@ -67,6 +81,15 @@ impl Kinematics for Axisymmetric {
         // Evaluated at the particle, which always has x_P > 0
         // (EQUATIONS.md §Kinematics).
         n / x.x
+    }
+
+    #[inline(always)]
+    fn hoop_increment(linear: f64) -> f64 {
+        if linear > -1.0 {
+            linear.ln_1p()
+        } else {
+            f64::NEG_INFINITY
+        }
     }
 
     #[inline(always)]
