@@ -56,7 +56,7 @@
 
 use std::collections::BTreeMap;
 
-use mpm_mesh::{Mesh, NodeId, TriMesh, Vec2};
+use mpm_mesh::{Coverage, Mesh, NodeId, Polyline, TriMesh, Vec2};
 
 use crate::WallError;
 
@@ -107,44 +107,6 @@ impl WallNode {
     }
 }
 
-/// The polyline with cumulative arc lengths, for projections.
-struct Polyline<'a> {
-    points: &'a [Vec2],
-    start_s: Vec<f64>,
-}
-
-impl<'a> Polyline<'a> {
-    fn new(points: &'a [Vec2]) -> Polyline<'a> {
-        let mut start_s = Vec::with_capacity(points.len());
-        let mut s = 0.0;
-        for w in points.windows(2) {
-            start_s.push(s);
-            s += (w[1] - w[0]).norm();
-        }
-        Polyline { points, start_s }
-    }
-
-    /// `(distance, arc length, segment)` of the closest point to `p`; the
-    /// first segment wins ties.
-    fn project(&self, p: Vec2) -> (f64, f64, usize) {
-        let mut best = (f64::INFINITY, 0.0, 0);
-        for (k, w) in self.points.windows(2).enumerate() {
-            let d = w[1] - w[0];
-            let len2 = d.norm_squared();
-            let t = if len2 > 0.0 {
-                ((p - w[0]).dot(&d) / len2).clamp(0.0, 1.0)
-            } else {
-                0.0
-            };
-            let dist = (p - (w[0] + d * t)).norm();
-            if dist < best.0 {
-                best = (dist, self.start_s[k] + t * len2.sqrt(), k);
-            }
-        }
-        best
-    }
-}
-
 /// A boundary edge on the wall.
 struct WallEdge {
     a: NodeId,
@@ -183,19 +145,15 @@ pub fn wall_nodes(mesh: &TriMesh, polyline: &[Vec2], tol: f64) -> Result<Vec<Wal
     let xs = mesh.nodes();
 
     let mut edges = Vec::new();
-    let mut covered = vec![0.0; polyline.len() - 1];
+    let mut covered = Coverage::new(&line);
     for &[a, b] in mesh.boundary_edges() {
         let (pa, pb) = (xs[a as usize], xs[b as usize]);
-        let (dm, _, seg) = line.project((pa + pb) * 0.5);
-        if dm > tol || line.project(pa).0 > tol || line.project(pb).0 > tol {
+        let Some(seg) = line.edge_segment(pa, pb, tol) else {
             continue;
-        }
+        };
+        covered.add(&line, seg, pa, pb);
         let d = pb - pa;
         let length = d.norm();
-        let w = polyline[seg + 1] - polyline[seg];
-        if w.norm() > 0.0 {
-            covered[seg] += d.dot(&w).abs() / w.norm();
-        }
         edges.push(WallEdge {
             a,
             b,
@@ -213,21 +171,16 @@ pub fn wall_nodes(mesh: &TriMesh, polyline: &[Vec2], tol: f64) -> Result<Vec<Wal
             tol,
         });
     }
-    for (segment, w) in polyline.windows(2).enumerate() {
-        let length = (w[1] - w[0]).norm();
-        // Each end may fall short by up to `tol` (mesh vertex off the
-        // polyline vertex); a split partition is covered twice.
-        if length > 0.0 && covered[segment] < length - 2.0 * tol - 1e-9 * length {
-            return Err(WallError::PartlyOffBoundary {
-                segment,
-                x0: w[0].x,
-                y0: w[0].y,
-                x1: w[1].x,
-                y1: w[1].y,
-                length,
-                covered: covered[segment],
-            });
-        }
+    if let Some(g) = covered.first_gap(&line, tol) {
+        return Err(WallError::PartlyOffBoundary {
+            segment: g.segment,
+            x0: g.a.x,
+            y0: g.a.y,
+            x1: g.b.x,
+            y1: g.b.y,
+            length: g.length,
+            covered: g.covered,
+        });
     }
 
     // Edges at each node: (edge, the node is the edge's end `b`).

@@ -15,6 +15,7 @@ pub mod gmsh;
 pub mod locate;
 pub mod mesh;
 pub mod polygon;
+pub mod polyline;
 pub mod split;
 pub mod structured;
 pub mod tri_mesh;
@@ -27,6 +28,7 @@ pub use mesh::{CellId, Mesh, NodeId, ShapeStencil};
 pub use polygon::{
     mesh_polygon, point_in_loop, signed_area, MeshOptions, PolygonDomain, MAX_MIN_ANGLE_DEG,
 };
+pub use polyline::{Coverage, Gap, Polyline};
 pub use split::{split_along, SplitError};
 pub use structured::{rectangle, Diagonal};
 pub use tri_mesh::{MeshStats, TriMesh, TriStencil, DEGENERATE_TOL};

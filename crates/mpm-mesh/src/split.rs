@@ -32,6 +32,7 @@
 
 use std::collections::{BTreeMap, HashSet};
 
+use crate::polyline::{Coverage, Polyline};
 use crate::{Mesh, MeshError, NodeId, TriMesh, Vec2};
 
 /// Why a mesh could not be split along a partition.
@@ -91,25 +92,6 @@ pub enum SplitError {
     Mesh(#[from] MeshError),
 }
 
-/// `(distance, segment)` of the closest point of `polyline` to `p`.
-fn project(polyline: &[Vec2], p: Vec2) -> (f64, usize) {
-    let mut best = (f64::INFINITY, 0);
-    for (k, w) in polyline.windows(2).enumerate() {
-        let d = w[1] - w[0];
-        let len2 = d.norm_squared();
-        let t = if len2 > 0.0 {
-            ((p - w[0]).dot(&d) / len2).clamp(0.0, 1.0)
-        } else {
-            0.0
-        };
-        let dist = (p - (w[0] + d * t)).norm();
-        if dist < best.0 {
-            best = (dist, k);
-        }
-    }
-    best
-}
-
 /// The sorted node pair of an edge.
 #[inline]
 fn key(a: NodeId, b: NodeId) -> (NodeId, NodeId) {
@@ -143,7 +125,8 @@ pub fn split_along(mesh: &TriMesh, polyline: &[Vec2], tol: f64) -> Result<TriMes
     // Interior edges on the polyline, each once (from its lower cell id).
     let mut cut: HashSet<(NodeId, NodeId)> = HashSet::new();
     let mut degree: BTreeMap<NodeId, usize> = BTreeMap::new();
-    let mut covered = vec![0.0; polyline.len() - 1];
+    let line = Polyline::new(polyline);
+    let mut covered = Coverage::new(&line);
     for (c, cell) in cells.iter().enumerate() {
         for (i, nb) in mesh.neighbours(c as u32).iter().enumerate() {
             if !nb.is_some_and(|nb| nb as usize > c) {
@@ -151,14 +134,10 @@ pub fn split_along(mesh: &TriMesh, polyline: &[Vec2], tol: f64) -> Result<TriMes
             }
             let (a, b) = (cell[(i + 1) % 3], cell[(i + 2) % 3]);
             let (pa, pb) = (xs[a as usize], xs[b as usize]);
-            let (dm, seg) = project(polyline, (pa + pb) * 0.5);
-            if dm > tol || project(polyline, pa).0 > tol || project(polyline, pb).0 > tol {
+            let Some(seg) = line.edge_segment(pa, pb, tol) else {
                 continue;
-            }
-            let w = polyline[seg + 1] - polyline[seg];
-            if w.norm() > 0.0 {
-                covered[seg] += (pb - pa).dot(&w).abs() / w.norm();
-            }
+            };
+            covered.add(&line, seg, pa, pb);
             cut.insert(key(a, b));
             *degree.entry(a).or_default() += 1;
             *degree.entry(b).or_default() += 1;
@@ -174,19 +153,16 @@ pub fn split_along(mesh: &TriMesh, polyline: &[Vec2], tol: f64) -> Result<TriMes
             tol,
         });
     }
-    for (segment, w) in polyline.windows(2).enumerate() {
-        let length = (w[1] - w[0]).norm();
-        if length > 0.0 && covered[segment] < length - 2.0 * tol - 1e-9 * length {
-            return Err(SplitError::PartlyOffEdges {
-                segment,
-                x0: w[0].x,
-                y0: w[0].y,
-                x1: w[1].x,
-                y1: w[1].y,
-                length,
-                covered: covered[segment],
-            });
-        }
+    if let Some(g) = covered.first_gap(&line, tol) {
+        return Err(SplitError::PartlyOffEdges {
+            segment: g.segment,
+            x0: g.a.x,
+            y0: g.a.y,
+            x1: g.b.x,
+            y1: g.b.y,
+            length: g.length,
+            covered: g.covered,
+        });
     }
 
     let on_boundary: HashSet<NodeId> = mesh.boundary_nodes().into_iter().collect();

@@ -1,0 +1,103 @@
+//! Polylines laid on a mesh: walls and partitions are polylines whose
+//! segments must be covered by mesh edges. Shared by the wall-node finder
+//! (mpm-contact) and [`crate::split_along`].
+
+use crate::Vec2;
+
+/// A polyline with the arc length at the start of each segment.
+pub struct Polyline<'a> {
+    points: &'a [Vec2],
+    start_s: Vec<f64>,
+}
+
+impl<'a> Polyline<'a> {
+    pub fn new(points: &'a [Vec2]) -> Polyline<'a> {
+        let mut start_s = Vec::with_capacity(points.len());
+        let mut s = 0.0;
+        for w in points.windows(2) {
+            start_s.push(s);
+            s += (w[1] - w[0]).norm();
+        }
+        Polyline { points, start_s }
+    }
+
+    pub fn points(&self) -> &[Vec2] {
+        self.points
+    }
+
+    /// `(distance, arc length, segment)` of the closest point to `p`; the
+    /// first segment wins ties.
+    pub fn project(&self, p: Vec2) -> (f64, f64, usize) {
+        let mut best = (f64::INFINITY, 0.0, 0);
+        for (k, w) in self.points.windows(2).enumerate() {
+            let d = w[1] - w[0];
+            let len2 = d.norm_squared();
+            let t = if len2 > 0.0 {
+                ((p - w[0]).dot(&d) / len2).clamp(0.0, 1.0)
+            } else {
+                0.0
+            };
+            let dist = (p - (w[0] + d * t)).norm();
+            if dist < best.0 {
+                best = (dist, self.start_s[k] + t * len2.sqrt(), k);
+            }
+        }
+        best
+    }
+
+    /// The segment an edge `a–b` lies on: both ends and its midpoint within
+    /// `tol` of the polyline. `None` if it does not lie on it.
+    pub fn edge_segment(&self, a: Vec2, b: Vec2, tol: f64) -> Option<usize> {
+        let (dm, _, seg) = self.project((a + b) * 0.5);
+        (dm <= tol && self.project(a).0 <= tol && self.project(b).0 <= tol).then_some(seg)
+    }
+}
+
+/// How much of each segment of a polyline the mesh edges laid on it
+/// cover (their projected lengths, summed).
+pub struct Coverage {
+    covered: Vec<f64>,
+}
+
+/// A segment that the edges do not cover.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Gap {
+    pub segment: usize,
+    pub a: Vec2,
+    pub b: Vec2,
+    pub length: f64,
+    pub covered: f64,
+}
+
+impl Coverage {
+    pub fn new(line: &Polyline) -> Coverage {
+        Coverage {
+            covered: vec![0.0; line.points.len().saturating_sub(1)],
+        }
+    }
+
+    /// Count edge `a–b` as lying on segment `seg` of `line`.
+    pub fn add(&mut self, line: &Polyline, seg: usize, a: Vec2, b: Vec2) {
+        let w = line.points[seg + 1] - line.points[seg];
+        if w.norm() > 0.0 {
+            self.covered[seg] += (b - a).dot(&w).abs() / w.norm();
+        }
+    }
+
+    /// The first segment not covered: each end may fall short by up to
+    /// `tol` (a mesh vertex off the polyline's vertex); a segment covered
+    /// twice (both faces of a split partition) is covered.
+    pub fn first_gap(&self, line: &Polyline, tol: f64) -> Option<Gap> {
+        line.points.windows(2).enumerate().find_map(|(segment, w)| {
+            let length = (w[1] - w[0]).norm();
+            let covered = self.covered[segment];
+            (length > 0.0 && covered < length - 2.0 * tol - 1e-9 * length).then_some(Gap {
+                segment,
+                a: w[0],
+                b: w[1],
+                length,
+                covered,
+            })
+        })
+    }
+}
