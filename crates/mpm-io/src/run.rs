@@ -225,8 +225,14 @@ pub fn run(
         } else {
             t_end
         };
-        if t >= next_output - window - 0.5 * dt {
+        // The initial state's tractions (the step-0 snapshot has no contact
+        // forces yet): averaged over the first window, recorded at its end.
+        let initial = t <= window + 0.5 * dt && k < steps;
+        if initial || t >= next_output - window - 0.5 * dt {
             writer.accumulate_forces(solver);
+        }
+        if initial && t + dt > window + 0.5 * dt {
+            writer.wall_tractions(solver)?;
         }
         let last = k == steps;
         if last || series_every <= 0.0 || t >= next_row - 0.5 * dt {
@@ -359,7 +365,9 @@ impl Writer {
     /// Append the wall tractions at this instant (averaged over the window
     /// before it) and rewrite the file.
     fn wall_tractions(&mut self, solver: &dyn Solver) -> Result<(), OutputError> {
-        if solver.walls().is_empty() {
+        // Before the first step no contact force exists yet: the initial
+        // state's tractions are recorded at the end of the first window.
+        if solver.walls().is_empty() || solver.steps() == 0 {
             return Ok(());
         }
         let t = solver.time();
