@@ -232,7 +232,9 @@ fn the_report_compares_with_the_reference() {
     );
     assert!(md.contains("| made-up figures | 300 | "), "{md}");
     // One row per reference time, at the nearest output time (0.24 → 0.2).
-    assert!(md.contains("\n| 0 | 0 | "), "{md}");
+    // The initial state's tractions are recorded at the end of the first
+    // averaging window (0.01 s).
+    assert!(md.contains("\n| 0 | 0.01 | "), "{md}");
     let row = md
         .lines()
         .find(|l| l.starts_with("| 0.24 | 0.2 | "))
