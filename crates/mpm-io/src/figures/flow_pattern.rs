@@ -69,7 +69,7 @@ pub(crate) fn draw_flow_pattern(
     view: &View,
     name: &str,
 ) -> Result<(), OutputError> {
-    let title = format!("{name}: flow pattern, t = {} s", time_text(t));
+    let title = super::title(name, &format!("flow pattern, t = {} s", time_text(t)));
     let (x_label, y_label) = axis_labels(view.kinematics.as_deref());
     let spec = WorldSpec {
         title: &title,

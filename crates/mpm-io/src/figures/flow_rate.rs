@@ -66,7 +66,7 @@ pub fn draw_flow_rate(
         ));
     }
     let chart = LineChart {
-        title: format!("{name}: discharge flow rate"),
+        title: super::title(name, "discharge flow rate"),
         x_label: "time t (s)".into(),
         y_label: format!("flow rate W ({unit})"),
         series,

@@ -321,3 +321,13 @@ pub fn draw_all(run_dir: &Path) -> Result<Vec<PathBuf>, FigureError> {
     written.sort();
     Ok(written)
 }
+
+/// `"{name}: {what}"`, or `what` alone when that would not fit across a
+/// figure (long scenario names are cut off otherwise).
+pub(crate) fn title(name: &str, what: &str) -> String {
+    if name.is_empty() || name.chars().count() + what.chars().count() > 56 {
+        what.to_string()
+    } else {
+        format!("{name}: {what}")
+    }
+}

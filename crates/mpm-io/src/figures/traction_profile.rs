@@ -33,7 +33,10 @@ pub(crate) fn draw_traction_profile(
         ));
     }
     let chart = LineChart {
-        title: format!("{name}: wall tractions, t = {} s", time_text(snap.t)),
+        title: super::title(
+            name,
+            &format!("wall tractions, t = {} s", time_text(snap.t)),
+        ),
         x_label: "arc length s along the wall (m)".into(),
         y_label: "traction (Pa), σ_n compression positive".into(),
         series,

@@ -283,7 +283,10 @@ pub(crate) fn draw_wall_tractions(
     run_max: f64,
     name: &str,
 ) -> Result<(), OutputError> {
-    let title = format!("{name}: wall tractions, t = {} s", time_text(snap.t));
+    let title = super::title(
+        name,
+        &format!("wall tractions, t = {} s", time_text(snap.t)),
+    );
     let (x_label, y_label) = axis_labels(view.kinematics.as_deref());
     let spec = WorldSpec {
         title: &title,
