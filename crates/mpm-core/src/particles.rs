@@ -79,8 +79,4 @@ impl Particles {
         filter(&mut self.strain_increment, keep);
         filter(&mut self.spin_increment, keep);
     }
-
-    pub fn total_mass(&self) -> f64 {
-        self.mass.iter().sum()
-    }
 }

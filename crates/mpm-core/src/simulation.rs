@@ -437,11 +437,11 @@ impl<K: Kinematics, M: Mesh> Simulation<K, M> {
         let mut removed = 0;
         for group in self.groups.iter_mut() {
             let p = group.particles();
-            let keep: Vec<bool> = p
-                .position
-                .iter()
-                .map(|&x| !self.outlets.iter().any(|o| o.contains(x)))
-                .collect();
+            let inside = |x: &Vec2| self.outlets.iter().any(|o| o.contains(*x));
+            if !p.position.par_iter().any(inside) {
+                continue;
+            }
+            let keep: Vec<bool> = p.position.iter().map(|x| !inside(x)).collect();
             let gone = keep.iter().filter(|k| !**k).count();
             if gone == 0 {
                 continue;

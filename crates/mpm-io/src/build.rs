@@ -719,21 +719,7 @@ struct Scene {
 }
 
 fn scene(sc: &Scenario, axisymmetric: bool) -> Result<Scene, String> {
-    let mesh = match (&sc.silo, &sc.mesh) {
-        (Some(_), Some(_)) => {
-            return Err("give either `silo` or `mesh`: a silo makes its own mesh".into())
-        }
-        (None, None) => return Err("the scenario needs a `mesh` (or a `silo`)".into()),
-        (None, Some(m)) => m.clone(),
-        (Some(_), None) => MeshSpec::Polygon {
-            outline: Vec::new(),
-            holes: Vec::new(),
-            constraints: Vec::new(),
-            size: 0.0,
-            min_angle: 0.0,
-        }, // replaced by the silo's below
-    };
-    let mut scene = Scene {
+    let own = |mesh: MeshSpec| Scene {
         mesh,
         walls: sc.walls.clone(),
         partitions: sc.partitions.clone(),
@@ -742,20 +728,25 @@ fn scene(sc: &Scenario, axisymmetric: bool) -> Result<Scene, String> {
         lost_particles: None,
         gate: None,
     };
-    if let Some(silo) = &sc.silo {
-        let e = crate::silo::expand(silo, axisymmetric)?;
-        if scene.outlet.is_some() {
-            return Err("a silo makes its own outlet: remove `outlet`".into());
+    match (&sc.silo, &sc.mesh) {
+        (Some(_), Some(_)) => Err("give either `silo` or `mesh`: a silo makes its own mesh".into()),
+        (None, None) => Err("the scenario needs a `mesh` (or a `silo`)".into()),
+        (None, Some(mesh)) => Ok(own(mesh.clone())),
+        (Some(silo), None) => {
+            if sc.outlet.is_some() {
+                return Err("a silo makes its own outlet: remove `outlet`".into());
+            }
+            let e = crate::silo::expand(silo, axisymmetric)?;
+            let mut scene = own(e.mesh);
+            scene.walls.splice(0..0, e.walls);
+            scene.partitions.extend(e.partitions);
+            scene.bodies.insert(0, e.body);
+            scene.outlet = Some(e.outlet);
+            scene.lost_particles = Some(LostParticles::Remove);
+            scene.gate = e.gate;
+            Ok(scene)
         }
-        scene.mesh = e.mesh;
-        scene.walls.splice(0..0, e.walls);
-        scene.partitions.extend(e.partitions);
-        scene.bodies.insert(0, e.body);
-        scene.outlet = Some(e.outlet);
-        scene.lost_particles = Some(LostParticles::Remove);
-        scene.gate = e.gate;
     }
-    Ok(scene)
 }
 
 /// A gate across the outlet: the mesh nodes on the segment `a → b` (an

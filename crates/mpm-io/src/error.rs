@@ -78,11 +78,6 @@ pub fn shift(start: Location, inner: ron::error::Position) -> Location {
     }
 }
 
-/// Describe a RON parse error in words a user can act on.
-pub fn describe(code: &ron::error::Error) -> String {
-    format!("{code}")
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -1,6 +1,7 @@
 //! Filling a body's shape with particles: by sub-dividing the mesh
 //! triangles that lie in it, or by a square lattice.
 
+use mpm_mesh::polygon::point_in_loop as contains;
 use mpm_mesh::{Mesh, TriMesh, Vec2};
 
 use crate::scenario::{FillSpec, ShapeSpec};
@@ -23,22 +24,6 @@ pub fn shape_polygon(shape: &ShapeSpec) -> Vec<Vec2> {
         ],
         ShapeSpec::Polygon(pts) => pts.iter().map(|&(x, y)| Vec2::new(x, y)).collect(),
     }
-}
-
-/// Even–odd point-in-polygon test.
-pub fn contains(poly: &[Vec2], p: Vec2) -> bool {
-    let mut inside = false;
-    let n = poly.len();
-    for i in 0..n {
-        let (a, b) = (poly[i], poly[(i + 1) % n]);
-        if (a.y > p.y) != (b.y > p.y) {
-            let x = a.x + (p.y - a.y) * (b.x - a.x) / (b.y - a.y);
-            if p.x < x {
-                inside = !inside;
-            }
-        }
-    }
-    inside
 }
 
 /// Particle seeds for `fill` inside `poly` on `mesh`.
