@@ -30,7 +30,7 @@ pub mod wall_nodes;
 pub use error::WallError;
 pub use law::{tangent, ContactForce, ContactLaw};
 pub use momentum_coulomb::MomentumCoulomb;
-pub use pass::{Wall, WallPass, WallTraction};
+pub use pass::{tractions, Wall, WallPass, WallTraction};
 pub use penalty_coulomb::{PenaltyCoulomb, PenaltyState, SlipVelocity, DEFAULT_PENALTY_RATIO};
 pub use rough::Rough;
 pub use smooth::Smooth;

@@ -11,7 +11,7 @@
 //! entries of a corner node act in turn on the same momentum (see
 //! [`mod@crate::wall_nodes`]).
 
-use mpm_mesh::{TriMesh, Vec2};
+use mpm_mesh::{Kinematics, TriMesh, Vec2};
 
 use crate::{wall_nodes, ContactForce, ContactLaw, WallError, WallNode};
 
@@ -46,25 +46,6 @@ pub trait WallPass: Send + Sync {
     /// The contact force of each entry at the last [`WallPass::apply`].
     fn forces(&self) -> &[ContactForce];
 
-    /// Tractions of each entry from [`WallPass::forces`] (a corner node gives
-    /// two rows).
-    fn tractions(&self, axisymmetric: bool) -> Vec<WallTraction> {
-        self.nodes()
-            .iter()
-            .zip(self.forces())
-            .map(|(w, f)| {
-                let a = w.area(axisymmetric);
-                WallTraction {
-                    s: w.arc_length,
-                    x: w.position.x,
-                    y: w.position.y,
-                    sigma_n: f.normal / a,
-                    tau: f.tangential / a,
-                }
-            })
-            .collect()
-    }
-
     /// The total force of the wall on the body, `Σ (F_cN n + F_T t)`
     /// (per metre in plane strain; per radian × 2π, i.e. whole ring, in
     /// axisymmetry since nodal masses are whole rings there).
@@ -78,6 +59,25 @@ pub trait WallPass: Send + Sync {
 
     /// Forget all history and forces (e.g. when a gate opens).
     fn reset(&mut self);
+}
+
+/// Tractions of each entry of `wall` from [`WallPass::forces`] (a corner
+/// node gives two rows), for kinematics `K`.
+pub fn tractions<K: Kinematics>(wall: &dyn WallPass) -> Vec<WallTraction> {
+    wall.nodes()
+        .iter()
+        .zip(wall.forces())
+        .map(|(w, f)| {
+            let a = w.area::<K>();
+            WallTraction {
+                s: w.arc_length,
+                x: w.position.x,
+                y: w.position.y,
+                sigma_n: f.normal / a,
+                tau: f.tangential / a,
+            }
+        })
+        .collect()
 }
 
 /// A wall with contact law `L`: its entries, their per-node law state and

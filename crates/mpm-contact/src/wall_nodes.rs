@@ -56,7 +56,7 @@
 
 use std::collections::BTreeMap;
 
-use mpm_mesh::{Coverage, Mesh, NodeId, Polyline, TriMesh, Vec2};
+use mpm_mesh::{Coverage, Kinematics, Mesh, NodeId, Polyline, TriMesh, Vec2};
 
 use crate::WallError;
 
@@ -98,12 +98,8 @@ pub struct WallNode {
 impl WallNode {
     /// Tributary wall area: `length × 1 m` (plane strain) or
     /// `2π × length × ring_radius` (axisymmetric; module docs).
-    pub fn area(&self, axisymmetric: bool) -> f64 {
-        if axisymmetric {
-            2.0 * std::f64::consts::PI * self.length * self.ring_radius
-        } else {
-            self.length
-        }
+    pub fn area<K: Kinematics>(&self) -> f64 {
+        K::tributary_area(self.length, self.ring_radius)
     }
 }
 

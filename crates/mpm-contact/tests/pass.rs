@@ -4,7 +4,7 @@ use mpm_contact::{
     wall_nodes, ContactLaw, MomentumCoulomb, PenaltyCoulomb, PenaltyState, Rough, Smooth, Vec2,
     Wall, WallPass,
 };
-use mpm_mesh::{rectangle, Diagonal, Mesh, TriMesh};
+use mpm_mesh::{rectangle, Diagonal, Mesh, PlaneStrain, TriMesh};
 
 fn v(x: f64, y: f64) -> Vec2 {
     Vec2::new(x, y)
@@ -133,7 +133,7 @@ fn tractions_recover_a_uniform_floor_pressure() {
         mom[e.node as usize] = v(10.0, -1000.0 * e.length * dt);
     }
     wall.apply(&mass, &mut mom, 1e-9, dt);
-    let tr = wall.tractions(false);
+    let tr = mpm_contact::tractions::<PlaneStrain>(&wall);
     assert_eq!(tr.len(), 5);
     for t in &tr {
         assert!((t.sigma_n + 1000.0).abs() < 1e-9, "{t:?}");

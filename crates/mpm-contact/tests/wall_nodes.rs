@@ -5,7 +5,8 @@
 
 use mpm_contact::{wall_nodes, Corner, Vec2, WallError, WallNode};
 use mpm_mesh::{
-    mesh_polygon, rectangle, split_along, Diagonal, MeshOptions, PolygonDomain, TriMesh,
+    mesh_polygon, rectangle, split_along, Axisymmetric, Diagonal, MeshOptions, PlaneStrain,
+    PolygonDomain, TriMesh,
 };
 
 fn v(x: f64, y: f64) -> Vec2 {
@@ -189,10 +190,13 @@ fn axisymmetric_area_uses_the_ring_radius() {
     // and the areas sum to the disc area π × 1² exactly.
     let w = wall_nodes(&bin(), &[v(0.0, 0.0), v(1.0, 0.0)], 1e-9).unwrap();
     assert!((w[0].ring_radius - 0.25 / 3.0).abs() < 1e-12);
-    assert!((w[0].area(true) - 2.0 * std::f64::consts::PI * 0.125 * 0.25 / 3.0).abs() < 1e-12);
-    let total: f64 = w.iter().map(|e| e.area(true)).sum();
+    assert!(
+        (w[0].area::<Axisymmetric>() - 2.0 * std::f64::consts::PI * 0.125 * 0.25 / 3.0).abs()
+            < 1e-12
+    );
+    let total: f64 = w.iter().map(|e| e.area::<Axisymmetric>()).sum();
     assert!((total - std::f64::consts::PI).abs() < 1e-12, "{total}");
-    assert!((w[2].area(false) - 0.25).abs() < 1e-12);
+    assert!((w[2].area::<PlaneStrain>() - 0.25).abs() < 1e-12);
     // A vertical wall at x = 1: x̄ = x_I.
     let s = wall_nodes(&bin(), &[v(1.0, 0.0), v(1.0, 2.0)], 1e-9).unwrap();
     assert!(s.iter().all(|e| (e.ring_radius - 1.0).abs() < 1e-12));

@@ -144,12 +144,10 @@ impl<K: Kinematics, M: Mesh> Simulation<K, M> {
         }
         let n = mesh.node_count();
         assert_eq!(constraints.len(), n, "one constraint entry per node");
-        if K::AXISYMMETRIC {
-            let scale = mesh.min_height();
-            for (i, x) in mesh.nodes().iter().enumerate() {
-                if x.x.abs() <= 1e-9 * scale {
-                    constraints.fix_x(i);
-                }
+        let axis_tol = 1e-9 * mesh.min_height();
+        for (i, x) in mesh.nodes().iter().enumerate() {
+            if K::on_axis(*x, axis_tol) {
+                constraints.fix_x(i);
             }
         }
         Ok(Simulation {
@@ -201,7 +199,7 @@ impl<K: Kinematics, M: Mesh> Simulation<K, M> {
                     volume: p.volume,
                 });
             }
-            if K::AXISYMMETRIC && p.position.x <= 0.0 {
+            if !K::admits(p.position) {
                 return Err(SetupError::ParticleOnAxis(p.position.x));
             }
             let cell = self

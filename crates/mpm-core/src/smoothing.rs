@@ -128,22 +128,20 @@ impl Smoother {
                         .zip(st.values())
                         .map(|(&k, &n)| n * nodal[k as usize])
                         .sum();
-                    spread(de, mean - de.trace(), K::AXISYMMETRIC);
+                    spread::<K>(de, mean - de.trace());
                 });
         }
     }
 }
 
-/// `Δε + d I / dims` on the normal components that carry volume.
+/// `Δε + d I / dims` on the normal components that carry volume
+/// ([`Kinematics::VOLUMETRIC_DIMS`]).
 #[inline(always)]
-fn spread(de: &mut Sym3, d: f64, axisymmetric: bool) {
-    if axisymmetric {
-        let third = d / 3.0;
-        de.xx += third;
-        de.yy += third;
-        de.zz += third;
-    } else {
-        de.xx += 0.5 * d;
-        de.yy += 0.5 * d;
+fn spread<K: Kinematics>(de: &mut Sym3, d: f64) {
+    let share = d / K::VOLUMETRIC_DIMS as f64;
+    de.xx += share;
+    de.yy += share;
+    if K::VOLUMETRIC_DIMS == 3 {
+        de.zz += share;
     }
 }

@@ -10,7 +10,7 @@ use crate::error::StepError;
 use crate::group::MaterialGroup;
 use crate::observers::Observables;
 use crate::simulation::{Simulation, StepReport};
-use crate::Kinematics;
+use crate::{Kinematics, KinematicsInfo};
 
 pub trait Solver: Send {
     fn step(&mut self) -> Result<StepReport, StepError>;
@@ -24,8 +24,8 @@ pub trait Solver: Send {
     fn particle_count(&self) -> usize;
     fn mass_discharged(&self) -> f64;
     fn walls(&self) -> &[Box<dyn WallPass>];
-    /// `"plane_strain"` or `"axisymmetric"`.
-    fn kinematics(&self) -> &'static str;
+    /// Names, units and the wall area of the kinematics.
+    fn kinematics(&self) -> KinematicsInfo;
     /// `C h_min / c_max` at the current state.
     fn stable_dt(&self, courant: f64) -> f64;
 }
@@ -64,8 +64,8 @@ impl<K: Kinematics, M: Mesh> Solver for Simulation<K, M> {
     fn walls(&self) -> &[Box<dyn WallPass>] {
         Simulation::walls(self)
     }
-    fn kinematics(&self) -> &'static str {
-        K::NAME
+    fn kinematics(&self) -> KinematicsInfo {
+        KinematicsInfo::of::<K>()
     }
     fn stable_dt(&self, courant: f64) -> f64 {
         Simulation::stable_dt(self, courant)

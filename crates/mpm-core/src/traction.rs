@@ -18,19 +18,8 @@ pub fn add_edge_traction<K: Kinematics>(
 ) {
     let (ia, ib) = (edge[0] as usize, edge[1] as usize);
     let (xa, xb) = (nodes[ia], nodes[ib]);
-    let len = (xb - xa).norm();
-    let (fa, fb) = if K::AXISYMMETRIC {
-        let (ra, rb) = (xa.x, xb.x);
-        let c = len / 6.0;
-        (
-            c * (2.0 * K::ring_factor(ra) + K::ring_factor(rb)),
-            c * (K::ring_factor(ra) + 2.0 * K::ring_factor(rb)),
-        )
-    } else {
-        (0.5 * len, 0.5 * len)
-    };
-    forces[ia] += t * fa;
-    forces[ib] += t * fb;
+    forces[ia] += t * K::edge_weight(xa, xb);
+    forces[ib] += t * K::edge_weight(xb, xa);
 }
 
 /// Outward unit normal of a boundary edge oriented with the domain on its

@@ -114,13 +114,13 @@ fn check_random<K: Kinematics>(pts: &[(f64, f64, f64)], vel: &[(f64, f64)], chun
         .map(|d| d.trace())
         .fold((f64::MAX, f64::MIN), |(l, h), t| (l.min(t), h.max(t)));
     let scale = before.iter().map(|d| d.norm()).fold(0.0, f64::max);
-    let dims = if K::AXISYMMETRIC { 3.0 } else { 2.0 };
+    let dims = K::VOLUMETRIC_DIMS as f64;
     let (mut m_before, mut m_after) = (0.0, 0.0);
     for ((&a, &b), &m) in p.strain_increment.iter().zip(&before).zip(&p.mass) {
         // Only the volumetric part moved, spread over the normal
         // components that carry volume.
         let d = (a.trace() - b.trace()) / dims;
-        let zz = if K::AXISYMMETRIC { d } else { 0.0 };
+        let zz = if K::VOLUMETRIC_DIMS == 3 { d } else { 0.0 };
         let moved = a - b - Sym3::new(d, d, zz, 0.0);
         assert!(
             moved.norm() < 1e-14 * scale,

@@ -100,6 +100,19 @@ pub fn build(
     file: &Path,
     registry: &MaterialRegistry,
 ) -> Result<Built, ScenarioError> {
+    if let Some(silo) = &scenario.silo {
+        let axisymmetric_model = silo.model == crate::silo::SiloModel::Axisymmetric;
+        if axisymmetric_model != (scenario.kinematics == KinematicsKind::Axisymmetric) {
+            return Err(ScenarioError::new(
+                file,
+                None,
+                format!(
+                    "silo.model {:?} does not match the scenario's kinematics ({:?}): use Axisymmetric with Axisymmetric kinematics, Whole or Half with PlaneStrain",
+                    silo.model, scenario.kinematics
+                ),
+            ));
+        }
+    }
     match scenario.kinematics {
         KinematicsKind::PlaneStrain => build_with::<PlaneStrain>(scenario, text, file, registry),
         KinematicsKind::Axisymmetric => build_with::<Axisymmetric>(scenario, text, file, registry),
@@ -136,7 +149,7 @@ fn build_with<K: Kinematics>(
         text,
         file: file.to_path_buf(),
     };
-    let scene = scene(sc, K::AXISYMMETRIC).map_err(|m| ctx.err(m))?;
+    let scene = scene::<K>(sc).map_err(|m| ctx.err(m))?;
     let base = file.parent().unwrap_or(Path::new("."));
     let mesh =
         build_mesh(&scene.mesh, &scene.walls, &scene.partitions, base).map_err(|m| ctx.err(m))?;
@@ -217,14 +230,7 @@ fn build_with<K: Kinematics>(
                     velocity: initial_velocity(body.velocity, s.position),
                     mass: rho * volume,
                     volume,
-                    stress: initial_stress(
-                        body.stress,
-                        rho,
-                        g_abs,
-                        ymax,
-                        s.position,
-                        K::AXISYMMETRIC,
-                    ),
+                    stress: initial_stress::<K>(body.stress, rho, g_abs, ymax, s.position),
                     layer,
                 }
             })
@@ -310,11 +316,8 @@ fn build_with<K: Kinematics>(
     let beverloo = scene.outlet.and_then(|o| o.opening).map(|b| {
         let rho = densities.first().copied().unwrap_or(0.0);
         let g = (sc.gravity.0.powi(2) + sc.gravity.1.powi(2)).sqrt();
-        if K::AXISYMMETRIC {
-            mpm_core::beverloo::beverloo_circle(rho, b, g, 0.0)
-        } else {
-            mpm_core::beverloo::beverloo_slot(rho, b, g, 0.0)
-        }
+        let (a0, d_h) = K::outlet_section(b);
+        mpm_core::beverloo::beverloo(rho, a0, d_h, g, 0.0)
     });
     let stats = mesh.stats();
     let bounding_box = {
@@ -751,7 +754,7 @@ struct Scene {
     gate: Option<(Point, Point, f64)>,
 }
 
-fn scene(sc: &Scenario, axisymmetric: bool) -> Result<Scene, String> {
+fn scene<K: Kinematics>(sc: &Scenario) -> Result<Scene, String> {
     let own = |mesh: MeshSpec| Scene {
         mesh,
         walls: sc.walls.clone(),
@@ -769,7 +772,7 @@ fn scene(sc: &Scenario, axisymmetric: bool) -> Result<Scene, String> {
             if sc.outlet.is_some() {
                 return Err("a silo makes its own outlet: remove `outlet`".into());
             }
-            let e = crate::silo::expand(silo, axisymmetric)?;
+            let e = crate::silo::expand::<K>(silo)?;
             let mut scene = own(e.mesh);
             scene.walls.splice(0..0, e.walls);
             scene.partitions.extend(e.partitions);
@@ -840,15 +843,8 @@ fn check_stress(s: InitialStress) -> Result<(), String> {
 
 /// EQUATIONS.md: `σ_v = −ρ g (y_top − y)`, `σ_h = K0 σ_v` (tension
 /// positive), or Janssen's `σ_v` with the wall shear (see [`InitialStress`])
-/// at `x` for kinematics `axisymmetric` or not.
-fn initial_stress(
-    s: InitialStress,
-    rho: f64,
-    g: f64,
-    top: f64,
-    x: Vec2,
-    axisymmetric: bool,
-) -> Sym3 {
+/// at `x` for kinematics `K`.
+fn initial_stress<K: Kinematics>(s: InitialStress, rho: f64, g: f64, top: f64, x: Vec2) -> Sym3 {
     let k_of = |k0: Option<f64>, phi: Option<f64>| {
         k0.unwrap_or_else(|| 1.0 - phi.unwrap_or(0.0).to_radians().sin())
     };
@@ -877,7 +873,7 @@ fn initial_stress(
             } else {
                 -rho * g * depth
             };
-            let w = if axisymmetric { 2.0 * r } else { r };
+            let w = K::half_width(r);
             Sym3::new(k * sv, sv, k * sv, -((x.x - centre) / w) * mu * k * sv)
         }
     }

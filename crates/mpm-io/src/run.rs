@@ -7,7 +7,7 @@ use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use mpm_constitutive::{Sym3, UpdateCounts};
-use mpm_core::{Observables, Solver, StepError};
+use mpm_core::{KinematicsInfo, Observables, Solver, StepError};
 use mpm_mesh::{Mesh, Vec2};
 
 use crate::build::{BuildInfo, Built};
@@ -207,7 +207,7 @@ pub fn run(
             let ((x0, _), (x1, _)) = built.geometry.bounding_box;
             (x0, x1)
         },
-        axisymmetric: solver.kinematics() == "axisymmetric",
+        kinematics: solver.kinematics(),
         profile_above: built.output.profile_above,
     };
     let first = solver.observe();
@@ -302,11 +302,7 @@ pub fn run(
         snapshots: writer.pvd.entries().len(),
         mass_discharged: factor * solver.mass_discharged(),
         flow_rate_mean: built.outlet.and_then(|_| writer.flow.mean(mean_window)),
-        flow_rate_unit: if writer.axisymmetric {
-            "kg/s"
-        } else {
-            "kg/(m s)"
-        },
+        flow_rate_unit: writer.kinematics.flow_rate_unit,
         symmetry_factor: factor,
         traction_max: writer.traction_max.clone(),
         beverloo: built.beverloo,
@@ -336,7 +332,7 @@ struct Writer {
     x_range: (f64, f64),
     /// Only particles above this height enter the profile.
     profile_above: f64,
-    axisymmetric: bool,
+    kinematics: KinematicsInfo,
 }
 
 impl Writer {
@@ -395,7 +391,7 @@ impl Writer {
                     }
                     _ => (f.normal, f.tangential),
                 };
-                let area = node.area(self.axisymmetric);
+                let area = (self.kinematics.tributary_area)(node.length, node.ring_radius);
                 // Reported compression positive, as the seed's diagrams.
                 let (sigma, tau) = (-normal / area, tangential / area);
                 smax = smax.max(sigma);

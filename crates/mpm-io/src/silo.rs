@@ -11,6 +11,7 @@
 //! region `|x| ≤ outlet` of depth `catch_depth`, where particles fall freely
 //! and are removed in its lower two thirds (the discharge).
 
+use mpm_core::Kinematics;
 use serde::Deserialize;
 
 use crate::scenario::{
@@ -115,7 +116,8 @@ pub struct Expanded {
 }
 
 /// Check and expand a silo description.
-pub fn expand(s: &SiloSpec, axisymmetric: bool) -> Result<Expanded, String> {
+/// (The caller has checked that the model matches the kinematics `K`.)
+pub fn expand<K: Kinematics>(s: &SiloSpec) -> Result<Expanded, String> {
     let positive = |name: &str, v: f64| {
         if v.is_finite() && v > 0.0 {
             Ok(())
@@ -129,13 +131,6 @@ pub fn expand(s: &SiloSpec, axisymmetric: bool) -> Result<Expanded, String> {
     positive("catch_depth", s.catch_depth)?;
     positive("size", s.size)?;
     positive("fill.height", s.fill.height)?;
-    if (s.model == SiloModel::Axisymmetric) != axisymmetric {
-        return Err(format!(
-            "silo.model {:?} does not match the scenario's kinematics ({}): use Axisymmetric with Axisymmetric kinematics, Whole or Half with PlaneStrain",
-            s.model,
-            if axisymmetric { "Axisymmetric" } else { "PlaneStrain" }
-        ));
-    }
     if s.outlet >= s.half_width {
         return Err(format!(
             "silo.outlet ({} m) must be smaller than half_width ({} m)",
@@ -213,7 +208,7 @@ pub fn expand(s: &SiloSpec, axisymmetric: bool) -> Result<Expanded, String> {
     } else {
         vec![bin.iter().map(|&(x, y)| (-x, y)).collect(), bin]
     };
-    finish(s, outline, holes, bins, half, axisymmetric, transition)
+    finish::<K>(s, outline, holes, bins, transition)
 }
 
 /// The faces of an insert that stands on the axis: its points from the
@@ -266,15 +261,17 @@ fn notch(outline: &[Point], insert: &[Point]) -> Option<Vec<Point>> {
     Some(o)
 }
 
-fn finish(
+fn finish<K: Kinematics>(
     s: &SiloSpec,
     outline: Vec<Point>,
     holes: Vec<Vec<Point>>,
     bin_walls: Vec<Vec<Point>>,
-    half: bool,
-    axisymmetric: bool,
     transition: f64,
 ) -> Result<Expanded, String> {
+    let half = s.model != SiloModel::Whole;
+    // A half plane model is cut at a symmetry line; an axisymmetric one
+    // at the axis, which the kinematics hold.
+    let cut_at_symmetry_line = s.model == SiloModel::Half;
     let (w, b, d, h) = (s.half_width, s.outlet, s.catch_depth, s.height);
     let mut walls: Vec<WallSpec> = bin_walls
         .into_iter()
@@ -316,7 +313,7 @@ fn finish(
             open_at: None,
         });
     }
-    if half && !axisymmetric {
+    if cut_at_symmetry_line {
         walls.push(WallSpec {
             name: "symmetry".into(),
             path: vec![(0.0, h), (0.0, -d)],
@@ -356,7 +353,7 @@ fn finish(
         fill: s.fill.fill,
         velocity: VelocitySpec::Rest,
         layers: s.fill.layers,
-        stress: janssen_from_silo(s, axisymmetric),
+        stress: janssen_from_silo::<K>(s),
     };
     let x0 = if half { 0.0 } else { -b };
     let outlet = OutletSpec {
@@ -364,8 +361,13 @@ fn finish(
         max: (b + 1e-9, -d / 3.0),
         flow_window: s.flow_window,
         mean_over: s.mean_over,
-        symmetry_factor: if half && !axisymmetric { 2.0 } else { 1.0 },
-        opening: Some(if axisymmetric { b } else { 2.0 * b }),
+        symmetry_factor: if cut_at_symmetry_line { 2.0 } else { 1.0 },
+        // The slot's whole width (plane), or the outlet's radius.
+        opening: Some(if s.model == SiloModel::Axisymmetric {
+            b
+        } else {
+            2.0 * b
+        }),
     };
     Ok(Expanded {
         mesh: MeshSpec::Polygon {
@@ -387,7 +389,7 @@ fn finish(
 /// friction and hydraulic radius taken from the silo: the wall law's
 /// friction angle and `R = w` (plane) or `w/2` (axisymmetric) for the bin's
 /// half-width (radius) `w`.
-fn janssen_from_silo(s: &SiloSpec, axisymmetric: bool) -> InitialStress {
+fn janssen_from_silo<K: Kinematics>(s: &SiloSpec) -> InitialStress {
     match s.fill.stress {
         InitialStress::Janssen {
             k0,
@@ -402,11 +404,7 @@ fn janssen_from_silo(s: &SiloSpec, axisymmetric: bool) -> InitialStress {
                 WallLawSpec::Rough => 89.0,
                 WallLawSpec::Smooth | WallLawSpec::Symmetry => 0.0,
             };
-            let r = if axisymmetric {
-                0.5 * s.half_width
-            } else {
-                s.half_width
-            };
+            let r = K::hydraulic_radius(s.half_width);
             InitialStress::Janssen {
                 k0,
                 friction_angle,

@@ -1,5 +1,7 @@
 //! Linear-triangle meshes for the material point method.
 //!
+//! - [`Kinematics`]: plane strain or axisymmetry, as behaviour shared by
+//!   the core and the wall contact.
 //! - [`Mesh`]: what the MPM core needs of a mesh (point location, shape
 //!   functions, boundary edges, the stable-step length).
 //! - [`TriMesh`]: linear triangles with precomputed areas, gradients and
@@ -12,6 +14,7 @@
 pub mod bucket_grid;
 pub mod error;
 pub mod gmsh;
+pub mod kinematics;
 pub mod locate;
 pub mod mesh;
 pub mod polygon;
@@ -23,6 +26,7 @@ pub mod tri_mesh;
 pub use bucket_grid::BucketGrid;
 pub use error::MeshError;
 pub use gmsh::{read_msh, read_msh_file, GmshError, GmshMesh};
+pub use kinematics::{ring_moment, Axisymmetric, Kinematics, KinematicsInfo, PlaneStrain};
 pub use locate::{cells_containing, walk, WalkOutcome, LOCATE_TOL, MAX_WALK_STEPS};
 pub use mesh::{CellId, Mesh, NodeId, ShapeStencil};
 pub use polygon::{
