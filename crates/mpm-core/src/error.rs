@@ -29,6 +29,12 @@ pub enum StepError {
         position: Vec2,
         reason: String,
     },
+    #[error("step {step} (t = {time:.6} s): a source's particles could not be added: {reason}")]
+    Source {
+        step: u64,
+        time: f64,
+        reason: String,
+    },
 }
 
 /// Why a simulation cannot be built as asked.
@@ -50,4 +56,13 @@ pub enum SetupError {
     BadTimeStep(f64),
     #[error("the FLIP fraction must lie in [0, 1] (got {0}): 0 is PIC, 1 is pure FLIP")]
     BadFlip(f64),
+    #[error("the time step control: {0}")]
+    BadTimeControl(String),
+    #[error("source `{name}`: {reason}")]
+    BadSource { name: String, reason: String },
+    #[error(
+        "source `{name}`: its particle at ({x:.4}, {y:.4}) lies outside the mesh; move the block into the mesh",
+        x = position.x, y = position.y
+    )]
+    SourceOutsideMesh { name: String, position: Vec2 },
 }

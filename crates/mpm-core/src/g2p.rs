@@ -1,6 +1,7 @@
-//! Grid-to-particle update (EQUATIONS.md §One explicit time step, 3–4):
-//! particle velocity (PIC/FLIP blend), position, and the strain and spin
-//! increments from the nodal velocities.
+//! Grid-to-particle update (docs/equations.md §One explicit time step,
+//! 3–5): position, the strain and spin increments from the nodal
+//! velocities, and the volumes. (The particle velocity is the transfer's:
+//! [`crate::transfer`].)
 
 use mpm_constitutive::Sym3;
 use mpm_mesh::{ShapeStencil, Vec2};
@@ -40,35 +41,6 @@ pub fn increments<K: Kinematics, S: ShapeStencil>(
     )
 }
 
-/// `Σ N_I a_I` for a stencil.
-#[inline]
-fn interpolate<S: ShapeStencil>(st: &S, field: &[Vec2]) -> Vec2 {
-    st.nodes()
-        .iter()
-        .zip(st.values())
-        .fold(Vec2::zeros(), |acc, (&k, &n)| acc + field[k as usize] * n)
-}
-
-/// Particle velocities from the grid:
-/// `V ← flip (V + Δt Σ N a) + (1 − flip) Σ N v*`.
-pub fn update_velocities<S: ShapeStencil>(
-    p: &mut Particles,
-    stencils: &[S],
-    velocity: &[Vec2],
-    acceleration: &[Vec2],
-    dt: f64,
-    flip: f64,
-) {
-    p.velocity
-        .par_iter_mut()
-        .zip(stencils.par_iter())
-        .for_each(|(vp, st)| {
-            let vg = interpolate(st, velocity);
-            let ag = interpolate(st, acceleration);
-            *vp = (*vp + ag * dt) * flip + vg * (1.0 - flip);
-        });
-}
-
 /// Strain and spin increments from the nodal velocities `strain_field`
 /// (USL: `v*`; MUSL: the re-mapped `v**`), evaluated where the stencils were
 /// built, then the move `X ← X + Δt Σ N v*` with `v* = move_field`.
@@ -89,7 +61,7 @@ pub fn strain_and_move<K: Kinematics, S: ShapeStencil>(
         .zip(stencils.par_iter())
         .for_each(|((xp, (de, dw)), st)| {
             (*de, *dw) = increments::<K, S>(st, strain_field, *xp, dt);
-            *xp += interpolate(st, move_field) * dt;
+            *xp += crate::transfer::interpolate(st, move_field) * dt;
         });
 }
 

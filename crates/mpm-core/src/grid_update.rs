@@ -75,7 +75,10 @@ pub fn update_grid(grid: &mut Grid, u: &GridUpdate, walls: &mut [&mut dyn WallPa
 /// Remove the velocity component into each wall at its nodes (a
 /// frictionless, history-free projection: the MUSL re-map must not carry
 /// material into a wall that the contact pass had stopped).
-pub fn project_off_walls(velocity: &mut [Vec2], walls: &[&mut dyn WallPass]) {
+pub fn project_off_walls<'a>(
+    velocity: &mut [Vec2],
+    walls: impl IntoIterator<Item = &'a dyn WallPass>,
+) {
     for w in walls {
         for node in w.nodes() {
             let v = &mut velocity[node.node as usize];

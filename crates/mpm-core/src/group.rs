@@ -28,6 +28,8 @@ pub trait MaterialGroup: Send + Sync {
     fn update_stress(&mut self, dt: f64) -> UpdateCounts;
     /// The largest dilatational wave speed over the group's particles.
     fn max_wave_speed(&self) -> f64;
+    /// The largest `c_P + |V_P|` (wave speed plus particle speed).
+    fn max_signal_speed(&self) -> f64;
     /// `Σ V_P w(σ_P)`: the stored elastic energy of the group.
     fn stored_energy(&self) -> f64;
 }
@@ -110,6 +112,18 @@ impl<M: Material> MaterialGroup for Group<M> {
                     .wave_speed(&self.state[i], &p.stress[i], p.mass[i] / p.volume[i])
             })
             .fold(0.0, f64::max)
+    }
+
+    fn max_signal_speed(&self) -> f64 {
+        let p = &self.particles;
+        (0..p.len())
+            .into_par_iter()
+            .map(|i| {
+                self.material
+                    .wave_speed(&self.state[i], &p.stress[i], p.mass[i] / p.volume[i])
+                    + p.velocity[i].norm()
+            })
+            .reduce(|| 0.0, f64::max)
     }
 
     fn stored_energy(&self) -> f64 {

@@ -1,10 +1,20 @@
 //! Explicit material point method on a fixed mesh of linear triangles
-//! (Więckowski 2003; EQUATIONS.md), generic over plane-strain and
-//! axisymmetric kinematics.
+//! (Więckowski 2003; docs/equations.md), generic over plane-strain and
+//! axisymmetric kinematics and over the particle–grid transfer.
 //!
-//! The step is assembled in [`simulation`]; each phase lives in its own
-//! module: [`p2g`] (particle to grid), [`grid_update`], [`g2p`] (grid to
-//! particle), the stress update in [`group`].
+//! [`Simulation`] holds the scene; [`step`] runs one explicit step as named
+//! phases, each a call of its own over free kernels: [`p2g`] (particle to
+//! grid), [`grid_update`], [`g2p`] (grid to particle), [`smoothing`] (the
+//! nodal-average volumetric strain), the stress update in [`group`]. Where
+//! a choice is made the core owns a trait (docs/architecture.md):
+//!
+//! - [`Transfer`]: PIC/FLIP ([`PicFlip`]) or APIC ([`Apic`]);
+//! - [`Source`] and [`Sink`]: inflow ([`Inflow`]) and the outlet
+//!   ([`Outlet`]);
+//! - [`TimeController`]: [`FixedStep`] or [`CourantStep`];
+//! - [`InitialState`]: [`ZeroStress`], [`Geostatic`], [`Janssen`];
+//! - observers ([`observers`]): energies and momenta, the flow rate, wall
+//!   tractions, the velocity profile.
 
 pub mod beverloo;
 pub mod constraints;
@@ -14,25 +24,34 @@ pub mod g2p;
 pub mod grid;
 pub mod grid_update;
 pub mod group;
+pub mod initial_state;
 pub mod observers;
-pub mod outlet;
 pub mod p2g;
 pub mod particles;
 pub mod simulation;
+pub mod sinks;
 pub mod smoothing;
 pub mod solver;
+pub mod sources;
+pub mod step;
+pub mod time_control;
 pub mod traction;
+pub mod transfer;
 
 pub use constraints::NodeConstraints;
 pub use damping::Damping;
 pub use error::{SetupError, StepError};
 pub use group::{Group, MaterialGroup};
+pub use initial_state::{BodyLoad, Geostatic, InitialState, Janssen, ZeroStress};
 pub use mpm_mesh::{Axisymmetric, Kinematics, KinematicsInfo, PlaneStrain};
 pub use observers::Observables;
-pub use outlet::Outlet;
 pub use particles::{ParticleInit, Particles};
-pub use simulation::{LostParticles, Scheme, Simulation, SolverParams, StepReport};
+pub use simulation::{LostParticles, MassBalance, Scheme, Simulation, SolverParams, StepReport};
+pub use sinks::{Outlet, Sink};
 pub use smoothing::VolumetricStrain;
 pub use solver::Solver;
+pub use sources::{BlockAmount, BlockLayout, Inflow, ReleaseTimes, Source};
+pub use time_control::{Clock, CourantStep, FixedStep, TimeController};
+pub use transfer::{Apic, PicFlip, Transfer};
 
 pub use mpm_mesh::Vec2;

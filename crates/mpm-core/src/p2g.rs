@@ -12,16 +12,22 @@ use rayon::prelude::*;
 
 use crate::grid::{NodalSums, Sums};
 use crate::particles::Particles;
+use crate::transfer::Transfer;
 use crate::Kinematics;
 
-/// Scatter mass, momentum and force of particles `range` of `p`.
+/// Scatter mass, momentum and force of particles `range` of `p` (with
+/// transfer states `states`; node coordinates `nodes`).
 ///
-/// `f_I += M_P N_I b − V_P B_Iᵀ σ_P`, where the hoop row of `B` (axisymmetry)
-/// adds `−V_P σ_θθ N_I / x_P` to the radial force.
-pub fn scatter_all<K: Kinematics, S: ShapeStencil>(
+/// `(m v)_I += N_I M_P v_PI` with `v_PI` the velocity the transfer carries
+/// to node `I` ([`Transfer::node_velocity`]; `V_P` for PIC/FLIP), and
+/// `f_I += M_P N_I b − V_P B_Iᵀ σ_P`, where the hoop row of `B`
+/// (axisymmetry) adds `−V_P σ_θθ N_I / x_P` to the radial force.
+pub fn scatter_all<K: Kinematics, T: Transfer, S: ShapeStencil>(
     out: &mut NodalSums,
     p: &Particles,
+    states: &[T::State],
     stencils: &[S],
+    nodes: &[Vec2],
     range: Range<usize>,
     gravity: Vec2,
 ) {
@@ -34,10 +40,11 @@ pub fn scatter_all<K: Kinematics, S: ShapeStencil>(
             p.stress[i],
             p.position[i],
         );
-        let mv = v * m;
+        let carried = T::carried(&states[i], st, nodes, x);
         let mb = gravity * m;
         for ((&node, &n), g) in st.nodes().iter().zip(st.values()).zip(st.gradients()) {
             let k = node as usize;
+            let mv = T::node_velocity(&carried, v, offset::<T>(nodes, k, x)) * m;
             out.mass[k] += m * n;
             out.momentum[k] += mv * n;
             let hoop = K::hoop_row(n, x);
@@ -51,21 +58,37 @@ pub fn scatter_all<K: Kinematics, S: ShapeStencil>(
 }
 
 /// Scatter mass and momentum (the MUSL re-map of the updated particle
-/// velocity; the mass is the same as in the first scatter).
-pub fn scatter_momentum<S: ShapeStencil>(
+/// velocity and transfer state, at the stencils of the step's start; the
+/// mass is the same as in the first scatter).
+pub fn scatter_momentum<T: Transfer, S: ShapeStencil>(
     out: &mut NodalSums,
     p: &Particles,
+    states: &[T::State],
     stencils: &[S],
+    nodes: &[Vec2],
     range: Range<usize>,
 ) {
     for i in range {
         let st = &stencils[i];
-        let m = p.mass[i];
-        let mv = p.velocity[i] * m;
+        let (m, v, x) = (p.mass[i], p.velocity[i], p.position[i]);
+        let carried = T::carried(&states[i], st, nodes, x);
         for (&node, &n) in st.nodes().iter().zip(st.values()) {
-            out.mass[node as usize] += m * n;
-            out.momentum[node as usize] += mv * n;
+            let k = node as usize;
+            let mv = T::node_velocity(&carried, v, offset::<T>(nodes, k, x)) * m;
+            out.mass[k] += m * n;
+            out.momentum[k] += mv * n;
         }
+    }
+}
+
+/// `x_I − x_P` where the transfer uses it (no load, no bounds check
+/// otherwise).
+#[inline(always)]
+fn offset<T: Transfer>(nodes: &[Vec2], k: usize, x: Vec2) -> Vec2 {
+    if T::AFFINE {
+        nodes[k] - x
+    } else {
+        Vec2::zeros()
     }
 }
 

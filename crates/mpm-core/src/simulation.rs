@@ -1,35 +1,30 @@
-//! The simulation: a mesh, particle groups and the explicit step of
-//! EQUATIONS.md §One explicit time step, composed from what the scene holds.
-//!
-//! Data flow of one step (one direction, each phase in its own file):
-//! stencils → P2G (`p2g.rs`) → grid update (`grid_update.rs`) →
-//! particle velocities, [MUSL re-map], strain and move (`g2p.rs`) →
-//! [nodal average of the volumetric strain (`smoothing.rs`)] → volumes and
-//! stress update (`group.rs`) → relocation in the mesh.
+//! The simulation: a mesh, material groups, and what acts on them — walls,
+//! kinematic conditions, tractions, sources and sinks, a time controller —
+//! with the transfer scheme `T` and kinematics `K` chosen at compile time.
+//! The step itself, phase by phase, is in [`crate::step`].
 
 use std::marker::PhantomData;
 
 use mpm_constitutive::UpdateCounts;
+use mpm_contact::WallPass;
 use mpm_mesh::{Mesh, Vec2};
-use rayon::prelude::*;
 
 use crate::constraints::NodeConstraints;
 use crate::damping::Damping;
-use crate::error::{SetupError, StepError};
-use crate::g2p;
+use crate::error::SetupError;
 use crate::grid::Grid;
-use crate::grid_update::{self, GridUpdate};
 use crate::group::MaterialGroup;
 use crate::observers::{self, Observables};
-use crate::outlet::Outlet;
-use crate::p2g;
 use crate::particles::ParticleInit;
+use crate::sinks::Sink;
 use crate::smoothing::{Smoother, VolumetricStrain};
+use crate::sources::Source;
+use crate::time_control::{Clock, FixedStep, TimeController};
+use crate::transfer::{PicFlip, Transfer};
 use crate::Kinematics;
-use mpm_contact::WallPass;
 
-/// When the strain increment is computed (EQUATIONS.md §One explicit time
-/// step, 4).
+/// When the strain increment is computed (docs/equations.md §One explicit
+/// time step, 4).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub enum Scheme {
     /// Update stress last, from the grid velocities `v*`.
@@ -52,14 +47,14 @@ pub enum LostParticles {
 /// Solver settings.
 #[derive(Clone, Debug, PartialEq)]
 pub struct SolverParams {
+    /// The step of the default [`FixedStep`] controller (replace it with
+    /// [`Simulation::set_time_control`]).
     pub dt: f64,
     /// Body force per unit mass, e.g. `(0, −9.81)`.
     pub gravity: Vec2,
     pub scheme: Scheme,
-    /// PIC/FLIP blend: `0` = PIC (what the seed writes), `1` = FLIP.
-    pub flip: f64,
     /// Small-mass cutoff relative to the largest nodal mass
-    /// (EQUATIONS.md: `1e-9`).
+    /// (docs/equations.md: `1e-9`).
     pub relative_mass_cutoff: f64,
     pub damping: Damping,
     /// Damping acts while `t < damping_until`.
@@ -83,7 +78,6 @@ impl Default for SolverParams {
             dt: 1e-4,
             gravity: Vec2::new(0.0, -9.81),
             scheme: Scheme::Usl,
-            flip: 1.0,
             relative_mass_cutoff: 1e-9,
             damping: Damping::None,
             damping_until: f64::INFINITY,
@@ -101,46 +95,85 @@ pub struct StepReport {
     pub counts: UpdateCounts,
     /// Particles removed this step (lost from the mesh or discharged).
     pub removed: usize,
+    /// Particles released by the sources this step.
+    pub released: usize,
+    /// The step taken.
+    pub dt: f64,
 }
 
-/// An explicit MPM simulation with kinematics `K` on mesh `M`.
-pub struct Simulation<K: Kinematics, M: Mesh> {
-    mesh: M,
-    params: SolverParams,
-    groups: Vec<Box<dyn MaterialGroup>>,
-    constraints: NodeConstraints,
+/// Where the particles' mass went: every particle ever added
+/// (`supplied`, of which `released` by sources during the run) is in the
+/// domain, discharged through a sink, or removed (it left the mesh). The
+/// counts balance exactly; the masses to rounding.
+#[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize)]
+pub struct MassBalance {
+    pub supplied: f64,
+    pub released: f64,
+    pub discharged: f64,
+    pub removed: f64,
+    pub supplied_count: u64,
+    pub released_count: u64,
+    pub discharged_count: u64,
+    pub removed_count: u64,
+}
+
+/// An explicit MPM simulation with kinematics `K` on mesh `M` with the
+/// transfer scheme `T`.
+pub struct Simulation<K: Kinematics, M: Mesh, T: Transfer = PicFlip> {
+    pub(crate) mesh: M,
+    pub(crate) params: SolverParams,
+    pub(crate) transfer: T,
+    pub(crate) groups: Vec<Box<dyn MaterialGroup>>,
+    /// The transfer's per-particle state, one vector per group in the
+    /// group's particle order.
+    pub(crate) transfer_state: Vec<Vec<T::State>>,
+    pub(crate) constraints: NodeConstraints,
     /// Constant nodal forces from surface tractions (`None`: no pass).
-    external: Option<Vec<Vec2>>,
+    pub(crate) external: Option<Vec<Vec2>>,
     /// Walls with contact (empty: no pass).
-    walls: Vec<Box<dyn WallPass>>,
-    /// Regions where particles are removed as discharge (empty: no pass).
-    outlets: Vec<Outlet>,
-    grid: Grid,
-    stencils: Vec<Vec<M::Stencil>>,
-    smoother: Smoother,
-    time: f64,
-    steps: u64,
-    counts: UpdateCounts,
-    next_id: u32,
-    mass_removed: f64,
-    mass_discharged: f64,
+    pub(crate) walls: Vec<Box<dyn WallPass>>,
+    pub(crate) sinks: Vec<Box<dyn Sink>>,
+    pub(crate) sources: Vec<Box<dyn Source>>,
+    pub(crate) time_control: Box<dyn TimeController>,
+    pub(crate) clock: Clock,
+    /// The last step taken (the controller's first before any).
+    pub(crate) dt: f64,
+    pub(crate) grid: Grid,
+    pub(crate) stencils: Vec<Vec<M::Stencil>>,
+    pub(crate) smoother: Smoother,
+    pub(crate) counts: UpdateCounts,
+    pub(crate) next_id: u32,
+    pub(crate) balance: MassBalance,
+    /// Scratch for the sources' particles.
+    pub(crate) arrivals: Vec<ParticleInit>,
     _kinematics: PhantomData<K>,
 }
 
-impl<K: Kinematics, M: Mesh> Simulation<K, M> {
-    /// A simulation on `mesh` with no particles yet. In axisymmetry the nodes
-    /// on the axis `x = 0` are held at `v_x = 0` in addition to
-    /// `constraints`.
+impl<K: Kinematics, M: Mesh> Simulation<K, M, PicFlip> {
+    /// A simulation on `mesh` with no particles yet, pure FLIP (see
+    /// [`Simulation::with_transfer`]).
     pub fn new(
         mesh: M,
         params: SolverParams,
+        constraints: NodeConstraints,
+    ) -> Result<Self, SetupError> {
+        Simulation::with_transfer(mesh, params, constraints, PicFlip::FLIP)
+    }
+}
+
+impl<K: Kinematics, M: Mesh, T: Transfer> Simulation<K, M, T> {
+    /// A simulation on `mesh` with no particles yet, the transfer
+    /// `transfer` and a fixed step `params.dt`. Nodes on the axis
+    /// ([`Kinematics::on_axis`]) are held at `v_x = 0` in addition to
+    /// `constraints`.
+    pub fn with_transfer(
+        mesh: M,
+        params: SolverParams,
         mut constraints: NodeConstraints,
+        transfer: T,
     ) -> Result<Self, SetupError> {
         if !(params.dt.is_finite() && params.dt > 0.0) {
             return Err(SetupError::BadTimeStep(params.dt));
-        }
-        if !(0.0..=1.0).contains(&params.flip) {
-            return Err(SetupError::BadFlip(params.flip));
         }
         let n = mesh.node_count();
         assert_eq!(constraints.len(), n, "one constraint entry per node");
@@ -153,26 +186,32 @@ impl<K: Kinematics, M: Mesh> Simulation<K, M> {
         Ok(Simulation {
             grid: Grid::new(n),
             mesh,
+            time_control: Box::new(FixedStep(params.dt)),
+            dt: params.dt,
             params,
+            transfer,
             groups: Vec::new(),
+            transfer_state: Vec::new(),
             constraints,
             external: None,
             walls: Vec::new(),
-            outlets: Vec::new(),
+            sinks: Vec::new(),
+            sources: Vec::new(),
+            clock: Clock::default(),
             stencils: Vec::new(),
             smoother: Smoother::default(),
-            time: 0.0,
-            steps: 0,
             counts: UpdateCounts::default(),
             next_id: 0,
-            mass_removed: 0.0,
-            mass_discharged: 0.0,
+            balance: MassBalance::default(),
+            arrivals: Vec::new(),
             _kinematics: PhantomData,
         })
     }
 
     /// Add an (empty or filled) material group; returns its index.
     pub fn add_group(&mut self, group: Box<dyn MaterialGroup>) -> usize {
+        self.transfer_state
+            .push(vec![T::State::default(); group.particles().len()]);
         self.groups.push(group);
         self.stencils.push(Vec::new());
         self.next_id = self.next_id.max(
@@ -207,7 +246,10 @@ impl<K: Kinematics, M: Mesh> Simulation<K, M> {
                 .locate(p.position, None)
                 .ok_or(SetupError::ParticleOutsideMesh(p.position))?;
             self.groups[group].push(self.next_id, p, cell);
+            self.transfer_state[group].push(T::State::default());
             self.next_id += 1;
+            self.balance.supplied += p.mass;
+            self.balance.supplied_count += 1;
         }
         Ok(())
     }
@@ -223,26 +265,55 @@ impl<K: Kinematics, M: Mesh> Simulation<K, M> {
         self.walls.push(wall);
     }
 
-    /// Add an outlet region: particles entering it are removed and their
-    /// mass counted as discharged.
-    pub fn add_outlet(&mut self, outlet: Outlet) {
-        self.outlets.push(outlet);
+    /// Add a sink (e.g. an [`crate::Outlet`]): the particles it takes are
+    /// removed at the end of each step and their mass counted as
+    /// discharged.
+    pub fn add_sink(&mut self, sink: Box<dyn Sink>) {
+        self.sinks.push(sink);
+    }
+
+    /// Add a source, after checking that every particle it will release
+    /// lies in the mesh (and is admitted by the kinematics) and that its
+    /// group exists.
+    pub fn add_source(&mut self, source: Box<dyn Source>) -> Result<(), SetupError> {
+        if source.group() >= self.groups.len() {
+            return Err(SetupError::BadSource {
+                name: source.name().to_string(),
+                reason: format!("its material group {} does not exist", source.group()),
+            });
+        }
+        for x in source.all_positions() {
+            if !K::admits(x) || self.mesh.locate(x, None).is_none() {
+                return Err(SetupError::SourceOutsideMesh {
+                    name: source.name().to_string(),
+                    position: x,
+                });
+            }
+        }
+        self.sources.push(source);
+        Ok(())
+    }
+
+    /// Choose the time step with `control` from now on.
+    pub fn set_time_control(&mut self, control: Box<dyn TimeController>) {
+        self.time_control = control;
+        // The step it will take first, for reports and wall penalties.
+        let limit = self.signal_limit();
+        self.dt = self
+            .time_control
+            .next(self.clock.steps, self.clock.time(), &mut || limit);
+    }
+
+    /// A fixed step `dt` from now on.
+    pub fn set_dt(&mut self, dt: f64) {
+        assert!(dt.is_finite() && dt > 0.0, "dt must be positive and finite");
+        self.params.dt = dt;
+        self.time_control = Box::new(FixedStep(dt));
+        self.dt = dt;
     }
 
     pub fn walls(&self) -> &[Box<dyn WallPass>] {
         &self.walls
-    }
-
-    /// Mass removed through the outlets so far.
-    pub fn mass_discharged(&self) -> f64 {
-        self.mass_discharged
-    }
-
-    /// Change the time step (e.g. once the wave speed of the particles is
-    /// known).
-    pub fn set_dt(&mut self, dt: f64) {
-        assert!(dt.is_finite() && dt > 0.0, "dt must be positive and finite");
-        self.params.dt = dt;
     }
 
     pub fn mesh(&self) -> &M {
@@ -251,6 +322,19 @@ impl<K: Kinematics, M: Mesh> Simulation<K, M> {
 
     pub fn params(&self) -> &SolverParams {
         &self.params
+    }
+
+    pub fn transfer(&self) -> &T {
+        &self.transfer
+    }
+
+    /// The transfer's per-particle state of group `g`.
+    pub fn transfer_state(&self, g: usize) -> &[T::State] {
+        &self.transfer_state[g]
+    }
+
+    pub fn time_control(&self) -> &dyn TimeController {
+        &*self.time_control
     }
 
     pub fn groups(&self) -> &[Box<dyn MaterialGroup>] {
@@ -270,19 +354,38 @@ impl<K: Kinematics, M: Mesh> Simulation<K, M> {
     }
 
     pub fn time(&self) -> f64 {
-        self.time
+        self.clock.time()
     }
 
     pub fn steps(&self) -> u64 {
-        self.steps
+        self.clock.steps
+    }
+
+    pub fn clock(&self) -> &Clock {
+        &self.clock
+    }
+
+    /// The last step taken (before the first: the one it will take).
+    pub fn dt(&self) -> f64 {
+        self.dt
     }
 
     pub fn counts(&self) -> UpdateCounts {
         self.counts
     }
 
+    pub fn mass_balance(&self) -> MassBalance {
+        self.balance
+    }
+
+    /// Mass removed because it left the mesh.
     pub fn mass_removed(&self) -> f64 {
-        self.mass_removed
+        self.balance.removed
+    }
+
+    /// Mass taken by the sinks so far.
+    pub fn mass_discharged(&self) -> f64 {
+        self.balance.discharged
     }
 
     pub fn particle_count(&self) -> usize {
@@ -290,7 +393,8 @@ impl<K: Kinematics, M: Mesh> Simulation<K, M> {
     }
 
     pub fn observe(&self) -> Observables {
-        observers::observe(&self.groups, self.params.gravity, self.time)
+        let spin = |g: usize, i: usize| T::spin(&self.transfer_state[g][i]);
+        observers::observe(&self.groups, self.params.gravity, self.time(), &spin)
     }
 
     /// The largest dilatational wave speed over all particles.
@@ -301,239 +405,20 @@ impl<K: Kinematics, M: Mesh> Simulation<K, M> {
             .fold(0.0, f64::max)
     }
 
-    /// `C h_min / c_max` (EQUATIONS.md §One explicit time step).
+    /// `C h_min / c_max` (docs/equations.md §One explicit time step).
     pub fn stable_dt(&self, courant: f64) -> f64 {
         courant * self.mesh.min_height() / self.max_wave_speed()
     }
 
-    /// Advance one step of `params.dt`.
-    pub fn step(&mut self) -> Result<StepReport, StepError> {
-        let dt = self.params.dt;
-        let chunks = rayon::current_num_threads();
-
-        // Stencils of every particle (they do not move until the end).
-        let mesh = &self.mesh;
-        for (g, group) in self.groups.iter().enumerate() {
-            let p = group.particles();
-            let st = &mut self.stencils[g];
-            p.cell
-                .par_iter()
-                .zip(p.position.par_iter())
-                .map(|(&c, &x)| mesh.stencil(c, x))
-                .collect_into_vec(st);
-        }
-
-        // P2G: mass, momentum, body and internal forces.
-        let sets: Vec<_> = self.groups.iter().map(|g| g.particles()).collect();
-        let stencils = &self.stencils;
-        let ramp = self.params.gravity_ramp;
-        let gravity = if ramp > 0.0 && self.time < ramp {
-            self.params.gravity * (self.time / ramp)
-        } else {
-            self.params.gravity
-        };
-        let grid = &mut self.grid;
-        let nodes = grid.len();
-        p2g::parallel_scatter(
-            &mut grid.sums,
-            &mut grid.partials,
-            nodes,
-            &sets,
-            chunks,
-            |out, s, range| p2g::scatter_all::<K, _>(out, sets[s], &stencils[s], range, gravity),
-        );
-
-        // Grid update with tractions, damping and kinematic conditions.
-        let mass_cutoff = self.params.relative_mass_cutoff * grid_update::max_mass(&self.grid);
-        let damping = if self.time < self.params.damping_until {
-            self.params.damping
-        } else {
-            Damping::None
-        };
-        let time = self.time;
-        let mut walls: Vec<&mut dyn WallPass> = self
-            .walls
-            .iter_mut()
-            .filter(|w| w.is_active(time))
-            .map(|w| &mut **w as &mut dyn WallPass)
-            .collect();
-        grid_update::update_grid(
-            &mut self.grid,
-            &GridUpdate {
-                dt,
-                mass_cutoff,
-                external: self.external.as_deref(),
-                damping,
-                constraints: &self.constraints,
-            },
-            &mut walls,
-        );
-
-        // G2P: velocities, [MUSL re-map], strain increments, positions.
-        for (g, group) in self.groups.iter_mut().enumerate() {
-            g2p::update_velocities(
-                group.particles_mut(),
-                &self.stencils[g],
-                &self.grid.velocity,
-                &self.grid.acceleration,
-                dt,
-                self.params.flip,
-            );
-        }
-        if self.params.scheme == Scheme::Musl {
-            let sets: Vec<_> = self.groups.iter().map(|g| g.particles()).collect();
-            let grid = &mut self.grid;
-            let nodes = grid.len();
-            p2g::parallel_scatter(
-                &mut grid.sums,
-                &mut grid.partials,
-                nodes,
-                &sets,
-                chunks,
-                |out, s, range| p2g::scatter_momentum(out, sets[s], &stencils[s], range),
-            );
-            grid_update::remap_velocity(&mut self.grid, mass_cutoff, &self.constraints);
-            grid_update::project_off_walls(&mut self.grid.remapped, &walls);
-        }
-        drop(walls);
-        let strain_field = match self.params.scheme {
-            Scheme::Usl => &self.grid.velocity,
-            Scheme::Musl => &self.grid.remapped,
-        };
-        for (g, group) in self.groups.iter_mut().enumerate() {
-            g2p::strain_and_move::<K, _>(
-                group.particles_mut(),
-                &self.stencils[g],
-                strain_field,
-                &self.grid.velocity,
-                dt,
-            );
-        }
-        if self.params.volumetric == VolumetricStrain::NodalAverage {
-            let mut sets: Vec<_> = self.groups.iter_mut().map(|g| g.particles_mut()).collect();
-            self.smoother
-                .apply::<K, _>(&mut sets, &self.stencils, &self.grid.sums.mass, chunks);
-        }
-        let mut report = StepReport::default();
-        for group in self.groups.iter_mut() {
-            g2p::update_volumes(group.particles_mut(), self.params.density_floor);
-            report.counts = report.counts.merge(group.update_stress(dt));
-        }
-
-        self.time = (self.steps + 1) as f64 * dt;
-        self.steps += 1;
-        self.counts = self.counts.merge(report.counts);
-        self.check_stability()?;
-        report.removed = self.relocate()?;
-        if !self.outlets.is_empty() {
-            report.removed += self.discharge();
-        }
-        Ok(report)
-    }
-
-    /// Stop on the first particle whose state is no longer finite or that
-    /// moved farther than the smallest cell height in one step.
-    fn check_stability(&self) -> Result<(), StepError> {
-        let reach = self.mesh.min_height() / self.params.dt;
-        for group in &self.groups {
-            let p = group.particles();
-            let bad = (0..p.len()).into_par_iter().find_first(|&i| {
-                !(p.stress[i].is_finite() && p.velocity[i].norm() < reach && p.volume[i] > 0.0)
-            });
-            if let Some(i) = bad {
-                let reason = if !p.stress[i].is_finite() {
-                    "its stress is not finite".to_string()
-                } else if p.volume[i].is_nan() || p.volume[i] <= 0.0 {
-                    format!("its volume collapsed to {:e}", p.volume[i])
-                } else {
-                    format!(
-                        "its speed {:.4e} m/s carries it across a whole cell in one step",
-                        p.velocity[i].norm()
-                    )
-                };
-                return Err(StepError::Unstable {
-                    step: self.steps,
-                    time: self.time,
-                    particle: p.id[i],
-                    position: p.position[i],
-                    reason,
-                });
-            }
-        }
-        Ok(())
-    }
-
-    /// Remove the particles inside an outlet; returns how many.
-    fn discharge(&mut self) -> usize {
-        let mut removed = 0;
-        for group in self.groups.iter_mut() {
-            let p = group.particles();
-            let inside = |x: &Vec2| self.outlets.iter().any(|o| o.contains(*x));
-            if !p.position.par_iter().any(inside) {
-                continue;
-            }
-            let keep: Vec<bool> = p.position.iter().map(|x| !inside(x)).collect();
-            let gone = keep.iter().filter(|k| !**k).count();
-            if gone == 0 {
-                continue;
-            }
-            self.mass_discharged += p
-                .mass
-                .iter()
-                .zip(&keep)
-                .filter(|(_, k)| !**k)
-                .map(|(m, _)| m)
-                .sum::<f64>();
-            removed += gone;
-            group.retain(&keep);
-        }
-        removed
-    }
-
-    /// Find each particle's new cell, walking from its old one; handle the
-    /// ones that left the mesh. Returns how many were removed.
-    fn relocate(&mut self) -> Result<usize, StepError> {
-        let mesh = &self.mesh;
-        let mut removed = 0;
-        for group in self.groups.iter_mut() {
-            let p = group.particles_mut();
-            let lost: Vec<usize> = p
-                .cell
-                .par_iter_mut()
-                .zip(p.position.par_iter())
-                .enumerate()
-                .filter_map(|(i, (c, &x))| match mesh.locate(x, Some(*c)) {
-                    Some(found) => {
-                        *c = found;
-                        None
-                    }
-                    None => Some(i),
-                })
-                .collect();
-            if lost.is_empty() {
-                continue;
-            }
-            match self.params.lost_particles {
-                LostParticles::Error => {
-                    let i = lost[0];
-                    return Err(StepError::ParticleLeftMesh {
-                        step: self.steps,
-                        time: self.time,
-                        particle: p.id[i],
-                        position: p.position[i],
-                    });
-                }
-                LostParticles::Remove => {
-                    let mut keep = vec![true; p.len()];
-                    for &i in &lost {
-                        keep[i] = false;
-                        self.mass_removed += p.mass[i];
-                    }
-                    removed += lost.len();
-                    group.retain(&keep);
-                }
-            }
-        }
-        Ok(removed)
+    /// `h_min / max_P (c_P + |V_P|)`: the Courant-1 step of the current
+    /// state with the particles' own speeds (docs/equations.md §Time step
+    /// control).
+    pub fn signal_limit(&self) -> f64 {
+        let speed = self
+            .groups
+            .iter()
+            .map(|g| g.max_signal_speed())
+            .fold(0.0, f64::max);
+        self.mesh.min_height() / speed
     }
 }

@@ -1,6 +1,7 @@
 //! `Solver`: the object-safe face of a [`Simulation`], so that the run loop,
-//! writers and the CLI hold one `Box<dyn Solver>` whatever the kinematics
-//! and mesh type (one virtual call per step, none per particle).
+//! writers and the CLI hold one `Box<dyn Solver>` whatever the kinematics,
+//! mesh type and transfer scheme (one virtual call per step, none per
+//! particle).
 
 use mpm_constitutive::UpdateCounts;
 use mpm_contact::WallPass;
@@ -9,28 +10,39 @@ use mpm_mesh::Mesh;
 use crate::error::StepError;
 use crate::group::MaterialGroup;
 use crate::observers::Observables;
-use crate::simulation::{Simulation, StepReport};
+use crate::simulation::{MassBalance, Simulation, StepReport};
+use crate::time_control::Clock;
+use crate::transfer::Transfer;
 use crate::{Kinematics, KinematicsInfo};
 
 pub trait Solver: Send {
     fn step(&mut self) -> Result<StepReport, StepError>;
     fn time(&self) -> f64;
     fn steps(&self) -> u64;
+    /// The last step taken (before the first: the one it will take).
     fn dt(&self) -> f64;
+    /// Steps taken, with the smallest and largest.
+    fn clock(&self) -> &Clock;
     fn observe(&self) -> Observables;
     fn groups(&self) -> &[Box<dyn MaterialGroup>];
     fn counts(&self) -> UpdateCounts;
+    /// Where the particles' mass went (supplied, released, discharged,
+    /// removed).
+    fn mass_balance(&self) -> MassBalance;
     fn mass_removed(&self) -> f64;
     fn particle_count(&self) -> usize;
     fn mass_discharged(&self) -> f64;
     fn walls(&self) -> &[Box<dyn WallPass>];
     /// Names, units and the wall area of the kinematics.
     fn kinematics(&self) -> KinematicsInfo;
+    /// The transfer scheme and the time step control, for reports.
+    fn describe_transfer(&self) -> String;
+    fn describe_time_control(&self) -> String;
     /// `C h_min / c_max` at the current state.
     fn stable_dt(&self, courant: f64) -> f64;
 }
 
-impl<K: Kinematics, M: Mesh> Solver for Simulation<K, M> {
+impl<K: Kinematics, M: Mesh, T: Transfer> Solver for Simulation<K, M, T> {
     fn step(&mut self) -> Result<StepReport, StepError> {
         Simulation::step(self)
     }
@@ -41,7 +53,10 @@ impl<K: Kinematics, M: Mesh> Solver for Simulation<K, M> {
         Simulation::steps(self)
     }
     fn dt(&self) -> f64 {
-        self.params().dt
+        Simulation::dt(self)
+    }
+    fn clock(&self) -> &Clock {
+        Simulation::clock(self)
     }
     fn observe(&self) -> Observables {
         Simulation::observe(self)
@@ -51,6 +66,9 @@ impl<K: Kinematics, M: Mesh> Solver for Simulation<K, M> {
     }
     fn counts(&self) -> UpdateCounts {
         Simulation::counts(self)
+    }
+    fn mass_balance(&self) -> MassBalance {
+        Simulation::mass_balance(self)
     }
     fn mass_removed(&self) -> f64 {
         Simulation::mass_removed(self)
@@ -66,6 +84,12 @@ impl<K: Kinematics, M: Mesh> Solver for Simulation<K, M> {
     }
     fn kinematics(&self) -> KinematicsInfo {
         KinematicsInfo::of::<K>()
+    }
+    fn describe_transfer(&self) -> String {
+        self.transfer().describe()
+    }
+    fn describe_time_control(&self) -> String {
+        self.time_control().describe()
     }
     fn stable_dt(&self, courant: f64) -> f64 {
         Simulation::stable_dt(self, courant)

@@ -5,11 +5,12 @@
 
 use std::path::{Path, PathBuf};
 
-use mpm_constitutive::Sym3;
 use mpm_contact::WallPass;
 use mpm_core::{
-    Axisymmetric, Damping, Kinematics, LostParticles, NodeConstraints, ParticleInit, PlaneStrain,
-    Scheme, Simulation, Solver, SolverParams, VolumetricStrain,
+    Apic, Axisymmetric, BlockAmount, BlockLayout, BodyLoad, CourantStep, Damping, Geostatic,
+    Inflow, InitialState, Janssen, Kinematics, LostParticles, NodeConstraints, ParticleInit,
+    PicFlip, PlaneStrain, ReleaseTimes, Scheme, Simulation, Solver, SolverParams, Transfer,
+    VolumetricStrain, ZeroStress,
 };
 use mpm_mesh::polygon::{mesh_polygon, MeshOptions, PolygonDomain};
 use mpm_mesh::structured::{rectangle, Diagonal};
@@ -26,6 +27,9 @@ pub struct Built {
     /// The mesh, for `mesh.vtu` (the solver owns its own copy).
     pub mesh: TriMesh,
     pub t_end: f64,
+    /// With a fixed step, the number of steps that reach `t_end`; `None`
+    /// with an adaptive step (the run ends when the time reaches `t_end`).
+    pub planned_steps: Option<u64>,
     pub output: OutputSpec,
     pub outlet: Option<OutletSpec>,
     pub reference: Option<ReferenceSpec>,
@@ -65,9 +69,13 @@ pub struct BuildInfo {
     pub min_angle_deg: f64,
     pub particles: usize,
     pub materials: Vec<String>,
+    /// The (first) time step.
     pub dt: f64,
     /// `h_min / c_max`: the Courant-1 limit.
     pub dt_stable: f64,
+    /// How the step is chosen.
+    pub time_control: String,
+    /// The steps to `t_end` (an estimate from the first step if adaptive).
     pub steps: u64,
     pub particle_steps: f64,
     pub mass: f64,
@@ -113,9 +121,40 @@ pub fn build(
             ));
         }
     }
-    match scenario.kinematics {
-        KinematicsKind::PlaneStrain => build_with::<PlaneStrain>(scenario, text, file, registry),
-        KinematicsKind::Axisymmetric => build_with::<Axisymmetric>(scenario, text, file, registry),
+    let transfer = match (scenario.solver.transfer, scenario.solver.flip) {
+        (TransferKind::PicFlip, flip) => {
+            let flip = flip.unwrap_or(1.0);
+            Ok(PicFlip::new(flip).map_err(|_| {
+                ScenarioError::new(
+                    file,
+                    None,
+                    format!("solver.flip must lie in [0, 1] (got {flip}): 0 is PIC, 1 is FLIP"),
+                )
+            })?)
+        }
+        (TransferKind::Apic, None) => Err(Apic),
+        (TransferKind::Apic, Some(_)) => {
+            return Err(ScenarioError::new(
+                file,
+                None,
+                "solver.flip is the PIC/FLIP blend: remove it with `transfer: Apic`",
+            ))
+        }
+    };
+    use KinematicsKind::*;
+    match (scenario.kinematics, transfer) {
+        (PlaneStrain, Ok(t)) => {
+            build_with::<self::PlaneStrain, _>(scenario, text, file, registry, t)
+        }
+        (PlaneStrain, Err(t)) => {
+            build_with::<self::PlaneStrain, _>(scenario, text, file, registry, t)
+        }
+        (Axisymmetric, Ok(t)) => {
+            build_with::<self::Axisymmetric, _>(scenario, text, file, registry, t)
+        }
+        (Axisymmetric, Err(t)) => {
+            build_with::<self::Axisymmetric, _>(scenario, text, file, registry, t)
+        }
     }
 }
 
@@ -139,11 +178,12 @@ impl Ctx<'_> {
     }
 }
 
-fn build_with<K: Kinematics>(
+fn build_with<K: Kinematics, T: Transfer>(
     sc: &Scenario,
     text: &str,
     file: &Path,
     registry: &MaterialRegistry,
+    transfer: T,
 ) -> Result<Built, ScenarioError> {
     let ctx = Ctx {
         text,
@@ -158,8 +198,13 @@ fn build_with<K: Kinematics>(
         solver_params.lost_particles = lost;
     }
     let constraints = constraints(&mesh, &sc.boundaries).map_err(|m| ctx.err(m))?;
-    let mut sim = Simulation::<K, TriMesh>::new(mesh.clone(), solver_params, constraints)
-        .map_err(|e| ctx.err(e.to_string()))?;
+    let mut sim = Simulation::<K, TriMesh, T>::with_transfer(
+        mesh.clone(),
+        solver_params,
+        constraints,
+        transfer,
+    )
+    .map_err(|e| ctx.err(e.to_string()))?;
 
     // Materials, each a group.
     let mut densities = Vec::new();
@@ -218,6 +263,12 @@ fn build_with<K: Kinematics>(
             });
         let rho = densities[mid];
         check_stress(body.stress).map_err(|m| ctx.err(format!("body {b}: {m}")))?;
+        let state = initial_state::<K>(body.stress);
+        let load = BodyLoad {
+            density: rho,
+            gravity: g_abs,
+            top: ymax,
+        };
         let inits: Vec<ParticleInit> = seeds
             .iter()
             .map(|s| {
@@ -230,7 +281,7 @@ fn build_with<K: Kinematics>(
                     velocity: initial_velocity(body.velocity, s.position),
                     mass: rho * volume,
                     volume,
-                    stress: initial_stress::<K>(body.stress, rho, g_abs, ymax, s.position),
+                    stress: state.stress(s.position, &load),
                     layer,
                 }
             })
@@ -239,8 +290,10 @@ fn build_with<K: Kinematics>(
         sim.add_particles(mid, &inits)
             .map_err(|e| ctx.err(format!("body {b}: {e}")))?;
     }
-    if seeded == 0 {
-        return Err(ctx.err("the scenario has no particles: add a body"));
+    if seeded == 0 && sc.sources.is_empty() {
+        return Err(
+            ctx.err("the scenario has no particles: add a body (or a source that releases them)")
+        );
     }
 
     // Surface tractions.
@@ -251,12 +304,19 @@ fn build_with<K: Kinematics>(
 
     // Time step.
     let dt_stable = sim.stable_dt(1.0);
+    let mut planned = true;
     let dt = match sc.time.dt {
         DtSpec::Courant(c) => {
             if !(c > 0.0 && c <= 1.0) {
                 return Err(ctx.err(format!(
                     "time.dt: the Courant number must lie in (0, 1] (got {c}); 0.1–0.5 is usual"
                 )));
+            }
+            if !dt_stable.is_finite() {
+                return Err(ctx.err(
+                    "time.dt: Courant(c) takes the step from the particles at the start, and there are none: \
+                     give Fixed(dt) or Adaptive(courant, min, max)",
+                ));
             }
             // Rounded down so that a whole number of steps ends at t_end.
             let t_end = sc.time.t_end;
@@ -284,6 +344,25 @@ fn build_with<K: Kinematics>(
             }
             dt
         }
+        DtSpec::Adaptive {
+            courant,
+            min,
+            max,
+            every,
+        } => {
+            planned = false;
+            if min > dt_stable && !sc.time.allow_unstable_dt {
+                return Err(ctx.err(format!(
+                    "time.dt: Adaptive's min = {min:.4e} s is above the stable limit h_min/c = {dt_stable:.4e} s \
+                     at the start; lower min, or set `allow_unstable_dt: true` to run anyway"
+                )));
+            }
+            let control = CourantStep::new(courant, min, max, every)
+                .map_err(|e| ctx.err(format!("time.dt: {e}")))?
+                .until(sc.time.t_end);
+            sim.set_time_control(Box::new(control));
+            sim.dt()
+        }
     };
     if !(sc.time.t_end.is_finite() && sc.time.t_end > 0.0) {
         return Err(ctx.err(format!(
@@ -291,12 +370,14 @@ fn build_with<K: Kinematics>(
             sc.time.t_end
         )));
     }
-    sim.set_dt(dt);
+    if planned {
+        sim.set_dt(dt);
+    }
 
     // Walls (after the time step: the default penalty depends on it) and
     // the outlet.
     for (k, w) in scene.walls.iter().enumerate() {
-        let wall = build_wall::<K>(&mesh, w, dt, &sim)
+        let wall = build_wall(&mesh, w, dt, &sim)
             .map_err(|m| ctx.err(format!("walls[{k}] `{}`: {m}", w.name)))?;
         sim.add_wall(wall);
     }
@@ -307,10 +388,18 @@ fn build_with<K: Kinematics>(
         if !(o.flow_window > 0.0 && o.symmetry_factor > 0.0) {
             return Err(ctx.err("outlet: flow_window and symmetry_factor must be positive"));
         }
-        sim.add_outlet(mpm_core::Outlet {
+        sim.add_sink(Box::new(mpm_core::Outlet {
             min: Vec2::new(o.min.0, o.min.1),
             max: Vec2::new(o.max.0, o.max.1),
-        });
+        }));
+    }
+
+    // Sources.
+    for (k, s) in sc.sources.iter().enumerate() {
+        let source = inflow::<K>(s, &sc.materials, &scene.walls)
+            .map_err(|m| ctx.err(format!("sources[{k}]: {m}")))?;
+        sim.add_source(Box::new(source))
+            .map_err(|e| ctx.err(format!("sources[{k}]: {e}")))?;
     }
 
     let beverloo = scene.outlet.and_then(|o| o.opening).map(|b| {
@@ -348,6 +437,7 @@ fn build_with<K: Kinematics>(
             .collect(),
         dt,
         dt_stable,
+        time_control: sim.time_control().describe(),
         steps,
         particle_steps: steps as f64 * particles as f64,
         mass: sim.observe().mass,
@@ -359,8 +449,11 @@ fn build_with<K: Kinematics>(
                 "none".into()
             };
             format!(
-                "{:?}, flip {}, volumetric strain {:?}, density floor {floor}, damping {:?}",
-                p.scheme, p.flip, p.volumetric, p.damping
+                "{:?}, {}, volumetric strain {:?}, density floor {floor}, damping {:?}",
+                p.scheme,
+                sim.transfer().describe(),
+                p.volumetric,
+                p.damping
             )
         },
     };
@@ -368,6 +461,7 @@ fn build_with<K: Kinematics>(
         solver: Box::new(sim),
         mesh,
         t_end: sc.time.t_end,
+        planned_steps: planned.then_some(steps),
         output: sc.output,
         outlet: scene.outlet,
         reference: sc.reference.clone(),
@@ -487,12 +581,6 @@ fn base_mesh(
 }
 
 fn solver_params(s: &SolverSpec, gravity: Point) -> Result<SolverParams, String> {
-    if !(0.0..=1.0).contains(&s.flip) {
-        return Err(format!(
-            "solver.flip must lie in [0, 1] (got {}): 0 is PIC, 1 is FLIP",
-            s.flip
-        ));
-    }
     if !(s.gravity_ramp >= 0.0 && s.gravity_ramp.is_finite()) {
         return Err(format!(
             "solver.gravity_ramp must be ≥ 0 s (got {})",
@@ -533,7 +621,6 @@ fn solver_params(s: &SolverSpec, gravity: Point) -> Result<SolverParams, String>
             SchemeKind::Usl => Scheme::Usl,
             SchemeKind::Musl => Scheme::Musl,
         },
-        flip: s.flip,
         relative_mass_cutoff: s.mass_cutoff,
         damping,
         damping_until: s.damping_until.unwrap_or(f64::INFINITY),
@@ -666,11 +753,11 @@ fn traction_forces<K: Kinematics>(
 }
 
 /// A wall's nodes on the mesh and its contact law.
-fn build_wall<K: Kinematics>(
+fn build_wall<K: Kinematics, T: Transfer>(
     mesh: &TriMesh,
     w: &WallSpec,
     dt: f64,
-    sim: &Simulation<K, TriMesh>,
+    sim: &Simulation<K, TriMesh, T>,
 ) -> Result<Box<dyn WallPass>, String> {
     use mpm_contact::{MomentumCoulomb, PenaltyCoulomb, Rough, Smooth, Wall};
     if w.path.len() < 2 {
@@ -697,7 +784,7 @@ fn build_wall<K: Kinematics>(
         } => {
             let c_t = match c_t {
                 Some(c) => c,
-                None => PenaltyCoulomb::default_c_t(typical_node_mass::<K>(mesh, sim), dt),
+                None => PenaltyCoulomb::default_c_t(typical_node_mass(mesh, sim), dt),
             };
             let law = PenaltyCoulomb::new(mu(friction_angle)?, c_t)
                 .map_err(|e| e.to_string())?
@@ -727,7 +814,10 @@ fn gated<L: mpm_contact::ContactLaw + 'static>(
 /// The mass of a node whose surrounding cells are full: the mean particle
 /// density times the mean cell area (per metre, or per ring at the mesh's
 /// mean radius in axisymmetry).
-fn typical_node_mass<K: Kinematics>(mesh: &TriMesh, sim: &Simulation<K, TriMesh>) -> f64 {
+fn typical_node_mass<K: Kinematics, T: Transfer>(
+    mesh: &TriMesh,
+    sim: &Simulation<K, TriMesh, T>,
+) -> f64 {
     let (mut m, mut v) = (0.0, 0.0);
     for g in sim.groups() {
         let p = g.particles();
@@ -841,40 +931,96 @@ fn check_stress(s: InitialStress) -> Result<(), String> {
     }
 }
 
-/// EQUATIONS.md: `σ_v = −ρ g (y_top − y)`, `σ_h = K0 σ_v` (tension
-/// positive), or Janssen's `σ_v` with the wall shear (see [`InitialStress`])
-/// at `x` for kinematics `K`.
-fn initial_stress<K: Kinematics>(s: InitialStress, rho: f64, g: f64, top: f64, x: Vec2) -> Sym3 {
+/// The initial state a body's `stress` asks for (checked by
+/// [`check_stress`]), for kinematics `K`.
+fn initial_state<K: Kinematics>(s: InitialStress) -> Box<dyn InitialState> {
     let k_of = |k0: Option<f64>, phi: Option<f64>| {
-        k0.unwrap_or_else(|| 1.0 - phi.unwrap_or(0.0).to_radians().sin())
+        k0.unwrap_or_else(|| mpm_core::initial_state::jaky(phi.unwrap_or(0.0)))
     };
-    let depth = (top - x.y).max(0.0);
     match s {
-        InitialStress::Zero => Sym3::ZERO,
-        InitialStress::Geostatic { k0, friction_angle } => {
-            let k = k_of(k0, friction_angle);
-            let sv = -rho * g * depth;
-            Sym3::new(k * sv, sv, k * sv, 0.0)
-        }
+        InitialStress::Zero => Box::new(ZeroStress),
+        InitialStress::Geostatic { k0, friction_angle } => Box::new(Geostatic {
+            k0: k_of(k0, friction_angle),
+        }),
         InitialStress::Janssen {
             k0,
             friction_angle,
             wall_friction_angle,
             hydraulic_radius,
             centre,
-        } => {
-            let k = k_of(k0, friction_angle);
-            let mu = wall_friction_angle.unwrap_or(0.0).to_radians().tan();
-            let r = hydraulic_radius.unwrap_or(f64::INFINITY);
-            let c = mu * k / r;
-            // σ_v → ρ g z as μ K → 0.
-            let sv = if c * depth > 1e-12 {
-                -rho * g / c * (1.0 - (-c * depth).exp())
-            } else {
-                -rho * g * depth
-            };
-            let w = K::half_width(r);
-            Sym3::new(k * sv, sv, k * sv, -((x.x - centre) / w) * mu * k * sv)
+        } => Box::new(Janssen::new::<K>(
+            k_of(k0, friction_angle),
+            wall_friction_angle.unwrap_or(0.0),
+            hydraulic_radius.unwrap_or(f64::INFINITY),
+            centre,
+        )),
+    }
+}
+
+/// The inflow `s` on kinematics `K`; its block must not overlap a wall of
+/// `walls`.
+fn inflow<K: Kinematics>(
+    s: &SourceSpec,
+    materials: &[MaterialSpec],
+    walls: &[WallSpec],
+) -> Result<Inflow, String> {
+    let SourceSpec::Inflow {
+        name,
+        material,
+        region,
+        particles,
+        amount,
+        velocity,
+        first,
+        period,
+        last,
+        releases_per_layer,
+        first_layer,
+    } = s;
+    let Some(group) = materials.iter().position(|m| &m.name == material) else {
+        let known: Vec<_> = materials.iter().map(|m| m.name.as_str()).collect();
+        return Err(format!(
+            "source `{name}`: no material named `{material}` (known: {})",
+            known.join(", ")
+        ));
+    };
+    let (min, max) = (
+        Vec2::new(region.0 .0, region.0 .1),
+        Vec2::new(region.1 .0, region.1 .1),
+    );
+    for w in walls {
+        for seg in w.path.windows(2) {
+            let (a, b) = (Vec2::new(seg[0].0, seg[0].1), Vec2::new(seg[1].0, seg[1].1));
+            if mpm_mesh::polyline::segment_meets_box(a, b, min, max) {
+                return Err(format!(
+                    "source `{name}`: its block ({:.4}, {:.4})–({:.4}, {:.4}) overlaps wall `{}` \
+                     (segment ({:.4}, {:.4})–({:.4}, {:.4})); move the block inside the walls",
+                    min.x, min.y, max.x, max.y, w.name, a.x, a.y, b.x, b.y
+                ));
+            }
         }
     }
+    let layout = match *particles {
+        BlockParticles::Grid(nx, ny) => BlockLayout::Grid { nx, ny },
+        BlockParticles::Spacing(h) => BlockLayout::Spacing(h),
+    };
+    let amount = match *amount {
+        BlockAmountSpec::Density(rho) => BlockAmount::Density(rho),
+        BlockAmountSpec::Mass(m) => BlockAmount::Mass(m),
+    };
+    Inflow::block::<K>(
+        name.clone(),
+        group,
+        (min, max),
+        layout,
+        amount,
+        Vec2::new(velocity.0, velocity.1),
+        ReleaseTimes {
+            first: *first,
+            period: *period,
+            last: *last,
+        },
+        (*first_layer, *releases_per_layer),
+    )
+    .map_err(|e| e.to_string())
 }

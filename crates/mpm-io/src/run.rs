@@ -7,7 +7,10 @@ use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use mpm_constitutive::{Sym3, UpdateCounts};
-use mpm_core::{KinematicsInfo, Observables, Solver, StepError};
+use mpm_core::observers::{
+    velocity_profile, FlowRate, TractionMax, TractionWindow, VelocityProfile,
+};
+use mpm_core::{KinematicsInfo, MassBalance, Observables, Solver, StepError};
 use mpm_mesh::{Mesh, Vec2};
 
 use crate::build::{BuildInfo, Built};
@@ -48,6 +51,8 @@ pub struct Progress {
 pub struct Summary {
     pub name: String,
     pub kinematics: &'static str,
+    /// Titles of the section's axes in figures.
+    pub axis_labels: (&'static str, &'static str),
     pub completed: bool,
     /// Why the run stopped early, if it did.
     pub error: Option<String>,
@@ -55,8 +60,15 @@ pub struct Summary {
     pub particles_final: usize,
     pub nodes: usize,
     pub cells: usize,
+    /// The particle–grid transfer and how the step was chosen.
+    pub transfer: String,
+    pub time_control: String,
     pub steps: u64,
+    /// The first step; the smallest, largest and mean over the run.
     pub dt: f64,
+    pub dt_min: f64,
+    pub dt_max: f64,
+    pub dt_mean: f64,
     /// The time reached (the scenario's end time if completed).
     pub t_end: f64,
     pub wall_s: f64,
@@ -69,6 +81,9 @@ pub struct Summary {
     pub mass_initial: f64,
     pub mass_final: f64,
     pub mass_removed: f64,
+    /// Where the mass went: supplied (initially and by sources) = in the
+    /// domain + discharged + removed.
+    pub mass_balance: MassBalance,
     pub updates: UpdateCounts,
     pub snapshots: usize,
     /// Mass through the outlet (scaled to the whole silo).
@@ -93,60 +108,6 @@ pub struct Summary {
     pub velocity_profile: Vec<VelocityProfile>,
     /// Figures to compare with (from the scenario).
     pub reference: Option<ReferenceSpec>,
-}
-
-/// Mean vertical velocity per vertical strip at one output time.
-#[derive(Debug, Clone, serde::Serialize)]
-pub struct VelocityProfile {
-    pub t: f64,
-    /// `(x of the strip's centre, mean v_y (m/s), particles in it)`.
-    pub strips: Vec<(f64, f64, usize)>,
-}
-
-/// The strips of [`VelocityProfile`] for the particles in `g` that lie
-/// above `y = above`, across the bounding box `(x0, x1)`.
-fn velocity_profile(
-    t: f64,
-    g: &GatheredParticles,
-    (x0, x1): (f64, f64),
-    above: f64,
-) -> VelocityProfile {
-    const STRIPS: usize = 8;
-    let width = (x1 - x0) / STRIPS as f64;
-    let mut sum = [(0.0, 0usize); STRIPS];
-    for (x, v) in g.positions.iter().zip(&g.velocities) {
-        if x.y > above {
-            let k = (((x.x - x0) / width) as usize).min(STRIPS - 1);
-            sum[k].0 += v.y;
-            sum[k].1 += 1;
-        }
-    }
-    VelocityProfile {
-        t,
-        strips: (0..STRIPS)
-            .map(|k| {
-                let (s, n) = sum[k];
-                (
-                    x0 + (k as f64 + 0.5) * width,
-                    if n > 0 { s / n as f64 } else { 0.0 },
-                    n,
-                )
-            })
-            .collect(),
-    }
-}
-
-/// `σ_max` and `τ_max` over all walls at one output time: over every wall
-/// node, and over the interior ones (not at a corner, nor at a wall's end
-/// such as the orifice edge), where a nodal reaction is not that of a
-/// stress singularity shared out over half an edge.
-#[derive(Debug, Clone, Copy, serde::Serialize)]
-pub struct TractionMax {
-    pub t: f64,
-    pub sigma_max: f64,
-    pub tau_max: f64,
-    pub sigma_max_interior: f64,
-    pub tau_max_interior: f64,
 }
 
 /// A run that could not write its files (a failed step is not an error of
@@ -185,11 +146,12 @@ pub fn run(
     let solver = built.solver.as_mut();
     let info = built.info.clone();
     let t_end = built.t_end;
-    let dt = solver.dt();
-    let steps = info.steps;
+    // The first step (the fixed one, if the step is fixed).
+    let dt0 = solver.dt();
     let snap_every = built.output.every;
     let window = built.output.traction_window.max(0.0);
     let series_every = built.output.series_every;
+    let kinematics = solver.kinematics();
 
     let factor = built.outlet.map_or(1.0, |o| o.symmetry_factor);
     let mut writer = Writer {
@@ -200,14 +162,13 @@ pub fn run(
         flow: FlowRate::new(built.outlet.map_or(0.1, |o| o.flow_window), factor),
         tractions: String::from("t,wall,s,x,y,sigma_n,tau\n"),
         traction_max: Vec::new(),
-        force_sum: Vec::new(),
-        force_steps: 0,
+        window: TractionWindow::default(),
         profiles: Vec::new(),
         x_range: {
             let ((x0, _), (x1, _)) = built.geometry.bounding_box;
             (x0, x1)
         },
-        kinematics: solver.kinematics(),
+        kinematics,
         profile_above: built.output.profile_above,
     };
     let first = solver.observe();
@@ -220,7 +181,10 @@ pub fn run(
     let mut step_wall = 0.0;
     let mut particle_steps = 0.0;
     let mut failure = None;
-    for k in 1..=steps {
+    let total = built.planned_steps.unwrap_or(info.steps);
+    let mut k = 0u64;
+    loop {
+        k += 1;
         let count = solver.particle_count() as f64;
         let t0 = Instant::now();
         let result = solver.step();
@@ -230,7 +194,13 @@ pub fn run(
             failure = Some(e);
             break;
         }
-        let t = solver.time();
+        let (t, dt) = (solver.time(), solver.dt());
+        // A fixed step ends after the planned number of steps, an adaptive
+        // one when the time reaches the end (its last step lands on it).
+        let last = match built.planned_steps {
+            Some(n) => k >= n,
+            None => t >= t_end - 1e-9 * dt,
+        };
         writer.flow.sample(t, solver.mass_discharged());
         let next_output = if snap_every > 0.0 {
             next_snap.min(t_end)
@@ -239,14 +209,13 @@ pub fn run(
         };
         // The initial state's tractions (the step-0 snapshot has no contact
         // forces yet): averaged over the first window, recorded at its end.
-        let initial = t <= window + 0.5 * dt && k < steps;
+        let initial = t <= window + 0.5 * dt && !last;
         if initial || t >= next_output - window - 0.5 * dt {
-            writer.accumulate_forces(solver);
+            writer.window.accumulate(solver.walls());
         }
         if initial && t + dt > window + 0.5 * dt {
             writer.wall_tractions(solver)?;
         }
-        let last = k == steps;
         if last || series_every <= 0.0 || t >= next_row - 0.5 * dt {
             writer.record(&solver.observe(), solver);
             next_row += series_every;
@@ -258,10 +227,13 @@ pub fn run(
         }
         progress(Progress {
             step: k,
-            steps,
+            steps: total.max(k),
             time: t,
             t_end,
         });
+        if last {
+            break;
+        }
     }
     if failure.is_some() {
         // Keep the state the run reached: one last row and snapshot.
@@ -275,17 +247,24 @@ pub fn run(
         .outlet
         .and_then(|o| o.mean_over)
         .unwrap_or((0.5 * t_end, t_end));
+    let clock = *solver.clock();
     let summary = Summary {
         name: info.name.clone(),
         kinematics: info.kinematics,
+        axis_labels: kinematics.axis_labels,
         completed: failure.is_none(),
         error: failure.as_ref().map(|e| e.to_string()),
         particles: info.particles,
         particles_final: solver.particle_count(),
         nodes: info.nodes,
         cells: info.cells,
+        transfer: solver.describe_transfer(),
+        time_control: solver.describe_time_control(),
         steps: solver.steps(),
-        dt,
+        dt: dt0,
+        dt_min: clock.dt_min,
+        dt_max: clock.dt_max,
+        dt_mean: clock.dt_mean(),
         t_end: solver.time(),
         wall_s: started.elapsed().as_secs_f64(),
         step_wall_s: step_wall,
@@ -298,11 +277,12 @@ pub fn run(
         mass_initial: first.mass,
         mass_final: last.mass,
         mass_removed: solver.mass_removed(),
+        mass_balance: solver.mass_balance(),
         updates: solver.counts(),
         snapshots: writer.pvd.entries().len(),
         mass_discharged: factor * solver.mass_discharged(),
         flow_rate_mean: built.outlet.and_then(|_| writer.flow.mean(mean_window)),
-        flow_rate_unit: writer.kinematics.flow_rate_unit,
+        flow_rate_unit: kinematics.flow_rate_unit,
         symmetry_factor: factor,
         traction_max: writer.traction_max.clone(),
         beverloo: built.beverloo,
@@ -323,10 +303,8 @@ struct Writer {
     /// `wall_tractions.csv` so far.
     tractions: String,
     traction_max: Vec<TractionMax>,
-    /// Per wall and entry, `Σ (F_cN, F_T)` over the steps of the averaging
-    /// window before the next output, and how many steps.
-    force_sum: Vec<Vec<(f64, f64)>>,
-    force_steps: usize,
+    /// Wall forces summed over the averaging window before the next output.
+    window: TractionWindow,
     profiles: Vec<VelocityProfile>,
     /// The x range of the velocity profile's strips.
     x_range: (f64, f64),
@@ -338,7 +316,7 @@ struct Writer {
 impl Writer {
     fn record(&mut self, o: &Observables, solver: &dyn Solver) {
         let removed = solver.mass_removed();
-        let discharged = self.flow.factor * solver.mass_discharged();
+        let discharged = self.flow.factor() * solver.mass_discharged();
         let rate = self.flow.rate();
         self.series.push_row(&[
             o.time,
@@ -357,21 +335,6 @@ impl Writer {
         ]);
     }
 
-    /// Append the wall tractions at this instant and rewrite the file.
-    /// Add this step's wall forces to the averaging window.
-    fn accumulate_forces(&mut self, solver: &dyn Solver) {
-        let walls = solver.walls();
-        self.force_sum.resize_with(walls.len(), Vec::new);
-        for (sum, w) in self.force_sum.iter_mut().zip(walls) {
-            sum.resize(w.forces().len(), (0.0, 0.0));
-            for (s, f) in sum.iter_mut().zip(w.forces()) {
-                s.0 += f.normal;
-                s.1 += f.tangential;
-            }
-        }
-        self.force_steps += 1;
-    }
-
     /// Append the wall tractions at this instant (averaged over the window
     /// before it) and rewrite the file.
     fn wall_tractions(&mut self, solver: &dyn Solver) -> Result<(), OutputError> {
@@ -381,47 +344,20 @@ impl Writer {
             return Ok(());
         }
         let t = solver.time();
-        let (mut smax, mut tmax, mut smax_in, mut tmax_in) = (0.0f64, 0.0f64, 0.0f64, 0.0f64);
-        for (k, w) in solver.walls().iter().enumerate() {
-            let length = w.nodes().iter().map(|n| n.arc_length).fold(0.0, f64::max);
-            for (i, (node, f)) in w.nodes().iter().zip(w.forces()).enumerate() {
-                let (normal, tangential) = match self.force_sum.get(k).and_then(|s| s.get(i)) {
-                    Some(&(n, t)) if self.force_steps > 0 => {
-                        (n / self.force_steps as f64, t / self.force_steps as f64)
-                    }
-                    _ => (f.normal, f.tangential),
-                };
-                let area = (self.kinematics.tributary_area)(node.length, node.ring_radius);
-                // Reported compression positive, as the seed's diagrams.
-                let (sigma, tau) = (-normal / area, tangential / area);
-                smax = smax.max(sigma);
-                tmax = tmax.max(tau.abs());
-                let end = 1e-9 * length.max(1.0);
-                if node.corner == mpm_contact::Corner::None
-                    && node.arc_length > end
-                    && node.arc_length < length - end
-                {
-                    smax_in = smax_in.max(sigma);
-                    tmax_in = tmax_in.max(tau.abs());
-                }
-                self.tractions.push_str(&format!(
-                    "{t},{},{},{},{},{sigma},{tau}\n",
-                    w.name(),
-                    node.arc_length,
-                    node.position.x,
-                    node.position.y,
-                ));
-            }
+        let walls = solver.walls();
+        let (rows, max) = self.window.take(walls, &self.kinematics, t);
+        for r in rows {
+            self.tractions.push_str(&format!(
+                "{t},{},{},{},{},{},{}\n",
+                walls[r.wall].name(),
+                r.s,
+                r.x,
+                r.y,
+                r.sigma_n,
+                r.tau,
+            ));
         }
-        self.force_sum.clear();
-        self.force_steps = 0;
-        self.traction_max.push(TractionMax {
-            t,
-            sigma_max: smax,
-            tau_max: tmax,
-            sigma_max_interior: smax_in,
-            tau_max_interior: tmax_in,
-        });
+        self.traction_max.push(max);
         let path = self.out.join("wall_tractions.csv");
         write_atomic_bytes(&path, self.tractions.as_bytes())
             .map_err(|source| OutputError::Write { path, source })
@@ -432,7 +368,7 @@ impl Writer {
         let frame = gather(solver);
         self.profiles.push(velocity_profile(
             solver.time(),
-            &frame,
+            frame.positions.iter().zip(&frame.velocities),
             self.x_range,
             self.profile_above,
         ));
@@ -451,56 +387,6 @@ impl Writer {
             },
         )?;
         self.pvd.push(solver.time(), name)
-    }
-}
-
-/// The discharge rate over a moving window, from the discharged mass
-/// sampled every step.
-struct FlowRate {
-    window: f64,
-    /// Model → whole silo (2 for a half model).
-    factor: f64,
-    /// `(t, discharged mass of the model)`, every step.
-    history: Vec<(f64, f64)>,
-}
-
-impl FlowRate {
-    fn new(window: f64, factor: f64) -> Self {
-        FlowRate {
-            window,
-            factor,
-            history: Vec::new(),
-        }
-    }
-
-    fn sample(&mut self, t: f64, discharged: f64) {
-        self.history.push((t, discharged));
-    }
-
-    /// The first sample at or after `t` (the last one if none).
-    fn at(&self, t: f64) -> Option<(f64, f64)> {
-        let k = self.history.partition_point(|s| s.0 < t - 1e-12);
-        self.history.get(k).or(self.history.last()).copied()
-    }
-
-    /// `factor × (M(t) − M(t − w)) / w` at the last sample (over the time
-    /// covered so far while `t < w`).
-    fn rate(&self) -> f64 {
-        let Some(&(t, m)) = self.history.last() else {
-            return 0.0;
-        };
-        match self.at(t - self.window) {
-            Some((ta, ma)) if t > ta => self.factor * (m - ma) / (t - ta),
-            _ => 0.0,
-        }
-    }
-
-    /// The mean discharge rate over `(t0, t1)`: the mass discharged between
-    /// the two instants over their distance.
-    fn mean(&self, (t0, t1): (f64, f64)) -> Option<f64> {
-        let (ta, ma) = self.at(t0)?;
-        let (tb, mb) = self.at(t1)?;
-        (tb > ta).then(|| self.factor * (mb - ma) / (tb - ta))
     }
 }
 

@@ -46,6 +46,9 @@ pub struct Scenario<'a> {
     pub partitions: Vec<Vec<Point>>,
     #[serde(default)]
     pub outlet: Option<OutletSpec>,
+    /// Where particles enter during the run (filling).
+    #[serde(default)]
+    pub sources: Vec<SourceSpec>,
     /// Figures to compare with in `mpm report`.
     #[serde(default)]
     pub reference: Option<ReferenceSpec>,
@@ -351,14 +354,64 @@ fn one_f64() -> f64 {
     1.0
 }
 
+/// A source of particles.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub enum SourceSpec {
+    /// A block of particles of one material released periodically, at
+    /// rest (or at `velocity`) and stress free: at `first`, `first +
+    /// period`, … up to `last` (s). `releases_per_layer` consecutive
+    /// portions share one layer tag, numbered on from `first_layer`.
+    Inflow {
+        name: String,
+        material: String,
+        /// The block: `(min, max)` corners (m).
+        region: (Point, Point),
+        particles: BlockParticles,
+        amount: BlockAmountSpec,
+        #[serde(default)]
+        velocity: Point,
+        first: f64,
+        #[serde(default)]
+        period: f64,
+        last: f64,
+        #[serde(default = "one")]
+        releases_per_layer: u32,
+        #[serde(default)]
+        first_layer: u32,
+    },
+}
+
+/// How a block's particles are laid out.
+#[derive(Debug, Clone, Copy, Deserialize)]
+pub enum BlockParticles {
+    /// `nx × ny` particles at the centres of equal cells.
+    Grid(usize, usize),
+    /// A square lattice of this spacing (m).
+    Spacing(f64),
+}
+
+/// How heavy a block is.
+#[derive(Debug, Clone, Copy, Deserialize)]
+pub enum BlockAmountSpec {
+    /// Bulk density (kg/m³).
+    Density(f64),
+    /// Mass of one portion (kg per metre, or of the whole ring).
+    Mass(f64),
+}
+
 #[derive(Debug, Clone, Copy, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct SolverSpec {
     #[serde(default)]
     pub scheme: SchemeKind,
-    /// PIC/FLIP blend: `0` = PIC, `1` = FLIP.
-    #[serde(default = "default_flip")]
-    pub flip: f64,
+    /// How particle and grid velocities exchange: `PicFlip` (the blend of
+    /// `flip`) or `Apic`.
+    #[serde(default)]
+    pub transfer: TransferKind,
+    /// PIC/FLIP blend: `0` = PIC, `1` = FLIP (the default).
+    #[serde(default)]
+    pub flip: Option<f64>,
     #[serde(default)]
     pub damping: DampingSpec,
     /// Damping acts while `t <` this (s); default: the whole run.
@@ -387,7 +440,8 @@ impl Default for SolverSpec {
     fn default() -> Self {
         SolverSpec {
             scheme: SchemeKind::Usl,
-            flip: default_flip(),
+            transfer: TransferKind::PicFlip,
+            flip: None,
             damping: DampingSpec::None,
             damping_until: None,
             gravity_ramp: 0.0,
@@ -399,8 +453,12 @@ impl Default for SolverSpec {
     }
 }
 
-fn default_flip() -> f64 {
-    1.0
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Deserialize)]
+pub enum TransferKind {
+    #[default]
+    PicFlip,
+    /// The affine particle-in-cell transfer (Jiang et al. 2015).
+    Apic,
 }
 
 fn default_mass_cutoff() -> f64 {
@@ -452,8 +510,24 @@ pub struct TimeSpec {
 pub enum DtSpec {
     /// A fixed step (s).
     Fixed(f64),
-    /// `C h_min / c` from the initial wave speed, `0 < C ≤ 1`.
+    /// A fixed step `C h_min / c` from the initial wave speed,
+    /// `0 < C ≤ 1`, rounded down so that a whole number of steps ends at
+    /// `t_end`.
     Courant(f64),
+    /// `C h_min / max (c_P + |V_P|)` from the current wave and particle
+    /// speeds, clamped to `[min, max]` (s), re-evaluated every `every`
+    /// steps (default 1); the last step ends at `t_end`.
+    Adaptive {
+        courant: f64,
+        min: f64,
+        max: f64,
+        #[serde(default = "one_u64")]
+        every: u64,
+    },
+}
+
+fn one_u64() -> u64 {
+    1
 }
 
 #[derive(Debug, Clone, Copy, Deserialize)]

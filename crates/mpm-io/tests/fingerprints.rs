@@ -70,7 +70,7 @@ fn fingerprint(file: &Path, registry: &MaterialRegistry) -> String {
     let text = std::fs::read_to_string(file).unwrap();
     let mut built = mpm_io::load_str(&text, file, registry).unwrap_or_else(|e| panic!("{e}"));
     if !file.starts_with(root().join("crates")) {
-        built.info.steps = built.info.steps.min(STEPS);
+        built.planned_steps = Some(built.planned_steps.unwrap_or(STEPS).min(STEPS));
     }
     let out = tempfile::tempdir().unwrap();
     let (s, failure) = mpm_io::run(&mut built, &text, out.path(), &mut |_| {}).unwrap();

@@ -101,3 +101,54 @@ impl Coverage {
         })
     }
 }
+
+/// Whether the segment `a → b` passes through the open interior of the
+/// axis-aligned box `min`–`max` (a segment along the box's edge, or
+/// touching a corner, does not). Liang–Barsky clipping to the closed box,
+/// then the clipped part's midpoint must lie strictly inside.
+pub fn segment_meets_box(a: Vec2, b: Vec2, min: Vec2, max: Vec2) -> bool {
+    let d = b - a;
+    let (mut t0, mut t1) = (0.0f64, 1.0f64);
+    for (p, q) in [
+        (-d.x, a.x - min.x),
+        (d.x, max.x - a.x),
+        (-d.y, a.y - min.y),
+        (d.y, max.y - a.y),
+    ] {
+        if p == 0.0 {
+            if q < 0.0 {
+                return false;
+            }
+        } else {
+            let r = q / p;
+            if p < 0.0 {
+                t0 = t0.max(r);
+            } else {
+                t1 = t1.min(r);
+            }
+        }
+    }
+    if t0 > t1 {
+        return false;
+    }
+    let m = a + d * (0.5 * (t0 + t1));
+    m.x > min.x && m.x < max.x && m.y > min.y && m.y < max.y
+}
+
+#[cfg(test)]
+mod box_tests {
+    use super::*;
+
+    #[test]
+    fn segments_through_touching_and_outside_a_box() {
+        let (lo, hi) = (Vec2::new(0.0, 0.0), Vec2::new(1.0, 1.0));
+        let v = Vec2::new;
+        assert!(segment_meets_box(v(-1.0, 0.5), v(2.0, 0.5), lo, hi));
+        assert!(segment_meets_box(v(0.5, 0.5), v(0.6, 0.6), lo, hi));
+        assert!(segment_meets_box(v(-0.2, 0.5), v(0.5, -0.2), lo, hi));
+        assert!(!segment_meets_box(v(0.0, -1.0), v(0.0, 2.0), lo, hi));
+        assert!(!segment_meets_box(v(-1.0, 1.0), v(1.0, 3.0), lo, hi));
+        assert!(!segment_meets_box(v(2.0, 0.0), v(3.0, 1.0), lo, hi));
+        assert!(!segment_meets_box(v(-0.5, 0.5), v(0.5, -0.5), lo, hi));
+    }
+}

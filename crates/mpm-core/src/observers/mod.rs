@@ -1,4 +1,22 @@
-//! Whole-body observers: mass, momentum, energies and centre of mass.
+//! Observers: what a run reports about the particles and the walls,
+//! computed in the core from the simulation's state; the writers in
+//! `mpm-io` only format them.
+//!
+//! - [`Observables`]: mass, momentum, angular momentum, energies and the
+//!   centre of mass of all particles ([`observe`]).
+//! - [`FlowRate`]: the discharge rate over a moving window.
+//! - [`TractionWindow`]: wall tractions averaged before each output, and
+//!   their maxima.
+//! - [`velocity_profile()`]: the mean vertical velocity in strips across
+//!   the bin.
+
+mod flow_rate;
+mod velocity_profile;
+mod wall_tractions;
+
+pub use flow_rate::FlowRate;
+pub use velocity_profile::{velocity_profile, VelocityProfile, STRIPS};
+pub use wall_tractions::{TractionMax, TractionRow, TractionWindow};
 
 use mpm_mesh::Vec2;
 
@@ -10,6 +28,9 @@ pub struct Observables {
     pub time: f64,
     pub mass: f64,
     pub momentum: Vec2,
+    /// `Σ M (X × V + s)` about the origin, with `s` the particle's own spin
+    /// the transfer scheme keeps (APIC; none for PIC/FLIP).
+    pub angular_momentum: f64,
     /// `Σ ½ M V²`.
     pub kinetic_energy: f64,
     /// `Σ V w(σ)`, the recoverable energy the laws report.
@@ -27,19 +48,26 @@ impl Observables {
     }
 }
 
-/// Observe all groups under body force `gravity` at `time`.
-pub fn observe(groups: &[Box<dyn MaterialGroup>], gravity: Vec2, time: f64) -> Observables {
+/// Observe all groups under body force `gravity` at `time`; `spin(g, i)`
+/// is particle `i` of group `g`'s own spin per unit mass.
+pub fn observe(
+    groups: &[Box<dyn MaterialGroup>],
+    gravity: Vec2,
+    time: f64,
+    spin: &dyn Fn(usize, usize) -> f64,
+) -> Observables {
     let mut o = Observables {
         time,
         ..Default::default()
     };
     let mut first_moment = Vec2::zeros();
-    for g in groups {
+    for (k, g) in groups.iter().enumerate() {
         let p = g.particles();
         for i in 0..p.len() {
             let (m, v, x) = (p.mass[i], p.velocity[i], p.position[i]);
             o.mass += m;
             o.momentum += v * m;
+            o.angular_momentum += m * (x.x * v.y - x.y * v.x + spin(k, i));
             o.kinetic_energy += 0.5 * m * v.norm_squared();
             o.potential_energy -= m * gravity.dot(&x);
             first_moment += x * m;

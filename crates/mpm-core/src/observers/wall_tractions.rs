@@ -1,0 +1,110 @@
+//! Wall tractions for the diagrams: nodal contact forces averaged over a
+//! window of steps before each output (they fluctuate from step to step),
+//! turned into `σ_n` and `τ` by the node's tributary area
+//! (docs/equations.md §Frictional wall contact), and their maxima.
+
+use mpm_contact::{Corner, WallPass};
+use mpm_mesh::KinematicsInfo;
+
+/// One wall entry's traction at an output, compression positive as in
+/// the seed's diagrams.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TractionRow {
+    pub wall: usize,
+    /// Arc length along the wall.
+    pub s: f64,
+    pub x: f64,
+    pub y: f64,
+    pub sigma_n: f64,
+    pub tau: f64,
+}
+
+/// `σ_max` and `τ_max` over all walls at one output: over every wall
+/// node, and over the interior ones (not at a corner, nor at a wall's end
+/// such as the orifice edge), where a nodal reaction is not that of a
+/// stress singularity shared out over half an edge.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct TractionMax {
+    pub t: f64,
+    pub sigma_max: f64,
+    pub tau_max: f64,
+    pub sigma_max_interior: f64,
+    pub tau_max_interior: f64,
+}
+
+/// Sums of each wall entry's `(F_cN, F_T)` over the steps of the window.
+#[derive(Debug, Clone, Default)]
+pub struct TractionWindow {
+    sums: Vec<Vec<(f64, f64)>>,
+    steps: usize,
+}
+
+impl TractionWindow {
+    /// Add this step's wall forces.
+    pub fn accumulate(&mut self, walls: &[Box<dyn WallPass>]) {
+        self.sums.resize_with(walls.len(), Vec::new);
+        for (sum, w) in self.sums.iter_mut().zip(walls) {
+            sum.resize(w.forces().len(), (0.0, 0.0));
+            for (s, f) in sum.iter_mut().zip(w.forces()) {
+                s.0 += f.normal;
+                s.1 += f.tangential;
+            }
+        }
+        self.steps += 1;
+    }
+
+    /// The tractions at `t`, averaged over the window (the last step's
+    /// forces where the window is empty), and their maxima; the window
+    /// starts afresh.
+    pub fn take(
+        &mut self,
+        walls: &[Box<dyn WallPass>],
+        kinematics: &KinematicsInfo,
+        t: f64,
+    ) -> (Vec<TractionRow>, TractionMax) {
+        let mut rows = Vec::new();
+        let (mut smax, mut tmax, mut smax_in, mut tmax_in) = (0.0f64, 0.0f64, 0.0f64, 0.0f64);
+        for (k, w) in walls.iter().enumerate() {
+            let length = w.nodes().iter().map(|n| n.arc_length).fold(0.0, f64::max);
+            for (i, (node, f)) in w.nodes().iter().zip(w.forces()).enumerate() {
+                let (normal, tangential) = match self.sums.get(k).and_then(|s| s.get(i)) {
+                    Some(&(n, t)) if self.steps > 0 => {
+                        (n / self.steps as f64, t / self.steps as f64)
+                    }
+                    _ => (f.normal, f.tangential),
+                };
+                let area = (kinematics.tributary_area)(node.length, node.ring_radius);
+                // Reported compression positive, as the seed's diagrams.
+                let (sigma, tau) = (-normal / area, tangential / area);
+                smax = smax.max(sigma);
+                tmax = tmax.max(tau.abs());
+                let end = 1e-9 * length.max(1.0);
+                if node.corner == Corner::None
+                    && node.arc_length > end
+                    && node.arc_length < length - end
+                {
+                    smax_in = smax_in.max(sigma);
+                    tmax_in = tmax_in.max(tau.abs());
+                }
+                rows.push(TractionRow {
+                    wall: k,
+                    s: node.arc_length,
+                    x: node.position.x,
+                    y: node.position.y,
+                    sigma_n: sigma,
+                    tau,
+                });
+            }
+        }
+        self.sums.clear();
+        self.steps = 0;
+        let max = TractionMax {
+            t,
+            sigma_max: smax,
+            tau_max: tmax,
+            sigma_max_interior: smax_in,
+            tau_max_interior: tmax_in,
+        };
+        (rows, max)
+    }
+}

@@ -1,0 +1,401 @@
+//! One explicit step (docs/equations.md §One explicit time step), as named
+//! phases called in this order; data flows one way through them:
+//!
+//! | phase | method | extension point |
+//! |---|---|---|
+//! | time step | [`Simulation::choose_dt`] | [`TimeController`](crate::TimeController) |
+//! | sources | [`Simulation::release`] | [`Source`](crate::Source) |
+//! | stencils | [`Simulation::build_stencils`] | [`Mesh`](mpm_mesh::Mesh) |
+//! | P2G | [`Simulation::particle_to_grid`] (`p2g.rs`) | [`Transfer::carried`] |
+//! | grid update | [`Simulation::update_grid`] (`grid_update.rs`) | [`ContactLaw`](mpm_contact::ContactLaw) of each wall |
+//! | G2P velocities | [`Simulation::grid_to_particle`] | [`Transfer::gather`] |
+//! | re-map (MUSL) | [`Simulation::remap`] | [`Transfer::carried`] |
+//! | strain and move | [`Simulation::strain_and_move`] (`g2p.rs`) | [`Kinematics`] |
+//! | volumetric average | [`Simulation::average_volumetric`] (`smoothing.rs`) | |
+//! | stress update | [`Simulation::update_stress`] (`group.rs`) | [`Material`](mpm_constitutive::Material) |
+//! | clock, stability | [`Simulation::check_stability`] | |
+//! | relocation | [`Simulation::relocate`] | |
+//! | sinks | [`Simulation::discharge`] | [`Sink`](crate::Sink) |
+
+use mpm_contact::WallPass;
+use mpm_mesh::{Mesh, Vec2};
+use rayon::prelude::*;
+
+use crate::damping::Damping;
+use crate::error::{SetupError, StepError};
+use crate::g2p;
+use crate::grid_update::{self, GridUpdate};
+use crate::p2g;
+use crate::simulation::{LostParticles, Scheme, Simulation, StepReport};
+use crate::sinks;
+use crate::smoothing::VolumetricStrain;
+use crate::transfer::Transfer;
+use crate::Kinematics;
+
+impl<K: Kinematics, M: Mesh, T: Transfer> Simulation<K, M, T> {
+    /// Advance one step, of the length the time controller chooses.
+    pub fn step(&mut self) -> Result<StepReport, StepError> {
+        let dt = self.choose_dt();
+        let released = self.release()?;
+        self.build_stencils();
+        let gravity = self.gravity_now();
+        self.particle_to_grid(gravity);
+        let mass_cutoff = self.params.relative_mass_cutoff * grid_update::max_mass(&self.grid);
+        self.update_grid(dt, mass_cutoff);
+        self.grid_to_particle(dt);
+        if self.params.scheme == Scheme::Musl {
+            self.remap(mass_cutoff);
+        }
+        self.strain_and_move(dt);
+        if self.params.volumetric == VolumetricStrain::NodalAverage {
+            self.average_volumetric();
+        }
+        let counts = self.update_stress(dt);
+
+        self.clock.advance(dt);
+        self.counts = self.counts.merge(counts);
+        self.check_stability()?;
+        let mut removed = self.relocate()?;
+        if !self.sinks.is_empty() {
+            removed += self.discharge();
+        }
+        Ok(StepReport {
+            counts,
+            removed,
+            released,
+            dt,
+        })
+    }
+
+    /// The step the time controller chooses now.
+    fn choose_dt(&mut self) -> f64 {
+        let Simulation {
+            time_control,
+            clock,
+            groups,
+            mesh,
+            ..
+        } = self;
+        let mut limit = || {
+            let speed = groups
+                .iter()
+                .map(|g| g.max_signal_speed())
+                .fold(0.0, f64::max);
+            mesh.min_height() / speed
+        };
+        self.dt = time_control.next(clock.steps, clock.time(), &mut limit);
+        self.dt
+    }
+
+    /// Add the particles the sources release now; returns how many.
+    fn release(&mut self) -> Result<usize, StepError> {
+        let mut released = 0;
+        let t = self.time();
+        for k in 0..self.sources.len() {
+            let mut arrivals = std::mem::take(&mut self.arrivals);
+            arrivals.clear();
+            self.sources[k].release(t, &mut arrivals);
+            if !arrivals.is_empty() {
+                let group = self.sources[k].group();
+                self.add_particles(group, &arrivals)
+                    .map_err(|e: SetupError| StepError::Source {
+                        step: self.steps(),
+                        time: t,
+                        reason: e.to_string(),
+                    })?;
+                let mass: f64 = arrivals.iter().map(|p| p.mass).sum();
+                self.balance.released += mass;
+                self.balance.released_count += arrivals.len() as u64;
+                released += arrivals.len();
+            }
+            self.arrivals = arrivals;
+        }
+        Ok(released)
+    }
+
+    /// Shape functions of every particle where it is now (they do not move
+    /// until the end of the step).
+    fn build_stencils(&mut self) {
+        let mesh = &self.mesh;
+        for (g, group) in self.groups.iter().enumerate() {
+            let p = group.particles();
+            p.cell
+                .par_iter()
+                .zip(p.position.par_iter())
+                .map(|(&c, &x)| mesh.stencil(c, x))
+                .collect_into_vec(&mut self.stencils[g]);
+        }
+    }
+
+    /// Gravity, ramped in over `gravity_ramp` seconds.
+    fn gravity_now(&self) -> Vec2 {
+        let ramp = self.params.gravity_ramp;
+        let time = self.time();
+        if ramp > 0.0 && time < ramp {
+            self.params.gravity * (time / ramp)
+        } else {
+            self.params.gravity
+        }
+    }
+
+    /// P2G: mass, momentum (as the transfer carries it), body and internal
+    /// forces.
+    fn particle_to_grid(&mut self, gravity: Vec2) {
+        let chunks = rayon::current_num_threads();
+        let sets: Vec<_> = self.groups.iter().map(|g| g.particles()).collect();
+        let (stencils, states, nodes) = (&self.stencils, &self.transfer_state, self.mesh.nodes());
+        let grid = &mut self.grid;
+        let n = grid.len();
+        p2g::parallel_scatter(
+            &mut grid.sums,
+            &mut grid.partials,
+            n,
+            &sets,
+            chunks,
+            |out, s, range| {
+                p2g::scatter_all::<K, T, _>(
+                    out,
+                    sets[s],
+                    &states[s],
+                    &stencils[s],
+                    nodes,
+                    range,
+                    gravity,
+                )
+            },
+        );
+    }
+
+    /// The grid update with tractions, damping, the walls active now and
+    /// kinematic conditions.
+    fn update_grid(&mut self, dt: f64, mass_cutoff: f64) {
+        let time = self.time();
+        let mut walls: Vec<&mut dyn WallPass> = self
+            .walls
+            .iter_mut()
+            .filter(|w| w.is_active(time))
+            .map(|w| &mut **w as &mut dyn WallPass)
+            .collect();
+        let damping = if time < self.params.damping_until {
+            self.params.damping
+        } else {
+            Damping::None
+        };
+        grid_update::update_grid(
+            &mut self.grid,
+            &GridUpdate {
+                dt,
+                mass_cutoff,
+                external: self.external.as_deref(),
+                damping,
+                constraints: &self.constraints,
+            },
+            &mut walls,
+        );
+    }
+
+    /// G2P: each particle's velocity (and transfer state) from the grid.
+    fn grid_to_particle(&mut self, dt: f64) {
+        let nodes = self.mesh.nodes();
+        let grid = &self.grid;
+        let transfer = &self.transfer;
+        for ((group, st), states) in self
+            .groups
+            .iter_mut()
+            .zip(&self.stencils)
+            .zip(self.transfer_state.iter_mut())
+        {
+            let p = group.particles_mut();
+            p.velocity
+                .par_iter_mut()
+                .zip(states.par_iter_mut())
+                .zip(st.par_iter().zip(p.position.par_iter()))
+                .for_each(|((v, state), (st, &x))| {
+                    transfer.gather(
+                        st,
+                        nodes,
+                        x,
+                        v,
+                        state,
+                        &grid.velocity,
+                        &grid.acceleration,
+                        dt,
+                    );
+                });
+        }
+    }
+
+    /// MUSL: re-map the updated particle momentum to the grid and take the
+    /// constrained nodal velocities from it, kept off the walls.
+    fn remap(&mut self, mass_cutoff: f64) {
+        let chunks = rayon::current_num_threads();
+        let sets: Vec<_> = self.groups.iter().map(|g| g.particles()).collect();
+        let (stencils, states, nodes) = (&self.stencils, &self.transfer_state, self.mesh.nodes());
+        let grid = &mut self.grid;
+        let n = grid.len();
+        p2g::parallel_scatter(
+            &mut grid.sums,
+            &mut grid.partials,
+            n,
+            &sets,
+            chunks,
+            |out, s, range| {
+                p2g::scatter_momentum::<T, _>(out, sets[s], &states[s], &stencils[s], nodes, range)
+            },
+        );
+        grid_update::remap_velocity(&mut self.grid, mass_cutoff, &self.constraints);
+        let time = self.time();
+        let active = self.walls.iter().filter(|w| w.is_active(time));
+        grid_update::project_off_walls(&mut self.grid.remapped, active.map(|w| &**w));
+    }
+
+    /// Strain and spin increments from the nodal velocities (USL: `v*`;
+    /// MUSL: the re-mapped ones), then the move with `v*`.
+    fn strain_and_move(&mut self, dt: f64) {
+        let strain_field = match self.params.scheme {
+            Scheme::Usl => &self.grid.velocity,
+            Scheme::Musl => &self.grid.remapped,
+        };
+        for (g, group) in self.groups.iter_mut().enumerate() {
+            g2p::strain_and_move::<K, _>(
+                group.particles_mut(),
+                &self.stencils[g],
+                strain_field,
+                &self.grid.velocity,
+                dt,
+            );
+        }
+    }
+
+    /// The nodal average of the volumetric strain increments.
+    fn average_volumetric(&mut self) {
+        let chunks = rayon::current_num_threads();
+        let mut sets: Vec<_> = self.groups.iter_mut().map(|g| g.particles_mut()).collect();
+        self.smoother
+            .apply::<K, _>(&mut sets, &self.stencils, &self.grid.sums.mass, chunks);
+    }
+
+    /// Volumes, then the objective stress update of every group.
+    fn update_stress(&mut self, dt: f64) -> mpm_constitutive::UpdateCounts {
+        let mut counts = mpm_constitutive::UpdateCounts::default();
+        for group in self.groups.iter_mut() {
+            g2p::update_volumes(group.particles_mut(), self.params.density_floor);
+            counts = counts.merge(group.update_stress(dt));
+        }
+        counts
+    }
+
+    /// Stop on the first particle whose state is no longer finite or that
+    /// moved farther than the smallest cell height in one step.
+    fn check_stability(&self) -> Result<(), StepError> {
+        let reach = self.mesh.min_height() / self.dt;
+        for group in &self.groups {
+            let p = group.particles();
+            let bad = (0..p.len()).into_par_iter().find_first(|&i| {
+                !(p.stress[i].is_finite() && p.velocity[i].norm() < reach && p.volume[i] > 0.0)
+            });
+            if let Some(i) = bad {
+                let reason = if !p.stress[i].is_finite() {
+                    "its stress is not finite".to_string()
+                } else if p.volume[i].is_nan() || p.volume[i] <= 0.0 {
+                    format!("its volume collapsed to {:e}", p.volume[i])
+                } else {
+                    format!(
+                        "its speed {:.4e} m/s carries it across a whole cell in one step",
+                        p.velocity[i].norm()
+                    )
+                };
+                return Err(StepError::Unstable {
+                    step: self.steps(),
+                    time: self.time(),
+                    particle: p.id[i],
+                    position: p.position[i],
+                    reason,
+                });
+            }
+        }
+        Ok(())
+    }
+
+    /// Keep the flagged particles of group `g` and their transfer state.
+    fn retain(&mut self, g: usize, keep: &[bool]) {
+        self.groups[g].retain(keep);
+        let mut k = keep.iter();
+        self.transfer_state[g].retain(|_| *k.next().unwrap());
+    }
+
+    /// Sinks: remove the particles they take; returns how many.
+    fn discharge(&mut self) -> usize {
+        let mut removed = 0;
+        for g in 0..self.groups.len() {
+            let p = self.groups[g].particles();
+            let Some(keep) = sinks::keep_flags(p, &self.sinks) else {
+                continue;
+            };
+            let gone = keep.iter().filter(|k| !**k).count();
+            if gone == 0 {
+                continue;
+            }
+            self.balance.discharged += p
+                .mass
+                .iter()
+                .zip(&keep)
+                .filter(|(_, k)| !**k)
+                .map(|(m, _)| m)
+                .sum::<f64>();
+            self.balance.discharged_count += gone as u64;
+            removed += gone;
+            self.retain(g, &keep);
+        }
+        removed
+    }
+
+    /// Relocation: find each particle's new cell, walking from its old one;
+    /// handle the ones that left the mesh. Returns how many were removed.
+    fn relocate(&mut self) -> Result<usize, StepError> {
+        let mut removed = 0;
+        for g in 0..self.groups.len() {
+            let mesh = &self.mesh;
+            let p = self.groups[g].particles_mut();
+            let lost: Vec<usize> = p
+                .cell
+                .par_iter_mut()
+                .zip(p.position.par_iter())
+                .enumerate()
+                .filter_map(|(i, (c, &x))| match mesh.locate(x, Some(*c)) {
+                    Some(found) => {
+                        *c = found;
+                        None
+                    }
+                    None => Some(i),
+                })
+                .collect();
+            if lost.is_empty() {
+                continue;
+            }
+            let p = self.groups[g].particles();
+            match self.params.lost_particles {
+                LostParticles::Error => {
+                    let i = lost[0];
+                    return Err(StepError::ParticleLeftMesh {
+                        step: self.clock.steps,
+                        time: self.clock.time(),
+                        particle: p.id[i],
+                        position: p.position[i],
+                    });
+                }
+                LostParticles::Remove => {
+                    let mut keep = vec![true; p.len()];
+                    for &i in &lost {
+                        keep[i] = false;
+                        self.balance.removed += p.mass[i];
+                    }
+                    self.balance.removed_count += lost.len() as u64;
+                    removed += lost.len();
+                    self.retain(g, &keep);
+                }
+            }
+        }
+        Ok(removed)
+    }
+}
