@@ -56,6 +56,11 @@ pub enum SetupError {
     BadTimeStep(f64),
     #[error("the FLIP fraction must lie in [0, 1] (got {0}): 0 is PIC, 1 is pure FLIP")]
     BadFlip(f64),
+    #[error(
+        "{0} needs `scheme: Musl` on linear triangles: with USL its affine field keeps the \
+         velocity of nodes that carry little mass, and the run goes unstable (docs/equations.md §Transfer schemes)"
+    )]
+    NeedsMusl(String),
     #[error("the time step control: {0}")]
     BadTimeControl(String),
     #[error("source `{name}`: {reason}")]

@@ -57,26 +57,24 @@ pub fn scatter_all<K: Kinematics, T: Transfer, S: ShapeStencil>(
     }
 }
 
-/// Scatter mass and momentum (the MUSL re-map of the updated particle
-/// velocity and transfer state, at the stencils of the step's start; the
-/// mass is the same as in the first scatter).
-pub fn scatter_momentum<T: Transfer, S: ShapeStencil>(
+/// Scatter mass and momentum of the updated particle velocities (the
+/// MUSL re-map, at the stencils of the step's start; the mass is the same
+/// as in the first scatter). The particle velocities alone, whatever the
+/// transfer: APIC's affine part would give back `v*` itself
+/// ([`crate::transfer::Apic`]).
+pub fn scatter_momentum<S: ShapeStencil>(
     out: &mut NodalSums,
     p: &Particles,
-    states: &[T::State],
     stencils: &[S],
-    nodes: &[Vec2],
     range: Range<usize>,
 ) {
     for i in range {
         let st = &stencils[i];
-        let (m, v, x) = (p.mass[i], p.velocity[i], p.position[i]);
-        let carried = T::carried(&states[i], st, nodes, x);
+        let m = p.mass[i];
+        let mv = p.velocity[i] * m;
         for (&node, &n) in st.nodes().iter().zip(st.values()) {
-            let k = node as usize;
-            let mv = T::node_velocity(&carried, v, offset::<T>(nodes, k, x)) * m;
-            out.mass[k] += m * n;
-            out.momentum[k] += mv * n;
+            out.mass[node as usize] += m * n;
+            out.momentum[node as usize] += mv * n;
         }
     }
 }

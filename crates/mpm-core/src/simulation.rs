@@ -175,6 +175,9 @@ impl<K: Kinematics, M: Mesh, T: Transfer> Simulation<K, M, T> {
         if !(params.dt.is_finite() && params.dt > 0.0) {
             return Err(SetupError::BadTimeStep(params.dt));
         }
+        if T::NEEDS_MUSL && params.scheme != Scheme::Musl {
+            return Err(SetupError::NeedsMusl(transfer.describe()));
+        }
         let n = mesh.node_count();
         assert_eq!(constraints.len(), n, "one constraint entry per node");
         let axis_tol = 1e-9 * mesh.min_height();

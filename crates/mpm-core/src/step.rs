@@ -9,8 +9,8 @@
 //! | P2G | [`Simulation::particle_to_grid`] (`p2g.rs`) | [`Transfer::carried`] |
 //! | grid update | [`Simulation::update_grid`] (`grid_update.rs`) | [`ContactLaw`](mpm_contact::ContactLaw) of each wall |
 //! | G2P velocities | [`Simulation::grid_to_particle`] | [`Transfer::gather`] |
-//! | re-map (MUSL) | [`Simulation::remap`] | [`Transfer::carried`] |
-//! | strain and move | [`Simulation::strain_and_move`] (`g2p.rs`) | [`Kinematics`] |
+//! | re-map (MUSL) | [`Simulation::remap`] | |
+//! | strain and move | [`Simulation::strain_and_move`] (`g2p.rs`) | [`Kinematics`], [`Transfer::strain_field`] |
 //! | volumetric average | [`Simulation::average_volumetric`] (`smoothing.rs`) | |
 //! | stress update | [`Simulation::update_stress`] (`group.rs`) | [`Material`](mpm_constitutive::Material) |
 //! | clock, stability | [`Simulation::check_stability`] | |
@@ -226,11 +226,12 @@ impl<K: Kinematics, M: Mesh, T: Transfer> Simulation<K, M, T> {
     }
 
     /// MUSL: re-map the updated particle momentum to the grid and take the
-    /// constrained nodal velocities from it, kept off the walls.
+    /// constrained nodal velocities from it, kept off the walls (the strain
+    /// field, and APIC's velocity gradient).
     fn remap(&mut self, mass_cutoff: f64) {
         let chunks = rayon::current_num_threads();
         let sets: Vec<_> = self.groups.iter().map(|g| g.particles()).collect();
-        let (stencils, states, nodes) = (&self.stencils, &self.transfer_state, self.mesh.nodes());
+        let stencils = &self.stencils;
         let grid = &mut self.grid;
         let n = grid.len();
         p2g::parallel_scatter(
@@ -239,9 +240,7 @@ impl<K: Kinematics, M: Mesh, T: Transfer> Simulation<K, M, T> {
             n,
             &sets,
             chunks,
-            |out, s, range| {
-                p2g::scatter_momentum::<T, _>(out, sets[s], &states[s], &stencils[s], nodes, range)
-            },
+            |out, s, range| p2g::scatter_momentum(out, sets[s], &stencils[s], range),
         );
         grid_update::remap_velocity(&mut self.grid, mass_cutoff, &self.constraints);
         let time = self.time();
@@ -264,6 +263,12 @@ impl<K: Kinematics, M: Mesh, T: Transfer> Simulation<K, M, T> {
                 &self.grid.velocity,
                 dt,
             );
+            if T::AFFINE {
+                self.transfer_state[g]
+                    .par_iter_mut()
+                    .zip(self.stencils[g].par_iter())
+                    .for_each(|(state, st)| T::strain_field(state, st, strain_field));
+            }
         }
     }
 

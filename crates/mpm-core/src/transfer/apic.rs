@@ -2,61 +2,89 @@
 //! Stomakhin, *The affine particle-in-cell method*, SIGGRAPH 2015;
 //! docs/equations.md §Transfer schemes), on linear triangles.
 //!
-//! Each particle keeps `B_P = Σ_I N_I v_I (x_I − x_P)ᵀ` from the last G2P
-//! and carries the affine velocity field `V_P + C_P (x − x_P)` to its nodes,
-//! `C_P = B_P D_P⁻¹` with `D_P = Σ_I N_I (x_I − x_P)(x_I − x_P)ᵀ`:
+//! A particle carries the affine velocity field `V_P + C_P (x − x_P)` to
+//! its nodes instead of the constant `V_P`:
 //!
 //! ```text
-//! P2G:  (m v)_I += N_I M_P (V_P + B_P D_P⁻¹ (x_I − x_P))
-//! G2P:  V_P = Σ N_I v*_I,   B_P = Σ N_I v*_I (x_I − x_P)ᵀ,   x_P += Δt V_P
+//! P2G:  (m v)_I += N_I M_P (V_P + C_P (x_I − x_P))
+//! G2P:  V_P = Σ N_I v*_I,   s_P = ε(B_P),   B_P = Σ N_I v*_I (x_I − x_P)ᵀ,
+//!       L_P = Σ v**_I ⊗ ∇N_I  (v** the MUSL re-mapped velocities),
+//!       x_P += Δt V_P,
+//! C_P = L_P + α_P J,   α_P = (s_P − ε(L_P D_P)) / tr D_P,
 //! ```
 //!
-//! # Which form: `B_P D_P⁻¹`, not the velocity gradient
+//! with `ε(B) = B_yx − B_xy`, `J` the rotation by 90° and `D_P = Σ N_I (x_I
+//! − x_P)(x_I − x_P)ᵀ` at the particle's current position.
 //!
-//! For B-splines `D_P` is a constant (`h²/4` for quadratics), and on a
-//! linear element `B_P D_P⁻¹` equals the element's velocity gradient
-//! `Σ v_I ⊗ ∇N_I` at the step it was gathered. But the linear hat
-//! functions make `D_P` depend on where the particle sits in its triangle
-//! (`tr D_P = Σ N_I |x_I|² − |x_P|²`): storing the gradient and using it
-//! after the particle moved changes the particle's spin `M (C D)_{yx−xy}`
-//! by `M ω Δ tr D_P`, a relative error of order `h²/r²` per element
-//! crossing (measured: the spinning disc of `tests/transfer.rs` loses
-//! angular momentum at 1e-3 over 1000 steps that way). Storing `B_P` and
-//! forming `C_P` with the `D_P` of the particle's current position keeps
-//! `Σ M (x × V) + M (B_yx − B_xy)` exactly through P2G, the grid update
-//! (whose internal forces have no torque) and G2P, as Jiang et al. prove;
-//! this is the form used here.
+//! # Which form: the velocity gradient, with the spin kept
 //!
-//! `D_P` is singular where a particle sits on an edge or a vertex of its
-//! triangle (all offsets along one line). `B_P` then has no component
-//! across the edge either (it was gathered with the same geometry), but a
-//! particle that has just crossed into a new triangle brings the `B_P` of
-//! the old one. The inverse is therefore taken with the determinant
-//! floored at `DET_FLOOR (tr D_P)²`: below it (eigenvalue ratio about
-//! `1e-12`) the affine part across the edge is reduced rather than
-//! divided by zero.
+//! Jiang et al. take `C_P = B_P D_P⁻¹`. For B-splines `D_P` is a constant;
+//! on linear triangles it depends on where the particle sits in its
+//! triangle and is singular on the triangle's edges. The `D_P` form was
+//! tried first (with `det D_P` floored at `1e-12 (tr D_P)²`): on the
+//! spinning disc of `tests/transfer.rs` the kinetic energy went from
+//! 25.5 J to 145 J within three steps of the first edge crossings and the
+//! run went unstable at step 35, while the angular momentum stayed exact.
+//! So `C_P` is built from a velocity gradient `L_P`, which needs no
+//! inverse, plus the rigid spin `α_P J` that makes the particle carry
+//! exactly the angular momentum `s_P` it took from the grid: since `ε(J D)
+//! = tr D`, `ε(C_P D_P) = s_P`. In 2-D angular momentum is one number, and
+//! this is all that exact conservation needs: `Σ M (x_P × V_P + s_P)` is
+//! kept through P2G (`Σ_I N_I (x_I − x_P) = 0`), the grid update
+//! (internal forces of a symmetric stress have no torque) and G2P, to
+//! rounding (measured: `3.6e-14` relative over 1000 steps of the disc;
+//! without `α_P`, 83 % of it is lost). `α_P`'s momentum at a node is
+//! bounded, `M |Δs| / h`; `tr D_P = 0` only at a mesh node exactly, where
+//! it is skipped.
+//!
+//! # Why `L_P` comes from the re-mapped velocities, and MUSL is required
+//!
+//! On linear triangles the APIC round trip is exact: a piecewise-linear
+//! nodal field gathered into `V_P` and `Σ v*_I ⊗ ∇N_I` and scattered back
+//! is itself. The grid velocity then persists from step to step like that
+//! of an explicit finite element method with lumped masses, and a node
+//! that carries little mass (a particle near the far edge of its
+//! triangle) has a critical step that shrinks with its mass: the disc went
+//! unstable at every step tried (`5e-4` to `1e-4` s) with `L_P` from `v*`,
+//! with USL or MUSL. Taking `L_P` from the velocities re-mapped from the
+//! particles (`v**`, which MUSL computes for the strain) filters such a
+//! node's velocity as PIC and FLIP do, and the disc runs stably at all of
+//! them. The re-map maps the particle velocities alone: with the affine
+//! part it would give back `v*` itself. [`Apic`] therefore needs
+//! `scheme: Musl` (the simulation refuses it with USL).
 
 use mpm_mesh::{ShapeStencil, Vec2};
 use nalgebra::Matrix2;
 
-use super::{interpolate, Transfer};
-
-/// `det D_P` is floored at this times `(tr D_P)²` (module docs).
-pub const DET_FLOOR: f64 = 1e-12;
+use super::Transfer;
 
 /// The affine transfer; it has no parameter.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct Apic;
 
-/// `C_P = B_P D_P⁻¹`: the affine velocity field a particle carries.
+/// What a particle keeps between steps: the velocity gradient `L_P` and
+/// the spin `s_P = ε(B_P)` it took from the grid.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct ApicState {
+    pub gradient: Matrix2<f64>,
+    pub spin: f64,
+}
+
+/// `C_P`: the affine velocity field a particle carries.
 #[derive(Clone, Copy, Debug)]
 pub struct AffineVelocity(pub Matrix2<f64>);
 
+/// `ε(M) = M_yx − M_xy`.
+#[inline(always)]
+fn skew(m: &Matrix2<f64>) -> f64 {
+    m[(1, 0)] - m[(0, 1)]
+}
+
 impl Transfer for Apic {
-    /// `B_P`.
-    type State = Matrix2<f64>;
+    type State = ApicState;
     type Carried = AffineVelocity;
     const AFFINE: bool = true;
+    const NEEDS_MUSL: bool = true;
 
     fn describe(&self) -> String {
         "APIC".into()
@@ -64,25 +92,25 @@ impl Transfer for Apic {
 
     #[inline]
     fn carried<S: ShapeStencil>(
-        b: &Matrix2<f64>,
+        state: &ApicState,
         st: &S,
         nodes: &[Vec2],
         x: Vec2,
     ) -> AffineVelocity {
-        let (mut dxx, mut dxy, mut dyy) = (0.0, 0.0, 0.0);
+        let mut d = Matrix2::zeros();
         for (&k, &n) in st.nodes().iter().zip(st.values()) {
-            let d = nodes[k as usize] - x;
-            dxx += n * d.x * d.x;
-            dxy += n * d.x * d.y;
-            dyy += n * d.y * d.y;
+            let r = nodes[k as usize] - x;
+            d += (r * n) * r.transpose();
         }
-        let tr = dxx + dyy;
-        if tr <= 0.0 || !tr.is_finite() {
-            return AffineVelocity(Matrix2::zeros());
+        let l = state.gradient;
+        let tr = d.trace();
+        let mut c = l;
+        if tr > 0.0 {
+            let alpha = (state.spin - skew(&(l * d))) / tr;
+            c[(0, 1)] -= alpha;
+            c[(1, 0)] += alpha;
         }
-        let det = (dxx * dyy - dxy * dxy).max(DET_FLOOR * tr * tr);
-        let inv = Matrix2::new(dyy, -dxy, -dxy, dxx) / det;
-        AffineVelocity(b * inv)
+        AffineVelocity(c)
     }
 
     #[inline(always)]
@@ -97,23 +125,32 @@ impl Transfer for Apic {
         nodes: &[Vec2],
         x: Vec2,
         v: &mut Vec2,
-        b: &mut Matrix2<f64>,
+        state: &mut ApicState,
         velocity: &[Vec2],
         _acceleration: &[Vec2],
         _dt: f64,
     ) {
-        *v = interpolate(st, velocity);
-        let mut acc = Matrix2::zeros();
+        let (mut vp, mut b) = (Vec2::zeros(), Matrix2::zeros());
         for (&k, &n) in st.nodes().iter().zip(st.values()) {
             let vi = velocity[k as usize];
-            let d = nodes[k as usize] - x;
-            acc += (vi * n) * d.transpose();
+            vp += vi * n;
+            b += (vi * n) * (nodes[k as usize] - x).transpose();
         }
-        *b = acc;
+        *v = vp;
+        state.spin = skew(&b);
+    }
+
+    #[inline]
+    fn strain_field<S: ShapeStencil>(state: &mut ApicState, st: &S, field: &[Vec2]) {
+        let mut l = Matrix2::zeros();
+        for (&k, g) in st.nodes().iter().zip(st.gradients()) {
+            l += field[k as usize] * g.transpose();
+        }
+        state.gradient = l;
     }
 
     #[inline(always)]
-    fn spin(b: &Matrix2<f64>) -> f64 {
-        b[(1, 0)] - b[(0, 1)]
+    fn spin(state: &ApicState) -> f64 {
+        state.spin
     }
 }

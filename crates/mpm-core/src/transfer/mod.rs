@@ -33,6 +33,9 @@ pub trait Transfer: Send + Sync + 'static {
     /// (so the scatter computes it only then).
     const AFFINE: bool;
 
+    /// Whether the scheme needs the MUSL re-map (its strain field).
+    const NEEDS_MUSL: bool = false;
+
     /// A short description for `mpm check` and the summary.
     fn describe(&self) -> String;
 
@@ -64,6 +67,12 @@ pub trait Transfer: Send + Sync + 'static {
         acceleration: &[Vec2],
         dt: f64,
     );
+
+    /// After the strain field is known (USL: `v*`; MUSL: the velocities
+    /// re-mapped from the particles), let the scheme read it at the
+    /// particle's stencil `st` (APIC takes its velocity gradient from it).
+    #[inline(always)]
+    fn strain_field<S: ShapeStencil>(_state: &mut Self::State, _st: &S, _field: &[Vec2]) {}
 
     /// The particle's own angular momentum per unit mass about its centre,
     /// beyond `x_P × V_P` (APIC: `B_yx − B_xy`; PIC/FLIP: none), so that
