@@ -95,7 +95,7 @@ pub fn run(args: &ElementArgs, registry: &MaterialRegistry) -> Result<()> {
         args.load_path(),
         args.steps,
     )?;
-    write_element(&args.out, &run)?;
+    let written = write_element(&args.out, &run)?;
     let last = run.rows.last().context("the driver returned no rows")?;
     let plastic = run
         .rows
@@ -121,7 +121,8 @@ pub fn run(args: &ElementArgs, registry: &MaterialRegistry) -> Result<()> {
         last.q,
         last.q / last.p
     );
-    println!("  wrote  {}", args.out.join("element.csv").display());
-    println!("  wrote  {}", args.out.join("element.png").display());
+    for f in written {
+        println!("  wrote  {}", f.display());
+    }
     Ok(())
 }

@@ -5,6 +5,8 @@
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
+use mpm_io::output::RunLayout;
+
 fn law_file(name: &str) -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR"))
         .join("../../scenarios/laws")
@@ -46,7 +48,8 @@ fn dp_triaxial_at_100_kpa_fails_at_151_84_kpa() {
         out.to_str().unwrap(),
     ]);
     assert!(run.status.success());
-    let csv = std::fs::read_to_string(out.join("element.csv")).unwrap();
+    let files = RunLayout::new(&out);
+    let csv = std::fs::read_to_string(files.element_csv()).unwrap();
     let mut lines = csv.lines();
     assert_eq!(
         lines.next(),
@@ -62,7 +65,7 @@ fn dp_triaxial_at_100_kpa_fails_at_151_84_kpa() {
     // 0.5 % (SCENARIOS.md tolerance for the single-point checks).
     assert!((q / 151.84e3 - 1.0).abs() < 5e-3, "q_f = {q}");
     assert!((last[0] - 0.3).abs() < 1e-12, "ε_a = {}", last[0]);
-    let png = std::fs::read(out.join("element.png")).unwrap();
+    let png = std::fs::read(files.element_png()).unwrap();
     assert!(png.starts_with(b"\x89PNG\r\n\x1a\n"), "not a PNG");
 }
 
@@ -102,5 +105,5 @@ fn a_typo_in_the_law_file_is_reported_with_file_line_and_column() {
         "{err}"
     );
     assert!(err.contains("friction_angel"), "{err}");
-    assert!(!dir.join("out").join("element.csv").exists());
+    assert!(!RunLayout::new(dir.join("out")).element_csv().exists());
 }

@@ -41,6 +41,8 @@ pub struct Built {
 #[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
 pub struct Geometry {
     pub kinematics: &'static str,
+    /// The section's two axis titles ([`Kinematics::AXIS_LABELS`]).
+    pub axis_labels: (String, String),
     pub walls: Vec<WallGeometry>,
     /// `(min, max)` of the outlet box.
     pub outlet: Option<(Point, Point)>,
@@ -373,6 +375,7 @@ fn build_with<K: Kinematics>(
         reference: sc.reference.clone(),
         geometry: Geometry {
             kinematics: K::NAME,
+            axis_labels: (K::AXIS_LABELS.0.into(), K::AXIS_LABELS.1.into()),
             walls: scene
                 .walls
                 .iter()

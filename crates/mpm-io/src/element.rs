@@ -1,7 +1,7 @@
 //! The single-element driver wired to the registry (`mpm element`): read a
 //! law file holding one material entry, drive one material point of its law
 //! along a laboratory path ([`mpm_constitutive::run_path`]) and write
-//! `element.csv` and `element.png`.
+//! `element.csv` and, with the `figures` feature, `element.png`.
 //!
 //! A law file is one [`MaterialSpec`] in RON, e.g.
 //! `(name: "sand", density: 1500.0, law: DruckerPrager(young: 1.0e6,
@@ -9,12 +9,14 @@
 //! column as a scenario's do. Everything written is compression positive
 //! (the lab habit, as the driver's rows are).
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 use mpm_constitutive::{ElementRow, Path as LoadPath, PathSpec};
 
 use crate::error::{location_of, Location, ScenarioError};
-use crate::output::{draw_two_panel, LineChart, LineStyle, OutputError, Series, Series2};
+#[cfg(feature = "figures")]
+use crate::output::{draw_two_panel, LineChart, LineStyle, Series2};
+use crate::output::{OutputError, RunLayout, Series};
 use crate::registry::{resolve, MaterialRegistry};
 use crate::scenario::MaterialSpec;
 
@@ -203,17 +205,32 @@ pub fn element_series(run: &ElementRun) -> Series {
     s
 }
 
-/// Write `element.csv` and `element.png` into `out` (created if needed),
-/// each atomically. The figure has `q/p` (top) and `ε_vol` (bottom) against
-/// the axial strain, or against the shear strain `γ` on the simple-shear
-/// path (where the axial strain stays zero); strains in per cent.
-pub fn write_element(out: &Path, run: &ElementRun) -> Result<(), ElementError> {
+/// Write `element.csv` and, with the `figures` feature, `element.png`
+/// into `out` (created if needed), each atomically. Returns the files
+/// written.
+pub fn write_element(out: &Path, run: &ElementRun) -> Result<Vec<PathBuf>, ElementError> {
     std::fs::create_dir_all(out).map_err(|source| OutputError::Write {
         path: out.to_path_buf(),
         source,
     })?;
-    element_series(run).write(&out.join("element.csv"))?;
+    let layout = RunLayout::new(out);
+    let csv = layout.element_csv();
+    element_series(run).write(&csv)?;
+    #[cfg(feature = "figures")]
+    {
+        let png = layout.element_png();
+        draw_element(&png, run)?;
+        Ok(vec![csv, png])
+    }
+    #[cfg(not(feature = "figures"))]
+    Ok(vec![csv])
+}
 
+/// Draw `element.png` at `path`: `q/p` (top) and `ε_vol` (bottom) against
+/// the axial strain, or against the shear strain `γ` on the simple-shear
+/// path (where the axial strain stays zero); strains in per cent.
+#[cfg(feature = "figures")]
+pub fn draw_element(path: &Path, run: &ElementRun) -> Result<(), OutputError> {
     let shear = matches!(run.spec.path, LoadPath::SimpleShear { .. });
     let (x_label, x_of): (&str, fn(&ElementRow) -> f64) = if shear {
         ("shear strain γ (%)", |r| 100.0 * r.strain_shear)
@@ -254,10 +271,10 @@ pub fn write_element(out: &Path, run: &ElementRun) -> Result<(), ElementError> {
             1,
         )],
     };
-    draw_two_panel(&out.join("element.png"), &top, &bottom, (900, 900))?;
-    Ok(())
+    draw_two_panel(path, &top, &bottom, (900, 900))
 }
 
+#[cfg(feature = "figures")]
 fn confining(path: &LoadPath) -> f64 {
     match *path {
         LoadPath::Triaxial { confining, .. }

@@ -1,11 +1,14 @@
 //! Scenarios and output: the RON scenario schema and its validation,
-//! building a simulation from it, the run loop, and the VTK/CSV/JSON/PNG
-//! writers. Physics lives below this crate; here we only wire, read and
-//! write (ARCHITECTURE.md).
+//! building a simulation from it, the run loop, the VTK/CSV/JSON writers
+//! and readers of a run folder ([`output::RunLayout`] names its files), the
+//! report, and — with the `figures` feature (off by default, on in
+//! `mpm-cli`) — the PNG figures, drawn with plotters. Physics lives below
+//! this crate; here we only wire, read and write (docs/architecture.md).
 
 pub mod build;
 pub mod element;
 pub mod error;
+#[cfg(feature = "figures")]
 pub mod figures;
 pub mod fill;
 pub mod output;

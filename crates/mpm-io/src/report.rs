@@ -3,15 +3,17 @@
 //! state and cost, its mass balance, its mean flow rate against Beverloo's
 //! and the reference's, and its largest wall tractions against the
 //! reference's at the reference's times (each matched to the nearest output
-//! time). Fields missing from the summary show as "—".
+//! time). Fields missing from the summary show as "—". Drawing the PNGs
+//! is not the report's part: it lists those it finds, so it needs no
+//! `figures` feature.
 
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
-use crate::figures::data::{read_summary, SummaryFile, TractionMaxRow};
-use crate::figures::FigureError;
-use crate::output::plot::tick_label;
-use crate::output::write_atomic_bytes;
+use crate::output::number::{pa_text, tick_label};
+use crate::output::{
+    read_summary, write_atomic_bytes, OutputError, RunLayout, SummaryFile, TractionMaxRow,
+};
 
 /// What can go wrong writing a report.
 #[derive(Debug, thiserror::Error)]
@@ -19,7 +21,7 @@ pub enum ReportError {
     #[error("no summary.json in {}: is it a run folder?", .0.display())]
     NoSummary(PathBuf),
     #[error(transparent)]
-    Read(#[from] FigureError),
+    Read(#[from] OutputError),
     #[error("cannot write {}: {source}", path.display())]
     Write {
         path: PathBuf,
@@ -39,7 +41,7 @@ fn num(v: Option<f64>) -> String {
 
 /// Pascals: whole numbers from 100 Pa up.
 fn pa(v: Option<f64>) -> String {
-    v.map_or("—".into(), crate::figures::canvas::pa_text)
+    v.map_or("—".into(), pa_text)
 }
 
 /// `a / b` to three decimals, "—" when either is missing or `b` is zero.
@@ -136,7 +138,7 @@ pub fn render(s: &SummaryFile, figures: &[String]) -> String {
     }
     md.push('\n');
 
-    let unit = s.unit().to_string();
+    let unit = s.unit().unwrap_or("—").to_string();
     let reference = s.reference.clone().unwrap_or_default();
     let source = reference.source.as_deref().unwrap_or("reference");
     let _ = writeln!(md, "## Flow rate\n");
@@ -242,7 +244,8 @@ pub fn render(s: &SummaryFile, figures: &[String]) -> String {
 
 /// Write `report.md` into `run_dir` (atomically) and return its text.
 pub fn report(run_dir: &Path) -> Result<String, ReportError> {
-    let path = run_dir.join("summary.json");
+    let layout = RunLayout::new(run_dir);
+    let path = layout.summary_json();
     if !path.is_file() {
         return Err(ReportError::NoSummary(run_dir.to_path_buf()));
     }
@@ -257,7 +260,7 @@ pub fn report(run_dir: &Path) -> Result<String, ReportError> {
         .unwrap_or_default();
     figures.sort();
     let md = render(&summary, &figures);
-    let out = run_dir.join("report.md");
+    let out = layout.report_md();
     write_atomic_bytes(&out, md.as_bytes()).map_err(|source| ReportError::Write {
         path: out.clone(),
         source,
@@ -268,7 +271,7 @@ pub fn report(run_dir: &Path) -> Result<String, ReportError> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::figures::data::ReferenceFile;
+    use crate::output::ReferenceFile;
 
     #[test]
     fn missing_fields_show_as_dashes_and_ratios_use_the_nearest_time() {

@@ -4,6 +4,7 @@
 
 use std::path::Path;
 
+use mpm_io::output::RunLayout;
 use mpm_io::{Location, MaterialRegistry, ScenarioError};
 
 const GOOD: &str = r#"Scenario(
@@ -191,14 +192,15 @@ fn an_unstable_run_stops_with_the_reason_and_keeps_its_output() {
         "{msg}"
     );
     assert!(!summary.completed);
+    let files = RunLayout::new(dir.path());
     for f in [
-        "summary.json",
-        "series.csv",
-        "mesh.vtu",
-        "particles.pvd",
-        "scenario.ron",
+        files.summary_json(),
+        files.series_csv(),
+        files.mesh_vtu(),
+        files.particles_pvd(),
+        files.scenario_ron(),
     ] {
-        assert!(dir.path().join(f).exists(), "{f} missing");
+        assert!(f.exists(), "{} missing", f.display());
     }
 }
 

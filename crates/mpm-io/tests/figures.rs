@@ -9,6 +9,7 @@ use std::sync::OnceLock;
 use mpm_io::figures::{
     draw_all, equal_scale_image_size, FLOW_RATE_SIZE, PROFILE_SIZE, TRACTION_FOOTER,
 };
+use mpm_io::output::RunLayout;
 use mpm_io::MaterialRegistry;
 
 const SCENARIO: &str = r#"Scenario(
@@ -48,7 +49,7 @@ fn run_dir() -> &'static Path {
         assert!(failure.is_none(), "{failure:?}");
         assert!(summary.mass_discharged > 0.0, "nothing was discharged");
         // Until the run loop writes it itself.
-        let geometry = dir.path().join("geometry.json");
+        let geometry = RunLayout::new(dir.path()).geometry_json();
         if !geometry.exists() {
             std::fs::write(&geometry, serde_json::to_string(&built.geometry).unwrap()).unwrap();
         }
@@ -57,7 +58,8 @@ fn run_dir() -> &'static Path {
     .path()
 }
 
-/// A copy of the run folder, to take files away from.
+/// A copy of the run folder (without its figures), to take files away
+/// from.
 fn copy_of_run() -> tempfile::TempDir {
     let dir = tempfile::tempdir().unwrap();
     for e in std::fs::read_dir(run_dir()).unwrap() {
@@ -101,50 +103,46 @@ fn count_colour(pixels: &[[u8; 3]], c: [u8; 3]) -> usize {
     pixels.iter().filter(|p| **p == c).count()
 }
 
-fn file_names(files: &[PathBuf]) -> Vec<String> {
-    files
-        .iter()
-        .map(|f| f.file_name().unwrap().to_string_lossy().into_owned())
-        .collect()
-}
-
 #[test]
 fn draw_all_writes_every_figure_and_they_are_not_blank() {
     let dir = run_dir();
+    let layout = RunLayout::new(dir);
     let files = draw_all(dir).unwrap_or_else(|e| panic!("{e}"));
-    let names = file_names(&files);
     let snapshots = 5; // t = 0, 0.1, …, 0.4
-    let count = |prefix: &str| names.iter().filter(|n| n.starts_with(prefix)).count();
-    assert!(names.contains(&"flow_rate.png".to_string()), "{names:?}");
-    assert_eq!(count("flow_pattern_"), snapshots, "{names:?}");
-    assert_eq!(count("wall_tractions_profile_"), snapshots, "{names:?}");
-    assert_eq!(count("wall_tractions_"), 2 * snapshots, "{names:?}");
-    assert_eq!(files.len(), 1 + 3 * snapshots);
-    assert!(names.contains(&"flow_pattern_0004.png".to_string()));
-    assert!(names.contains(&"wall_tractions_0004.png".to_string()));
+    let mut expected = vec![layout.flow_rate_png()];
+    for k in 0..snapshots {
+        expected.extend([
+            layout.flow_pattern_png(k),
+            layout.wall_tractions_png(k),
+            layout.wall_tractions_profile_png(k),
+        ]);
+    }
+    expected.sort();
+    assert_eq!(files, expected);
 
-    let (w, h, px) = read_png(&dir.join("flow_rate.png"));
+    let (w, h, px) = read_png(&layout.flow_rate_png());
     assert_eq!((w, h), FLOW_RATE_SIZE);
     assert!(ink(&px) > 0.02, "flow_rate.png is nearly blank");
 
     // The scene: the mesh's box, 3 % margins of its larger side.
     let pattern_size = equal_scale_image_size((-0.042, 1.042), (-0.442, 1.042), 0);
-    for n in names.iter().filter(|n| n.starts_with("flow_pattern_")) {
-        let (w, h, px) = read_png(&dir.join(n));
+    for k in 0..snapshots {
+        let n = layout.flow_pattern_png(k);
+        let (w, h, px) = read_png(&n);
+        let n = n.display();
         assert_eq!((w, h), pattern_size, "{n}");
         assert!(ink(&px) > 0.02, "{n} is nearly blank");
         assert!(count_colour(&px, [0, 0, 0]) > 500, "{n}: no walls");
     }
     // Both layer colours at the start.
-    let (_, _, px) = read_png(&dir.join("flow_pattern_0000.png"));
+    let (_, _, px) = read_png(&layout.flow_pattern_png(0));
     assert!(count_colour(&px, [0, 85, 160]) > 200, "no blue layers");
     assert!(count_colour(&px, [240, 150, 0]) > 200, "no orange layers");
 
-    for n in names
-        .iter()
-        .filter(|n| n.starts_with("wall_tractions_") && !n.contains("profile"))
-    {
-        let (w, h, px) = read_png(&dir.join(n));
+    for k in 0..snapshots {
+        let n = layout.wall_tractions_png(k);
+        let (w, h, px) = read_png(&n);
+        let n = n.display();
         assert!(
             w >= pattern_size.0 && h >= pattern_size.1 + TRACTION_FOOTER,
             "{n}: {w} × {h}"
@@ -152,10 +150,12 @@ fn draw_all_writes_every_figure_and_they_are_not_blank() {
         assert!(ink(&px) > 0.02, "{n} is nearly blank");
     }
     // At rest on the floor at the start: a σ_n diagram (thick blue).
-    let (_, _, px) = read_png(&dir.join("wall_tractions_0001.png"));
+    let (_, _, px) = read_png(&layout.wall_tractions_png(1));
     assert!(count_colour(&px, [0, 114, 178]) > 100, "no σ_n diagram");
-    for n in names.iter().filter(|n| n.contains("profile")) {
-        let (w, h, px) = read_png(&dir.join(n));
+    for k in 0..snapshots {
+        let n = layout.wall_tractions_profile_png(k);
+        let (w, h, px) = read_png(&n);
+        let n = n.display();
         assert_eq!((w, h), PROFILE_SIZE, "{n}");
         assert!(ink(&px) > 0.02, "{n} is nearly blank");
     }
@@ -164,27 +164,20 @@ fn draw_all_writes_every_figure_and_they_are_not_blank() {
 #[test]
 fn a_folder_without_tractions_or_outlet_draws_the_rest() {
     let copy = copy_of_run();
-    std::fs::remove_file(copy.path().join("wall_tractions.csv")).unwrap();
-    let names = file_names(&draw_all(copy.path()).unwrap_or_else(|e| panic!("{e}")));
-    assert!(
-        names.iter().all(|n| !n.starts_with("wall_tractions")),
-        "{names:?}"
-    );
-    assert!(names.contains(&"flow_rate.png".to_string()));
-    assert_eq!(
-        names
-            .iter()
-            .filter(|n| n.starts_with("flow_pattern_"))
-            .count(),
-        5
-    );
+    let layout = RunLayout::new(copy.path());
+    std::fs::remove_file(layout.wall_tractions_csv()).unwrap();
+    let files = draw_all(copy.path()).unwrap_or_else(|e| panic!("{e}"));
+    let mut expected: Vec<PathBuf> = (0..5).map(|k| layout.flow_pattern_png(k)).collect();
+    expected.push(layout.flow_rate_png());
+    expected.sort();
+    assert_eq!(files, expected);
 
     // No outlet (in the geometry or the summary): no flow-rate figure. No
     // geometry at all: the particles alone set the scene.
-    for f in ["geometry.json", "particles_0002.vtu"] {
-        std::fs::remove_file(copy.path().join(f)).unwrap();
+    for f in [layout.geometry_json(), layout.particles_vtu(2)] {
+        std::fs::remove_file(f).unwrap();
     }
-    let summary_path = copy.path().join("summary.json");
+    let summary_path = layout.summary_json();
     let mut summary: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(&summary_path).unwrap()).unwrap();
     summary["flow_rate_mean"] = serde_json::Value::Null;
@@ -196,16 +189,12 @@ fn a_folder_without_tractions_or_outlet_draws_the_rest() {
             std::fs::remove_file(p).unwrap();
         }
     }
-    let names = file_names(&draw_all(copy.path()).unwrap_or_else(|e| panic!("{e}")));
-    assert_eq!(
-        names,
-        [
-            "flow_pattern_0000.png",
-            "flow_pattern_0001.png",
-            "flow_pattern_0003.png",
-            "flow_pattern_0004.png"
-        ]
-    );
+    let files = draw_all(copy.path()).unwrap_or_else(|e| panic!("{e}"));
+    let expected: Vec<PathBuf> = [0, 1, 3, 4]
+        .into_iter()
+        .map(|k| layout.flow_pattern_png(k))
+        .collect();
+    assert_eq!(files, expected);
 
     // An empty folder draws nothing.
     let empty = tempfile::tempdir().unwrap();
@@ -216,7 +205,8 @@ fn a_folder_without_tractions_or_outlet_draws_the_rest() {
 fn the_report_compares_with_the_reference() {
     let dir = run_dir();
     let md = mpm_io::report::report(dir).unwrap_or_else(|e| panic!("{e}"));
-    assert_eq!(std::fs::read_to_string(dir.join("report.md")).unwrap(), md);
+    let layout = RunLayout::new(dir);
+    assert_eq!(std::fs::read_to_string(layout.report_md()).unwrap(), md);
     assert!(md.starts_with("# Run report: figure test bin\n"), "{md}");
     assert!(md.contains("**Completed** at t = 0.4 s."), "{md}");
     assert!(md.contains("| threads |"), "{md}");
@@ -250,7 +240,7 @@ fn the_report_compares_with_the_reference() {
         "{md}"
     );
     let summary: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap()).unwrap();
+        serde_json::from_str(&std::fs::read_to_string(layout.summary_json()).unwrap()).unwrap();
     for row in summary["traction_max"].as_array().unwrap() {
         let (all, inner) = (
             row["sigma_max"].as_f64().unwrap(),
@@ -271,6 +261,43 @@ fn the_report_compares_with_the_reference() {
     );
 }
 
+/// The axis titles come from `geometry.json` and the unit from
+/// `summary.json`; a folder from before the titles, or without a unit,
+/// still draws every figure and reports.
+#[test]
+fn a_folder_without_axis_labels_or_unit_still_draws_and_reports() {
+    let layout = RunLayout::new(run_dir());
+    let geometry: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(layout.geometry_json()).unwrap()).unwrap();
+    assert_eq!(
+        geometry["axis_labels"],
+        serde_json::json!(["x (m)", "y (m)"])
+    );
+
+    let copy = copy_of_run();
+    let old = RunLayout::new(copy.path());
+    for (file, keys) in [
+        (old.geometry_json(), &["axis_labels", "kinematics"][..]),
+        (old.summary_json(), &["axis_labels", "flow_rate_unit"][..]),
+    ] {
+        let mut v: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(&file).unwrap()).unwrap();
+        for k in keys {
+            v.as_object_mut().unwrap().remove(*k);
+        }
+        std::fs::write(&file, v.to_string()).unwrap();
+    }
+    let files = draw_all(copy.path()).unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(files.len(), 1 + 3 * 5, "{files:?}");
+    let md = mpm_io::report::report(copy.path()).unwrap_or_else(|e| panic!("{e}"));
+    assert!(md.contains("| | — | run / this |"), "{md}");
+    let md = mpm_io::report::render(
+        &mpm_io::output::read_summary(&layout.summary_json()).unwrap(),
+        &[],
+    );
+    assert!(md.contains("| | kg/(m s) | run / this |"), "{md}");
+}
+
 #[test]
 fn a_report_needs_a_summary() {
     let empty = tempfile::tempdir().unwrap();
@@ -288,7 +315,8 @@ fn thirty_thousand_particles_times_ten_snapshots_draw_quickly() {
     use mpm_io::output::{write_particles_vtu, ParticleFrame, PvdCollection};
     let dir = tempfile::tempdir().unwrap();
     let (nx, ny) = (150, 200);
-    let mut pvd = PvdCollection::new(dir.path().join("particles.pvd"));
+    let layout = RunLayout::new(dir.path());
+    let mut pvd = PvdCollection::new(layout.particles_pvd());
     let mut tractions = String::from("t,wall,s,x,y,sigma_n,tau\n");
     for k in 0..10 {
         let t = 0.1 * k as f64;
@@ -301,9 +329,9 @@ fn thirty_thousand_particles_times_ten_snapshots_draw_quickly() {
         let layer: Vec<u32> = (0..nx * ny).map(|i| (i / nx / 20) as u32).collect();
         let zeros = vec![Vec2::zeros(); nx * ny];
         let stress = vec![mpm_constitutive::Sym3::ZERO; nx * ny];
-        let name = format!("particles_{k:04}.vtu");
+        let name = RunLayout::particles_vtu_name(k);
         write_particles_vtu(
-            &dir.path().join(&name),
+            &layout.particles_vtu(k),
             &ParticleFrame {
                 positions: &positions,
                 velocities: &zeros,
@@ -320,9 +348,10 @@ fn thirty_thousand_particles_times_ten_snapshots_draw_quickly() {
             tractions.push_str(&format!("{t},right,{y},1.5,{y},{sigma},{}\n", 0.3 * sigma));
         }
     }
-    std::fs::write(dir.path().join("wall_tractions.csv"), tractions).unwrap();
+    std::fs::write(layout.wall_tractions_csv(), tractions).unwrap();
+    // geometry.json as runs before the axis labels wrote it.
     std::fs::write(
-        dir.path().join("geometry.json"),
+        layout.geometry_json(),
         r#"{"kinematics":"axisymmetric","walls":[{"name":"right","path":[[1.5,0.0],[1.5,2.0]],"open_at":null},{"name":"bottom","path":[[0.3,0.0],[1.5,0.0]],"open_at":null}],"outlet":null,"bounding_box":[[0.0,-0.5],[1.5,2.0]]}"#,
     )
     .unwrap();

@@ -16,6 +16,7 @@
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
+use mpm_io::output::RunLayout;
 use mpm_io::MaterialRegistry;
 
 /// Steps of each run: enough for contact, outlets and plasticity to act,
@@ -98,13 +99,14 @@ fn fingerprint(file: &Path, registry: &MaterialRegistry) -> String {
     for p in &s.velocity_profile {
         line("velocity_profile", format!("{:?} {:?}", p.t, p.strips));
     }
-    let series = std::fs::read_to_string(out.path().join("series.csv")).unwrap();
+    let files = RunLayout::new(out.path());
+    let series = std::fs::read_to_string(files.series_csv()).unwrap();
     line(
         "series_last",
         series.lines().last().unwrap_or_default().to_string(),
     );
     let mut d = Digest::new();
-    if let Ok(t) = std::fs::read(out.path().join("wall_tractions.csv")) {
+    if let Ok(t) = std::fs::read(files.wall_tractions_csv()) {
         t.iter().for_each(|&b| d.word(b as u64));
     }
     line("wall_tractions_digest", format!("{:016x}", d.0));

@@ -6,7 +6,8 @@ use std::io::{self, Write};
 use std::path::Path;
 
 use mpm_io::output::{
-    read_csv, write_atomic, write_atomic_bytes, write_json, OutputError, PvdCollection, Series,
+    read_csv, write_atomic, write_atomic_bytes, write_json, OutputError, PvdCollection, RunLayout,
+    Series,
 };
 
 fn file_names(dir: &Path) -> Vec<String> {
@@ -146,13 +147,14 @@ fn csv_reader_names_the_file_and_line_of_a_bad_row() {
 #[test]
 fn pvd_lists_every_pushed_frame_after_each_push() {
     let dir = tempfile::tempdir().unwrap();
-    let path = dir.path().join("particles.pvd");
+    let path = RunLayout::new(dir.path()).particles_pvd();
     let mut pvd = PvdCollection::new(&path);
     assert!(!path.exists(), "nothing is written before the first frame");
-    pvd.push(0.0, "particles_0000.vtu").unwrap();
+    pvd.push(0.0, RunLayout::particles_vtu_name(0)).unwrap();
     let one = fs::read_to_string(&path).unwrap();
     assert_eq!(one.matches("<DataSet").count(), 1);
-    pvd.push(0.1 + 0.2, "particles_0001.vtu").unwrap();
+    pvd.push(0.1 + 0.2, RunLayout::particles_vtu_name(1))
+        .unwrap();
     pvd.push(2.5e-5, "a&b\".vtu").unwrap();
     let text = fs::read_to_string(&path).unwrap();
     assert!(text.starts_with(
@@ -179,7 +181,7 @@ struct Summary {
 #[test]
 fn summary_json_is_pretty_and_reads_back() {
     let dir = tempfile::tempdir().unwrap();
-    let path = dir.path().join("summary.json");
+    let path = RunLayout::new(dir.path()).summary_json();
     let s = Summary {
         name: "silo".into(),
         steps: 12_000,

@@ -6,7 +6,8 @@ use std::path::Path;
 
 use mpm_constitutive::Sym3;
 use mpm_io::output::{
-    read_particles_vtu, read_vtu, write_mesh_vtu, write_particles_vtu, ParticleFrame, VtuValues,
+    read_particles_vtu, read_vtu, write_mesh_vtu, write_particles_vtu, ParticleFrame, RunLayout,
+    VtuValues,
 };
 use mpm_mesh::Vec2;
 
@@ -85,7 +86,7 @@ fn assert_frames_equal(a: &Owned, path: &Path) {
 #[test]
 fn particle_vtu_round_trips_every_value_exactly() {
     let dir = tempfile::tempdir().unwrap();
-    let path = dir.path().join("particles_0000.vtu");
+    let path = RunLayout::new(dir.path()).particles_vtu(0);
     let o = Owned {
         positions: vec![
             Vec2::new(0.0, 0.0),
@@ -239,7 +240,7 @@ fn particle_frame_of_unequal_lengths_is_a_caller_bug() {
 #[test]
 fn mesh_vtu_round_trips_nodes_and_triangles() {
     let dir = tempfile::tempdir().unwrap();
-    let path = dir.path().join("mesh.vtu");
+    let path = RunLayout::new(dir.path()).mesh_vtu();
     let nodes = [
         Vec2::new(0.0, 0.0),
         Vec2::new(1.0, 0.0),

@@ -9,7 +9,7 @@ use mpm_constitutive::{
     ElasticityError, LinearElastic, ParamError, Path as LoadPath, PathSpec, Update,
 };
 use mpm_io::element::{run_element, write_element, ELEMENT_COLUMNS};
-use mpm_io::output::read_csv;
+use mpm_io::output::{read_csv, RunLayout};
 use mpm_io::{Location, MaterialRegistry, ScenarioError};
 
 /// The seed's parameter sets (SCENARIOS.md common data, EQUATIONS.md).
@@ -387,8 +387,9 @@ fn write_element_writes_the_csv_and_the_figure() {
     )
     .unwrap();
     let dir = tempfile::tempdir().unwrap();
-    write_element(dir.path(), &run).unwrap();
-    let (header, rows) = read_csv(&dir.path().join("element.csv")).unwrap();
+    let written = write_element(dir.path(), &run).unwrap();
+    let files = RunLayout::new(dir.path());
+    let (header, rows) = read_csv(&files.element_csv()).unwrap();
     assert_eq!(header, ELEMENT_COLUMNS);
     assert_eq!(rows.len(), 301);
     let last = rows.last().unwrap();
@@ -396,6 +397,13 @@ fn write_element_writes_the_csv_and_the_figure() {
     // σ_r held at the confining pressure; p = (σ_a + 2σ_r)/3 (compression +).
     assert!((last[3] - 100e3).abs() < 1e-3);
     assert!((last[4] - (last[2] + 2.0 * last[3]) / 3.0).abs() < 1e-6 * last[4]);
-    let png = std::fs::read(dir.path().join("element.png")).unwrap();
-    assert!(png.starts_with(b"\x89PNG\r\n\x1a\n"));
+    // The figure only with the `figures` feature (on in the workspace's
+    // tests through mpm-cli).
+    if cfg!(feature = "figures") {
+        assert_eq!(written, [files.element_csv(), files.element_png()]);
+        let png = std::fs::read(files.element_png()).unwrap();
+        assert!(png.starts_with(b"\x89PNG\r\n\x1a\n"));
+    } else {
+        assert_eq!(written, [files.element_csv()]);
+    }
 }

@@ -5,6 +5,7 @@
 use std::path::Path;
 
 use custom_material::{registry, run_scenario, SCENARIO};
+use mpm_io::output::RunLayout;
 
 #[test]
 fn the_von_mises_block_runs_and_yields() {
@@ -22,8 +23,13 @@ fn the_von_mises_block_runs_and_yields() {
     assert_eq!(summary.particles, 256);
     assert!(summary.updates.plastic > 0, "{:?}", summary.updates);
     assert_eq!(summary.updates.apex, 0);
-    for f in ["summary.json", "scenario.ron", "particles.pvd"] {
-        assert!(dir.path().join(f).exists(), "{f}");
+    let files = RunLayout::new(dir.path());
+    for f in [
+        files.summary_json(),
+        files.scenario_ron(),
+        files.particles_pvd(),
+    ] {
+        assert!(f.exists(), "{}", f.display());
     }
 }
 

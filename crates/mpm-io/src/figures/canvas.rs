@@ -11,7 +11,8 @@ use plotters::coord::types::RangedCoordf64;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
-use crate::output::plot::{render_png, tick_label, FAMILY};
+use crate::output::number::tick_label;
+use crate::output::plot::{render_png, FAMILY};
 use crate::output::OutputError;
 
 pub(crate) type Root<'b> = DrawingArea<BitMapBackend<'b>, Shift>;
@@ -208,16 +209,6 @@ pub(crate) fn nice_below(v: f64) -> f64 {
         1.0
     };
     n * p
-}
-
-/// Pascals as the seed prints them: whole numbers from 100 Pa up
-/// (`32288`), four significant digits below.
-pub fn pa_text(v: f64) -> String {
-    if v.is_finite() && v.abs() >= 100.0 {
-        format!("{v:.0}")
-    } else {
-        tick_label(v)
-    }
 }
 
 /// The time as a title shows it: up to four significant digits.

@@ -10,9 +10,8 @@ use std::path::Path;
 use plotters::prelude::*;
 
 use super::canvas::{dot_side, draw_dots, draw_world, time_text, WorldSpec};
-use super::data::GeometryFile;
-use super::{axis_labels, View};
-use crate::output::{OutputError, OwnedParticleFrame};
+use super::View;
+use crate::output::{GeometryFile, OutputError, OwnedParticleFrame};
 
 /// The layer colours, alternating: a dark blue and an orange (Okabe–Ito),
 /// apart in hue and in lightness, so neighbouring layers stay distinct in
@@ -70,11 +69,10 @@ pub(crate) fn draw_flow_pattern(
     name: &str,
 ) -> Result<(), OutputError> {
     let title = super::title(name, &format!("flow pattern, t = {} s", time_text(t)));
-    let (x_label, y_label) = axis_labels(view.kinematics.as_deref());
     let spec = WorldSpec {
         title: &title,
-        x_label,
-        y_label,
+        x_label: &view.axis_labels.0,
+        y_label: &view.axis_labels.1,
         x: view.x,
         y: view.y,
         footer: 0,

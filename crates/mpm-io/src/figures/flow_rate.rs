@@ -5,10 +5,9 @@
 
 use std::path::Path;
 
-use super::data::SummaryFile;
 use super::FigureError;
-use crate::output::plot::tick_label;
-use crate::output::{draw_line_chart, LineChart, LineStyle, Series2};
+use crate::output::number::tick_label;
+use crate::output::{draw_line_chart, LineChart, LineStyle, Series2, SummaryFile};
 
 /// The size of `flow_rate.png`.
 pub const FLOW_RATE_SIZE: (u32, u32) = (900, 560);
@@ -24,7 +23,16 @@ fn level(rate: &[(f64, f64)], v: f64) -> Vec<(f64, f64)> {
     }
 }
 
-/// Draw the flow rate `rate` (`(t, W)` samples) to `path`.
+/// `"{value} {unit}"`, or the value alone when the run gave no unit.
+fn with_unit(v: f64, unit: Option<&str>) -> String {
+    match unit {
+        Some(u) => format!("{} {u}", tick_label(v)),
+        None => tick_label(v),
+    }
+}
+
+/// Draw the flow rate `rate` (`(t, W)` samples) to `path`; the unit is
+/// the summary's (none on the figure when the summary has none).
 pub fn draw_flow_rate(
     path: &Path,
     rate: &[(f64, f64)],
@@ -40,7 +48,7 @@ pub fn draw_flow_rate(
     )];
     if let Some(b) = summary.beverloo.filter(|b| b.is_finite()) {
         series.push(Series2::new(
-            format!("Beverloo: {} {unit}", tick_label(b)),
+            format!("Beverloo: {}", with_unit(b, unit)),
             level(rate, b),
             LineStyle::Dashed,
             6,
@@ -50,7 +58,7 @@ pub fn draw_flow_rate(
         if let Some(w) = r.flow_rate.filter(|w| w.is_finite()) {
             let source = r.source.as_deref().unwrap_or("reference");
             series.push(Series2::new(
-                format!("{source}: {} {unit}", tick_label(w)),
+                format!("{source}: {}", with_unit(w, unit)),
                 level(rate, w),
                 LineStyle::Dashed,
                 1,
@@ -59,7 +67,7 @@ pub fn draw_flow_rate(
     }
     if let Some(m) = summary.flow_rate_mean.filter(|m| m.is_finite()) {
         series.push(Series2::new(
-            format!("run mean: {} {unit}", tick_label(m)),
+            format!("run mean: {}", with_unit(m, unit)),
             level(rate, m),
             LineStyle::Dashed,
             2,
@@ -68,7 +76,10 @@ pub fn draw_flow_rate(
     let chart = LineChart {
         title: super::title(name, "discharge flow rate"),
         x_label: "time t (s)".into(),
-        y_label: format!("flow rate W ({unit})"),
+        y_label: match unit {
+            Some(u) => format!("flow rate W ({u})"),
+            None => "flow rate W".into(),
+        },
         series,
     };
     draw_line_chart(path, &chart, FLOW_RATE_SIZE)?;

@@ -11,26 +11,30 @@
 //!
 //! A figure whose inputs are absent is skipped, not an error; a file that
 //! is there but malformed is an error naming it. Snapshots are drawn in
-//! parallel on rayon's pool.
+//! parallel on rayon's pool. The axis titles come from `geometry.json`,
+//! else from `summary.json`, else are `x (m)` and `y (m)`; the flow-rate
+//! unit from `summary.json` (none when it has none).
+//!
+//! This module (and everything else that draws PNG) is compiled with the
+//! crate's `figures` feature only, so that a library user of `mpm-io` who
+//! reads and writes run files does not build plotters.
 
 pub mod canvas;
-pub mod data;
 pub mod flow_pattern;
 pub mod flow_rate;
 pub mod traction_profile;
 pub mod wall_tractions;
 
-use std::io;
 use std::path::{Path, PathBuf};
 
 use rayon::prelude::*;
 
-use crate::output::{read_particles_vtu, OutputError};
-use canvas::{extent, pad, world_image_size};
-use data::{
-    existing, frame_number, read_geometry, read_mesh, read_pvd, read_series_column, read_summary,
-    read_tractions, GeometryFile, Point, TractionSnapshot, WallPath,
+use crate::output::{
+    read_geometry, read_mesh_vtu, read_particles_vtu, read_pvd, read_series_column, read_summary,
+    read_tractions, GeometryFile, OutputError, Point, PvdEntry, RunLayout, SummaryFile,
+    TractionSnapshot, WallPath,
 };
+use canvas::{extent, pad, world_image_size};
 use wall_tractions::{diagram_points, SidedWall, DIAGRAM_FRACTION};
 
 pub use canvas::world_image_size as equal_scale_image_size;
@@ -41,22 +45,10 @@ pub use wall_tractions::TRACTION_FOOTER;
 /// What can go wrong redrawing a run's figures.
 #[derive(Debug, thiserror::Error)]
 pub enum FigureError {
-    /// Writing a PNG (or drawing it) failed.
+    /// Reading an input file, or drawing or writing a PNG, failed (the
+    /// error names the file).
     #[error(transparent)]
     Output(#[from] OutputError),
-    #[error("cannot read {}: {source}", path.display())]
-    Read {
-        path: PathBuf,
-        #[source]
-        source: io::Error,
-    },
-    /// An input file is there but does not read as expected.
-    #[error("{}:{line}: {message}", path.display())]
-    Parse {
-        path: PathBuf,
-        line: usize,
-        message: String,
-    },
 }
 
 /// What the spatial pictures of one run share: the scene, the world box
@@ -64,7 +56,8 @@ pub enum FigureError {
 #[derive(Clone, Debug)]
 pub(crate) struct View {
     pub geometry: GeometryFile,
-    pub kinematics: Option<String>,
+    /// The titles of the x and y axes.
+    pub axis_labels: (String, String),
     pub x: (f64, f64),
     pub y: (f64, f64),
     /// The particles' initial spacing (m).
@@ -77,13 +70,14 @@ impl View {
     }
 }
 
-/// Axis titles: `r` for the radius of an axisymmetric model.
-pub(crate) fn axis_labels(kinematics: Option<&str>) -> (&'static str, &'static str) {
-    if kinematics == Some("axisymmetric") {
-        ("radius r (m)", "y (m)")
-    } else {
-        ("x (m)", "y (m)")
-    }
+/// The axis titles a run's files give: `geometry.json`'s, else
+/// `summary.json`'s, else `x (m)` and `y (m)` (older run folders have
+/// neither).
+fn axis_labels(geometry: Option<&GeometryFile>, summary: &SummaryFile) -> (String, String) {
+    geometry
+        .and_then(|g| g.axis_labels.clone())
+        .or_else(|| summary.axis_labels.clone())
+        .unwrap_or_else(|| ("x (m)".into(), "y (m)".into()))
 }
 
 /// Walls named in the tractions but missing from the geometry, with their
@@ -105,27 +99,28 @@ fn walls_from_nodes(snapshots: &[TractionSnapshot], known: &[WallPath]) -> Vec<W
     out
 }
 
-/// The file of `run_dir` named `name`, if it is there.
-fn input(run_dir: &Path, name: &str) -> Option<PathBuf> {
-    existing(run_dir.join(name))
+/// `path` if the file is there.
+fn input(path: PathBuf) -> Option<PathBuf> {
+    path.is_file().then_some(path)
 }
 
 /// Redraw every figure of the run in `run_dir` from its files (see the
 /// module documentation for which), overwriting earlier ones. Returns the
 /// files written, sorted.
 pub fn draw_all(run_dir: &Path) -> Result<Vec<PathBuf>, FigureError> {
-    let summary = input(run_dir, "summary.json")
+    let layout = RunLayout::new(run_dir);
+    let summary = input(layout.summary_json())
         .map(|p| read_summary(&p))
         .transpose()?
         .unwrap_or_default();
-    let mut geometry = input(run_dir, "geometry.json")
+    let mut geometry = input(layout.geometry_json())
         .map(|p| read_geometry(&p))
         .transpose()?;
-    let pvd = input(run_dir, "particles.pvd")
+    let pvd = input(layout.particles_pvd())
         .map(|p| read_pvd(&p))
         .transpose()?
         .unwrap_or_default();
-    let tractions = input(run_dir, "wall_tractions.csv")
+    let tractions = input(layout.wall_tractions_csv())
         .map(|p| read_tractions(&p))
         .transpose()?
         .unwrap_or_default();
@@ -139,19 +134,16 @@ pub fn draw_all(run_dir: &Path) -> Result<Vec<PathBuf>, FigureError> {
                 .map(|n| n.to_string_lossy().into_owned())
         })
         .unwrap_or_else(|| "run".into());
-    let kinematics = summary
-        .kinematics
-        .clone()
-        .or_else(|| geometry.as_ref().and_then(|g| g.kinematics.clone()));
+    let axis_labels = axis_labels(geometry.as_ref(), &summary);
     let mut written = Vec::new();
 
     // Flow rate.
     let has_outlet =
         geometry.as_ref().is_some_and(|g| g.outlet.is_some()) || summary.flow_rate_mean.is_some();
     if has_outlet {
-        if let Some(series) = input(run_dir, "series.csv") {
+        if let Some(series) = input(layout.series_csv()) {
             if let Some(rate) = read_series_column(&series, "flow_rate")? {
-                let path = run_dir.join("flow_rate.png");
+                let path = layout.flow_rate_png();
                 flow_rate::draw_flow_rate(&path, &rate, &summary, &name)?;
                 written.push(path);
             }
@@ -160,7 +152,7 @@ pub fn draw_all(run_dir: &Path) -> Result<Vec<PathBuf>, FigureError> {
 
     // The scene: walls (completed from the tractions' nodes), the box shown,
     // the particle spacing.
-    let frames: Vec<(usize, data::PvdEntry, PathBuf)> = pvd
+    let frames: Vec<(usize, PvdEntry, PathBuf)> = pvd
         .into_iter()
         .enumerate()
         .filter_map(|(i, e)| {
@@ -218,7 +210,7 @@ pub fn draw_all(run_dir: &Path) -> Result<Vec<PathBuf>, FigureError> {
     };
     let view = View {
         geometry,
-        kinematics,
+        axis_labels,
         x: vx,
         y: vy,
         spacing,
@@ -230,8 +222,8 @@ pub fn draw_all(run_dir: &Path) -> Result<Vec<PathBuf>, FigureError> {
     let mesh = if view.geometry.walls.is_empty() {
         Vec::new()
     } else {
-        input(run_dir, "mesh.vtu")
-            .map(|p| read_mesh(&p))
+        input(layout.mesh_vtu())
+            .map(|p| read_mesh_vtu(&p))
             .transpose()?
             .unwrap_or_default()
     };
@@ -270,7 +262,7 @@ pub fn draw_all(run_dir: &Path) -> Result<Vec<PathBuf>, FigureError> {
     let traction_figures =
         |j: usize, particles: Option<&[Point]>| -> Result<Vec<PathBuf>, FigureError> {
             let snap = &tractions.snapshots[j];
-            let diagram = run_dir.join(format!("wall_tractions_{j:04}.png"));
+            let diagram = layout.wall_tractions_png(j);
             wall_tractions::draw_wall_tractions(
                 &diagram,
                 snap,
@@ -281,7 +273,7 @@ pub fn draw_all(run_dir: &Path) -> Result<Vec<PathBuf>, FigureError> {
                 run_max,
                 &name,
             )?;
-            let profile = run_dir.join(format!("wall_tractions_profile_{j:04}.png"));
+            let profile = layout.wall_tractions_profile_png(j);
             traction_profile::draw_traction_profile(&profile, snap, &name)?;
             Ok(vec![diagram, profile])
         };
@@ -297,7 +289,7 @@ pub fn draw_all(run_dir: &Path) -> Result<Vec<PathBuf>, FigureError> {
         .zip(matched.par_iter())
         .map(|((i, e, p), j)| {
             let frame = read_particles_vtu(p)?;
-            let path = run_dir.join(format!("flow_pattern_{}.png", frame_number(&e.file, *i)));
+            let path = layout.flow_pattern_png(RunLayout::frame_number(&e.file).unwrap_or(*i));
             flow_pattern::draw_flow_pattern(&path, &frame, e.t, &view, &name)?;
             let mut out = vec![path];
             if let Some(j) = *j {
@@ -329,5 +321,32 @@ pub(crate) fn title(name: &str, what: &str) -> String {
         what.to_string()
     } else {
         format!("{name}: {what}")
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn axis_labels_come_from_the_geometry_then_the_summary() {
+        let labels = |x: &str| Some((x.to_string(), "y (m)".to_string()));
+        let geometry = GeometryFile {
+            axis_labels: labels("r (m)"),
+            ..Default::default()
+        };
+        let summary = SummaryFile {
+            axis_labels: labels("s (m)"),
+            ..Default::default()
+        };
+        let first = |l: (String, String)| l.0;
+        assert_eq!(first(axis_labels(Some(&geometry), &summary)), "r (m)");
+        let old = GeometryFile::default();
+        assert_eq!(first(axis_labels(Some(&old), &summary)), "s (m)");
+        assert_eq!(first(axis_labels(None, &summary)), "s (m)");
+        assert_eq!(
+            axis_labels(None, &SummaryFile::default()),
+            ("x (m)".to_string(), "y (m)".to_string())
+        );
     }
 }

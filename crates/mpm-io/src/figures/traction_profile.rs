@@ -5,8 +5,9 @@
 use std::path::Path;
 
 use super::canvas::time_text;
-use super::data::TractionSnapshot;
-use crate::output::{draw_line_chart, LineChart, LineStyle, OutputError, Series2};
+use crate::output::{
+    draw_line_chart, LineChart, LineStyle, OutputError, Series2, TractionSnapshot,
+};
 
 /// The size of `wall_tractions_profile_NNNN.png`.
 pub const PROFILE_SIZE: (u32, u32) = (900, 560);

@@ -35,12 +35,12 @@ use std::path::Path;
 
 use plotters::prelude::*;
 
-use super::canvas::{draw_dots, draw_world, nice_below, pa_text, time_text, WorldSpec};
-use super::data::{Point, TractionSnapshot, WallPath};
+use super::canvas::{draw_dots, draw_world, nice_below, time_text, WorldSpec};
 use super::flow_pattern::draw_walls;
-use super::{axis_labels, View};
+use super::View;
+use crate::output::number::pa_text;
 use crate::output::plot::FAMILY;
-use crate::output::OutputError;
+use crate::output::{OutputError, Point, TractionSnapshot, WallPath};
 
 /// Thick segments and diagram: `σ_n`.
 pub const SIGMA_COLOUR: RGBColor = RGBColor(0, 114, 178);
@@ -287,11 +287,10 @@ pub(crate) fn draw_wall_tractions(
         name,
         &format!("wall tractions, t = {} s", time_text(snap.t)),
     );
-    let (x_label, y_label) = axis_labels(view.kinematics.as_deref());
     let spec = WorldSpec {
         title: &title,
-        x_label,
-        y_label,
+        x_label: &view.axis_labels.0,
+        y_label: &view.axis_labels.1,
         x: view.x,
         y: view.y,
         footer: TRACTION_FOOTER,

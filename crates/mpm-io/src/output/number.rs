@@ -1,4 +1,6 @@
-//! Text form of `f64` values in the CSV, PVD and VTK headers.
+//! Text forms of `f64` values: exact in the CSV, PVD and VTK headers
+//! ([`format_f64`]), short on figures and in the report ([`tick_label`],
+//! [`pa_text`]).
 
 /// Shortest text that parses back to exactly `v` (Rust's round-trip
 /// formatting), in plain notation for moderate magnitudes and scientific
@@ -14,9 +16,58 @@ pub(crate) fn format_f64(v: f64) -> String {
     }
 }
 
+/// Tick text: up to four significant digits, no float noise
+/// (`0.30000000000000004` → `0.3`), scientific beyond `[1e-3, 1e4)`.
+pub(crate) fn tick_label(v: f64) -> String {
+    let a = v.abs();
+    if a < 1e-12 {
+        return "0".into();
+    }
+    if (1e-3..1e4).contains(&a) {
+        let decimals = (3 - a.log10().floor() as i32).max(0) as usize;
+        let s = format!("{v:.decimals$}");
+        if s.contains('.') {
+            s.trim_end_matches('0').trim_end_matches('.').to_string()
+        } else {
+            s
+        }
+    } else {
+        let s = format!("{v:.3e}");
+        let (mantissa, exp) = s.split_once('e').unwrap_or((&s, "0"));
+        let mantissa = mantissa.trim_end_matches('0').trim_end_matches('.');
+        format!("{mantissa}e{exp}")
+    }
+}
+
+/// Pascals as the seed prints them: whole numbers from 100 Pa up
+/// (`32288`), four significant digits below.
+pub(crate) fn pa_text(v: f64) -> String {
+    if v.is_finite() && v.abs() >= 100.0 {
+        format!("{v:.0}")
+    } else {
+        tick_label(v)
+    }
+}
+
 #[cfg(test)]
 mod tests {
-    use super::format_f64;
+    use super::{format_f64, pa_text, tick_label};
+
+    #[test]
+    fn tick_label_drops_float_noise() {
+        assert_eq!(tick_label(0.1 + 0.2), "0.3");
+        assert_eq!(tick_label(2.0), "2");
+        assert_eq!(tick_label(-0.0025), "-0.0025");
+        assert_eq!(tick_label(1500.0), "1500");
+        assert_eq!(tick_label(2.5e5), "2.5e5");
+        assert_eq!(tick_label(1e-14), "0");
+    }
+
+    #[test]
+    fn pascals_are_whole_from_one_hundred_up() {
+        assert_eq!(pa_text(32288.4), "32288");
+        assert_eq!(pa_text(12.5), "12.5");
+    }
 
     #[test]
     fn format_f64_round_trips_exactly() {

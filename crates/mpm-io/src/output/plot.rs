@@ -21,6 +21,7 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 
 use super::atomic::write_atomic;
+use super::number::tick_label;
 use super::OutputError;
 
 const FONT_BYTES: &[u8] = include_bytes!("../../assets/DejaVuSans.ttf");
@@ -122,29 +123,6 @@ fn padded_range(values: impl Iterator<Item = f64>) -> (f64, f64) {
         1.0
     };
     (lo - pad, hi + pad)
-}
-
-/// Tick text: up to four significant digits, no float noise
-/// (`0.30000000000000004` → `0.3`), scientific beyond `[1e-3, 1e4)`.
-pub(crate) fn tick_label(v: f64) -> String {
-    let a = v.abs();
-    if a < 1e-12 {
-        return "0".into();
-    }
-    if (1e-3..1e4).contains(&a) {
-        let decimals = (3 - a.log10().floor() as i32).max(0) as usize;
-        let s = format!("{v:.decimals$}");
-        if s.contains('.') {
-            s.trim_end_matches('0').trim_end_matches('.').to_string()
-        } else {
-            s
-        }
-    } else {
-        let s = format!("{v:.3e}");
-        let (mantissa, exp) = s.split_once('e').unwrap_or((&s, "0"));
-        let mantissa = mantissa.trim_end_matches('0').trim_end_matches('.');
-        format!("{mantissa}e{exp}")
-    }
 }
 
 fn finite_points(s: &Series2) -> impl Iterator<Item = (f64, f64)> + '_ {
@@ -454,16 +432,6 @@ mod tests {
         assert_eq!(padded_range([2.0, 2.0].into_iter()), (1.9, 2.1));
         assert_eq!(padded_range([0.0].into_iter()), (-1.0, 1.0));
         assert_eq!(padded_range(std::iter::empty()), (0.0, 1.0));
-    }
-
-    #[test]
-    fn tick_label_drops_float_noise() {
-        assert_eq!(tick_label(0.1 + 0.2), "0.3");
-        assert_eq!(tick_label(2.0), "2");
-        assert_eq!(tick_label(-0.0025), "-0.0025");
-        assert_eq!(tick_label(1500.0), "1500");
-        assert_eq!(tick_label(2.5e5), "2.5e5");
-        assert_eq!(tick_label(1e-14), "0");
     }
 
     #[test]

@@ -1,5 +1,6 @@
 //! `particles.pvd`: the ParaView collection that lists the particle frames
-//! with their times, so ParaView opens the run as one time series.
+//! with their times, so ParaView opens the run as one time series; written
+//! by [`PvdCollection`], read back by [`read_pvd`].
 
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -62,6 +63,39 @@ impl PvdCollection {
     }
 }
 
+/// One entry of `particles.pvd`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PvdEntry {
+    pub t: f64,
+    /// Relative to the run folder.
+    pub file: String,
+}
+
+/// The `(timestep, file)` of every `<DataSet>` in a `.pvd` file.
+pub fn read_pvd(path: &Path) -> Result<Vec<PvdEntry>, OutputError> {
+    let text = std::fs::read_to_string(path).map_err(|e| OutputError::read(path, e))?;
+    let mut entries = Vec::new();
+    for (i, line) in text.lines().enumerate() {
+        let Some(start) = line.find("<DataSet") else {
+            continue;
+        };
+        let tag = &line[start..];
+        let attr = |key: &str| -> Option<String> {
+            let pat = format!("{key}=\"");
+            let a = tag.find(&pat)? + pat.len();
+            let b = tag[a..].find('"')? + a;
+            Some(xml_unescape(&tag[a..b]))
+        };
+        let bad = |what: &str| OutputError::parse(path, i + 1, format!("DataSet without a {what}"));
+        let t = attr("timestep")
+            .and_then(|s| s.parse::<f64>().ok())
+            .ok_or_else(|| bad("numeric timestep"))?;
+        let file = attr("file").ok_or_else(|| bad("file"))?;
+        entries.push(PvdEntry { t, file });
+    }
+    Ok(entries)
+}
+
 /// Escape text for a double-quoted XML attribute.
 fn xml_escape(s: &str) -> String {
     let mut out = String::with_capacity(s.len());
@@ -76,4 +110,42 @@ fn xml_escape(s: &str) -> String {
         }
     }
     out
+}
+
+/// The inverse of [`xml_escape`].
+fn xml_unescape(s: &str) -> String {
+    s.replace("&lt;", "<")
+        .replace("&gt;", ">")
+        .replace("&quot;", "\"")
+        .replace("&apos;", "'")
+        .replace("&amp;", "&")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::output::RunLayout;
+
+    #[test]
+    fn pvd_entries_read_back() {
+        let dir = tempfile::tempdir().unwrap();
+        let layout = RunLayout::new(dir.path());
+        let mut pvd = PvdCollection::new(layout.particles_pvd());
+        pvd.push(0.0, RunLayout::particles_vtu_name(0)).unwrap();
+        pvd.push(0.25, "a&b\".vtu").unwrap();
+        let e = read_pvd(pvd.path()).unwrap();
+        assert_eq!(
+            e,
+            vec![
+                PvdEntry {
+                    t: 0.0,
+                    file: "particles_0000.vtu".into()
+                },
+                PvdEntry {
+                    t: 0.25,
+                    file: "a&b\".vtu".into()
+                }
+            ]
+        );
+    }
 }

@@ -1,5 +1,5 @@
-//! CSV tables of time series (`flow_rate.csv`, `wall_tractions.csv`, the
-//! single-element driver's curves): a fixed header, one row of `f64` per
+//! CSV tables of time series (`series.csv`, the single-element driver's
+//! `element.csv`): a fixed header, one row of `f64` per
 //! sample, values printed so that they read back bit for bit.
 
 use std::io::Write;
@@ -94,12 +94,13 @@ impl Series {
     }
 }
 
-/// Read a CSV file of numbers with one header line, as [`Series::write`]
-/// writes it: returns the column names and the rows. Blank lines are
-/// skipped; a row with the wrong number of fields or a field that is not a
-/// number is an error naming the line.
-pub fn read_csv(path: &Path) -> Result<(Vec<String>, Vec<Vec<f64>>), OutputError> {
-    let text = std::fs::read_to_string(path).map_err(|e| OutputError::read(path, e))?;
+/// The header of the CSV text `text` (of the file `path`) and its lines
+/// after it, numbered from 1 and trimmed; blank lines are skipped. A text
+/// without a header is an error.
+pub(crate) fn header_and_lines<'t>(
+    path: &Path,
+    text: &'t str,
+) -> Result<(&'t str, impl Iterator<Item = (usize, &'t str)> + 't), OutputError> {
     let mut lines = text
         .lines()
         .enumerate()
@@ -108,6 +109,16 @@ pub fn read_csv(path: &Path) -> Result<(Vec<String>, Vec<Vec<f64>>), OutputError
     let (_, header) = lines
         .next()
         .ok_or_else(|| OutputError::parse(path, 1, "empty file, expected a header line"))?;
+    Ok((header, lines))
+}
+
+/// Read a CSV file of numbers with one header line, as [`Series::write`]
+/// writes it: returns the column names and the rows. Blank lines are
+/// skipped; a row with the wrong number of fields or a field that is not a
+/// number is an error naming the line.
+pub fn read_csv(path: &Path) -> Result<(Vec<String>, Vec<Vec<f64>>), OutputError> {
+    let text = std::fs::read_to_string(path).map_err(|e| OutputError::read(path, e))?;
+    let (header, lines) = header_and_lines(path, &text)?;
     let columns: Vec<String> = header.split(',').map(|c| c.trim().to_string()).collect();
     let mut rows = Vec::new();
     for (line_no, line) in lines {
@@ -130,4 +141,17 @@ pub fn read_csv(path: &Path) -> Result<(Vec<String>, Vec<Vec<f64>>), OutputError
         rows.push(row);
     }
     Ok((columns, rows))
+}
+
+/// The columns `t` and `name` of a CSV table such as `series.csv`, row by
+/// row (`None` if the file lacks either column).
+pub fn read_series_column(path: &Path, name: &str) -> Result<Option<Vec<(f64, f64)>>, OutputError> {
+    let (columns, rows) = read_csv(path)?;
+    let (Some(jt), Some(jv)) = (
+        columns.iter().position(|c| c == "t"),
+        columns.iter().position(|c| c == name),
+    ) else {
+        return Ok(None);
+    };
+    Ok(Some(rows.iter().map(|r| (r[jt], r[jv])).collect()))
 }

@@ -1,9 +1,10 @@
-//! `summary.json`: figures, timings and event counts of a run, as pretty
-//! JSON.
+//! JSON files of a run folder (`summary.json`: figures, timings and event
+//! counts; `geometry.json`: the scene), written pretty; read back by
+//! [`super::summary_read`] and [`super::geometry_read`].
 
 use std::path::Path;
 
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 use super::atomic::write_atomic_bytes;
 use super::OutputError;
@@ -17,4 +18,11 @@ pub fn write_json(path: &Path, value: &impl Serialize) -> Result<(), OutputError
     })?;
     bytes.push(b'\n');
     write_atomic_bytes(path, &bytes).map_err(|e| OutputError::write(path, e))
+}
+
+/// Read the JSON file `path` as a `T`; a malformed file is a parse error
+/// naming its line.
+pub(crate) fn read_json<T: for<'de> Deserialize<'de>>(path: &Path) -> Result<T, OutputError> {
+    let text = std::fs::read_to_string(path).map_err(|e| OutputError::read(path, e))?;
+    serde_json::from_str(&text).map_err(|e| OutputError::parse(path, e.line(), e.to_string()))
 }

@@ -292,3 +292,34 @@ pub fn read_particles_vtu(path: &Path) -> Result<OwnedParticleFrame, OutputError
         layer_id: ids(get("PointData", "layer_id", 1)?),
     })
 }
+
+/// The triangles of a mesh file [`super::write_mesh_vtu`] wrote, as the
+/// `(x, y)` of their corners.
+pub fn read_mesh_vtu(path: &Path) -> Result<Vec<[(f64, f64); 3]>, OutputError> {
+    let data = read_vtu(path)?;
+    let bad = |m: &str| OutputError::parse(path, 0, m);
+    let points: Vec<(f64, f64)> = data
+        .array("Points", "Points")
+        .ok_or_else(|| bad("no Points"))?
+        .values
+        .to_f64()
+        .chunks_exact(3)
+        .map(|c| (c[0], c[1]))
+        .collect();
+    let conn = data
+        .array("Cells", "connectivity")
+        .ok_or_else(|| bad("no Cells connectivity"))?
+        .values
+        .to_f64();
+    conn.chunks_exact(3)
+        .map(|c| {
+            let corner = |v: f64| {
+                points
+                    .get(v as usize)
+                    .copied()
+                    .ok_or_else(|| bad("a cell names a point that does not exist"))
+            };
+            Ok([corner(c[0])?, corner(c[1])?, corner(c[2])?])
+        })
+        .collect()
+}

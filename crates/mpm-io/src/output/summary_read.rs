@@ -1,0 +1,76 @@
+//! Reading `summary.json` (the serde of [`crate::run::Summary`]) back for
+//! the figures and the report. Every field is optional, so that an older or
+//! partial summary still reads (a missing field reads as `None`).
+
+use std::path::Path;
+
+use serde::Deserialize;
+
+use super::summary::read_json;
+use super::OutputError;
+
+/// What the figures and the report read of `summary.json`.
+#[derive(Debug, Clone, Default, Deserialize)]
+#[serde(default)]
+pub struct SummaryFile {
+    pub name: Option<String>,
+    pub kinematics: Option<String>,
+    pub completed: Option<bool>,
+    pub error: Option<String>,
+    pub particles: Option<u64>,
+    pub particles_final: Option<u64>,
+    pub steps: Option<u64>,
+    pub dt: Option<f64>,
+    pub t_end: Option<f64>,
+    pub wall_s: Option<f64>,
+    pub step_wall_s: Option<f64>,
+    pub threads: Option<u64>,
+    pub particle_steps_per_s: Option<f64>,
+    pub mass_initial: Option<f64>,
+    pub mass_final: Option<f64>,
+    pub mass_removed: Option<f64>,
+    pub mass_discharged: Option<f64>,
+    pub flow_rate_mean: Option<f64>,
+    pub flow_rate_unit: Option<String>,
+    /// The section's two axis titles.
+    pub axis_labels: Option<(String, String)>,
+    pub symmetry_factor: Option<f64>,
+    pub traction_max: Vec<TractionMaxRow>,
+    pub beverloo: Option<f64>,
+    pub reference: Option<ReferenceFile>,
+}
+
+impl SummaryFile {
+    /// The flow-rate unit the run wrote, if it wrote one.
+    pub fn unit(&self) -> Option<&str> {
+        self.flow_rate_unit.as_deref()
+    }
+}
+
+/// `σ_max`, `τ_max` (Pa) over all walls at one output time.
+#[derive(Debug, Clone, Copy, Deserialize)]
+pub struct TractionMaxRow {
+    pub t: f64,
+    pub sigma_max: f64,
+    pub tau_max: f64,
+    /// Over the nodes away from corners and wall ends (absent in older
+    /// summaries).
+    #[serde(default)]
+    pub sigma_max_interior: Option<f64>,
+    #[serde(default)]
+    pub tau_max_interior: Option<f64>,
+}
+
+/// The scenario's reference figures, as the summary repeats them.
+#[derive(Debug, Clone, Default, Deserialize)]
+#[serde(default)]
+pub struct ReferenceFile {
+    pub source: Option<String>,
+    pub flow_rate: Option<f64>,
+    /// `(t, σ_max, τ_max)`.
+    pub tractions: Vec<(f64, f64, f64)>,
+}
+
+pub fn read_summary(path: &Path) -> Result<SummaryFile, OutputError> {
+    read_json(path)
+}
