@@ -3,7 +3,7 @@
 //! written, and its `summary.json` says at which step, which particle and
 //! why.
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::time::Instant;
 
 use mpm_constitutive::{Sym3, UpdateCounts};
@@ -16,7 +16,7 @@ use mpm_mesh::{Mesh, Vec2};
 use crate::build::{BuildInfo, Built};
 use crate::output::{
     write_atomic_bytes, write_json, write_mesh_vtu, write_particles_vtu, OutputError,
-    ParticleFrame, PvdCollection, Series,
+    ParticleFrame, PvdCollection, RunLayout, Series,
 };
 use crate::scenario::ReferenceSpec;
 
@@ -131,17 +131,15 @@ pub fn run(
         path: out.to_path_buf(),
         source,
     })?;
-    write_atomic_bytes(&out.join("scenario.ron"), scenario_text.as_bytes()).map_err(|source| {
+    let files = RunLayout::new(out);
+    write_atomic_bytes(&files.scenario_ron(), scenario_text.as_bytes()).map_err(|source| {
         OutputError::Write {
-            path: out.join("scenario.ron"),
+            path: files.scenario_ron(),
             source,
         }
     })?;
-    write_mesh_vtu(
-        &out.join("mesh.vtu"),
-        built.mesh.nodes(),
-        built.mesh.cells(),
-    )?;
+    write_json(&files.geometry_json(), &built.geometry)?;
+    write_mesh_vtu(&files.mesh_vtu(), built.mesh.nodes(), built.mesh.cells())?;
 
     let solver = built.solver.as_mut();
     let info = built.info.clone();
@@ -155,8 +153,8 @@ pub fn run(
 
     let factor = built.outlet.map_or(1.0, |o| o.symmetry_factor);
     let mut writer = Writer {
-        out: out.to_path_buf(),
-        pvd: PvdCollection::new(out.join("particles.pvd")),
+        pvd: PvdCollection::new(files.particles_pvd()),
+        files: files.clone(),
         series: Series::new(SERIES_COLUMNS),
         particles: built.output.particles,
         flow: FlowRate::new(built.outlet.map_or(0.1, |o| o.flow_window), factor),
@@ -222,7 +220,7 @@ pub fn run(
         }
         if last || (snap_every > 0.0 && t >= next_snap - 0.5 * dt) {
             writer.snapshot(solver)?;
-            writer.series.write(&out.join("series.csv"))?;
+            writer.series.write(&files.series_csv())?;
             next_snap += snap_every;
         }
         progress(Progress {
@@ -240,7 +238,7 @@ pub fn run(
         writer.record(&solver.observe(), solver);
         writer.snapshot(solver)?;
     }
-    writer.series.write(&out.join("series.csv"))?;
+    writer.series.write(&files.series_csv())?;
 
     let last = solver.observe();
     let mean_window = built
@@ -289,13 +287,13 @@ pub fn run(
         velocity_profile: writer.profiles.clone(),
         reference: built.reference.clone(),
     };
-    write_json(&out.join("summary.json"), &summary)?;
+    write_json(&files.summary_json(), &summary)?;
     Ok((summary, failure))
 }
 
 /// Accumulates the series and the snapshot collection of a run.
 struct Writer {
-    out: PathBuf,
+    files: RunLayout,
     pvd: PvdCollection,
     series: Series,
     particles: bool,
@@ -358,7 +356,7 @@ impl Writer {
             ));
         }
         self.traction_max.push(max);
-        let path = self.out.join("wall_tractions.csv");
+        let path = self.files.wall_tractions_csv();
         write_atomic_bytes(&path, self.tractions.as_bytes())
             .map_err(|source| OutputError::Write { path, source })
     }
@@ -375,9 +373,9 @@ impl Writer {
         if !self.particles {
             return Ok(());
         }
-        let name = format!("particles_{:04}.vtu", self.pvd.entries().len());
+        let frame_no = self.pvd.entries().len();
         write_particles_vtu(
-            &self.out.join(&name),
+            &self.files.particles_vtu(frame_no),
             &ParticleFrame {
                 positions: &frame.positions,
                 velocities: &frame.velocities,
@@ -386,7 +384,8 @@ impl Writer {
                 layer_id: &frame.layer_id,
             },
         )?;
-        self.pvd.push(solver.time(), name)
+        self.pvd
+            .push(solver.time(), RunLayout::particles_vtu_name(frame_no))
     }
 }
 
