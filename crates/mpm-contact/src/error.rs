@@ -45,6 +45,26 @@ pub enum WallError {
         covered: f64,
     },
 
+    /// A straight line through the mesh (a gate) meets fewer than two
+    /// mesh nodes.
+    #[error(
+        "the segment from ({x0}, {y0}) to ({x1}, {y1}) passes within tol = {tol} of {count} mesh \
+         node(s), needs at least 2: it must run along mesh edges (make it a constraint of the mesh)"
+    )]
+    SegmentMissesMesh {
+        count: usize,
+        x0: f64,
+        y0: f64,
+        x1: f64,
+        y1: f64,
+        tol: f64,
+    },
+
+    /// A wall friction angle (degrees, as scenarios give it) is out of
+    /// range.
+    #[error("friction_angle must lie in [0, 90)° (got {0}°); the seed's walls have 20°")]
+    FrictionAngle(f64),
+
     /// A contact-law parameter is out of range.
     #[error("invalid {name} = {value}: {expected}")]
     InvalidParameter {

@@ -24,7 +24,7 @@
 //! walls push, never pull. Only [`crate::Smooth`] with `bilateral = true`
 //! (a symmetry line or axis) may return `F_cN > 0`.
 
-use crate::Vec2;
+use crate::{Vec2, WallNode};
 
 /// The force a wall exerted on a node over one step, split along the wall.
 #[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -65,12 +65,13 @@ pub trait ContactLaw: Send + Sync {
     type NodeState: Clone + Send + Sync + Default + 'static;
 
     /// Correct `momentum` — the node's free updated momentum
-    /// `p* = m v + Δt F` — for a wall with unit outward normal `normal`, and
-    /// return the contact force `(p − p*)/Δt` split along `n` and `t`
-    /// (module docs). `mass > 0`, `dt > 0`.
+    /// `p* = m v + Δt F` — for the wall entry `node` (its unit outward
+    /// normal [`WallNode::normal`], tributary [`WallNode::length`] and
+    /// [`WallNode::area`]), and return the contact force `(p − p*)/Δt` split
+    /// along `n` and `t` (module docs). `mass > 0`, `dt > 0`.
     fn apply(
         &self,
-        normal: Vec2,
+        node: &WallNode,
         state: &mut Self::NodeState,
         mass: f64,
         momentum: &mut Vec2,
@@ -81,13 +82,13 @@ pub trait ContactLaw: Send + Sync {
 /// The normal step shared by the unilateral laws: `Some(p*_N)` if the node
 /// moves into the wall (`p*_N > 0`), else `None` (separation).
 #[inline]
-pub(crate) fn approach(normal: Vec2, momentum: Vec2) -> Option<f64> {
+pub fn approach(normal: Vec2, momentum: Vec2) -> Option<f64> {
     let pn = momentum.dot(&normal);
     (pn > 0.0).then_some(pn)
 }
 
-/// Checks shared by the laws' constructors.
-pub(crate) fn check_friction(mu: f64) -> Result<f64, crate::WallError> {
+/// Checks shared by the laws' constructors: `mu` finite and `≥ 0`.
+pub fn check_friction(mu: f64) -> Result<f64, crate::WallError> {
     if mu.is_finite() && mu >= 0.0 {
         Ok(mu)
     } else {

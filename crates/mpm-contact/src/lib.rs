@@ -8,31 +8,42 @@
 //! wall, with no side to specify.
 //!
 //! - [`wall_nodes()`] finds a wall's nodes on a mesh, with normals, tributary
-//!   lengths, arc lengths and the corner rule ([`WallNode`]).
+//!   lengths and areas, arc lengths and the corner rule ([`WallNode`]);
+//!   [`segment_nodes()`] those of a straight line through the mesh (a
+//!   gate). Both are generic over the [`Kinematics`](mpm_mesh::Kinematics),
+//!   which fix the area; nothing after them is.
 //! - [`ContactLaw`] corrects one node's free momentum `p* = m v + Δt F` for
-//!   the wall and returns the [`ContactForce`] it took. Laws:
+//!   the wall entry ([`WallNode`]: normal, tributary length and area) and
+//!   returns the [`ContactForce`] it took. Laws:
 //!   [`PenaltyCoulomb`] (the seed's stick/slip penalty law),
 //!   [`MomentumCoulomb`] (Bardenhagen et al. 2000), [`Smooth`] (free slip,
 //!   optionally bilateral for symmetry lines) and [`Rough`] (no slip).
 //! - [`WallPass`] is the object-safe per-wall pass the core calls once per
 //!   step, implemented by [`Wall<L>`] with a generic inner loop; it also
 //!   recovers [`WallTraction`]s for the wall diagrams.
+//! - [`params`]: the laws' parameters as scenarios give them (degrees) and
+//!   the [`WallLawParams`] trait a registry builds laws through, in a
+//!   [`WallContext`].
 
 pub mod error;
 pub mod law;
 pub mod momentum_coulomb;
+pub mod params;
 pub mod pass;
 pub mod penalty_coulomb;
 pub mod rough;
+pub mod segment_nodes;
 pub mod smooth;
 pub mod wall_nodes;
 
 pub use error::WallError;
-pub use law::{tangent, ContactForce, ContactLaw};
+pub use law::{approach, check_friction, tangent, ContactForce, ContactLaw};
 pub use momentum_coulomb::MomentumCoulomb;
+pub use params::{friction_coefficient, WallContext, WallLawParams};
 pub use pass::{tractions, Wall, WallPass, WallTraction};
 pub use penalty_coulomb::{PenaltyCoulomb, PenaltyState, SlipVelocity, DEFAULT_PENALTY_RATIO};
 pub use rough::Rough;
+pub use segment_nodes::segment_nodes;
 pub use smooth::Smooth;
 pub use wall_nodes::{wall_nodes, Corner, WallNode, CORNER_ANGLE_DEG};
 

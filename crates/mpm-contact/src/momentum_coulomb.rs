@@ -15,7 +15,7 @@
 //! Coulomb limit can absorb its whole tangential momentum.
 
 use crate::law::{approach, check_friction, tangent};
-use crate::{ContactForce, ContactLaw, Vec2, WallError};
+use crate::{ContactForce, ContactLaw, Vec2, WallError, WallNode};
 
 /// Momentum-exchange Coulomb friction with coefficient `mu = tan φ_w`.
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -38,12 +38,13 @@ impl ContactLaw for MomentumCoulomb {
 
     fn apply(
         &self,
-        normal: Vec2,
+        node: &WallNode,
         _state: &mut (),
         _mass: f64,
         momentum: &mut Vec2,
         dt: f64,
     ) -> ContactForce {
+        let normal = node.normal;
         let Some(pn) = approach(normal, *momentum) else {
             return ContactForce::default();
         };

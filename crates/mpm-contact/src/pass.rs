@@ -62,13 +62,13 @@ pub trait WallPass: Send + Sync {
 }
 
 /// Tractions of each entry of `wall` from [`WallPass::forces`] (a corner
-/// node gives two rows), for kinematics `K`.
-pub fn tractions<K: Kinematics>(wall: &dyn WallPass) -> Vec<WallTraction> {
+/// node gives two rows), over each entry's [`WallNode::area`].
+pub fn tractions(wall: &dyn WallPass) -> Vec<WallTraction> {
     wall.nodes()
         .iter()
         .zip(wall.forces())
         .map(|(w, f)| {
-            let a = w.area::<K>();
+            let a = w.area;
             WallTraction {
                 s: w.arc_length,
                 x: w.position.x,
@@ -108,15 +108,16 @@ impl<L: ContactLaw> Wall<L> {
         }
     }
 
-    /// The wall of `polyline` on `mesh` ([`wall_nodes()`] with `tol`).
-    pub fn on_mesh(
+    /// The wall of `polyline` on `mesh` ([`wall_nodes()`] with `tol`, the
+    /// areas of kinematics `K`).
+    pub fn on_mesh<K: Kinematics>(
         name: impl Into<String>,
         law: L,
         mesh: &TriMesh,
         polyline: &[Vec2],
         tol: f64,
     ) -> Result<Wall<L>, WallError> {
-        Ok(Wall::new(name, law, wall_nodes(mesh, polyline, tol)?))
+        Ok(Wall::new(name, law, wall_nodes::<K>(mesh, polyline, tol)?))
     }
 
     /// Make the wall a gate that opens (stops acting) at `t_open`.
@@ -157,7 +158,7 @@ impl<L: ContactLaw> WallPass for Wall<L> {
                 *f = ContactForce::default();
                 *st = L::NodeState::default();
             } else {
-                *f = self.law.apply(w.normal, st, m, &mut momentum[i], dt);
+                *f = self.law.apply(w, st, m, &mut momentum[i], dt);
             }
         }
     }

@@ -61,7 +61,7 @@
 //! (the node chatters between stick and slip, it does not blow up).
 
 use crate::law::{approach, check_friction, tangent};
-use crate::{ContactForce, ContactLaw, Vec2, WallError};
+use crate::{ContactForce, ContactLaw, Vec2, WallError, WallNode};
 
 /// `c_T Δt² / m` chosen by [`PenaltyCoulomb::default_c_t`] (module docs).
 pub const DEFAULT_PENALTY_RATIO: f64 = 0.1;
@@ -154,12 +154,13 @@ impl ContactLaw for PenaltyCoulomb {
 
     fn apply(
         &self,
-        normal: Vec2,
+        node: &WallNode,
         state: &mut PenaltyState,
         mass: f64,
         momentum: &mut Vec2,
         dt: f64,
     ) -> ContactForce {
+        let normal = node.normal;
         let Some(pn) = approach(normal, *momentum) else {
             *state = PenaltyState::Separated;
             return ContactForce::default();
@@ -241,13 +242,13 @@ mod tests {
         let dt = 0.01;
         let mut p = Vec2::new(0.0, 0.04); // p_N = p·n = −0.04: not in contact
         assert_eq!(
-            law.apply(N, &mut st, 1.0, &mut p, dt),
+            law.apply(&WallNode::unit(N), &mut st, 1.0, &mut p, dt),
             ContactForce::default()
         );
         assert_eq!(st, PenaltyState::Separated);
         let mut st = PenaltyState::Sticking { f_t: 5.0 };
         let mut p = Vec2::new(0.0, -0.04); // p_N = 0.04: F_cN = −4 N
-        let f = law.apply(N, &mut st, 1.0, &mut p, dt);
+        let f = law.apply(&WallNode::unit(N), &mut st, 1.0, &mut p, dt);
         assert!((f.normal + 4.0).abs() < 1e-12 && (f.tangential - 2.0).abs() < 1e-12);
         assert_eq!(st, PenaltyState::Sliding { direction: -1.0 });
     }

@@ -3,7 +3,7 @@
 //! Unbounded friction: `|F_T|` is not limited by `μ |F_cN|`.
 
 use crate::law::{approach, tangent};
-use crate::{ContactForce, ContactLaw, Vec2};
+use crate::{ContactForce, ContactLaw, Vec2, WallNode};
 
 /// No slip while in contact.
 #[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -14,12 +14,13 @@ impl ContactLaw for Rough {
 
     fn apply(
         &self,
-        normal: Vec2,
+        node: &WallNode,
         _state: &mut (),
         _mass: f64,
         momentum: &mut Vec2,
         dt: f64,
     ) -> ContactForce {
+        let normal = node.normal;
         let Some(pn) = approach(normal, *momentum) else {
             return ContactForce::default();
         };

@@ -8,7 +8,7 @@
 //! the returned `F_cN` may be positive there: such a line can pull.
 
 use crate::law::approach;
-use crate::{ContactForce, ContactLaw, Vec2};
+use crate::{ContactForce, ContactLaw, Vec2, WallNode};
 
 /// Free slip; `bilateral` keeps `v_N = 0` in both directions.
 #[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -23,12 +23,13 @@ impl ContactLaw for Smooth {
 
     fn apply(
         &self,
-        normal: Vec2,
+        node: &WallNode,
         _state: &mut (),
         _mass: f64,
         momentum: &mut Vec2,
         dt: f64,
     ) -> ContactForce {
+        let normal = node.normal;
         let pn = if self.bilateral {
             momentum.dot(&normal)
         } else {

@@ -52,11 +52,14 @@
 //! ([`WallNode::ring_radius`]). `x̄ = x_I` on a wall parallel to the axis;
 //! on a floor it is the consistent ring area (`2π ℓ x̄ = ∫ N_I 2π x ds`),
 //! which stays positive at a node on the axis (`x̄ = h/3` there) where
-//! `2π x_I ℓ` would vanish.
+//! `2π x_I ℓ` would vanish. The area is computed once, by
+//! [`Kinematics::tributary_area`] for the kinematics `K` of
+//! [`wall_nodes::<K>`](wall_nodes), and kept in [`WallNode::area`]: laws
+//! (e.g. an adhesion `c A`) and tractions read it without knowing `K`.
 
 use std::collections::BTreeMap;
 
-use mpm_mesh::{Coverage, Kinematics, Mesh, NodeId, Polyline, TriMesh, Vec2};
+use mpm_mesh::{ring_moment, Coverage, Kinematics, Mesh, NodeId, Polyline, TriMesh, Vec2};
 
 use crate::WallError;
 
@@ -92,14 +95,51 @@ pub struct WallNode {
     /// Mean radius `∫ N_I x ds / ∫ N_I ds` of the tributary wall, for the
     /// axisymmetric ring area (module docs).
     pub ring_radius: f64,
+    /// Tributary wall area `K::tributary_area(length, ring_radius)`:
+    /// `length × 1 m` (plane strain) or `2π × length × ring_radius`
+    /// (axisymmetric; module docs), fixed when the node is found.
+    pub area: f64,
     pub corner: Corner,
 }
 
 impl WallNode {
-    /// Tributary wall area: `length × 1 m` (plane strain) or
-    /// `2π × length × ring_radius` (axisymmetric; module docs).
-    pub fn area<K: Kinematics>(&self) -> f64 {
-        K::tributary_area(self.length, self.ring_radius)
+    /// The entry of `node` at `position` with tributary `length` and ring
+    /// radius `ring_radius`, its area from the kinematics `K`.
+    pub fn new<K: Kinematics>(
+        node: NodeId,
+        position: Vec2,
+        normal: Vec2,
+        length: f64,
+        ring_radius: f64,
+        arc_length: f64,
+        corner: Corner,
+    ) -> WallNode {
+        WallNode {
+            node,
+            normal,
+            length,
+            arc_length,
+            position,
+            ring_radius,
+            area: K::tributary_area(length, ring_radius),
+            corner,
+        }
+    }
+
+    /// A lone entry with unit tributary length and area (1 m × 1 m, node 0
+    /// at the origin): for driving a [`crate::ContactLaw`] on its own, in
+    /// tests and single-node studies.
+    pub fn unit(normal: Vec2) -> WallNode {
+        WallNode {
+            node: 0,
+            normal,
+            length: 1.0,
+            arc_length: 0.0,
+            position: Vec2::zeros(),
+            ring_radius: 0.0,
+            area: 1.0,
+            corner: Corner::None,
+        }
     }
 }
 
@@ -112,12 +152,17 @@ struct WallEdge {
 }
 
 /// Finds the wall nodes of `polyline` (open; repeat the first point to
-/// close it) on `mesh`, with the corner rule of the module docs.
+/// close it) on `mesh`, with the corner rule of the module docs and the
+/// tributary areas of kinematics `K`.
 ///
 /// Errors: fewer than 2 points, non-finite points or `tol`, no boundary
 /// edge on the polyline, or a polyline segment only partly covered by
 /// boundary edges (part of the wall is not on the mesh boundary).
-pub fn wall_nodes(mesh: &TriMesh, polyline: &[Vec2], tol: f64) -> Result<Vec<WallNode>, WallError> {
+pub fn wall_nodes<K: Kinematics>(
+    mesh: &TriMesh,
+    polyline: &[Vec2],
+    tol: f64,
+) -> Result<Vec<WallNode>, WallError> {
     if polyline.len() < 2 {
         return Err(WallError::TooFewPoints {
             count: polyline.len(),
@@ -190,17 +235,11 @@ pub fn wall_nodes(mesh: &TriMesh, polyline: &[Vec2], tol: f64) -> Result<Vec<Wal
     for (&node, list) in &at_node {
         let x = xs[node as usize];
         let s = line.project(x).1;
-        let other_x = |e: &WallEdge| xs[if e.a == node { e.b } else { e.a } as usize].x;
-        // ∫ N_I x ds over one edge = ℓ (2 x_I + x_other) / 6.
-        let moment = |e: &WallEdge| e.length * (2.0 * x.x + other_x(e)) / 6.0;
-        let entry = |normal: Vec2, length: f64, moment: f64, corner: Corner| WallNode {
-            node,
-            normal,
-            length,
-            arc_length: s,
-            position: x,
-            ring_radius: moment / length,
-            corner,
+        let other = |e: &WallEdge| xs[if e.a == node { e.b } else { e.a } as usize];
+        // ∫ N_I x ds over one edge.
+        let moment = |e: &WallEdge| ring_moment(x, other(e));
+        let entry = |normal: Vec2, length: f64, moment: f64, corner: Corner| {
+            WallNode::new::<K>(node, x, normal, length, moment / length, s, corner)
         };
         let single =
             |e: &WallEdge, corner: Corner| entry(e.normal, 0.5 * e.length, moment(e), corner);

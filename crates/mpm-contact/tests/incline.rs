@@ -10,7 +10,9 @@
 //! axis-aligned), the wall horizontal and gravity tilted (an axis-aligned
 //! normal), and everything rotated by 37°.
 
-use mpm_contact::{ContactLaw, MomentumCoulomb, PenaltyCoulomb, PenaltyState, SlipVelocity, Vec2};
+use mpm_contact::{
+    ContactLaw, MomentumCoulomb, PenaltyCoulomb, PenaltyState, SlipVelocity, Vec2, WallNode,
+};
 
 const G: f64 = 9.81;
 const MU: f64 = 0.3;
@@ -39,13 +41,14 @@ fn run<L: ContactLaw>(law: &L, theta_deg: f64, frame: f64) -> (Run, L::NodeState
     let th = theta_deg.to_radians();
     let down = rot(Vec2::new(th.cos(), -th.sin()), frame);
     let n = rot(Vec2::new(-th.sin(), -th.cos()), frame);
+    let node = WallNode::unit(n);
     let g = rot(Vec2::new(0.0, -G), frame);
     let mut st = L::NodeState::default();
     let (mut p, mut x) = (Vec2::zeros(), Vec2::zeros());
     let (mut v_half, mut normal_force, mut max_friction) = (0.0, 0.0, 0.0f64);
     for k in 1..=STEPS {
         p += g * (M * DT);
-        let f = law.apply(n, &mut st, M, &mut p, DT);
+        let f = law.apply(&node, &mut st, M, &mut p, DT);
         x += p * (DT / M);
         normal_force = f.normal;
         max_friction = max_friction.max(f.tangential.abs());

@@ -5,7 +5,7 @@
 
 use mpm_contact::{
     ContactForce, ContactLaw, MomentumCoulomb, PenaltyCoulomb, PenaltyState, Rough, SlipVelocity,
-    Smooth, Vec2,
+    Smooth, Vec2, WallNode,
 };
 
 const N: Vec2 = Vec2::new(0.0, -1.0);
@@ -18,7 +18,7 @@ fn close(a: f64, b: f64) -> bool {
 
 fn apply<L: ContactLaw>(law: &L, st: &mut L::NodeState, p: Vec2) -> (Vec2, ContactForce) {
     let mut p = p;
-    let f = law.apply(N, st, M, &mut p, DT);
+    let f = law.apply(&WallNode::unit(N), st, M, &mut p, DT);
     (p, f)
 }
 

@@ -28,7 +28,7 @@ fn corner_node(m: &TriMesh, p: Vec2) -> usize {
 /// Runs one pass with a single loaded node; returns its corrected momentum.
 fn one_node<L: ContactLaw + 'static>(law: L, at: Vec2, p: Vec2) -> (Vec2, Wall<L>) {
     let m = bin();
-    let mut wall = Wall::on_mesh("bin", law, &m, &BIN_WALL, 1e-9).unwrap();
+    let mut wall = Wall::on_mesh::<PlaneStrain>("bin", law, &m, &BIN_WALL, 1e-9).unwrap();
     let n = m.node_count();
     let mut mass = vec![0.0; n];
     let mut mom = vec![Vec2::zeros(); n];
@@ -86,7 +86,7 @@ fn node_in_a_bin_corner_moving_down_and_out_stops_in_both_walls() {
 #[test]
 fn light_nodes_are_skipped_and_reset_and_gates_open() {
     let m = bin();
-    let mut wall = Wall::on_mesh(
+    let mut wall = Wall::on_mesh::<PlaneStrain>(
         "gate",
         PenaltyCoulomb::new(0.3, 1e5).unwrap(),
         &m,
@@ -123,7 +123,7 @@ fn tractions_recover_a_uniform_floor_pressure() {
     // τ = −μ |σ_N| = −500 Pa.
     let m = bin();
     let floor = [v(0.0, 0.0), v(1.0, 0.0)];
-    let nodes = wall_nodes(&m, &floor, 1e-9).unwrap();
+    let nodes = wall_nodes::<PlaneStrain>(&m, &floor, 1e-9).unwrap();
     let mut wall = Wall::new("floor", MomentumCoulomb { mu: 0.5 }, nodes.clone());
     let dt = 1e-3;
     let mut mass = vec![0.0; m.node_count()];
@@ -133,7 +133,7 @@ fn tractions_recover_a_uniform_floor_pressure() {
         mom[e.node as usize] = v(10.0, -1000.0 * e.length * dt);
     }
     wall.apply(&mass, &mut mom, 1e-9, dt);
-    let tr = mpm_contact::tractions::<PlaneStrain>(&wall);
+    let tr = mpm_contact::tractions(&wall);
     assert_eq!(tr.len(), 5);
     for t in &tr {
         assert!((t.sigma_n + 1000.0).abs() < 1e-9, "{t:?}");
@@ -153,7 +153,7 @@ fn walls_are_object_safe_and_boxable() {
     let m = bin();
     let mut walls: Vec<Box<dyn WallPass>> = vec![
         Box::new(
-            Wall::on_mesh(
+            Wall::on_mesh::<PlaneStrain>(
                 "left",
                 Smooth { bilateral: true },
                 &m,
@@ -162,7 +162,10 @@ fn walls_are_object_safe_and_boxable() {
             )
             .unwrap(),
         ),
-        Box::new(Wall::on_mesh("floor", Rough, &m, &[v(0.0, 0.0), v(1.0, 0.0)], 1e-9).unwrap()),
+        Box::new(
+            Wall::on_mesh::<PlaneStrain>("floor", Rough, &m, &[v(0.0, 0.0), v(1.0, 0.0)], 1e-9)
+                .unwrap(),
+        ),
     ];
     let n = m.node_count();
     let mass = vec![1.0; n];

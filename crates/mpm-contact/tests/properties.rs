@@ -6,7 +6,7 @@
 
 use mpm_contact::{
     tangent, ContactForce, ContactLaw, MomentumCoulomb, PenaltyCoulomb, PenaltyState, Rough,
-    SlipVelocity, Smooth, Vec2,
+    SlipVelocity, Smooth, Vec2, WallNode,
 };
 use proptest::prelude::*;
 
@@ -87,7 +87,7 @@ proptest! {
         let law = PenaltyCoulomb { mu: c.mu, c_t: ratio * c.m / (c.dt * c.dt), slip_velocity };
         let mut st = st;
         let mut q = c.p;
-        let f = law.apply(c.n, &mut st, c.m, &mut q, c.dt);
+        let f = law.apply(&WallNode::unit(c.n), &mut st, c.m, &mut q, c.dt);
         check_unilateral(&c, q, f, true)?;
     }
 
@@ -96,7 +96,7 @@ proptest! {
         c in case()
     ) {
         let mut q = c.p;
-        let f = MomentumCoulomb { mu: c.mu }.apply(c.n, &mut (), c.m, &mut q, c.dt);
+        let f = MomentumCoulomb { mu: c.mu }.apply(&WallNode::unit(c.n), &mut (), c.m, &mut q, c.dt);
         check_unilateral(&c, q, f, true)?;
         let t = tangent(c.n);
         let (pt0, pt1) = (c.p.dot(&t), q.dot(&t));
@@ -110,18 +110,18 @@ proptest! {
     #[test]
     fn smooth_and_rough_never_penetrate_nor_pull(c in case()) {
         let mut q = c.p;
-        let f = Smooth { bilateral: false }.apply(c.n, &mut (), c.m, &mut q, c.dt);
+        let f = Smooth { bilateral: false }.apply(&WallNode::unit(c.n), &mut (), c.m, &mut q, c.dt);
         check_unilateral(&c, q, f, true)?;
         prop_assert_eq!(f.tangential, 0.0);
         let mut q = c.p;
-        let f = Rough.apply(c.n, &mut (), c.m, &mut q, c.dt);
+        let f = Rough.apply(&WallNode::unit(c.n), &mut (), c.m, &mut q, c.dt);
         check_unilateral(&c, q, f, false)?;
     }
 
     #[test]
     fn bilateral_line_zeroes_the_normal_momentum_both_ways(c in case()) {
         let mut q = c.p;
-        let f = Smooth { bilateral: true }.apply(c.n, &mut (), c.m, &mut q, c.dt);
+        let f = Smooth { bilateral: true }.apply(&WallNode::unit(c.n), &mut (), c.m, &mut q, c.dt);
         prop_assert!(q.dot(&c.n).abs() <= 1e-12 * c.p.norm());
         prop_assert!((q.dot(&tangent(c.n)) - c.p.dot(&tangent(c.n))).abs() <= 1e-12 * c.p.norm());
         prop_assert_eq!(f.tangential, 0.0);

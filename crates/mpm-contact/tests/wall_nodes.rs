@@ -5,8 +5,8 @@
 
 use mpm_contact::{wall_nodes, Corner, Vec2, WallError, WallNode};
 use mpm_mesh::{
-    mesh_polygon, rectangle, split_along, Axisymmetric, Diagonal, MeshOptions, PlaneStrain,
-    PolygonDomain, TriMesh,
+    mesh_polygon, rectangle, split_along, Axisymmetric, Diagonal, Kinematics, MeshOptions,
+    PlaneStrain, PolygonDomain, TriMesh,
 };
 
 fn v(x: f64, y: f64) -> Vec2 {
@@ -26,7 +26,7 @@ fn bin() -> TriMesh {
 fn floor_of_a_rectangle() {
     // 4 floor edges of 0.25: 5 nodes, normal (0, −1), lengths 0.125 at the
     // ends and 0.25 inside (sum 1 m), arc lengths 0, 0.25, …, 1.
-    let w = wall_nodes(&bin(), &[v(0.0, 0.0), v(1.0, 0.0)], 1e-9).unwrap();
+    let w = wall_nodes::<PlaneStrain>(&bin(), &[v(0.0, 0.0), v(1.0, 0.0)], 1e-9).unwrap();
     assert_eq!(w.len(), 5);
     for (i, e) in w.iter().enumerate() {
         assert!(close(e.normal, v(0.0, -1.0)));
@@ -44,7 +44,7 @@ fn u_shaped_bin_wall_has_two_entries_at_each_bottom_corner() {
     // Left side down, floor, right side up: 2 + 1 + 2 = 5 m of wall.
     let line = [v(0.0, 2.0), v(0.0, 0.0), v(1.0, 0.0), v(1.0, 2.0)];
     let m = bin();
-    let w = wall_nodes(&m, &line, 1e-9).unwrap();
+    let w = wall_nodes::<PlaneStrain>(&m, &line, 1e-9).unwrap();
     // 9 + 5 + 9 nodes, corners shared: 21 nodes, 23 entries.
     assert_eq!(w.len(), 23);
     assert!((w.iter().map(|e| e.length).sum::<f64>() - 5.0).abs() < 1e-12);
@@ -102,7 +102,7 @@ fn node_on_a_discretised_circle_gets_the_mean_normal() {
     let m = mesh_polygon(&PolygonDomain::new(pts.clone()), &MeshOptions::new(0.2)).unwrap();
     let mut closed = pts.clone();
     closed.push(pts[0]);
-    let w = wall_nodes(&m, &closed, 1e-9).unwrap();
+    let w = wall_nodes::<PlaneStrain>(&m, &closed, 1e-9).unwrap();
     assert_eq!(w.len(), m.boundary_nodes().len());
     let half_chord = (180.0 / n as f64).to_radians();
     let mut at_vertices = 0;
@@ -139,7 +139,7 @@ fn mean_normal_is_length_weighted_below_the_corner_angle() {
     ];
     let m = TriMesh::new(nodes, vec![[0, 1, 3], [1, 2, 3]]).unwrap();
     let line = [v(-1.0, 0.0), v(0.0, 0.0), v(2.0 * a.cos(), 2.0 * a.sin())];
-    let w = wall_nodes(&m, &line, 1e-9).unwrap();
+    let w = wall_nodes::<PlaneStrain>(&m, &line, 1e-9).unwrap();
     let mid: Vec<&WallNode> = w.iter().filter(|e| e.node == 1).collect();
     assert_eq!(mid.len(), 1);
     let n2 = v(a.sin(), -a.cos());
@@ -159,7 +159,7 @@ fn split_partition_faces_have_opposite_normals_and_tip_corners() {
     // material on the left into the partition), right face (−1, 0); the two
     // interior tips (not duplicated) get two Reflex entries each.
     let m = split_along(&bin(), &[v(0.5, 0.5), v(0.5, 1.5)], 1e-9).unwrap();
-    let w = wall_nodes(&m, &[v(0.5, 0.5), v(0.5, 1.5)], 1e-9).unwrap();
+    let w = wall_nodes::<PlaneStrain>(&m, &[v(0.5, 0.5), v(0.5, 1.5)], 1e-9).unwrap();
     // 4 edges per face, 8 edges: 3 + 3 duplicated inner nodes, 2 tips × 2.
     assert_eq!(w.len(), 10);
     assert!((w.iter().map(|e| e.length).sum::<f64>() - 2.0).abs() < 1e-12);
@@ -188,17 +188,28 @@ fn axisymmetric_area_uses_the_ring_radius() {
     // Floor of [0,1] × [0,2] with h = 0.25, as an axisymmetric base: the
     // node on the axis has x̄ = h/3, area 2π × 0.125 × 0.25/3 = 0.06545 m²,
     // and the areas sum to the disc area π × 1² exactly.
-    let w = wall_nodes(&bin(), &[v(0.0, 0.0), v(1.0, 0.0)], 1e-9).unwrap();
+    let floor = [v(0.0, 0.0), v(1.0, 0.0)];
+    let w = wall_nodes::<Axisymmetric>(&bin(), &floor, 1e-9).unwrap();
     assert!((w[0].ring_radius - 0.25 / 3.0).abs() < 1e-12);
-    assert!(
-        (w[0].area::<Axisymmetric>() - 2.0 * std::f64::consts::PI * 0.125 * 0.25 / 3.0).abs()
-            < 1e-12
-    );
-    let total: f64 = w.iter().map(|e| e.area::<Axisymmetric>()).sum();
+    assert!((w[0].area - 2.0 * std::f64::consts::PI * 0.125 * 0.25 / 3.0).abs() < 1e-12);
+    let total: f64 = w.iter().map(|e| e.area).sum();
     assert!((total - std::f64::consts::PI).abs() < 1e-12, "{total}");
-    assert!((w[2].area::<PlaneStrain>() - 0.25).abs() < 1e-12);
+    let p = wall_nodes::<PlaneStrain>(&bin(), &floor, 1e-9).unwrap();
+    assert!((p[2].area - 0.25).abs() < 1e-12);
+    // The same entries otherwise, and the area is exactly the kinematics'.
+    for (a, b) in w.iter().zip(&p) {
+        assert_eq!(
+            (a.node, a.length, a.ring_radius),
+            (b.node, b.length, b.ring_radius)
+        );
+        assert_eq!(
+            a.area,
+            Axisymmetric::tributary_area(a.length, a.ring_radius)
+        );
+        assert_eq!(b.area, b.length);
+    }
     // A vertical wall at x = 1: x̄ = x_I.
-    let s = wall_nodes(&bin(), &[v(1.0, 0.0), v(1.0, 2.0)], 1e-9).unwrap();
+    let s = wall_nodes::<PlaneStrain>(&bin(), &[v(1.0, 0.0), v(1.0, 2.0)], 1e-9).unwrap();
     assert!(s.iter().all(|e| (e.ring_radius - 1.0).abs() < 1e-12));
 }
 
@@ -206,24 +217,24 @@ fn axisymmetric_area_uses_the_ring_radius() {
 fn polylines_off_the_boundary_are_errors() {
     let m = bin();
     // Through the interior: matches no boundary edge.
-    let e = wall_nodes(&m, &[v(0.5, 0.0), v(0.5, 2.0)], 1e-9).unwrap_err();
+    let e = wall_nodes::<PlaneStrain>(&m, &[v(0.5, 0.0), v(0.5, 2.0)], 1e-9).unwrap_err();
     assert!(matches!(e, WallError::NoBoundaryEdges { .. }));
     assert!(e.to_string().contains("no boundary edge"));
     // Floor extended past the mesh: partly covered.
     assert!(matches!(
-        wall_nodes(&m, &[v(0.0, 0.0), v(1.5, 0.0)], 1e-9),
+        wall_nodes::<PlaneStrain>(&m, &[v(0.0, 0.0), v(1.5, 0.0)], 1e-9),
         Err(WallError::PartlyOffBoundary { segment: 0, .. })
     ));
     assert!(matches!(
-        wall_nodes(&m, &[v(0.0, 0.0)], 1e-9),
+        wall_nodes::<PlaneStrain>(&m, &[v(0.0, 0.0)], 1e-9),
         Err(WallError::TooFewPoints { count: 1 })
     ));
     assert!(matches!(
-        wall_nodes(&m, &[v(0.0, 0.0), v(f64::INFINITY, 0.0)], 1e-9),
+        wall_nodes::<PlaneStrain>(&m, &[v(0.0, 0.0), v(f64::INFINITY, 0.0)], 1e-9),
         Err(WallError::NonFinitePoint { index: 1, .. })
     ));
     assert!(matches!(
-        wall_nodes(&m, &[v(0.0, 0.0), v(1.0, 0.0)], -1.0),
+        wall_nodes::<PlaneStrain>(&m, &[v(0.0, 0.0), v(1.0, 0.0)], -1.0),
         Err(WallError::InvalidTolerance { .. })
     ));
 }

@@ -301,7 +301,7 @@ fn build_with<K: Kinematics>(
         sim.add_wall(wall);
     }
     if let Some((a, b, t_open)) = scene.gate {
-        sim.add_wall(gate(&mesh, a, b, t_open).map_err(|m| ctx.err(m))?);
+        sim.add_wall(gate::<K>(&mesh, a, b, t_open).map_err(|m| ctx.err(m))?);
     }
     if let Some(o) = &scene.outlet {
         if !(o.flow_window > 0.0 && o.symmetry_factor > 0.0) {
@@ -676,7 +676,7 @@ fn build_wall<K: Kinematics>(
     if w.path.len() < 2 {
         return Err("a wall needs at least two points".into());
     }
-    let nodes = mpm_contact::wall_nodes(mesh, &points(&w.path), tolerance(mesh))
+    let nodes = mpm_contact::wall_nodes::<K>(mesh, &points(&w.path), tolerance(mesh))
         .map_err(|e| e.to_string())?;
     let mu = |phi: f64| -> Result<f64, String> {
         if (0.0..90.0).contains(&phi) {
@@ -788,35 +788,15 @@ fn scene<K: Kinematics>(sc: &Scenario) -> Result<Scene, String> {
 /// A gate across the outlet: the mesh nodes on the segment `a → b` (an
 /// interior line of the mesh) act as a smooth floor for the material above
 /// until `t_open`.
-fn gate(mesh: &TriMesh, a: Point, b: Point, t_open: f64) -> Result<Box<dyn WallPass>, String> {
+fn gate<K: Kinematics>(
+    mesh: &TriMesh,
+    a: Point,
+    b: Point,
+    t_open: f64,
+) -> Result<Box<dyn WallPass>, String> {
     let (a, b) = (Vec2::new(a.0, a.1), Vec2::new(b.0, b.1));
-    let ids = mesh.nodes_near_segment(a, b, tolerance(mesh));
-    if ids.len() < 2 {
-        return Err("the outlet's gate meets no mesh edge".into());
-    }
-    let x: Vec<Vec2> = ids.iter().map(|&i| mesh.nodes()[i as usize]).collect();
-    let nodes = (0..ids.len())
-        .map(|k| {
-            // Half of each adjacent segment, and the mean radius ∫N x ds / ∫N ds.
-            let (mut len, mut moment) = (0.0, 0.0);
-            for j in [k.wrapping_sub(1), k + 1] {
-                if let Some(&other) = x.get(j) {
-                    let l = (other - x[k]).norm();
-                    len += 0.5 * l;
-                    moment += l * (2.0 * x[k].x + other.x) / 6.0;
-                }
-            }
-            mpm_contact::WallNode {
-                node: ids[k],
-                normal: Vec2::new(0.0, -1.0),
-                length: len,
-                arc_length: (x[k] - a).norm(),
-                position: x[k],
-                ring_radius: moment / len,
-                corner: mpm_contact::Corner::None,
-            }
-        })
-        .collect();
+    let nodes = mpm_contact::segment_nodes::<K>(mesh, a, b, tolerance(mesh))
+        .map_err(|e| format!("the outlet's gate meets no mesh edge: {e}"))?;
     let wall = mpm_contact::Wall::new("gate", mpm_contact::Smooth { bilateral: false }, nodes);
     Ok(Box::new(wall.opening_at(t_open)))
 }

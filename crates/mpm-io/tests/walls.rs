@@ -5,7 +5,6 @@
 use std::collections::HashMap;
 use std::path::PathBuf;
 
-use mpm_core::PlaneStrain;
 use mpm_io::{Built, MaterialRegistry};
 
 fn scenario(name: &str) -> PathBuf {
@@ -159,7 +158,7 @@ fn floor_reaction_equals_the_weight() {
         b.solver.step().unwrap();
     }
     let wall = &b.solver.walls()[0];
-    let reaction: f64 = mpm_contact::tractions::<PlaneStrain>(&**wall)
+    let reaction: f64 = mpm_contact::tractions(&**wall)
         .iter()
         .zip(wall.nodes())
         .map(|(t, n)| -t.sigma_n * n.length)
@@ -193,10 +192,7 @@ fn janssen_wall_pressure(text: &str, label: &str) -> (f64, f64) {
     let mut bands = [(0.0, 0.0); 3];
     let (mut sum, mut expect, mut ratio, mut n) = (0.0, 0.0, 0.0, 0.0);
     for w in b.solver.walls().iter().filter(|w| w.name() != "floor") {
-        for (t, node) in mpm_contact::tractions::<PlaneStrain>(&**w)
-            .iter()
-            .zip(w.nodes())
-        {
+        for (t, node) in mpm_contact::tractions(&**w).iter().zip(w.nodes()) {
             let y = node.position.y;
             if y > 0.01 && y <= top / 2.0 {
                 let (s, j) = (-t.sigma_n, janssen(top - y));

@@ -1,0 +1,217 @@
+//! Wall-law parameters as scenarios give them — friction angles in
+//! **degrees**, `c_t` in N/m — and what building a law from them needs.
+//!
+//! A [`WallLawParams`] struct is what a scenario's `law: Name(…)` parses
+//! into (`#[serde(deny_unknown_fields)]`); a registry (`mpm-io`'s
+//! `WallLawRegistry`) keeps one per name. It builds its [`ContactLaw`] in a
+//! [`WallContext`] (the time step and a typical wall-node mass, for
+//! defaults such as [`PenaltyCoulomb::default_c_t`]) and reports the wall
+//! friction angle a silo's Janssen initial state assumes when the scenario
+//! does not give one.
+//!
+//! The built-in parameter sets, under the names scenarios use:
+//!
+//! | RON | law | Janssen's `φ_w` |
+//! | --- | --- | --- |
+//! | `PenaltyCoulomb(friction_angle, c_t, slip_velocity)` | [`PenaltyCoulomb`] | `friction_angle` |
+//! | `MomentumCoulomb(friction_angle)` | [`MomentumCoulomb`] | `friction_angle` |
+//! | `Smooth` | [`Smooth`], unilateral | 0° |
+//! | `Symmetry` | [`Smooth`], bilateral | 0° |
+//! | `Rough` | [`Rough`] | 89° (a no-slip wall: `μ_w` large but finite) |
+//!
+//! `μ = tan φ_w` with `0 ≤ φ_w < 90°` (docs/equations.md §Frictional wall
+//! contact).
+
+use std::convert::Infallible;
+
+use serde::de::DeserializeOwned;
+
+use crate::{ContactLaw, MomentumCoulomb, PenaltyCoulomb, Rough, SlipVelocity, Smooth, WallError};
+
+/// What a law's constructor may use besides its parameters.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct WallContext {
+    /// The time step (s).
+    pub dt: f64,
+    /// The mass of a wall node whose surrounding cells are full (kg per
+    /// metre, or per ring in axisymmetry).
+    pub typical_node_mass: f64,
+}
+
+/// A wall law's RON parameters (module docs).
+pub trait WallLawParams: DeserializeOwned + 'static {
+    type Law: ContactLaw + 'static;
+    /// Why the parameters are refused; its message says what to change.
+    type Error: std::fmt::Display;
+
+    /// Check the parameters and build the law.
+    fn build(&self, context: &WallContext) -> Result<Self::Law, Self::Error>;
+
+    /// The wall friction angle (°) a silo's Janssen initial state assumes
+    /// for this wall, checked as [`WallLawParams::build`] checks it.
+    fn wall_friction_angle(&self) -> Result<f64, Self::Error>;
+}
+
+/// `μ = tan φ_w` for a wall friction angle `φ_w ∈ [0, 90)` in degrees.
+pub fn friction_coefficient(friction_angle: f64) -> Result<f64, WallError> {
+    if (0.0..90.0).contains(&friction_angle) {
+        Ok(friction_angle.to_radians().tan())
+    } else {
+        Err(WallError::FrictionAngle(friction_angle))
+    }
+}
+
+/// `PenaltyCoulomb(friction_angle: 20.0)`: the seed's penalty stick/slip
+/// Coulomb law (§3.4).
+#[derive(Clone, Copy, Debug, PartialEq, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PenaltyCoulombParams {
+    /// `φ_w` (°).
+    pub friction_angle: f64,
+    /// The tangential penalty (N/m per node); default
+    /// [`PenaltyCoulomb::default_c_t`] of the context's typical node mass
+    /// and time step, a tenth of the stability limit `m / Δt²`.
+    #[serde(default)]
+    pub c_t: Option<f64>,
+    /// Which tangential velocity drives the penalty spring: `Final` (after
+    /// the contact force, the default here: a sticking node does not creep)
+    /// or `Free` (before it, as docs/equations.md states the seed's law; a
+    /// sticking node creeps by `Δt F_T / m` per step).
+    #[serde(default = "final_slip")]
+    pub slip_velocity: SlipVelocity,
+}
+
+fn final_slip() -> SlipVelocity {
+    SlipVelocity::Final
+}
+
+impl WallLawParams for PenaltyCoulombParams {
+    type Law = PenaltyCoulomb;
+    type Error = WallError;
+
+    fn build(&self, context: &WallContext) -> Result<PenaltyCoulomb, WallError> {
+        let c_t = self
+            .c_t
+            .unwrap_or_else(|| PenaltyCoulomb::default_c_t(context.typical_node_mass, context.dt));
+        Ok(
+            PenaltyCoulomb::new(friction_coefficient(self.friction_angle)?, c_t)?
+                .with_slip_velocity(self.slip_velocity),
+        )
+    }
+
+    fn wall_friction_angle(&self) -> Result<f64, WallError> {
+        friction_coefficient(self.friction_angle).map(|_| self.friction_angle)
+    }
+}
+
+/// `MomentumCoulomb(friction_angle: 20.0)`: momentum-exchange Coulomb
+/// friction (Bardenhagen et al. 2000).
+#[derive(Clone, Copy, Debug, PartialEq, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct MomentumCoulombParams {
+    /// `φ_w` (°).
+    pub friction_angle: f64,
+}
+
+impl WallLawParams for MomentumCoulombParams {
+    type Law = MomentumCoulomb;
+    type Error = WallError;
+
+    fn build(&self, _: &WallContext) -> Result<MomentumCoulomb, WallError> {
+        MomentumCoulomb::new(friction_coefficient(self.friction_angle)?)
+    }
+
+    fn wall_friction_angle(&self) -> Result<f64, WallError> {
+        friction_coefficient(self.friction_angle).map(|_| self.friction_angle)
+    }
+}
+
+/// `Smooth`: free slip; the material may leave the wall.
+#[derive(Clone, Copy, Debug, PartialEq, serde::Deserialize)]
+pub struct SmoothParams;
+
+impl WallLawParams for SmoothParams {
+    type Law = Smooth;
+    type Error = Infallible;
+
+    fn build(&self, _: &WallContext) -> Result<Smooth, Infallible> {
+        Ok(Smooth { bilateral: false })
+    }
+
+    fn wall_friction_angle(&self) -> Result<f64, Infallible> {
+        Ok(0.0)
+    }
+}
+
+/// `Symmetry`: free slip, bilateral (a symmetry line).
+#[derive(Clone, Copy, Debug, PartialEq, serde::Deserialize)]
+pub struct SymmetryParams;
+
+impl WallLawParams for SymmetryParams {
+    type Law = Smooth;
+    type Error = Infallible;
+
+    fn build(&self, _: &WallContext) -> Result<Smooth, Infallible> {
+        Ok(Smooth { bilateral: true })
+    }
+
+    fn wall_friction_angle(&self) -> Result<f64, Infallible> {
+        Ok(0.0)
+    }
+}
+
+/// `Rough`: no slip while in contact.
+#[derive(Clone, Copy, Debug, PartialEq, serde::Deserialize)]
+pub struct RoughParams;
+
+impl WallLawParams for RoughParams {
+    type Law = Rough;
+    type Error = Infallible;
+
+    fn build(&self, _: &WallContext) -> Result<Rough, Infallible> {
+        Ok(Rough)
+    }
+
+    /// 89°: Janssen's state needs a finite `μ_w = tan φ_w`.
+    fn wall_friction_angle(&self) -> Result<f64, Infallible> {
+        Ok(89.0)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn friction_angles_of_90_degrees_and_more_are_refused() {
+        assert_eq!(friction_coefficient(0.0), Ok(0.0));
+        assert!((friction_coefficient(45.0).unwrap() - 1.0).abs() < 1e-15);
+        for bad in [90.0, 95.0, -1.0, f64::NAN] {
+            assert!(matches!(
+                friction_coefficient(bad),
+                Err(WallError::FrictionAngle(_))
+            ));
+        }
+        let p = MomentumCoulombParams {
+            friction_angle: 95.0,
+        };
+        assert_eq!(p.wall_friction_angle(), Err(WallError::FrictionAngle(95.0)));
+    }
+
+    #[test]
+    fn the_default_penalty_comes_from_the_context() {
+        let p = PenaltyCoulombParams {
+            friction_angle: 20.0,
+            c_t: None,
+            slip_velocity: SlipVelocity::Final,
+        };
+        let context = WallContext {
+            dt: 1e-3,
+            typical_node_mass: 2.0,
+        };
+        let law = p.build(&context).unwrap();
+        assert_eq!(law.c_t, PenaltyCoulomb::default_c_t(2.0, 1e-3));
+        assert_eq!(law.slip_velocity, SlipVelocity::Final);
+        assert_eq!(p.wall_friction_angle(), Ok(20.0));
+    }
+}
