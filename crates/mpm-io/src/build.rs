@@ -6,7 +6,6 @@
 use std::path::{Path, PathBuf};
 
 use mpm_constitutive::Sym3;
-use mpm_contact::WallPass;
 use mpm_core::{
     Axisymmetric, Damping, Kinematics, LostParticles, NodeConstraints, ParticleInit, PlaneStrain,
     Scheme, Simulation, Solver, SolverParams, VolumetricStrain,
@@ -17,7 +16,7 @@ use mpm_mesh::{Mesh, TriMesh, Vec2};
 
 use crate::error::{location_of, Location, ScenarioError};
 use crate::fill::{seeds, shape_polygon};
-use crate::registry::MaterialRegistry;
+use crate::registry::{Laws, MaterialRegistry};
 use crate::scenario::*;
 
 /// A scenario ready to run.
@@ -98,7 +97,7 @@ pub fn build(
     scenario: &Scenario,
     text: &str,
     file: &Path,
-    registry: &MaterialRegistry,
+    registry: &dyn Laws,
 ) -> Result<Built, ScenarioError> {
     if let Some(silo) = &scenario.silo {
         let axisymmetric_model = silo.model == crate::silo::SiloModel::Axisymmetric;
@@ -143,13 +142,15 @@ fn build_with<K: Kinematics>(
     sc: &Scenario,
     text: &str,
     file: &Path,
-    registry: &MaterialRegistry,
+    registry: &dyn Laws,
 ) -> Result<Built, ScenarioError> {
     let ctx = Ctx {
         text,
         file: file.to_path_buf(),
     };
-    let scene = scene::<K>(sc).map_err(|m| ctx.err(m))?;
+    let silo_wall_friction =
+        crate::walls::silo_wall_friction(sc.silo.as_ref(), registry.wall_laws(), text, file)?;
+    let scene = scene::<K>(sc, silo_wall_friction).map_err(|m| ctx.err(m))?;
     let base = file.parent().unwrap_or(Path::new("."));
     let mesh =
         build_mesh(&scene.mesh, &scene.walls, &scene.partitions, base).map_err(|m| ctx.err(m))?;
@@ -180,7 +181,7 @@ fn build_with<K: Kinematics>(
                 format!("material `{}` is defined twice", m.name),
             ));
         }
-        let group = law_group(&ctx, registry, raw, id as u32)?;
+        let group = law_group(&ctx, registry.materials(), raw, id as u32)?;
         sim.add_group(group);
         densities.push(m.density);
     }
@@ -295,13 +296,12 @@ fn build_with<K: Kinematics>(
 
     // Walls (after the time step: the default penalty depends on it) and
     // the outlet.
+    let walls = crate::walls::Walls::new(&mesh, &sim, dt, registry.wall_laws(), text, file);
     for (k, w) in scene.walls.iter().enumerate() {
-        let wall = build_wall::<K>(&mesh, w, dt, &sim)
-            .map_err(|m| ctx.err(format!("walls[{k}] `{}`: {m}", w.name)))?;
-        sim.add_wall(wall);
+        sim.add_wall(walls.build_wall(k, w)?);
     }
     if let Some((a, b, t_open)) = scene.gate {
-        sim.add_wall(gate::<K>(&mesh, a, b, t_open).map_err(|m| ctx.err(m))?);
+        sim.add_wall(walls.gate(a, b, t_open)?);
     }
     if let Some(o) = &scene.outlet {
         if !(o.flow_window > 0.0 && o.symmetry_factor > 0.0) {
@@ -426,7 +426,7 @@ fn build_mesh(
     Ok(mesh)
 }
 
-fn points(p: &[Point]) -> Vec<Vec2> {
+pub(crate) fn points(p: &[Point]) -> Vec<Vec2> {
     p.iter().map(|&(x, y)| Vec2::new(x, y)).collect()
 }
 
@@ -581,7 +581,7 @@ fn initial_velocity(v: VelocitySpec, x: Vec2) -> Vec2 {
 }
 
 /// A tolerance for matching nodes to regions: a millionth of the mesh size.
-fn tolerance(mesh: &TriMesh) -> f64 {
+pub(crate) fn tolerance(mesh: &TriMesh) -> f64 {
     let (lo, hi) = mesh.bounding_box();
     1e-6 * (hi - lo).norm()
 }
@@ -665,88 +665,10 @@ fn traction_forces<K: Kinematics>(
     Ok(f)
 }
 
-/// A wall's nodes on the mesh and its contact law.
-fn build_wall<K: Kinematics>(
-    mesh: &TriMesh,
-    w: &WallSpec,
-    dt: f64,
-    sim: &Simulation<K, TriMesh>,
-) -> Result<Box<dyn WallPass>, String> {
-    use mpm_contact::{MomentumCoulomb, PenaltyCoulomb, Rough, Smooth, Wall};
-    if w.path.len() < 2 {
-        return Err("a wall needs at least two points".into());
-    }
-    let nodes = mpm_contact::wall_nodes::<K>(mesh, &points(&w.path), tolerance(mesh))
-        .map_err(|e| e.to_string())?;
-    let mu = |phi: f64| -> Result<f64, String> {
-        if (0.0..90.0).contains(&phi) {
-            Ok(phi.to_radians().tan())
-        } else {
-            Err(format!(
-                "friction_angle must lie in [0, 90)° (got {phi}°); the seed's walls have 20°"
-            ))
-        }
-    };
-    let name = w.name.clone();
-    let gate = w.open_at;
-    Ok(match w.law {
-        WallLawSpec::PenaltyCoulomb {
-            friction_angle,
-            c_t,
-            slip_velocity,
-        } => {
-            let c_t = match c_t {
-                Some(c) => c,
-                None => PenaltyCoulomb::default_c_t(typical_node_mass::<K>(mesh, sim), dt),
-            };
-            let law = PenaltyCoulomb::new(mu(friction_angle)?, c_t)
-                .map_err(|e| e.to_string())?
-                .with_slip_velocity(slip_velocity);
-            gated(Wall::new(name, law, nodes), gate)
-        }
-        WallLawSpec::MomentumCoulomb { friction_angle } => {
-            let law = MomentumCoulomb::new(mu(friction_angle)?).map_err(|e| e.to_string())?;
-            gated(Wall::new(name, law, nodes), gate)
-        }
-        WallLawSpec::Smooth => gated(Wall::new(name, Smooth { bilateral: false }, nodes), gate),
-        WallLawSpec::Symmetry => gated(Wall::new(name, Smooth { bilateral: true }, nodes), gate),
-        WallLawSpec::Rough => gated(Wall::new(name, Rough, nodes), gate),
-    })
-}
-
-fn gated<L: mpm_contact::ContactLaw + 'static>(
-    w: mpm_contact::Wall<L>,
-    open_at: Option<f64>,
-) -> Box<dyn WallPass> {
-    match open_at {
-        Some(t) => Box::new(w.opening_at(t)),
-        None => Box::new(w),
-    }
-}
-
-/// The mass of a node whose surrounding cells are full: the mean particle
-/// density times the mean cell area (per metre, or per ring at the mesh's
-/// mean radius in axisymmetry).
-fn typical_node_mass<K: Kinematics>(mesh: &TriMesh, sim: &Simulation<K, TriMesh>) -> f64 {
-    let (mut m, mut v) = (0.0, 0.0);
-    for g in sim.groups() {
-        let p = g.particles();
-        m += p.mass.iter().sum::<f64>();
-        v += p.volume.iter().sum::<f64>();
-    }
-    let stats = mesh.stats();
-    let area = stats.area / stats.cells as f64;
-    let (lo, hi) = mesh.bounding_box();
-    let centre = (lo + hi) / 2.0;
-    // A node carries about two cells' worth of mass on a triangle mesh
-    // (six cells share it, each giving a third).
-    2.0 * (m / v) * K::volume_of_area(area, centre)
-}
-
 /// The parts of a scenario after a silo (if any) has been expanded.
-struct Scene {
+struct Scene<'a> {
     mesh: MeshSpec,
-    walls: Vec<WallSpec>,
+    walls: Vec<WallSpec<'a>>,
     partitions: Vec<Vec<Point>>,
     bodies: Vec<BodySpec>,
     outlet: Option<OutletSpec>,
@@ -754,7 +676,11 @@ struct Scene {
     gate: Option<(Point, Point, f64)>,
 }
 
-fn scene<K: Kinematics>(sc: &Scenario) -> Result<Scene, String> {
+/// `silo_wall_friction`: the friction angle the silo's wall law reports.
+fn scene<'a, K: Kinematics>(
+    sc: &Scenario<'a>,
+    silo_wall_friction: Option<f64>,
+) -> Result<Scene<'a>, String> {
     let own = |mesh: MeshSpec| Scene {
         mesh,
         walls: sc.walls.clone(),
@@ -772,7 +698,7 @@ fn scene<K: Kinematics>(sc: &Scenario) -> Result<Scene, String> {
             if sc.outlet.is_some() {
                 return Err("a silo makes its own outlet: remove `outlet`".into());
             }
-            let e = crate::silo::expand::<K>(silo)?;
+            let e = crate::silo::expand::<K>(silo, silo_wall_friction)?;
             let mut scene = own(e.mesh);
             scene.walls.splice(0..0, e.walls);
             scene.partitions.extend(e.partitions);
@@ -783,22 +709,6 @@ fn scene<K: Kinematics>(sc: &Scenario) -> Result<Scene, String> {
             Ok(scene)
         }
     }
-}
-
-/// A gate across the outlet: the mesh nodes on the segment `a → b` (an
-/// interior line of the mesh) act as a smooth floor for the material above
-/// until `t_open`.
-fn gate<K: Kinematics>(
-    mesh: &TriMesh,
-    a: Point,
-    b: Point,
-    t_open: f64,
-) -> Result<Box<dyn WallPass>, String> {
-    let (a, b) = (Vec2::new(a.0, a.1), Vec2::new(b.0, b.1));
-    let nodes = mpm_contact::segment_nodes::<K>(mesh, a, b, tolerance(mesh))
-        .map_err(|e| format!("the outlet's gate meets no mesh edge: {e}"))?;
-    let wall = mpm_contact::Wall::new("gate", mpm_contact::Smooth { bilateral: false }, nodes);
-    Ok(Box::new(wall.opening_at(t_open)))
 }
 
 fn check_stress(s: InitialStress) -> Result<(), String> {

@@ -14,17 +14,21 @@ pub mod report;
 pub mod run;
 pub mod scenario;
 pub mod silo;
+pub mod wall_laws;
+pub(crate) mod walls;
 
 pub use build::{build, parse, BuildInfo, Built};
 pub use error::{Location, ScenarioError};
-pub use registry::{LawError, MaterialRegistry};
+pub use registry::{LawError, Laws, MaterialRegistry, Registries};
 pub use run::{run, Progress, Summary};
+pub use wall_laws::WallLawRegistry;
 
 use std::path::Path;
 
-/// Read, parse and build the scenario in `path` with `registry`'s laws.
-/// Returns the built scenario and the file's text.
-pub fn load(path: &Path, registry: &MaterialRegistry) -> Result<(Built, String), ScenarioError> {
+/// Read, parse and build the scenario in `path` with `registry`'s laws (a
+/// [`MaterialRegistry`] brings the shipped wall laws; [`Registries`] holds
+/// both kinds). Returns the built scenario and the file's text.
+pub fn load(path: &Path, registry: &dyn Laws) -> Result<(Built, String), ScenarioError> {
     let text = std::fs::read_to_string(path)
         .map_err(|e| ScenarioError::new(path, None, format!("cannot read the scenario: {e}")))?;
     let built = load_str(&text, path, registry)?;
@@ -32,11 +36,7 @@ pub fn load(path: &Path, registry: &MaterialRegistry) -> Result<(Built, String),
 }
 
 /// Parse and build scenario `text` (named `file` in errors).
-pub fn load_str(
-    text: &str,
-    file: &Path,
-    registry: &MaterialRegistry,
-) -> Result<Built, ScenarioError> {
+pub fn load_str(text: &str, file: &Path, registry: &dyn Laws) -> Result<Built, ScenarioError> {
     let scenario = parse(text, file)?;
     build(&scenario, text, file, registry)
 }

@@ -1,6 +1,11 @@
-//! The material registry: RON law names → constructors.
+//! The registries: RON law names → constructors, for material laws
+//! ([`MaterialRegistry`], here) and wall contact laws
+//! ([`crate::wall_laws::WallLawRegistry`]). Both keep a [`Table`] of named
+//! entries, parse parameters with [`parse_params`] and turn failures into
+//! positioned errors with [`resolve`]; [`Laws`] is what a scenario is built
+//! with.
 //!
-//! A law is registered with its parameter struct (deserialised from the
+//! A material law is registered with its parameter struct (deserialised from the
 //! scenario, `#[serde(deny_unknown_fields)]`, physical units, angles in
 //! degrees) and a function that checks the parameters and builds the
 //! [`Material`]. A downstream crate registers its own laws on
@@ -9,7 +14,9 @@
 //!
 //! Parameters go straight from the scenario's text to the parameter struct
 //! (never through `ron::Value`), so a parse error keeps its position; the
-//! callers shift it into the file (see [`resolve`]).
+//! callers shift it into the file (see [`resolve`]). They are read with the
+//! scenario's own RON options (`Option` fields take a bare value), and a
+//! law written without parameters (`Smooth`) reads them from `()`.
 
 use std::collections::BTreeMap;
 use std::fmt::Display;
@@ -24,6 +31,7 @@ use mpm_core::{Group, MaterialGroup};
 use serde::de::DeserializeOwned;
 
 use crate::error::{location_of, shift, ScenarioError};
+use crate::wall_laws::WallLawRegistry;
 
 /// Why a law could not be built from its RON text.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -54,10 +62,7 @@ where
     E: Display,
 {
     fn material(&self, params: &str) -> Result<M, LawError> {
-        let p: P = ron::Options::default()
-            .from_str(params)
-            .map_err(LawError::Parse)?;
-        (self.build)(p).map_err(|e| LawError::Invalid(e.to_string()))
+        (self.build)(parse_params(params)?).map_err(|e| LawError::Invalid(e.to_string()))
     }
 }
 
@@ -76,10 +81,63 @@ where
     }
 }
 
-/// Law names → constructors.
+/// Names → type-erased entries, sorted by name: what each registry keeps.
+pub(crate) struct Table<E: ?Sized> {
+    entries: BTreeMap<String, Box<E>>,
+}
+
+impl<E: ?Sized> Default for Table<E> {
+    fn default() -> Self {
+        Table {
+            entries: BTreeMap::new(),
+        }
+    }
+}
+
+impl<E: ?Sized> Table<E> {
+    /// Add `entry` under `name`, replacing an earlier one of that name.
+    pub(crate) fn insert(&mut self, name: &str, entry: Box<E>) {
+        self.entries.insert(name.to_string(), entry);
+    }
+
+    pub(crate) fn get(&self, name: &str) -> Option<&E> {
+        self.entries.get(name).map(|e| &**e)
+    }
+
+    pub(crate) fn names(&self) -> impl Iterator<Item = &str> {
+        self.entries.keys().map(String::as_str)
+    }
+}
+
+/// Parse law parameters `(…)` (without the name) into `P`, with the
+/// scenario's RON options; blank text reads as `()` (a law written by its
+/// name alone). Errors keep their position within `params`.
+pub(crate) fn parse_params<P: DeserializeOwned>(params: &str) -> Result<P, LawError> {
+    let params = if skip_blank(params).is_empty() {
+        "()"
+    } else {
+        params
+    };
+    ron::Options::default()
+        .with_default_extension(ron::extensions::Extensions::IMPLICIT_SOME)
+        .from_str(params)
+        .map_err(LawError::Parse)
+}
+
+/// What [`resolve`] needs of a registry to word its errors.
+pub trait LawNames {
+    /// What a law of this registry is called: `"law"`, `"wall law"`.
+    const KIND: &'static str;
+    /// A `law:` value to show when the name is missing.
+    const EXAMPLE: &'static str;
+    /// The registered names, sorted.
+    fn law_names(&self) -> Vec<&str>;
+}
+
+/// Material law names → constructors.
 #[derive(Default)]
 pub struct MaterialRegistry {
-    laws: BTreeMap<String, Box<dyn LawEntry>>,
+    laws: Table<dyn LawEntry>,
 }
 
 impl MaterialRegistry {
@@ -119,7 +177,7 @@ impl MaterialRegistry {
         E: Display + 'static,
     {
         self.laws.insert(
-            name.to_string(),
+            name,
             Box::new(Entry {
                 build,
                 _marker: PhantomData,
@@ -129,11 +187,11 @@ impl MaterialRegistry {
 
     /// The registered names, sorted.
     pub fn names(&self) -> impl Iterator<Item = &str> {
-        self.laws.keys().map(String::as_str)
+        self.laws.names()
     }
 
     pub fn contains(&self, name: &str) -> bool {
-        self.laws.contains_key(name)
+        self.laws.get(name).is_some()
     }
 
     /// Build an empty group of law `name` from its parameter text
@@ -157,6 +215,58 @@ impl MaterialRegistry {
         spec: &PathSpec,
     ) -> Option<Result<Vec<ElementRow>, LawError>> {
         self.laws.get(name).map(|e| e.element(params, spec))
+    }
+}
+
+impl LawNames for MaterialRegistry {
+    const KIND: &'static str = "law";
+    const EXAMPLE: &'static str = "LinearElastic(young: 1e6, poisson: 0.3)";
+    fn law_names(&self) -> Vec<&str> {
+        self.names().collect()
+    }
+}
+
+/// The registries a scenario is built with: its material laws and its
+/// wall contact laws.
+pub trait Laws {
+    fn materials(&self) -> &MaterialRegistry;
+    fn wall_laws(&self) -> &WallLawRegistry;
+}
+
+/// A material registry on its own builds scenarios with the shipped wall
+/// laws ([`WallLawRegistry::builtin`]).
+impl Laws for MaterialRegistry {
+    fn materials(&self) -> &MaterialRegistry {
+        self
+    }
+    fn wall_laws(&self) -> &WallLawRegistry {
+        WallLawRegistry::builtin()
+    }
+}
+
+/// Material and wall laws, e.g. with laws of one's own in either.
+#[derive(Default)]
+pub struct Registries {
+    pub materials: MaterialRegistry,
+    pub wall_laws: WallLawRegistry,
+}
+
+impl Registries {
+    /// The shipped material and wall laws.
+    pub fn with_builtin() -> Self {
+        Registries {
+            materials: MaterialRegistry::with_builtin(),
+            wall_laws: WallLawRegistry::with_builtin(),
+        }
+    }
+}
+
+impl Laws for Registries {
+    fn materials(&self) -> &MaterialRegistry {
+        &self.materials
+    }
+    fn wall_laws(&self) -> &WallLawRegistry {
+        &self.wall_laws
     }
 }
 
@@ -187,31 +297,38 @@ fn skip_blank(mut s: &str) -> &str {
 
 /// Resolve the `law:` value `raw`, a slice of `text` (the whole file
 /// `file`), through `op(name, params)` — typically a call to
-/// [`MaterialRegistry::group`] or [`MaterialRegistry::element`] — and turn
-/// its failures into [`ScenarioError`]s positioned in the file: an unknown
-/// or missing name at the name, a parse error at its place inside the
-/// parameters, a refused value (with the law's sentence) at the name.
-pub fn resolve<T>(
-    registry: &MaterialRegistry,
+/// [`MaterialRegistry::group`], [`MaterialRegistry::element`] or
+/// [`WallLawRegistry::wall`] — and turn its failures into
+/// [`ScenarioError`]s positioned in the file: an unknown or missing name at
+/// the name (with the names `registry` knows), a parse error at its place
+/// inside the parameters, a refused value (with the law's sentence) at the
+/// name. A `raw` that is not part of `text` (a law the scenario did not
+/// write, such as a silo's symmetry line) gives errors without a position.
+pub fn resolve<R: LawNames, T>(
+    registry: &R,
     text: &str,
     file: &Path,
     raw: &str,
     op: impl FnOnce(&str, &str) -> Option<Result<T, LawError>>,
 ) -> Result<T, ScenarioError> {
-    let offset_of = |fragment: &str| {
-        (fragment.as_ptr() as usize)
-            .saturating_sub(text.as_ptr() as usize)
-            .min(text.len())
+    let range = text.as_ptr() as usize..=text.as_ptr() as usize + text.len();
+    let at = |fragment: &str| {
+        let p = fragment.as_ptr() as usize;
+        range
+            .contains(&p)
+            .then(|| location_of(text, p - text.as_ptr() as usize))
     };
     let (name, params) = split_law(raw);
-    let at_name = location_of(text, offset_of(name));
-    let known = || registry.names().collect::<Vec<_>>().join(", ");
+    let at_name = at(name);
+    let kind = R::KIND;
+    let known = || registry.law_names().join(", ");
     if name.is_empty() {
         return Err(ScenarioError::new(
             file,
-            Some(at_name),
+            at_name,
             format!(
-                "expected a law such as `LinearElastic(young: 1e6, poisson: 0.3)`; known laws: {}",
+                "expected a {kind} such as `{}`; known {kind}s: {}",
+                R::EXAMPLE,
                 known()
             ),
         ));
@@ -219,23 +336,18 @@ pub fn resolve<T>(
     match op(name, params) {
         None => Err(ScenarioError::new(
             file,
-            Some(at_name),
-            format!("unknown law `{name}`; known laws: {}", known()),
+            at_name,
+            format!("unknown {kind} `{name}`; known {kind}s: {}", known()),
         )),
         Some(Ok(v)) => Ok(v),
-        Some(Err(LawError::Parse(e))) => {
-            let at = shift(location_of(text, offset_of(params)), e.span.start);
-            Err(ScenarioError::new(
-                file,
-                Some(at),
-                format!("in `{name}`: {}", e.code),
-            ))
-        }
-        Some(Err(LawError::Invalid(m))) => Err(ScenarioError::new(
+        Some(Err(LawError::Parse(e))) => Err(ScenarioError::new(
             file,
-            Some(at_name),
-            format!("`{name}`: {m}"),
+            at(params).map(|start| shift(start, e.span.start)),
+            format!("in `{name}`: {}", e.code),
         )),
+        Some(Err(LawError::Invalid(m))) => {
+            Err(ScenarioError::new(file, at_name, format!("`{name}`: {m}")))
+        }
     }
 }
 
@@ -251,5 +363,22 @@ mod tests {
             ("DruckerPrager", " (young: 1.0)")
         );
         assert_eq!(split_law("(young: 1.0)").0, "");
+        assert_eq!(split_law("Smooth"), ("Smooth", ""));
+    }
+
+    #[test]
+    fn blank_parameters_read_as_a_unit() {
+        #[derive(Debug, serde::Deserialize)]
+        struct Unit;
+        assert!(parse_params::<Unit>("").is_ok());
+        assert!(parse_params::<Unit>(" // none\n").is_ok());
+        assert!(parse_params::<Unit>("()").is_ok());
+        assert!(parse_params::<Unit>("(a: 1)").is_err());
+        #[derive(Debug, serde::Deserialize)]
+        struct Optional {
+            c: Option<f64>,
+        }
+        // A bare value for an `Option`, as in the rest of a scenario.
+        assert_eq!(parse_params::<Optional>("(c: 2.0)").unwrap().c, Some(2.0));
     }
 }

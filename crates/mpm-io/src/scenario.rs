@@ -1,9 +1,11 @@
 //! The RON scenario schema. Every struct refuses unknown fields, so a typo
 //! is an error with its line and column, never a silently ignored key.
 //!
-//! Material laws are not part of this schema: each `law:` is kept as raw RON
-//! text and handed to the constructor the [`crate::registry`] holds for its
-//! name, so a downstream crate can add laws without touching this file.
+//! Material and wall laws are not part of this schema: each `law:` (and a
+//! silo's `wall:`) is kept as raw RON text and handed to the constructor
+//! the registry holds for its name ([`crate::registry`],
+//! [`crate::wall_laws`]), so a downstream crate can add laws without
+//! touching this file.
 
 use ron::value::RawValue;
 use serde::Deserialize;
@@ -26,8 +28,8 @@ pub struct Scenario<'a> {
     pub mesh: Option<MeshSpec>,
     /// A silo built from a few numbers: its mesh, walls, outlet and fill
     /// (see `silo.rs`); `mesh`, `walls`, `bodies`, … add to it.
-    #[serde(default)]
-    pub silo: Option<crate::silo::SiloSpec>,
+    #[serde(default, borrow)]
+    pub silo: Option<crate::silo::SiloSpec<'a>>,
     #[serde(borrow)]
     pub materials: Vec<MaterialSpec<'a>>,
     #[serde(default)]
@@ -38,8 +40,8 @@ pub struct Scenario<'a> {
     pub tractions: Vec<TractionSpec>,
     /// Walls with contact laws. Each lies on the mesh boundary: the outline,
     /// a hole's outline (an insert), or a partition.
-    #[serde(default)]
-    pub walls: Vec<WallSpec>,
+    #[serde(default, borrow)]
+    pub walls: Vec<WallSpec<'a>>,
     /// Thin interior walls with material on both sides: the mesh is split
     /// along each (give them a wall too, for contact on both faces).
     #[serde(default)]
@@ -264,40 +266,17 @@ pub enum TractionSpec {
 /// A wall: a polyline on the mesh boundary and its contact law.
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
-pub struct WallSpec {
+pub struct WallSpec<'a> {
     pub name: String,
     pub path: Vec<Point>,
-    pub law: WallLawSpec,
+    /// `LawName(parameters…)` from the wall-law registry, e.g.
+    /// `PenaltyCoulomb(friction_angle: 20.0)`, `MomentumCoulomb(…)`,
+    /// `Smooth`, `Symmetry`, `Rough` ([`mpm_contact::params`]).
+    #[serde(borrow)]
+    pub law: &'a RawValue,
     /// A gate: the wall acts while `t <` this, then opens (s).
     #[serde(default)]
     pub open_at: Option<f64>,
-}
-
-#[derive(Debug, Clone, Copy, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub enum WallLawSpec {
-    /// The seed's penalty stick/slip Coulomb law (§3.4). `c_t` (N/m per
-    /// node) defaults to a tenth of the stability limit `m / Δt²` of a
-    /// typical wall node.
-    PenaltyCoulomb {
-        friction_angle: f64,
-        #[serde(default)]
-        c_t: Option<f64>,
-        /// Which tangential velocity drives the penalty spring: `Final`
-        /// (after the contact force, the default: a sticking node does not
-        /// creep) or `Free` (before it, as EQUATIONS.md states the seed's
-        /// law; a sticking node creeps by Δt F_T / m per step).
-        #[serde(default = "final_slip")]
-        slip_velocity: mpm_contact::SlipVelocity,
-    },
-    /// Momentum-exchange Coulomb friction (Bardenhagen et al. 2000).
-    MomentumCoulomb { friction_angle: f64 },
-    /// Free slip; the material may leave the wall.
-    Smooth,
-    /// Free slip, bilateral: a symmetry line.
-    Symmetry,
-    /// No slip while in contact.
-    Rough,
 }
 
 /// Where particles leave the model, and how the flow rate is reported.
@@ -337,10 +316,6 @@ pub struct ReferenceSpec {
     /// `(t, σ_max, τ_max)` of the wall tractions (Pa).
     #[serde(default)]
     pub tractions: Vec<(f64, f64, f64)>,
-}
-
-fn final_slip() -> mpm_contact::SlipVelocity {
-    mpm_contact::SlipVelocity::Final
 }
 
 fn default_flow_window() -> f64 {

@@ -12,16 +12,17 @@
 //! and are removed in its lower two thirds (the discharge).
 
 use mpm_core::Kinematics;
+use ron::value::RawValue;
 use serde::Deserialize;
 
 use crate::scenario::{
     BodySpec, FillSpec, InitialStress, MeshSpec, OutletSpec, Point, ShapeSpec, VelocitySpec,
-    WallLawSpec, WallSpec,
+    WallSpec,
 };
 
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
-pub struct SiloSpec {
+pub struct SiloSpec<'a> {
     /// `Whole`, `Half` (plane strain, symmetric about `x = 0`) or
     /// `Axisymmetric` (must match the scenario's kinematics).
     pub model: SiloModel,
@@ -51,8 +52,9 @@ pub struct SiloSpec {
     #[serde(default = "default_min_angle")]
     pub min_angle: f64,
     /// The contact law of every wall (bin, hopper, bottom, inserts,
-    /// partitions).
-    pub wall: WallLawSpec,
+    /// partitions), from the wall-law registry as a wall's `law:`.
+    #[serde(borrow)]
+    pub wall: &'a RawValue,
     /// A gate closes the outlet until this time (s).
     #[serde(default)]
     pub gate_open_at: Option<f64>,
@@ -104,9 +106,9 @@ fn ten() -> u32 {
 }
 
 /// What a silo expands into.
-pub struct Expanded {
+pub struct Expanded<'a> {
     pub mesh: MeshSpec,
-    pub walls: Vec<WallSpec>,
+    pub walls: Vec<WallSpec<'a>>,
     pub partitions: Vec<Vec<Point>>,
     pub body: BodySpec,
     pub outlet: OutletSpec,
@@ -115,9 +117,13 @@ pub struct Expanded {
     pub gate: Option<(Point, Point, f64)>,
 }
 
-/// Check and expand a silo description.
+/// Check and expand a silo description; `wall_friction_angle` is the one
+/// the wall law reports (°), for a `Janssen` fill that does not give it.
 /// (The caller has checked that the model matches the kinematics `K`.)
-pub fn expand<K: Kinematics>(s: &SiloSpec) -> Result<Expanded, String> {
+pub fn expand<'a, K: Kinematics>(
+    s: &SiloSpec<'a>,
+    wall_friction_angle: Option<f64>,
+) -> Result<Expanded<'a>, String> {
     let positive = |name: &str, v: f64| {
         if v.is_finite() && v > 0.0 {
             Ok(())
@@ -208,7 +214,7 @@ pub fn expand<K: Kinematics>(s: &SiloSpec) -> Result<Expanded, String> {
     } else {
         vec![bin.iter().map(|&(x, y)| (-x, y)).collect(), bin]
     };
-    finish::<K>(s, outline, holes, bins, transition)
+    finish::<K>(s, outline, holes, bins, transition, wall_friction_angle)
 }
 
 /// The faces of an insert that stands on the axis: its points from the
@@ -261,13 +267,14 @@ fn notch(outline: &[Point], insert: &[Point]) -> Option<Vec<Point>> {
     Some(o)
 }
 
-fn finish<K: Kinematics>(
-    s: &SiloSpec,
+fn finish<'a, K: Kinematics>(
+    s: &SiloSpec<'a>,
     outline: Vec<Point>,
     holes: Vec<Vec<Point>>,
     bin_walls: Vec<Vec<Point>>,
     transition: f64,
-) -> Result<Expanded, String> {
+    wall_friction_angle: Option<f64>,
+) -> Result<Expanded<'a>, String> {
     let half = s.model != SiloModel::Whole;
     // A half plane model is cut at a symmetry line; an axisymmetric one
     // at the axis, which the kinematics hold.
@@ -317,7 +324,7 @@ fn finish<K: Kinematics>(
         walls.push(WallSpec {
             name: "symmetry".into(),
             path: vec![(0.0, h), (0.0, -d)],
-            law: WallLawSpec::Symmetry,
+            law: symmetry_law(),
             open_at: None,
         });
     }
@@ -353,7 +360,7 @@ fn finish<K: Kinematics>(
         fill: s.fill.fill,
         velocity: VelocitySpec::Rest,
         layers: s.fill.layers,
-        stress: janssen_from_silo::<K>(s),
+        stress: janssen_from_silo::<K>(s, wall_friction_angle),
     };
     let x0 = if half { 0.0 } else { -b };
     let outlet = OutletSpec {
@@ -385,11 +392,18 @@ fn finish<K: Kinematics>(
     })
 }
 
+/// The law of the symmetry line of a half model: the registry's
+/// `Symmetry` (bilateral free slip), written by no scenario.
+fn symmetry_law() -> &'static RawValue {
+    RawValue::from_ron("Symmetry").expect("`Symmetry` is valid RON")
+}
+
 /// The fill's initial stress, with a `Janssen` state's missing wall
-/// friction and hydraulic radius taken from the silo: the wall law's
-/// friction angle and `R = w` (plane) or `w/2` (axisymmetric) for the bin's
-/// half-width (radius) `w`.
-fn janssen_from_silo<K: Kinematics>(s: &SiloSpec) -> InitialStress {
+/// friction and hydraulic radius taken from the silo: the friction angle
+/// the wall law reports (`Rough` 89°, `Smooth` 0°, a Coulomb law its
+/// `friction_angle`; [`mpm_contact::params`]) and `R = w` (plane) or `w/2`
+/// (axisymmetric) for the bin's half-width (radius) `w`.
+fn janssen_from_silo<K: Kinematics>(s: &SiloSpec, law_friction: Option<f64>) -> InitialStress {
     match s.fill.stress {
         InitialStress::Janssen {
             k0,
@@ -398,17 +412,11 @@ fn janssen_from_silo<K: Kinematics>(s: &SiloSpec) -> InitialStress {
             hydraulic_radius,
             ..
         } => {
-            let wall = match s.wall {
-                WallLawSpec::PenaltyCoulomb { friction_angle, .. }
-                | WallLawSpec::MomentumCoulomb { friction_angle } => friction_angle,
-                WallLawSpec::Rough => 89.0,
-                WallLawSpec::Smooth | WallLawSpec::Symmetry => 0.0,
-            };
             let r = K::hydraulic_radius(s.half_width);
             InitialStress::Janssen {
                 k0,
                 friction_angle,
-                wall_friction_angle: wall_friction_angle.or(Some(wall)),
+                wall_friction_angle: wall_friction_angle.or(law_friction),
                 hydraulic_radius: hydraulic_radius.or(Some(r)),
                 centre: 0.0,
             }

@@ -1,7 +1,7 @@
-//! The material registry: every shipped law builds from RON by name with
-//! physical units, refused values come back with the law's own sentence,
-//! parse errors point into the file, and a downstream crate can add or
-//! replace laws (ISSUE 3).
+//! The registries: every shipped material and wall law builds from RON by
+//! name with physical units, refused values come back with the law's own
+//! sentence, parse errors point into the file, and a downstream crate can
+//! add or replace laws (ISSUE 3).
 
 use std::path::Path;
 
@@ -10,7 +10,7 @@ use mpm_constitutive::{
 };
 use mpm_io::element::{run_element, write_element, ELEMENT_COLUMNS};
 use mpm_io::output::read_csv;
-use mpm_io::{Location, MaterialRegistry, ScenarioError};
+use mpm_io::{Laws, Location, MaterialRegistry, Registries, ScenarioError, WallLawRegistry};
 
 /// The seed's parameter sets (SCENARIOS.md common data, EQUATIONS.md).
 const LAWS: &[(&str, &str)] = &[
@@ -46,11 +46,11 @@ fn scenario(law: &str) -> String {
     SCENARIO.replace("LAW", law)
 }
 
-fn load(text: &str, registry: &MaterialRegistry) -> Result<mpm_io::Built, ScenarioError> {
+fn load(text: &str, registry: &dyn Laws) -> Result<mpm_io::Built, ScenarioError> {
     mpm_io::load_str(text, Path::new("test.ron"), registry)
 }
 
-fn error(text: &str, registry: &MaterialRegistry) -> ScenarioError {
+fn error(text: &str, registry: &dyn Laws) -> ScenarioError {
     match load(text, registry) {
         Ok(_) => panic!("expected an error"),
         Err(e) => {
@@ -398,4 +398,254 @@ fn write_element_writes_the_csv_and_the_figure() {
     assert!((last[4] - (last[2] + 2.0 * last[3]) / 3.0).abs() < 1e-6 * last[4]);
     let png = std::fs::read(dir.path().join("element.png")).unwrap();
     assert!(png.starts_with(b"\x89PNG\r\n\x1a\n"));
+}
+
+/// A block on a floor wall of law `WALL`, and a half silo whose walls have
+/// law `SILO_WALL`, with a Janssen fill.
+const WALL_SCENARIO: &str = r#"Scenario(
+    kinematics: PlaneStrain,
+    mesh: Structured(x: (0.0, 1.0), y: (0.0, 1.0), cells: (4, 4)),
+    materials: [
+        (name: "sand", density: 1500.0, law: LinearElastic(young: 1.0e6, poisson: 0.3)),
+    ],
+    bodies: [(material: "sand", shape: Rectangle(x: (0.0, 1.0), y: (0.0, 0.5)), fill: PerElement(2))],
+    walls: [
+        (name: "floor", path: [(0.0, 0.0), (1.0, 0.0)], law: WALL),
+    ],
+    time: (t_end: 0.1, dt: Courant(0.5)),
+)"#;
+
+const SILO_SCENARIO: &str = r#"Scenario(
+    kinematics: PlaneStrain,
+    materials: [
+        (name: "sand", density: 1500.0, law: LinearElastic(young: 1.0e6, poisson: 0.3)),
+    ],
+    silo: (
+        model: Half, half_width: 0.4, height: 0.6, outlet: 0.1, catch_depth: 0.3, size: 0.1,
+        wall: SILO_WALL,
+        fill: (material: "sand", height: 0.5, fill: PerElement(1),
+               stress: Janssen(friction_angle: 30.0JANSSEN_WALL)),
+    ),
+    time: (t_end: 0.1, dt: Courant(0.5)),
+)"#;
+
+fn wall_scenario(law: &str) -> String {
+    WALL_SCENARIO.replace("WALL", law)
+}
+
+fn silo_scenario(law: &str, janssen_wall: &str) -> String {
+    SILO_SCENARIO
+        .replace("SILO_WALL", law)
+        .replace("JANSSEN_WALL", janssen_wall)
+}
+
+#[test]
+fn each_builtin_wall_law_parses_and_builds_from_ron() {
+    let r = WallLawRegistry::with_builtin();
+    assert_eq!(
+        r.names().collect::<Vec<_>>(),
+        [
+            "MomentumCoulomb",
+            "PenaltyCoulomb",
+            "Rough",
+            "Smooth",
+            "Symmetry"
+        ]
+    );
+    let stock = MaterialRegistry::with_builtin();
+    for law in [
+        "PenaltyCoulomb(friction_angle: 20.0)",
+        // `c_t` takes a bare value, as before the registry.
+        "PenaltyCoulomb(friction_angle: 20.0, c_t: 1.0e5, slip_velocity: Free)",
+        "MomentumCoulomb(friction_angle: 20.0)",
+        // Unit-like names, alone or with empty parameters.
+        "Smooth",
+        "Symmetry",
+        "Rough",
+        "Rough()",
+        "/* no slip */ Rough",
+    ] {
+        let b = load(&wall_scenario(law), &stock).unwrap_or_else(|e| panic!("{law}: {e}"));
+        assert_eq!(b.solver.walls().len(), 1, "{law}");
+        assert_eq!(b.solver.walls()[0].name(), "floor");
+    }
+    // The friction angles a silo's Janssen state takes from them.
+    let angle = |name: &str, params: &str| r.friction_angle(name, params).unwrap().unwrap();
+    assert_eq!(angle("PenaltyCoulomb", "(friction_angle: 20.0)"), 20.0);
+    assert_eq!(angle("MomentumCoulomb", "(friction_angle: 16.5)"), 16.5);
+    assert_eq!(angle("Rough", ""), 89.0);
+    assert_eq!(angle("Smooth", ""), 0.0);
+    assert_eq!(angle("Symmetry", ""), 0.0);
+    assert!(r.friction_angle("Sticky", "").is_none());
+}
+
+#[test]
+fn an_unknown_wall_law_is_refused_at_its_line_and_column() {
+    let r = MaterialRegistry::with_builtin();
+    let text = wall_scenario("Coulomb(friction_angle: 20.0)");
+    let e = error(&text, &r);
+    // `        (name: "floor", path: [(0.0, 0.0), (1.0, 0.0)], law: Coulomb(…`
+    assert_eq!(e.location, Some(Location { line: 9, col: 62 }));
+    assert_eq!(e.location, Some(position_of(&text, "Coulomb(")));
+    assert_eq!(
+        e.to_string(),
+        "test.ron:9:62: walls[0] `floor`: unknown wall law `Coulomb`; known wall laws: \
+         MomentumCoulomb, PenaltyCoulomb, Rough, Smooth, Symmetry"
+    );
+    // In a silo's `wall:`, at the silo's line.
+    let text = silo_scenario("Sticky", "");
+    let e = error(&text, &r);
+    assert_eq!(e.location, Some(Location { line: 8, col: 15 }));
+    assert!(
+        e.message
+            .starts_with("silo.wall: unknown wall law `Sticky`; known wall laws: "),
+        "{e}"
+    );
+    // No name at all.
+    let e = error(&wall_scenario("(friction_angle: 20.0)"), &r);
+    assert!(
+        e.message
+            .contains("expected a wall law such as `PenaltyCoulomb(friction_angle: 20.0)`"),
+        "{e}"
+    );
+}
+
+#[test]
+fn a_parse_error_inside_a_wall_law_points_at_it() {
+    let r = MaterialRegistry::with_builtin();
+    let text = wall_scenario("PenaltyCoulomb(friction_angle: 20.0, c_tt: 1.0e5)");
+    let e = error(&text, &r);
+    assert_eq!(e.location, Some(position_of(&text, "c_tt")));
+    assert_eq!(e.location, Some(Location { line: 9, col: 99 }));
+    assert!(
+        e.message
+            .starts_with("walls[0] `floor`: in `PenaltyCoulomb`: ")
+            && e.message.contains("c_tt"),
+        "{e}"
+    );
+    // Over several lines, at the field's own line and column.
+    let text = wall_scenario("MomentumCoulomb(\n            frictoin_angle: 20.0,\n        )");
+    let e = error(&text, &r);
+    assert_eq!(e.location, Some(Location { line: 10, col: 13 }));
+    assert_eq!(e.location, Some(position_of(&text, "frictoin_angle")));
+    // A missing parameter is named, just after the law's name.
+    let text = wall_scenario("PenaltyCoulomb");
+    let e = error(&text, &r);
+    assert!(e.message.contains("friction_angle"), "{e}");
+    let at = position_of(&text, "PenaltyCoulomb");
+    assert_eq!(e.location.map(|l| l.line), Some(at.line));
+    // A unit-like law refuses parameters.
+    let text = wall_scenario("Smooth(bilateral: true)");
+    let e = error(&text, &r);
+    assert!(e.message.contains("in `Smooth`"), "{e}");
+    assert_eq!(e.location.map(|l| l.line), Some(9));
+}
+
+#[test]
+fn a_wall_friction_angle_of_95_degrees_is_refused_with_the_law_s_sentence() {
+    let r = MaterialRegistry::with_builtin();
+    let sentence = mpm_contact::WallError::FrictionAngle(95.0).to_string();
+    for law in [
+        "PenaltyCoulomb(friction_angle: 95.0)",
+        "MomentumCoulomb(friction_angle: 95.0)",
+    ] {
+        let text = wall_scenario(law);
+        let e = error(&text, &r);
+        let name = &law[..law.find('(').unwrap()];
+        assert_eq!(e.message, format!("walls[0] `floor`: `{name}`: {sentence}"));
+        assert_eq!(e.location, Some(position_of(&text, name)));
+        // In a silo, at the silo's `wall:`, before the Janssen state uses it.
+        let text = silo_scenario(law, "");
+        let e = error(&text, &r);
+        assert_eq!(e.message, format!("silo.wall: `{name}`: {sentence}"));
+        assert_eq!(e.location, Some(Location { line: 8, col: 15 }));
+    }
+    // A refused penalty, from the law's own constructor.
+    let e = error(
+        &wall_scenario("PenaltyCoulomb(friction_angle: 20.0, c_t: -1.0)"),
+        &r,
+    );
+    assert!(e.message.contains("tangential penalty c_t"), "{e}");
+}
+
+#[test]
+fn a_silo_s_janssen_state_takes_the_friction_angle_its_wall_law_reports() {
+    let r = MaterialRegistry::with_builtin();
+    let stress = |text: &str| {
+        let b = load(text, &r).unwrap_or_else(|e| panic!("{e}"));
+        b.solver.groups()[0].particles().stress.clone()
+    };
+    for (law, angle) in [
+        ("Rough", "89.0"),
+        ("Smooth", "0.0"),
+        ("MomentumCoulomb(friction_angle: 25.0)", "25.0"),
+        ("PenaltyCoulomb(friction_angle: 20.0, c_t: 1.0e4)", "20.0"),
+    ] {
+        let implied = stress(&silo_scenario(law, ""));
+        let given = stress(&silo_scenario(
+            law,
+            &format!(", wall_friction_angle: {angle}"),
+        ));
+        assert_eq!(implied, given, "{law}");
+        // The shear at the wall is that of μ_w = tan φ_w: none if smooth.
+        let max_shear = implied.iter().map(|s| s.xy.abs()).fold(0.0, f64::max);
+        assert_eq!(max_shear == 0.0, law == "Smooth", "{law}: {max_shear}");
+    }
+}
+
+/// A wall law of a downstream crate: a Coulomb wall whose friction angle
+/// is given as a coefficient.
+#[derive(serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+struct ByCoefficient {
+    mu: f64,
+}
+
+impl mpm_contact::WallLawParams for ByCoefficient {
+    type Law = mpm_contact::MomentumCoulomb;
+    type Error = mpm_contact::WallError;
+    fn build(
+        &self,
+        _: &mpm_contact::WallContext,
+    ) -> Result<mpm_contact::MomentumCoulomb, mpm_contact::WallError> {
+        mpm_contact::MomentumCoulomb::new(self.mu)
+    }
+    fn wall_friction_angle(&self) -> Result<f64, mpm_contact::WallError> {
+        Ok(self.mu.atan().to_degrees())
+    }
+}
+
+#[test]
+fn a_downstream_wall_law_registration_extends_and_replaces() {
+    let mut r = Registries::with_builtin();
+    r.wall_laws.register::<ByCoefficient>("CoulombMu");
+    assert!(r.wall_laws.contains("CoulombMu") && r.wall_laws.contains("Rough"));
+    let b = load(&wall_scenario("CoulombMu(mu: 0.3)"), &r).unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(b.solver.walls()[0].name(), "floor");
+    // Its refusals come back with its sentence, at its name.
+    let text = wall_scenario("CoulombMu(mu: -0.3)");
+    let e = error(&text, &r);
+    assert!(
+        e.message
+            .contains("`CoulombMu`: invalid wall friction coefficient mu = -0.3"),
+        "{e}"
+    );
+    assert_eq!(e.location, Some(position_of(&text, "CoulombMu")));
+    // The stock registries do not know it.
+    let e = error(
+        &wall_scenario("CoulombMu(mu: 0.3)"),
+        &MaterialRegistry::with_builtin(),
+    );
+    assert!(e.message.contains("unknown wall law `CoulombMu`"), "{e}");
+    // Replacing a built-in name: the later registration wins, in the
+    // silo's symmetry line too.
+    r.wall_laws.register::<ByCoefficient>("Symmetry");
+    let e = error(&silo_scenario("Smooth", ""), &r);
+    assert!(
+        e.message.contains("walls[1] `symmetry`: in `Symmetry`"),
+        "{e}"
+    );
+    assert!(e.message.contains("mu"), "{e}");
+    // That law is written by no scenario: no position.
+    assert_eq!(e.location, None);
 }

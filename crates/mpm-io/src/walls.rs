@@ -1,0 +1,161 @@
+//! Building a scenario's walls: each wall's nodes on the mesh
+//! ([`mpm_contact::wall_nodes()`]) with its contact law from the
+//! [`WallLawRegistry`], the outlet's gate, and the friction angle a silo's
+//! wall law reports for Janssen's initial state. Law errors are placed in
+//! the file at the wall's `law:` (or the silo's `wall:`), as material laws'
+//! are ([`crate::registry::resolve`]); geometry errors name the wall.
+
+use std::marker::PhantomData;
+use std::path::Path;
+
+use mpm_contact::{ContactLaw, Smooth, Wall, WallContext, WallPass};
+use mpm_core::{Kinematics, Simulation};
+use mpm_mesh::{TriMesh, Vec2};
+
+use crate::build::{points, tolerance};
+use crate::error::ScenarioError;
+use crate::registry::resolve;
+use crate::scenario::{Point, WallSpec};
+use crate::silo::SiloSpec;
+use crate::wall_laws::WallLawRegistry;
+
+/// What every wall of one scenario is built with, for kinematics `K`.
+pub(crate) struct Walls<'a, K> {
+    mesh: &'a TriMesh,
+    laws: &'a WallLawRegistry,
+    context: WallContext,
+    text: &'a str,
+    file: &'a Path,
+    _kinematics: PhantomData<K>,
+}
+
+impl<'a, K: Kinematics> Walls<'a, K> {
+    /// Walls on `mesh` with laws from `laws`, for the time step `dt` and
+    /// the particles `sim` holds (the typical node mass), written in
+    /// `text` of `file`.
+    pub(crate) fn new(
+        mesh: &'a TriMesh,
+        sim: &Simulation<K, TriMesh>,
+        dt: f64,
+        laws: &'a WallLawRegistry,
+        text: &'a str,
+        file: &'a Path,
+    ) -> Self {
+        Walls {
+            mesh,
+            laws,
+            context: WallContext {
+                dt,
+                typical_node_mass: typical_node_mass(mesh, sim),
+            },
+            text,
+            file,
+            _kinematics: PhantomData,
+        }
+    }
+
+    /// Wall `k` of the scene: its nodes on the mesh and its contact law.
+    pub(crate) fn build_wall(
+        &self,
+        k: usize,
+        w: &WallSpec,
+    ) -> Result<Box<dyn WallPass>, ScenarioError> {
+        let named = |mut e: ScenarioError| {
+            e.message = format!("walls[{k}] `{}`: {}", w.name, e.message);
+            e
+        };
+        let geometry = |m: String| named(ScenarioError::new(self.file, None, m));
+        if w.path.len() < 2 {
+            return Err(geometry("a wall needs at least two points".into()));
+        }
+        let nodes = mpm_contact::wall_nodes::<K>(self.mesh, &points(&w.path), tolerance(self.mesh))
+            .map_err(|e| geometry(e.to_string()))?;
+        resolve(
+            self.laws,
+            self.text,
+            self.file,
+            w.law.get_ron(),
+            |law, params| {
+                self.laws
+                    .wall(law, params, &self.context, &w.name, nodes, w.open_at)
+            },
+        )
+        .map_err(named)
+    }
+
+    /// A gate across the outlet: the mesh nodes on the segment `a → b` (an
+    /// interior line of the mesh) act as a smooth floor for the material
+    /// above until `t_open`.
+    pub(crate) fn gate(
+        &self,
+        a: Point,
+        b: Point,
+        t_open: f64,
+    ) -> Result<Box<dyn WallPass>, ScenarioError> {
+        let (a, b) = (Vec2::new(a.0, a.1), Vec2::new(b.0, b.1));
+        let nodes = mpm_contact::segment_nodes::<K>(self.mesh, a, b, tolerance(self.mesh))
+            .map_err(|e| {
+                ScenarioError::new(
+                    self.file,
+                    None,
+                    format!("the outlet's gate meets no mesh edge: {e}"),
+                )
+            })?;
+        Ok(gated(
+            Wall::new("gate", Smooth { bilateral: false }, nodes),
+            Some(t_open),
+        ))
+    }
+}
+
+/// The wall friction angle (°) the law of `silo`'s `wall:` reports, for
+/// Janssen's initial state (`None` without a silo), with errors placed at
+/// that law in `text` of `file`.
+pub(crate) fn silo_wall_friction(
+    silo: Option<&SiloSpec>,
+    laws: &WallLawRegistry,
+    text: &str,
+    file: &Path,
+) -> Result<Option<f64>, ScenarioError> {
+    let Some(silo) = silo else {
+        return Ok(None);
+    };
+    resolve(laws, text, file, silo.wall.get_ron(), |law, params| {
+        laws.friction_angle(law, params)
+    })
+    .map(Some)
+    .map_err(|mut e| {
+        e.message = format!("silo.wall: {}", e.message);
+        e
+    })
+}
+
+/// `w` boxed, as a gate that opens at `open_at` if given.
+pub(crate) fn gated<L: ContactLaw + 'static>(
+    w: Wall<L>,
+    open_at: Option<f64>,
+) -> Box<dyn WallPass> {
+    match open_at {
+        Some(t) => Box::new(w.opening_at(t)),
+        None => Box::new(w),
+    }
+}
+
+/// The mass of a node whose surrounding cells are full: the mean particle
+/// density times the mean cell area (per metre, or per ring at the mesh's
+/// mean radius in axisymmetry).
+fn typical_node_mass<K: Kinematics>(mesh: &TriMesh, sim: &Simulation<K, TriMesh>) -> f64 {
+    let (mut m, mut v) = (0.0, 0.0);
+    for g in sim.groups() {
+        let p = g.particles();
+        m += p.mass.iter().sum::<f64>();
+        v += p.volume.iter().sum::<f64>();
+    }
+    let stats = mesh.stats();
+    let area = stats.area / stats.cells as f64;
+    let (lo, hi) = mesh.bounding_box();
+    let centre = (lo + hi) / 2.0;
+    // A node carries about two cells' worth of mass on a triangle mesh
+    // (six cells share it, each giving a third).
+    2.0 * (m / v) * K::volume_of_area(area, centre)
+}
