@@ -44,17 +44,25 @@ impl ContactLaw for MomentumCoulomb {
         momentum: &mut Vec2,
         dt: f64,
     ) -> ContactForce {
-        let normal = node.normal;
-        let Some(pn) = approach(normal, *momentum) else {
+        let Some(pn) = approach(node.normal, *momentum) else {
             return ContactForce::default();
         };
-        let t = tangent(normal);
-        let pt = momentum.dot(&t);
-        let dpt = -pt.signum() * pt.abs().min(self.mu * pn);
-        *momentum += normal * (-pn) + t * dpt;
-        ContactForce {
-            normal: -pn / dt,
-            tangential: dpt / dt,
-        }
+        exchange(node.normal, momentum, pn, dt, self.mu * pn)
+    }
+}
+
+/// The momentum exchange of [`MomentumCoulomb`] with any limit (module
+/// docs): cancel the normal momentum `pn = p* · n` (of either sign: a law
+/// that holds the node against separation passes `pn < 0`), then reduce
+/// `|p*_T|` by at most `limit` — a tangential impulse (N s), `μ p*_N` for
+/// Coulomb friction — never reversing it. Returns `(p − p*)/Δt`.
+pub fn exchange(normal: Vec2, momentum: &mut Vec2, pn: f64, dt: f64, limit: f64) -> ContactForce {
+    let t = tangent(normal);
+    let pt = momentum.dot(&t);
+    let dpt = -pt.signum() * pt.abs().min(limit);
+    *momentum += normal * (-pn) + t * dpt;
+    ContactForce {
+        normal: -pn / dt,
+        tangential: dpt / dt,
     }
 }

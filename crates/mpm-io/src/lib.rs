@@ -4,6 +4,7 @@
 //! write (ARCHITECTURE.md).
 
 pub mod build;
+pub mod downstream;
 pub mod element;
 pub mod error;
 pub mod figures;

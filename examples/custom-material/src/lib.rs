@@ -13,12 +13,8 @@
 //! each update (EQUATIONS.md §Objective stress rate) and the update sees the
 //! strain increment in the rotated frame.
 
-use std::path::Path;
-
 use mpm_constitutive::{Elasticity, ElasticityError, Material, Sym3, Update};
-use mpm_core::StepError;
-use mpm_io::run::RunError;
-use mpm_io::{MaterialRegistry, ScenarioError, Summary};
+use mpm_io::MaterialRegistry;
 
 /// `VonMises(young: 1e6, poisson: 0.3, yield_stress: 2e3)` in a scenario.
 #[derive(Debug, Clone, serde::Deserialize)]
@@ -116,32 +112,8 @@ pub fn registry() -> MaterialRegistry {
 /// weight on a fixed base.
 pub const SCENARIO: &str = include_str!("../scenario.ron");
 
-/// Why [`run_scenario`] could not run a scenario to its end.
-#[derive(Debug, thiserror::Error)]
-pub enum Error {
-    #[error(transparent)]
-    Scenario(#[from] ScenarioError),
-    #[error(transparent)]
-    Run(#[from] RunError),
-    #[error("the run stopped early: {0}")]
-    Step(#[from] StepError),
-}
-
-/// Load scenario `text` (named `file` in errors) with `registry` and run it
-/// into the folder `out`, as `mpm run` does.
-pub fn run_scenario(
-    text: &str,
-    file: &Path,
-    registry: &MaterialRegistry,
-    out: &Path,
-) -> Result<Summary, Error> {
-    let mut built = mpm_io::load_str(text, file, registry)?;
-    let (summary, failure) = mpm_io::run(&mut built, text, out, &mut |_| {})?;
-    match failure {
-        Some(e) => Err(e.into()),
-        None => Ok(summary),
-    }
-}
+/// Load and run a scenario with a registry, as `mpm run` does.
+pub use mpm_io::downstream::{run_scenario, Error};
 
 #[cfg(test)]
 mod tests {
