@@ -2,9 +2,11 @@
 //!
 //! # Convention (EQUATIONS.md §Frictional wall contact)
 //!
-//! A law acts on one wall node with unit normal `n` (from the granular body
-//! into the wall) and tangent `t = (−n_y, n_x)`. It receives the node's
-//! *free* updated momentum
+//! A law acts on one wall entry, a [`WallNode`]: unit normal `n` (from the
+//! granular body into the wall), tangent `t = (−n_y, n_x)`, tributary
+//! length `ℓ` and area `A` (for laws with a stress-like limit, e.g. an
+//! adhesion `c A`; docs/equations.md §Frictional wall contact). It
+//! receives the node's *free* updated momentum
 //!
 //! ```text
 //! p* = m v + Δt F          (all forces, no contact yet)
@@ -21,8 +23,8 @@
 //! into the wall iff `p*_N > 0`; then the wall cancels it,
 //! `F_cN = −p*_N / Δt ≤ 0` (the seed's `F_cN = −F_N − m v_N / Δt`, since
 //! `p*_N = m v_N + Δt F_N`). If `p*_N ≤ 0` the node separates and `F_c = 0`:
-//! walls push, never pull. Only [`crate::Smooth`] with `bilateral = true`
-//! (a symmetry line or axis) may return `F_cN > 0`.
+//! walls push, never pull. Of the shipped laws only [`crate::Smooth`] with
+//! `bilateral = true` (a symmetry line or axis) may return `F_cN > 0`.
 
 use crate::{Vec2, WallNode};
 

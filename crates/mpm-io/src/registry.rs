@@ -1,7 +1,7 @@
 //! The registries: RON law names → constructors, for material laws
 //! ([`MaterialRegistry`], here) and wall contact laws
-//! ([`crate::wall_laws::WallLawRegistry`]). Both keep a [`Table`] of named
-//! entries, parse parameters with [`parse_params`] and turn failures into
+//! ([`crate::wall_laws::WallLawRegistry`]). Both keep a `Table` of named
+//! entries, parse parameters with `parse_params` and turn failures into
 //! positioned errors with [`resolve`]; [`Laws`] is what a scenario is built
 //! with.
 //!

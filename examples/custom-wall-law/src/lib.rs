@@ -30,7 +30,7 @@
 //! The law is registered under the RON name `AdhesiveCoulomb` next to the
 //! shipped wall laws ([`registries`]); scenarios then write
 //! `law: AdhesiveCoulomb(friction_angle: 16.7, adhesion: 1500.0)` and run
-//! through the stock [`mpm_io::load_str`] and [`mpm_io::run`], unchanged.
+//! through the stock [`mpm_io::load_str`] and [`mpm_io::run()`], unchanged.
 
 use mpm_contact::{
     friction_coefficient, ContactForce, ContactLaw, Vec2, WallContext, WallError, WallLawParams,
