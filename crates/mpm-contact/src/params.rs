@@ -126,56 +126,43 @@ impl WallLawParams for MomentumCoulombParams {
     }
 }
 
-/// `Smooth`: free slip; the material may leave the wall.
-#[derive(Clone, Copy, Debug, PartialEq, serde::Deserialize)]
-pub struct SmoothParams;
+/// A law written by its name alone: its parameter type (a unit struct),
+/// the law it builds and the wall friction angle it reports.
+macro_rules! unit_params {
+    ($(#[$doc:meta])* $params:ident => $law:ty = $value:expr, friction_angle: $angle:expr) => {
+        $(#[$doc])*
+        #[derive(Clone, Copy, Debug, PartialEq, serde::Deserialize)]
+        pub struct $params;
 
-impl WallLawParams for SmoothParams {
-    type Law = Smooth;
-    type Error = Infallible;
+        impl WallLawParams for $params {
+            type Law = $law;
+            type Error = Infallible;
 
-    fn build(&self, _: &WallContext) -> Result<Smooth, Infallible> {
-        Ok(Smooth { bilateral: false })
-    }
+            fn build(&self, _: &WallContext) -> Result<$law, Infallible> {
+                Ok($value)
+            }
 
-    fn wall_friction_angle(&self) -> Result<f64, Infallible> {
-        Ok(0.0)
-    }
+            fn wall_friction_angle(&self) -> Result<f64, Infallible> {
+                Ok($angle)
+            }
+        }
+    };
 }
 
-/// `Symmetry`: free slip, bilateral (a symmetry line).
-#[derive(Clone, Copy, Debug, PartialEq, serde::Deserialize)]
-pub struct SymmetryParams;
-
-impl WallLawParams for SymmetryParams {
-    type Law = Smooth;
-    type Error = Infallible;
-
-    fn build(&self, _: &WallContext) -> Result<Smooth, Infallible> {
-        Ok(Smooth { bilateral: true })
-    }
-
-    fn wall_friction_angle(&self) -> Result<f64, Infallible> {
-        Ok(0.0)
-    }
+unit_params! {
+    /// `Smooth`: free slip; the material may leave the wall.
+    SmoothParams => Smooth = Smooth { bilateral: false }, friction_angle: 0.0
 }
 
-/// `Rough`: no slip while in contact.
-#[derive(Clone, Copy, Debug, PartialEq, serde::Deserialize)]
-pub struct RoughParams;
+unit_params! {
+    /// `Symmetry`: free slip, bilateral (a symmetry line).
+    SymmetryParams => Smooth = Smooth { bilateral: true }, friction_angle: 0.0
+}
 
-impl WallLawParams for RoughParams {
-    type Law = Rough;
-    type Error = Infallible;
-
-    fn build(&self, _: &WallContext) -> Result<Rough, Infallible> {
-        Ok(Rough)
-    }
-
-    /// 89°: Janssen's state needs a finite `μ_w = tan φ_w`.
-    fn wall_friction_angle(&self) -> Result<f64, Infallible> {
-        Ok(89.0)
-    }
+unit_params! {
+    /// `Rough`: no slip while in contact; it reports 89°, since Janssen's
+    /// state needs a finite `μ_w = tan φ_w`.
+    RoughParams => Rough = Rough, friction_angle: 89.0
 }
 
 #[cfg(test)]
