@@ -15,7 +15,7 @@
 //! Coulomb limit can absorb its whole tangential momentum.
 
 use crate::law::{approach, check_friction, tangent};
-use crate::{ContactForce, ContactLaw, Vec2, WallError};
+use crate::{ContactForce, ContactLaw, Vec2, WallError, WallNode};
 
 /// Momentum-exchange Coulomb friction with coefficient `mu = tan φ_w`.
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -38,22 +38,31 @@ impl ContactLaw for MomentumCoulomb {
 
     fn apply(
         &self,
-        normal: Vec2,
+        node: &WallNode,
         _state: &mut (),
         _mass: f64,
         momentum: &mut Vec2,
         dt: f64,
     ) -> ContactForce {
-        let Some(pn) = approach(normal, *momentum) else {
+        let Some(pn) = approach(node.normal, *momentum) else {
             return ContactForce::default();
         };
-        let t = tangent(normal);
-        let pt = momentum.dot(&t);
-        let dpt = -pt.signum() * pt.abs().min(self.mu * pn);
-        *momentum += normal * (-pn) + t * dpt;
-        ContactForce {
-            normal: -pn / dt,
-            tangential: dpt / dt,
-        }
+        exchange(node.normal, momentum, pn, dt, self.mu * pn)
+    }
+}
+
+/// The momentum exchange of [`MomentumCoulomb`] with any limit (module
+/// docs): cancel the normal momentum `pn = p* · n` (of either sign: a law
+/// that holds the node against separation passes `pn < 0`), then reduce
+/// `|p*_T|` by at most `limit` — a tangential impulse (N s), `μ p*_N` for
+/// Coulomb friction — never reversing it. Returns `(p − p*)/Δt`.
+pub fn exchange(normal: Vec2, momentum: &mut Vec2, pn: f64, dt: f64, limit: f64) -> ContactForce {
+    let t = tangent(normal);
+    let pt = momentum.dot(&t);
+    let dpt = -pt.signum() * pt.abs().min(limit);
+    *momentum += normal * (-pn) + t * dpt;
+    ContactForce {
+        normal: -pn / dt,
+        tangential: dpt / dt,
     }
 }

@@ -62,22 +62,28 @@ pub trait WallPass: Send + Sync {
 }
 
 /// Tractions of each entry of `wall` from [`WallPass::forces`] (a corner
-/// node gives two rows), for kinematics `K`.
-pub fn tractions<K: Kinematics>(wall: &dyn WallPass) -> Vec<WallTraction> {
+/// node gives two rows), over each entry's [`WallNode::area`].
+pub fn tractions(wall: &dyn WallPass) -> Vec<WallTraction> {
     wall.nodes()
         .iter()
         .zip(wall.forces())
-        .map(|(w, f)| {
-            let a = w.area::<K>();
-            WallTraction {
-                s: w.arc_length,
-                x: w.position.x,
-                y: w.position.y,
-                sigma_n: f.normal / a,
-                tau: f.tangential / a,
-            }
-        })
+        .map(|(w, f)| WallTraction::at(w, f))
         .collect()
+}
+
+impl WallTraction {
+    /// The traction of `force` at wall entry `node`: `σ_N = F_cN / A`,
+    /// `τ = F_T / A` with `A` the node's tributary area.
+    pub fn at(node: &WallNode, force: &ContactForce) -> WallTraction {
+        let a = node.area;
+        WallTraction {
+            s: node.arc_length,
+            x: node.position.x,
+            y: node.position.y,
+            sigma_n: force.normal / a,
+            tau: force.tangential / a,
+        }
+    }
 }
 
 /// A wall with contact law `L`: its entries, their per-node law state and
@@ -108,15 +114,16 @@ impl<L: ContactLaw> Wall<L> {
         }
     }
 
-    /// The wall of `polyline` on `mesh` ([`wall_nodes()`] with `tol`).
-    pub fn on_mesh(
+    /// The wall of `polyline` on `mesh` ([`wall_nodes()`] with `tol`, the
+    /// areas of kinematics `K`).
+    pub fn on_mesh<K: Kinematics>(
         name: impl Into<String>,
         law: L,
         mesh: &TriMesh,
         polyline: &[Vec2],
         tol: f64,
     ) -> Result<Wall<L>, WallError> {
-        Ok(Wall::new(name, law, wall_nodes(mesh, polyline, tol)?))
+        Ok(Wall::new(name, law, wall_nodes::<K>(mesh, polyline, tol)?))
     }
 
     /// Make the wall a gate that opens (stops acting) at `t_open`.
@@ -157,7 +164,7 @@ impl<L: ContactLaw> WallPass for Wall<L> {
                 *f = ContactForce::default();
                 *st = L::NodeState::default();
             } else {
-                *f = self.law.apply(w.normal, st, m, &mut momentum[i], dt);
+                *f = self.law.apply(w, st, m, &mut momentum[i], dt);
             }
         }
     }

@@ -33,7 +33,7 @@ pub trait Solver: Send {
     fn particle_count(&self) -> usize;
     fn mass_discharged(&self) -> f64;
     fn walls(&self) -> &[Box<dyn WallPass>];
-    /// Names, units and the wall area of the kinematics.
+    /// Names and units of the kinematics.
     fn kinematics(&self) -> KinematicsInfo;
     /// The transfer scheme and the time step control, for reports.
     fn describe_transfer(&self) -> String;

@@ -5,7 +5,6 @@
 
 use std::path::{Path, PathBuf};
 
-use mpm_contact::WallPass;
 use mpm_core::{
     Apic, Axisymmetric, BlockAmount, BlockLayout, BodyLoad, CourantStep, Damping, Geostatic,
     Inflow, InitialState, Janssen, Kinematics, LostParticles, NodeConstraints, ParticleInit,
@@ -18,7 +17,7 @@ use mpm_mesh::{Mesh, TriMesh, Vec2};
 
 use crate::error::{location_of, Location, ScenarioError};
 use crate::fill::{seeds, shape_polygon};
-use crate::registry::MaterialRegistry;
+use crate::registry::{Laws, MaterialRegistry};
 use crate::scenario::*;
 
 /// A scenario ready to run.
@@ -108,7 +107,7 @@ pub fn build(
     scenario: &Scenario,
     text: &str,
     file: &Path,
-    registry: &MaterialRegistry,
+    registry: &dyn Laws,
 ) -> Result<Built, ScenarioError> {
     if let Some(silo) = &scenario.silo {
         let axisymmetric_model = silo.model == crate::silo::SiloModel::Axisymmetric;
@@ -184,14 +183,16 @@ fn build_with<K: Kinematics, T: Transfer>(
     sc: &Scenario,
     text: &str,
     file: &Path,
-    registry: &MaterialRegistry,
+    registry: &dyn Laws,
     transfer: T,
 ) -> Result<Built, ScenarioError> {
     let ctx = Ctx {
         text,
         file: file.to_path_buf(),
     };
-    let scene = scene::<K>(sc).map_err(|m| ctx.err(m))?;
+    let silo_wall_friction =
+        crate::walls::silo_wall_friction(sc.silo.as_ref(), registry.wall_laws(), text, file)?;
+    let scene = scene::<K>(sc, silo_wall_friction).map_err(|m| ctx.err(m))?;
     let base = file.parent().unwrap_or(Path::new("."));
     let mesh =
         build_mesh(&scene.mesh, &scene.walls, &scene.partitions, base).map_err(|m| ctx.err(m))?;
@@ -227,7 +228,7 @@ fn build_with<K: Kinematics, T: Transfer>(
                 format!("material `{}` is defined twice", m.name),
             ));
         }
-        let group = law_group(&ctx, registry, raw, id as u32)?;
+        let group = law_group(&ctx, registry.materials(), raw, id as u32)?;
         sim.add_group(group);
         densities.push(m.density);
     }
@@ -378,13 +379,19 @@ fn build_with<K: Kinematics, T: Transfer>(
 
     // Walls (after the time step: the default penalty depends on it) and
     // the outlet.
+    let walls = crate::walls::Walls::<K>::new(
+        &mesh,
+        bulk_density(&sim, &sc.sources, &sc.materials),
+        dt,
+        registry.wall_laws(),
+        text,
+        file,
+    );
     for (k, w) in scene.walls.iter().enumerate() {
-        let wall = build_wall(&mesh, w, dt, &sim)
-            .map_err(|m| ctx.err(format!("walls[{k}] `{}`: {m}", w.name)))?;
-        sim.add_wall(wall);
+        sim.add_wall(walls.build_wall(k, w)?);
     }
     if let Some((a, b, t_open)) = scene.gate {
-        sim.add_wall(gate(&mesh, a, b, t_open).map_err(|m| ctx.err(m))?);
+        sim.add_wall(walls.gate(a, b, t_open)?);
     }
     if let Some(o) = &scene.outlet {
         if !(o.flow_window > 0.0 && o.symmetry_factor > 0.0) {
@@ -523,7 +530,7 @@ fn build_mesh(
     Ok(mesh)
 }
 
-fn points(p: &[Point]) -> Vec<Vec2> {
+pub(crate) fn points(p: &[Point]) -> Vec<Vec2> {
     p.iter().map(|&(x, y)| Vec2::new(x, y)).collect()
 }
 
@@ -671,7 +678,7 @@ fn initial_velocity(v: VelocitySpec, x: Vec2) -> Vec2 {
 }
 
 /// A tolerance for matching nodes to regions: a millionth of the mesh size.
-fn tolerance(mesh: &TriMesh) -> f64 {
+pub(crate) fn tolerance(mesh: &TriMesh) -> f64 {
     let (lo, hi) = mesh.bounding_box();
     1e-6 * (hi - lo).norm()
 }
@@ -755,71 +762,12 @@ fn traction_forces<K: Kinematics>(
     Ok(f)
 }
 
-/// A wall's nodes on the mesh and its contact law.
-fn build_wall<K: Kinematics, T: Transfer>(
-    mesh: &TriMesh,
-    w: &WallSpec,
-    dt: f64,
+/// The mean density of the particles at the start (`Σ M / Σ V`), or with
+/// none, that of the first source's material.
+fn bulk_density<K: Kinematics, T: Transfer>(
     sim: &Simulation<K, TriMesh, T>,
-) -> Result<Box<dyn WallPass>, String> {
-    use mpm_contact::{MomentumCoulomb, PenaltyCoulomb, Rough, Smooth, Wall};
-    if w.path.len() < 2 {
-        return Err("a wall needs at least two points".into());
-    }
-    let nodes = mpm_contact::wall_nodes(mesh, &points(&w.path), tolerance(mesh))
-        .map_err(|e| e.to_string())?;
-    let mu = |phi: f64| -> Result<f64, String> {
-        if (0.0..90.0).contains(&phi) {
-            Ok(phi.to_radians().tan())
-        } else {
-            Err(format!(
-                "friction_angle must lie in [0, 90)° (got {phi}°); the seed's walls have 20°"
-            ))
-        }
-    };
-    let name = w.name.clone();
-    let gate = w.open_at;
-    Ok(match w.law {
-        WallLawSpec::PenaltyCoulomb {
-            friction_angle,
-            c_t,
-            slip_velocity,
-        } => {
-            let c_t = match c_t {
-                Some(c) => c,
-                None => PenaltyCoulomb::default_c_t(typical_node_mass(mesh, sim), dt),
-            };
-            let law = PenaltyCoulomb::new(mu(friction_angle)?, c_t)
-                .map_err(|e| e.to_string())?
-                .with_slip_velocity(slip_velocity);
-            gated(Wall::new(name, law, nodes), gate)
-        }
-        WallLawSpec::MomentumCoulomb { friction_angle } => {
-            let law = MomentumCoulomb::new(mu(friction_angle)?).map_err(|e| e.to_string())?;
-            gated(Wall::new(name, law, nodes), gate)
-        }
-        WallLawSpec::Smooth => gated(Wall::new(name, Smooth { bilateral: false }, nodes), gate),
-        WallLawSpec::Symmetry => gated(Wall::new(name, Smooth { bilateral: true }, nodes), gate),
-        WallLawSpec::Rough => gated(Wall::new(name, Rough, nodes), gate),
-    })
-}
-
-fn gated<L: mpm_contact::ContactLaw + 'static>(
-    w: mpm_contact::Wall<L>,
-    open_at: Option<f64>,
-) -> Box<dyn WallPass> {
-    match open_at {
-        Some(t) => Box::new(w.opening_at(t)),
-        None => Box::new(w),
-    }
-}
-
-/// The mass of a node whose surrounding cells are full: the mean particle
-/// density times the mean cell area (per metre, or per ring at the mesh's
-/// mean radius in axisymmetry).
-fn typical_node_mass<K: Kinematics, T: Transfer>(
-    mesh: &TriMesh,
-    sim: &Simulation<K, TriMesh, T>,
+    sources: &[SourceSpec],
+    materials: &[MaterialSpec],
 ) -> f64 {
     let (mut m, mut v) = (0.0, 0.0);
     for g in sim.groups() {
@@ -827,19 +775,29 @@ fn typical_node_mass<K: Kinematics, T: Transfer>(
         m += p.mass.iter().sum::<f64>();
         v += p.volume.iter().sum::<f64>();
     }
-    let stats = mesh.stats();
-    let area = stats.area / stats.cells as f64;
-    let (lo, hi) = mesh.bounding_box();
-    let centre = (lo + hi) / 2.0;
-    // A node carries about two cells' worth of mass on a triangle mesh
-    // (six cells share it, each giving a third).
-    2.0 * (m / v) * K::volume_of_area(area, centre)
+    if v > 0.0 {
+        return m / v;
+    }
+    sources
+        .iter()
+        .find_map(
+            |SourceSpec::Inflow {
+                 material, amount, ..
+             }| match amount {
+                BlockAmountSpec::Density(rho) => Some(*rho),
+                BlockAmountSpec::Mass(_) => materials
+                    .iter()
+                    .find(|m| &m.name == material)
+                    .map(|m| m.density),
+            },
+        )
+        .unwrap_or(1.0)
 }
 
 /// The parts of a scenario after a silo (if any) has been expanded.
-struct Scene {
+struct Scene<'a> {
     mesh: MeshSpec,
-    walls: Vec<WallSpec>,
+    walls: Vec<WallSpec<'a>>,
     partitions: Vec<Vec<Point>>,
     bodies: Vec<BodySpec>,
     outlet: Option<OutletSpec>,
@@ -847,7 +805,11 @@ struct Scene {
     gate: Option<(Point, Point, f64)>,
 }
 
-fn scene<K: Kinematics>(sc: &Scenario) -> Result<Scene, String> {
+/// `silo_wall_friction`: the friction angle the silo's wall law reports.
+fn scene<'a, K: Kinematics>(
+    sc: &Scenario<'a>,
+    silo_wall_friction: Option<f64>,
+) -> Result<Scene<'a>, String> {
     let own = |mesh: MeshSpec| Scene {
         mesh,
         walls: sc.walls.clone(),
@@ -865,7 +827,7 @@ fn scene<K: Kinematics>(sc: &Scenario) -> Result<Scene, String> {
             if sc.outlet.is_some() {
                 return Err("a silo makes its own outlet: remove `outlet`".into());
             }
-            let e = crate::silo::expand::<K>(silo)?;
+            let e = crate::silo::expand::<K>(silo, silo_wall_friction)?;
             let mut scene = own(e.mesh);
             scene.walls.splice(0..0, e.walls);
             scene.partitions.extend(e.partitions);
@@ -876,42 +838,6 @@ fn scene<K: Kinematics>(sc: &Scenario) -> Result<Scene, String> {
             Ok(scene)
         }
     }
-}
-
-/// A gate across the outlet: the mesh nodes on the segment `a → b` (an
-/// interior line of the mesh) act as a smooth floor for the material above
-/// until `t_open`.
-fn gate(mesh: &TriMesh, a: Point, b: Point, t_open: f64) -> Result<Box<dyn WallPass>, String> {
-    let (a, b) = (Vec2::new(a.0, a.1), Vec2::new(b.0, b.1));
-    let ids = mesh.nodes_near_segment(a, b, tolerance(mesh));
-    if ids.len() < 2 {
-        return Err("the outlet's gate meets no mesh edge".into());
-    }
-    let x: Vec<Vec2> = ids.iter().map(|&i| mesh.nodes()[i as usize]).collect();
-    let nodes = (0..ids.len())
-        .map(|k| {
-            // Half of each adjacent segment, and the mean radius ∫N x ds / ∫N ds.
-            let (mut len, mut moment) = (0.0, 0.0);
-            for j in [k.wrapping_sub(1), k + 1] {
-                if let Some(&other) = x.get(j) {
-                    let l = (other - x[k]).norm();
-                    len += 0.5 * l;
-                    moment += l * (2.0 * x[k].x + other.x) / 6.0;
-                }
-            }
-            mpm_contact::WallNode {
-                node: ids[k],
-                normal: Vec2::new(0.0, -1.0),
-                length: len,
-                arc_length: (x[k] - a).norm(),
-                position: x[k],
-                ring_radius: moment / len,
-                corner: mpm_contact::Corner::None,
-            }
-        })
-        .collect();
-    let wall = mpm_contact::Wall::new("gate", mpm_contact::Smooth { bilateral: false }, nodes);
-    Ok(Box::new(wall.opening_at(t_open)))
 }
 
 fn check_stress(s: InitialStress) -> Result<(), String> {

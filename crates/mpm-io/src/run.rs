@@ -10,7 +10,7 @@ use mpm_constitutive::{Sym3, UpdateCounts};
 use mpm_core::observers::{
     velocity_profile, FlowRate, TractionMax, TractionWindow, VelocityProfile,
 };
-use mpm_core::{KinematicsInfo, MassBalance, Observables, Solver, StepError};
+use mpm_core::{MassBalance, Observables, Solver, StepError};
 use mpm_mesh::{Mesh, Vec2};
 
 use crate::build::{BuildInfo, Built};
@@ -166,7 +166,6 @@ pub fn run(
             let ((x0, _), (x1, _)) = built.geometry.bounding_box;
             (x0, x1)
         },
-        kinematics,
         profile_above: built.output.profile_above,
     };
     let first = solver.observe();
@@ -308,7 +307,6 @@ struct Writer {
     x_range: (f64, f64),
     /// Only particles above this height enter the profile.
     profile_above: f64,
-    kinematics: KinematicsInfo,
 }
 
 impl Writer {
@@ -343,7 +341,7 @@ impl Writer {
         }
         let t = solver.time();
         let walls = solver.walls();
-        let (rows, max) = self.window.take(walls, &self.kinematics, t);
+        let (rows, max) = self.window.take(walls, t);
         for r in rows {
             self.tractions.push_str(&format!(
                 "{t},{},{},{},{},{},{}\n",

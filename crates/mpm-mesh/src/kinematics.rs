@@ -92,14 +92,12 @@ pub fn ring_moment(a: Vec2, b: Vec2) -> f64 {
 }
 
 /// What code holding a `dyn` solver (writers, reports) needs of the
-/// kinematics, taken from `K` once: names, units and the wall area.
-#[derive(Clone, Copy, Debug)]
+/// kinematics, taken from `K` once: names and units.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct KinematicsInfo {
     pub name: &'static str,
     pub flow_rate_unit: &'static str,
     pub axis_labels: (&'static str, &'static str),
-    /// [`Kinematics::tributary_area`].
-    pub tributary_area: fn(f64, f64) -> f64,
 }
 
 impl KinematicsInfo {
@@ -108,7 +106,6 @@ impl KinematicsInfo {
             name: K::NAME,
             flow_rate_unit: K::FLOW_RATE_UNIT,
             axis_labels: K::AXIS_LABELS,
-            tributary_area: K::tributary_area,
         }
     }
 }

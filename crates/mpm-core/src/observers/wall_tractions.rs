@@ -3,8 +3,7 @@
 //! turned into `σ_n` and `τ` by the node's tributary area
 //! (docs/equations.md §Frictional wall contact), and their maxima.
 
-use mpm_contact::{Corner, WallPass};
-use mpm_mesh::KinematicsInfo;
+use mpm_contact::{ContactForce, Corner, WallPass, WallTraction};
 
 /// One wall entry's traction at an output, compression positive as in
 /// the seed's diagrams.
@@ -56,26 +55,22 @@ impl TractionWindow {
     /// The tractions at `t`, averaged over the window (the last step's
     /// forces where the window is empty), and their maxima; the window
     /// starts afresh.
-    pub fn take(
-        &mut self,
-        walls: &[Box<dyn WallPass>],
-        kinematics: &KinematicsInfo,
-        t: f64,
-    ) -> (Vec<TractionRow>, TractionMax) {
+    pub fn take(&mut self, walls: &[Box<dyn WallPass>], t: f64) -> (Vec<TractionRow>, TractionMax) {
         let mut rows = Vec::new();
         let (mut smax, mut tmax, mut smax_in, mut tmax_in) = (0.0f64, 0.0f64, 0.0f64, 0.0f64);
         for (k, w) in walls.iter().enumerate() {
             let length = w.nodes().iter().map(|n| n.arc_length).fold(0.0, f64::max);
             for (i, (node, f)) in w.nodes().iter().zip(w.forces()).enumerate() {
-                let (normal, tangential) = match self.sums.get(k).and_then(|s| s.get(i)) {
-                    Some(&(n, t)) if self.steps > 0 => {
-                        (n / self.steps as f64, t / self.steps as f64)
-                    }
-                    _ => (f.normal, f.tangential),
+                let mean = match self.sums.get(k).and_then(|s| s.get(i)) {
+                    Some(&(n, t)) if self.steps > 0 => ContactForce {
+                        normal: n / self.steps as f64,
+                        tangential: t / self.steps as f64,
+                    },
+                    _ => *f,
                 };
-                let area = (kinematics.tributary_area)(node.length, node.ring_radius);
+                let traction = WallTraction::at(node, &mean);
                 // Reported compression positive, as the seed's diagrams.
-                let (sigma, tau) = (-normal / area, tangential / area);
+                let (sigma, tau) = (-traction.sigma_n, traction.tau);
                 smax = smax.max(sigma);
                 tmax = tmax.max(tau.abs());
                 let end = 1e-9 * length.max(1.0);
