@@ -74,6 +74,9 @@ pub struct Grid {
     pub remapped: Vec<Vec2>,
     /// `(v* − v)/Δt`: the nodal acceleration the particles receive (FLIP).
     pub acceleration: Vec<Vec2>,
+    /// APIC: the nodal velocities its particles take their gradient from
+    /// (scratch).
+    pub gradient_field: Vec<Vec2>,
     /// Nodes with mass above the cutoff this step.
     pub active: Vec<bool>,
     /// Per-chunk partial sums for the deterministic parallel scatter.
@@ -88,6 +91,7 @@ impl Grid {
             remapped: Vec::new(),
             momentum: Vec::new(),
             acceleration: vec![Vec2::zeros(); nodes],
+            gradient_field: Vec::new(),
             active: vec![false; nodes],
             partials: Vec::new(),
         }

@@ -4,7 +4,7 @@
 //! are monomorphised over the concrete [`Material`] (ARCHITECTURE.md
 //! §Traits).
 
-use mpm_constitutive::{jaumann_rotate, Material, UpdateCounts};
+use mpm_constitutive::{jaumann_rotate, Material, Sym3, UpdateCounts};
 use rayon::prelude::*;
 
 use crate::particles::{ParticleInit, Particles};
@@ -30,6 +30,9 @@ pub trait MaterialGroup: Send + Sync {
     fn max_wave_speed(&self) -> f64;
     /// The largest `c_P + |V_P|` (wave speed plus particle speed).
     fn max_signal_speed(&self) -> f64;
+    /// The wave speed of a new particle of this material at `stress` and
+    /// `density`.
+    fn wave_speed_of(&self, stress: &Sym3, density: f64) -> f64;
     /// `Σ V_P w(σ_P)`: the stored elastic energy of the group.
     fn stored_energy(&self) -> f64;
 }
@@ -112,6 +115,11 @@ impl<M: Material> MaterialGroup for Group<M> {
                     .wave_speed(&self.state[i], &p.stress[i], p.mass[i] / p.volume[i])
             })
             .fold(0.0, f64::max)
+    }
+
+    fn wave_speed_of(&self, stress: &Sym3, density: f64) -> f64 {
+        let state = self.material.init(stress, density);
+        self.material.wave_speed(&state, stress, density)
     }
 
     fn max_signal_speed(&self) -> f64 {

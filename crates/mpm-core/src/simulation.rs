@@ -285,7 +285,8 @@ impl<K: Kinematics, M: Mesh, T: Transfer> Simulation<K, M, T> {
                 reason: format!("its material group {} does not exist", source.group()),
             });
         }
-        for x in source.all_positions() {
+        for p in source.particles() {
+            let x = p.position;
             if !K::admits(x) || self.mesh.locate(x, None).is_none() {
                 return Err(SetupError::SourceOutsideMesh {
                     name: source.name().to_string(),
@@ -400,11 +401,19 @@ impl<K: Kinematics, M: Mesh, T: Transfer> Simulation<K, M, T> {
         observers::observe(&self.groups, self.params.gravity, self.time(), &spin)
     }
 
-    /// The largest dilatational wave speed over all particles.
+    /// The largest dilatational wave speed over all particles, and over
+    /// those the sources will release (as released).
     pub fn max_wave_speed(&self) -> f64 {
+        let sources = self.sources.iter().flat_map(|s| {
+            let group = &self.groups[s.group()];
+            s.particles()
+                .into_iter()
+                .map(move |p| group.wave_speed_of(&p.stress, p.mass / p.volume))
+        });
         self.groups
             .iter()
             .map(|g| g.max_wave_speed())
+            .chain(sources)
             .fold(0.0, f64::max)
     }
 
@@ -417,11 +426,15 @@ impl<K: Kinematics, M: Mesh, T: Transfer> Simulation<K, M, T> {
     /// state with the particles' own speeds (docs/equations.md §Time step
     /// control).
     pub fn signal_limit(&self) -> f64 {
-        let speed = self
-            .groups
-            .iter()
-            .map(|g| g.max_signal_speed())
-            .fold(0.0, f64::max);
-        self.mesh.min_height() / speed
+        signal_limit(&self.mesh, &self.groups)
     }
+}
+
+/// `h_min / max_P (c_P + |V_P|)` over `groups` on `mesh`.
+pub(crate) fn signal_limit<M: Mesh>(mesh: &M, groups: &[Box<dyn MaterialGroup>]) -> f64 {
+    let speed = groups
+        .iter()
+        .map(|g| g.max_signal_speed())
+        .fold(0.0, f64::max);
+    mesh.min_height() / speed
 }

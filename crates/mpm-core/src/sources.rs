@@ -22,9 +22,10 @@ pub trait Source: Send + Sync {
     fn group(&self) -> usize;
     /// Append to `out` the particles due at time `t` (not yet released).
     fn release(&mut self, t: f64, out: &mut Vec<ParticleInit>);
-    /// Every particle it will ever release, for checks before the run
-    /// (e.g. that they lie in the mesh).
-    fn all_positions(&self) -> Vec<Vec2>;
+    /// Every particle it will ever release (positions, masses, volumes and
+    /// stresses as released; layer tags aside), for checks before the run:
+    /// that they lie in the mesh, and the stable step of their material.
+    fn particles(&self) -> Vec<ParticleInit>;
 }
 
 /// How the particles of a block are laid out.
@@ -220,8 +221,8 @@ impl Source for Inflow {
         }
     }
 
-    fn all_positions(&self) -> Vec<Vec2> {
-        self.portion.iter().map(|p| p.position).collect()
+    fn particles(&self) -> Vec<ParticleInit> {
+        self.portion.clone()
     }
 }
 

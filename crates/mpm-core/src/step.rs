@@ -3,8 +3,8 @@
 //!
 //! | phase | method | extension point |
 //! |---|---|---|
-//! | time step | [`Simulation::choose_dt`] | [`TimeController`](crate::TimeController) |
 //! | sources | [`Simulation::release`] | [`Source`](crate::Source) |
+//! | time step | [`Simulation::choose_dt`] | [`TimeController`](crate::TimeController) |
 //! | stencils | [`Simulation::build_stencils`] | [`Mesh`](mpm_mesh::Mesh) |
 //! | P2G | [`Simulation::particle_to_grid`] (`p2g.rs`) | [`Transfer::carried`] |
 //! | grid update | [`Simulation::update_grid`] (`grid_update.rs`) | [`ContactLaw`](mpm_contact::ContactLaw) of each wall |
@@ -35,8 +35,8 @@ use crate::Kinematics;
 impl<K: Kinematics, M: Mesh, T: Transfer> Simulation<K, M, T> {
     /// Advance one step, of the length the time controller chooses.
     pub fn step(&mut self) -> Result<StepReport, StepError> {
-        let dt = self.choose_dt();
         let released = self.release()?;
+        let dt = self.choose_dt();
         self.build_stencils();
         let gravity = self.gravity_now();
         self.particle_to_grid(gravity);
@@ -76,13 +76,7 @@ impl<K: Kinematics, M: Mesh, T: Transfer> Simulation<K, M, T> {
             mesh,
             ..
         } = self;
-        let mut limit = || {
-            let speed = groups
-                .iter()
-                .map(|g| g.max_signal_speed())
-                .fold(0.0, f64::max);
-            mesh.min_height() / speed
-        };
+        let mut limit = || crate::simulation::signal_limit(mesh, groups);
         self.dt = time_control.next(clock.steps, clock.time(), &mut limit);
         self.dt
     }
@@ -263,12 +257,34 @@ impl<K: Kinematics, M: Mesh, T: Transfer> Simulation<K, M, T> {
                 &self.grid.velocity,
                 dt,
             );
-            if T::AFFINE {
-                self.transfer_state[g]
-                    .par_iter_mut()
-                    .zip(self.stencils[g].par_iter())
-                    .for_each(|(state, st)| T::strain_field(state, st, strain_field));
-            }
+        }
+        if T::AFFINE {
+            self.gather_gradients();
+        }
+    }
+
+    /// APIC: each particle's velocity gradient from `v*`, except at nodes
+    /// with little mass, where the re-mapped velocity stands in
+    /// ([`crate::transfer::Apic`]).
+    fn gather_gradients(&mut self) {
+        let grid = &mut self.grid;
+        let cutoff = self.transfer.low_mass_fraction() * grid_update::max_mass(grid);
+        let field = &mut grid.gradient_field;
+        field.resize(grid.velocity.len(), Vec2::zeros());
+        let (mass, velocity, remapped) = (&grid.sums.mass, &grid.velocity, &grid.remapped);
+        field.par_iter_mut().enumerate().for_each(|(i, f)| {
+            *f = if mass[i] >= cutoff {
+                velocity[i]
+            } else {
+                remapped[i]
+            };
+        });
+        let field = &grid.gradient_field;
+        for (states, st) in self.transfer_state.iter_mut().zip(&self.stencils) {
+            states
+                .par_iter_mut()
+                .zip(st.par_iter())
+                .for_each(|(state, st)| T::velocity_gradient(state, st, field));
         }
     }
 

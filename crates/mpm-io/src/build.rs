@@ -133,7 +133,7 @@ pub fn build(
                 )
             })?)
         }
-        (TransferKind::Apic, None) => Err(Apic),
+        (TransferKind::Apic, None) => Err(Apic::default()),
         (TransferKind::Apic, Some(_)) => {
             return Err(ScenarioError::new(
                 file,
@@ -305,6 +305,14 @@ fn build_with<K: Kinematics, T: Transfer>(
         sim.set_external_forces(forces);
     }
 
+    // Sources.
+    for (k, s) in sc.sources.iter().enumerate() {
+        let source = inflow::<K>(s, &sc.materials, &scene.walls)
+            .map_err(|m| ctx.err(format!("sources[{k}]: {m}")))?;
+        sim.add_source(Box::new(source))
+            .map_err(|e| ctx.err(format!("sources[{k}]: {e}")))?;
+    }
+
     // Time step.
     let dt_stable = sim.stable_dt(1.0);
     let mut planned = true;
@@ -401,14 +409,6 @@ fn build_with<K: Kinematics, T: Transfer>(
             min: Vec2::new(o.min.0, o.min.1),
             max: Vec2::new(o.max.0, o.max.1),
         }));
-    }
-
-    // Sources.
-    for (k, s) in sc.sources.iter().enumerate() {
-        let source = inflow::<K>(s, &sc.materials, &scene.walls)
-            .map_err(|m| ctx.err(format!("sources[{k}]: {m}")))?;
-        sim.add_source(Box::new(source))
-            .map_err(|e| ctx.err(format!("sources[{k}]: {e}")))?;
     }
 
     let beverloo = scene.outlet.and_then(|o| o.opening).map(|b| {

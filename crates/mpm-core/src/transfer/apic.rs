@@ -8,7 +8,8 @@
 //! ```text
 //! P2G:  (m v)_I += N_I M_P (V_P + C_P (x_I − x_P))
 //! G2P:  V_P = Σ N_I v*_I,   s_P = ε(B_P),   B_P = Σ N_I v*_I (x_I − x_P)ᵀ,
-//!       L_P = Σ v**_I ⊗ ∇N_I  (v** the MUSL re-mapped velocities),
+//!       L_P = Σ ṽ_I ⊗ ∇N_I  (ṽ = v*, or the MUSL re-mapped v** at
+//!                            nodes with little mass; see below),
 //!       x_P += Δt V_P,
 //! C_P = L_P + α_P J,   α_P = (s_P − ε(L_P D_P)) / tr D_P,
 //! ```
@@ -37,30 +38,63 @@
 //! bounded, `M |Δs| / h`; `tr D_P = 0` only at a mesh node exactly, where
 //! it is skipped.
 //!
-//! # Why `L_P` comes from the re-mapped velocities, and MUSL is required
+//! # Nodes with little mass, and why MUSL is required
 //!
 //! On linear triangles the APIC round trip is exact: a piecewise-linear
 //! nodal field gathered into `V_P` and `Σ v*_I ⊗ ∇N_I` and scattered back
 //! is itself. The grid velocity then persists from step to step like that
 //! of an explicit finite element method with lumped masses, and a node
 //! that carries little mass (a particle near the far edge of its
-//! triangle) has a critical step that shrinks with its mass: the disc went
-//! unstable at every step tried (`5e-4` to `1e-4` s) with `L_P` from `v*`,
-//! with USL or MUSL. Taking `L_P` from the velocities re-mapped from the
-//! particles (`v**`, which MUSL computes for the strain) filters such a
-//! node's velocity as PIC and FLIP do, and the disc runs stably at all of
-//! them. The re-map maps the particle velocities alone: with the affine
-//! part it would give back `v*` itself. [`Apic`] therefore needs
-//! `scheme: Musl` (the simulation refuses it with USL).
+//! triangle) has a critical step that shrinks with its mass. Measured on
+//! the spinning disc: with `L_P` from `v*` the run went unstable at every
+//! step tried (`5e-4` to `1e-4` s), with USL or MUSL. PIC and FLIP do not
+//! keep such a node's velocity: the next P2G recomputes it from the
+//! particles. So APIC takes `L_P` from `v*` except at nodes with less than
+//! `low_mass_fraction` of the largest nodal mass, where it takes the
+//! velocity re-mapped from the particles (`v**`, which MUSL computes for
+//! the strain). Measured:
+//!
+//! | `low_mass_fraction` | spinning disc (`5e-4`, `1e-4` s) | plane DP silo, W / Beverloo |
+//! |---|---|---|
+//! | 0 (`v*` everywhere) | unstable at steps 35, 202 | — |
+//! | 1e-4 | unstable at steps 328, 1768 | — |
+//! | 0.002 | stable | — |
+//! | 0.01 (the default) | stable | 1.027 (FLIP: 1.048) |
+//! | 0.05 | stable | 1.054 |
+//! | ∞ (`v**` everywhere) | stable | 0.631 |
+//!
+//! The last row is a dissipation like PIC's: `v**` is the particle
+//! velocities averaged at the nodes. The re-map itself maps the particle
+//! velocities alone: with the affine part it would give back `v*`.
+//! [`Apic`] therefore needs `scheme: Musl` (the simulation refuses it with
+//! USL). The spin correction keeps the angular momentum whatever field
+//! `L_P` comes from.
 
 use mpm_mesh::{ShapeStencil, Vec2};
 use nalgebra::Matrix2;
 
 use super::Transfer;
 
-/// The affine transfer; it has no parameter.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
-pub struct Apic;
+/// The affine transfer. Particles take their velocity gradient from `v*`
+/// except at nodes with less than `low_mass_fraction` of the largest nodal
+/// mass, where the re-mapped velocity stands in (module docs).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Apic {
+    pub low_mass_fraction: f64,
+}
+
+/// [`Apic::low_mass_fraction`] by default (module docs: the spinning disc
+/// is stable from `0.002` up, the plane silo's flow rate is within 3 % of
+/// FLIP's at `0.01`).
+pub const LOW_MASS_FRACTION: f64 = 0.01;
+
+impl Default for Apic {
+    fn default() -> Self {
+        Apic {
+            low_mass_fraction: LOW_MASS_FRACTION,
+        }
+    }
+}
 
 /// What a particle keeps between steps: the velocity gradient `L_P` and
 /// the spin `s_P = ε(B_P)` it took from the grid.
@@ -87,7 +121,7 @@ impl Transfer for Apic {
     const NEEDS_MUSL: bool = true;
 
     fn describe(&self) -> String {
-        "APIC".into()
+        format!("APIC, low-mass fraction {}", self.low_mass_fraction)
     }
 
     #[inline]
@@ -141,7 +175,12 @@ impl Transfer for Apic {
     }
 
     #[inline]
-    fn strain_field<S: ShapeStencil>(state: &mut ApicState, st: &S, field: &[Vec2]) {
+    fn low_mass_fraction(&self) -> f64 {
+        self.low_mass_fraction
+    }
+
+    #[inline]
+    fn velocity_gradient<S: ShapeStencil>(state: &mut ApicState, st: &S, field: &[Vec2]) {
         let mut l = Matrix2::zeros();
         for (&k, g) in st.nodes().iter().zip(st.gradients()) {
             l += field[k as usize] * g.transpose();

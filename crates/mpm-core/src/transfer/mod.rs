@@ -68,11 +68,18 @@ pub trait Transfer: Send + Sync + 'static {
         dt: f64,
     );
 
-    /// After the strain field is known (USL: `v*`; MUSL: the velocities
-    /// re-mapped from the particles), let the scheme read it at the
-    /// particle's stencil `st` (APIC takes its velocity gradient from it).
+    /// An affine scheme's particles take their velocity gradient from `v*`
+    /// except at nodes with less than this fraction of the largest nodal
+    /// mass, where the MUSL re-mapped velocity stands in.
+    fn low_mass_fraction(&self) -> f64 {
+        0.0
+    }
+
+    /// An affine scheme's velocity gradient at the particle's stencil `st`
+    /// from the nodal velocities `field` (see
+    /// [`Transfer::low_mass_fraction`]), after G2P.
     #[inline(always)]
-    fn strain_field<S: ShapeStencil>(_state: &mut Self::State, _st: &S, _field: &[Vec2]) {}
+    fn velocity_gradient<S: ShapeStencil>(_state: &mut Self::State, _st: &S, _field: &[Vec2]) {}
 
     /// The particle's own angular momentum per unit mass about its centre,
     /// beyond `x_P × V_P` (APIC: `B_yx − B_xy`; PIC/FLIP: none), so that
