@@ -398,7 +398,7 @@ impl<K: Kinematics, M: Mesh, T: Transfer> Simulation<K, M, T> {
 
     pub fn observe(&self) -> Observables {
         let spin = |g: usize, i: usize| T::spin(&self.transfer_state[g][i]);
-        observers::observe(&self.groups, self.params.gravity, self.time(), &spin)
+        observers::observe(&self.groups, self.params.gravity, self.time(), spin)
     }
 
     /// The largest dilatational wave speed over all particles, and over

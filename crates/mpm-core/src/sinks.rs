@@ -5,13 +5,17 @@
 //! which count as removed.
 
 use mpm_mesh::Vec2;
+use rayon::prelude::*;
 
 use crate::particles::Particles;
 
-/// Takes particles out of the model.
+/// Takes particles out of the model. One call per group and step, the
+/// loop over its particles inside.
 pub trait Sink: Send + Sync {
-    /// Whether the sink takes a particle at `x`.
-    fn takes(&self, x: Vec2) -> bool;
+    /// Whether the sink takes any particle of `p`.
+    fn takes_any(&self, p: &Particles) -> bool;
+    /// Clear `keep[i]` for each particle of `p` the sink takes.
+    fn mark(&self, p: &Particles, keep: &mut [bool]);
 }
 
 /// The outlet: an axis-aligned box below the silo; particles whose
@@ -31,19 +35,33 @@ impl Outlet {
 }
 
 impl Sink for Outlet {
-    #[inline]
-    fn takes(&self, x: Vec2) -> bool {
-        self.contains(x)
+    fn takes_any(&self, p: &Particles) -> bool {
+        p.position.par_iter().any(|x| self.contains(*x))
+    }
+
+    fn mark(&self, p: &Particles, keep: &mut [bool]) {
+        for (k, x) in keep.iter_mut().zip(&p.position) {
+            if self.contains(*x) {
+                *k = false;
+            }
+        }
     }
 }
 
 /// The keep-flags of `p` against `sinks`, or `None` if no sink takes any
 /// of its particles (the common case: no allocation).
 pub(crate) fn keep_flags(p: &Particles, sinks: &[Box<dyn Sink>]) -> Option<Vec<bool>> {
-    use rayon::prelude::*;
-    let taken = |x: &Vec2| sinks.iter().any(|s| s.takes(*x));
-    if !p.position.par_iter().any(taken) {
+    let takers: Vec<&dyn Sink> = sinks
+        .iter()
+        .filter(|s| s.takes_any(p))
+        .map(|s| &**s)
+        .collect();
+    if takers.is_empty() {
         return None;
     }
-    Some(p.position.iter().map(|x| !taken(x)).collect())
+    let mut keep = vec![true; p.len()];
+    for s in takers {
+        s.mark(p, &mut keep);
+    }
+    Some(keep)
 }

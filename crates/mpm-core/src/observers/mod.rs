@@ -54,7 +54,7 @@ pub fn observe(
     groups: &[Box<dyn MaterialGroup>],
     gravity: Vec2,
     time: f64,
-    spin: &dyn Fn(usize, usize) -> f64,
+    spin: impl Fn(usize, usize) -> f64,
 ) -> Observables {
     let mut o = Observables {
         time,
