@@ -21,11 +21,16 @@ use mpm_contact::WallPass;
 use mpm_mesh::{Mesh, Vec2};
 use rayon::prelude::*;
 
+use std::ops::Range;
+
 use crate::damping::Damping;
 use crate::error::{SetupError, StepError};
 use crate::g2p;
+use crate::grid::{Grid, NodalSums};
 use crate::grid_update::{self, GridUpdate};
+use crate::group::MaterialGroup;
 use crate::p2g;
+use crate::particles::Particles;
 use crate::simulation::{LostParticles, Scheme, Simulation, StepReport};
 use crate::sinks;
 use crate::smoothing::VolumetricStrain;
@@ -135,29 +140,10 @@ impl<K: Kinematics, M: Mesh, T: Transfer> Simulation<K, M, T> {
     /// P2G: mass, momentum (as the transfer carries it), body and internal
     /// forces.
     fn particle_to_grid(&mut self, gravity: Vec2) {
-        let chunks = rayon::current_num_threads();
-        let sets: Vec<_> = self.groups.iter().map(|g| g.particles()).collect();
         let (stencils, states, nodes) = (&self.stencils, &self.transfer_state, self.mesh.nodes());
-        let grid = &mut self.grid;
-        let n = grid.len();
-        p2g::parallel_scatter(
-            &mut grid.sums,
-            &mut grid.partials,
-            n,
-            &sets,
-            chunks,
-            |out, s, range| {
-                p2g::scatter_all::<K, T, _>(
-                    out,
-                    sets[s],
-                    &states[s],
-                    &stencils[s],
-                    nodes,
-                    range,
-                    gravity,
-                )
-            },
-        );
+        scatter(&mut self.grid, &self.groups, |out, p, s, range| {
+            p2g::scatter_all::<K, T, _>(out, p, &states[s], &stencils[s], nodes, range, gravity)
+        });
     }
 
     /// The grid update with tractions, damping, the walls active now and
@@ -223,19 +209,10 @@ impl<K: Kinematics, M: Mesh, T: Transfer> Simulation<K, M, T> {
     /// constrained nodal velocities from it, kept off the walls (the strain
     /// field, and APIC's velocity gradient).
     fn remap(&mut self, mass_cutoff: f64) {
-        let chunks = rayon::current_num_threads();
-        let sets: Vec<_> = self.groups.iter().map(|g| g.particles()).collect();
         let stencils = &self.stencils;
-        let grid = &mut self.grid;
-        let n = grid.len();
-        p2g::parallel_scatter(
-            &mut grid.sums,
-            &mut grid.partials,
-            n,
-            &sets,
-            chunks,
-            |out, s, range| p2g::scatter_momentum(out, sets[s], &stencils[s], range),
-        );
+        scatter(&mut self.grid, &self.groups, |out, p, s, range| {
+            p2g::scatter_momentum(out, p, &stencils[s], range)
+        });
         grid_update::remap_velocity(&mut self.grid, mass_cutoff, &self.constraints);
         let time = self.time();
         let active = self.walls.iter().filter(|w| w.is_active(time));
@@ -419,4 +396,25 @@ impl<K: Kinematics, M: Mesh, T: Transfer> Simulation<K, M, T> {
         }
         Ok(removed)
     }
+}
+
+/// Scatter every group's particles into the grid's nodal sums with
+/// `f(sums, particles, group, range)`, deterministically over one chunk per
+/// thread ([`p2g::parallel_scatter`]).
+fn scatter(
+    grid: &mut Grid,
+    groups: &[Box<dyn MaterialGroup>],
+    f: impl Fn(&mut NodalSums, &Particles, usize, Range<usize>) + Sync,
+) {
+    let chunks = rayon::current_num_threads();
+    let sets: Vec<_> = groups.iter().map(|g| g.particles()).collect();
+    let n = grid.len();
+    p2g::parallel_scatter(
+        &mut grid.sums,
+        &mut grid.partials,
+        n,
+        &sets,
+        chunks,
+        |out, s, range| f(out, sets[s], s, range),
+    );
 }
