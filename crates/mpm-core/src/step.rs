@@ -17,11 +17,11 @@
 //! | relocation | [`Simulation::relocate`] | |
 //! | sinks | [`Simulation::discharge`] | [`Sink`](crate::Sink) |
 
+use std::ops::Range;
+
 use mpm_contact::WallPass;
 use mpm_mesh::{Mesh, Vec2};
 use rayon::prelude::*;
-
-use std::ops::Range;
 
 use crate::damping::Damping;
 use crate::error::{SetupError, StepError};
