@@ -1,6 +1,6 @@
 //! One stress update per law, in an elastic and in a yielding state
 //! (ns per update). Strain increments are MPM-sized (1e-5), stresses at silo
-//! scale (100 kPa), E = 1e6 Pa, ν = 0.3, φ = 29.38° (SCENARIOS.md).
+//! scale (100 kPa), E = 1e6 Pa, ν = 0.3, φ = 29.38° (docs/scenarios.md).
 
 use std::hint::black_box;
 

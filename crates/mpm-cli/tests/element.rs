@@ -1,5 +1,5 @@
 //! `mpm element`: the Drucker–Prager law file through the binary, along the
-//! drained triaxial path at σ3 = 100 kPa (SCENARIOS.md, Drucker–Prager
+//! drained triaxial path at σ3 = 100 kPa (docs/scenarios.md, Drucker–Prager
 //! single point: q_f = 3 m σ3/(3 − m) = 151.84 kPa at m = 1.00816).
 
 use std::path::{Path, PathBuf};
@@ -62,7 +62,7 @@ fn dp_triaxial_at_100_kpa_fails_at_151_84_kpa() {
     let last = rows.last().unwrap();
     let q = last[5];
     println!("q_f = {q:.2} Pa");
-    // 0.5 % (SCENARIOS.md tolerance for the single-point checks).
+    // 0.5 % (docs/scenarios.md tolerance for the single-point checks).
     assert!((q / 151.84e3 - 1.0).abs() < 5e-3, "q_f = {q}");
     assert!((last[0] - 0.3).abs() < 1e-12, "ε_a = {}", last[0]);
     let png = std::fs::read(files.element_png()).unwrap();

@@ -62,7 +62,7 @@ pub struct PathSpec {
 }
 
 impl PathSpec {
-    /// `path` in `steps` increments at `ρ = 1500 kg/m³` (SCENARIOS.md).
+    /// `path` in `steps` increments at `ρ = 1500 kg/m³` (docs/scenarios.md).
     pub fn new(path: Path, steps: usize) -> Self {
         PathSpec {
             path,
@@ -239,7 +239,7 @@ pub fn run_path<M: Material>(law: &M, spec: &PathSpec) -> Vec<ElementRow> {
             }
             Path::SimpleShear { .. } => {
                 // v_x = γ̇ y: d_xy = γ̇/2 and w_xy = ½(∂v_x/∂y − ∂v_y/∂x) = γ̇/2
-                // (EQUATIONS.md §Objective stress rate).
+                // (docs/equations.md §Objective stress rate).
                 stress = jaumann_rotate(&stress, 0.5 * inc);
                 let de = Sym3::new(0.0, 0.0, 0.0, 0.5 * inc);
                 let u = law.update(&mut state, &mut stress, &de, dt);

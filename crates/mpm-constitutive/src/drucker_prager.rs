@@ -1,5 +1,5 @@
 //! Drucker–Prager elastic–perfectly plastic, cohesionless (seed eqs. 5–8,
-//! EQUATIONS.md §Drucker–Prager).
+//! docs/equations.md §Drucker–Prager).
 //!
 //! Yield `f = q − m p ≤ 0`, `m = 18 sin φ / (9 − sin² φ)`; plastic potential
 //! `g = q` (non-associative, plastically incompressible). Because the flow
@@ -40,7 +40,7 @@ pub struct DruckerPrager {
 }
 
 /// Closed-form backward-Euler return of `trial` to the cone `q = m p`
-/// (EQUATIONS.md §Drucker–Prager, steps 2–4).
+/// (docs/equations.md §Drucker–Prager, steps 2–4).
 ///
 /// - `f(trial) ≤ 0`: elastic, the trial is returned unchanged;
 /// - `p_tr > 0`: `p = p_tr`, `s = s_tr · m p_tr / q_tr` (so `q = m p_tr`);
@@ -116,7 +116,7 @@ mod tests {
         let trial = Sym3::new(-300e3, -50e3, -100e3, 40e3);
         let (s, u) = return_to_cone(&trial, m);
         assert_eq!(u, Update::Plastic);
-        // EQUATIONS.md §Drucker–Prager: q = m p_tr exactly, p unchanged.
+        // docs/equations.md §Drucker–Prager: q = m p_tr exactly, p unchanged.
         assert!((s.pressure() - trial.pressure()).abs() < 1e-9);
         assert!((s.q() - m * s.pressure()).abs() < 1e-9);
     }

@@ -1,4 +1,4 @@
-//! The filling model (seed eqs. 14–15, EQUATIONS.md §Filling model).
+//! The filling model (seed eqs. 14–15, docs/equations.md §Filling model).
 //!
 //! Pressure from a Voigt body: the elastic part follows from
 //! `e − e0 = −κ ln(p/p0)`, the viscous part acts only in compaction,
@@ -44,7 +44,7 @@ pub struct FillingParams {
 }
 
 impl FillingParams {
-    /// The seed's data (EQUATIONS.md §Filling model).
+    /// The seed's data (docs/equations.md §Filling model).
     pub fn seed() -> Self {
         FillingParams {
             kappa: 0.02,
@@ -141,13 +141,13 @@ impl Filling {
         1.5 * (1.0 - 2.0 * self.poisson) / (1.0 + self.poisson) * k
     }
 
-    /// `G = 3/2 (1 − 2ν)/(1 + ν) K` (EQUATIONS.md §Filling model).
+    /// `G = 3/2 (1 − 2ν)/(1 + ν) K` (docs/equations.md §Filling model).
     pub fn shear_modulus(&self, eps_vol: f64) -> f64 {
         self.shear_of_bulk(self.tangent_bulk(eps_vol))
     }
 
     /// `ε_vol = ln((1+e)/(1+e0))` with `e = ρ_s/ρ − 1`, i.e.
-    /// `ln(ρ_s / (ρ (1+e0)))` (EQUATIONS.md §Filling model).
+    /// `ln(ρ_s / (ρ (1+e0)))` (docs/equations.md §Filling model).
     pub fn eps_vol_of_density(&self, density: f64) -> f64 {
         (self.solid_density / (density * (1.0 + self.e0))).ln()
     }
@@ -240,14 +240,14 @@ mod tests {
 
     #[test]
     fn pressure_at_one_percent_compaction_is_1544_1() {
-        // SCENARIOS.md, filling-model pressure: p(ε_vol = −0.01) = 1544.1 Pa.
+        // docs/scenarios.md, filling-model pressure: p(ε_vol = −0.01) = 1544.1 Pa.
         let p = seed().elastic_pressure(-0.01);
         assert!((p / 1544.1 - 1.0).abs() < 1e-3, "p = {p}");
     }
 
     #[test]
     fn moduli_at_reference_state() {
-        // SCENARIOS.md: at ε_vol = 0, K = 57 000 Pa and G = 26 308 Pa.
+        // docs/scenarios.md: at ε_vol = 0, K = 57 000 Pa and G = 26 308 Pa.
         let f = seed();
         assert!((f.tangent_bulk(0.0) / 57_000.0 - 1.0).abs() < 1e-12);
         assert!((f.shear_modulus(0.0) / 26_308.0 - 1.0).abs() < 1e-4);
@@ -259,7 +259,7 @@ mod tests {
 
     #[test]
     fn init_from_released_portion_density() {
-        // SCENARIOS.md §4: ρ = 1000 kg/m³ → e = 1.85, ε_vol = ln(2.85/1.9).
+        // docs/scenarios.md §4: ρ = 1000 kg/m³ → e = 1.85, ε_vol = ln(2.85/1.9).
         let f = seed();
         let st = f.init(&Sym3::ZERO, 1000.0);
         assert!((st.eps_vol - (2.85f64 / 1.9).ln()).abs() < 1e-14);

@@ -1,4 +1,4 @@
-//! Objective stress rate (seed eq. 9, EQUATIONS.md §Objective stress rate).
+//! Objective stress rate (seed eq. 9, docs/equations.md §Objective stress rate).
 //!
 //! The Jaumann rate `σ° = σ̇ − wσ + σw` is integrated in two parts: the old
 //! stress is first rotated with the Hughes–Winget rotation

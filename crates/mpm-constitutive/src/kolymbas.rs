@@ -1,4 +1,4 @@
-//! Kolymbas hypoplasticity (seed eq. 16, EQUATIONS.md §Kolymbas).
+//! Kolymbas hypoplasticity (seed eq. 16, docs/equations.md §Kolymbas).
 //!
 //! `σ° = C1 ½(σd + dσ) + C2 tr(σd) I + (C3 σ + C4 σσ/tr σ) ‖d‖`, `‖d‖ = sqrt(d:d)`.
 //!
@@ -110,7 +110,7 @@ pub struct Kolymbas {
     pub max_substeps: usize,
 }
 
-/// Relative stress change allowed per explicit sub-step (EQUATIONS.md
+/// Relative stress change allowed per explicit sub-step (docs/equations.md
 /// §Kolymbas, **choice**).
 pub const SUBSTEP_TOLERANCE: f64 = 0.01;
 

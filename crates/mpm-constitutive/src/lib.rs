@@ -1,7 +1,7 @@
 //! Constitutive laws for granular material point simulations.
 //!
 //! Everything here works on one material point at a time and knows nothing of
-//! meshes, kinematics or files (ARCHITECTURE.md). Stress is Cauchy, tension
+//! meshes, kinematics or files (docs/architecture.md). Stress is Cauchy, tension
 //! positive, stored as a [`Sym3`] whose third diagonal component is `zz`
 //! (plane strain) or `θθ` (axisymmetry).
 //!

@@ -1,4 +1,4 @@
-//! Isotropic linear elasticity (EQUATIONS.md §Elasticity), in rate form:
+//! Isotropic linear elasticity (docs/equations.md §Elasticity), in rate form:
 //! `Δσ = D : Δε` with `D = K 1⊗1 + 2G (I − ⅓ 1⊗1)`.
 
 use crate::{Material, Sym3, Update};

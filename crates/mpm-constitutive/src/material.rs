@@ -2,7 +2,7 @@
 //!
 //! The core rotates the old stress with the Jaumann (Hughes–Winget) rotation
 //! (see [`crate::jaumann`]) before calling [`Material::update`], so a law only
-//! sees the strain increment in the rotated frame (EQUATIONS.md §Objective
+//! sees the strain increment in the rotated frame (docs/equations.md §Objective
 //! stress rate) and never knows about meshes or kinematics.
 
 use crate::Sym3;
@@ -15,7 +15,7 @@ pub enum Update {
     /// The stress was returned to (or flowed towards) the yield surface.
     Plastic,
     /// Tension on a cohesionless material: the stress was set to zero
-    /// (EQUATIONS.md §Drucker–Prager, step 4, **choice**).
+    /// (docs/equations.md §Drucker–Prager, step 4, **choice**).
     Apex,
 }
 

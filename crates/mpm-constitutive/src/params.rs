@@ -64,7 +64,7 @@ pub enum ParamError {
 }
 
 /// Check a friction angle in degrees and return `m = 18 sin φ / (9 − sin² φ)`
-/// (EQUATIONS.md §Drucker–Prager).
+/// (docs/equations.md §Drucker–Prager).
 pub(crate) fn cone_slope(friction_angle_deg: f64) -> Result<f64, ParamError> {
     if !(friction_angle_deg.is_finite() && friction_angle_deg > 0.0 && friction_angle_deg < 90.0) {
         return Err(ParamError::FrictionAngle(friction_angle_deg));
@@ -73,7 +73,7 @@ pub(crate) fn cone_slope(friction_angle_deg: f64) -> Result<f64, ParamError> {
 }
 
 /// `m = 18 sin φ / (9 − sin² φ)` for `φ` in degrees: the mean of the
-/// triaxial-compression and extension cones (EQUATIONS.md §Drucker–Prager).
+/// triaxial-compression and extension cones (docs/equations.md §Drucker–Prager).
 pub fn dp_slope(friction_angle_deg: f64) -> f64 {
     let s = friction_angle_deg.to_radians().sin();
     18.0 * s / (9.0 - s * s)
@@ -109,7 +109,7 @@ mod tests {
 
     #[test]
     fn slope_of_seed_angle_is_1_00816() {
-        // SCENARIOS.md, Drucker–Prager single point: m = 1.00816 at φ = 29.38°.
+        // docs/scenarios.md, Drucker–Prager single point: m = 1.00816 at φ = 29.38°.
         assert!((dp_slope(29.38) - 1.00816).abs() < 5e-6);
     }
 

@@ -1,5 +1,5 @@
 //! Elastic–viscoplastic Drucker–Prager, Perzyna type (seed eqs. 10–13,
-//! EQUATIONS.md §Elastic–viscoplastic Drucker–Prager).
+//! docs/equations.md §Elastic–viscoplastic Drucker–Prager).
 //!
 //! `dᵛᵖ = γ ⟨Φ(f)⟩ ∂g/∂σ`, `Φ = ((q − m p)/(m p))^N`, `g = q`. Backward
 //! Euler keeps `p = p_tr` (the flow is deviatoric) and scales the trial
@@ -50,7 +50,7 @@ pub struct Perzyna {
 
 /// The `q` that solves `q_tr − q − a ((q − m p)/(m p))^N = 0` on
 /// `[m p, q_tr]`, with `a = 3 G Δt γ ≥ 0` and `mp = m p > 0`, for
-/// `q_tr > m p` (EQUATIONS.md §Elastic–viscoplastic Drucker–Prager).
+/// `q_tr > m p` (docs/equations.md §Elastic–viscoplastic Drucker–Prager).
 ///
 /// Written for the overstress `y = q − m p ∈ [0, y_tr]`, where the residual
 /// `r(y) = y_tr − y − a (y/mp)^N` is strictly decreasing, so the root is
@@ -163,7 +163,7 @@ mod tests {
     fn closed_form_n1_solves_the_scalar_equation() {
         let (q_tr, mp, a) = (2e5, 1e5, 3e5);
         let q = overstress_q(q_tr, mp, a, 1.0);
-        // EQUATIONS.md: q = (q_tr + a)/(1 + a/(m p)).
+        // docs/equations.md: q = (q_tr + a)/(1 + a/(m p)).
         assert!((q - (q_tr + a) / (1.0 + a / mp)).abs() < 1e-9);
         assert!(residual(q_tr, mp, a, 1.0, q).abs() < 1e-9 * q_tr);
     }

@@ -1,5 +1,5 @@
 //! `Sym3`: a symmetric 3×3 tensor with the four components a 2D problem
-//! carries (EQUATIONS.md §Conventions): `xx`, `yy`, `zz` (the out-of-plane
+//! carries (docs/equations.md §Conventions): `xx`, `yy`, `zz` (the out-of-plane
 //! component: `zz` in plane strain, `θθ` in axisymmetry) and `xy`.
 //! `xz = yz = 0` always.
 //!

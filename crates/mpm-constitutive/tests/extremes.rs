@@ -32,7 +32,7 @@ fn triaxial_q_f(law: &impl Material, axial_strain: f64) -> f64 {
 }
 
 fn q_f_formula(m: f64) -> f64 {
-    // SCENARIOS.md, Drucker–Prager single point.
+    // docs/scenarios.md, Drucker–Prager single point.
     3.0 * m * SIGMA3 / (3.0 - m)
 }
 
@@ -88,7 +88,7 @@ fn dp_nearly_incompressible_poisson_ratio() {
 #[test]
 fn a_strain_increment_jumping_across_the_apex_gives_stress_free_state() {
     // From σ = −100 kPa I a large extension puts p_tr < 0: Drucker–Prager
-    // and Perzyna return σ = 0 (EQUATIONS.md step 4), Kolymbas opens
+    // and Perzyna return σ = 0 (docs/equations.md step 4), Kolymbas opens
     // (tr σ ≥ 0), the filling model's pressure drops to p_el ≥ 0.
     let start = Sym3::isotropic(-SIGMA3);
     let jump = Sym3::new(0.05, 0.01, 0.02, 0.03);

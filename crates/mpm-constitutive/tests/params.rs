@@ -13,7 +13,7 @@ fn from_map<'de, T: Deserialize<'de>>(fields: &[(&'static str, f64)]) -> Result<
 
 #[test]
 fn drucker_prager_params_read_the_scenario_field_names() {
-    // SCENARIOS.md common data: E = 1e6 Pa, ν = 0.3, φ = 29.38°.
+    // docs/scenarios.md common data: E = 1e6 Pa, ν = 0.3, φ = 29.38°.
     let p: DruckerPragerParams =
         from_map(&[("young", 1e6), ("poisson", 0.3), ("friction_angle", 29.38)]).unwrap();
     let law = p.build().unwrap();

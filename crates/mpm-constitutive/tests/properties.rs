@@ -1,4 +1,4 @@
-//! Property tests of the constitutive laws (EQUATIONS.md §Drucker–Prager
+//! Property tests of the constitutive laws (docs/equations.md §Drucker–Prager
 //! invariants, §Objective stress rate). 256 cases each.
 
 use mpm_constitutive::jaumann::rotate;
@@ -97,7 +97,7 @@ proptest! {
         let m = dp_slope(phi);
         let (s, u) = return_to_cone(&trial, m);
         let p = s.pressure();
-        // EQUATIONS.md §Drucker–Prager: f ≤ tol·(m p + 1 Pa), tol = 1e-10.
+        // docs/equations.md §Drucker–Prager: f ≤ tol·(m p + 1 Pa), tol = 1e-10.
         prop_assert!(s.q() - m * p <= 1e-10 * (m * p.abs() + 1.0));
         if u == Update::Apex {
             prop_assert_eq!(s, Sym3::ZERO);

@@ -1,5 +1,5 @@
-//! Single-point verification problems (SCENARIOS.md §Verification problems,
-//! EQUATIONS.md). Each test asserts a number, its tolerance and its source.
+//! Single-point verification problems (docs/scenarios.md §Verification problems,
+//! docs/equations.md). Each test asserts a number, its tolerance and its source.
 
 use mpm_constitutive::kolymbas::kolymbas_rate;
 use mpm_constitutive::*;
@@ -30,7 +30,7 @@ fn perzyna(young: f64, fluidity: f64, exponent: f64) -> Perzyna {
 
 #[test]
 fn dp_drained_triaxial_fails_at_151_84_kpa() {
-    // SCENARIOS.md, Drucker–Prager single point: q_f = 3 m σ3/(3 − m),
+    // docs/scenarios.md, Drucker–Prager single point: q_f = 3 m σ3/(3 − m),
     // m = 1.00816 → 151.84 kPa at σ3 = 100 kPa; tolerance 0.5 %.
     let law = dp(1e6, 0.3, 29.38);
     let rows = run_path(
@@ -72,7 +72,7 @@ fn dp_drained_triaxial_fails_at_151_84_kpa() {
 
 #[test]
 fn dp_isotropic_compression_stays_elastic() {
-    // EQUATIONS.md §Drucker–Prager: q = 0 ≤ m p, so no return; p = σ_c + K ε_v.
+    // docs/equations.md §Drucker–Prager: q = 0 ≤ m p, so no return; p = σ_c + K ε_v.
     let law = dp(1e6, 0.3, 29.38);
     let rows = run_path(
         &law,
@@ -118,7 +118,7 @@ fn dp_oedometric_is_elastic_when_k0_line_is_inside_the_cone() {
 fn dp_oedometric_yields_and_follows_the_cone_when_k0_line_is_outside() {
     // ν = 0.2: elastic q/p → 3(1−K0)/(1+2K0) = 1.5 > m, so it yields. On the
     // cone (plastic flow isochoric) p = σ_c + K ε_v, σ_a = p(1 + 2m/3),
-    // σ_r = p(1 − m/3) exactly (EQUATIONS.md §Drucker–Prager); rel 1e-10.
+    // σ_r = p(1 − m/3) exactly (docs/equations.md §Drucker–Prager); rel 1e-10.
     let law = dp(1e6, 0.2, 29.38);
     let rows = run_path(
         &law,
@@ -176,7 +176,7 @@ fn dp_plane_strain_compression_reaches_the_plane_strain_limit() {
 
 #[test]
 fn perzyna_steady_shearing_gives_q_eq_mp_times_one_plus_rate_over_fluidity() {
-    // SCENARIOS.md, viscoplastic single point: q = m p (1 + ε̇_eq/γ), N = 1.
+    // docs/scenarios.md, viscoplastic single point: q = m p (1 + ε̇_eq/γ), N = 1.
     // At steady state the stress is stationary, so (neglecting the Jaumann
     // term, O(τ/G) = 1e-4 here with E = 1e9) the whole deviatoric rate is
     // viscoplastic: ė = γΦ (3/2) s/q, whence ε̇_eq ≡ sqrt(2/3 ė:ė) = γΦ.
@@ -213,7 +213,7 @@ fn perzyna_steady_shearing_gives_q_eq_mp_times_one_plus_rate_over_fluidity() {
 
 #[test]
 fn perzyna_with_huge_fluidity_reproduces_drucker_prager() {
-    // EQUATIONS.md: γ → ∞ gives the perfectly plastic answer; γ = 1e12,
+    // docs/equations.md: γ → ∞ gives the perfectly plastic answer; γ = 1e12,
     // relative 1e-6 on every row of a drained triaxial test.
     let path = PathSpec::new(
         Path::Triaxial {
@@ -236,7 +236,7 @@ fn perzyna_with_huge_fluidity_reproduces_drucker_prager() {
 
 #[test]
 fn perzyna_with_vanishing_fluidity_keeps_the_trial_stress() {
-    // EQUATIONS.md: γ → 0 leaves the trial stress; relative 1e-12.
+    // docs/equations.md: γ → 0 leaves the trial stress; relative 1e-12.
     let law = perzyna(1e6, 1e-20, 1.0);
     let mut s = Sym3::new(-5e4, -2.5e5, -1e5, 4e4);
     let de = Sym3::new(1e-3, -4e-3, 0.0, 1e-3);
@@ -276,7 +276,7 @@ fn filling_bulk_viscosity_acts_only_in_compaction() {
 
 #[test]
 fn filling_pressure_and_moduli_match_scenarios() {
-    // SCENARIOS.md, filling-model pressure: p(−0.01) = 1544.1 Pa (0.1 %);
+    // docs/scenarios.md, filling-model pressure: p(−0.01) = 1544.1 Pa (0.1 %);
     // at ε_vol = 0: K = 57 000 Pa, G = 26 308 Pa (0.1 %).
     let f = FillingParams::seed().build().unwrap();
     let (p, k, g) = (
@@ -360,7 +360,7 @@ fn kolymbas_stationary_triaxial(c: &[f64; 4]) -> (f64, f64) {
 
 #[test]
 fn kolymbas_triaxial_reaches_a_steady_ratio_with_isochoric_flow() {
-    // EQUATIONS.md §Kolymbas: drained triaxial compression at σ3 = 100 kPa
+    // docs/equations.md §Kolymbas: drained triaxial compression at σ3 = 100 kPa
     // reaches a stationary stress ratio. Checked against the stationary
     // point solved directly from seed eq. 16 (rel 1e-4), flow there nearly
     // isochoric (|dε_v/dε_a| < 0.01), and the implied friction angle
@@ -396,6 +396,6 @@ fn kolymbas_triaxial_reaches_a_steady_ratio_with_isochoric_flow() {
     assert!(dilatancy.abs() < 1e-2);
     assert!(((1.0 - 2.0 * delta) - dilatancy).abs() < 1e-3);
     // The seed's constants imply the seed's Drucker–Prager angle, 29.38°
-    // (SCENARIOS.md common data), to 0.05°.
+    // (docs/scenarios.md common data), to 0.05°.
     assert!((phi - 29.38).abs() < 0.05, "φ = {phi}");
 }

@@ -1,6 +1,6 @@
 //! The [`ContactLaw`] trait and the [`ContactForce`] a law returns.
 //!
-//! # Convention (EQUATIONS.md §Frictional wall contact)
+//! # Convention (docs/equations.md §Frictional wall contact)
 //!
 //! A law acts on one wall entry, a [`WallNode`]: unit normal `n` (from the
 //! granular body into the wall), tangent `t = (−n_y, n_x)`, tributary

@@ -1,4 +1,4 @@
-//! Frictional wall contact at mesh nodes (EQUATIONS.md §Frictional wall
+//! Frictional wall contact at mesh nodes (docs/equations.md §Frictional wall
 //! contact; seed §2.3 and §3.4).
 //!
 //! Walls lie on the boundary of the (fixed) mesh: the outline, the boundary

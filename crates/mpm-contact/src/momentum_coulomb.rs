@@ -1,6 +1,6 @@
 //! Momentum-exchange Coulomb friction (Bardenhagen, Brackbill & Sulsky,
 //! *The material-point method for granular materials*, CMAME 187, 2000,
-//! eq. 10; EQUATIONS.md §Frictional wall contact).
+//! eq. 10; docs/equations.md §Frictional wall contact).
 //!
 //! For a node moving into the wall (`p*_N > 0`): cancel the normal momentum,
 //! `Δp_N = −p*_N`, then reduce the magnitude of the tangential momentum by

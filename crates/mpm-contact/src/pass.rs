@@ -5,7 +5,7 @@
 //! a loop monomorphised over its [`ContactLaw`].
 //!
 //! The core calls [`WallPass::apply`] after the free grid update
-//! (`p* = m v + Δt F`, EQUATIONS.md §One explicit time step, step 2) and
+//! (`p* = m v + Δt F`, docs/equations.md §One explicit time step, step 2) and
 //! before kinematic conditions, for the walls with
 //! [`WallPass::is_active`]. Entries are enforced in their order, so the two
 //! entries of a corner node act in turn on the same momentum (see
@@ -15,7 +15,7 @@ use mpm_mesh::{Kinematics, TriMesh, Vec2};
 
 use crate::{wall_nodes, ContactForce, ContactLaw, WallError, WallNode};
 
-/// Traction at one wall entry (EQUATIONS.md §Frictional wall contact:
+/// Traction at one wall entry (docs/equations.md §Frictional wall contact:
 /// `σ_N = F_cN / A`, `τ = F_T / A`). `σ_N ≤ 0` is compression (tension
 /// positive); `τ` is along `t = (−n_y, n_x)`.
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]

@@ -1,4 +1,4 @@
-//! The seed's penalty stick/slip Coulomb law (seed §3.4; EQUATIONS.md
+//! The seed's penalty stick/slip Coulomb law (seed §3.4; docs/equations.md
 //! §Frictional wall contact), implemented as stated there.
 //!
 //! Per step, for a node moving into the wall (`p*_N > 0`, see
@@ -7,7 +7,7 @@
 //! - **Normal**: `F_cN = −p*_N / Δt`, cancelling the normal motion.
 //! - **Tangential**, with `v_T = p*_T / m` the tangential velocity the node
 //!   would have at `t + Δt` without the tangential contact force (the seed's
-//!   `v_T^{t+Δt}`, taken explicitly — EQUATIONS.md's **choice**) and the
+//!   `v_T^{t+Δt}`, taken explicitly — docs/equations.md's **choice**) and the
 //!   Coulomb limit `L = μ |F_cN|`:
 //!   - *sticking* (history `F_T^t`): trial `F_e = F_T^t − c_T v_T Δt`; if
 //!     `|F_e| ≤ L` the node sticks with `F_T = F_e`, else it slides from now
@@ -23,7 +23,7 @@
 //!
 //! # Which `v_T`: [`SlipVelocity`]
 //!
-//! [`SlipVelocity::Free`] (the default) is the EQUATIONS.md choice above,
+//! [`SlipVelocity::Free`] (the default) is the docs/equations.md choice above,
 //! `v_T = p*_T/m`. It has two `O(Δt)` artifacts, measured in
 //! `tests/incline.rs`: (1) a sticking node cannot be at rest — the spring
 //! only stops growing when the *free* velocity is zero on average, so the
@@ -33,7 +33,7 @@
 //! velocity keeps its sign, even after the friction has reversed its actual
 //! motion, so friction briefly drives it against the load.
 //!
-//! [`SlipVelocity::Final`] revisits the choice (EQUATIONS.md allows it, if
+//! [`SlipVelocity::Final`] revisits the choice (docs/equations.md allows it, if
 //! said): `v_T` is the node's velocity at `t + Δt` *after* the contact
 //! force, the seed's `v_T^{t+Δt}` taken implicitly. The sticking trial
 //! `F_e = F^t − c_T Δt (v*_T + Δt F_e/m)` solves to
@@ -49,7 +49,7 @@
 //! `c_T` is a tangential spring stiffness (N/m per node): while sticking,
 //! `F_T = −c_T × (tangential displacement since contact)`. The explicit
 //! update is stable for `c_T Δt²/m < 4` (symplectic Euler on an undamped
-//! spring, `ω Δt < 2`); EQUATIONS.md asks for "well below 1". The spring is
+//! spring, `ω Δt < 2`); docs/equations.md asks for "well below 1". The spring is
 //! undamped: a load applied suddenly drives `|F_T|` to twice its static
 //! value (so a block at rest with `μ/2 < tan θ ≤ μ` slips once before it
 //! sticks). [`PenaltyCoulomb::default_c_t`] proposes
@@ -80,7 +80,7 @@ pub struct PenaltyCoulomb {
 /// The `v_T` of the penalty law (module docs).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 pub enum SlipVelocity {
-    /// `v_T = p*_T / m`, before the tangential contact force (EQUATIONS.md).
+    /// `v_T = p*_T / m`, before the tangential contact force (docs/equations.md).
     #[default]
     Free,
     /// `v_T` after the contact force (implicit spring; no creep).

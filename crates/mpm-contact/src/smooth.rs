@@ -3,8 +3,8 @@
 //! Unilateral (`bilateral = false`): the normal momentum is cancelled only
 //! when the node moves into the wall (`p*_N > 0`), like every other law.
 //! Bilateral (`bilateral = true`): a symmetry line or the axis of an
-//! axisymmetric model (EQUATIONS.md §Kinematics: `v_x = 0` on `x = 0`;
-//! ARCHITECTURE.md: symmetry lines are roller walls) — `v_N = 0` always, so
+//! axisymmetric model (docs/equations.md §Kinematics: `v_x = 0` on `x = 0`;
+//! docs/architecture.md: symmetry lines are roller walls) — `v_N = 0` always, so
 //! the returned `F_cN` may be positive there: such a line can pull.
 
 use crate::law::approach;

@@ -46,7 +46,7 @@
 //!
 //! # Tributary area
 //!
-//! For tractions `σ_N = F_cN/A`, `τ = F_T/A` (EQUATIONS.md §Frictional wall
+//! For tractions `σ_N = F_cN/A`, `τ = F_T/A` (docs/equations.md §Frictional wall
 //! contact): `A = ℓ × 1 m` in plane strain; in axisymmetry
 //! `A = 2π ℓ x̄` with `x̄ = ∫ N_I x ds / ∫ N_I ds` the entry's ring radius
 //! ([`WallNode::ring_radius`]). `x̄ = x_I` on a wall parallel to the axis;

@@ -1,4 +1,4 @@
-//! Block on an incline at the node level (EQUATIONS.md §Reference formulas:
+//! Block on an incline at the node level (docs/equations.md §Reference formulas:
 //! at slope θ a block sticks if tan θ ≤ μ_w, else slides with
 //! a = g (sin θ − μ_w cos θ)).
 //!

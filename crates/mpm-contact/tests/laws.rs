@@ -1,5 +1,5 @@
 //! Single-node unit tests of each contact law. Every expected number is
-//! worked out by hand from the law's formulas (EQUATIONS.md §Frictional
+//! worked out by hand from the law's formulas (docs/equations.md §Frictional
 //! wall contact; the module docs of each law), on a floor `n = (0, −1)`,
 //! `t = (1, 0)`, with `m = 2 kg`, `Δt = 0.01 s`.
 

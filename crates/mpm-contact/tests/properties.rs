@@ -1,6 +1,6 @@
 //! Property tests of the contact laws over random free momenta, masses,
 //! steps, friction coefficients, penalties, wall orientations and (for the
-//! penalty law) prior histories. The properties are those of EQUATIONS.md
+//! penalty law) prior histories. The properties are those of docs/equations.md
 //! §Frictional wall contact: after the correction the node does not move
 //! into the wall, the wall never pulls, and friction obeys Coulomb.
 

@@ -1,4 +1,4 @@
-//! Beverloo's discharge rate (seed eq. 24, EQUATIONS.md §Reference formulas):
+//! Beverloo's discharge rate (seed eq. 24, docs/equations.md §Reference formulas):
 //! `W = 45 ρ A0 sqrt(g D_h0)` with `W` in g/min, `ρ` in g/cm³, `A0` in cm²,
 //! `g` in cm/s² and `D_h0 = D_h − 1.4 d` in cm (`d` the grain size; the seed
 //! takes `d = 0`). `D_h = 4 A0 / perimeter` is the hydraulic diameter.
@@ -33,7 +33,7 @@ mod tests {
 
     #[test]
     fn seed_plane_silo_rate() {
-        // SCENARIOS.md §1: b = 0.40 m, ρ = 1500 kg/m³ → 1261 kg/(m s).
+        // docs/scenarios.md §1: b = 0.40 m, ρ = 1500 kg/m³ → 1261 kg/(m s).
         let w = beverloo_slot(1500.0, 0.40, 9.81, 0.0);
         assert!((w - 1261.0).abs() < 1.0, "{w}");
     }

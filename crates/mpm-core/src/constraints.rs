@@ -1,4 +1,4 @@
-//! Nodal kinematic conditions: fixed nodes and rollers (EQUATIONS.md §One
+//! Nodal kinematic conditions: fixed nodes and rollers (docs/equations.md §One
 //! explicit time step, 2), applied to `v*` after the free grid update.
 
 use mpm_mesh::Vec2;

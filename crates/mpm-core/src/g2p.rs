@@ -65,7 +65,7 @@ pub fn strain_and_move<K: Kinematics, S: ShapeStencil>(
         });
 }
 
-/// `V ← V exp(tr Δε)` (EQUATIONS.md §One explicit time step, 5), and with a
+/// `V ← V exp(tr Δε)` (docs/equations.md §One explicit time step, 5), and with a
 /// `density_floor` `f > 0` no larger than `M / (f ρ0)`: a granular particle
 /// that dilates beyond that has come apart into loose grains, and the void
 /// between them is not volume that carries stress. Without the cap a

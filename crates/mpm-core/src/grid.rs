@@ -1,5 +1,5 @@
 //! Nodal arrays of the computational grid. The mesh never moves in storage
-//! (EQUATIONS.md §One explicit time step, 6); these arrays are reset and
+//! (docs/equations.md §One explicit time step, 6); these arrays are reset and
 //! re-accumulated every step.
 
 use mpm_mesh::Vec2;

@@ -1,4 +1,4 @@
-//! The grid update (EQUATIONS.md §One explicit time step, 2):
+//! The grid update (docs/equations.md §One explicit time step, 2):
 //! `v* = v + Δt f / m` at nodes with enough mass, then the kinematic
 //! conditions. Nodes below the small-mass cutoff are left at rest.
 
@@ -13,7 +13,7 @@ use mpm_contact::WallPass;
 /// What the grid update needs besides the grid.
 pub struct GridUpdate<'a> {
     pub dt: f64,
-    /// Absolute mass cutoff `m_min` (EQUATIONS.md: `1e-9 × max m_I`).
+    /// Absolute mass cutoff `m_min` (docs/equations.md: `1e-9 × max m_I`).
     pub mass_cutoff: f64,
     /// Constant external nodal forces (surface tractions), if any.
     pub external: Option<&'a [Vec2]>,

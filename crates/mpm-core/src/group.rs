@@ -1,7 +1,7 @@
 //! Particles grouped by material. Each group owns its particles and their
 //! material history; the solver holds `Box<dyn MaterialGroup>` so that there
 //! is one virtual call per group per phase and the per-particle loops inside
-//! are monomorphised over the concrete [`Material`] (ARCHITECTURE.md
+//! are monomorphised over the concrete [`Material`] (docs/architecture.md
 //! §Traits).
 
 use mpm_constitutive::{jaumann_rotate, Material, Sym3, UpdateCounts};
@@ -24,7 +24,7 @@ pub trait MaterialGroup: Send + Sync {
     /// Keep the flagged particles (and their history), in order.
     fn retain(&mut self, keep: &[bool]);
     /// Rotate each stress objectively by its spin increment and advance it
-    /// by its strain increment (EQUATIONS.md §One explicit time step, 5).
+    /// by its strain increment (docs/equations.md §One explicit time step, 5).
     fn update_stress(&mut self, dt: f64) -> UpdateCounts;
     /// The largest dilatational wave speed over the group's particles.
     fn max_wave_speed(&self) -> f64;

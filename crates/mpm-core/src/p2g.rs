@@ -1,4 +1,4 @@
-//! Particle-to-grid mapping (seed eqs. 17–23, EQUATIONS.md §Discrete
+//! Particle-to-grid mapping (seed eqs. 17–23, docs/equations.md §Discrete
 //! equations): lumped mass, momentum, body force and internal force.
 //!
 //! The scatter runs in parallel over a fixed number of chunks, each into its

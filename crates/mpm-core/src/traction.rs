@@ -1,5 +1,5 @@
 //! Surface tractions on mesh boundary edges: the seed's `∫_Γσ N_I t ds`
-//! (EQUATIONS.md §Discrete equations). The mesh is fixed, so for tractions
+//! (docs/equations.md §Discrete equations). The mesh is fixed, so for tractions
 //! that do not change in time the nodal forces are computed once.
 
 use mpm_mesh::Vec2;

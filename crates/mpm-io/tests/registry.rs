@@ -12,7 +12,7 @@ use mpm_io::element::{run_element, write_element, ELEMENT_COLUMNS};
 use mpm_io::output::{read_csv, RunLayout};
 use mpm_io::{Laws, Location, MaterialRegistry, Registries, ScenarioError, WallLawRegistry};
 
-/// The seed's parameter sets (SCENARIOS.md common data, EQUATIONS.md).
+/// The seed's parameter sets (docs/scenarios.md common data, docs/equations.md).
 const LAWS: &[(&str, &str)] = &[
     ("LinearElastic", "(young: 1.0e6, poisson: 0.3)"),
     (
@@ -226,7 +226,7 @@ fn a_downstream_registration_extends_and_replaces() {
 
 #[test]
 fn drucker_prager_through_the_registry_fails_at_151_84_kpa() {
-    // SCENARIOS.md, Drucker–Prager single point: q_f = 3 m σ3/(3 − m) with
+    // docs/scenarios.md, Drucker–Prager single point: q_f = 3 m σ3/(3 − m) with
     // m = 1.00816, 151.84 kPa at σ3 = 100 kPa; tolerance 0.5 %.
     let r = MaterialRegistry::with_builtin();
     let spec = PathSpec::new(

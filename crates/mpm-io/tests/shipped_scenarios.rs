@@ -1,6 +1,6 @@
 //! The shipped scenarios of the paper's silos build with the seed's
 //! discretisation (node, element and particle counts within 10 % of the
-//! seed's, SCENARIOS.md) and its time step, and take their first steps.
+//! seed's, docs/scenarios.md) and its time step, and take their first steps.
 //! (Their full runs take minutes; the closing notes give their figures.)
 
 use std::path::PathBuf;

@@ -1,4 +1,4 @@
-//! Verification problems with analytical answers (SCENARIOS.md), run from
+//! Verification problems with analytical answers (docs/scenarios.md), run from
 //! the shipped scenario files in `scenarios/verification/`.
 
 use std::collections::HashMap;

@@ -10,7 +10,7 @@
 //!
 //! The law is isotropic, so it is objective by construction: the core
 //! rotates the old stress with the Jaumann (Hughes–Winget) rotation before
-//! each update (EQUATIONS.md §Objective stress rate) and the update sees the
+//! each update (docs/equations.md §Objective stress rate) and the update sees the
 //! strain increment in the rotated frame.
 
 use mpm_constitutive::{Elasticity, ElasticityError, Material, Sym3, Update};

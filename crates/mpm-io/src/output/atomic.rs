@@ -1,7 +1,7 @@
 //! Atomic file replacement: write to a temporary file in the target's
 //! folder, flush and sync it, then rename it over the target. A reader (or
 //! a run interrupted half-way) sees either the old file or the new one,
-//! never a truncated one (ARCHITECTURE.md §Files a run writes).
+//! never a truncated one (docs/architecture.md §Files a run writes).
 //!
 //! The temporary file lives in the same folder because `rename` is atomic
 //! only within one file system. Its name, `.NAME.tmp-PID-N`, is hidden,
