@@ -31,6 +31,7 @@ fn step(c: &mut Criterion) {
         ("Musl", "Musl"),
         ("Usl+nodal", "Usl, volumetric: NodalAverage"),
         ("Musl+nodal", "Musl, volumetric: NodalAverage"),
+        ("Musl+apic", "Musl, transfer: Apic"),
     ] {
         for threads in [1, 2] {
             let pool = rayon::ThreadPoolBuilder::new()

@@ -39,6 +39,7 @@ const ROWS: &[(&str, usize, &str)] = &[
         2,
         "scheme: Usl, volumetric: NodalAverage",
     ),
+    ("MUSL, APIC", 1, "scheme: Musl, transfer: Apic"),
 ];
 
 /// Rounds over all rows; each row's figure is its median over the rounds,

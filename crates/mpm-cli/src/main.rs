@@ -44,7 +44,7 @@ enum Command {
     /// Validate a scenario and print what would run.
     Check { scenario: PathBuf },
     /// Particle-steps per second of a ~20 000-particle elastic column: USL
-    /// at 1 and 2 threads, MUSL, and the nodal-average volumetric strain,
+    /// at 1 and 2 threads, MUSL, the nodal-average volumetric strain and APIC,
     /// as ratios to the first row (medians of three rounds).
     Bench {
         /// Steps per measurement.
