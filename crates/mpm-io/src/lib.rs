@@ -12,6 +12,7 @@ pub mod error;
 #[cfg(feature = "figures")]
 pub mod figures;
 pub mod fill;
+pub mod locate;
 pub mod output;
 pub mod registry;
 pub mod report;
