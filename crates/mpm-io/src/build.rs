@@ -1,7 +1,8 @@
 //! Building a simulation from a parsed scenario: mesh, materials, bodies,
 //! kinematic conditions, tractions and the time step. Every refusal is a
-//! [`ScenarioError`] that says what to change; nothing here panics on user
-//! input.
+//! [`BuildError`] with the key path of what is wrong and a sentence that
+//! says what to change, placed in the file (line and column) at the end by
+//! [`crate::locate`]; nothing here panics on user input.
 
 use std::path::{Path, PathBuf};
 
@@ -15,8 +16,10 @@ use mpm_mesh::polygon::{mesh_polygon, MeshOptions, PolygonDomain};
 use mpm_mesh::structured::{rectangle, Diagonal};
 use mpm_mesh::{Mesh, TriMesh, Vec2};
 
-use crate::error::{location_of, Location, ScenarioError};
+use crate::error::{BuildError, Location, ScenarioError};
 use crate::fill::{seeds, shape_polygon};
+use crate::key_path;
+use crate::locate::KeyPath;
 use crate::registry::{Laws, MaterialRegistry};
 use crate::scenario::*;
 
@@ -109,12 +112,20 @@ pub fn build(
     file: &Path,
     registry: &dyn Laws,
 ) -> Result<Built, ScenarioError> {
+    let ctx = Ctx {
+        text,
+        file: file.to_path_buf(),
+    };
+    build_placed(scenario, &ctx, registry).map_err(|e| e.place(text, file))
+}
+
+/// [`build`], its refusals not yet placed in the file.
+fn build_placed(scenario: &Scenario, ctx: &Ctx, registry: &dyn Laws) -> Result<Built, BuildError> {
     if let Some(silo) = &scenario.silo {
         let axisymmetric_model = silo.model == crate::silo::SiloModel::Axisymmetric;
         if axisymmetric_model != (scenario.kinematics == KinematicsKind::Axisymmetric) {
-            return Err(ScenarioError::new(
-                file,
-                None,
+            return Err(BuildError::at(
+                key_path!["silo", "model"],
                 format!(
                     "silo.model {:?} does not match the scenario's kinematics ({:?}): use Axisymmetric with Axisymmetric kinematics, Whole or Half with PlaneStrain",
                     silo.model, scenario.kinematics
@@ -126,36 +137,26 @@ pub fn build(
         (TransferKind::PicFlip, flip) => {
             let flip = flip.unwrap_or(1.0);
             Ok(PicFlip::new(flip).map_err(|_| {
-                ScenarioError::new(
-                    file,
-                    None,
+                BuildError::at(
+                    key_path!["solver", "flip"],
                     format!("solver.flip must lie in [0, 1] (got {flip}): 0 is PIC, 1 is FLIP"),
                 )
             })?)
         }
         (TransferKind::Apic, None) => Err(Apic::default()),
         (TransferKind::Apic, Some(_)) => {
-            return Err(ScenarioError::new(
-                file,
-                None,
+            return Err(BuildError::at(
+                key_path!["solver", "flip"],
                 "solver.flip is the PIC/FLIP blend: remove it with `transfer: Apic`",
             ))
         }
     };
     use KinematicsKind::*;
     match (scenario.kinematics, transfer) {
-        (PlaneStrain, Ok(t)) => {
-            build_with::<self::PlaneStrain, _>(scenario, text, file, registry, t)
-        }
-        (PlaneStrain, Err(t)) => {
-            build_with::<self::PlaneStrain, _>(scenario, text, file, registry, t)
-        }
-        (Axisymmetric, Ok(t)) => {
-            build_with::<self::Axisymmetric, _>(scenario, text, file, registry, t)
-        }
-        (Axisymmetric, Err(t)) => {
-            build_with::<self::Axisymmetric, _>(scenario, text, file, registry, t)
-        }
+        (PlaneStrain, Ok(t)) => build_with::<self::PlaneStrain, _>(scenario, ctx, registry, t),
+        (PlaneStrain, Err(t)) => build_with::<self::PlaneStrain, _>(scenario, ctx, registry, t),
+        (Axisymmetric, Ok(t)) => build_with::<self::Axisymmetric, _>(scenario, ctx, registry, t),
+        (Axisymmetric, Err(t)) => build_with::<self::Axisymmetric, _>(scenario, ctx, registry, t),
     }
 }
 
@@ -164,58 +165,44 @@ struct Ctx<'a> {
     file: PathBuf,
 }
 
-impl Ctx<'_> {
-    fn err(&self, message: impl Into<String>) -> ScenarioError {
-        ScenarioError::new(&self.file, None, message)
-    }
-
-    fn err_at(&self, offset: usize, message: impl Into<String>) -> ScenarioError {
-        ScenarioError::new(&self.file, Some(location_of(self.text, offset)), message)
-    }
-
-    /// Byte offset of a fragment borrowed from the text.
-    fn offset_of(&self, fragment: &str) -> usize {
-        (fragment.as_ptr() as usize).saturating_sub(self.text.as_ptr() as usize)
-    }
-}
-
 fn build_with<K: Kinematics, T: Transfer>(
     sc: &Scenario,
-    text: &str,
-    file: &Path,
+    ctx: &Ctx,
     registry: &dyn Laws,
     transfer: T,
-) -> Result<Built, ScenarioError> {
-    let ctx = Ctx {
-        text,
-        file: file.to_path_buf(),
-    };
+) -> Result<Built, BuildError> {
+    let (text, file) = (ctx.text, ctx.file.as_path());
     let silo_wall_friction =
         crate::walls::silo_wall_friction(sc.silo.as_ref(), registry.wall_laws(), text, file)?;
-    let scene = scene::<K>(sc, silo_wall_friction).map_err(|m| ctx.err(m))?;
+    let scene = scene::<K>(sc, silo_wall_friction)?;
     let base = file.parent().unwrap_or(Path::new("."));
-    let mesh =
-        build_mesh(&scene.mesh, &scene.walls, &scene.partitions, base).map_err(|m| ctx.err(m))?;
-    let mut solver_params = solver_params(&sc.solver, sc.gravity).map_err(|m| ctx.err(m))?;
+    let mesh = build_mesh(&scene, base)?;
+    let mut solver_params = solver_params(&sc.solver, sc.gravity)?;
     if let Some(lost) = scene.lost_particles {
         solver_params.lost_particles = lost;
     }
-    let constraints = constraints(&mesh, &sc.boundaries).map_err(|m| ctx.err(m))?;
+    let constraints = constraints(&mesh, &sc.boundaries)?;
     let mut sim = Simulation::<K, TriMesh, T>::with_transfer(
         mesh.clone(),
         solver_params,
         constraints,
         transfer,
     )
-    .map_err(|e| ctx.err(e.to_string()))?;
+    .map_err(|e| {
+        let at = match e {
+            mpm_core::SetupError::NeedsMusl(_) => key_path!["solver", "scheme"],
+            _ => key_path!["solver"],
+        };
+        BuildError::at(at, e.to_string())
+    })?;
 
     // Materials, each a group.
     let mut densities = Vec::new();
     for (id, m) in sc.materials.iter().enumerate() {
         let raw = m.law.get_ron();
         if !(m.density.is_finite() && m.density > 0.0) {
-            return Err(ctx.err_at(
-                ctx.offset_of(raw),
+            return Err(BuildError::at(
+                key_path!["materials", id, "density"],
                 format!(
                     "material `{}`: density must be positive (got {} kg/m³); give the bulk density, e.g. 1500.0",
                     m.name, m.density
@@ -223,12 +210,12 @@ fn build_with<K: Kinematics, T: Transfer>(
             ));
         }
         if sc.materials[..id].iter().any(|o| o.name == m.name) {
-            return Err(ctx.err_at(
-                ctx.offset_of(raw),
+            return Err(BuildError::at(
+                key_path!["materials", id, "name"],
                 format!("material `{}` is defined twice", m.name),
             ));
         }
-        let group = law_group(&ctx, registry.materials(), raw, id as u32)?;
+        let group = law_group(ctx, registry.materials(), raw, id as u32)?;
         sim.add_group(group);
         densities.push(m.density);
     }
@@ -236,28 +223,37 @@ fn build_with<K: Kinematics, T: Transfer>(
     // Bodies.
     let g_abs = (sc.gravity.0.powi(2) + sc.gravity.1.powi(2)).sqrt();
     let mut seeded = 0usize;
-    for (b, body) in scene.bodies.iter().enumerate() {
+    for (b, (body, at)) in scene.bodies.iter().enumerate() {
+        let refuse =
+            |key: &'static str, m: String| BuildError::at(at.join(key), format!("body {b}: {m}"));
         let Some(mid) = sc.materials.iter().position(|m| m.name == body.material) else {
             let known: Vec<_> = sc.materials.iter().map(|m| m.name.as_str()).collect();
-            return Err(ctx.err(format!(
-                "body {b}: no material named `{}` (known: {})",
-                body.material,
-                known.join(", ")
-            )));
+            return Err(refuse(
+                "material",
+                format!(
+                    "no material named `{}` (known: {})",
+                    body.material,
+                    known.join(", ")
+                ),
+            ));
         };
-        check_fill(body.fill).map_err(|m| ctx.err(format!("body {b}: {m}")))?;
+        check_fill(body.fill, &at.join("fill")).map_err(|e| e.about(format!("body {b}")))?;
         if body.layers == 0 {
-            return Err(ctx.err(format!("body {b}: `layers` must be at least 1")));
+            return Err(refuse("layers", "`layers` must be at least 1".into()));
         }
         let poly = shape_polygon(&body.shape);
         if poly.len() < 3 {
-            return Err(ctx.err(format!("body {b}: a shape needs at least three points")));
+            return Err(refuse(
+                "shape",
+                "a shape needs at least three points".into(),
+            ));
         }
         let seeds = seeds(&mesh, &poly, body.fill);
         if seeds.is_empty() {
-            return Err(ctx.err(format!(
-                "body {b}: its shape holds no particle; check the shape against the mesh and the fill"
-            )));
+            return Err(refuse(
+                "shape",
+                "its shape holds no particle; check the shape against the mesh and the fill".into(),
+            ));
         }
         let (ymin, ymax) = poly
             .iter()
@@ -265,7 +261,7 @@ fn build_with<K: Kinematics, T: Transfer>(
                 (lo.min(p.y), hi.max(p.y))
             });
         let rho = densities[mid];
-        check_stress(body.stress).map_err(|m| ctx.err(format!("body {b}: {m}")))?;
+        check_stress(body.stress, &at.join("stress")).map_err(|e| e.about(format!("body {b}")))?;
         let state = initial_state::<K>(body.stress);
         let load = BodyLoad {
             density: rho,
@@ -291,40 +287,49 @@ fn build_with<K: Kinematics, T: Transfer>(
             .collect();
         seeded += inits.len();
         sim.add_particles(mid, &inits)
-            .map_err(|e| ctx.err(format!("body {b}: {e}")))?;
+            .map_err(|e| BuildError::at(at.clone(), format!("body {b}: {e}")))?;
     }
     if seeded == 0 && sc.sources.is_empty() {
-        return Err(
-            ctx.err("the scenario has no particles: add a body (or a source that releases them)")
-        );
+        return Err(BuildError::at(
+            key_path!["bodies"],
+            "the scenario has no particles: add a body (or a source that releases them)",
+        ));
     }
 
     // Surface tractions.
     if !sc.tractions.is_empty() {
-        let forces = traction_forces::<K>(&mesh, &sc.tractions).map_err(|m| ctx.err(m))?;
+        let forces = traction_forces::<K>(&mesh, &sc.tractions)?;
         sim.set_external_forces(forces);
     }
 
     // Sources.
     for (k, s) in sc.sources.iter().enumerate() {
-        let source = inflow::<K>(s, &sc.materials, &scene.walls)
-            .map_err(|m| ctx.err(format!("sources[{k}]: {m}")))?;
-        sim.add_source(Box::new(source))
-            .map_err(|e| ctx.err(format!("sources[{k}]: {e}")))?;
+        let at = key_path!["sources", k];
+        let source = inflow::<K>(s, &at, &sc.materials, &scene.walls).map_err(|e| e.about(&at))?;
+        sim.add_source(Box::new(source)).map_err(|e| {
+            let place = match e {
+                mpm_core::SetupError::SourceOutsideMesh { .. } => at.join("region"),
+                _ => at.clone(),
+            };
+            BuildError::at(place, e.to_string()).about(&at)
+        })?;
     }
 
     // Time step.
     let dt_stable = sim.stable_dt(1.0);
+    let at_dt = || key_path!["time", "dt"];
     let mut planned = true;
     let dt = match sc.time.dt {
         DtSpec::Courant(c) => {
             if !(c > 0.0 && c <= 1.0) {
-                return Err(ctx.err(format!(
-                    "time.dt: the Courant number must lie in (0, 1] (got {c}); 0.1–0.5 is usual"
-                )));
+                return Err(BuildError::at(
+                    at_dt(),
+                    format!("time.dt: the Courant number must lie in (0, 1] (got {c}); 0.1–0.5 is usual"),
+                ));
             }
             if !dt_stable.is_finite() {
-                return Err(ctx.err(
+                return Err(BuildError::at(
+                    at_dt(),
                     "time.dt: Courant(c) takes the step from the particles at the start, and there are none: \
                      give Fixed(dt) or Adaptive(courant, min, max)",
                 ));
@@ -340,18 +345,22 @@ fn build_with<K: Kinematics, T: Transfer>(
         }
         DtSpec::Fixed(dt) => {
             if !(dt.is_finite() && dt > 0.0) {
-                return Err(ctx.err(format!(
-                    "time.dt: the time step must be positive (got {dt} s)"
-                )));
+                return Err(BuildError::at(
+                    at_dt(),
+                    format!("time.dt: the time step must be positive (got {dt} s)"),
+                ));
             }
             if dt > dt_stable && !sc.time.allow_unstable_dt {
-                return Err(ctx.err(format!(
-                    "time.dt = {dt:.4e} s is above the stable limit h_min/c = {dt_stable:.4e} s \
-                     (h_min = {:.4e} m, c = {:.4e} m/s); use a smaller dt or Courant(0.5), \
-                     or set `allow_unstable_dt: true` to run anyway",
-                    mesh.min_height(),
-                    sim.max_wave_speed()
-                )));
+                return Err(BuildError::at(
+                    at_dt(),
+                    format!(
+                        "time.dt = {dt:.4e} s is above the stable limit h_min/c = {dt_stable:.4e} s \
+                         (h_min = {:.4e} m, c = {:.4e} m/s); use a smaller dt or Courant(0.5), \
+                         or set `allow_unstable_dt: true` to run anyway",
+                        mesh.min_height(),
+                        sim.max_wave_speed()
+                    ),
+                ));
             }
             dt
         }
@@ -363,23 +372,26 @@ fn build_with<K: Kinematics, T: Transfer>(
         } => {
             planned = false;
             if min > dt_stable && !sc.time.allow_unstable_dt {
-                return Err(ctx.err(format!(
-                    "time.dt: Adaptive's min = {min:.4e} s is above the stable limit h_min/c = {dt_stable:.4e} s \
-                     at the start; lower min, or set `allow_unstable_dt: true` to run anyway"
-                )));
+                return Err(BuildError::at(
+                    at_dt().join("min"),
+                    format!(
+                        "time.dt: Adaptive's min = {min:.4e} s is above the stable limit h_min/c = {dt_stable:.4e} s \
+                         at the start; lower min, or set `allow_unstable_dt: true` to run anyway"
+                    ),
+                ));
             }
             let control = CourantStep::new(courant, min, max, every)
-                .map_err(|e| ctx.err(format!("time.dt: {e}")))?
+                .map_err(|e| BuildError::at(at_dt(), format!("time.dt: {e}")))?
                 .until(sc.time.t_end);
             sim.set_time_control(Box::new(control));
             sim.dt()
         }
     };
     if !(sc.time.t_end.is_finite() && sc.time.t_end > 0.0) {
-        return Err(ctx.err(format!(
-            "time.t_end must be positive (got {} s)",
-            sc.time.t_end
-        )));
+        return Err(BuildError::at(
+            key_path!["time", "t_end"],
+            format!("time.t_end must be positive (got {} s)", sc.time.t_end),
+        ));
     }
     if planned {
         sim.set_dt(dt);
@@ -395,15 +407,23 @@ fn build_with<K: Kinematics, T: Transfer>(
         text,
         file,
     );
-    for (k, w) in scene.walls.iter().enumerate() {
-        sim.add_wall(walls.build_wall(k, w)?);
+    for (k, (w, at)) in scene.walls.iter().enumerate() {
+        sim.add_wall(walls.build_wall(k, w, at)?);
     }
     if let Some((a, b, t_open)) = scene.gate {
         sim.add_wall(walls.gate(a, b, t_open)?);
     }
     if let Some(o) = &scene.outlet {
         if !(o.flow_window > 0.0 && o.symmetry_factor > 0.0) {
-            return Err(ctx.err("outlet: flow_window and symmetry_factor must be positive"));
+            let key = if o.flow_window > 0.0 {
+                "symmetry_factor"
+            } else {
+                "flow_window"
+            };
+            return Err(BuildError::at(
+                scene.outlet_at.join(key),
+                "outlet: flow_window and symmetry_factor must be positive",
+            ));
         }
         sim.add_sink(Box::new(mpm_core::Outlet {
             min: Vec2::new(o.min.0, o.min.1),
@@ -480,7 +500,7 @@ fn build_with<K: Kinematics, T: Transfer>(
             walls: scene
                 .walls
                 .iter()
-                .map(|w| WallGeometry {
+                .map(|(w, _)| WallGeometry {
                     name: w.name.clone(),
                     path: w.path.clone(),
                     open_at: w.open_at,
@@ -495,7 +515,7 @@ fn build_with<K: Kinematics, T: Transfer>(
 }
 
 /// Build the group of law `raw` (`Name(params…)`) from the registry,
-/// with errors placed in the file.
+/// with errors placed in the file ([`crate::registry::resolve`]).
 fn law_group(
     ctx: &Ctx,
     registry: &MaterialRegistry,
@@ -507,25 +527,25 @@ fn law_group(
     })
 }
 
-/// The mesh of the scenario: walls and partitions become mesh edges
+/// The mesh of the scene: walls and partitions become mesh edges
 /// (constraints of a polygon mesh), then the mesh is split along each
-/// partition so that it has a boundary on both faces.
-fn build_mesh(
-    spec: &MeshSpec,
-    walls: &[WallSpec],
-    partitions: &[Vec<Point>],
-    base: &Path,
-) -> Result<TriMesh, String> {
-    let mut mesh = base_mesh(spec, walls, partitions, base)?;
-    let tol = tolerance(&mesh);
-    for (k, p) in partitions.iter().enumerate() {
+/// partition so that it has a boundary on both faces. Meshing errors point
+/// at the scene's `mesh` (or `silo`), a partition's at that partition.
+fn build_mesh(scene: &Scene, base: &Path) -> Result<TriMesh, BuildError> {
+    // Before meshing, where a partition would be an anonymous constraint.
+    for (k, (p, at)) in scene.partitions.iter().enumerate() {
         if p.len() < 2 {
-            return Err(format!(
-                "partitions[{k}]: a partition needs at least two points"
+            return Err(BuildError::at(
+                at.clone(),
+                format!("partitions[{k}]: a partition needs at least two points"),
             ));
         }
+    }
+    let mut mesh = base_mesh(scene, base)?;
+    let tol = tolerance(&mesh);
+    for (k, (p, at)) in scene.partitions.iter().enumerate() {
         mesh = mpm_mesh::split_along(&mesh, &points(p), tol)
-            .map_err(|e| format!("partitions[{k}]: {e}"))?;
+            .map_err(|e| BuildError::at(at.clone(), format!("partitions[{k}]: {e}")))?;
     }
     Ok(mesh)
 }
@@ -534,17 +554,15 @@ pub(crate) fn points(p: &[Point]) -> Vec<Vec2> {
     p.iter().map(|&(x, y)| Vec2::new(x, y)).collect()
 }
 
-fn base_mesh(
-    spec: &MeshSpec,
-    walls: &[WallSpec],
-    partitions: &[Vec<Point>],
-    base: &Path,
-) -> Result<TriMesh, String> {
+/// The scene's mesh before it is split along the partitions.
+fn base_mesh(scene: &Scene, base: &Path) -> Result<TriMesh, BuildError> {
     let pt = |p: &Point| Vec2::new(p.0, p.1);
-    match spec {
+    let refuse =
+        |e: &dyn std::fmt::Display| BuildError::at(scene.mesh_at.clone(), format!("mesh: {e}"));
+    match &scene.mesh {
         MeshSpec::Gmsh(path) => mpm_mesh::read_msh_file(&base.join(path))
             .map(|g| g.mesh)
-            .map_err(|e| format!("mesh: {e}")),
+            .map_err(|e| refuse(&e)),
         MeshSpec::Structured {
             x,
             y,
@@ -559,7 +577,7 @@ fn base_mesh(
                 DiagonalKind::Alternating => Diagonal::Alternating,
                 DiagonalKind::Crossed => Diagonal::Crossed,
             };
-            rectangle(x.0, y.0, x.1, y.1, cells.0, cells.1, d).map_err(|e| format!("mesh: {e}"))
+            rectangle(x.0, y.0, x.1, y.1, cells.0, cells.1, d).map_err(|e| refuse(&e))
         }
         MeshSpec::Polygon {
             outline,
@@ -573,8 +591,8 @@ fn base_mesh(
                 holes: holes.iter().map(|h| h.iter().map(pt).collect()).collect(),
                 constraints: constraints
                     .iter()
-                    .chain(walls.iter().map(|w| &w.path))
-                    .chain(partitions)
+                    .chain(scene.walls.iter().map(|(w, _)| &w.path))
+                    .chain(scene.partitions.iter().map(|(p, _)| p))
                     .map(|c| c.iter().map(pt).collect())
                     .collect(),
             };
@@ -585,42 +603,51 @@ fn base_mesh(
                     min_angle_deg: *min_angle,
                 },
             )
-            .map_err(|e| format!("mesh: {e}"))
+            .map_err(|e| refuse(&e))
         }
     }
 }
 
-fn solver_params(s: &SolverSpec, gravity: Point) -> Result<SolverParams, String> {
+fn solver_params(s: &SolverSpec, gravity: Point) -> Result<SolverParams, BuildError> {
+    let refuse = |key: &'static str, m: String| BuildError::at(key_path!["solver", key], m);
     if !(s.gravity_ramp >= 0.0 && s.gravity_ramp.is_finite()) {
-        return Err(format!(
-            "solver.gravity_ramp must be ≥ 0 s (got {})",
-            s.gravity_ramp
+        return Err(refuse(
+            "gravity_ramp",
+            format!("solver.gravity_ramp must be ≥ 0 s (got {})", s.gravity_ramp),
         ));
     }
     if !(s.density_floor >= 0.0 && s.density_floor < 1.0) {
-        return Err(format!(
-            "solver.density_floor must lie in [0, 1): a fraction of the initial density (got {})",
-            s.density_floor
+        return Err(refuse(
+            "density_floor",
+            format!(
+                "solver.density_floor must lie in [0, 1): a fraction of the initial density (got {})",
+                s.density_floor
+            ),
         ));
     }
     if !(s.mass_cutoff >= 0.0 && s.mass_cutoff < 1.0) {
-        return Err(format!(
-            "solver.mass_cutoff must lie in [0, 1) (got {})",
-            s.mass_cutoff
+        return Err(refuse(
+            "mass_cutoff",
+            format!(
+                "solver.mass_cutoff must lie in [0, 1) (got {})",
+                s.mass_cutoff
+            ),
         ));
     }
     let damping = match s.damping {
         DampingSpec::None => Damping::None,
         DampingSpec::Local(a) if (0.0..1.0).contains(&a) => Damping::Local { alpha: a },
         DampingSpec::Local(a) => {
-            return Err(format!(
-                "solver.damping: Local(α) needs 0 ≤ α < 1 (got {a})"
+            return Err(refuse(
+                "damping",
+                format!("solver.damping: Local(α) needs 0 ≤ α < 1 (got {a})"),
             ))
         }
         DampingSpec::Viscous(c) if c >= 0.0 && c.is_finite() => Damping::Viscous { coefficient: c },
         DampingSpec::Viscous(c) => {
-            return Err(format!(
-                "solver.damping: Viscous(c) needs c ≥ 0 in 1/s (got {c})"
+            return Err(refuse(
+                "damping",
+                format!("solver.damping: Viscous(c) needs c ≥ 0 in 1/s (got {c})"),
             ))
         }
     };
@@ -647,13 +674,15 @@ fn solver_params(s: &SolverSpec, gravity: Point) -> Result<SolverParams, String>
     })
 }
 
-fn check_fill(fill: FillSpec) -> Result<(), String> {
+/// Check a body's `fill` (written at `at`).
+fn check_fill(fill: FillSpec, at: &KeyPath) -> Result<(), BuildError> {
+    let refuse = |m: String| Err(BuildError::at(at.clone(), m));
     match fill {
-        FillSpec::PerElement(n) if n == 0 || n > 10 => Err(format!(
+        FillSpec::PerElement(n) if n == 0 || n > 10 => refuse(format!(
             "PerElement({n}): give 1 to 10 (n² particles per element; 2 is the seed's 4 per element)"
         )),
         FillSpec::Spacing(h) if !(h.is_finite() && h > 0.0) => {
-            Err(format!("Spacing({h}): the particle spacing must be positive (m)"))
+            refuse(format!("Spacing({h}): the particle spacing must be positive (m)"))
         }
         _ => Ok(()),
     }
@@ -702,7 +731,7 @@ fn in_region(r: &Region, x: Vec2, tol: f64) -> bool {
     }
 }
 
-fn constraints(mesh: &TriMesh, specs: &[BoundarySpec]) -> Result<NodeConstraints, String> {
+fn constraints(mesh: &TriMesh, specs: &[BoundarySpec]) -> Result<NodeConstraints, BuildError> {
     let tol = tolerance(mesh);
     let mut c = NodeConstraints::new(mesh.node_count());
     for (k, b) in specs.iter().enumerate() {
@@ -718,9 +747,12 @@ fn constraints(mesh: &TriMesh, specs: &[BoundarySpec]) -> Result<NodeConstraints
             }
         }
         if hit == 0 {
-            return Err(format!(
-                "boundaries[{k}]: {:?} matches no mesh node; check it against the mesh",
-                b.at
+            return Err(BuildError::at(
+                key_path!["boundaries", k, "at"],
+                format!(
+                    "boundaries[{k}]: {:?} matches no mesh node; check it against the mesh",
+                    b.at
+                ),
             ));
         }
     }
@@ -730,7 +762,7 @@ fn constraints(mesh: &TriMesh, specs: &[BoundarySpec]) -> Result<NodeConstraints
 fn traction_forces<K: Kinematics>(
     mesh: &TriMesh,
     specs: &[TractionSpec],
-) -> Result<Vec<Vec2>, String> {
+) -> Result<Vec<Vec2>, BuildError> {
     let tol = tolerance(mesh);
     let nodes = mesh.nodes();
     let mut f = vec![Vec2::zeros(); mesh.node_count()];
@@ -754,8 +786,11 @@ fn traction_forces<K: Kinematics>(
             mpm_core::traction::add_edge_traction::<K>(&mut f, nodes, [a, b], traction);
         }
         if hit == 0 {
-            return Err(format!(
-                "tractions[{k}]: {on:?} contains no boundary edge of the mesh; check it against the mesh"
+            return Err(BuildError::at(
+                key_path!["tractions", k, "on"],
+                format!(
+                    "tractions[{k}]: {on:?} contains no boundary edge of the mesh; check it against the mesh"
+                ),
             ));
         }
     }
@@ -794,13 +829,21 @@ fn bulk_density<K: Kinematics, T: Transfer>(
         .unwrap_or(1.0)
 }
 
-/// The parts of a scenario after a silo (if any) has been expanded.
+/// The parts of a scenario after a silo (if any) has been expanded, each
+/// with the key path it comes from (where its errors point).
 struct Scene<'a> {
     mesh: MeshSpec,
-    walls: Vec<WallSpec<'a>>,
-    partitions: Vec<Vec<Point>>,
-    bodies: Vec<BodySpec>,
+    /// `mesh`, or `silo` for the mesh a silo makes.
+    mesh_at: KeyPath,
+    /// Each wall and where its geometry is written (`walls[k].path`, or
+    /// the part of the silo that makes it).
+    walls: Vec<(WallSpec<'a>, KeyPath)>,
+    partitions: Vec<(Vec<Point>, KeyPath)>,
+    /// Each body and its entry (`bodies[k]`, or `silo.fill`).
+    bodies: Vec<(BodySpec, KeyPath)>,
     outlet: Option<OutletSpec>,
+    /// `outlet`, or `silo` for the outlet a silo makes.
+    outlet_at: KeyPath,
     lost_particles: Option<LostParticles>,
     gate: Option<(Point, Point, f64)>,
 }
@@ -809,30 +852,59 @@ struct Scene<'a> {
 fn scene<'a, K: Kinematics>(
     sc: &Scenario<'a>,
     silo_wall_friction: Option<f64>,
-) -> Result<Scene<'a>, String> {
+) -> Result<Scene<'a>, BuildError> {
+    let entries = |name: &'static str, n: usize| (0..n).map(move |k| key_path![name, k]);
     let own = |mesh: MeshSpec| Scene {
         mesh,
-        walls: sc.walls.clone(),
-        partitions: sc.partitions.clone(),
-        bodies: sc.bodies.clone(),
+        mesh_at: key_path!["mesh"],
+        walls: sc
+            .walls
+            .iter()
+            .cloned()
+            .zip(entries("walls", sc.walls.len()).map(|at| at.join("path")))
+            .collect(),
+        partitions: sc
+            .partitions
+            .iter()
+            .cloned()
+            .zip(entries("partitions", sc.partitions.len()))
+            .collect(),
+        bodies: sc
+            .bodies
+            .iter()
+            .cloned()
+            .zip(entries("bodies", sc.bodies.len()))
+            .collect(),
         outlet: sc.outlet,
+        outlet_at: key_path!["outlet"],
         lost_particles: None,
         gate: None,
     };
     match (&sc.silo, &sc.mesh) {
-        (Some(_), Some(_)) => Err("give either `silo` or `mesh`: a silo makes its own mesh".into()),
-        (None, None) => Err("the scenario needs a `mesh` (or a `silo`)".into()),
+        (Some(_), Some(_)) => Err(BuildError::at(
+            key_path!["mesh"],
+            "give either `silo` or `mesh`: a silo makes its own mesh",
+        )),
+        (None, None) => Err(BuildError::at(
+            KeyPath::root(),
+            "the scenario needs a `mesh` (or a `silo`)",
+        )),
         (None, Some(mesh)) => Ok(own(mesh.clone())),
         (Some(silo), None) => {
             if sc.outlet.is_some() {
-                return Err("a silo makes its own outlet: remove `outlet`".into());
+                return Err(BuildError::at(
+                    key_path!["outlet"],
+                    "a silo makes its own outlet: remove `outlet`",
+                ));
             }
             let e = crate::silo::expand::<K>(silo, silo_wall_friction)?;
             let mut scene = own(e.mesh);
+            scene.mesh_at = key_path!["silo"];
             scene.walls.splice(0..0, e.walls);
             scene.partitions.extend(e.partitions);
-            scene.bodies.insert(0, e.body);
+            scene.bodies.insert(0, (e.body, key_path!["silo", "fill"]));
             scene.outlet = Some(e.outlet);
+            scene.outlet_at = key_path!["silo"];
             scene.lost_particles = Some(LostParticles::Remove);
             scene.gate = e.gate;
             Ok(scene)
@@ -840,21 +912,31 @@ fn scene<'a, K: Kinematics>(
     }
 }
 
-fn check_stress(s: InitialStress) -> Result<(), String> {
+/// Check a body's initial `stress` (written at `at`).
+fn check_stress(s: InitialStress, at: &KeyPath) -> Result<(), BuildError> {
+    let refuse = |key: Option<&'static str>, m: &str| {
+        let path = key.map_or_else(|| at.clone(), |k| at.join(k));
+        Err(BuildError::at(path, m))
+    };
     match s {
         InitialStress::Zero => Ok(()),
         InitialStress::Geostatic { k0: Some(k), friction_angle: None } if (0.0..=10.0).contains(&k) => Ok(()),
         InitialStress::Geostatic { k0: None, friction_angle: Some(f) } if f > 0.0 && f < 90.0 => Ok(()),
-        InitialStress::Geostatic { .. } => Err(
-            "Geostatic needs exactly one of k0 (0 to 10) or friction_angle (0 to 90°, for Jaky's K0 = 1 − sin φ)".into(),
+        InitialStress::Geostatic { .. } => refuse(None,
+            "Geostatic needs exactly one of k0 (0 to 10) or friction_angle (0 to 90°, for Jaky's K0 = 1 − sin φ)",
         ),
         InitialStress::Janssen { k0, friction_angle, wall_friction_angle, hydraulic_radius, .. } => {
-            check_stress(InitialStress::Geostatic { k0, friction_angle })
-                .map_err(|m| m.replace("Geostatic", "Janssen"))?;
+            check_stress(InitialStress::Geostatic { k0, friction_angle }, at).map_err(|e| match e {
+                BuildError::At { path, message } => BuildError::at(path, message.replace("Geostatic", "Janssen")),
+                placed => placed,
+            })?;
             match (wall_friction_angle, hydraulic_radius) {
                 (Some(f), Some(r)) if (0.0..90.0).contains(&f) && r > 0.0 && r.is_finite() => Ok(()),
-                (Some(_), Some(_)) => Err("Janssen needs wall_friction_angle in [0, 90°) and a positive hydraulic_radius (m)".into()),
-                _ => Err("Janssen needs wall_friction_angle (°) and hydraulic_radius (m) outside a silo".into()),
+                (Some(f), Some(_)) => refuse(
+                    Some(if (0.0..90.0).contains(&f) { "hydraulic_radius" } else { "wall_friction_angle" }),
+                    "Janssen needs wall_friction_angle in [0, 90°) and a positive hydraulic_radius (m)",
+                ),
+                _ => refuse(None, "Janssen needs wall_friction_angle (°) and hydraulic_radius (m) outside a silo"),
             }
         }
     }
@@ -886,13 +968,14 @@ fn initial_state<K: Kinematics>(s: InitialStress) -> Box<dyn InitialState> {
     }
 }
 
-/// The inflow `s` on kinematics `K`; its block must not overlap a wall of
-/// `walls`.
+/// The inflow `s` (the entry `at`) on kinematics `K`; its block must not
+/// overlap a wall of `walls`.
 fn inflow<K: Kinematics>(
     s: &SourceSpec,
+    at: &KeyPath,
     materials: &[MaterialSpec],
-    walls: &[WallSpec],
-) -> Result<Inflow, String> {
+    walls: &[(WallSpec, KeyPath)],
+) -> Result<Inflow, BuildError> {
     let SourceSpec::Inflow {
         name,
         material,
@@ -908,23 +991,29 @@ fn inflow<K: Kinematics>(
     } = s;
     let Some(group) = materials.iter().position(|m| &m.name == material) else {
         let known: Vec<_> = materials.iter().map(|m| m.name.as_str()).collect();
-        return Err(format!(
-            "source `{name}`: no material named `{material}` (known: {})",
-            known.join(", ")
+        return Err(BuildError::at(
+            at.join("material"),
+            format!(
+                "source `{name}`: no material named `{material}` (known: {})",
+                known.join(", ")
+            ),
         ));
     };
     let (min, max) = (
         Vec2::new(region.0 .0, region.0 .1),
         Vec2::new(region.1 .0, region.1 .1),
     );
-    for w in walls {
+    for (w, _) in walls {
         for seg in w.path.windows(2) {
             let (a, b) = (Vec2::new(seg[0].0, seg[0].1), Vec2::new(seg[1].0, seg[1].1));
             if mpm_mesh::polyline::segment_meets_box(a, b, min, max) {
-                return Err(format!(
-                    "source `{name}`: its block ({:.4}, {:.4})–({:.4}, {:.4}) overlaps wall `{}` \
-                     (segment ({:.4}, {:.4})–({:.4}, {:.4})); move the block inside the walls",
-                    min.x, min.y, max.x, max.y, w.name, a.x, a.y, b.x, b.y
+                return Err(BuildError::at(
+                    at.join("region"),
+                    format!(
+                        "source `{name}`: its block ({:.4}, {:.4})–({:.4}, {:.4}) overlaps wall `{}` \
+                         (segment ({:.4}, {:.4})–({:.4}, {:.4})); move the block inside the walls",
+                        min.x, min.y, max.x, max.y, w.name, a.x, a.y, b.x, b.y
+                    ),
                 ));
             }
         }
@@ -951,5 +1040,5 @@ fn inflow<K: Kinematics>(
         },
         (*first_layer, *releases_per_layer),
     )
-    .map_err(|e| e.to_string())
+    .map_err(|e| BuildError::at(at.clone(), e.to_string()))
 }

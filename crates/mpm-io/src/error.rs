@@ -2,7 +2,9 @@
 //! column, and says what was expected.
 
 use std::fmt;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
+
+use crate::locate::{locate, KeyPath};
 
 /// A position in a scenario file (1-based).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -50,6 +52,55 @@ impl fmt::Display for ScenarioError {
 }
 
 impl std::error::Error for ScenarioError {}
+
+/// A refusal made while building a scenario, before it has a place in the
+/// file: the key path of what is wrong and the sentence, or an error that
+/// already has its place (a law's, from [`crate::registry::resolve`]).
+/// [`BuildError::place`] turns it into a [`ScenarioError`].
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum BuildError {
+    #[error("{message}")]
+    At { path: KeyPath, message: String },
+    #[error(transparent)]
+    Placed(#[from] ScenarioError),
+}
+
+impl BuildError {
+    /// `message` about the value at `path`.
+    pub fn at(path: KeyPath, message: impl Into<String>) -> Self {
+        BuildError::At {
+            path,
+            message: message.into(),
+        }
+    }
+
+    /// The same error, its sentence after `prefix: ` (what it is about).
+    pub fn about(self, prefix: impl fmt::Display) -> Self {
+        match self {
+            BuildError::At { path, message } => BuildError::At {
+                path,
+                message: format!("{prefix}: {message}"),
+            },
+            BuildError::Placed(mut e) => {
+                e.message = format!("{prefix}: {}", e.message);
+                BuildError::Placed(e)
+            }
+        }
+    }
+
+    /// The error in `file`, whose text is `text`: at the value of its path,
+    /// or of the nearest ancestor written there ([`locate`]).
+    pub fn place(self, text: &str, file: &Path) -> ScenarioError {
+        match self {
+            BuildError::At { path, message } => ScenarioError::new(
+                file,
+                locate(text, path.keys()).map(|f| location_of(text, f.offset)),
+                message,
+            ),
+            BuildError::Placed(e) => e,
+        }
+    }
+}
 
 /// The 1-based line and column of byte `offset` in `text`.
 pub fn location_of(text: &str, offset: usize) -> Location {

@@ -15,6 +15,9 @@ use mpm_core::Kinematics;
 use ron::value::RawValue;
 use serde::Deserialize;
 
+use crate::error::BuildError;
+use crate::key_path;
+use crate::locate::{Key, KeyPath};
 use crate::scenario::{
     BodySpec, FillSpec, InitialStress, MeshSpec, OutletSpec, Point, ShapeSpec, VelocitySpec,
     WallSpec,
@@ -105,11 +108,14 @@ fn ten() -> u32 {
     10
 }
 
-/// What a silo expands into.
+/// What a silo expands into. Each wall and partition comes with the key
+/// path of what makes it (`silo.wall` for the bin, `silo.inserts[k]`,
+/// `silo.partitions[k]`, `silo.model` for a half model's symmetry line),
+/// where its errors point.
 pub struct Expanded<'a> {
     pub mesh: MeshSpec,
-    pub walls: Vec<WallSpec<'a>>,
-    pub partitions: Vec<Vec<Point>>,
+    pub walls: Vec<(WallSpec<'a>, KeyPath)>,
+    pub partitions: Vec<(Vec<Point>, KeyPath)>,
     pub body: BodySpec,
     pub outlet: OutletSpec,
     /// The gate across the outlet, if it is closed at first:
@@ -123,40 +129,57 @@ pub struct Expanded<'a> {
 pub fn expand<'a, K: Kinematics>(
     s: &SiloSpec<'a>,
     wall_friction_angle: Option<f64>,
-) -> Result<Expanded<'a>, String> {
-    let positive = |name: &str, v: f64| {
+) -> Result<Expanded<'a>, BuildError> {
+    let positive = |keys: &[&'static str], v: f64| {
+        let path = KeyPath::new(
+            std::iter::once("silo")
+                .chain(keys.iter().copied())
+                .map(Key::from),
+        );
         if v.is_finite() && v > 0.0 {
             Ok(())
         } else {
-            Err(format!("silo.{name} must be positive (got {v} m)"))
+            Err(BuildError::at(
+                path.clone(),
+                format!("{path} must be positive (got {v} m)"),
+            ))
         }
     };
-    positive("half_width", s.half_width)?;
-    positive("height", s.height)?;
-    positive("outlet", s.outlet)?;
-    positive("catch_depth", s.catch_depth)?;
-    positive("size", s.size)?;
-    positive("fill.height", s.fill.height)?;
+    positive(&["half_width"], s.half_width)?;
+    positive(&["height"], s.height)?;
+    positive(&["outlet"], s.outlet)?;
+    positive(&["catch_depth"], s.catch_depth)?;
+    positive(&["size"], s.size)?;
+    positive(&["fill", "height"], s.fill.height)?;
     if s.outlet >= s.half_width {
-        return Err(format!(
-            "silo.outlet ({} m) must be smaller than half_width ({} m)",
-            s.outlet, s.half_width
+        return Err(BuildError::at(
+            key_path!["silo", "outlet"],
+            format!(
+                "silo.outlet ({} m) must be smaller than half_width ({} m)",
+                s.outlet, s.half_width
+            ),
         ));
     }
     let transition = match s.hopper {
         None => 0.0,
         Some(h) => {
-            positive("hopper.height", h.height)?;
+            positive(&["hopper", "height"], h.height)?;
             if h.height >= s.height {
-                return Err("silo.hopper.height must be below the walls' top (silo.height)".into());
+                return Err(BuildError::at(
+                    key_path!["silo", "hopper", "height"],
+                    "silo.hopper.height must be below the walls' top (silo.height)",
+                ));
             }
             h.height
         }
     };
     if s.fill.height > s.height {
-        return Err(format!(
-            "silo.fill.height ({} m) is above the walls' top ({} m)",
-            s.fill.height, s.height
+        return Err(BuildError::at(
+            key_path!["silo", "fill", "height"],
+            format!(
+                "silo.fill.height ({} m) is above the walls' top ({} m)",
+                s.fill.height, s.height
+            ),
         ));
     }
     let (w, b, d, h) = (s.half_width, s.outlet, s.catch_depth, s.height);
@@ -187,21 +210,25 @@ pub fn expand<'a, K: Kinematics>(
     let mut outline = outline;
     let mut holes = Vec::new();
     for (k, ins) in s.inserts.iter().enumerate() {
+        let refuse = |m: &str| {
+            BuildError::at(
+                key_path!["silo", "inserts", k],
+                format!("silo.inserts[{k}]: {m}"),
+            )
+        };
         if ins.len() < 3 {
-            return Err(format!(
-                "silo.inserts[{k}]: an insert needs at least three points"
-            ));
+            return Err(refuse("an insert needs at least three points"));
         }
         let on_axis: Vec<usize> = (0..ins.len()).filter(|&i| ins[i].0.abs() < 1e-12).collect();
         if on_axis.is_empty() {
             holes.push(ins.clone());
         } else if half && on_axis.len() == 2 {
             outline = notch(&outline, ins).ok_or_else(|| {
-                format!("silo.inserts[{k}]: an insert on the axis must have exactly one edge on x = 0, inside the bin")
+                refuse("an insert on the axis must have exactly one edge on x = 0, inside the bin")
             })?;
         } else {
-            return Err(format!(
-                "silo.inserts[{k}]: an insert may touch x = 0 only in a half or axisymmetric model, with one edge on the axis"
+            return Err(refuse(
+                "an insert may touch x = 0 only in a half or axisymmetric model, with one edge on the axis",
             ));
         }
     }
@@ -274,59 +301,65 @@ fn finish<'a, K: Kinematics>(
     bin_walls: Vec<Vec<Point>>,
     transition: f64,
     wall_friction_angle: Option<f64>,
-) -> Result<Expanded<'a>, String> {
+) -> Result<Expanded<'a>, BuildError> {
     let half = s.model != SiloModel::Whole;
     // A half plane model is cut at a symmetry line; an axisymmetric one
     // at the axis, which the kinematics hold.
     let cut_at_symmetry_line = s.model == SiloModel::Half;
     let (w, b, d, h) = (s.half_width, s.outlet, s.catch_depth, s.height);
-    let mut walls: Vec<WallSpec> = bin_walls
+    let wall = |name: String, path: Vec<Point>, law: &'a RawValue| WallSpec {
+        name,
+        path,
+        law,
+        open_at: None,
+    };
+    let mut walls: Vec<(WallSpec, KeyPath)> = bin_walls
         .into_iter()
         .enumerate()
-        .map(|(i, path)| WallSpec {
-            name: if half {
-                "bin".into()
+        .map(|(i, path)| {
+            let name = if half {
+                "bin"
             } else if i == 0 {
-                "left".into()
+                "left"
             } else {
-                "right".into()
-            },
-            path,
-            law: s.wall,
-            open_at: None,
+                "right"
+            };
+            (wall(name.into(), path, s.wall), key_path!["silo", "wall"])
         })
         .collect();
     for (k, ins) in s.inserts.iter().enumerate() {
+        let at = key_path!["silo", "inserts", k];
         let path = if ins.iter().any(|p| p.0.abs() < 1e-12) {
-            off_axis_path(ins)
-                .ok_or_else(|| format!("silo.inserts[{k}]: one edge must lie on x = 0"))?
+            off_axis_path(ins).ok_or_else(|| {
+                BuildError::at(
+                    at.clone(),
+                    format!("silo.inserts[{k}]: one edge must lie on x = 0"),
+                )
+            })?
         } else {
             let mut closed = ins.clone();
             closed.push(ins[0]);
             closed
         };
-        walls.push(WallSpec {
-            name: format!("insert{k}"),
-            path,
-            law: s.wall,
-            open_at: None,
-        });
+        walls.push((wall(format!("insert{k}"), path, s.wall), at));
     }
-    for (k, part) in s.partitions.iter().enumerate() {
-        walls.push(WallSpec {
-            name: format!("partition{k}"),
-            path: part.clone(),
-            law: s.wall,
-            open_at: None,
-        });
+    let partitions: Vec<(Vec<Point>, KeyPath)> = s
+        .partitions
+        .iter()
+        .enumerate()
+        .map(|(k, part)| (part.clone(), key_path!["silo", "partitions", k]))
+        .collect();
+    for (k, (part, at)) in partitions.iter().enumerate() {
+        walls.push((
+            wall(format!("partition{k}"), part.clone(), s.wall),
+            at.clone(),
+        ));
     }
     if cut_at_symmetry_line {
-        walls.push(WallSpec {
-            name: "symmetry".into(),
-            path: vec![(0.0, h), (0.0, -d)],
-            law: symmetry_law(),
-            open_at: None,
-        });
+        walls.push((
+            wall("symmetry".into(), vec![(0.0, h), (0.0, -d)], symmetry_law()),
+            key_path!["silo", "model"],
+        ));
     }
 
     // The fill: the bin below the fill level (the hopper's slopes if any).
@@ -385,7 +418,7 @@ fn finish<'a, K: Kinematics>(
             min_angle: s.min_angle,
         },
         walls,
-        partitions: s.partitions.clone(),
+        partitions,
         body,
         outlet,
         gate: s.gate_open_at.map(|t| ((x0, 0.0), (b, 0.0), t)),

@@ -3,7 +3,10 @@
 //! [`WallLawRegistry`], the outlet's gate, and the friction angle a silo's
 //! wall law reports for Janssen's initial state. Law errors are placed in
 //! the file at the wall's `law:` (or the silo's `wall:`), as material laws'
-//! are ([`crate::registry::resolve`]); geometry errors name the wall.
+//! are ([`crate::registry::resolve`]); geometry errors name the wall and
+//! point at what draws it (its `path`, or the part of a silo that makes
+//! it), as does an error of a law no scenario writes (a half silo's
+//! symmetry line).
 
 use std::marker::PhantomData;
 use std::path::Path;
@@ -13,7 +16,9 @@ use mpm_core::Kinematics;
 use mpm_mesh::{TriMesh, Vec2};
 
 use crate::build::{points, tolerance};
-use crate::error::ScenarioError;
+use crate::error::{BuildError, ScenarioError};
+use crate::key_path;
+use crate::locate::KeyPath;
 use crate::registry::resolve;
 use crate::scenario::{Point, WallSpec};
 use crate::silo::SiloSpec;
@@ -54,17 +59,16 @@ impl<'a, K: Kinematics> Walls<'a, K> {
         }
     }
 
-    /// Wall `k` of the scene: its nodes on the mesh and its contact law.
+    /// Wall `k` of the scene, drawn by what `at` names: its nodes on the
+    /// mesh and its contact law.
     pub(crate) fn build_wall(
         &self,
         k: usize,
         w: &WallSpec,
-    ) -> Result<Box<dyn WallPass>, ScenarioError> {
-        let named = |mut e: ScenarioError| {
-            e.message = format!("walls[{k}] `{}`: {}", w.name, e.message);
-            e
-        };
-        let geometry = |m: String| named(ScenarioError::new(self.file, None, m));
+        at: &KeyPath,
+    ) -> Result<Box<dyn WallPass>, BuildError> {
+        let name = format!("walls[{k}] `{}`", w.name);
+        let geometry = |m: String| BuildError::at(at.clone(), m).about(&name);
         if w.path.len() < 2 {
             return Err(geometry("a wall needs at least two points".into()));
         }
@@ -80,24 +84,29 @@ impl<'a, K: Kinematics> Walls<'a, K> {
                     .wall(law, params, &self.context, &w.name, nodes, w.open_at)
             },
         )
-        .map_err(named)
+        .map_err(|e| {
+            match e.location {
+                Some(_) => BuildError::Placed(e),
+                None => BuildError::at(at.clone(), e.message),
+            }
+            .about(&name)
+        })
     }
 
     /// A gate across the outlet: the mesh nodes on the segment `a → b` (an
     /// interior line of the mesh) act as a smooth floor for the material
-    /// above until `t_open`.
+    /// above until `t_open` (a silo's `gate_open_at`, where errors point).
     pub(crate) fn gate(
         &self,
         a: Point,
         b: Point,
         t_open: f64,
-    ) -> Result<Box<dyn WallPass>, ScenarioError> {
+    ) -> Result<Box<dyn WallPass>, BuildError> {
         let (a, b) = (Vec2::new(a.0, a.1), Vec2::new(b.0, b.1));
         let nodes = mpm_contact::segment_nodes::<K>(self.mesh, a, b, tolerance(self.mesh))
             .map_err(|e| {
-                ScenarioError::new(
-                    self.file,
-                    None,
+                BuildError::at(
+                    key_path!["silo", "gate_open_at"],
                     format!("the outlet's gate meets no mesh edge: {e}"),
                 )
             })?;

@@ -654,6 +654,8 @@ fn a_downstream_wall_law_registration_extends_and_replaces() {
         "{e}"
     );
     assert!(e.message.contains("mu"), "{e}");
-    // That law is written by no scenario: no position.
-    assert_eq!(e.location, None);
+    // That law is written by no scenario: the error points at what makes
+    // the symmetry line, the silo's `model: Half`.
+    let text = silo_scenario("Smooth", "");
+    assert_eq!(e.location, Some(position_of(&text, "model:")));
 }
