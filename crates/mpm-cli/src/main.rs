@@ -1,17 +1,20 @@
 //! `mpm`: run, check and benchmark silo MPM scenarios.
 
 mod bench;
+mod check;
 mod element;
 mod plot;
 mod progress;
 mod report;
+mod threads;
 
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use anyhow::{Context, Result};
-use clap::{Parser, Subcommand};
-use mpm_io::{MaterialRegistry, ScenarioError};
+use clap::{Args, Parser, Subcommand};
+use mpm_io::cost::Limits;
+use mpm_io::{Built, MaterialRegistry, ScenarioError};
 
 /// The scenario `mpm run` runs when given none.
 const DEFAULT_SCENARIO: &str = include_str!("../../../scenarios/plane-discharge-dp.ron");
@@ -32,17 +35,28 @@ struct Cli {
 enum Command {
     /// Run a scenario (the built-in default when none is given).
     Run {
-        /// A RON scenario file.
+        /// A RON scenario file (default: the built-in
+        /// scenarios/plane-discharge-dp.ron).
         scenario: Option<PathBuf>,
-        /// Output folder (default: runs/<scenario name>).
+        /// Output folder (default: runs/<the scenario file's stem>, e.g.
+        /// runs/plane-discharge-dp for plane-discharge-dp.ron).
         #[arg(long)]
         out: Option<PathBuf>,
-        /// Worker threads (default: all cores).
-        #[arg(long)]
-        threads: Option<usize>,
+        #[command(flatten)]
+        resources: Resources,
     },
-    /// Validate a scenario and print what would run.
-    Check { scenario: PathBuf },
+    /// Validate a scenario, print what would run and estimate what the run
+    /// will cost (particle-steps, snapshots and disk, peak memory, wall
+    /// time) from a few real steps timed on this machine.
+    Check {
+        /// A RON scenario file.
+        scenario: PathBuf,
+        /// Validate and describe only: no timed steps, no estimate.
+        #[arg(long)]
+        no_estimate: bool,
+        #[command(flatten)]
+        resources: Resources,
+    },
     /// Particle-steps per second of a ~20 000-particle elastic column: USL
     /// at 1 and 2 threads, MUSL, and the nodal-average volumetric strain,
     /// as ratios to the first row (medians of three rounds).
@@ -56,10 +70,39 @@ enum Command {
     Element(element::ElementArgs),
     /// Redraw a run folder's figures (flow rate, flow patterns, wall
     /// tractions) from its files.
-    Plot { run_dir: PathBuf },
+    Plot {
+        /// A run folder, as `mpm run` wrote it (e.g. runs/plane-discharge-dp).
+        run_dir: PathBuf,
+    },
     /// Compare a run with its reference figures; prints Markdown and
     /// writes RUN_DIR/report.md.
-    Report { run_dir: PathBuf },
+    Report {
+        /// A run folder, as `mpm run` wrote it (e.g. runs/plane-discharge-dp).
+        run_dir: PathBuf,
+    },
+}
+
+/// What a run may use of the machine.
+#[derive(Args)]
+struct Resources {
+    /// Worker threads; 0 means all cores (the default without the flag).
+    /// More than the cores are capped at their number, with a warning.
+    #[arg(long, value_name = "N")]
+    threads: Option<usize>,
+    /// Refuse a mesh estimated at more than this many triangles before
+    /// meshing it (polygon meshes: area / (√3/4 size²); structured: the
+    /// cells). Raise it for a finer mesh, up to the mesher's own limit of
+    /// 2e7.
+    #[arg(long, value_name = "CELLS", default_value_t = Limits::DEFAULT_MAX_CELLS)]
+    max_cells: f64,
+}
+
+impl Resources {
+    fn limits(&self) -> Limits {
+        Limits {
+            max_cells: self.max_cells,
+        }
+    }
 }
 
 fn main() -> ExitCode {
@@ -79,16 +122,11 @@ fn real_main() -> Result<ExitCode> {
         Command::Run {
             scenario,
             out,
-            threads,
+            resources,
         } => {
-            if let Some(n) = threads {
-                rayon::ThreadPoolBuilder::new()
-                    .num_threads(n)
-                    .build_global()
-                    .context("cannot set up the thread pool")?;
-            }
+            threads::setup(resources.threads)?;
             let (text, file) = read_scenario(scenario.as_deref())?;
-            let mut built = scenario_or_exit(mpm_io::load_str(&text, &file, &registry))?;
+            let mut built = load(&text, &file, &registry, &resources.limits())?;
             let out = out.unwrap_or_else(|| default_out(&file));
             println!("{}", mpm_io::run::describe(&built.info));
             println!("  output      {}", out.display());
@@ -108,18 +146,24 @@ fn real_main() -> Result<ExitCode> {
                 eprintln!("what was written so far is kept in {}", out.display());
                 return Ok(ExitCode::FAILURE);
             }
+            let memory = mpm_io::cost::peak_memory()
+                .map(|b| format!(", peak memory {}", mpm_io::cost::bytes(b as f64)))
+                .unwrap_or_default();
             println!(
-                "done: {} steps, t = {:.4} s, {:.1} s wall, {:.3e} particle-steps/s on {} thread(s)",
+                "done: {} steps, t = {:.4} s, {:.1} s wall, {:.3e} particle-steps/s on {} thread(s){memory}",
                 summary.steps, summary.t_end, summary.wall_s, summary.particle_steps_per_s, summary.threads
             );
             Ok(ExitCode::SUCCESS)
         }
-        Command::Check { scenario } => {
+        Command::Check {
+            scenario,
+            no_estimate,
+            resources,
+        } => {
+            threads::setup(resources.threads)?;
             let (text, file) = read_scenario(Some(&scenario))?;
-            let built = scenario_or_exit(mpm_io::load_str(&text, &file, &registry))?;
-            println!("{}", mpm_io::run::describe(&built.info));
-            println!("ok");
-            Ok(ExitCode::SUCCESS)
+            let built = load(&text, &file, &registry, &resources.limits())?;
+            check::run(built, &text, &file, !no_estimate)
         }
         Command::Bench { steps } => {
             bench::run(steps)?;
@@ -157,6 +201,16 @@ fn scenario_or_exit<T>(r: Result<T, ScenarioError>) -> Result<T> {
     r.map_err(|e| anyhow::anyhow!("{e}"))
 }
 
+/// Parse scenario `text` (named `file`), refuse a mesh beyond `limits`
+/// before meshing it, and build it.
+fn load(text: &str, file: &Path, registry: &MaterialRegistry, limits: &Limits) -> Result<Built> {
+    let scenario = scenario_or_exit(mpm_io::parse(text, file))?;
+    scenario_or_exit(mpm_io::cost::preflight(&scenario, file, limits))?;
+    scenario_or_exit(mpm_io::build(&scenario, text, file, registry))
+}
+
+/// `runs/<file stem>`: a folder name without the spaces and brackets that
+/// a scenario's `name` often has.
 fn default_out(file: &Path) -> PathBuf {
     let stem = file
         .file_stem()

@@ -253,6 +253,8 @@ fn build_with<K: Kinematics, T: Transfer>(
         if poly.len() < 3 {
             return Err(ctx.err(format!("body {b}: a shape needs at least three points")));
         }
+        crate::cost::fits_in_memory(&mesh, &poly, body.fill, seeded)
+            .map_err(|m| ctx.err(format!("body {b}: {m}")))?;
         let seeds = seeds(&mesh, &poly, body.fill);
         if seeds.is_empty() {
             return Err(ctx.err(format!(

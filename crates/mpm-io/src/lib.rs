@@ -6,6 +6,7 @@
 //! this crate; here we only wire, read and write (docs/architecture.md).
 
 pub mod build;
+pub mod cost;
 pub mod downstream;
 pub mod element;
 pub mod error;

@@ -41,6 +41,18 @@ pub fn rectangle(
     if nx == 0 || ny == 0 {
         return Err(MeshError::ZeroDivisions { nx, ny });
     }
+    let per_quad = if pattern == Diagonal::Crossed {
+        4.0
+    } else {
+        2.0
+    };
+    if nx as f64 * ny as f64 * per_quad > crate::polygon::MAX_ESTIMATED_CELLS {
+        return Err(MeshError::InvalidParameter {
+            name: "nx × ny",
+            value: nx as f64 * ny as f64,
+            expected: "gives more than 2e7 triangles; use fewer cells",
+        });
+    }
     let width = x1 - x0;
     let height = y1 - y0;
     for (name, value) in [("box width x1 - x0", width), ("box height y1 - y0", height)] {

@@ -1,0 +1,186 @@
+//! Refusals before allocating: a mesh estimated beyond a limit (before
+//! meshing), and a fill whose particles would not fit in memory (before
+//! seeding). A huge `size` typo or a tiny `Spacing` used to end in an
+//! allocation failure and a backtrace; now it is a sentence that says what
+//! to change.
+
+use std::path::Path;
+
+use mpm_core::{Axisymmetric, PlaneStrain};
+use mpm_mesh::polygon::{estimated_cells, point_in_loop, PolygonDomain, MAX_ESTIMATED_CELLS};
+use mpm_mesh::{Mesh, TriMesh, Vec2};
+
+use super::memory::{available_memory, bytes, run_bytes, CELL_BYTES};
+use crate::error::ScenarioError;
+use crate::scenario::{DiagonalKind, FillSpec, KinematicsKind, MeshSpec, Scenario};
+
+/// Triangles made per estimated one by Delaunay refinement at 25°
+/// (measured, [`mpm_mesh::polygon::estimated_cells`]).
+const REFINEMENT_FACTOR: f64 = 1.55;
+
+/// Seconds per triangle to mesh a polygon: 7.3 s for 1.59e6 (measured).
+const MESHING_S_PER_CELL: f64 = 4.6e-6;
+
+/// What a scenario may ask of the machine.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Limits {
+    /// The most triangles a mesh may be estimated at before it is made.
+    pub max_cells: f64,
+}
+
+impl Limits {
+    /// 2e6 estimated triangles: about 3e6 made, 1 GB and 15 s to mesh; the
+    /// shipped silos have about 10 000.
+    pub const DEFAULT_MAX_CELLS: f64 = 2.0e6;
+}
+
+impl Default for Limits {
+    fn default() -> Self {
+        Limits {
+            max_cells: Self::DEFAULT_MAX_CELLS,
+        }
+    }
+}
+
+/// The triangles the scenario's mesh is estimated at, and how (for the
+/// message); `None` for a Gmsh file (its size is the file's) or a silo
+/// that does not expand (the build says why).
+fn mesh_estimate(sc: &Scenario) -> Option<(f64, String)> {
+    let expanded;
+    let spec = match (&sc.mesh, &sc.silo) {
+        (Some(m), _) => m,
+        (None, Some(silo)) => {
+            expanded = match sc.kinematics {
+                KinematicsKind::PlaneStrain => crate::silo::expand::<PlaneStrain>(silo, None),
+                KinematicsKind::Axisymmetric => crate::silo::expand::<Axisymmetric>(silo, None),
+            }
+            .ok()?
+            .mesh;
+            &expanded
+        }
+        (None, None) => return None,
+    };
+    let pt = |p: &(f64, f64)| Vec2::new(p.0, p.1);
+    match spec {
+        MeshSpec::Structured {
+            cells, diagonal, ..
+        } => {
+            let per_quad = if *diagonal == DiagonalKind::Crossed {
+                4.0
+            } else {
+                2.0
+            };
+            let n = cells.0 as f64 * cells.1 as f64 * per_quad;
+            Some((n, format!("cells {} × {}", cells.0, cells.1)))
+        }
+        MeshSpec::Polygon {
+            outline,
+            holes,
+            size,
+            ..
+        } => {
+            let domain = PolygonDomain {
+                outline: outline.iter().map(pt).collect(),
+                holes: holes.iter().map(|h| h.iter().map(pt).collect()).collect(),
+                constraints: Vec::new(),
+            };
+            let n = estimated_cells(&domain, *size);
+            Some((
+                n,
+                format!(
+                    "size = {size} m over {:.4} m² (area / (√3/4 size²))",
+                    domain.area()
+                ),
+            ))
+        }
+        MeshSpec::Gmsh(_) => None,
+    }
+}
+
+/// Refuse `sc` (from `file`) if its mesh is estimated beyond `limits`, or
+/// beyond what the mesher makes at all, before meshing it.
+pub fn preflight(sc: &Scenario, file: &Path, limits: &Limits) -> Result<(), ScenarioError> {
+    let Some((n, how)) = mesh_estimate(sc) else {
+        return Ok(());
+    };
+    if !(n.is_finite() && n > limits.max_cells.min(MAX_ESTIMATED_CELLS)) {
+        return Ok(());
+    }
+    let made = n * REFINEMENT_FACTOR;
+    let cost = format!(
+        "meshing it would take about {} and {:.0} s",
+        bytes(made * CELL_BYTES),
+        made * MESHING_S_PER_CELL
+    );
+    let message = if n > MAX_ESTIMATED_CELLS {
+        format!(
+            "mesh: {how} gives about {n:.2e} triangles, more than the mesher makes \
+             ({MAX_ESTIMATED_CELLS:.0e}; {cost}): make the elements larger"
+        )
+    } else {
+        format!(
+            "mesh: {how} gives about {n:.2e} triangles, more than the limit of {:.2e} \
+             ({cost}): make the elements larger, or pass --max-cells {:.2e} to mesh it anyway",
+            limits.max_cells,
+            n.ceil()
+        )
+    };
+    Err(ScenarioError::new(file, None, message))
+}
+
+/// The particles `fill` would seed in `poly` on `mesh`, estimated without
+/// seeding them: the triangles whose centroid is in the shape times `n²`,
+/// or the shape's area over the spacing squared.
+fn particle_estimate(mesh: &TriMesh, poly: &[Vec2], fill: FillSpec) -> f64 {
+    match fill {
+        FillSpec::PerElement(n) => {
+            let nodes = mesh.nodes();
+            let inside = mesh
+                .cells()
+                .iter()
+                .filter(|t| {
+                    let [a, b, c] = t.map(|k| nodes[k as usize]);
+                    point_in_loop(poly, (a + b + c) / 3.0)
+                })
+                .count();
+            inside as f64 * f64::from(n) * f64::from(n)
+        }
+        FillSpec::Spacing(h) => mpm_mesh::polygon::signed_area(poly).abs() / (h * h),
+    }
+}
+
+/// Whether a body filled by `fill` in `poly`, with `seeded` particles
+/// already made, fits in this machine's memory for a run on `mesh` (with
+/// snapshots); the message says by how much it does not. Called before
+/// the body is seeded.
+pub fn fits_in_memory(
+    mesh: &TriMesh,
+    poly: &[Vec2],
+    fill: FillSpec,
+    seeded: usize,
+) -> Result<(), String> {
+    let n = particle_estimate(mesh, poly, fill);
+    let total = n + seeded as f64;
+    let need = run_bytes(total, mesh.cell_count() as f64, true);
+    // Particle ids are u32.
+    let ids = f64::from(u32::MAX);
+    let available = available_memory().map(|b| b as f64);
+    if total < ids && available.is_none_or(|a| need <= a) {
+        return Ok(());
+    }
+    let fill = match fill {
+        FillSpec::PerElement(k) => format!("PerElement({k})"),
+        FillSpec::Spacing(h) => format!("Spacing({h})"),
+    };
+    let room = match available {
+        Some(a) if need > a => format!("this machine has {} available", bytes(a)),
+        _ => format!("particle ids stop at {ids:.3e}"),
+    };
+    Err(format!(
+        "{fill} would make about {n:.2e} particles ({total:.2e} in all), which need about {} \
+         to run (≈ {:.0} B each, measured), and {room}: use a coarser fill \
+         (a larger Spacing, a smaller PerElement) or a smaller body",
+        bytes(need),
+        run_bytes(1.0, 0.0, true) - run_bytes(0.0, 0.0, true),
+    ))
+}
