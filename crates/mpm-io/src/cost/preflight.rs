@@ -10,6 +10,7 @@ use mpm_core::{Axisymmetric, PlaneStrain};
 use mpm_mesh::polygon::{estimated_cells, point_in_loop, PolygonDomain, MAX_ESTIMATED_CELLS};
 use mpm_mesh::{Mesh, TriMesh, Vec2};
 
+use super::estimate::duration;
 use super::memory::{available_memory, bytes, run_bytes, CELL_BYTES};
 use crate::error::ScenarioError;
 use crate::scenario::{DiagonalKind, FillSpec, KinematicsKind, MeshSpec, Scenario};
@@ -42,10 +43,21 @@ impl Default for Limits {
     }
 }
 
-/// The triangles the scenario's mesh is estimated at, and how (for the
-/// message); `None` for a Gmsh file (its size is the file's) or a silo
-/// that does not expand (the build says why).
-fn mesh_estimate(sc: &Scenario) -> Option<(f64, String)> {
+/// What a mesh is estimated at before it is made.
+struct MeshEstimate {
+    /// The estimate the limit is on.
+    cells: f64,
+    /// The triangles expected to be made.
+    made: f64,
+    /// Where the estimate comes from, for the message.
+    how: String,
+    /// Seconds to make it, where that is more than filling arrays.
+    meshing_s: Option<f64>,
+}
+
+/// The scenario's mesh estimated; `None` for a Gmsh file (its size is the
+/// file's) or a silo that does not expand (the build says why).
+fn mesh_estimate(sc: &Scenario) -> Option<MeshEstimate> {
     let expanded;
     let spec = match (&sc.mesh, &sc.silo) {
         (Some(m), _) => m,
@@ -71,7 +83,12 @@ fn mesh_estimate(sc: &Scenario) -> Option<(f64, String)> {
                 2.0
             };
             let n = cells.0 as f64 * cells.1 as f64 * per_quad;
-            Some((n, format!("cells {} × {}", cells.0, cells.1)))
+            Some(MeshEstimate {
+                cells: n,
+                made: n,
+                how: format!("cells {} × {}", cells.0, cells.1),
+                meshing_s: None,
+            })
         }
         MeshSpec::Polygon {
             outline,
@@ -85,13 +102,15 @@ fn mesh_estimate(sc: &Scenario) -> Option<(f64, String)> {
                 constraints: Vec::new(),
             };
             let n = estimated_cells(&domain, *size);
-            Some((
-                n,
-                format!(
+            Some(MeshEstimate {
+                cells: n,
+                made: n * REFINEMENT_FACTOR,
+                how: format!(
                     "size = {size} m over {:.4} m² (area / (√3/4 size²))",
                     domain.area()
                 ),
-            ))
+                meshing_s: Some(n * REFINEMENT_FACTOR * MESHING_S_PER_CELL),
+            })
         }
         MeshSpec::Gmsh(_) => None,
     }
@@ -100,18 +119,27 @@ fn mesh_estimate(sc: &Scenario) -> Option<(f64, String)> {
 /// Refuse `sc` (from `file`) if its mesh is estimated beyond `limits`, or
 /// beyond what the mesher makes at all, before meshing it.
 pub fn preflight(sc: &Scenario, file: &Path, limits: &Limits) -> Result<(), ScenarioError> {
-    let Some((n, how)) = mesh_estimate(sc) else {
+    let Some(MeshEstimate {
+        cells: n,
+        made,
+        how,
+        meshing_s,
+    }) = mesh_estimate(sc)
+    else {
         return Ok(());
     };
     if !(n.is_finite() && n > limits.max_cells.min(MAX_ESTIMATED_CELLS)) {
         return Ok(());
     }
-    let made = n * REFINEMENT_FACTOR;
-    let cost = format!(
-        "meshing it would take about {} and {:.0} s",
-        bytes(made * CELL_BYTES),
-        made * MESHING_S_PER_CELL
-    );
+    let cost = match meshing_s {
+        Some(s) => format!(
+            "about {:.1e} made, {} and {} to mesh",
+            made,
+            bytes(made * CELL_BYTES),
+            duration(s)
+        ),
+        None => format!("{} to hold", bytes(made * CELL_BYTES)),
+    };
     let message = if n > MAX_ESTIMATED_CELLS {
         format!(
             "mesh: {how} gives about {n:.2e} triangles, more than the mesher makes \
@@ -176,8 +204,13 @@ pub fn fits_in_memory(
         Some(a) if need > a => format!("this machine has {} available", bytes(a)),
         _ => format!("particle ids stop at {ids:.3e}"),
     };
+    let all = if seeded > 0 {
+        format!(" ({total:.2e} with the bodies before)")
+    } else {
+        String::new()
+    };
     Err(format!(
-        "{fill} would make about {n:.2e} particles ({total:.2e} in all), which need about {} \
+        "{fill} would make about {n:.2e} particles{all}, which need about {} \
          to run (≈ {:.0} B each, measured), and {room}: use a coarser fill \
          (a larger Spacing, a smaller PerElement) or a smaller body",
         bytes(need),
