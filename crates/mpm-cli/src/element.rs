@@ -5,8 +5,7 @@ use std::path::PathBuf;
 
 use anyhow::{Context, Result};
 use clap::{Args, ValueEnum};
-use mpm_constitutive::Path;
-use mpm_io::element::{path_name, run_element, write_element};
+use mpm_io::element::{element_defaults, path_name, run_element, write_element, PathKind as Kind};
 use mpm_io::MaterialRegistry;
 
 /// A laboratory path (compression positive).
@@ -33,13 +32,18 @@ pub struct ElementArgs {
     #[arg(long, value_enum)]
     pub path: PathKind,
     /// Confining (initial isotropic) pressure in Pa, compression positive.
-    #[arg(long, default_value_t = 100e3)]
-    pub confining: f64,
+    /// Default: the law's own pressure at the law file's density where its
+    /// pressure follows from the density (the filling law: 600 Pa at
+    /// 1500 kg/m³), else 100 kPa.
+    #[arg(long)]
+    pub confining: Option<f64>,
     /// Strain to reach (axial; volumetric on `isotropic`, γ on
-    /// `simple-shear`), compression positive. The default, 30 %, takes the
-    /// seed sand (E = 1 MPa) well past failure at 100 kPa.
-    #[arg(long, default_value_t = 0.3)]
-    pub strain: f64,
+    /// `simple-shear`), compression positive. Default by path and law: 0.3
+    /// on triaxial, plane-strain and simple-shear (well past failure);
+    /// 0.05 on isotropic and oedometric (0.02 for Kolymbas, whose stiffness
+    /// grows with the pressure). A state past 10 MPa is warned about.
+    #[arg(long)]
+    pub strain: Option<f64>,
     /// Strain rate in 1/s (matters for the rate-dependent laws only).
     #[arg(long, default_value_t = 0.01)]
     pub rate: f64,
@@ -51,35 +55,14 @@ pub struct ElementArgs {
     pub out: PathBuf,
 }
 
-impl ElementArgs {
-    fn load_path(&self) -> Path {
-        let (confining, strain, rate) = (self.confining, self.strain, self.rate);
-        match self.path {
-            PathKind::Triaxial => Path::Triaxial {
-                confining,
-                axial_strain: strain,
-                rate,
-            },
-            PathKind::PlaneStrain => Path::PlaneStrain {
-                confining,
-                axial_strain: strain,
-                rate,
-            },
-            PathKind::Isotropic => Path::Isotropic {
-                confining,
-                vol_strain: strain,
-                rate,
-            },
-            PathKind::Oedometric => Path::Oedometric {
-                confining,
-                axial_strain: strain,
-                rate,
-            },
-            PathKind::SimpleShear => Path::SimpleShear {
-                confining,
-                shear_strain: strain,
-                rate,
-            },
+impl From<PathKind> for Kind {
+    fn from(k: PathKind) -> Kind {
+        match k {
+            PathKind::Triaxial => Kind::Triaxial,
+            PathKind::PlaneStrain => Kind::PlaneStrain,
+            PathKind::Isotropic => Kind::Isotropic,
+            PathKind::Oedometric => Kind::Oedometric,
+            PathKind::SimpleShear => Kind::SimpleShear,
         }
     }
 }
@@ -88,13 +71,30 @@ impl ElementArgs {
 pub fn run(args: &ElementArgs, registry: &MaterialRegistry) -> Result<()> {
     let text = std::fs::read_to_string(&args.law_file)
         .with_context(|| format!("cannot read the law file {}", args.law_file.display()))?;
+    let kind = Kind::from(args.path);
+    let (confining, strain) = match (args.confining, args.strain) {
+        (Some(c), Some(e)) => (c, e),
+        (c, e) => {
+            let d = element_defaults(&text, &args.law_file, registry, kind)?;
+            if c.is_none() {
+                println!("  confining {} Pa: {}", d.confining, d.confining_why);
+            }
+            if e.is_none() {
+                println!("  strain    {}: {}", d.strain, d.strain_why);
+            }
+            (c.unwrap_or(d.confining), e.unwrap_or(d.strain))
+        }
+    };
     let run = run_element(
         &text,
         &args.law_file,
         registry,
-        args.load_path(),
+        kind.path(confining, strain, args.rate),
         args.steps,
     )?;
+    for w in &run.warnings {
+        eprintln!("warning: {w}");
+    }
     let written = write_element(&args.out, &run)?;
     let last = run.rows.last().context("the driver returned no rows")?;
     let plastic = run
@@ -107,7 +107,7 @@ pub fn run(args: &ElementArgs, registry: &MaterialRegistry) -> Result<()> {
         run.material,
         run.law,
         path_name(&run.spec.path),
-        args.confining,
+        confining,
         run.spec.steps,
         plastic
     );

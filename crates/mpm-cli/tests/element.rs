@@ -107,3 +107,84 @@ fn a_typo_in_the_law_file_is_reported_with_file_line_and_column() {
     assert!(err.contains("friction_angel"), "{err}");
     assert!(!RunLayout::new(dir.join("out")).element_csv().exists());
 }
+
+fn rows_of(out: &Path) -> Vec<Vec<f64>> {
+    let csv = std::fs::read_to_string(RunLayout::new(out).element_csv()).unwrap();
+    csv.lines()
+        .skip(1)
+        .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
+        .collect()
+}
+
+fn element(law: &str, extra: &[&str], out: &Path) -> (Vec<Vec<f64>>, String) {
+    let law = law_file(law);
+    let mut args = vec!["element", law.to_str().unwrap()];
+    args.extend_from_slice(extra);
+    args.extend_from_slice(&["--out", out.to_str().unwrap()]);
+    let run = mpm(&args);
+    assert!(run.status.success());
+    (
+        rows_of(out),
+        String::from_utf8_lossy(&run.stderr).into_owned(),
+    )
+}
+
+/// The filling law's pressure follows from its density (600 Pa at
+/// 1500 kg/m³): by default the triaxial test starts there and stays there
+/// (σ_r = 600 Pa), reaching q/p = m = 1.02857 at φ = 30°
+/// (docs/equations.md §Filling model), with no warning. At the old default,
+/// 100 kPa, the first step collapses it to 718 Pa: warned, with the
+/// density that holds 100 kPa (1585.4 kg/m³).
+#[test]
+fn the_filling_law_starts_at_its_own_pressure_and_warns_at_another() {
+    let out = out_dir("element-filling-default");
+    let (rows, err) = element("filling.ron", &["--path", "triaxial"], &out);
+    assert!(!err.contains("warning"), "{err}");
+    let (first, second, last) = (&rows[0], &rows[1], rows.last().unwrap());
+    assert!((first[4] - 600.0).abs() < 1e-9, "p0 = {}", first[4]);
+    assert!((second[4] / 600.0 - 1.0).abs() < 0.02, "p1 = {}", second[4]);
+    assert!((last[3] - 600.0).abs() < 1e-3, "σ_r = {}", last[3]);
+    assert!(
+        (last[5] / last[4] - 1.02857).abs() < 1e-4,
+        "q/p = {}",
+        last[5] / last[4]
+    );
+
+    let (rows, err) = element(
+        "filling.ron",
+        &["--path", "triaxial", "--confining", "100e3"],
+        &out_dir("element-filling-100kpa"),
+    );
+    assert!((rows[1][4] - 717.8).abs() < 0.1, "p1 = {}", rows[1][4]);
+    assert!(
+        err.contains("warning: the law does not hold the confining pressure 100000 Pa: the first increment took p to 717.8 Pa"),
+        "{err}"
+    );
+    assert!(err.contains("--confining 600.0"), "{err}");
+    assert!(
+        err.contains("density to 1585.4 kg/m³ for 100000 Pa"),
+        "{err}"
+    );
+}
+
+/// On the isotropic path the default strain keeps each pressure-dependent
+/// law below 10 MPa (filling: 600 Pa → 61.8 kPa at 5 %; Kolymbas:
+/// 100 kPa → 383 kPa at 2 %), without a warning; `--strain 0.3` drives
+/// both past 1e13 Pa, and that is warned about.
+#[test]
+fn the_isotropic_defaults_stay_in_range_and_thirty_percent_is_warned() {
+    for (law, p_end) in [("filling.ron", 61805.87), ("kolymbas.ron", 383413.58)] {
+        let out = out_dir(&format!("element-iso-{law}"));
+        let (rows, err) = element(law, &["--path", "isotropic"], &out);
+        assert!(!err.contains("warning"), "{law}: {err}");
+        let p = rows.last().unwrap()[4];
+        assert!((p / p_end - 1.0).abs() < 1e-6, "{law}: p = {p}");
+
+        let (rows, err) = element(law, &["--path", "isotropic", "--strain", "0.3"], &out);
+        assert!(rows.last().unwrap()[4] > 1e13);
+        assert!(
+            err.contains("warning: the pressure passes 10 MPa"),
+            "{law}: {err}"
+        );
+    }
+}

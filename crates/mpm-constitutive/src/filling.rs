@@ -160,6 +160,14 @@ impl Material for Filling {
         "filling"
     }
 
+    /// `p0 exp((1+e0)/κ (1 − exp ε_vol))` at the `ε_vol` of the density:
+    /// `init` ignores the stress it is given, so this is where a particle
+    /// starts.
+    fn reference_pressure(&self, density: f64) -> Option<f64> {
+        (density.is_finite() && density > 0.0)
+            .then(|| self.elastic_pressure(self.eps_vol_of_density(density)))
+    }
+
     fn init(&self, _stress: &Sym3, density: f64) -> FillingState {
         debug_assert!(density.is_finite() && density > 0.0, "density {density}");
         let eps_vol = if density.is_finite() && density > 0.0 {

@@ -21,6 +21,7 @@ pub mod linear_elastic;
 pub mod material;
 pub mod params;
 pub mod perzyna;
+pub mod range;
 pub mod sym3;
 
 pub use driver::{run_path, ElementRow, Path, PathSpec};
@@ -32,4 +33,5 @@ pub use linear_elastic::{Elasticity, ElasticityError, LinearElastic};
 pub use material::{Material, Update, UpdateCounts};
 pub use params::{dp_slope, LinearElasticParams, ParamError};
 pub use perzyna::{overstress_q, perzyna_return, Perzyna, PerzynaParams};
+pub use range::{density_for_pressure, range_warnings, RangeWarning, PRESSURE_LIMIT};
 pub use sym3::Sym3;

@@ -72,4 +72,13 @@ pub trait Material: Send + Sync + 'static {
     /// energy observers. Laws without a closed form may return the linear
     /// elastic complementary energy of their elastic part.
     fn stored_energy_density(&self, state: &Self::State, stress: &Sym3) -> f64;
+
+    /// The pressure (Pa, compression positive) a particle made at mass
+    /// density `density` is at, for a law whose pressure follows from its
+    /// density rather than from the stress it is given (the filling model,
+    /// docs/equations.md §Filling model); `None` (the default) for a law
+    /// that takes any initial stress. Element tests start there.
+    fn reference_pressure(&self, _density: f64) -> Option<f64> {
+        None
+    }
 }

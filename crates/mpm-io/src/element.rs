@@ -11,7 +11,9 @@
 
 use std::path::{Path, PathBuf};
 
-use mpm_constitutive::{ElementRow, Path as LoadPath, PathSpec};
+use mpm_constitutive::{
+    density_for_pressure, range_warnings, ElementRow, Path as LoadPath, PathSpec, RangeWarning,
+};
 
 use crate::error::{location_of, Location, ScenarioError};
 #[cfg(feature = "figures")]
@@ -60,6 +62,128 @@ pub struct ElementRun {
     pub spec: PathSpec,
     /// The initial state, then one row per increment.
     pub rows: Vec<ElementRow>,
+    /// Where the driven state left the law's range
+    /// ([`mpm_constitutive::range_warnings`]), in sentences that say what
+    /// to change.
+    pub warnings: Vec<String>,
+}
+
+/// The laboratory paths, as the CLI names them.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum PathKind {
+    Triaxial,
+    PlaneStrain,
+    Isotropic,
+    Oedometric,
+    SimpleShear,
+}
+
+impl PathKind {
+    /// The path to `strain` (axial; volumetric on `Isotropic`, γ on
+    /// `SimpleShear`) from the confining pressure, at `rate` (1/s).
+    pub fn path(self, confining: f64, strain: f64, rate: f64) -> LoadPath {
+        match self {
+            PathKind::Triaxial => LoadPath::Triaxial {
+                confining,
+                axial_strain: strain,
+                rate,
+            },
+            PathKind::PlaneStrain => LoadPath::PlaneStrain {
+                confining,
+                axial_strain: strain,
+                rate,
+            },
+            PathKind::Isotropic => LoadPath::Isotropic {
+                confining,
+                vol_strain: strain,
+                rate,
+            },
+            PathKind::Oedometric => LoadPath::Oedometric {
+                confining,
+                axial_strain: strain,
+                rate,
+            },
+            PathKind::SimpleShear => LoadPath::SimpleShear {
+                confining,
+                shear_strain: strain,
+                rate,
+            },
+        }
+    }
+}
+
+/// Where an element test starts and how far it goes when the call does
+/// not say, with why.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ElementDefaults {
+    pub confining: f64,
+    pub confining_why: String,
+    pub strain: f64,
+    pub strain_why: &'static str,
+}
+
+/// The confining pressure without a law's own: the seed's triaxial tests
+/// (docs/scenarios.md, Drucker–Prager single point).
+pub const DEFAULT_CONFINING: f64 = 100e3;
+
+/// The strain to drive law `law` (its registered name) along `kind` to
+/// by default, and why.
+fn default_strain(law: &str, kind: PathKind) -> (f64, &'static str) {
+    match (kind, law) {
+        (PathKind::Triaxial | PathKind::PlaneStrain, _) => (
+            0.3,
+            "well past failure (the seed's Drucker–Prager sand fails near 15 % at 100 kPa)",
+        ),
+        (PathKind::SimpleShear, _) => (0.3, "γ well past failure"),
+        (PathKind::Isotropic | PathKind::Oedometric, "Kolymbas") => (
+            0.02,
+            "the hypoplastic stiffness grows with the pressure: 2 % takes 100 kPa to about \
+             0.4 MPa, 5 % to 2.9 MPa",
+        ),
+        (PathKind::Isotropic | PathKind::Oedometric, _) => (
+            0.05,
+            "a sand compacts by a few per cent; the filling law goes from 600 Pa to about \
+             62 kPa (isotropic), a silo's pressures",
+        ),
+    }
+}
+
+/// The defaults of an element test of the law in `text` (a law file,
+/// named `file` in errors) along `kind`: the law's own pressure at the
+/// file's density if it has one ([`mpm_constitutive::Material::reference_pressure`]),
+/// else [`DEFAULT_CONFINING`]; the strain by path and law.
+pub fn element_defaults(
+    text: &str,
+    file: &Path,
+    registry: &MaterialRegistry,
+    kind: PathKind,
+) -> Result<ElementDefaults, ElementError> {
+    let entry = read_entry(text, file)?;
+    let (law, reference) = resolve(registry, text, file, entry.law.get_ron(), |name, params| {
+        registry
+            .reference_pressure(name, params, entry.density)
+            .map(|r| r.map(|p| (name.to_string(), p)))
+    })?;
+    let (confining, confining_why) = match reference {
+        Some(p) => (
+            p,
+            format!(
+                "the {law} law's pressure at the law file's density, {} kg/m³",
+                entry.density
+            ),
+        ),
+        None => (
+            DEFAULT_CONFINING,
+            "the seed's triaxial tests (docs/scenarios.md)".into(),
+        ),
+    };
+    let (strain, strain_why) = default_strain(&law, kind);
+    Ok(ElementDefaults {
+        confining,
+        confining_why,
+        strain,
+        strain_why,
+    })
 }
 
 /// The path's name as the CLI spells it (`triaxial`, `plane-strain`, …).
@@ -136,6 +260,65 @@ pub fn run_element(
     steps: usize,
 ) -> Result<ElementRun, ElementError> {
     check_path(&path, steps)?;
+    let entry = read_entry(text, file)?;
+    let raw = entry.law.get_ron();
+    let spec = PathSpec {
+        path,
+        steps,
+        density: entry.density,
+    };
+    let (law, rows, warnings) = resolve(registry, text, file, raw, |name, params| {
+        let rows = match registry.element(name, params, &spec)? {
+            Ok(rows) => rows,
+            Err(e) => return Some(Err(e)),
+        };
+        let reference = |rho: f64| {
+            registry
+                .reference_pressure(name, params, rho)
+                .and_then(Result::ok)
+                .flatten()
+        };
+        let warnings = range_warnings(&rows)
+            .into_iter()
+            .map(|w| explain(&w, &reference, entry.density))
+            .collect();
+        Some(Ok((name.to_string(), rows, warnings)))
+    })?;
+    Ok(ElementRun {
+        material: entry.name,
+        law,
+        spec,
+        rows,
+        warnings,
+    })
+}
+
+/// `w` in a sentence, with what to change: for a start the law does not
+/// hold, the pressure it holds at `density` and the density that holds
+/// the confining one (`reference` gives the law's pressure at a density).
+fn explain(w: &RangeWarning, reference: &dyn Fn(f64) -> Option<f64>, density: f64) -> String {
+    match *w {
+        RangeWarning::StartNotHeld { confining, .. } => {
+            match reference(density) {
+                Some(p) => {
+                    let other = density_for_pressure(reference, confining, density)
+                    .map(|rho| format!(", or set the law file's density to {rho:.1} kg/m³ for {confining} Pa"))
+                    .unwrap_or_default();
+                    format!(
+                    "{w}; its pressure follows from the density: {p:.1} Pa at {density} kg/m³. \
+                     Start at --confining {p:.1} (the default){other}"
+                )
+                }
+                None => format!("{w}: start at a pressure the law holds"),
+            }
+        }
+        _ => w.to_string(),
+    }
+}
+
+/// The one material entry of law file `text` (named `file` in errors),
+/// its density checked.
+fn read_entry<'a>(text: &'a str, file: &Path) -> Result<MaterialSpec<'a>, ElementError> {
     let entry: MaterialSpec = ron::Options::default().from_str(text).map_err(|e| {
         ScenarioError::new(
             file,
@@ -159,22 +342,7 @@ pub fn run_element(
         )
         .into());
     }
-    let spec = PathSpec {
-        path,
-        steps,
-        density: entry.density,
-    };
-    let mut law = String::new();
-    let rows = resolve(registry, text, file, raw, |name, params| {
-        law = name.to_string();
-        registry.element(name, params, &spec)
-    })?;
-    Ok(ElementRun {
-        material: entry.name,
-        law,
-        spec,
-        rows,
-    })
+    Ok(entry)
 }
 
 /// The rows as the `element.csv` table.

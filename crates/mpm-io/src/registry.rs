@@ -49,6 +49,7 @@ pub enum LawError {
 trait LawEntry: Send + Sync {
     fn group(&self, params: &str, material_id: u32) -> Result<Box<dyn MaterialGroup>, LawError>;
     fn element(&self, params: &str, spec: &PathSpec) -> Result<Vec<ElementRow>, LawError>;
+    fn reference_pressure(&self, params: &str, density: f64) -> Result<Option<f64>, LawError>;
 }
 
 struct Entry<P, M, E> {
@@ -78,6 +79,10 @@ where
 
     fn element(&self, params: &str, spec: &PathSpec) -> Result<Vec<ElementRow>, LawError> {
         Ok(run_path(&self.material(params)?, spec))
+    }
+
+    fn reference_pressure(&self, params: &str, density: f64) -> Result<Option<f64>, LawError> {
+        Ok(self.material(params)?.reference_pressure(density))
     }
 }
 
@@ -215,6 +220,20 @@ impl MaterialRegistry {
         spec: &PathSpec,
     ) -> Option<Result<Vec<ElementRow>, LawError>> {
         self.laws.get(name).map(|e| e.element(params, spec))
+    }
+
+    /// Build law `name` from its parameter text and give the pressure a
+    /// particle of it made at `density` is at
+    /// ([`Material::reference_pressure`]). `None` if `name` is unknown.
+    pub fn reference_pressure(
+        &self,
+        name: &str,
+        params: &str,
+        density: f64,
+    ) -> Option<Result<Option<f64>, LawError>> {
+        self.laws
+            .get(name)
+            .map(|e| e.reference_pressure(params, density))
     }
 }
 
