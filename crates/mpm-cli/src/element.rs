@@ -4,23 +4,31 @@
 use std::path::PathBuf;
 
 use anyhow::{Context, Result};
+use clap::builder::PossibleValue;
 use clap::{Args, ValueEnum};
-use mpm_io::element::{element_defaults, path_name, run_element, write_element, PathKind as Kind};
+use mpm_io::element::{element_defaults, path_name, run_element, write_element, PathKind};
 use mpm_io::MaterialRegistry;
 
-/// A laboratory path (compression positive).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
-pub enum PathKind {
-    /// Drained axisymmetric triaxial compression, σ_r held at `--confining`.
-    Triaxial,
-    /// Drained plane-strain compression, ε_zz = 0, σ_xx held at `--confining`.
-    PlaneStrain,
-    /// Isotropic compression; `--strain` is the volumetric strain.
-    Isotropic,
-    /// Uniaxial-strain compression, lateral strains zero.
-    Oedometric,
-    /// Constant-volume simple shear; `--strain` is the shear strain γ.
-    SimpleShear,
+/// A laboratory path as a `--path` value: the names and what each does
+/// are [`PathKind`]'s.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct PathArg(pub PathKind);
+
+impl ValueEnum for PathArg {
+    fn value_variants<'a>() -> &'a [Self] {
+        const ALL: [PathArg; 5] = [
+            PathArg(PathKind::ALL[0]),
+            PathArg(PathKind::ALL[1]),
+            PathArg(PathKind::ALL[2]),
+            PathArg(PathKind::ALL[3]),
+            PathArg(PathKind::ALL[4]),
+        ];
+        &ALL
+    }
+
+    fn to_possible_value(&self) -> Option<PossibleValue> {
+        Some(PossibleValue::new(self.0.name()).help(self.0.about()))
+    }
 }
 
 #[derive(Args)]
@@ -28,9 +36,9 @@ pub struct ElementArgs {
     /// A RON file with one material entry, e.g.
     /// `(name: "sand", density: 1500.0, law: DruckerPrager(young: 1.0e6, poisson: 0.3, friction_angle: 29.38))`.
     pub law_file: PathBuf,
-    /// The loading path.
+    /// The loading path (compression positive).
     #[arg(long, value_enum)]
-    pub path: PathKind,
+    pub path: PathArg,
     /// Confining (initial isotropic) pressure in Pa, compression positive.
     /// Default: the law's own pressure at the law file's density where its
     /// pressure follows from the density (the filling law: 600 Pa at
@@ -55,23 +63,11 @@ pub struct ElementArgs {
     pub out: PathBuf,
 }
 
-impl From<PathKind> for Kind {
-    fn from(k: PathKind) -> Kind {
-        match k {
-            PathKind::Triaxial => Kind::Triaxial,
-            PathKind::PlaneStrain => Kind::PlaneStrain,
-            PathKind::Isotropic => Kind::Isotropic,
-            PathKind::Oedometric => Kind::Oedometric,
-            PathKind::SimpleShear => Kind::SimpleShear,
-        }
-    }
-}
-
 /// Run the element test and print the final state.
 pub fn run(args: &ElementArgs, registry: &MaterialRegistry) -> Result<()> {
     let text = std::fs::read_to_string(&args.law_file)
         .with_context(|| format!("cannot read the law file {}", args.law_file.display()))?;
-    let kind = Kind::from(args.path);
+    let kind = args.path.0;
     let (confining, strain) = match (args.confining, args.strain) {
         (Some(c), Some(e)) => (c, e),
         (c, e) => {

@@ -2,36 +2,18 @@
 //! does not fit in memory, a mesh beyond `--max-cells`), `--threads`, and
 //! the help texts.
 
+mod common;
+
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::process::Output;
 use std::time::Instant;
 
-fn scenario(name: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../../scenarios")
-        .join(name)
-}
+use common::{mpm, out_dir, shipped as scenario};
 
 fn tmp(name: &str) -> PathBuf {
-    let d = Path::new(env!("CARGO_TARGET_TMPDIR")).join(name);
-    let _ = std::fs::remove_dir_all(&d);
+    let d = out_dir(name);
     std::fs::create_dir_all(&d).unwrap();
     d
-}
-
-/// One `mpm` at a time: the estimate times steps, and the other tests'
-/// processes would load the machine under it.
-static SERIAL: std::sync::Mutex<()> = std::sync::Mutex::new(());
-
-fn mpm(args: &[&str]) -> Output {
-    let _one = SERIAL.lock().unwrap_or_else(|e| e.into_inner());
-    let out = Command::new(env!("CARGO_BIN_EXE_mpm"))
-        .args(args)
-        .output()
-        .expect("mpm runs");
-    println!("{}", String::from_utf8_lossy(&out.stdout));
-    eprintln!("{}", String::from_utf8_lossy(&out.stderr));
-    out
 }
 
 fn stdout(o: &Output) -> String {
@@ -313,6 +295,9 @@ fn the_help_texts_describe_every_argument() {
             "{help}"
         );
     }
+    let element = stdout(&mpm(&["element", "--help"]));
+    assert!(element.contains("Default by path and law"), "{element}");
+    assert!(element.contains("the law's own pressure"), "{element}");
     let run = stdout(&mpm(&["run", "--help"]));
     assert!(run.contains("runs/<the scenario file's stem>"), "{run}");
     assert!(!run.contains("<scenario name>"), "{run}");

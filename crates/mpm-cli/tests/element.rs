@@ -2,31 +2,15 @@
 //! drained triaxial path at σ3 = 100 kPa (docs/scenarios.md, Drucker–Prager
 //! single point: q_f = 3 m σ3/(3 − m) = 151.84 kPa at m = 1.00816).
 
-use std::path::{Path, PathBuf};
-use std::process::Command;
+mod common;
 
+use std::path::{Path, PathBuf};
+
+use common::{mpm, out_dir, shipped};
 use mpm_io::output::RunLayout;
 
 fn law_file(name: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../../scenarios/laws")
-        .join(name)
-}
-
-fn out_dir(name: &str) -> PathBuf {
-    let d = Path::new(env!("CARGO_TARGET_TMPDIR")).join(name);
-    let _ = std::fs::remove_dir_all(&d);
-    d
-}
-
-fn mpm(args: &[&str]) -> std::process::Output {
-    let out = Command::new(env!("CARGO_BIN_EXE_mpm"))
-        .args(args)
-        .output()
-        .expect("mpm runs");
-    println!("{}", String::from_utf8_lossy(&out.stdout));
-    eprintln!("{}", String::from_utf8_lossy(&out.stderr));
-    out
+    shipped(&format!("laws/{name}"))
 }
 
 #[test]

@@ -68,7 +68,7 @@ pub struct ElementRun {
     pub warnings: Vec<String>,
 }
 
-/// The laboratory paths, as the CLI names them.
+/// The laboratory paths (compression positive).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum PathKind {
     Triaxial,
@@ -79,31 +79,60 @@ pub enum PathKind {
 }
 
 impl PathKind {
+    pub const ALL: [PathKind; 5] = [
+        PathKind::Triaxial,
+        PathKind::PlaneStrain,
+        PathKind::Isotropic,
+        PathKind::Oedometric,
+        PathKind::SimpleShear,
+    ];
+
+    /// The name the CLI spells it by (`triaxial`, `plane-strain`, …).
+    pub fn name(self) -> &'static str {
+        path_name(&self.path(0.0, 0.0, 0.0))
+    }
+
+    /// What the path does, in a line.
+    pub fn about(self) -> &'static str {
+        match self {
+            PathKind::Triaxial => {
+                "drained axisymmetric triaxial compression, σ_r held at --confining"
+            }
+            PathKind::PlaneStrain => {
+                "drained plane-strain compression, ε_zz = 0, σ_xx held at --confining"
+            }
+            PathKind::Isotropic => "isotropic compression; --strain is the volumetric strain",
+            PathKind::Oedometric => "uniaxial-strain compression, lateral strains zero",
+            PathKind::SimpleShear => "constant-volume simple shear; --strain is the shear strain γ",
+        }
+    }
+
     /// The path to `strain` (axial; volumetric on `Isotropic`, γ on
     /// `SimpleShear`) from the confining pressure, at `rate` (1/s).
     pub fn path(self, confining: f64, strain: f64, rate: f64) -> LoadPath {
+        use LoadPath as P;
         match self {
-            PathKind::Triaxial => LoadPath::Triaxial {
+            PathKind::Triaxial => P::Triaxial {
                 confining,
                 axial_strain: strain,
                 rate,
             },
-            PathKind::PlaneStrain => LoadPath::PlaneStrain {
+            PathKind::PlaneStrain => P::PlaneStrain {
                 confining,
                 axial_strain: strain,
                 rate,
             },
-            PathKind::Isotropic => LoadPath::Isotropic {
+            PathKind::Isotropic => P::Isotropic {
                 confining,
                 vol_strain: strain,
                 rate,
             },
-            PathKind::Oedometric => LoadPath::Oedometric {
+            PathKind::Oedometric => P::Oedometric {
                 confining,
                 axial_strain: strain,
                 rate,
             },
-            PathKind::SimpleShear => LoadPath::SimpleShear {
+            PathKind::SimpleShear => P::SimpleShear {
                 confining,
                 shear_strain: strain,
                 rate,
