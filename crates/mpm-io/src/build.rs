@@ -248,6 +248,8 @@ fn build_with<K: Kinematics, T: Transfer>(
                 "a shape needs at least three points".into(),
             ));
         }
+        crate::cost::fits_in_memory(&mesh, &poly, body.fill, seeded)
+            .map_err(|e| refuse("fill", e.to_string()))?;
         let seeds = seeds(&mesh, &poly, body.fill);
         if seeds.is_empty() {
             return Err(refuse(
