@@ -2,6 +2,7 @@
 
 mod bench;
 mod element;
+mod interrupt;
 mod plot;
 mod progress;
 mod report;
@@ -40,6 +41,10 @@ enum Command {
         /// Worker threads (default: all cores).
         #[arg(long)]
         threads: Option<usize>,
+        /// Replace an earlier run's files in the output folder (only the
+        /// files a run writes are removed).
+        #[arg(long)]
+        overwrite: bool,
     },
     /// Validate a scenario and print what would run.
     Check { scenario: PathBuf },
@@ -80,6 +85,7 @@ fn real_main() -> Result<ExitCode> {
             scenario,
             out,
             threads,
+            overwrite,
         } => {
             if let Some(n) = threads {
                 rayon::ThreadPoolBuilder::new()
@@ -87,13 +93,19 @@ fn real_main() -> Result<ExitCode> {
                     .build_global()
                     .context("cannot set up the thread pool")?;
             }
+            let interrupt = interrupt::Interrupt::install()?;
             let (text, file) = read_scenario(scenario.as_deref())?;
             let mut built = scenario_or_exit(mpm_io::load_str(&text, &file, &registry))?;
             let out = out.unwrap_or_else(|| default_out(&file));
             println!("{}", mpm_io::run::describe(&built.info));
             println!("  output      {}", out.display());
             let mut bar = progress::Bar::new(built.info.steps);
-            let (summary, failure) = mpm_io::run(&mut built, &text, &out, &mut |p| bar.update(p))?;
+            let options = mpm_io::RunOptions {
+                stop: Some(interrupt.flag()),
+                overwrite,
+            };
+            let (summary, failure) =
+                mpm_io::run_with(&mut built, &text, &out, &mut |p| bar.update(p), options)?;
             bar.finish();
             match mpm_io::figures::draw_all(&out) {
                 Ok(files) => println!(
@@ -107,6 +119,14 @@ fn real_main() -> Result<ExitCode> {
                 eprintln!("error: {e}");
                 eprintln!("what was written so far is kept in {}", out.display());
                 return Ok(ExitCode::FAILURE);
+            }
+            if summary.interrupted {
+                eprintln!(
+                    "{}; what was written is kept in {}",
+                    summary.error.as_deref().unwrap_or("interrupted"),
+                    out.display()
+                );
+                return Ok(interrupt.exit_code());
             }
             println!(
                 "done: {} steps, t = {:.4} s, {:.1} s wall, {:.3e} particle-steps/s on {} thread(s)",

@@ -24,7 +24,7 @@ pub(crate) mod walls;
 pub use build::{build, parse, BuildInfo, Built};
 pub use error::{Location, ScenarioError};
 pub use registry::{LawError, Laws, MaterialRegistry, Registries};
-pub use run::{run, Progress, Summary};
+pub use run::{run, run_with, Progress, RunError, RunOptions, Summary};
 pub use wall_laws::WallLawRegistry;
 
 use std::path::Path;

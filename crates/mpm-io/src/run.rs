@@ -1,9 +1,12 @@
 //! The run loop: step a built scenario to its end time and write what a run
 //! writes (see [`crate::output`]). A run that fails keeps every file it had
 //! written, and its `summary.json` says at which step, which particle and
-//! why.
+//! why. A run asked to stop ([`RunOptions::stop`]) finishes its step and
+//! ends the same way: a last snapshot and row, and a summary that says
+//! where it was interrupted (docs/architecture.md §Files a run writes).
 
 use std::path::Path;
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Instant;
 
 use mpm_constitutive::{Sym3, UpdateCounts};
@@ -15,8 +18,8 @@ use mpm_mesh::{Mesh, Vec2};
 
 use crate::build::{BuildInfo, Built};
 use crate::output::{
-    write_atomic_bytes, write_json, write_mesh_vtu, write_particles_vtu, OutputError,
-    ParticleFrame, PvdCollection, RunLayout, Series,
+    claim, write_atomic_bytes, write_json, write_mesh_vtu, write_particles_vtu, FolderError,
+    OutputError, ParticleFrame, PvdCollection, RunLayout, Series,
 };
 use crate::scenario::ReferenceSpec;
 
@@ -54,6 +57,8 @@ pub struct Summary {
     /// Titles of the section's axes in figures.
     pub axis_labels: (&'static str, &'static str),
     pub completed: bool,
+    /// Whether it stopped because it was asked to ([`RunOptions::stop`]).
+    pub interrupted: bool,
     /// Why the run stopped early, if it did.
     pub error: Option<String>,
     pub particles: usize,
@@ -114,23 +119,51 @@ pub struct Summary {
 /// the run loop: it ends the run and is reported in the summary).
 #[derive(Debug, thiserror::Error)]
 pub enum RunError {
+    /// The folder is another run's, or in use ([`crate::output::claim`]).
+    #[error(transparent)]
+    Folder(#[from] FolderError),
     #[error(transparent)]
     Output(#[from] OutputError),
 }
 
-/// Step `built` to its end time, writing into `out` (created if needed).
-/// `scenario_text` is copied to `out/scenario.ron`.
+/// How a run may be steered from outside.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct RunOptions<'a> {
+    /// Read after every step: once it is set, the run finishes that step,
+    /// writes a last snapshot and row, and a `summary.json` with
+    /// `completed: false` and `"error": "interrupted at step N, t = … s"`
+    /// (`mpm run` sets it on Ctrl-C or SIGTERM).
+    pub stop: Option<&'a AtomicBool>,
+    /// Replace an earlier run's files in the folder (removing first the
+    /// files [`RunLayout`] names, nothing else) instead of refusing it.
+    pub overwrite: bool,
+}
+
+/// Step `built` to its end time, writing into `out` (created if needed),
+/// with the default [`RunOptions`]: never asked to stop, refusing a folder
+/// that holds another run's files. `scenario_text` is copied to
+/// `out/scenario.ron`.
 pub fn run(
     built: &mut Built,
     scenario_text: &str,
     out: &Path,
     progress: &mut dyn FnMut(Progress),
 ) -> Result<(Summary, Option<StepError>), RunError> {
+    run_with(built, scenario_text, out, progress, RunOptions::default())
+}
+
+/// [`run`] with `options`. The folder is locked for the whole run (a
+/// second run into it is refused, naming this process); a folder with an
+/// earlier run's files is refused unless `options.overwrite`.
+pub fn run_with(
+    built: &mut Built,
+    scenario_text: &str,
+    out: &Path,
+    progress: &mut dyn FnMut(Progress),
+    options: RunOptions,
+) -> Result<(Summary, Option<StepError>), RunError> {
     let started = Instant::now();
-    std::fs::create_dir_all(out).map_err(|source| OutputError::Write {
-        path: out.to_path_buf(),
-        source,
-    })?;
+    let _lock = claim(out, options.overwrite)?;
     let files = RunLayout::new(out);
     write_atomic_bytes(&files.scenario_ron(), scenario_text.as_bytes()).map_err(|source| {
         OutputError::Write {
@@ -178,6 +211,7 @@ pub fn run(
     let mut step_wall = 0.0;
     let mut particle_steps = 0.0;
     let mut failure = None;
+    let mut interrupted = None;
     let total = built.planned_steps.unwrap_or(info.steps);
     let mut k = 0u64;
     loop {
@@ -213,11 +247,13 @@ pub fn run(
         if initial && t + dt > window + 0.5 * dt {
             writer.wall_tractions(solver)?;
         }
-        if last || series_every <= 0.0 || t >= next_row - 0.5 * dt {
+        let recorded = last || series_every <= 0.0 || t >= next_row - 0.5 * dt;
+        if recorded {
             writer.record(&solver.observe(), solver);
             next_row += series_every;
         }
-        if last || (snap_every > 0.0 && t >= next_snap - 0.5 * dt) {
+        let snapped = last || (snap_every > 0.0 && t >= next_snap - 0.5 * dt);
+        if snapped {
             writer.snapshot(solver)?;
             writer.series.write(&files.series_csv())?;
             next_snap += snap_every;
@@ -231,11 +267,24 @@ pub fn run(
         if last {
             break;
         }
+        if options.stop.is_some_and(|s| s.load(Ordering::SeqCst)) {
+            interrupted = Some((k, t, recorded, snapped));
+            break;
+        }
     }
+    // Keep the state the run reached: one last row and snapshot (unless
+    // the step just wrote them).
     if failure.is_some() {
-        // Keep the state the run reached: one last row and snapshot.
         writer.record(&solver.observe(), solver);
         writer.snapshot(solver)?;
+    }
+    if let Some((_, _, recorded, snapped)) = interrupted {
+        if !recorded {
+            writer.record(&solver.observe(), solver);
+        }
+        if !snapped {
+            writer.snapshot(solver)?;
+        }
     }
     writer.series.write(&files.series_csv())?;
 
@@ -249,8 +298,13 @@ pub fn run(
         name: info.name.clone(),
         kinematics: info.kinematics,
         axis_labels: kinematics.axis_labels,
-        completed: failure.is_none(),
-        error: failure.as_ref().map(|e| e.to_string()),
+        completed: failure.is_none() && interrupted.is_none(),
+        interrupted: interrupted.is_some(),
+        error: match (&failure, interrupted) {
+            (Some(e), _) => Some(e.to_string()),
+            (None, Some((k, t, ..))) => Some(format!("interrupted at step {k}, t = {t:.6} s")),
+            (None, None) => None,
+        },
         particles: info.particles,
         particles_final: solver.particle_count(),
         nodes: info.nodes,

@@ -6,6 +6,9 @@
 
 use std::path::{Path, PathBuf};
 
+/// The name of the run folder's lock file.
+const LOCK_FILE: &str = ".mpm-run.lock";
+
 /// The files of the run folder `dir`: one method per file, each the path
 /// of that file inside `dir` (whether or not it exists). Numbered files
 /// (`particles_NNNN.vtu`, `flow_pattern_NNNN.png`, …) take their number,
@@ -114,6 +117,62 @@ impl RunLayout {
         self.file(&format!("wall_tractions_profile_{output:04}.png"))
     }
 
+    /// `.mpm-run.lock`: held by the run writing into the folder (the
+    /// process id inside; [`super::folder::RunLock`]).
+    pub fn lock_file(&self) -> PathBuf {
+        self.file(LOCK_FILE)
+    }
+
+    /// Whether `name` is the name of a file a run writes into its folder
+    /// (or `mpm plot` and `mpm report` add to it): the files of the
+    /// methods above, numbered ones with any number, not `mpm element`'s
+    /// two nor the lock.
+    pub fn is_run_file(name: &str) -> bool {
+        const FIXED: [&str; 9] = [
+            "scenario.ron",
+            "summary.json",
+            "series.csv",
+            "wall_tractions.csv",
+            "mesh.vtu",
+            "geometry.json",
+            "particles.pvd",
+            "report.md",
+            "flow_rate.png",
+        ];
+        const NUMBERED: [(&str, &str); 4] = [
+            ("particles_", ".vtu"),
+            ("flow_pattern_", ".png"),
+            ("wall_tractions_", ".png"),
+            ("wall_tractions_profile_", ".png"),
+        ];
+        FIXED.contains(&name)
+            || NUMBERED.iter().any(|(stem, ext)| {
+                name.strip_prefix(stem)
+                    .and_then(|rest| rest.strip_suffix(ext))
+                    .is_some_and(|d| d.len() >= 4 && d.bytes().all(|b| b.is_ascii_digit()))
+            })
+    }
+
+    /// The files in the folder that [`Self::is_run_file`] names, sorted
+    /// (none if the folder does not exist).
+    pub fn run_files(&self) -> std::io::Result<Vec<PathBuf>> {
+        let entries = match std::fs::read_dir(&self.dir) {
+            Ok(d) => d,
+            Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(Vec::new()),
+            Err(e) => return Err(e),
+        };
+        let mut out = Vec::new();
+        for e in entries {
+            let e = e?;
+            let is_file = e.file_type()?.is_file();
+            if is_file && e.file_name().to_str().is_some_and(Self::is_run_file) {
+                out.push(e.path());
+            }
+        }
+        out.sort();
+        Ok(out)
+    }
+
     /// `element.csv`: the single-element driver's rows (`mpm element`).
     pub fn element_csv(&self) -> PathBuf {
         self.file("element.csv")
@@ -142,6 +201,44 @@ mod tests {
             l.wall_tractions_profile_png(10),
             Path::new("run/wall_tractions_profile_0010.png")
         );
+    }
+
+    #[test]
+    fn run_files_are_the_names_above_and_no_others() {
+        let l = RunLayout::new("run");
+        let named = [
+            l.scenario_ron(),
+            l.summary_json(),
+            l.series_csv(),
+            l.wall_tractions_csv(),
+            l.mesh_vtu(),
+            l.geometry_json(),
+            l.particles_pvd(),
+            l.particles_vtu(3),
+            l.particles_vtu(12345),
+            l.report_md(),
+            l.flow_rate_png(),
+            l.flow_pattern_png(0),
+            l.wall_tractions_png(7),
+            l.wall_tractions_profile_png(7),
+        ];
+        for p in named {
+            let name = p.file_name().unwrap().to_str().unwrap();
+            assert!(RunLayout::is_run_file(name), "{name}");
+        }
+        for name in [
+            "element.csv",
+            "element.png",
+            ".mpm-run.lock",
+            "particles_12.vtu",
+            "particles_0001.vtu.bak",
+            ".particles_0001.vtu.tmp-1-2",
+            "flow_pattern_000a.png",
+            "notes.txt",
+            "my_scenario.ron",
+        ] {
+            assert!(!RunLayout::is_run_file(name), "{name}");
+        }
     }
 
     #[test]

@@ -17,11 +17,16 @@
 //! | `mesh.vtu` | [`write_mesh_vtu`] | [`read_mesh_vtu`] | the triangle mesh |
 //! | `*.png` | `draw_line_chart`, `draw_two_panel` (feature `figures`) | | flow rate against time with the Beverloo line, wall tractions, driver curves |
 //!
+//! Before a run writes anything it claims its folder ([`claim`]): it takes
+//! the folder's lock (`.mpm-run.lock`, [`RunLock`]) and refuses a folder
+//! with another run's files unless told to replace them.
+//!
 //! The `.vtu` files are VTK XML with zlib-compressed raw appended data
 //! (see [`vtu`]), which ParaView and VTK read directly.
 
 pub mod atomic;
 mod error;
+pub mod folder;
 pub mod geometry_read;
 pub mod layout;
 pub(crate) mod number;
@@ -37,6 +42,7 @@ pub mod vtu_read;
 
 pub use atomic::{write_atomic, write_atomic_bytes};
 pub use error::OutputError;
+pub use folder::{claim, FolderError, RunLock};
 pub use geometry_read::{read_geometry, GeometryFile, Point, WallPath};
 pub use layout::RunLayout;
 #[cfg(feature = "figures")]
