@@ -107,6 +107,9 @@ fn real_main() -> Result<ExitCode> {
             let (summary, failure) =
                 mpm_io::run_with(&mut built, &text, &out, &mut |p| bar.update(p), options)?;
             bar.finish();
+            for w in &summary.warnings {
+                eprintln!("warning: {w}");
+            }
             match mpm_io::figures::draw_all(&out) {
                 Ok(files) => println!(
                     "  figures     {} PNG files (redraw with `mpm plot {}`)",

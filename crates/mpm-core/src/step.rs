@@ -20,7 +20,7 @@
 use std::ops::Range;
 
 use mpm_contact::WallPass;
-use mpm_mesh::{Mesh, Vec2};
+use mpm_mesh::{Mesh, ShapeStencil, Vec2};
 use rayon::prelude::*;
 
 use crate::damping::Damping;
@@ -349,7 +349,10 @@ impl<K: Kinematics, M: Mesh, T: Transfer> Simulation<K, M, T> {
     }
 
     /// Relocation: find each particle's new cell, walking from its old one;
-    /// handle the ones that left the mesh. Returns how many were removed.
+    /// handle the ones that left the mesh: one that left from a sink's
+    /// catch region ([`Sink::catches`](crate::Sink::catches), the region
+    /// below an outlet) is discharged, any other is an error or removed, as
+    /// the parameters say. Returns how many were taken out.
     fn relocate(&mut self) -> Result<usize, StepError> {
         let mut removed = 0;
         for g in 0..self.groups.len() {
@@ -372,27 +375,42 @@ impl<K: Kinematics, M: Mesh, T: Transfer> Simulation<K, M, T> {
                 continue;
             }
             let p = self.groups[g].particles();
-            match self.params.lost_particles {
-                LostParticles::Error => {
-                    let i = lost[0];
-                    return Err(StepError::ParticleLeftMesh {
-                        step: self.clock.steps,
-                        time: self.clock.time(),
-                        particle: p.id[i],
-                        position: p.position[i],
-                    });
-                }
-                LostParticles::Remove => {
-                    let mut keep = vec![true; p.len()];
-                    for &i in &lost {
-                        keep[i] = false;
-                        self.balance.removed += p.mass[i];
-                    }
-                    self.balance.removed_count += lost.len() as u64;
-                    removed += lost.len();
-                    self.retain(g, &keep);
+            // The centre of the cell each lost particle left from (its
+            // stencil is still the one of the step's start).
+            let nodes = mesh.nodes();
+            let left_from = |i: usize| {
+                let cell = self.stencils[g][i].nodes();
+                cell.iter().map(|&n| nodes[n as usize]).sum::<Vec2>() / cell.len() as f64
+            };
+            let caught: Vec<bool> = lost
+                .iter()
+                .map(|&i| {
+                    let from = left_from(i);
+                    self.sinks.iter().any(|s| s.catches(from))
+                })
+                .collect();
+            let stray = lost.iter().zip(&caught).find(|(_, c)| !**c);
+            if let (Some((&i, _)), LostParticles::Error) = (stray, self.params.lost_particles) {
+                return Err(StepError::ParticleLeftMesh {
+                    step: self.clock.steps,
+                    time: self.clock.time(),
+                    particle: p.id[i],
+                    position: p.position[i],
+                });
+            }
+            let mut keep = vec![true; p.len()];
+            for (&i, &c) in lost.iter().zip(&caught) {
+                keep[i] = false;
+                if c {
+                    self.balance.discharged += p.mass[i];
+                    self.balance.discharged_count += 1;
+                } else {
+                    self.balance.removed += p.mass[i];
+                    self.balance.removed_count += 1;
                 }
             }
+            removed += lost.len();
+            self.retain(g, &keep);
         }
         Ok(removed)
     }

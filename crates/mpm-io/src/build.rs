@@ -408,6 +408,9 @@ fn build_with<K: Kinematics, T: Transfer>(
         sim.add_sink(Box::new(mpm_core::Outlet {
             min: Vec2::new(o.min.0, o.min.1),
             max: Vec2::new(o.max.0, o.max.1),
+            catch: o
+                .catch
+                .map(|(a, b)| (Vec2::new(a.0, a.1), Vec2::new(b.0, b.1))),
         }));
     }
 

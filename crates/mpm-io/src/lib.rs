@@ -6,6 +6,7 @@
 //! this crate; here we only wire, read and write (docs/architecture.md).
 
 pub mod build;
+pub mod conventions;
 pub mod downstream;
 pub mod element;
 pub mod error;

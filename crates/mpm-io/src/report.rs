@@ -12,7 +12,8 @@ use std::path::{Path, PathBuf};
 
 use crate::output::number::{pa_text, tick_label};
 use crate::output::{
-    read_summary, write_atomic_bytes, OutputError, RunLayout, SummaryFile, TractionMaxRow,
+    read_summary, write_atomic_bytes, MassFiguresFile, OutputError, RunLayout, SummaryFile,
+    TractionMaxRow,
 };
 
 /// What can go wrong writing a report.
@@ -58,6 +59,63 @@ fn ratio(a: Option<f64>, b: Option<f64>) -> String {
 fn nearest(rows: &[TractionMaxRow], t: f64) -> Option<&TractionMaxRow> {
     rows.iter()
         .min_by(|a, b| (a.t - t).abs().total_cmp(&(b.t - t).abs()))
+}
+
+/// The mass balance: of the model, and of the whole silo when the model is
+/// part of it ([`crate::conventions`]);
+/// then the run's warnings.
+fn mass_balance(md: &mut String, s: &SummaryFile) {
+    let f = s.factor();
+    let (m, w) = (s.model_figures(), s.whole_figures());
+    let rows: [(&str, fn(&MassFiguresFile) -> Option<f64>); 4] = [
+        ("initial", |x| x.mass_initial),
+        ("final", |x| x.mass_final),
+        ("discharged", |x| x.mass_discharged),
+        ("removed (lost particles)", |x| x.mass_removed),
+    ];
+    let balance = |x: &MassFiguresFile| match (x.mass_initial, x.mass_final, x.mass_discharged) {
+        (Some(m0), Some(m1), Some(d)) => Some(m0 - m1 - d - x.mass_removed.unwrap_or(0.0)),
+        _ => None,
+    };
+    let share = |b: Option<f64>| match (b, m.mass_initial) {
+        (Some(b), Some(m0)) if m0 != 0.0 => format!(" ({:.2e} of initial)", b / m0),
+        _ => String::new(),
+    };
+    let _ = writeln!(md, "## Mass balance\n");
+    let whole = f != 1.0;
+    if whole {
+        let _ = writeln!(
+            md,
+            "The model is part of the silo: its figures times {} (the outlet's symmetry factor) are the whole silo's.\n\n| | model (kg) | whole silo (kg) |\n|---|---|---|",
+            tick_label(f)
+        );
+    } else {
+        let _ = writeln!(md, "| | kg |\n|---|---|");
+    }
+    for (name, pick) in rows {
+        let (a, b) = (pick(&m), pick(&w));
+        if name.starts_with("removed") && a.is_none_or(|r| r == 0.0) {
+            continue;
+        }
+        if whole {
+            let _ = writeln!(md, "| {name} | {} | {} |", num(a), num(b));
+        } else {
+            let _ = writeln!(md, "| {name} | {} |", num(a));
+        }
+    }
+    let (bm, bw) = (balance(&m), balance(&w));
+    if bm.is_some() {
+        let label = "initial − final − discharged − removed";
+        if whole {
+            let _ = writeln!(md, "| {label} | {}{} | {} |", num(bm), share(bm), num(bw));
+        } else {
+            let _ = writeln!(md, "| {label} | {}{} |", num(bm), share(bm));
+        }
+    }
+    md.push('\n');
+    for warning in &s.warnings {
+        let _ = writeln!(md, "**Warning:** {warning}\n");
+    }
 }
 
 /// The Markdown report of the run whose `summary.json` is `s`.
@@ -108,35 +166,7 @@ pub fn render(s: &SummaryFile, figures: &[String]) -> String {
     let _ = writeln!(md, "| particle-steps/s | {} |", num(s.particle_steps_per_s));
     let _ = writeln!(md, "| threads | {} |\n", u(s.threads));
 
-    let _ = writeln!(md, "## Mass balance\n\n| | kg |\n|---|---|");
-    let _ = writeln!(md, "| initial | {} |", num(s.mass_initial));
-    let _ = writeln!(md, "| final | {} |", num(s.mass_final));
-    let _ = writeln!(
-        md,
-        "| discharged (whole silo) | {} |",
-        num(s.mass_discharged)
-    );
-    if let Some(r) = s.mass_removed.filter(|r| *r != 0.0) {
-        let _ = writeln!(md, "| removed (lost particles) | {} |", num(Some(r)));
-    }
-    if let (Some(m0), Some(m1), Some(d)) = (s.mass_initial, s.mass_final, s.mass_discharged) {
-        // The discharge is scaled to the whole silo; the model's share is
-        // what left the model.
-        let f = s.symmetry_factor.filter(|f| *f > 0.0).unwrap_or(1.0);
-        let balance = m0 - m1 - d / f - s.mass_removed.unwrap_or(0.0);
-        let _ = writeln!(
-            md,
-            "| initial − final − discharged/{} − removed | {} ({} of initial) |",
-            tick_label(f),
-            num(Some(balance)),
-            if m0 != 0.0 {
-                format!("{:.2e}", balance / m0)
-            } else {
-                "—".into()
-            }
-        );
-    }
-    md.push('\n');
+    mass_balance(&mut md, s);
 
     let unit = s.unit().unwrap_or("—").to_string();
     let reference = s.reference.clone().unwrap_or_default();
@@ -181,6 +211,28 @@ pub fn render(s: &SummaryFile, figures: &[String]) -> String {
             .traction_max
             .iter()
             .any(|r| r.sigma_max_interior.is_some());
+        // A reference time after the time the run reached is not compared
+        // (the nearest output would be the run's last, at another time).
+        let reached = |t: f64| {
+            s.t_end
+                .is_none_or(|end| t <= end + 1e-9 * end.abs().max(1.0))
+        };
+        let missed: Vec<String> = reference
+            .tractions
+            .iter()
+            .filter(|r| !reached(r.0))
+            .map(|r| num(Some(r.0)))
+            .collect();
+        if !missed.is_empty() {
+            let _ = writeln!(
+                md,
+                "The run reached t = {} s only: the reference's time{} {} s {} left out of the ratios.\n",
+                num(s.t_end),
+                if missed.len() > 1 { "s" } else { "" },
+                missed.join(", "),
+                if missed.len() > 1 { "are" } else { "is" },
+            );
+        }
         for (title, (sigma, tau_of)) in [
             ("every wall node", all),
             ("the wall nodes away from corners and wall ends", interior),
@@ -193,6 +245,16 @@ pub fn render(s: &SummaryFile, figures: &[String]) -> String {
                 "Over {title}:\n\n| t ref (s) | t run (s) | σ_max run | σ_max ref | σ ratio | τ_max run | τ_max ref | τ ratio |\n|---|---|---|---|---|---|---|---|"
             );
             for &(t, sig, tau) in &reference.tractions {
+                if !reached(t) {
+                    let _ = writeln!(
+                        md,
+                        "| {} | not reached | — | {} | — | — | {} | — |",
+                        num(Some(t)),
+                        pa(Some(sig)),
+                        pa(Some(tau)),
+                    );
+                    continue;
+                }
                 let run = nearest(&s.traction_max, t);
                 let (rs, rt) = (run.and_then(sigma), run.and_then(tau_of));
                 let _ = writeln!(
@@ -314,5 +376,87 @@ mod tests {
         assert!(md.contains("| run (mean) | — | |"), "{md}");
         assert!(md.contains("| seed | 1000 | — |"), "{md}");
         assert!(md.contains("| particles | — (at the end: —) |"), "{md}");
+    }
+
+    #[test]
+    fn reference_times_the_run_never_reached_are_said_and_left_out_of_the_ratios() {
+        let row = |t: f64, sigma_max: f64| TractionMaxRow {
+            t,
+            sigma_max,
+            tau_max: 0.1 * sigma_max,
+            sigma_max_interior: None,
+            tau_max_interior: None,
+        };
+        let s = SummaryFile {
+            completed: Some(false),
+            error: Some("interrupted at step 40, t = 0.600000 s".into()),
+            t_end: Some(0.6),
+            traction_max: vec![row(0.0, 100.0), row(0.5, 200.0), row(0.6, 210.0)],
+            reference: Some(ReferenceFile {
+                source: Some("seed".into()),
+                flow_rate: None,
+                tractions: vec![(0.5, 400.0, 40.0), (1.5, 800.0, 80.0), (2.0, 900.0, 90.0)],
+            }),
+            ..Default::default()
+        };
+        let md = render(&s, &[]);
+        assert!(
+            md.contains("The run reached t = 0.6 s only: the reference's times 1.5, 2 s are left out of the ratios."),
+            "{md}"
+        );
+        assert!(md.contains("| 0.5 | 0.5 | 200 | 400 | 0.500 |"), "{md}");
+        // Not compared with the last output (0.6 s), as before.
+        assert!(
+            md.contains("| 1.5 | not reached | — | 800 | — | — | 80 | — |"),
+            "{md}"
+        );
+        assert!(md.contains("| 2 | not reached | — | 900 |"), "{md}");
+        assert!(!md.contains("| 1.5 | 0.6 |"), "{md}");
+    }
+
+    #[test]
+    fn a_half_models_balance_is_given_in_both_conventions_and_closes_in_each() {
+        let model = MassFiguresFile {
+            mass_initial: Some(100.0),
+            mass_final: Some(60.0),
+            mass_removed: Some(0.0),
+            mass_discharged: Some(40.0),
+            flow_rate_mean: Some(5.0),
+        };
+        let whole = MassFiguresFile {
+            mass_initial: Some(200.0),
+            mass_final: Some(120.0),
+            mass_removed: Some(0.0),
+            mass_discharged: Some(80.0),
+            flow_rate_mean: Some(10.0),
+        };
+        let s = SummaryFile {
+            symmetry_factor: Some(2.0),
+            mass_initial: Some(100.0),
+            mass_final: Some(60.0),
+            mass_removed: Some(0.0),
+            mass_discharged: Some(80.0),
+            model: Some(model),
+            whole: Some(whole),
+            warnings: vec!["something left".into()],
+            ..Default::default()
+        };
+        let md = render(&s, &[]);
+        assert!(md.contains("| | model (kg) | whole silo (kg) |"), "{md}");
+        assert!(md.contains("| initial | 100 | 200 |"), "{md}");
+        assert!(md.contains("| discharged | 40 | 80 |"), "{md}");
+        assert!(
+            md.contains("| initial − final − discharged − removed | 0 (0.00e0 of initial) | 0 |"),
+            "{md}"
+        );
+        assert!(md.contains("**Warning:** something left"), "{md}");
+        // An older summary (no `model`, `whole`): the same table from its
+        // fields.
+        let old = SummaryFile {
+            model: None,
+            whole: None,
+            ..s
+        };
+        assert_eq!(render(&old, &[]), md);
     }
 }

@@ -17,13 +17,15 @@ use mpm_core::{MassBalance, Observables, Solver, StepError};
 use mpm_mesh::{Mesh, Vec2};
 
 use crate::build::{BuildInfo, Built};
+use crate::conventions::{removed_warning, series_values, MassFigures, SERIES_CONVENTION_COLUMNS};
 use crate::output::{
     claim, write_atomic_bytes, write_json, write_mesh_vtu, write_particles_vtu, FolderError,
     OutputError, ParticleFrame, PvdCollection, RunLayout, Series,
 };
 use crate::scenario::ReferenceSpec;
 
-/// Columns of `series.csv`.
+/// The first columns of `series.csv` (the older ones; then
+/// [`SERIES_CONVENTION_COLUMNS`]).
 pub const SERIES_COLUMNS: &[&str] = &[
     "t",
     "kinetic_energy",
@@ -91,7 +93,8 @@ pub struct Summary {
     pub mass_balance: MassBalance,
     pub updates: UpdateCounts,
     pub snapshots: usize,
-    /// Mass through the outlet (scaled to the whole silo).
+    /// Mass through the outlet (scaled to the whole silo; `model` and
+    /// `whole` hold both conventions).
     pub mass_discharged: f64,
     /// Mean flow rate over the scenario's window: kg/(m s) in plane
     /// strain (per metre of depth), kg/s in axisymmetry; scaled to the
@@ -113,6 +116,15 @@ pub struct Summary {
     pub velocity_profile: Vec<VelocityProfile>,
     /// Figures to compare with (from the scenario).
     pub reference: Option<ReferenceSpec>,
+    /// The mass figures of the model that ran, and of the whole silo
+    /// (times `symmetry_factor`): each balances on its own
+    /// ([`crate::conventions`]).
+    pub model: MassFigures,
+    pub whole: MassFigures,
+    /// What the run wants its user to know (also printed by `mpm run`):
+    /// more than 0.1 % of the mass left the mesh elsewhere than through the
+    /// outlet.
+    pub warnings: Vec<String>,
 }
 
 /// A run that could not write its files (a failed step is not an error of
@@ -188,7 +200,7 @@ pub fn run_with(
     let mut writer = Writer {
         pvd: PvdCollection::new(files.particles_pvd()),
         files: files.clone(),
-        series: Series::new(SERIES_COLUMNS),
+        series: Series::new(&[SERIES_COLUMNS, SERIES_CONVENTION_COLUMNS].concat()),
         particles: built.output.particles,
         flow: FlowRate::new(built.outlet.map_or(0.1, |o| o.flow_window), factor),
         tractions: String::from("t,wall,s,x,y,sigma_n,tau\n"),
@@ -294,6 +306,15 @@ pub fn run_with(
         .and_then(|o| o.mean_over)
         .unwrap_or((0.5 * t_end, t_end));
     let clock = *solver.clock();
+    let flow_rate_mean = built.outlet.and_then(|_| writer.flow.mean(mean_window));
+    let model = MassFigures {
+        mass_initial: first.mass,
+        mass_final: last.mass,
+        mass_removed: solver.mass_removed(),
+        mass_discharged: solver.mass_discharged(),
+        flow_rate_mean: flow_rate_mean.map(|r| r / factor),
+    };
+    let balance = solver.mass_balance();
     let summary = Summary {
         name: info.name.clone(),
         kinematics: info.kinematics,
@@ -328,17 +349,23 @@ pub fn run_with(
         mass_initial: first.mass,
         mass_final: last.mass,
         mass_removed: solver.mass_removed(),
-        mass_balance: solver.mass_balance(),
+        mass_balance: balance,
         updates: solver.counts(),
         snapshots: writer.pvd.entries().len(),
         mass_discharged: factor * solver.mass_discharged(),
-        flow_rate_mean: built.outlet.and_then(|_| writer.flow.mean(mean_window)),
+        flow_rate_mean,
         flow_rate_unit: kinematics.flow_rate_unit,
         symmetry_factor: factor,
         traction_max: writer.traction_max.clone(),
         beverloo: built.beverloo,
         velocity_profile: writer.profiles.clone(),
         reference: built.reference.clone(),
+        model,
+        whole: MassFigures {
+            flow_rate_mean,
+            ..model.scaled(factor)
+        },
+        warnings: removed_warning(&balance).into_iter().collect(),
     };
     write_json(&files.summary_json(), &summary)?;
     Ok((summary, failure))
@@ -366,9 +393,17 @@ struct Writer {
 impl Writer {
     fn record(&mut self, o: &Observables, solver: &dyn Solver) {
         let removed = solver.mass_removed();
-        let discharged = self.flow.factor() * solver.mass_discharged();
+        let factor = self.flow.factor();
+        let discharged = factor * solver.mass_discharged();
         let rate = self.flow.rate();
-        self.series.push_row(&[
+        let conventions = series_values(
+            o.mass,
+            removed,
+            solver.mass_discharged(),
+            rate / factor,
+            factor,
+        );
+        let older = [
             o.time,
             o.kinetic_energy,
             o.strain_energy,
@@ -382,7 +417,8 @@ impl Writer {
             removed,
             discharged,
             rate,
-        ]);
+        ];
+        self.series.push_row(&[&older[..], &conventions].concat());
     }
 
     /// Append the wall tractions at this instant (averaged over the window

@@ -305,6 +305,11 @@ pub struct OutletSpec {
     /// the outlet's radius (axisymmetry), m.
     #[serde(default)]
     pub opening: Option<f64>,
+    /// `(min, max)` of the catch region below the outlet: a particle that
+    /// leaves the mesh from a cell centred in it counts as discharged
+    /// (default: the box itself; a silo's is its whole catch region).
+    #[serde(default)]
+    pub catch: Option<(Point, Point)>,
 }
 
 /// Figures to compare a run with (e.g. the seed's), for `mpm report`.

@@ -375,6 +375,8 @@ fn finish<'a, K: Kinematics>(
         } else {
             2.0 * b
         }),
+        // The whole catch region, from the outlet level down.
+        catch: Some(((x0 - 1e-9, -d - 1e-9), (b + 1e-9, 0.0))),
     };
     Ok(Expanded {
         mesh: MeshSpec::Polygon {

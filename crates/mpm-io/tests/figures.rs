@@ -48,11 +48,7 @@ fn run_dir() -> &'static Path {
             .unwrap_or_else(|e| panic!("{e}"));
         assert!(failure.is_none(), "{failure:?}");
         assert!(summary.mass_discharged > 0.0, "nothing was discharged");
-        // Until the run loop writes it itself.
-        let geometry = RunLayout::new(dir.path()).geometry_json();
-        if !geometry.exists() {
-            std::fs::write(&geometry, serde_json::to_string(&built.geometry).unwrap()).unwrap();
-        }
+        assert!(RunLayout::new(dir.path()).geometry_json().is_file());
         dir
     })
     .path()
@@ -210,7 +206,9 @@ fn the_report_compares_with_the_reference() {
     assert!(md.starts_with("# Run report: figure test bin\n"), "{md}");
     assert!(md.contains("**Completed** at t = 0.4 s."), "{md}");
     assert!(md.contains("| threads |"), "{md}");
-    assert!(md.contains("| discharged (whole silo) |"), "{md}");
+    // A whole model: one column, the model's figures are the silo's.
+    assert!(md.contains("| | kg |\n|---|---|\n| initial |"), "{md}");
+    assert!(md.contains("\n| discharged | "), "{md}");
     // Beverloo's line and the reference's, each with a ratio.
     let beverloo = md
         .lines()

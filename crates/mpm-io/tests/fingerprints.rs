@@ -48,6 +48,38 @@ fn scenarios() -> Vec<PathBuf> {
     out
 }
 
+/// The columns of `series.csv` when the fingerprints were recorded; the
+/// columns added after them (the two conventions of the mass figures,
+/// `mpm_io::conventions`) repeat these figures and are not fingerprinted.
+const RECORDED_COLUMNS: &[&str] = &[
+    "t",
+    "kinetic_energy",
+    "strain_energy",
+    "potential_energy",
+    "total_energy",
+    "com_x",
+    "com_y",
+    "vcom_x",
+    "vcom_y",
+    "mass",
+    "mass_removed",
+    "mass_discharged",
+    "flow_rate",
+];
+
+/// The last row of `series.csv` in the recorded columns, which still come
+/// first.
+fn recorded_columns(series: &str) -> String {
+    let mut lines = series.lines();
+    let header: Vec<&str> = lines.next().unwrap_or_default().split(',').collect();
+    assert_eq!(&header[..RECORDED_COLUMNS.len()], RECORDED_COLUMNS);
+    let last = lines.last().unwrap_or_default();
+    last.split(',')
+        .take(RECORDED_COLUMNS.len())
+        .collect::<Vec<_>>()
+        .join(",")
+}
+
 /// FNV-1a over 64-bit words.
 struct Digest(u64);
 
@@ -101,10 +133,7 @@ fn fingerprint(file: &Path, registry: &MaterialRegistry) -> String {
     }
     let files = RunLayout::new(out.path());
     let series = std::fs::read_to_string(files.series_csv()).unwrap();
-    line(
-        "series_last",
-        series.lines().last().unwrap_or_default().to_string(),
-    );
+    line("series_last", recorded_columns(&series));
     let mut d = Digest::new();
     if let Ok(t) = std::fs::read(files.wall_tractions_csv()) {
         t.iter().for_each(|&b| d.word(b as u64));

@@ -50,7 +50,7 @@ pub use plot::{draw_line_chart, draw_two_panel, LineChart, LineStyle, Series2};
 pub use pvd::{read_pvd, PvdCollection, PvdEntry};
 pub use series::{read_csv, read_series_column, Series};
 pub use summary::write_json;
-pub use summary_read::{read_summary, ReferenceFile, SummaryFile, TractionMaxRow};
+pub use summary_read::{read_summary, MassFiguresFile, ReferenceFile, SummaryFile, TractionMaxRow};
 pub use tractions_read::{read_tractions, TractionRow, TractionSnapshot, TractionTable};
 pub use vtu::{write_mesh_vtu, write_particles_vtu, ParticleFrame};
 pub use vtu_read::{

@@ -38,12 +38,60 @@ pub struct SummaryFile {
     pub traction_max: Vec<TractionMaxRow>,
     pub beverloo: Option<f64>,
     pub reference: Option<ReferenceFile>,
+    /// The mass figures of the model and of the whole silo (absent in
+    /// older summaries; [`crate::conventions`]).
+    pub model: Option<MassFiguresFile>,
+    pub whole: Option<MassFiguresFile>,
+    pub warnings: Vec<String>,
+}
+
+/// [`crate::conventions::MassFigures`] as read back.
+#[derive(Debug, Clone, Copy, Default, Deserialize)]
+#[serde(default)]
+pub struct MassFiguresFile {
+    pub mass_initial: Option<f64>,
+    pub mass_final: Option<f64>,
+    pub mass_removed: Option<f64>,
+    pub mass_discharged: Option<f64>,
+    pub flow_rate_mean: Option<f64>,
 }
 
 impl SummaryFile {
     /// The flow-rate unit the run wrote, if it wrote one.
     pub fn unit(&self) -> Option<&str> {
         self.flow_rate_unit.as_deref()
+    }
+
+    /// The outlet's factor from the model to the whole silo (1 when the
+    /// summary has none).
+    pub fn factor(&self) -> f64 {
+        self.symmetry_factor.filter(|f| *f > 0.0).unwrap_or(1.0)
+    }
+
+    /// The model's mass figures: as written, or from an older summary's
+    /// fields (whose `mass_discharged` is of the whole silo).
+    pub fn model_figures(&self) -> MassFiguresFile {
+        self.model.unwrap_or(MassFiguresFile {
+            mass_initial: self.mass_initial,
+            mass_final: self.mass_final,
+            mass_removed: self.mass_removed,
+            mass_discharged: self.mass_discharged.map(|d| d / self.factor()),
+            flow_rate_mean: self.flow_rate_mean.map(|r| r / self.factor()),
+        })
+    }
+
+    /// The whole silo's mass figures: as written, or the model's times the
+    /// factor.
+    pub fn whole_figures(&self) -> MassFiguresFile {
+        let f = self.factor();
+        let m = self.model_figures();
+        self.whole.unwrap_or(MassFiguresFile {
+            mass_initial: m.mass_initial.map(|v| f * v),
+            mass_final: m.mass_final.map(|v| f * v),
+            mass_removed: m.mass_removed.map(|v| f * v),
+            mass_discharged: self.mass_discharged,
+            flow_rate_mean: self.flow_rate_mean,
+        })
     }
 }
 
