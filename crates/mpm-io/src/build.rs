@@ -488,6 +488,12 @@ fn build_with<K: Kinematics, T: Transfer>(
                     path: w.path.clone(),
                     open_at: w.open_at,
                 })
+                // The outlet's gate (the wall `walls.gate` builds).
+                .chain(scene.gate.map(|(a, b, t)| WallGeometry {
+                    name: "gate".into(),
+                    path: vec![a, b],
+                    open_at: Some(t),
+                }))
                 .collect(),
             outlet: scene.outlet.map(|o| (o.min, o.max)),
             bounding_box,

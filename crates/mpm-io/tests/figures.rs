@@ -369,3 +369,53 @@ fn thirty_thousand_particles_times_ten_snapshots_draw_quickly() {
         }
     }
 }
+
+/// A gated hopper (the fingerprints' tiny half silo, its gate open at
+/// 0.02 s): `geometry.json` (written by the run) gives the gate and its
+/// time, and the flow patterns draw it thick black before the opening and
+/// dashed grey after it, so that grey pixels appear and black ones go
+/// between the frames at 0.01 s and 0.03 s.
+#[test]
+fn a_gated_hoppers_figures_show_the_gate_dashed_after_it_opens() {
+    let path =
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fingerprints/tiny-half-silo-gate.ron");
+    let text = std::fs::read_to_string(&path)
+        .unwrap()
+        .replace("t_end: 0.35", "t_end: 0.03")
+        .replace("mean_over: (0.2, 0.35)", "mean_over: (0.0, 0.03)")
+        .replace("every: 0.1,", "every: 0.01,");
+    let mut built = mpm_io::load_str(&text, &path, &MaterialRegistry::with_builtin())
+        .unwrap_or_else(|e| panic!("{e}"));
+    let dir = tempfile::tempdir().unwrap();
+    let (_, failure) = mpm_io::run(&mut built, &text, dir.path(), &mut |_| {}).unwrap();
+    assert!(failure.is_none(), "{failure:?}");
+    let layout = RunLayout::new(dir.path());
+    let geometry = mpm_io::output::read_geometry(&layout.geometry_json()).unwrap();
+    let gate = geometry
+        .walls
+        .iter()
+        .find(|w| w.open_at.is_some())
+        .expect("geometry.json has the gate");
+    assert_eq!(gate.open_at, Some(0.02));
+    assert!(!gate.is_open(0.01) && gate.is_open(0.03));
+
+    draw_all(dir.path()).unwrap_or_else(|e| panic!("{e}"));
+    let frames = mpm_io::output::read_pvd(&layout.particles_pvd()).unwrap();
+    let frame_at = |t: f64| {
+        frames
+            .iter()
+            .position(|e| (e.t - t).abs() < 1e-6)
+            .unwrap_or_else(|| panic!("no frame at {t} s: {frames:?}"))
+    };
+    let (_, _, closed) = read_png(&layout.flow_pattern_png(frame_at(0.01)));
+    let (_, _, open) = read_png(&layout.flow_pattern_png(frame_at(0.03)));
+    let grey = [150, 150, 150];
+    let (grey_closed, grey_open) = (count_colour(&closed, grey), count_colour(&open, grey));
+    let (black_closed, black_open) = (
+        count_colour(&closed, [0, 0, 0]),
+        count_colour(&open, [0, 0, 0]),
+    );
+    println!("grey {grey_closed} → {grey_open}, black {black_closed} → {black_open}");
+    assert!(grey_open > grey_closed + 40, "no dashed gate");
+    assert!(black_open + 100 < black_closed, "the closed gate stays");
+}
