@@ -67,7 +67,8 @@ fn nearest(rows: &[TractionMaxRow], t: f64) -> Option<&TractionMaxRow> {
 fn mass_balance(md: &mut String, s: &SummaryFile) {
     let f = s.factor();
     let (m, w) = (s.model_figures(), s.whole_figures());
-    let rows: [(&str, fn(&MassFiguresFile) -> Option<f64>); 4] = [
+    type Figure = fn(&MassFiguresFile) -> Option<f64>;
+    let rows: [(&str, Figure); 4] = [
         ("initial", |x| x.mass_initial),
         ("final", |x| x.mass_final),
         ("discharged", |x| x.mass_discharged),
