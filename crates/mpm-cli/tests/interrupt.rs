@@ -68,6 +68,17 @@ fn start(out: &Path, extra: &[&str]) -> Running {
     ))
 }
 
+/// `mpm run` into `out`, waited for (a refused one ends at once).
+fn run_to_end(out: &Path) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_mpm"))
+        .arg("run")
+        .arg(scenario_file())
+        .arg("--out")
+        .arg(out)
+        .output()
+        .unwrap()
+}
+
 fn signal(child: &Running, name: &str) {
     let ok = Command::new("kill")
         .arg(format!("-{name}"))
@@ -212,13 +223,7 @@ fn a_second_run_into_a_running_ones_folder_is_refused_and_overwrite_replaces_it(
     let out = out_dir("interrupt-busy");
     let first = start(&out, &[]);
     wait_for_start(&out);
-    let second = Command::new(env!("CARGO_BIN_EXE_mpm"))
-        .arg("run")
-        .arg(scenario_file())
-        .arg("--out")
-        .arg(&out)
-        .output()
-        .unwrap();
+    let second = run_to_end(&out);
     let stderr = String::from_utf8_lossy(&second.stderr);
     assert!(!second.status.success());
     assert!(
@@ -232,13 +237,7 @@ fn a_second_run_into_a_running_ones_folder_is_refused_and_overwrite_replaces_it(
 
     // The interrupted run's files are another run's: refused, then
     // replaced with --overwrite.
-    let again = Command::new(env!("CARGO_BIN_EXE_mpm"))
-        .arg("run")
-        .arg(scenario_file())
-        .arg("--out")
-        .arg(&out)
-        .output()
-        .unwrap();
+    let again = run_to_end(&out);
     let stderr = String::from_utf8_lossy(&again.stderr);
     assert!(!again.status.success());
     assert!(stderr.contains("--overwrite"), "{stderr}");

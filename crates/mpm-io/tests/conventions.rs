@@ -34,20 +34,9 @@ fn a_half_silos_series_and_summary_balance_in_each_convention() {
     let m0 = s.model.mass_initial;
     let close = |a: f64, b: f64| (a - b).abs() <= 1e-9 * b.abs().max(1.0);
     for r in &rows {
-        let [mass, removed, discharged, rate] = [
-            "mass_model",
-            "mass_removed_model",
-            "mass_discharged_model",
-            "flow_rate_model",
-        ]
-        .map(|c| r[col(c)]);
-        let [mass_w, removed_w, discharged_w, rate_w] = [
-            "mass_whole",
-            "mass_removed_whole",
-            "mass_discharged_whole",
-            "flow_rate_whole",
-        ]
-        .map(|c| r[col(c)]);
+        let pick = |names: &[&str]| -> [f64; 4] { std::array::from_fn(|k| r[col(names[k])]) };
+        let [mass, removed, discharged, rate] = pick(&SERIES_CONVENTION_COLUMNS[..4]);
+        let [mass_w, removed_w, discharged_w, rate_w] = pick(&SERIES_CONVENTION_COLUMNS[4..]);
         assert!(close(mass + removed + discharged, m0), "{r:?}");
         assert!(close(mass_w + removed_w + discharged_w, 2.0 * m0), "{r:?}");
         assert!(

@@ -17,6 +17,7 @@ use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
 use mpm_io::output::RunLayout;
+use mpm_io::run::SERIES_COLUMNS;
 use mpm_io::MaterialRegistry;
 
 /// Steps of each run: enough for contact, outlets and plasticity to act,
@@ -48,34 +49,17 @@ fn scenarios() -> Vec<PathBuf> {
     out
 }
 
-/// The columns of `series.csv` when the fingerprints were recorded; the
-/// columns added after them (the two conventions of the mass figures,
+/// The last row of `series.csv` in the columns it had when the
+/// fingerprints were recorded, [`SERIES_COLUMNS`], which still come first;
+/// the columns added after them (the two conventions of the mass figures,
 /// `mpm_io::conventions`) repeat these figures and are not fingerprinted.
-const RECORDED_COLUMNS: &[&str] = &[
-    "t",
-    "kinetic_energy",
-    "strain_energy",
-    "potential_energy",
-    "total_energy",
-    "com_x",
-    "com_y",
-    "vcom_x",
-    "vcom_y",
-    "mass",
-    "mass_removed",
-    "mass_discharged",
-    "flow_rate",
-];
-
-/// The last row of `series.csv` in the recorded columns, which still come
-/// first.
 fn recorded_columns(series: &str) -> String {
     let mut lines = series.lines();
     let header: Vec<&str> = lines.next().unwrap_or_default().split(',').collect();
-    assert_eq!(&header[..RECORDED_COLUMNS.len()], RECORDED_COLUMNS);
+    assert_eq!(&header[..SERIES_COLUMNS.len()], SERIES_COLUMNS);
     let last = lines.last().unwrap_or_default();
     last.split(',')
-        .take(RECORDED_COLUMNS.len())
+        .take(SERIES_COLUMNS.len())
         .collect::<Vec<_>>()
         .join(",")
 }
