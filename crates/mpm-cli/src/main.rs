@@ -3,6 +3,7 @@
 mod bench;
 mod check;
 mod element;
+mod interrupt;
 mod plot;
 mod progress;
 mod report;
@@ -42,6 +43,10 @@ enum Command {
         /// runs/plane-discharge-dp for plane-discharge-dp.ron).
         #[arg(long)]
         out: Option<PathBuf>,
+        /// Replace an earlier run's files in the output folder (only the
+        /// files a run writes are removed).
+        #[arg(long)]
+        overwrite: bool,
         #[command(flatten)]
         resources: Resources,
     },
@@ -123,16 +128,26 @@ fn real_main() -> Result<ExitCode> {
             scenario,
             out,
             resources,
+            overwrite,
         } => {
             threads::setup(resources.threads)?;
+            let interrupt = interrupt::Interrupt::install()?;
             let (text, file) = read_scenario(scenario.as_deref())?;
             let mut built = load(&text, &file, &registry, &resources.limits())?;
             let out = out.unwrap_or_else(|| default_out(&file));
             println!("{}", mpm_io::run::describe(&built.info));
             println!("  output      {}", out.display());
             let mut bar = progress::Bar::new(built.info.steps);
-            let (summary, failure) = mpm_io::run(&mut built, &text, &out, &mut |p| bar.update(p))?;
+            let options = mpm_io::RunOptions {
+                stop: Some(interrupt.flag()),
+                overwrite,
+            };
+            let (summary, failure) =
+                mpm_io::run_with(&mut built, &text, &out, &mut |p| bar.update(p), options)?;
             bar.finish();
+            for w in &summary.warnings {
+                eprintln!("warning: {w}");
+            }
             match mpm_io::figures::draw_all(&out) {
                 Ok(files) => println!(
                     "  figures     {} PNG files (redraw with `mpm plot {}`)",
@@ -145,6 +160,14 @@ fn real_main() -> Result<ExitCode> {
                 eprintln!("error: {e}");
                 eprintln!("what was written so far is kept in {}", out.display());
                 return Ok(ExitCode::FAILURE);
+            }
+            if summary.interrupted {
+                eprintln!(
+                    "{}; what was written is kept in {}",
+                    summary.error.as_deref().unwrap_or("interrupted"),
+                    out.display()
+                );
+                return Ok(interrupt.exit_code());
             }
             let memory = mpm_io::cost::peak_memory()
                 .map(|b| format!(", peak memory {}", mpm_io::cost::bytes(b as f64)))

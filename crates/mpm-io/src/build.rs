@@ -430,6 +430,9 @@ fn build_with<K: Kinematics, T: Transfer>(
         sim.add_sink(Box::new(mpm_core::Outlet {
             min: Vec2::new(o.min.0, o.min.1),
             max: Vec2::new(o.max.0, o.max.1),
+            catch: o
+                .catch
+                .map(|(a, b)| (Vec2::new(a.0, a.1), Vec2::new(b.0, b.1))),
         }));
     }
 
@@ -507,6 +510,12 @@ fn build_with<K: Kinematics, T: Transfer>(
                     path: w.path.clone(),
                     open_at: w.open_at,
                 })
+                // The outlet's gate (the wall `walls.gate` builds).
+                .chain(scene.gate.map(|(a, b, t)| WallGeometry {
+                    name: "gate".into(),
+                    path: vec![a, b],
+                    open_at: Some(t),
+                }))
                 .collect(),
             outlet: scene.outlet.map(|o| (o.min, o.max)),
             bounding_box,

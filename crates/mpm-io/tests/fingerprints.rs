@@ -17,6 +17,7 @@ use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
 use mpm_io::output::RunLayout;
+use mpm_io::run::SERIES_COLUMNS;
 use mpm_io::MaterialRegistry;
 
 /// Steps of each run: enough for contact, outlets and plasticity to act,
@@ -46,6 +47,21 @@ fn scenarios() -> Vec<PathBuf> {
         out.extend(files);
     }
     out
+}
+
+/// The last row of `series.csv` in the columns it had when the
+/// fingerprints were recorded, [`SERIES_COLUMNS`], which still come first;
+/// the columns added after them (the two conventions of the mass figures,
+/// `mpm_io::conventions`) repeat these figures and are not fingerprinted.
+fn recorded_columns(series: &str) -> String {
+    let mut lines = series.lines();
+    let header: Vec<&str> = lines.next().unwrap_or_default().split(',').collect();
+    assert_eq!(&header[..SERIES_COLUMNS.len()], SERIES_COLUMNS);
+    let last = lines.last().unwrap_or_default();
+    last.split(',')
+        .take(SERIES_COLUMNS.len())
+        .collect::<Vec<_>>()
+        .join(",")
 }
 
 /// FNV-1a over 64-bit words.
@@ -101,10 +117,7 @@ fn fingerprint(file: &Path, registry: &MaterialRegistry) -> String {
     }
     let files = RunLayout::new(out.path());
     let series = std::fs::read_to_string(files.series_csv()).unwrap();
-    line(
-        "series_last",
-        series.lines().last().unwrap_or_default().to_string(),
-    );
+    line("series_last", recorded_columns(&series));
     let mut d = Digest::new();
     if let Ok(t) = std::fs::read(files.wall_tractions_csv()) {
         t.iter().for_each(|&b| d.word(b as u64));
