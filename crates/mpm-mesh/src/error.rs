@@ -3,7 +3,7 @@
 //! Every message says what was wrong and, where it helps, what to change.
 //! These are errors in *input* (user data, scenario files); bugs are asserts.
 
-use crate::{CellId, NodeId};
+use crate::{CellId, NodeId, Vec2};
 
 /// Why a mesh could not be built or generated.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -82,6 +82,21 @@ pub enum MeshError {
     /// A closed loop (outline or hole) encloses no area.
     #[error("{what} encloses zero area: its points are collinear or repeated")]
     ZeroAreaLoop { what: String },
+
+    /// A loop (outline or hole) crosses or touches itself.
+    #[error(
+        "{what} crosses itself: its edge ({ax}, {ay})–({bx}, {by}) meets its edge ({cx}, {cy})–({dx}, {dy}) \
+         at ({x}, {y}); order the points along the boundary so that edges meet only at shared corners",
+        ax = .first[0].x, ay = .first[0].y, bx = .first[1].x, by = .first[1].y,
+        cx = .second[0].x, cy = .second[0].y, dx = .second[1].x, dy = .second[1].y,
+        x = .at.x, y = .at.y
+    )]
+    SelfCrossing {
+        what: String,
+        first: [Vec2; 2],
+        second: [Vec2; 2],
+        at: Vec2,
+    },
 
     /// A hole does not lie inside the outline.
     #[error("hole {hole}: point {index} = ({x}, {y}) lies outside the outline; holes must be strictly inside it")]

@@ -10,13 +10,18 @@
 //! - [`rectangle`]: structured meshes of a box.
 //! - [`mesh_polygon`]: constrained-Delaunay meshes of polygonal domains
 //!   with holes and interior walls.
+//! - [`self_crossing`], [`overlap_area`], [`reach_outside`]: checks of the
+//!   polygons a scenario draws (simple, not overlapping, inside the mesh).
 
 pub mod bucket_grid;
+pub mod crossing;
 pub mod error;
 pub mod gmsh;
 pub mod kinematics;
 pub mod locate;
 pub mod mesh;
+pub mod outside;
+pub mod overlap;
 pub mod polygon;
 pub mod polyline;
 pub mod split;
@@ -24,11 +29,14 @@ pub mod structured;
 pub mod tri_mesh;
 
 pub use bucket_grid::BucketGrid;
+pub use crossing::{self_crossing, Crossing};
 pub use error::MeshError;
 pub use gmsh::{read_msh, read_msh_file, GmshError, GmshMesh};
 pub use kinematics::{ring_moment, Axisymmetric, Kinematics, KinematicsInfo, PlaneStrain};
 pub use locate::{cells_containing, walk, WalkOutcome, LOCATE_TOL, MAX_WALK_STEPS};
 pub use mesh::{CellId, Mesh, NodeId, ShapeStencil};
+pub use outside::{reach_outside, Reach};
+pub use overlap::overlap_area;
 pub use polygon::{
     mesh_polygon, point_in_loop, signed_area, MeshOptions, PolygonDomain, MAX_MIN_ANGLE_DEG,
 };

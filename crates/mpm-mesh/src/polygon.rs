@@ -4,8 +4,9 @@
 //! # Pipeline
 //!
 //! 1. **Validate** the domain (≥ 3 finite points per loop, non-zero loop
-//!    area, holes inside the outline, ≥ 2 points per constraint) and the
-//!    options (finite positive `target_size`, `min_angle_deg ∈ [0, 60)`).
+//!    area, loops that do not cross themselves, holes inside the outline,
+//!    ≥ 2 points per constraint) and the options (finite positive
+//!    `target_size`, `min_angle_deg ∈ [0, 60)`).
 //! 2. **Junctions**: every input segment (outline, hole and constraint
 //!    edges) is split where another segment's end point touches it (within
 //!    `1e-10 ×` the domain's diameter) or another segment crosses it, with
@@ -177,6 +178,27 @@ fn check_loop(what: &str, points: &[Vec2]) -> Result<(), MeshError> {
         .map(|p| p.norm_squared())
         .fold(0.0, f64::max)
         .max(1e-300);
+    // All points on one line first: such a loop also folds back on itself,
+    // but "zero area" says more.
+    let p0 = points[0];
+    let spread: f64 = points
+        .windows(2)
+        .map(|w| cross(w[0] - p0, w[1] - p0).abs())
+        .sum();
+    if spread <= 1e-14 * scale {
+        return Err(MeshError::ZeroAreaLoop {
+            what: what.to_string(),
+        });
+    }
+    if let Some(c) = crate::crossing::self_crossing(points) {
+        let [first, second] = c.edges(points);
+        return Err(MeshError::SelfCrossing {
+            what: what.to_string(),
+            first,
+            second,
+            at: c.at,
+        });
+    }
     if signed_area(points).abs() <= 1e-14 * scale {
         return Err(MeshError::ZeroAreaLoop {
             what: what.to_string(),
@@ -552,6 +574,25 @@ mod tests {
         assert_eq!(signed_area(&cw), -1.0);
         assert!(point_in_loop(&square(), Vec2::new(0.5, 0.5)));
         assert!(!point_in_loop(&square(), Vec2::new(1.5, 0.5)));
+    }
+
+    #[test]
+    fn a_self_crossing_loop_is_refused_with_its_two_edges() {
+        let bow_tie = [(0.0, 0.0), (1.0, 1.0), (1.0, 0.0), (0.0, 1.0)]
+            .map(|(x, y)| Vec2::new(x, y))
+            .to_vec();
+        let e =
+            mesh_polygon(&PolygonDomain::new(bow_tie.clone()), &MeshOptions::new(0.1)).unwrap_err();
+        assert_eq!(
+            e,
+            MeshError::SelfCrossing {
+                what: "the outline".into(),
+                first: [bow_tie[0], bow_tie[1]],
+                second: [bow_tie[2], bow_tie[3]],
+                at: Vec2::new(0.5, 0.5),
+            }
+        );
+        assert!(e.to_string().contains("(1, 0)–(0, 1)"), "{e}");
     }
 
     #[test]

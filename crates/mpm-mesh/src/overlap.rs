@@ -1,0 +1,168 @@
+//! The area two simple polygons share: one is cut into triangles by ear
+//! clipping, the other clipped to each triangle (Sutherland–Hodgman, which
+//! a convex clip region allows for any simple subject). Two bodies of a
+//! scenario that overlap would put material there twice
+//! (docs/architecture.md, "Errors").
+
+use crate::polygon::signed_area;
+use crate::tri_mesh::cross;
+use crate::Vec2;
+
+/// `points` counter-clockwise.
+fn counter_clockwise(points: &[Vec2]) -> Vec<Vec2> {
+    let mut p = points.to_vec();
+    if p.len() > 1 && p.first() == p.last() {
+        p.pop();
+    }
+    if signed_area(&p) < 0.0 {
+        p.reverse();
+    }
+    p
+}
+
+/// Triangles that tile the simple polygon `points` (either orientation),
+/// each counter-clockwise, by ear clipping (`O(n³)` at worst, for the few
+/// points a scenario's shape has). Corners on a straight line are dropped
+/// as they come; a polygon that is not simple gives what the clipping
+/// reaches.
+pub fn triangulate(points: &[Vec2]) -> Vec<[Vec2; 3]> {
+    let mut p = counter_clockwise(points);
+    let mut out = Vec::with_capacity(p.len().saturating_sub(2));
+    while p.len() >= 3 {
+        let n = p.len();
+        let ear = (0..n).find(|&i| {
+            let (a, b, c) = (p[(i + n - 1) % n], p[i], p[(i + 1) % n]);
+            cross(b - a, c - b) > 0.0
+                && p.iter()
+                    .all(|&x| x == a || x == b || x == c || !in_triangle(x, a, b, c))
+        });
+        match ear {
+            Some(i) => {
+                out.push([p[(i + n - 1) % n], p[i], p[(i + 1) % n]]);
+                p.remove(i);
+            }
+            // No convex ear: drop a corner on a straight line, if any.
+            None => match (0..n).find(|&i| {
+                let (a, b, c) = (p[(i + n - 1) % n], p[i], p[(i + 1) % n]);
+                cross(b - a, c - b) == 0.0
+            }) {
+                Some(i) => {
+                    p.remove(i);
+                }
+                None => break,
+            },
+        }
+    }
+    out
+}
+
+/// `x` in the closed counter-clockwise triangle `a b c`.
+fn in_triangle(x: Vec2, a: Vec2, b: Vec2, c: Vec2) -> bool {
+    cross(b - a, x - a) >= 0.0 && cross(c - b, x - b) >= 0.0 && cross(a - c, x - c) >= 0.0
+}
+
+/// The counter-clockwise `subject` clipped to the counter-clockwise convex
+/// `clip` (Sutherland–Hodgman); its signed area is that of the overlap.
+fn clip_to_convex(subject: &[Vec2], clip: &[Vec2]) -> Vec<Vec2> {
+    let mut out = subject.to_vec();
+    for k in 0..clip.len() {
+        if out.is_empty() {
+            break;
+        }
+        let (a, b) = (clip[k], clip[(k + 1) % clip.len()]);
+        let side = |x: Vec2| cross(b - a, x - a);
+        let input = std::mem::take(&mut out);
+        for i in 0..input.len() {
+            let (p, q) = (input[i], input[(i + 1) % input.len()]);
+            let (sp, sq) = (side(p), side(q));
+            if sp >= 0.0 {
+                out.push(p);
+            }
+            if (sp >= 0.0) != (sq >= 0.0) {
+                out.push(p + (q - p) * (sp / (sp - sq)));
+            }
+        }
+    }
+    out
+}
+
+/// The area of the intersection of the simple polygons `a` and `b` (either
+/// orientation): `0` for polygons that only touch.
+pub fn overlap_area(a: &[Vec2], b: &[Vec2]) -> f64 {
+    let bounds = |p: &[Vec2]| {
+        p.iter().fold(
+            (Vec2::repeat(f64::INFINITY), Vec2::repeat(f64::NEG_INFINITY)),
+            |(lo, hi), x| (lo.inf(x), hi.sup(x)),
+        )
+    };
+    let ((alo, ahi), (blo, bhi)) = (bounds(a), bounds(b));
+    if alo.x >= bhi.x || blo.x >= ahi.x || alo.y >= bhi.y || blo.y >= ahi.y {
+        return 0.0;
+    }
+    let subject = counter_clockwise(a);
+    triangulate(b)
+        .iter()
+        .map(|t| signed_area(&clip_to_convex(&subject, t)).max(0.0))
+        .sum()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn pts(p: &[(f64, f64)]) -> Vec<Vec2> {
+        p.iter().map(|&(x, y)| Vec2::new(x, y)).collect()
+    }
+
+    fn rect(x0: f64, y0: f64, x1: f64, y1: f64) -> Vec<Vec2> {
+        pts(&[(x0, y0), (x1, y0), (x1, y1), (x0, y1)])
+    }
+
+    #[test]
+    fn triangles_tile_a_concave_polygon() {
+        let l = pts(&[
+            (0.0, 0.0),
+            (2.0, 0.0),
+            (2.0, 1.0),
+            (1.0, 1.0),
+            (1.0, 2.0),
+            (0.0, 2.0),
+        ]);
+        let t = triangulate(&l);
+        assert_eq!(t.len(), 4);
+        let area: f64 = t.iter().map(|t| signed_area(t)).sum();
+        assert!((area - 3.0).abs() < 1e-12);
+        assert!(t.iter().all(|t| signed_area(t) > 0.0));
+    }
+
+    #[test]
+    fn overlapping_rectangles_share_their_common_part() {
+        let a = rect(0.0, 0.0, 2.0, 1.0);
+        let b = rect(1.5, 0.5, 3.0, 2.0);
+        assert!((overlap_area(&a, &b) - 0.25).abs() < 1e-12);
+        assert!((overlap_area(&b, &a) - 0.25).abs() < 1e-12);
+        // One inside the other, given clockwise.
+        let mut inner = rect(0.5, 0.25, 1.0, 0.75);
+        inner.reverse();
+        assert!((overlap_area(&a, &inner) - 0.25).abs() < 1e-12);
+    }
+
+    #[test]
+    fn touching_or_apart_share_nothing() {
+        let a = rect(0.0, 0.0, 1.0, 1.0);
+        assert_eq!(overlap_area(&a, &rect(1.0, 0.0, 2.0, 1.0)), 0.0);
+        assert_eq!(overlap_area(&a, &rect(0.0, 1.0, 1.0, 2.0)), 0.0);
+        assert_eq!(overlap_area(&a, &rect(3.0, 3.0, 4.0, 4.0)), 0.0);
+        // A concave subject around a square in its notch: touching only.
+        let l = pts(&[
+            (0.0, 0.0),
+            (2.0, 0.0),
+            (2.0, 1.0),
+            (1.0, 1.0),
+            (1.0, 2.0),
+            (0.0, 2.0),
+        ]);
+        assert!(overlap_area(&l, &rect(1.0, 1.0, 2.0, 2.0)).abs() < 1e-12);
+        assert!((overlap_area(&l, &rect(0.5, 0.5, 1.5, 1.5)) - 0.75).abs() < 1e-12);
+    }
+}
