@@ -17,7 +17,7 @@ Scenario(
     materials: [(name: "sand", density: 1500.0, law: LinearElastic(young: 1.0e6, poisson: 0.3))],
     bodies: [(material: "sand", shape: Rectangle(x: (0.0, 1.0), y: (0.0, 2.0)), fill: PerElement(2))],
     boundaries: [(at: X(0.0), condition: FixX), (at: X(1.0), condition: FixX), (at: Y(0.0), condition: FixY)],
-    solver: (scheme: SCHEME),
+    solver: (scheme: SCHEME, density_floor: 0.0),
     time: (t_end: 1.0, dt: Courant(0.5)),
 )
 "#;
@@ -27,11 +27,11 @@ fn step(c: &mut Criterion) {
     let mut group = c.benchmark_group("step");
     group.sample_size(20);
     for (name, scheme) in [
-        ("Usl", "Usl"),
-        ("Musl", "Musl"),
+        ("Usl", "Usl, volumetric: Element"),
+        ("Musl", "Musl, volumetric: Element"),
         ("Usl+nodal", "Usl, volumetric: NodalAverage"),
         ("Musl+nodal", "Musl, volumetric: NodalAverage"),
-        ("Musl+apic", "Musl, transfer: Apic"),
+        ("Musl+apic", "Musl, transfer: Apic, volumetric: Element"),
     ] {
         for threads in [1, 2] {
             let pool = rayon::ThreadPoolBuilder::new()

@@ -18,7 +18,7 @@ Scenario(
     materials: [(name: "sand", density: 1500.0, law: LinearElastic(young: 1.0e6, poisson: 0.3))],
     bodies: [(material: "sand", shape: Rectangle(x: (0.0, 1.0), y: (0.0, 2.0)), fill: PerElement(2))],
     boundaries: [(at: X(0.0), condition: FixX), (at: X(1.0), condition: FixX), (at: Y(0.0), condition: FixY)],
-    solver: (SOLVER),
+    solver: (SOLVER, density_floor: 0.0),
     time: (t_end: 1.0, dt: Courant(0.5)),
 )
 "#;
@@ -26,9 +26,9 @@ Scenario(
 /// `(label, threads, solver options)` of each row; the first is the
 /// baseline.
 const ROWS: &[(&str, usize, &str)] = &[
-    ("USL", 1, "scheme: Usl"),
-    ("USL", 2, "scheme: Usl"),
-    ("MUSL", 1, "scheme: Musl"),
+    ("USL", 1, "scheme: Usl, volumetric: Element"),
+    ("USL", 2, "scheme: Usl, volumetric: Element"),
+    ("MUSL", 1, "scheme: Musl, volumetric: Element"),
     (
         "USL, nodal-average volumetric strain",
         1,
@@ -39,7 +39,11 @@ const ROWS: &[(&str, usize, &str)] = &[
         2,
         "scheme: Usl, volumetric: NodalAverage",
     ),
-    ("MUSL, APIC", 1, "scheme: Musl, transfer: Apic"),
+    (
+        "MUSL, APIC",
+        1,
+        "scheme: Musl, transfer: Apic, volumetric: Element",
+    ),
 ];
 
 /// Rounds over all rows; each row's figure is its median over the rounds,

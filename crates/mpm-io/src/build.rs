@@ -4,13 +4,12 @@
 //! says what to change, placed in the file (line and column) at the end by
 //! [`crate::locate`]; nothing here panics on user input.
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 use mpm_core::{
-    Apic, Axisymmetric, BlockAmount, BlockLayout, BodyLoad, CourantStep, Damping, Geostatic,
-    Inflow, InitialState, Janssen, Kinematics, LostParticles, NodeConstraints, ParticleInit,
-    PicFlip, PlaneStrain, ReleaseTimes, Scheme, Simulation, Solver, SolverParams, Transfer,
-    VolumetricStrain, ZeroStress,
+    Apic, Axisymmetric, BlockAmount, BlockLayout, BodyLoad, CourantStep, Geostatic, Inflow,
+    InitialState, Janssen, Kinematics, LostParticles, NodeConstraints, ParticleInit, PicFlip,
+    PlaneStrain, ReleaseTimes, Simulation, Solver, Transfer, ZeroStress,
 };
 use mpm_mesh::polygon::{mesh_polygon, MeshOptions, PolygonDomain};
 use mpm_mesh::structured::{rectangle, Diagonal};
@@ -22,6 +21,7 @@ use crate::key_path;
 use crate::locate::KeyPath;
 use crate::registry::{Laws, MaterialRegistry};
 use crate::scenario::*;
+use crate::solver_settings::{solver_params, Settings};
 
 /// A scenario ready to run.
 pub struct Built {
@@ -114,7 +114,8 @@ pub fn build(
 ) -> Result<Built, ScenarioError> {
     let ctx = Ctx {
         text,
-        file: file.to_path_buf(),
+        file,
+        settings: crate::solver_settings::settings(&scenario.solver),
     };
     build_placed(scenario, &ctx, registry).map_err(|e| e.place(text, file))
 }
@@ -134,8 +135,8 @@ fn build_placed(scenario: &Scenario, ctx: &Ctx, registry: &dyn Laws) -> Result<B
         }
     }
     let transfer = match (scenario.solver.transfer, scenario.solver.flip) {
-        (TransferKind::PicFlip, flip) => {
-            let flip = flip.unwrap_or(1.0);
+        (TransferKind::PicFlip, _) => {
+            let flip = ctx.settings.flip.value;
             Ok(PicFlip::new(flip).map_err(|_| {
                 BuildError::at(
                     key_path!["solver", "flip"],
@@ -162,7 +163,9 @@ fn build_placed(scenario: &Scenario, ctx: &Ctx, registry: &dyn Laws) -> Result<B
 
 struct Ctx<'a> {
     text: &'a str,
-    file: PathBuf,
+    file: &'a Path,
+    /// The solver's preset-governed settings.
+    settings: Settings,
 }
 
 fn build_with<K: Kinematics, T: Transfer>(
@@ -171,13 +174,13 @@ fn build_with<K: Kinematics, T: Transfer>(
     registry: &dyn Laws,
     transfer: T,
 ) -> Result<Built, BuildError> {
-    let (text, file) = (ctx.text, ctx.file.as_path());
+    let (text, file) = (ctx.text, ctx.file);
     let silo_wall_friction =
         crate::walls::silo_wall_friction(sc.silo.as_ref(), registry.wall_laws(), text, file)?;
     let scene = scene::<K>(sc, silo_wall_friction)?;
     let base = file.parent().unwrap_or(Path::new("."));
     let mesh = build_mesh(&scene, base)?;
-    let mut solver_params = solver_params(&sc.solver, sc.gravity)?;
+    let mut solver_params = solver_params(&sc.solver, &ctx.settings, sc.gravity)?;
     if let Some(lost) = scene.lost_particles {
         solver_params.lost_particles = lost;
     }
@@ -471,17 +474,24 @@ fn build_with<K: Kinematics, T: Transfer>(
         particle_steps: steps as f64 * particles as f64,
         mass: sim.observe().mass,
         solver: {
-            let p = sim.params();
+            let (s, p) = (&ctx.settings, sim.params());
             let floor = if p.density_floor > 0.0 {
                 format!("{}", p.density_floor)
             } else {
                 "none".into()
             };
+            let flip_origin = match sc.solver.transfer {
+                TransferKind::PicFlip => s.origin(&s.flip),
+                TransferKind::Apic => String::new(),
+            };
             format!(
-                "{:?}, {}, volumetric strain {:?}, density floor {floor}, damping {:?}",
+                "{:?}{}, {}{flip_origin}, volumetric strain {:?}{}, density floor {floor}{}, damping {:?}",
                 p.scheme,
+                s.origin(&s.scheme),
                 sim.transfer().describe(),
                 p.volumetric,
+                s.origin(&s.volumetric),
+                s.origin(&s.density_floor),
                 p.damping
             )
         },
@@ -522,7 +532,7 @@ fn law_group(
     raw: &str,
     id: u32,
 ) -> Result<Box<dyn mpm_core::MaterialGroup>, ScenarioError> {
-    crate::registry::resolve(registry, ctx.text, &ctx.file, raw, |n, p| {
+    crate::registry::resolve(registry, ctx.text, ctx.file, raw, |n, p| {
         registry.group(n, p, id)
     })
 }
@@ -606,72 +616,6 @@ fn base_mesh(scene: &Scene, base: &Path) -> Result<TriMesh, BuildError> {
             .map_err(|e| refuse(&e))
         }
     }
-}
-
-fn solver_params(s: &SolverSpec, gravity: Point) -> Result<SolverParams, BuildError> {
-    let refuse = |key: &'static str, m: String| BuildError::at(key_path!["solver", key], m);
-    if !(s.gravity_ramp >= 0.0 && s.gravity_ramp.is_finite()) {
-        return Err(refuse(
-            "gravity_ramp",
-            format!("solver.gravity_ramp must be ≥ 0 s (got {})", s.gravity_ramp),
-        ));
-    }
-    if !(s.density_floor >= 0.0 && s.density_floor < 1.0) {
-        return Err(refuse(
-            "density_floor",
-            format!(
-                "solver.density_floor must lie in [0, 1): a fraction of the initial density (got {})",
-                s.density_floor
-            ),
-        ));
-    }
-    if !(s.mass_cutoff >= 0.0 && s.mass_cutoff < 1.0) {
-        return Err(refuse(
-            "mass_cutoff",
-            format!(
-                "solver.mass_cutoff must lie in [0, 1) (got {})",
-                s.mass_cutoff
-            ),
-        ));
-    }
-    let damping = match s.damping {
-        DampingSpec::None => Damping::None,
-        DampingSpec::Local(a) if (0.0..1.0).contains(&a) => Damping::Local { alpha: a },
-        DampingSpec::Local(a) => {
-            return Err(refuse(
-                "damping",
-                format!("solver.damping: Local(α) needs 0 ≤ α < 1 (got {a})"),
-            ))
-        }
-        DampingSpec::Viscous(c) if c >= 0.0 && c.is_finite() => Damping::Viscous { coefficient: c },
-        DampingSpec::Viscous(c) => {
-            return Err(refuse(
-                "damping",
-                format!("solver.damping: Viscous(c) needs c ≥ 0 in 1/s (got {c})"),
-            ))
-        }
-    };
-    Ok(SolverParams {
-        dt: 1.0, // set once the wave speed is known
-        gravity: Vec2::new(gravity.0, gravity.1),
-        scheme: match s.scheme {
-            SchemeKind::Usl => Scheme::Usl,
-            SchemeKind::Musl => Scheme::Musl,
-        },
-        relative_mass_cutoff: s.mass_cutoff,
-        damping,
-        damping_until: s.damping_until.unwrap_or(f64::INFINITY),
-        gravity_ramp: s.gravity_ramp,
-        lost_particles: match s.lost_particles {
-            LostKind::Error => LostParticles::Error,
-            LostKind::Remove => LostParticles::Remove,
-        },
-        volumetric: match s.volumetric {
-            VolumetricKind::Element => VolumetricStrain::Element,
-            VolumetricKind::NodalAverage => VolumetricStrain::NodalAverage,
-        },
-        density_floor: s.density_floor,
-    })
 }
 
 /// Check a body's `fill` (written at `at`).

@@ -19,6 +19,7 @@ pub mod report;
 pub mod run;
 pub mod scenario;
 pub mod silo;
+pub mod solver_settings;
 pub mod wall_laws;
 pub(crate) mod walls;
 

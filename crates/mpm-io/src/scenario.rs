@@ -375,16 +375,23 @@ pub enum BlockAmountSpec {
     Mass(f64),
 }
 
+/// The solver's options. The four that decide whether a silo flows
+/// (`scheme`, `flip`, `volumetric`, `density_floor`) are `None` when not
+/// written and then take the `preset`'s value ([`crate::solver_settings`]).
 #[derive(Debug, Clone, Copy, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct SolverSpec {
+    /// What the four options below default to: `Silo` (the default: what
+    /// the shipped discharge scenarios run with) or `Seed` (the paper's).
     #[serde(default)]
-    pub scheme: SchemeKind,
+    pub preset: SolverPreset,
+    #[serde(default)]
+    pub scheme: Option<SchemeKind>,
     /// How particle and grid velocities exchange: `PicFlip` (the blend of
     /// `flip`) or `Apic`.
     #[serde(default)]
     pub transfer: TransferKind,
-    /// PIC/FLIP blend: `0` = PIC, `1` = FLIP (the default).
+    /// PIC/FLIP blend: `0` = PIC, `1` = FLIP.
     #[serde(default)]
     pub flip: Option<f64>,
     #[serde(default)]
@@ -404,17 +411,18 @@ pub struct SolverSpec {
     /// `Element` (the seed's) or `NodalAverage` (volumetric strain averaged
     /// at the nodes, against the locking of linear triangles).
     #[serde(default)]
-    pub volumetric: VolumetricKind,
+    pub volumetric: Option<VolumetricKind>,
     /// A particle's density stays above this fraction of its initial one
-    /// (`0`, the default: no floor). Beyond it the grains have come apart.
+    /// (`0`: no floor). Beyond it the grains have come apart.
     #[serde(default)]
-    pub density_floor: f64,
+    pub density_floor: Option<f64>,
 }
 
 impl Default for SolverSpec {
     fn default() -> Self {
         SolverSpec {
-            scheme: SchemeKind::Usl,
+            preset: SolverPreset::default(),
+            scheme: None,
             transfer: TransferKind::PicFlip,
             flip: None,
             damping: DampingSpec::None,
@@ -422,10 +430,24 @@ impl Default for SolverSpec {
             gravity_ramp: 0.0,
             mass_cutoff: default_mass_cutoff(),
             lost_particles: LostKind::Error,
-            volumetric: VolumetricKind::Element,
-            density_floor: 0.0,
+            volumetric: None,
+            density_floor: None,
         }
     }
+}
+
+/// The defaults of a scenario's `solver.scheme`, `flip`, `volumetric` and
+/// `density_floor` (the values are in [`crate::solver_settings`]).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Deserialize)]
+pub enum SolverPreset {
+    /// MUSL, FLIP, the nodal-average volumetric strain and a density floor
+    /// of 0.5: the settings the shipped discharge scenarios run with (the
+    /// seed's lock or blow up in a silo; `scenarios/*.ron` say why).
+    #[default]
+    Silo,
+    /// USL, PIC, each element's own volumetric strain, no density floor:
+    /// the seed's (Więckowski 2003).
+    Seed,
 }
 
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Deserialize)]
@@ -440,16 +462,14 @@ fn default_mass_cutoff() -> f64 {
     1e-9
 }
 
-#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
 pub enum VolumetricKind {
-    #[default]
     Element,
     NodalAverage,
 }
 
-#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
 pub enum SchemeKind {
-    #[default]
     Usl,
     Musl,
 }

@@ -28,7 +28,7 @@ const SCENARIO: &str = r#"Scenario(
     ],
     outlet: (min: (0.0, -0.4), max: (0.2, -0.2), opening: 0.2, flow_window: 0.05),
     reference: (source: "made-up figures", flow_rate: 300.0, tractions: [(0.0, 5000.0, 1000.0), (0.24, 6000.0, 1500.0)]),
-    solver: (scheme: Musl, flip: 1.0),
+    solver: (scheme: Musl, flip: 1.0, volumetric: Element, density_floor: 0.0),
     time: (t_end: 0.4, dt: Fixed(2.5e-4)),
     output: (every: 0.1, series_every: 0.01),
 )"#;

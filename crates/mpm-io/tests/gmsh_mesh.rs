@@ -15,6 +15,7 @@ fn a_scenario_runs_on_a_gmsh_mesh_and_a_missing_file_is_named() {
     materials: [(name: "sand", density: 1500.0, law: LinearElastic(young: 1.0e6, poisson: 0.3))],
     bodies: [(material: "sand", shape: Rectangle(x: (0.0, 1.0), y: (0.0, 0.5)), fill: PerElement(2))],
     boundaries: [(at: Y(0.0), condition: Fixed)],
+    solver: (scheme: Usl, volumetric: Element, density_floor: 0.0),
     time: (t_end: 0.01, dt: Courant(0.5)),
 )"#
         )

@@ -136,7 +136,7 @@ fn block_slides_on_an_inclined_wall() {
     materials: [(name: "block", density: 1000.0, law: LinearElastic(young: 1.0e7, poisson: 0.3))],
     bodies: [(material: "block", shape: Polygon([{block}]), fill: PerElement(2))],
     walls: [(name: "incline", path: [{wall}], law: {law})],
-    solver: (scheme: Musl, flip: 1.0),
+    solver: (scheme: Musl, flip: 1.0, volumetric: Element, density_floor: 0.0),
     time: (t_end: 0.5, dt: Courant(0.5)),
 )"#
         );
@@ -290,6 +290,7 @@ fn outlet_mass_bookkeeping_is_exact() {
     materials: [(name: "sand", density: 1500.0, law: LinearElastic(young: 1.0e6, poisson: 0.3))],
     bodies: [(material: "sand", shape: Rectangle(x: (0.3, 0.7), y: (0.5, 0.9)), fill: PerElement(2))],
     outlet: (min: (0.0, -0.5), max: (1.0, 0.0)),
+    solver: (scheme: Usl, volumetric: Element, density_floor: 0.0),
     time: (t_end: 0.6, dt: Courant(0.5)),
 )"#;
     let mut b = load_text(t);

@@ -1,0 +1,206 @@
+//! The solver's settings from a scenario's `solver:`: the four options that
+//! decide whether a silo flows (`scheme`, `flip`, `volumetric`,
+//! `density_floor`) take the written value, or else the preset's
+//! (`preset: Silo`, the default, or `Seed`); the rest are checked and
+//! passed on. Why the defaults are the shipped silos' settings:
+//! `scenarios/*.ron` and docs/equations.md (PIC/FLIP, MUSL, the nodal
+//! average, the density floor).
+
+use mpm_core::{Damping, LostParticles, Scheme, SolverParams, VolumetricStrain};
+use mpm_mesh::Vec2;
+
+use crate::error::BuildError;
+use crate::key_path;
+use crate::scenario::{
+    DampingSpec, LostKind, Point, SchemeKind, SolverPreset, SolverSpec, VolumetricKind,
+};
+
+impl SolverPreset {
+    pub fn scheme(self) -> SchemeKind {
+        match self {
+            SolverPreset::Silo => SchemeKind::Musl,
+            SolverPreset::Seed => SchemeKind::Usl,
+        }
+    }
+
+    /// The PIC/FLIP blend: FLIP, or the seed's PIC.
+    pub fn flip(self) -> f64 {
+        match self {
+            SolverPreset::Silo => 1.0,
+            SolverPreset::Seed => 0.0,
+        }
+    }
+
+    pub fn volumetric(self) -> VolumetricKind {
+        match self {
+            SolverPreset::Silo => VolumetricKind::NodalAverage,
+            SolverPreset::Seed => VolumetricKind::Element,
+        }
+    }
+
+    /// The density floor, a fraction of the initial density (`0`: none).
+    pub fn density_floor(self) -> f64 {
+        match self {
+            SolverPreset::Silo => 0.5,
+            SolverPreset::Seed => 0.0,
+        }
+    }
+}
+
+/// A setting's value and whether the scenario wrote it (or the preset
+/// gave it).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Setting<T> {
+    pub value: T,
+    pub written: bool,
+}
+
+/// The preset-governed settings of a scenario's solver.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Settings {
+    pub preset: SolverPreset,
+    pub scheme: Setting<SchemeKind>,
+    /// Used with `transfer: PicFlip`.
+    pub flip: Setting<f64>,
+    pub volumetric: Setting<VolumetricKind>,
+    pub density_floor: Setting<f64>,
+}
+
+fn setting<T: Copy>(written: Option<T>, default: T) -> Setting<T> {
+    Setting {
+        value: written.unwrap_or(default),
+        written: written.is_some(),
+    }
+}
+
+/// The settings `s` asks for: what it writes, its preset's otherwise.
+pub fn settings(s: &SolverSpec) -> Settings {
+    let p = s.preset;
+    Settings {
+        preset: p,
+        scheme: setting(s.scheme, p.scheme()),
+        flip: setting(s.flip, p.flip()),
+        volumetric: setting(s.volumetric, p.volumetric()),
+        density_floor: setting(s.density_floor, p.density_floor()),
+    }
+}
+
+impl Settings {
+    /// ` (default)` or ` (preset Seed)` after a value the scenario did not
+    /// write, for `mpm check`'s solver line.
+    pub fn origin<T>(&self, s: &Setting<T>) -> String {
+        match (s.written, self.preset) {
+            (true, _) => String::new(),
+            (false, SolverPreset::Silo) => " (default)".into(),
+            (false, p) => format!(" (preset {p:?})"),
+        }
+    }
+}
+
+/// The solver parameters of `s` (with `settings`, its preset-governed
+/// values) under `gravity`; the time step is set later.
+pub(crate) fn solver_params(
+    s: &SolverSpec,
+    settings: &Settings,
+    gravity: Point,
+) -> Result<SolverParams, BuildError> {
+    let refuse = |key: &'static str, m: String| BuildError::at(key_path!["solver", key], m);
+    if !(s.gravity_ramp >= 0.0 && s.gravity_ramp.is_finite()) {
+        return Err(refuse(
+            "gravity_ramp",
+            format!("solver.gravity_ramp must be ≥ 0 s (got {})", s.gravity_ramp),
+        ));
+    }
+    let floor = settings.density_floor.value;
+    if !(floor >= 0.0 && floor < 1.0) {
+        return Err(refuse(
+            "density_floor",
+            format!(
+                "solver.density_floor must lie in [0, 1): a fraction of the initial density (got {floor})"
+            ),
+        ));
+    }
+    if !(s.mass_cutoff >= 0.0 && s.mass_cutoff < 1.0) {
+        return Err(refuse(
+            "mass_cutoff",
+            format!(
+                "solver.mass_cutoff must lie in [0, 1) (got {})",
+                s.mass_cutoff
+            ),
+        ));
+    }
+    if s.damping_until.is_some_and(f64::is_nan) {
+        return Err(refuse(
+            "damping_until",
+            "solver.damping_until must be a time in s (got NaN); leave it out to damp the whole run"
+                .into(),
+        ));
+    }
+    let damping = match s.damping {
+        DampingSpec::None => Damping::None,
+        DampingSpec::Local(a) if (0.0..1.0).contains(&a) => Damping::Local { alpha: a },
+        DampingSpec::Local(a) => {
+            return Err(refuse(
+                "damping",
+                format!("solver.damping: Local(α) needs 0 ≤ α < 1 (got {a})"),
+            ))
+        }
+        DampingSpec::Viscous(c) if c >= 0.0 && c.is_finite() => Damping::Viscous { coefficient: c },
+        DampingSpec::Viscous(c) => {
+            return Err(refuse(
+                "damping",
+                format!("solver.damping: Viscous(c) needs c ≥ 0 in 1/s (got {c})"),
+            ))
+        }
+    };
+    Ok(SolverParams {
+        dt: 1.0, // set once the wave speed is known
+        gravity: Vec2::new(gravity.0, gravity.1),
+        scheme: match settings.scheme.value {
+            SchemeKind::Usl => Scheme::Usl,
+            SchemeKind::Musl => Scheme::Musl,
+        },
+        relative_mass_cutoff: s.mass_cutoff,
+        damping,
+        damping_until: s.damping_until.unwrap_or(f64::INFINITY),
+        gravity_ramp: s.gravity_ramp,
+        lost_particles: match s.lost_particles {
+            LostKind::Error => LostParticles::Error,
+            LostKind::Remove => LostParticles::Remove,
+        },
+        volumetric: match settings.volumetric.value {
+            VolumetricKind::Element => VolumetricStrain::Element,
+            VolumetricKind::NodalAverage => VolumetricStrain::NodalAverage,
+        },
+        density_floor: floor,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn written_values_win_over_the_preset() {
+        let spec = SolverSpec {
+            preset: SolverPreset::Seed,
+            flip: Some(1.0),
+            ..SolverSpec::default()
+        };
+        let s = settings(&spec);
+        assert_eq!(s.scheme.value, SchemeKind::Usl);
+        assert_eq!(
+            s.flip,
+            Setting {
+                value: 1.0,
+                written: true
+            }
+        );
+        assert_eq!(s.origin(&s.scheme), " (preset Seed)");
+        assert_eq!(s.origin(&s.flip), "");
+        let d = settings(&SolverSpec::default());
+        assert_eq!(d.volumetric.value, VolumetricKind::NodalAverage);
+        assert_eq!(d.density_floor.value, 0.5);
+        assert_eq!(d.origin(&d.density_floor), " (default)");
+    }
+}
