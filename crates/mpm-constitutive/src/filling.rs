@@ -59,6 +59,20 @@ impl FillingParams {
         }
     }
 
+    /// [`FillingParams::build`] for a material of bulk density `density`
+    /// (kg/m³): the grains must be denser than the bulk, or the void ratio
+    /// `e = ρ_s/ρ − 1` (docs/equations.md §Filling model) is not positive.
+    pub fn build_for_density(&self, density: f64) -> Result<Filling, ParamError> {
+        let law = self.build()?;
+        if !(law.solid_density > density) {
+            return Err(ParamError::SolidNotDenserThanBulk {
+                solid: law.solid_density,
+                bulk: density,
+            });
+        }
+        Ok(law)
+    }
+
     pub fn build(&self) -> Result<Filling, ParamError> {
         let nu = self.poisson;
         if !(nu.is_finite() && nu > -1.0 && nu < 0.5) {
@@ -325,5 +339,20 @@ mod tests {
             .build(),
             Err(ParamError::FrictionAngle(_))
         ));
+    }
+
+    #[test]
+    fn grains_no_denser_than_the_bulk_are_refused() {
+        let p = FillingParams::seed();
+        assert!(p.build_for_density(1500.0).is_ok());
+        for bulk in [2850.0, 3000.0, f64::NAN] {
+            let e = p.build_for_density(bulk).unwrap_err();
+            assert!(
+                matches!(e, ParamError::SolidNotDenserThanBulk { solid, .. } if solid == 2850.0),
+                "{e}"
+            );
+        }
+        let e = p.build_for_density(3000.0).unwrap_err().to_string();
+        assert!(e.contains("e = ρ_s/ρ − 1 = -0.0500"), "{e}");
     }
 }

@@ -46,6 +46,13 @@ pub enum ParamError {
     )]
     SolidDensity(f64),
     #[error(
+        "solid (grain) density ρ_s = {solid} kg/m³ is not above the material's density ρ = {bulk} kg/m³: \
+         the void ratio e = ρ_s/ρ − 1 = {void_ratio:.4} must be positive; raise `solid_density` \
+         (e.g. 2650.0 for quartz grains) or lower the material's `density`",
+        void_ratio = .solid / .bulk - 1.0
+    )]
+    SolidNotDenserThanBulk { solid: f64, bulk: f64 },
+    #[error(
         "Poisson's ratio must lie in (-1, 0.5) (got {0}); ν ≥ 0.5 makes the shear modulus vanish or turn negative: use at most 0.499"
     )]
     Poisson(f64),

@@ -22,6 +22,7 @@ use crate::locate::KeyPath;
 use crate::registry::{Laws, MaterialRegistry};
 use crate::scenario::*;
 use crate::solver_settings::{solver_params, Settings};
+use crate::value_checks::{check_gravity, check_mean_over, check_open_at, check_output};
 
 /// A scenario ready to run.
 pub struct Built {
@@ -94,13 +95,14 @@ pub fn parse<'a>(text: &'a str, file: &Path) -> Result<Scenario<'a>, ScenarioErr
         .with_default_extension(ron::extensions::Extensions::IMPLICIT_SOME)
         .from_str::<Scenario>(text)
         .map_err(|e| {
+            let (at, message) = crate::parse_error::reword(text, &e);
             ScenarioError::new(
                 file,
                 Some(Location {
-                    line: e.span.start.line,
-                    col: e.span.start.col,
+                    line: at.line,
+                    col: at.col,
                 }),
-                format!("{}", e.code),
+                message,
             )
         })
 }
@@ -178,6 +180,35 @@ fn build_with<K: Kinematics, T: Transfer>(
     let silo_wall_friction =
         crate::walls::silo_wall_friction(sc.silo.as_ref(), registry.wall_laws(), text, file)?;
     let scene = scene::<K>(sc, silo_wall_friction)?;
+    if !(sc.time.t_end.is_finite() && sc.time.t_end > 0.0) {
+        return Err(BuildError::at(
+            key_path!["time", "t_end"],
+            format!("time.t_end must be positive (got {} s)", sc.time.t_end),
+        ));
+    }
+    check_gravity(sc.gravity)?;
+    check_output(&sc.output)?;
+    if let Some(o) = &scene.outlet {
+        check_mean_over(
+            o.mean_over,
+            scene.outlet_at.join("mean_over"),
+            sc.time.t_end,
+        )?;
+    }
+    if let Some(silo) = &sc.silo {
+        check_open_at(
+            silo.gate_open_at,
+            key_path!["silo", "gate_open_at"],
+            "silo.gate_open_at",
+        )?;
+    }
+    for (k, w) in sc.walls.iter().enumerate() {
+        check_open_at(
+            w.open_at,
+            key_path!["walls", k, "open_at"],
+            &format!("walls[{k}] `{}`: open_at", w.name),
+        )?;
+    }
     let base = file.parent().unwrap_or(Path::new("."));
     let mesh = build_mesh(&scene, base)?;
     let mut solver_params = solver_params(&sc.solver, &ctx.settings, sc.gravity)?;
@@ -218,7 +249,7 @@ fn build_with<K: Kinematics, T: Transfer>(
                 format!("material `{}` is defined twice", m.name),
             ));
         }
-        let group = law_group(ctx, registry.materials(), raw, id as u32)?;
+        let group = law_group(ctx, registry.materials(), raw, id as u32, m.density)?;
         sim.add_group(group);
         densities.push(m.density);
     }
@@ -390,12 +421,6 @@ fn build_with<K: Kinematics, T: Transfer>(
             sim.dt()
         }
     };
-    if !(sc.time.t_end.is_finite() && sc.time.t_end > 0.0) {
-        return Err(BuildError::at(
-            key_path!["time", "t_end"],
-            format!("time.t_end must be positive (got {} s)", sc.time.t_end),
-        ));
-    }
     if planned {
         sim.set_dt(dt);
     }
@@ -531,9 +556,10 @@ fn law_group(
     registry: &MaterialRegistry,
     raw: &str,
     id: u32,
+    density: f64,
 ) -> Result<Box<dyn mpm_core::MaterialGroup>, ScenarioError> {
     crate::registry::resolve(registry, ctx.text, ctx.file, raw, |n, p| {
-        registry.group(n, p, id)
+        registry.group(n, p, id, density)
     })
 }
 

@@ -14,12 +14,14 @@ pub mod figures;
 pub mod fill;
 pub mod locate;
 pub mod output;
+pub(crate) mod parse_error;
 pub mod registry;
 pub mod report;
 pub mod run;
 pub mod scenario;
 pub mod silo;
 pub mod solver_settings;
+pub(crate) mod value_checks;
 pub mod wall_laws;
 pub(crate) mod walls;
 

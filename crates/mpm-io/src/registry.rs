@@ -47,12 +47,24 @@ pub enum LawError {
 /// What the registry keeps per law: the law's type is erased here, and each
 /// method monomorphises the work over it (one virtual call per use).
 trait LawEntry: Send + Sync {
-    fn group(&self, params: &str, material_id: u32) -> Result<Box<dyn MaterialGroup>, LawError>;
+    fn group(
+        &self,
+        params: &str,
+        material_id: u32,
+        density: f64,
+    ) -> Result<Box<dyn MaterialGroup>, LawError>;
     fn element(&self, params: &str, spec: &PathSpec) -> Result<Vec<ElementRow>, LawError>;
 }
 
+/// How a law is built from its parameters: from them alone, or checked
+/// against the bulk density of the material it is for.
+enum Build<P, M, E> {
+    Params(fn(P) -> Result<M, E>),
+    WithDensity(fn(P, f64) -> Result<M, E>),
+}
+
 struct Entry<P, M, E> {
-    build: fn(P) -> Result<M, E>,
+    build: Build<P, M, E>,
     _marker: PhantomData<fn(P) -> (M, E)>,
 }
 
@@ -61,8 +73,13 @@ where
     P: DeserializeOwned,
     E: Display,
 {
-    fn material(&self, params: &str) -> Result<M, LawError> {
-        (self.build)(parse_params(params)?).map_err(|e| LawError::Invalid(e.to_string()))
+    fn material(&self, params: &str, density: f64) -> Result<M, LawError> {
+        let p = parse_params(params)?;
+        match self.build {
+            Build::Params(build) => build(p),
+            Build::WithDensity(build) => build(p, density),
+        }
+        .map_err(|e| LawError::Invalid(e.to_string()))
     }
 }
 
@@ -72,12 +89,20 @@ where
     M: Material,
     E: Display + 'static,
 {
-    fn group(&self, params: &str, material_id: u32) -> Result<Box<dyn MaterialGroup>, LawError> {
-        Ok(Box::new(Group::new(self.material(params)?, material_id)))
+    fn group(
+        &self,
+        params: &str,
+        material_id: u32,
+        density: f64,
+    ) -> Result<Box<dyn MaterialGroup>, LawError> {
+        Ok(Box::new(Group::new(
+            self.material(params, density)?,
+            material_id,
+        )))
     }
 
     fn element(&self, params: &str, spec: &PathSpec) -> Result<Vec<ElementRow>, LawError> {
-        Ok(run_path(&self.material(params)?, spec))
+        Ok(run_path(&self.material(params, spec.density)?, spec))
     }
 }
 
@@ -163,7 +188,9 @@ impl MaterialRegistry {
         r.register("DruckerPrager", |p: DruckerPragerParams| p.build());
         r.register("Perzyna", |p: PerzynaParams| p.build());
         r.register("Kolymbas", |p: KolymbasParams| p.build());
-        r.register("Filling", |p: FillingParams| p.build());
+        r.register_with_density("Filling", |p: FillingParams, density| {
+            p.build_for_density(density)
+        });
         r
     }
 
@@ -171,6 +198,28 @@ impl MaterialRegistry {
     /// type `P` and a checked constructor. A later registration of the same
     /// name replaces the earlier one.
     pub fn register<P, M, E>(&mut self, name: &str, build: fn(P) -> Result<M, E>)
+    where
+        P: DeserializeOwned + 'static,
+        M: Material,
+        E: Display + 'static,
+    {
+        self.insert(name, Build::Params(build));
+    }
+
+    /// [`MaterialRegistry::register`] for a law whose parameters are
+    /// checked against the bulk density of the material it is built for
+    /// (the `density:` beside its `law:`, kg/m³), as the filling law's
+    /// grain density is.
+    pub fn register_with_density<P, M, E>(&mut self, name: &str, build: fn(P, f64) -> Result<M, E>)
+    where
+        P: DeserializeOwned + 'static,
+        M: Material,
+        E: Display + 'static,
+    {
+        self.insert(name, Build::WithDensity(build));
+    }
+
+    fn insert<P, M, E>(&mut self, name: &str, build: Build<P, M, E>)
     where
         P: DeserializeOwned + 'static,
         M: Material,
@@ -195,14 +244,18 @@ impl MaterialRegistry {
     }
 
     /// Build an empty group of law `name` from its parameter text
-    /// (`(young: 1e6, …)`, without the name). `None` if `name` is unknown.
+    /// (`(young: 1e6, …)`, without the name) for a material of bulk
+    /// density `density` (kg/m³). `None` if `name` is unknown.
     pub fn group(
         &self,
         name: &str,
         params: &str,
         material_id: u32,
+        density: f64,
     ) -> Option<Result<Box<dyn MaterialGroup>, LawError>> {
-        self.laws.get(name).map(|e| e.group(params, material_id))
+        self.laws
+            .get(name)
+            .map(|e| e.group(params, material_id, density))
     }
 
     /// Build law `name` from its parameter text and drive one material
@@ -340,11 +393,14 @@ pub fn resolve<R: LawNames, T>(
             format!("unknown {kind} `{name}`; known {kind}s: {}", known()),
         )),
         Some(Ok(v)) => Ok(v),
-        Some(Err(LawError::Parse(e))) => Err(ScenarioError::new(
-            file,
-            at(params).map(|start| shift(start, e.span.start)),
-            format!("in `{name}`: {}", e.code),
-        )),
+        Some(Err(LawError::Parse(e))) => {
+            let (inner, message) = crate::parse_error::reword(params, &e);
+            Err(ScenarioError::new(
+                file,
+                at(params).map(|start| shift(start, inner)),
+                format!("in `{name}`: {message}"),
+            ))
+        }
         Some(Err(LawError::Invalid(m))) => {
             Err(ScenarioError::new(file, at_name, format!("`{name}`: {m}")))
         }

@@ -82,7 +82,7 @@ fn each_builtin_law_parses_and_builds_from_ron() {
     );
     for (name, params) in LAWS {
         assert!(r.contains(name));
-        let g = r.group(name, params, 0).expect("registered");
+        let g = r.group(name, params, 0, 1500.0).expect("registered");
         assert!(g.is_ok(), "{name}: {:?}", g.err());
         let text = scenario(&format!("{name}{params}"));
         let b = load(&text, &r).unwrap_or_else(|e| panic!("{name}: {e}"));
@@ -91,8 +91,8 @@ fn each_builtin_law_parses_and_builds_from_ron() {
     // Optional Kolymbas fields are accepted too.
     let kolymbas =
         "(c1: -208.2, c2: 7.450, c3: 233.1, c4: -671.8, floor_pressure: 1.0, max_substeps: 50)";
-    assert!(r.group("Kolymbas", kolymbas, 0).unwrap().is_ok());
-    assert!(r.group("Elastic", "(young: 1.0)", 0).is_none());
+    assert!(r.group("Kolymbas", kolymbas, 0, 1500.0).unwrap().is_ok());
+    assert!(r.group("Elastic", "(young: 1.0)", 0, 1500.0).is_none());
 }
 
 #[test]

@@ -79,6 +79,18 @@ pub fn error(text: &str) -> ScenarioError {
     }
 }
 
+/// The line and column of the first `needle` in `text`.
+pub fn position_of(text: &str, needle: &str) -> (usize, usize) {
+    let at = text.find(needle).expect("the needle is in the text");
+    let before = &text[..at];
+    let line = before.matches('\n').count() + 1;
+    let col = before[before.rfind('\n').map_or(0, |i| i + 1)..]
+        .chars()
+        .count()
+        + 1;
+    (line, col)
+}
+
 /// Assert that `text` is refused at `line:col` (in the message as
 /// `test.ron:line:col: `) with a message that starts with `message`.
 pub fn assert_refused_at(text: &str, (line, col): (usize, usize), message: &str) {

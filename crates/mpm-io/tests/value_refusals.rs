@@ -1,0 +1,141 @@
+//! Values that parse but cannot run are refused before the run, each at
+//! its key with a sentence that names the key and the fix (issue 10): a
+//! gravity that is not a number, output intervals that are negative or
+//! not numbers, a flow-rate averaging interval that is reversed or outside
+//! the run, a gate that opens before the start, a filling law whose grains
+//! are lighter than the bulk, and a number where an integer belongs.
+
+mod common;
+
+use common::{assert_refused_at, error, load, position_of, FED, GOOD, SILO};
+use mpm_io::Location;
+
+/// `test.ron:3:14: gravity must be a finite vector (got (NaN, -9.81) m/s²)
+/// …`, at `gravity:`; before, a NaN gravity built and ran NaNs.
+#[test]
+fn a_gravity_that_is_not_a_number_is_refused_at_gravity() {
+    for g in ["(NaN, -9.81)", "(0.0, -inf)", "(inf, 0.0)"] {
+        let text = GOOD.replace(
+            "kinematics: PlaneStrain,",
+            &format!("kinematics: PlaneStrain,\n    gravity: {g},"),
+        );
+        let e = error(&text);
+        assert_eq!(e.location, Some(Location { line: 3, col: 5 }), "{e}");
+        assert!(
+            e.message.starts_with("gravity must be a finite vector") && e.message.contains("e.g."),
+            "{e}"
+        );
+    }
+}
+
+/// `output.every` and `output.series_every` negative or NaN, at their
+/// keys (before: a negative `every` wrote one snapshot per step).
+#[test]
+fn negative_or_nan_output_intervals_are_refused_at_their_keys() {
+    for (key, bad) in [
+        ("every", "-0.5"),
+        ("every", "NaN"),
+        ("series_every", "-0.01"),
+        ("series_every", "NaN"),
+        ("traction_window", "-1.0"),
+    ] {
+        let text = GOOD.replace(
+            "    time:",
+            &format!("    output: (particles: false, {key}: {bad}),\n    time:"),
+        );
+        let col = "    output: (particles: false, ".len() + 1;
+        assert_refused_at(&text, (9, col), &format!("output.{key} must be"));
+        assert!(error(&text).message.contains("0 for"), "{}", error(&text));
+    }
+}
+
+/// `silo.mean_over` reversed, or reaching outside `[0, t_end]`, at
+/// `mean_over:` (before: a reversed interval gave a NaN mean flow rate).
+#[test]
+fn a_mean_over_interval_reversed_or_outside_the_run_is_refused() {
+    for bad in ["(0.08, 0.02)", "(0.05, 0.5)", "(-0.1, 0.05)", "(0.05, NaN)"] {
+        let text = SILO.replace(
+            "        fill:",
+            &format!("        mean_over: {bad},\n        fill:"),
+        );
+        assert_refused_at(&text, (9, 9), "silo.mean_over must be");
+        assert!(error(&text).message.contains("t_end = 0.1 s"));
+    }
+    let ok = SILO.replace(
+        "        fill:",
+        "        mean_over: (0.0, 0.1),\n        fill:",
+    );
+    load(&ok).unwrap_or_else(|e| panic!("{e}"));
+}
+
+/// `silo.gate_open_at` negative, at its key (before: accepted, the gate
+/// open from the start).
+#[test]
+fn a_gate_that_opens_before_the_start_is_refused() {
+    let text = SILO.replace(
+        "        fill:",
+        "        gate_open_at: -0.5,\n        fill:",
+    );
+    assert_refused_at(&text, (9, 9), "silo.gate_open_at must be");
+    let text = FED.replace("law: Smooth)", "law: Smooth, open_at: -1.0)");
+    assert_refused_at(
+        &text,
+        position_of(&text, "open_at"),
+        "walls[0] `left`: open_at must be",
+    );
+}
+
+/// A filling law whose grains are no denser than the bulk (a void ratio
+/// `e = ρ_s/ρ − 1 ≤ 0`): refused at the law, naming both densities;
+/// before, `mpm check` said ok with `dt = 1.5e-16 s`.
+#[test]
+fn a_filling_law_with_solid_density_below_the_bulk_density_is_refused() {
+    let filling = "Filling(kappa: 0.02, poisson: 0.3, e0: 0.9, p0: 600.0, friction_angle: 30.0, \
+                   bulk_viscosity: 1.0e4, fluidity: 1.0e4, exponent: 1.0, solid_density: 1400.0)";
+    let text = GOOD.replace("LinearElastic(young: 1.0e6, poisson: 0.3)", filling);
+    let e = error(&text);
+    assert_eq!(e.location, Some(Location { line: 5, col: 46 }), "{e}");
+    assert!(
+        e.message.contains("solid_density")
+            && e.message.contains("1400")
+            && e.message.contains("1500")
+            && e.message.contains("void ratio"),
+        "{e}"
+    );
+    load(&text.replace("solid_density: 1400.0", "solid_density: 2850.0"))
+        .unwrap_or_else(|e| panic!("{e}"));
+}
+
+/// A number with a fraction where an integer belongs says so, at the
+/// number (before: "Expected comma", one column past it).
+#[test]
+fn a_fraction_where_an_integer_belongs_says_an_integer_was_expected() {
+    for (from, to, number) in [
+        ("cells: (4, 4)", "cells: (4.5, 4)", "4.5"),
+        ("cells: (4, 4)", "cells: (4, 4.0)", "4.0)"),
+        ("PerElement(2)", "PerElement(2.5)", "2.5"),
+        ("PerElement(2)", "PerElement(2e1)", "2e1"),
+        (
+            "Courant(0.5)",
+            "Adaptive(courant: 0.5, min: 1e-6, max: 1e-3, every: 2.5)",
+            "2.5",
+        ),
+        // Inside a law's parameters, placed in the file as well.
+        (
+            "LinearElastic(young: 1.0e6, poisson: 0.3)",
+            "Kolymbas(c1: -208.2, c2: 7.450, c3: 233.1, c4: -671.8, max_substeps: 2.5)",
+            "2.5",
+        ),
+    ] {
+        let text = GOOD.replace(from, to);
+        let e = error(&text);
+        let (line, col) = position_of(&text, number);
+        assert_eq!(e.location, Some(Location { line, col }), "{to}: {e}");
+        assert!(
+            e.message.contains("expected an integer") && !e.message.contains("comma"),
+            "{to}: {e}"
+        );
+    }
+    let e = error(&GOOD.replace("cells: (4, 4)", "cells: (-4, 4)"));
+    assert!(e.message.contains("integer"), "{e}");
+}
