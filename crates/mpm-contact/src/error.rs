@@ -19,8 +19,8 @@ pub enum WallError {
     /// No boundary edge of the mesh lies on the polyline.
     #[error(
         "no boundary edge of the mesh lies on the wall polyline from ({x0}, {y0}) to ({x1}, {y1}) \
-         within tol = {tol}: walls must follow the mesh boundary (outline, holes, or a partition \
-         split with mpm_mesh::split_along); check the coordinates or raise tol"
+         (within {tol}): a wall must follow the mesh boundary (the outline, a hole, or a \
+         partition the mesh is split along); check the polyline's coordinates against the mesh"
     )]
     NoBoundaryEdges {
         x0: f64,

@@ -8,19 +8,19 @@ use std::path::Path;
 
 use mpm_core::{
     Apic, Axisymmetric, BlockAmount, BlockLayout, BodyLoad, CourantStep, Geostatic, Inflow,
-    InitialState, Janssen, Kinematics, LostParticles, NodeConstraints, ParticleInit, PicFlip,
-    PlaneStrain, ReleaseTimes, Simulation, Solver, Transfer, ZeroStress,
+    InitialState, Janssen, Kinematics, NodeConstraints, ParticleInit, PicFlip, PlaneStrain,
+    ReleaseTimes, Simulation, Solver, Transfer, ZeroStress,
 };
-use mpm_mesh::polygon::{mesh_polygon, MeshOptions, PolygonDomain};
-use mpm_mesh::structured::{rectangle, Diagonal};
 use mpm_mesh::{Mesh, TriMesh, Vec2};
 
 use crate::error::{BuildError, Location, ScenarioError};
-use crate::fill::{seeds, shape_polygon};
+use crate::fill::{check_particle_count, seeds, shape_polygon};
+use crate::geometry_checks::{check_apart, check_inside, check_simple, Corners};
 use crate::key_path;
 use crate::locate::KeyPath;
 use crate::registry::{Laws, MaterialRegistry};
 use crate::scenario::*;
+use crate::scene::scene;
 use crate::solver_settings::{solver_params, Settings};
 use crate::value_checks::{check_gravity, check_mean_over, check_open_at, check_output};
 
@@ -210,7 +210,7 @@ fn build_with<K: Kinematics, T: Transfer>(
         )?;
     }
     let base = file.parent().unwrap_or(Path::new("."));
-    let mesh = build_mesh(&scene, base)?;
+    let mesh = crate::scene_mesh::build_mesh(&scene, base)?;
     let mut solver_params = solver_params(&sc.solver, &ctx.settings, sc.gravity)?;
     if let Some(lost) = scene.lost_particles {
         solver_params.lost_particles = lost;
@@ -254,12 +254,19 @@ fn build_with<K: Kinematics, T: Transfer>(
         densities.push(m.density);
     }
 
-    // Bodies.
+    // Bodies: their shapes first (in the mesh, apart), then their fills.
+    let mut outlines = Vec::with_capacity(scene.bodies.len());
+    for (body, at) in &scene.bodies {
+        let poly = body_outline(body, at)?;
+        check_inside(&mesh, &poly, &scene.voids, at)?;
+        outlines.push((poly, at.clone()));
+    }
+    check_apart(&outlines)?;
     let g_abs = (sc.gravity.0.powi(2) + sc.gravity.1.powi(2)).sqrt();
     let mut seeded = 0usize;
-    for (b, (body, at)) in scene.bodies.iter().enumerate() {
+    for ((body, at), (poly, _)) in scene.bodies.iter().zip(&outlines) {
         let refuse =
-            |key: &'static str, m: String| BuildError::at(at.join(key), format!("body {b}: {m}"));
+            |key: &'static str, m: String| BuildError::at(at.join(key), format!("{at}: {m}"));
         let Some(mid) = sc.materials.iter().position(|m| m.name == body.material) else {
             let known: Vec<_> = sc.materials.iter().map(|m| m.name.as_str()).collect();
             return Err(refuse(
@@ -271,18 +278,12 @@ fn build_with<K: Kinematics, T: Transfer>(
                 ),
             ));
         };
-        check_fill(body.fill, &at.join("fill")).map_err(|e| e.about(format!("body {b}")))?;
+        check_fill(body.fill, &at.join("fill")).map_err(|e| e.about(at))?;
+        check_particle_count(&mesh, poly, body.fill, &at.join("fill")).map_err(|e| e.about(at))?;
         if body.layers == 0 {
             return Err(refuse("layers", "`layers` must be at least 1".into()));
         }
-        let poly = shape_polygon(&body.shape);
-        if poly.len() < 3 {
-            return Err(refuse(
-                "shape",
-                "a shape needs at least three points".into(),
-            ));
-        }
-        let seeds = seeds(&mesh, &poly, body.fill);
+        let seeds = seeds(&mesh, poly, body.fill);
         if seeds.is_empty() {
             return Err(refuse(
                 "shape",
@@ -295,7 +296,7 @@ fn build_with<K: Kinematics, T: Transfer>(
                 (lo.min(p.y), hi.max(p.y))
             });
         let rho = densities[mid];
-        check_stress(body.stress, &at.join("stress")).map_err(|e| e.about(format!("body {b}")))?;
+        check_stress(body.stress, &at.join("stress")).map_err(|e| e.about(at))?;
         let state = initial_state::<K>(body.stress);
         let load = BodyLoad {
             density: rho,
@@ -321,7 +322,7 @@ fn build_with<K: Kinematics, T: Transfer>(
             .collect();
         seeded += inits.len();
         sim.add_particles(mid, &inits)
-            .map_err(|e| BuildError::at(at.clone(), format!("body {b}: {e}")))?;
+            .map_err(|e| BuildError::at(at.clone(), format!("{at}: {e}")))?;
     }
     if seeded == 0 && sc.sources.is_empty() {
         return Err(BuildError::at(
@@ -435,8 +436,8 @@ fn build_with<K: Kinematics, T: Transfer>(
         text,
         file,
     );
-    for (k, (w, at)) in scene.walls.iter().enumerate() {
-        sim.add_wall(walls.build_wall(k, w, at)?);
+    for (w, at) in &scene.walls {
+        sim.add_wall(walls.build_wall(w, at)?);
     }
     if let Some((a, b, t_open)) = scene.gate {
         sim.add_wall(walls.gate(a, b, t_open)?);
@@ -563,85 +564,37 @@ fn law_group(
     })
 }
 
-/// The mesh of the scene: walls and partitions become mesh edges
-/// (constraints of a polygon mesh), then the mesh is split along each
-/// partition so that it has a boundary on both faces. Meshing errors point
-/// at the scene's `mesh` (or `silo`), a partition's at that partition.
-fn build_mesh(scene: &Scene, base: &Path) -> Result<TriMesh, BuildError> {
-    // Before meshing, where a partition would be an anonymous constraint.
-    for (k, (p, at)) in scene.partitions.iter().enumerate() {
-        if p.len() < 2 {
-            return Err(BuildError::at(
-                at.clone(),
-                format!("partitions[{k}]: a partition needs at least two points"),
-            ));
-        }
-    }
-    let mut mesh = base_mesh(scene, base)?;
-    let tol = tolerance(&mesh);
-    for (k, (p, at)) in scene.partitions.iter().enumerate() {
-        mesh = mpm_mesh::split_along(&mesh, &points(p), tol)
-            .map_err(|e| BuildError::at(at.clone(), format!("partitions[{k}]: {e}")))?;
-    }
-    Ok(mesh)
-}
-
 pub(crate) fn points(p: &[Point]) -> Vec<Vec2> {
     p.iter().map(|&(x, y)| Vec2::new(x, y)).collect()
 }
 
-/// The scene's mesh before it is split along the partitions.
-fn base_mesh(scene: &Scene, base: &Path) -> Result<TriMesh, BuildError> {
-    let pt = |p: &Point| Vec2::new(p.0, p.1);
-    let refuse =
-        |e: &dyn std::fmt::Display| BuildError::at(scene.mesh_at.clone(), format!("mesh: {e}"));
-    match &scene.mesh {
-        MeshSpec::Gmsh(path) => mpm_mesh::read_msh_file(&base.join(path))
-            .map(|g| g.mesh)
-            .map_err(|e| refuse(&e)),
-        MeshSpec::Structured {
-            x,
-            y,
-            cells,
-            diagonal,
-        } => {
-            // Walls and partitions must lie on mesh edges; a structured mesh
-            // cannot be told, so wall_nodes / split_along check it.
-            let d = match diagonal {
-                DiagonalKind::Right => Diagonal::Right,
-                DiagonalKind::Left => Diagonal::Left,
-                DiagonalKind::Alternating => Diagonal::Alternating,
-                DiagonalKind::Crossed => Diagonal::Crossed,
-            };
-            rectangle(x.0, y.0, x.1, y.1, cells.0, cells.1, d).map_err(|e| refuse(&e))
-        }
-        MeshSpec::Polygon {
-            outline,
-            holes,
-            constraints,
-            size,
-            min_angle,
-        } => {
-            let domain = PolygonDomain {
-                outline: outline.iter().map(pt).collect(),
-                holes: holes.iter().map(|h| h.iter().map(pt).collect()).collect(),
-                constraints: constraints
-                    .iter()
-                    .chain(scene.walls.iter().map(|(w, _)| &w.path))
-                    .chain(scene.partitions.iter().map(|(p, _)| p))
-                    .map(|c| c.iter().map(pt).collect())
-                    .collect(),
-            };
-            mesh_polygon(
-                &domain,
-                &MeshOptions {
-                    target_size: *size,
-                    min_angle_deg: *min_angle,
-                },
-            )
-            .map_err(|e| refuse(&e))
-        }
+/// The closed outline of `body` (its entry `at`): at least three finite
+/// points that do not cross.
+fn body_outline(body: &BodySpec, at: &KeyPath) -> Result<Vec<Vec2>, BuildError> {
+    let shape = at.join("shape");
+    let poly = shape_polygon(&body.shape);
+    if poly.len() < 3 {
+        return Err(BuildError::at(
+            shape,
+            format!("{at}: a shape needs at least three points"),
+        ));
     }
+    if let Some(i) = poly
+        .iter()
+        .position(|p| !(p.x.is_finite() && p.y.is_finite()))
+    {
+        return Err(BuildError::at(
+            shape,
+            format!(
+                "{at}: point {i} ({}, {}) of its shape is not a finite number",
+                poly[i].x, poly[i].y
+            ),
+        ));
+    }
+    if let ShapeSpec::Polygon(p) = &body.shape {
+        check_simple(p, &shape, &shape.to_string(), Corners::Numbered)?;
+    }
+    Ok(poly)
 }
 
 /// Check a body's `fill` (written at `at`).
@@ -797,89 +750,6 @@ fn bulk_density<K: Kinematics, T: Transfer>(
             },
         )
         .unwrap_or(1.0)
-}
-
-/// The parts of a scenario after a silo (if any) has been expanded, each
-/// with the key path it comes from (where its errors point).
-struct Scene<'a> {
-    mesh: MeshSpec,
-    /// `mesh`, or `silo` for the mesh a silo makes.
-    mesh_at: KeyPath,
-    /// Each wall and where its geometry is written (`walls[k].path`, or
-    /// the part of the silo that makes it).
-    walls: Vec<(WallSpec<'a>, KeyPath)>,
-    partitions: Vec<(Vec<Point>, KeyPath)>,
-    /// Each body and its entry (`bodies[k]`, or `silo.fill`).
-    bodies: Vec<(BodySpec, KeyPath)>,
-    outlet: Option<OutletSpec>,
-    /// `outlet`, or `silo` for the outlet a silo makes.
-    outlet_at: KeyPath,
-    lost_particles: Option<LostParticles>,
-    gate: Option<(Point, Point, f64)>,
-}
-
-/// `silo_wall_friction`: the friction angle the silo's wall law reports.
-fn scene<'a, K: Kinematics>(
-    sc: &Scenario<'a>,
-    silo_wall_friction: Option<f64>,
-) -> Result<Scene<'a>, BuildError> {
-    let entries = |name: &'static str, n: usize| (0..n).map(move |k| key_path![name, k]);
-    let own = |mesh: MeshSpec| Scene {
-        mesh,
-        mesh_at: key_path!["mesh"],
-        walls: sc
-            .walls
-            .iter()
-            .cloned()
-            .zip(entries("walls", sc.walls.len()).map(|at| at.join("path")))
-            .collect(),
-        partitions: sc
-            .partitions
-            .iter()
-            .cloned()
-            .zip(entries("partitions", sc.partitions.len()))
-            .collect(),
-        bodies: sc
-            .bodies
-            .iter()
-            .cloned()
-            .zip(entries("bodies", sc.bodies.len()))
-            .collect(),
-        outlet: sc.outlet,
-        outlet_at: key_path!["outlet"],
-        lost_particles: None,
-        gate: None,
-    };
-    match (&sc.silo, &sc.mesh) {
-        (Some(_), Some(_)) => Err(BuildError::at(
-            key_path!["mesh"],
-            "give either `silo` or `mesh`: a silo makes its own mesh",
-        )),
-        (None, None) => Err(BuildError::at(
-            KeyPath::root(),
-            "the scenario needs a `mesh` (or a `silo`)",
-        )),
-        (None, Some(mesh)) => Ok(own(mesh.clone())),
-        (Some(silo), None) => {
-            if sc.outlet.is_some() {
-                return Err(BuildError::at(
-                    key_path!["outlet"],
-                    "a silo makes its own outlet: remove `outlet`",
-                ));
-            }
-            let e = crate::silo::expand::<K>(silo, silo_wall_friction)?;
-            let mut scene = own(e.mesh);
-            scene.mesh_at = key_path!["silo"];
-            scene.walls.splice(0..0, e.walls);
-            scene.partitions.extend(e.partitions);
-            scene.bodies.insert(0, (e.body, key_path!["silo", "fill"]));
-            scene.outlet = Some(e.outlet);
-            scene.outlet_at = key_path!["silo"];
-            scene.lost_particles = Some(LostParticles::Remove);
-            scene.gate = e.gate;
-            Ok(scene)
-        }
-    }
 }
 
 /// Check a body's initial `stress` (written at `at`).

@@ -2,9 +2,56 @@
 //! triangles that lie in it, or by a square lattice.
 
 use mpm_mesh::polygon::point_in_loop as contains;
-use mpm_mesh::{Mesh, TriMesh, Vec2};
+use mpm_mesh::{signed_area, Mesh, TriMesh, Vec2};
 
+use crate::error::BuildError;
+use crate::locate::KeyPath;
 use crate::scenario::{FillSpec, ShapeSpec};
+
+/// The most particles one body's fill may make (or, for a lattice, try):
+/// a thousand times the shipped silos', against a typo in a spacing that
+/// would exhaust memory.
+pub const MAX_PARTICLES: f64 = 2.0e7;
+
+/// About how many particles `fill` makes in `poly` on `mesh` (a lattice:
+/// how many points it tries, over the shape's bounding box).
+pub fn estimated_count(mesh: &TriMesh, poly: &[Vec2], fill: FillSpec) -> f64 {
+    match fill {
+        FillSpec::PerElement(n) => {
+            let stats = mesh.stats();
+            let cell = stats.area / stats.cells.max(1) as f64;
+            signed_area(poly).abs() / cell * f64::from(n * n)
+        }
+        FillSpec::Spacing(h) => {
+            let (mut lo, mut hi) = (poly[0], poly[0]);
+            for p in poly {
+                lo = lo.inf(p);
+                hi = hi.sup(p);
+            }
+            ((hi.x - lo.x) / h).round().max(1.0) * ((hi.y - lo.y) / h).round().max(1.0)
+        }
+    }
+}
+
+/// Refuse a fill (written at `at`) of more than [`MAX_PARTICLES`].
+pub(crate) fn check_particle_count(
+    mesh: &TriMesh,
+    poly: &[Vec2],
+    fill: FillSpec,
+    at: &KeyPath,
+) -> Result<(), BuildError> {
+    let n = estimated_count(mesh, poly, fill);
+    if n <= MAX_PARTICLES {
+        return Ok(());
+    }
+    Err(BuildError::at(
+        at.clone(),
+        format!(
+            "{fill:?} gives about {n:.2e} particles for this shape, more than {MAX_PARTICLES:.0e}: \
+             use a coarser fill (a larger spacing, or fewer per element)"
+        ),
+    ))
+}
 
 /// A particle position and the area of the section it represents.
 #[derive(Clone, Copy, Debug, PartialEq)]

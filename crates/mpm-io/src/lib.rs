@@ -12,6 +12,7 @@ pub mod error;
 #[cfg(feature = "figures")]
 pub mod figures;
 pub mod fill;
+pub(crate) mod geometry_checks;
 pub mod locate;
 pub mod output;
 pub(crate) mod parse_error;
@@ -19,6 +20,8 @@ pub mod registry;
 pub mod report;
 pub mod run;
 pub mod scenario;
+pub(crate) mod scene;
+pub(crate) mod scene_mesh;
 pub mod silo;
 pub mod solver_settings;
 pub(crate) mod value_checks;

@@ -16,6 +16,7 @@ use ron::value::RawValue;
 use serde::Deserialize;
 
 use crate::error::BuildError;
+use crate::geometry_checks::{check_simple, Corners};
 use crate::key_path;
 use crate::locate::{Key, KeyPath};
 use crate::scenario::{
@@ -114,6 +115,10 @@ fn ten() -> u32 {
 /// where its errors point.
 pub struct Expanded<'a> {
     pub mesh: MeshSpec,
+    /// Where each hole of `mesh` comes from (`silo.inserts[k]`).
+    pub holes_at: Vec<KeyPath>,
+    /// Every insert, on the axis or not: the fill covers them on purpose.
+    pub voids: Vec<Vec<Point>>,
     pub walls: Vec<(WallSpec<'a>, KeyPath)>,
     pub partitions: Vec<(Vec<Point>, KeyPath)>,
     pub body: BodySpec,
@@ -209,19 +214,27 @@ pub fn expand<'a, K: Kinematics>(
     // axis of a half model.
     let mut outline = outline;
     let mut holes = Vec::new();
+    let mut holes_at = Vec::new();
     for (k, ins) in s.inserts.iter().enumerate() {
-        let refuse = |m: &str| {
-            BuildError::at(
-                key_path!["silo", "inserts", k],
-                format!("silo.inserts[{k}]: {m}"),
-            )
-        };
+        let at = key_path!["silo", "inserts", k];
+        let refuse = |m: &str| BuildError::at(at.clone(), format!("silo.inserts[{k}]: {m}"));
         if ins.len() < 3 {
             return Err(refuse("an insert needs at least three points"));
         }
+        if let Some(i) = ins
+            .iter()
+            .position(|p| !(p.0.is_finite() && p.1.is_finite()))
+        {
+            return Err(refuse(&format!(
+                "point {i} ({}, {}) is not a finite number",
+                ins[i].0, ins[i].1
+            )));
+        }
+        check_simple(ins, &at, &format!("silo.inserts[{k}]"), Corners::Numbered)?;
         let on_axis: Vec<usize> = (0..ins.len()).filter(|&i| ins[i].0.abs() < 1e-12).collect();
         if on_axis.is_empty() {
             holes.push(ins.clone());
+            holes_at.push(at.clone());
         } else if half && on_axis.len() == 2 {
             outline = notch(&outline, ins).ok_or_else(|| {
                 refuse("an insert on the axis must have exactly one edge on x = 0, inside the bin")
@@ -241,7 +254,9 @@ pub fn expand<'a, K: Kinematics>(
     } else {
         vec![bin.iter().map(|&(x, y)| (-x, y)).collect(), bin]
     };
-    finish::<K>(s, outline, holes, bins, transition, wall_friction_angle)
+    let mut e = finish::<K>(s, outline, holes, bins, transition, wall_friction_angle)?;
+    e.holes_at = holes_at;
+    Ok(e)
 }
 
 /// The faces of an insert that stands on the axis: its points from the
@@ -356,10 +371,19 @@ fn finish<'a, K: Kinematics>(
         ));
     }
     if cut_at_symmetry_line {
-        walls.push((
-            wall("symmetry".into(), vec![(0.0, h), (0.0, -d)], symmetry_law()),
-            key_path!["silo", "model"],
-        ));
+        // The symmetry line, from the top down, round the inserts that
+        // stand on it (their axis edges are not on the mesh boundary).
+        for (i, (top, bottom)) in axis_stretches(&s.inserts, h, -d).into_iter().enumerate() {
+            let name = if i == 0 {
+                "symmetry".to_string()
+            } else {
+                format!("symmetry{i}")
+            };
+            walls.push((
+                wall(name, vec![(0.0, top), (0.0, bottom)], symmetry_law()),
+                key_path!["silo", "model"],
+            ));
+        }
     }
 
     // The fill: the bin below the fill level (the hopper's slopes if any).
@@ -410,6 +434,8 @@ fn finish<'a, K: Kinematics>(
         }),
     };
     Ok(Expanded {
+        holes_at: Vec::new(),
+        voids: s.inserts.clone(),
         mesh: MeshSpec::Polygon {
             outline,
             holes,
@@ -423,6 +449,36 @@ fn finish<'a, K: Kinematics>(
         outlet,
         gate: s.gate_open_at.map(|t| ((x0, 0.0), (b, 0.0), t)),
     })
+}
+
+/// The stretches `(top, bottom)` of the axis `x = 0` from `top` down to
+/// `bottom` that the inserts standing on it (an edge on `x = 0`) leave
+/// free, from the top down.
+fn axis_stretches(inserts: &[Vec<Point>], top: f64, bottom: f64) -> Vec<(f64, f64)> {
+    let mut cuts: Vec<(f64, f64)> = inserts
+        .iter()
+        .filter_map(|ins| {
+            let ys: Vec<f64> = ins
+                .iter()
+                .filter(|p| p.0.abs() < 1e-12)
+                .map(|p| p.1)
+                .collect();
+            (ys.len() == 2).then(|| (ys[0].max(ys[1]), ys[0].min(ys[1])))
+        })
+        .collect();
+    cuts.sort_by(|a, b| b.0.total_cmp(&a.0));
+    let mut out = Vec::new();
+    let mut from = top;
+    for (hi, lo) in cuts {
+        if hi < from {
+            out.push((from, hi));
+        }
+        from = from.min(lo);
+    }
+    if bottom < from {
+        out.push((from, bottom));
+    }
+    out
 }
 
 /// The law of the symmetry line of a half model: the registry's

@@ -11,16 +11,18 @@
 use std::marker::PhantomData;
 use std::path::Path;
 
-use mpm_contact::{ContactLaw, Smooth, Wall, WallContext, WallPass};
+use mpm_contact::{ContactLaw, Smooth, Wall, WallContext, WallError, WallPass};
 use mpm_core::Kinematics;
 use mpm_mesh::{TriMesh, Vec2};
 
 use crate::build::{points, tolerance};
 use crate::error::{BuildError, ScenarioError};
+use crate::geometry_checks::short;
 use crate::key_path;
 use crate::locate::KeyPath;
 use crate::registry::resolve;
 use crate::scenario::{Point, WallSpec};
+use crate::scene::wall_name;
 use crate::silo::SiloSpec;
 use crate::wall_laws::WallLawRegistry;
 
@@ -63,17 +65,16 @@ impl<'a, K: Kinematics> Walls<'a, K> {
     /// mesh and its contact law.
     pub(crate) fn build_wall(
         &self,
-        k: usize,
         w: &WallSpec,
         at: &KeyPath,
     ) -> Result<Box<dyn WallPass>, BuildError> {
-        let name = format!("walls[{k}] `{}`", w.name);
+        let name = wall_name(w, at);
         let geometry = |m: String| BuildError::at(at.clone(), m).about(&name);
         if w.path.len() < 2 {
             return Err(geometry("a wall needs at least two points".into()));
         }
         let nodes = mpm_contact::wall_nodes::<K>(self.mesh, &points(&w.path), tolerance(self.mesh))
-            .map_err(|e| geometry(e.to_string()))?;
+            .map_err(|e| geometry(in_scenario_words(e)))?;
         resolve(
             self.laws,
             self.text,
@@ -114,6 +115,44 @@ impl<'a, K: Kinematics> Walls<'a, K> {
             Wall::new("gate", Smooth { bilateral: false }, nodes),
             Some(t_open),
         ))
+    }
+}
+
+/// Why a wall's path is not on the mesh, in the scenario's words (no
+/// tolerance to raise, no function to call).
+fn in_scenario_words(e: WallError) -> String {
+    let along = "a wall must run along the mesh's boundary (the outline, a hole's outline, or a \
+                 partition); check its points against the mesh";
+    match e {
+        WallError::NoBoundaryEdges { x0, y0, x1, y1, .. } => format!(
+            "no boundary edge of the mesh lies on its path from ({}, {}) to ({}, {}): {along}",
+            short(x0),
+            short(y0),
+            short(x1),
+            short(y1)
+        ),
+        WallError::PartlyOffBoundary {
+            segment,
+            x0,
+            y0,
+            x1,
+            y1,
+            length,
+            covered,
+        } => format!(
+            "the segment {segment} of its path, ({}, {})–({}, {}), lies on the mesh's boundary \
+             over {} m of its {} m: {along}",
+            short(x0),
+            short(y0),
+            short(x1),
+            short(y1),
+            short(covered),
+            short(length)
+        ),
+        WallError::NonFinitePoint { index, x, y } => {
+            format!("point {index} ({x}, {y}) of its path is not a finite number")
+        }
+        other => other.to_string(),
     }
 }
 

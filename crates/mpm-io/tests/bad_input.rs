@@ -261,8 +261,8 @@ fn a_negative_end_time_is_reported_at_t_end() {
     );
 }
 
-/// `test.ron:7:14: body 0: particle at (1.0500, 0.0500) lies outside the
-/// mesh: make the mesh cover every body`, at the body's entry.
+/// `test.ron:7:14: bodies[0]: its shape reaches 0.5 m outside the mesh
+/// (at (1.5, 0)): …`, at the body's entry.
 #[test]
 fn a_body_outside_the_mesh_is_reported_at_the_body() {
     let text = GOOD
@@ -271,18 +271,21 @@ fn a_body_outside_the_mesh_is_reported_at_the_body() {
             "x: (0.0, 1.0), y: (0.0, 0.5)",
             "x: (0.5, 1.5), y: (0.0, 0.5)",
         );
-    assert_refused_at(&text, (7, 14), "body 0: particle at");
-    assert!(error(&text).message.contains("outside the mesh"));
+    assert_refused_at(
+        &text,
+        (7, 14),
+        "bodies[0]: its shape reaches 0.5 m outside the mesh (at (1.5, 0))",
+    );
 }
 
-/// `test.ron:7:15: body 0: no material named `gravel` (known: sand)`, at the
+/// `test.ron:7:15: bodies[0]: no material named `gravel` (known: sand)`, at the
 /// body's `material:`.
 #[test]
 fn an_unknown_material_in_a_body_is_reported_at_its_material() {
     assert_refused_at(
         &GOOD.replace("(material: \"sand\"", "(material: \"gravel\""),
         (7, 15),
-        "body 0: no material named `gravel` (known: sand)",
+        "bodies[0]: no material named `gravel` (known: sand)",
     );
 }
 
@@ -298,13 +301,22 @@ fn a_non_positive_density_is_reported_at_density() {
     );
 }
 
-/// `test.ron:3:5: mesh: …`: an error of the mesher points at `mesh:`.
+/// `test.ron:3:5: mesh: …`: a mesh that cannot be read points at `mesh:`;
+/// a structured mesh without cells at its `cells:`.
 #[test]
 fn a_mesh_error_is_reported_at_the_mesh() {
     assert_refused_at(
-        &GOOD.replace("cells: (4, 4)", "cells: (0, 4)"),
+        &GOOD.replace(
+            "Structured(x: (0.0, 1.0), y: (0.0, 1.0), cells: (4, 4))",
+            "Gmsh(\"missing.msh\")",
+        ),
         (3, 5),
         "mesh: ",
+    );
+    assert_refused_at(
+        &GOOD.replace("cells: (4, 4)", "cells: (0, 4)"),
+        (3, 52),
+        "mesh.cells = (0, 4): give at least one cell each way",
     );
 }
 
@@ -320,7 +332,7 @@ fn a_missing_key_is_reported_at_its_nearest_written_ancestor() {
     assert_refused_at(&text, (1, 1), "the scenario has no particles");
 }
 
-/// `test.ron:7:102: body 0: Janssen needs wall_friction_angle (°) and
+/// `test.ron:7:102: bodies[0]: Janssen needs wall_friction_angle (°) and
 /// hydraulic_radius (m) outside a silo`, at the body's `stress:`.
 #[test]
 fn an_incomplete_janssen_state_is_reported_at_the_stress() {
@@ -328,7 +340,11 @@ fn an_incomplete_janssen_state_is_reported_at_the_stress() {
         "fill: PerElement(2))",
         "fill: PerElement(2), stress: Janssen(k0: 0.5))",
     );
-    assert_refused_at(&text, (7, 102), "body 0: Janssen needs wall_friction_angle");
+    assert_refused_at(
+        &text,
+        (7, 102),
+        "bodies[0]: Janssen needs wall_friction_angle",
+    );
 }
 
 #[test]
@@ -358,7 +374,7 @@ fn a_silo_overfilled_is_reported_at_the_fill_height() {
     );
 }
 
-/// `test.ron:9:48: partitions[1]: a partition needs at least two points`:
+/// `test.ron:9:48: silo.partitions[1]: a partition needs at least two points`:
 /// a silo's partition is reported at that partition in `silo.partitions`
 /// (the second entry of the list), not at the mesh it would constrain.
 #[test]
@@ -370,7 +386,7 @@ fn a_silo_partition_that_is_refused_is_reported_at_the_partition() {
     assert_refused_at(
         &text,
         (9, 48),
-        "partitions[1]: a partition needs at least two points",
+        "silo.partitions[1]: a partition needs at least two points",
     );
 }
 

@@ -650,7 +650,8 @@ fn a_downstream_wall_law_registration_extends_and_replaces() {
     r.wall_laws.register::<ByCoefficient>("Symmetry");
     let e = error(&silo_scenario("Smooth", ""), &r);
     assert!(
-        e.message.contains("walls[1] `symmetry`: in `Symmetry`"),
+        e.message
+            .contains("the silo's wall `symmetry`: in `Symmetry`"),
         "{e}"
     );
     assert!(e.message.contains("mu"), "{e}");

@@ -53,8 +53,11 @@ fn run(edit: impl Fn(String) -> String) -> Outcome {
 fn the_plane_silo_discharges_with_apic_and_not_with_pic() {
     let apic = run(|t| t.replace("flip: 1.0,", "transfer: Apic,"));
     let pic = run(|t| {
+        // The averaging interval inside the shorter run (what it says is
+        // not looked at here).
         t.replace("flip: 1.0,", "flip: 0.0,")
             .replace("t_end: 1.0,", "t_end: 0.5,")
+            .replace("mean_over: (0.5, 1.0)", "mean_over: (0.25, 0.5)")
     });
     println!(
         "plane DP silo over 0.5–1.0 s: APIC W = {:.1} kg/(m s) ({:.3} × Beverloo {:.1}), {} steps, {:.1} s; PIC: {:.2} kg discharged in 0.5 s",

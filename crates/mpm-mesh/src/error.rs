@@ -3,6 +3,7 @@
 //! Every message says what was wrong and, where it helps, what to change.
 //! These are errors in *input* (user data, scenario files); bugs are asserts.
 
+use crate::polygon::DomainPart;
 use crate::{CellId, NodeId, Vec2};
 
 /// Why a mesh could not be built or generated.
@@ -65,7 +66,7 @@ pub enum MeshError {
     /// A polygon (outline, hole or constraint) has too few points.
     #[error("{what} has {count} points, needs at least {min}")]
     TooFewPoints {
-        what: String,
+        what: DomainPart,
         count: usize,
         min: usize,
     },
@@ -73,7 +74,7 @@ pub enum MeshError {
     /// A polygon point is NaN or infinite.
     #[error("{what}: point {index} = ({x}, {y}) is not finite")]
     NonFinitePoint {
-        what: String,
+        what: DomainPart,
         index: usize,
         x: f64,
         y: f64,
@@ -81,7 +82,7 @@ pub enum MeshError {
 
     /// A closed loop (outline or hole) encloses no area.
     #[error("{what} encloses zero area: its points are collinear or repeated")]
-    ZeroAreaLoop { what: String },
+    ZeroAreaLoop { what: DomainPart },
 
     /// A loop (outline or hole) crosses or touches itself.
     #[error(
@@ -92,7 +93,7 @@ pub enum MeshError {
         x = .at.x, y = .at.y
     )]
     SelfCrossing {
-        what: String,
+        what: DomainPart,
         first: [Vec2; 2],
         second: [Vec2; 2],
         at: Vec2,

@@ -38,7 +38,8 @@ pub use mesh::{CellId, Mesh, NodeId, ShapeStencil};
 pub use outside::{reach_outside, Reach};
 pub use overlap::overlap_area;
 pub use polygon::{
-    mesh_polygon, point_in_loop, signed_area, MeshOptions, PolygonDomain, MAX_MIN_ANGLE_DEG,
+    mesh_polygon, point_in_loop, signed_area, DomainPart, MeshOptions, PolygonDomain,
+    MAX_MIN_ANGLE_DEG,
 };
 pub use polyline::{Coverage, Gap, Polyline};
 pub use split::{split_along, SplitError};

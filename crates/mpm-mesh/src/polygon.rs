@@ -73,6 +73,26 @@ pub struct PolygonDomain {
     pub constraints: Vec<Vec<Vec2>>,
 }
 
+/// A part of a [`PolygonDomain`], as its errors name it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum DomainPart {
+    Outline,
+    /// `holes[k]`.
+    Hole(usize),
+    /// `constraints[k]`.
+    Constraint(usize),
+}
+
+impl std::fmt::Display for DomainPart {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            DomainPart::Outline => write!(f, "the outline"),
+            DomainPart::Hole(k) => write!(f, "hole {k}"),
+            DomainPart::Constraint(k) => write!(f, "constraint {k}"),
+        }
+    }
+}
+
 /// Size and quality requests for [`mesh_polygon`].
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct MeshOptions {
@@ -149,13 +169,13 @@ fn open_loop(points: &[Vec2]) -> Vec<Vec2> {
     v
 }
 
-fn check_finite(what: &str, points: &[Vec2]) -> Result<(), MeshError> {
+fn check_finite(what: DomainPart, points: &[Vec2]) -> Result<(), MeshError> {
     match points
         .iter()
         .position(|p| !(p.x.is_finite() && p.y.is_finite()))
     {
         Some(index) => Err(MeshError::NonFinitePoint {
-            what: what.to_string(),
+            what,
             index,
             x: points[index].x,
             y: points[index].y,
@@ -164,11 +184,11 @@ fn check_finite(what: &str, points: &[Vec2]) -> Result<(), MeshError> {
     }
 }
 
-fn check_loop(what: &str, points: &[Vec2]) -> Result<(), MeshError> {
+fn check_loop(what: DomainPart, points: &[Vec2]) -> Result<(), MeshError> {
     check_finite(what, points)?;
     if points.len() < 3 {
         return Err(MeshError::TooFewPoints {
-            what: what.to_string(),
+            what,
             count: points.len(),
             min: 3,
         });
@@ -186,23 +206,19 @@ fn check_loop(what: &str, points: &[Vec2]) -> Result<(), MeshError> {
         .map(|w| cross(w[0] - p0, w[1] - p0).abs())
         .sum();
     if spread <= 1e-14 * scale {
-        return Err(MeshError::ZeroAreaLoop {
-            what: what.to_string(),
-        });
+        return Err(MeshError::ZeroAreaLoop { what });
     }
     if let Some(c) = crate::crossing::self_crossing(points) {
         let [first, second] = c.edges(points);
         return Err(MeshError::SelfCrossing {
-            what: what.to_string(),
+            what,
             first,
             second,
             at: c.at,
         });
     }
     if signed_area(points).abs() <= 1e-14 * scale {
-        return Err(MeshError::ZeroAreaLoop {
-            what: what.to_string(),
-        });
+        return Err(MeshError::ZeroAreaLoop { what });
     }
     Ok(())
 }
@@ -233,11 +249,11 @@ fn validate(domain: &PolygonDomain, opts: &MeshOptions) -> Result<Cleaned, MeshE
         });
     }
     let outline = open_loop(&domain.outline);
-    check_loop("the outline", &outline)?;
+    check_loop(DomainPart::Outline, &outline)?;
     let mut holes = Vec::with_capacity(domain.holes.len());
     for (k, hole) in domain.holes.iter().enumerate() {
         let hole = open_loop(hole);
-        check_loop(&format!("hole {k}"), &hole)?;
+        check_loop(DomainPart::Hole(k), &hole)?;
         if let Some(index) = hole.iter().position(|&p| !point_in_loop(&outline, p)) {
             return Err(MeshError::HoleOutsideOutline {
                 hole: k,
@@ -250,8 +266,8 @@ fn validate(domain: &PolygonDomain, opts: &MeshOptions) -> Result<Cleaned, MeshE
     }
     let mut constraints = Vec::with_capacity(domain.constraints.len());
     for (k, c) in domain.constraints.iter().enumerate() {
-        let what = format!("constraint {k}");
-        check_finite(&what, c)?;
+        let what = DomainPart::Constraint(k);
+        check_finite(what, c)?;
         if c.len() < 2 {
             return Err(MeshError::TooFewPoints {
                 what,
@@ -586,7 +602,7 @@ mod tests {
         assert_eq!(
             e,
             MeshError::SelfCrossing {
-                what: "the outline".into(),
+                what: DomainPart::Outline,
                 first: [bow_tie[0], bow_tie[1]],
                 second: [bow_tie[2], bow_tie[3]],
                 at: Vec2::new(0.5, 0.5),

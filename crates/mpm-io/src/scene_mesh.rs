@@ -1,0 +1,221 @@
+//! The mesh of a scene: a structured box, a Gmsh file or a meshed polygon
+//! whose walls and partitions become mesh edges, then split along each
+//! partition so that it has a boundary on both faces. What the scenario
+//! draws is checked first, in its own words and at its own keys (a wall or
+//! partition of fewer than two points, an outline or hole that crosses
+//! itself, a box or cell count that cannot be meshed); what the mesher
+//! still refuses is named after the scenario's part, not the mesher's
+//! (`mesh.holes[1]`, `silo.inserts[0]`, `walls[2] \`side\``, not `hole 1`
+//! or `constraint 4`; docs/architecture.md, "Errors").
+
+use std::path::Path;
+
+use mpm_mesh::polygon::{mesh_polygon, MeshOptions, PolygonDomain, MAX_ESTIMATED_CELLS};
+use mpm_mesh::structured::{rectangle, Diagonal};
+use mpm_mesh::{MeshError, TriMesh};
+
+use crate::build::{points, tolerance};
+use crate::error::BuildError;
+use crate::geometry_checks::{check_simple, short, Corners};
+use crate::locate::KeyPath;
+use crate::scenario::{DiagonalKind, MeshSpec, Point};
+use crate::scene::{wall_name, Scene};
+
+/// The scene's mesh, split along its partitions.
+pub(crate) fn build_mesh(scene: &Scene, base: &Path) -> Result<TriMesh, BuildError> {
+    // Before meshing, where a wall or partition would be an anonymous
+    // constraint of the mesher.
+    for (p, at) in &scene.partitions {
+        check_line(p, at, &at.to_string(), "a partition")?;
+    }
+    for (w, at) in &scene.walls {
+        check_line(&w.path, at, &wall_name(w, at), "a wall")?;
+    }
+    let mut mesh = base_mesh(scene, base)?;
+    let tol = tolerance(&mesh);
+    for (p, at) in &scene.partitions {
+        mesh = mpm_mesh::split_along(&mesh, &points(p), tol)
+            .map_err(|e| BuildError::at(at.clone(), format!("{at}: {e}")))?;
+    }
+    Ok(mesh)
+}
+
+/// A polyline `name` (`what`, written at `at`): two or more finite points.
+fn check_line(line: &[Point], at: &KeyPath, name: &str, what: &str) -> Result<(), BuildError> {
+    if line.len() < 2 {
+        return Err(BuildError::at(
+            at.clone(),
+            format!("{name}: {what} needs at least two points"),
+        ));
+    }
+    check_finite(line, at, name)
+}
+
+fn check_finite(line: &[Point], at: &KeyPath, name: &str) -> Result<(), BuildError> {
+    match line
+        .iter()
+        .position(|p| !(p.0.is_finite() && p.1.is_finite()))
+    {
+        Some(i) => Err(BuildError::at(
+            at.clone(),
+            format!(
+                "{name}: point {i} ({}, {}) is not a finite number",
+                line[i].0, line[i].1
+            ),
+        )),
+        None => Ok(()),
+    }
+}
+
+/// The scene's mesh before it is split along the partitions.
+fn base_mesh(scene: &Scene, base: &Path) -> Result<TriMesh, BuildError> {
+    let at = &scene.mesh_at;
+    match &scene.mesh {
+        MeshSpec::Gmsh(path) => mpm_mesh::read_msh_file(&base.join(path))
+            .map(|g| g.mesh)
+            .map_err(|e| BuildError::at(at.clone(), format!("mesh: {e}"))),
+        MeshSpec::Structured {
+            x,
+            y,
+            cells,
+            diagonal,
+        } => {
+            for (key, (lo, hi)) in [("x", x), ("y", y)] {
+                if !(lo.is_finite() && hi.is_finite() && lo < hi) {
+                    return Err(BuildError::at(
+                        at.join(key),
+                        format!("mesh.{key} = ({lo}, {hi}): give the box's extent as (min, max), min < max (m)"),
+                    ));
+                }
+            }
+            let per_quad = if *diagonal == DiagonalKind::Crossed {
+                4.0
+            } else {
+                2.0
+            };
+            let triangles = cells.0 as f64 * cells.1 as f64 * per_quad;
+            if cells.0 == 0 || cells.1 == 0 || triangles > MAX_ESTIMATED_CELLS {
+                return Err(BuildError::at(
+                    at.join("cells"),
+                    format!(
+                        "mesh.cells = ({}, {}): give at least one cell each way and at most \
+                         {MAX_ESTIMATED_CELLS:.0e} triangles in all",
+                        cells.0, cells.1
+                    ),
+                ));
+            }
+            // Walls and partitions must lie on mesh edges; a structured mesh
+            // cannot be told, so wall_nodes / split_along check it.
+            let d = match diagonal {
+                DiagonalKind::Right => Diagonal::Right,
+                DiagonalKind::Left => Diagonal::Left,
+                DiagonalKind::Alternating => Diagonal::Alternating,
+                DiagonalKind::Crossed => Diagonal::Crossed,
+            };
+            rectangle(x.0, y.0, x.1, y.1, cells.0, cells.1, d)
+                .map_err(|e| BuildError::at(at.clone(), format!("mesh: {e}")))
+        }
+        MeshSpec::Polygon {
+            outline,
+            holes,
+            constraints,
+            size,
+            min_angle,
+        } => {
+            let (outline_at, outline_name) = &scene.outline;
+            check_finite(outline, outline_at, outline_name)?;
+            let corners = match outline_at.keys().len() {
+                1 => Corners::Unnumbered, // a silo's
+                _ => Corners::Numbered,
+            };
+            check_simple(outline, outline_at, outline_name, corners)?;
+            for (h, hole_at) in holes.iter().zip(&scene.holes_at) {
+                check_finite(h, hole_at, &hole_at.to_string())?;
+                check_simple(h, hole_at, &hole_at.to_string(), Corners::Numbered)?;
+            }
+            let domain = PolygonDomain {
+                outline: points(outline),
+                holes: holes.iter().map(|h| points(h)).collect(),
+                constraints: constraints
+                    .iter()
+                    .chain(scene.walls.iter().map(|(w, _)| &w.path))
+                    .chain(scene.partitions.iter().map(|(p, _)| p))
+                    .map(|c| points(c))
+                    .collect(),
+            };
+            mesh_polygon(
+                &domain,
+                &MeshOptions {
+                    target_size: *size,
+                    min_angle_deg: *min_angle,
+                },
+            )
+            .map_err(|e| in_scenario_words(e, scene))
+        }
+    }
+}
+
+/// A refusal of the polygon mesher about `scene`'s mesh, at the part it is
+/// about and in the scenario's words.
+fn in_scenario_words(e: MeshError, scene: &Scene) -> BuildError {
+    let at = &scene.mesh_at;
+    match e {
+        MeshError::TooFewPoints { what, count, min } => {
+            let (path, name) = scene.part(what);
+            BuildError::at(
+                path,
+                format!("{name} has {count} point(s): it needs at least {min}"),
+            )
+        }
+        MeshError::NonFinitePoint { what, index, x, y } => {
+            let (path, name) = scene.part(what);
+            BuildError::at(
+                path,
+                format!("{name}: point {index} ({x}, {y}) is not a finite number"),
+            )
+        }
+        MeshError::ZeroAreaLoop { what } => {
+            let (path, name) = scene.part(what);
+            BuildError::at(
+                path,
+                format!("{name} encloses no area: its points lie on one line or repeat"),
+            )
+        }
+        MeshError::HoleOutsideOutline { hole, index, x, y } => {
+            let (path, name) = scene.part(mpm_mesh::DomainPart::Hole(hole));
+            BuildError::at(
+                path,
+                format!(
+                    "{name}: point {index} ({}, {}) lies outside {}; it must lie inside",
+                    short(x),
+                    short(y),
+                    scene.outline.1
+                ),
+            )
+        }
+        MeshError::InvalidParameter {
+            name: "target_size",
+            value,
+            expected,
+        } => BuildError::at(at.join("size"), format!("{at}.size = {value} {expected}")),
+        MeshError::InvalidParameter {
+            name: "min_angle_deg",
+            value,
+            ..
+        } => BuildError::at(
+            at.join("min_angle"),
+            format!(
+                "{at}.min_angle = {value}: give the smallest angle of the triangles in [0, 60)°; \
+                 20–30 is usual (above 30 counts as 30)"
+            ),
+        ),
+        MeshError::RefinementIncomplete { vertices } => BuildError::at(
+            at.clone(),
+            format!(
+                "mesh: refinement stopped after {vertices} vertices without meeting the size and \
+                 angle limits: increase {at}.size or lower {at}.min_angle (above ~30° it may not finish)"
+            ),
+        ),
+        other => BuildError::at(at.clone(), format!("mesh: {other}")),
+    }
+}
