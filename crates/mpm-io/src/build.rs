@@ -422,6 +422,19 @@ fn build_with<K: Kinematics, T: Transfer>(
             sim.dt()
         }
     };
+    if planned && !(dt.is_finite() && dt > 0.0) {
+        return Err(BuildError::at(
+            at_dt(),
+            format!(
+                "time.dt: the step comes out as {dt:e} s, from the stable limit h_min/c = \
+                 {dt_stable:e} s (h_min = {:e} m, c = {:e} m/s) over t_end = {} s: check the \
+                 materials' moduli and densities (the wave speed c) and t_end",
+                mesh.min_height(),
+                sim.max_wave_speed(),
+                sc.time.t_end
+            ),
+        ));
+    }
     if planned {
         sim.set_dt(dt);
     }

@@ -14,10 +14,14 @@ use crate::locate::KeyPath;
 use crate::scenario::Point;
 
 /// `x` with four decimals and no trailing zeros (`0.8` for
-/// `0.7999999999999998`), or in scientific notation below `1e-3`.
+/// `0.7999999999999998`), or in scientific notation below `1e-3` and from
+/// `1e6`.
 pub(crate) fn short(x: f64) -> String {
     if x != 0.0 && x.abs() < 1e-3 {
         return format!("{x:.3e}");
+    }
+    if x.abs() >= 1e6 || !x.is_finite() {
+        return format!("{x:e}");
     }
     let s = format!("{x:.4}");
     let s = if s.contains('.') {
@@ -131,5 +135,6 @@ mod tests {
         assert_eq!(short(-0.0), "0");
         assert_eq!(short(0.125), "0.125");
         assert_eq!(short(1.0e-6), "1.000e-6");
+        assert_eq!(short(1.0e300), "1e300");
     }
 }

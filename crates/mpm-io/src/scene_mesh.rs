@@ -12,7 +12,7 @@ use std::path::Path;
 
 use mpm_mesh::polygon::{mesh_polygon, MeshOptions, PolygonDomain, MAX_ESTIMATED_CELLS};
 use mpm_mesh::structured::{rectangle, Diagonal};
-use mpm_mesh::{MeshError, TriMesh};
+use mpm_mesh::{DomainPart, MeshError, TriMesh};
 
 use crate::build::{points, tolerance};
 use crate::error::BuildError;
@@ -181,8 +181,23 @@ fn in_scenario_words(e: MeshError, scene: &Scene) -> BuildError {
                 format!("{name} encloses no area: its points lie on one line or repeat"),
             )
         }
-        MeshError::HoleOutsideOutline { hole, index, x, y } => {
-            let (path, name) = scene.part(mpm_mesh::DomainPart::Hole(hole));
+        MeshError::HoleOutsideOutline {
+            hole: k,
+            index,
+            x,
+            y,
+        }
+        | MeshError::ConstraintOutsideOutline {
+            constraint: k,
+            index,
+            x,
+            y,
+        } => {
+            let part = match e {
+                MeshError::HoleOutsideOutline { .. } => DomainPart::Hole(k),
+                _ => DomainPart::Constraint(k),
+            };
+            let (path, name) = scene.part(part);
             BuildError::at(
                 path,
                 format!(

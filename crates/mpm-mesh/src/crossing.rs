@@ -65,11 +65,7 @@ fn meeting(p1: Vec2, p2: Vec2, q1: Vec2, q2: Vec2, tol: f64) -> Option<Vec2> {
 /// other. `None` if the polygon is simple. Points closer than `1e-10` of
 /// the polygon's size count as one. `O(n²)` in the number of points.
 pub fn self_crossing(points: &[Vec2]) -> Option<Crossing> {
-    let (mut lo, mut hi) = (Vec2::repeat(f64::INFINITY), Vec2::repeat(f64::NEG_INFINITY));
-    for p in points {
-        lo = lo.inf(p);
-        hi = hi.sup(p);
-    }
+    let (lo, hi) = crate::polygon::bounds(points);
     let tol = 1e-10 * (hi - lo).norm();
     if !tol.is_finite() {
         return None; // non-finite points are refused on their own

@@ -108,6 +108,15 @@ pub enum MeshError {
         y: f64,
     },
 
+    /// A constraint (an interior wall or partition) leaves the outline.
+    #[error("constraint {constraint}: point {index} = ({x}, {y}) lies outside the outline; constraints must lie inside it or on it")]
+    ConstraintOutsideOutline {
+        constraint: usize,
+        index: usize,
+        x: f64,
+        y: f64,
+    },
+
     /// Two input segments overlap (are collinear and share more than a point).
     #[error(
         "input segments overlap or cross in a way that cannot be resolved near ({x}, {y}): \

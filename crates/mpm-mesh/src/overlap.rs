@@ -4,7 +4,7 @@
 //! scenario that overlap would put material there twice
 //! (docs/architecture.md, "Errors").
 
-use crate::polygon::signed_area;
+use crate::polygon::{bounds, signed_area};
 use crate::tri_mesh::cross;
 use crate::Vec2;
 
@@ -89,12 +89,6 @@ fn clip_to_convex(subject: &[Vec2], clip: &[Vec2]) -> Vec<Vec2> {
 /// The area of the intersection of the simple polygons `a` and `b` (either
 /// orientation): `0` for polygons that only touch.
 pub fn overlap_area(a: &[Vec2], b: &[Vec2]) -> f64 {
-    let bounds = |p: &[Vec2]| {
-        p.iter().fold(
-            (Vec2::repeat(f64::INFINITY), Vec2::repeat(f64::NEG_INFINITY)),
-            |(lo, hi), x| (lo.inf(x), hi.sup(x)),
-        )
-    };
     let ((alo, ahi), (blo, bhi)) = (bounds(a), bounds(b));
     if alo.x >= bhi.x || blo.x >= ahi.x || alo.y >= bhi.y || blo.y >= ahi.y {
         return 0.0;

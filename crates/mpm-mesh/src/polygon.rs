@@ -223,6 +223,21 @@ fn check_loop(what: DomainPart, points: &[Vec2]) -> Result<(), MeshError> {
     Ok(())
 }
 
+/// How far the frame lies outside the domain's bounding box (module docs):
+/// [`FRAME_MARGIN`] elements, but no more than that many diameters (an
+/// element larger than the domain would put the frame out of range).
+fn frame_margin(h: f64, diameter: f64) -> f64 {
+    FRAME_MARGIN * h.min(diameter)
+}
+
+/// The corners of the bounding box of `points`.
+pub(crate) fn bounds(points: &[Vec2]) -> (Vec2, Vec2) {
+    points.iter().fold(
+        (Vec2::repeat(f64::INFINITY), Vec2::repeat(f64::NEG_INFINITY)),
+        |(lo, hi), p| (lo.inf(p), hi.sup(p)),
+    )
+}
+
 /// Validated, cleaned-up input.
 struct Cleaned {
     domain: PolygonDomain,
@@ -264,6 +279,10 @@ fn validate(domain: &PolygonDomain, opts: &MeshOptions) -> Result<Cleaned, MeshE
         }
         holes.push(hole);
     }
+    // A constraint point may lie on the outline (a wall along it), within
+    // a millionth of the outline's size.
+    let (lo, hi) = bounds(&outline);
+    let on = 1e-6 * (hi - lo).norm();
     let mut constraints = Vec::with_capacity(domain.constraints.len());
     for (k, c) in domain.constraints.iter().enumerate() {
         let what = DomainPart::Constraint(k);
@@ -275,6 +294,21 @@ fn validate(domain: &PolygonDomain, opts: &MeshOptions) -> Result<Cleaned, MeshE
                 min: 2,
             });
         }
+        let n = outline.len();
+        let outside = |p: Vec2| {
+            !point_in_loop(&outline, p)
+                && (0..n).all(|i| {
+                    crate::crossing::distance_to_segment(p, outline[i], outline[(i + 1) % n]) > on
+                })
+        };
+        if let Some(index) = c.iter().position(|&p| outside(p)) {
+            return Err(MeshError::ConstraintOutsideOutline {
+                constraint: k,
+                index,
+                x: c[index].x,
+                y: c[index].y,
+            });
+        }
         constraints.push(c.clone());
     }
     let domain = PolygonDomain {
@@ -282,8 +316,20 @@ fn validate(domain: &PolygonDomain, opts: &MeshOptions) -> Result<Cleaned, MeshE
         holes,
         constraints,
     };
-    let estimate = domain.area() / (0.25 * 3f64.sqrt() * h * h);
-    if estimate > MAX_ESTIMATED_CELLS {
+    // With interior constraints the whole frame round the outline is
+    // refined (module docs).
+    let refined = if domain.constraints.is_empty() {
+        domain.area()
+    } else {
+        let d = hi - lo + Vec2::repeat(2.0 * frame_margin(h, (hi - lo).norm()));
+        d.x * d.y
+    };
+    let estimate = refined / (0.25 * 3f64.sqrt() * h * h);
+    let boundary_points: f64 = collect_segments(&domain)
+        .iter()
+        .map(|s| ((s.q - s.p).norm() / h).ceil())
+        .sum();
+    if estimate > MAX_ESTIMATED_CELLS || boundary_points > MAX_ESTIMATED_CELLS {
         return Err(MeshError::InvalidParameter {
             name: "target_size",
             value: h,
@@ -451,7 +497,7 @@ pub fn mesh_polygon(domain: &PolygonDomain, opts: &MeshOptions) -> Result<TriMes
     if !exclude_outside {
         // Frame (see module docs): keeps the small angles between convex-hull
         // edges and the outline away from the domain.
-        let m = Vec2::repeat(FRAME_MARGIN * h);
+        let m = Vec2::repeat(frame_margin(h, diameter));
         let (a, b) = (lo - m, hi + m);
         let corners = [a, Vec2::new(b.x, a.y), b, Vec2::new(a.x, b.y)];
         for i in 0..4 {
@@ -590,6 +636,32 @@ mod tests {
         assert_eq!(signed_area(&cw), -1.0);
         assert!(point_in_loop(&square(), Vec2::new(0.5, 0.5)));
         assert!(!point_in_loop(&square(), Vec2::new(1.5, 0.5)));
+    }
+
+    #[test]
+    fn constraints_outside_the_outline_and_too_fine_boundaries_are_refused() {
+        let mut d = PolygonDomain::new(square());
+        d.constraints
+            .push(vec![Vec2::new(0.0, 0.0), Vec2::new(1.0e6, 0.0)]);
+        let e = mesh_polygon(&d, &MeshOptions::new(0.1)).unwrap_err();
+        assert_eq!(
+            e,
+            MeshError::ConstraintOutsideOutline {
+                constraint: 0,
+                index: 1,
+                x: 1.0e6,
+                y: 0.0
+            }
+        );
+        // On the outline is fine.
+        d.constraints[0][1] = square()[1];
+        assert!(mesh_polygon(&d, &MeshOptions::new(0.5)).is_ok());
+        // A long thin strip: little area, but a boundary of 2e9 points.
+        let strip = [(0.0, 0.0), (1.0e6, 0.0), (1.0e6, 1.0e-6), (0.0, 1.0e-6)]
+            .map(|(x, y)| Vec2::new(x, y))
+            .to_vec();
+        let e = mesh_polygon(&PolygonDomain::new(strip), &MeshOptions::new(1.0e-3)).unwrap_err();
+        assert!(e.to_string().contains("increase it"), "{e}");
     }
 
     #[test]

@@ -1,0 +1,372 @@
+//! A fuzz test of what `mpm check` does (issue 10): every shipped scenario
+//! (the verification problems, the paper's silos and the fingerprints'
+//! small runs), mutated — characters deleted, inserted or replaced,
+//! numbers replaced by awkward ones, lines dropped, duplicated or swapped —
+//! is parsed and built with [`mpm_io::load_str`], which must never panic
+//! and must end in a scenario that builds or in an error placed at a line
+//! and column of the text.
+//!
+//! No error lacks a position by nature here: a parse error has RON's span,
+//! a refusal made while building is placed at its key path or at the
+//! nearest ancestor written (the scenario itself at worst), a law's error
+//! inside its parameters or at its name. (Only `mpm_io::load`'s "cannot
+//! read the scenario" has none, and it is not reached from text.)
+//!
+//! A fixed number of cases from a fixed seed, so that CI runs the same
+//! inputs every time (a few seconds in release); `MPM_FUZZ_CASES` and
+//! `MPM_FUZZ_SEED` run more and others.
+//! Mutations never insert a `0`, so a mesh size or a spacing is not cut
+//! tenfold (a silo of a million cells), and number edits at most halve or
+//! double a value.
+
+use std::path::{Path, PathBuf};
+
+use mpm_io::MaterialRegistry;
+use proptest::prelude::*;
+use proptest::test_runner::{Config, RngSeed, TestRunner};
+
+fn root() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
+
+/// `(path, text)` of every shipped scenario.
+fn shipped() -> Vec<(PathBuf, String)> {
+    let mut out = Vec::new();
+    for dir in [
+        "scenarios/verification",
+        "scenarios",
+        "crates/mpm-io/tests/fingerprints",
+    ] {
+        let mut files: Vec<PathBuf> = std::fs::read_dir(root().join(dir))
+            .unwrap()
+            .map(|e| e.unwrap().path())
+            .filter(|p| p.extension().is_some_and(|e| e == "ron"))
+            .collect();
+        files.sort();
+        for f in files {
+            let text = std::fs::read_to_string(&f).unwrap();
+            out.push((f, text));
+        }
+    }
+    out
+}
+
+/// Characters a mutation inserts or writes over one: RON's punctuation,
+/// signs, letters of `e`, `inf`, `NaN`, `Some`, digits but `0`, blanks.
+const CHARS: &[char] = &[
+    '(', ')', '[', ']', '{', '}', ',', ':', '"', '/', '*', '-', '+', '.', 'e', 'E', 'N', 'a', 'i',
+    'n', 'f', 'S', '_', '#', '!', '1', '2', '5', '9', ' ', '\n', 'é',
+];
+
+/// What replaces a number.
+#[derive(Debug, Clone, Copy)]
+enum NumberEdit {
+    Zero,
+    MinusOne,
+    Negated,
+    Halved,
+    Doubled,
+    PlusHalf,
+    NaN,
+    Infinity,
+    MinusInfinity,
+    Huge,
+    Tiny,
+}
+
+/// A place among `n`: `u32::MAX` is the last.
+#[derive(Debug, Clone, Copy)]
+struct Index(u32);
+
+impl Index {
+    fn index(self, n: usize) -> usize {
+        ((u64::from(self.0) * n as u64) >> 32) as usize
+    }
+}
+
+fn index() -> impl Strategy<Value = Index> {
+    any::<u32>().prop_map(Index)
+}
+
+#[derive(Debug, Clone)]
+enum Mutation {
+    DeleteChar(Index),
+    InsertChar(Index, char),
+    ReplaceChar(Index, char),
+    Number(Index, NumberEdit),
+    DropLine(Index),
+    DuplicateLine(Index),
+    SwapLines(Index, Index),
+}
+
+fn mutation() -> impl Strategy<Value = Mutation> {
+    let ch = proptest::sample::select(CHARS);
+    let edit = prop_oneof![
+        Just(NumberEdit::Zero),
+        Just(NumberEdit::MinusOne),
+        Just(NumberEdit::Negated),
+        Just(NumberEdit::Halved),
+        Just(NumberEdit::Doubled),
+        Just(NumberEdit::PlusHalf),
+        Just(NumberEdit::NaN),
+        Just(NumberEdit::Infinity),
+        Just(NumberEdit::MinusInfinity),
+        Just(NumberEdit::Huge),
+        Just(NumberEdit::Tiny),
+    ];
+    prop_oneof![
+        1 => index().prop_map(Mutation::DeleteChar),
+        1 => (index(), ch.clone()).prop_map(|(i, c)| Mutation::InsertChar(i, c)),
+        1 => (index(), ch).prop_map(|(i, c)| Mutation::ReplaceChar(i, c)),
+        3 => (index(), edit).prop_map(|(i, e)| Mutation::Number(i, e)),
+        1 => index().prop_map(Mutation::DropLine),
+        1 => index().prop_map(Mutation::DuplicateLine),
+        1 => (index(), index()).prop_map(|(a, b)| Mutation::SwapLines(a, b)),
+    ]
+}
+
+/// Byte ranges of the numbers in `text`: a digit run not inside a name,
+/// with its sign, fraction and exponent.
+fn numbers(text: &str) -> Vec<(usize, usize)> {
+    let b = text.as_bytes();
+    let mut out = Vec::new();
+    let mut i = 0;
+    while i < b.len() {
+        let starts = b[i].is_ascii_digit()
+            && (i == 0
+                || !(b[i - 1].is_ascii_alphanumeric() || b[i - 1] == b'_' || b[i - 1] == b'.'));
+        if !starts {
+            i += 1;
+            continue;
+        }
+        let start = if i > 0 && b[i - 1] == b'-' { i - 1 } else { i };
+        let mut end = i;
+        while end < b.len()
+            && (b[end].is_ascii_digit()
+                || b[end] == b'.'
+                || b[end] == b'_'
+                || matches!(b[end], b'e' | b'E')
+                || (matches!(b[end], b'-' | b'+') && matches!(b[end - 1], b'e' | b'E')))
+        {
+            end += 1;
+        }
+        out.push((start, end));
+        i = end;
+    }
+    out
+}
+
+fn edited(number: &str, edit: NumberEdit) -> String {
+    let x: f64 = number.replace('_', "").parse().unwrap_or(1.0);
+    let integer = !number.contains(['.', 'e', 'E']);
+    let write = |y: f64| {
+        if integer && y.fract() == 0.0 && y.abs() < 1e15 {
+            format!("{}", y as i64)
+        } else {
+            format!("{y:?}")
+        }
+    };
+    match edit {
+        NumberEdit::Zero => "0".into(),
+        NumberEdit::MinusOne => "-1".into(),
+        NumberEdit::Negated => write(-x),
+        NumberEdit::Halved => write(x / 2.0),
+        NumberEdit::Doubled => write(x * 2.0),
+        NumberEdit::PlusHalf => write(x + 0.5),
+        NumberEdit::NaN => "NaN".into(),
+        NumberEdit::Infinity => "inf".into(),
+        NumberEdit::MinusInfinity => "-inf".into(),
+        NumberEdit::Huge => "1e300".into(),
+        NumberEdit::Tiny => "1e-300".into(),
+    }
+}
+
+/// `text` with `m` applied (a no-op where it does not apply).
+fn apply(text: &str, m: &Mutation) -> String {
+    let chars: Vec<(usize, char)> = text.char_indices().collect();
+    let at = |i: &Index| chars.get(i.index(chars.len())).copied();
+    let mut lines: Vec<&str> = text.split_inclusive('\n').collect();
+    match m {
+        Mutation::DeleteChar(i) => match at(i) {
+            Some((b, c)) => format!("{}{}", &text[..b], &text[b + c.len_utf8()..]),
+            None => text.into(),
+        },
+        Mutation::InsertChar(i, c) => match at(i) {
+            Some((b, _)) => format!("{}{c}{}", &text[..b], &text[b..]),
+            None => format!("{text}{c}"),
+        },
+        Mutation::ReplaceChar(i, c) => match at(i) {
+            Some((b, old)) => format!("{}{c}{}", &text[..b], &text[b + old.len_utf8()..]),
+            None => text.into(),
+        },
+        Mutation::Number(i, edit) => {
+            let nums = numbers(text);
+            if nums.is_empty() {
+                return text.into();
+            }
+            let (s, e) = nums[i.index(nums.len())];
+            format!("{}{}{}", &text[..s], edited(&text[s..e], *edit), &text[e..])
+        }
+        Mutation::DropLine(i) if !lines.is_empty() => {
+            lines.remove(i.index(lines.len()));
+            lines.concat()
+        }
+        Mutation::DuplicateLine(i) if !lines.is_empty() => {
+            let k = i.index(lines.len());
+            lines.insert(k, lines[k]);
+            lines.concat()
+        }
+        Mutation::SwapLines(a, b) if !lines.is_empty() => {
+            let n = lines.len();
+            lines.swap(a.index(n), b.index(n));
+            lines.concat()
+        }
+        _ => text.into(),
+    }
+}
+
+/// Build `text` (as `path`) and check the outcome: built, or an error at a
+/// line and column that lie in the text.
+fn check(text: &str, path: &Path, registry: &MaterialRegistry) -> Result<(), TestCaseError> {
+    match mpm_io::load_str(text, path, registry) {
+        Ok(_) => Ok(()),
+        Err(e) => {
+            let Some(l) = e.location else {
+                return Err(TestCaseError::fail(format!("no position: {e}")));
+            };
+            let lines = text.split('\n').count();
+            prop_assert!(
+                l.line >= 1 && l.line <= lines && l.col >= 1,
+                "position {}:{} outside the text ({lines} lines): {e}",
+                l.line,
+                l.col
+            );
+            Ok(())
+        }
+    }
+}
+
+#[test]
+fn mutated_shipped_scenarios_build_or_are_refused_at_a_line_and_column() {
+    let scenarios = shipped();
+    let registry = MaterialRegistry::with_builtin();
+    // Every shipped scenario builds as it is.
+    for (path, text) in &scenarios {
+        mpm_io::load_str(text, path, &registry)
+            .unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    }
+    let cases = std::env::var("MPM_FUZZ_CASES")
+        .ok()
+        .and_then(|n| n.parse().ok())
+        .unwrap_or(1024);
+    let mut runner = TestRunner::new(Config {
+        cases,
+        rng_seed: RngSeed::Fixed(
+            std::env::var("MPM_FUZZ_SEED")
+                .ok()
+                .and_then(|n| n.parse().ok())
+                .unwrap_or(10),
+        ),
+        failure_persistence: None,
+        max_shrink_iters: 2000,
+        ..Config::default()
+    });
+    let input = (
+        0..scenarios.len(),
+        proptest::collection::vec(mutation(), 1..4),
+    );
+    let result = runner.run(&input, |(k, mutations)| {
+        let (path, original) = &scenarios[k];
+        let text = mutations.iter().fold(original.clone(), |t, m| apply(&t, m));
+        if std::env::var_os("MPM_FUZZ_TRACE").is_some() {
+            // The case, and the lines it changed (as far as they line up).
+            eprintln!("{}: {mutations:?}", path.display());
+            for (a, b) in original.lines().zip(text.lines()).filter(|(a, b)| a != b) {
+                eprintln!("  - {a}\n  + {b}");
+            }
+        }
+        check(&text, path, &registry).map_err(|e| {
+            TestCaseError::fail(format!(
+                "{}: {mutations:?}\n{e}\n--- mutated text:\n{text}",
+                path.display()
+            ))
+        })
+    });
+    if let Err(e) = result {
+        panic!("{e}");
+    }
+}
+
+#[test]
+fn the_mutations_do_what_they_say() {
+    let t = "(size: 0.047, cells: (4, 44))\nnext\n";
+    assert_eq!(numbers(t).len(), 3);
+    assert_eq!(
+        apply(t, &Mutation::Number(Index(0), NumberEdit::Halved)),
+        "(size: 0.0235, cells: (4, 44))\nnext\n"
+    );
+    assert_eq!(
+        apply(t, &Mutation::Number(Index(u32::MAX), NumberEdit::PlusHalf)),
+        "(size: 0.047, cells: (4, 44.5))\nnext\n"
+    );
+    assert_eq!(
+        apply(t, &Mutation::DuplicateLine(Index(u32::MAX))),
+        "(size: 0.047, cells: (4, 44))\nnext\nnext\n"
+    );
+    assert_eq!(numbers("x: -1.5e-3, name2: 7"), vec![(3, 10), (19, 20)]);
+}
+
+/// What the fuzzing found: a wall point far outside the mesh outline
+/// (the mesher cut the wall into 2e9 pieces and ran out of memory; now
+/// refused at the wall), a silo element size of 1e300 (the mesher's frame
+/// overflowed and it ran out of memory; now a mesh of the silo's own
+/// size), and a time step that rounds to 0 s over a very long run (a panic
+/// in the core's `set_dt`; now refused at `time.dt`).
+#[test]
+fn what_the_fuzzing_found_is_refused_or_built() {
+    let registry = MaterialRegistry::with_builtin();
+    let load = |file: &str, edits: &[(&str, &str)]| {
+        let path = root().join(file);
+        let text = edits
+            .iter()
+            .fold(std::fs::read_to_string(&path).unwrap(), |t, (from, to)| {
+                assert!(t.contains(from), "{file}: {from}");
+                t.replacen(from, to, 1)
+            });
+        mpm_io::load_str(&text, &path, &registry)
+    };
+    let e = load(
+        "scenarios/verification/partition.ron",
+        &[(
+            "path: [(0.5, 0.0), (0.5, 0.6)], law: MomentumCoulomb",
+            "path: [(0.5, 0.0), (0.5, 1e300)], law: MomentumCoulomb",
+        )],
+    )
+    .err()
+    .expect("a wall out of the mesh");
+    assert!(
+        e.message
+            .starts_with("walls[1] `partition`: point 1 (0.5, 1e300) lies outside mesh.outline"),
+        "{e}"
+    );
+    let b = load(
+        "scenarios/silo-in-silo-open-tube.ron",
+        &[("size: 0.047", "size: 1e300")],
+    )
+    .unwrap_or_else(|e| panic!("{e}"));
+    assert!(b.info.cells < 100, "{}", b.info.cells);
+    let e = load(
+        "scenarios/verification/self-weight-column.ron",
+        &[
+            ("young: 1.0e6", "young: 1.0e300"),
+            ("t_end: 3.0", "t_end: 1e300"),
+        ],
+    )
+    .err()
+    .expect("a step of 0 s");
+    assert!(
+        e.message
+            .starts_with("time.dt: the step comes out as 0e0 s"),
+        "{e}"
+    );
+}
