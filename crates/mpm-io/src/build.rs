@@ -283,7 +283,7 @@ fn build_with<K: Kinematics, T: Transfer>(
         if body.layers == 0 {
             return Err(refuse("layers", "`layers` must be at least 1".into()));
         }
-        let seeds = seeds(&mesh, poly, body.fill);
+        let seeds = seeds(&mesh, poly, &scene.voids, body.fill);
         if seeds.is_empty() {
             return Err(refuse(
                 "shape",

@@ -73,11 +73,16 @@ pub fn shape_polygon(shape: &ShapeSpec) -> Vec<Vec2> {
     }
 }
 
-/// Particle seeds for `fill` inside `poly` on `mesh`.
-pub fn seeds(mesh: &TriMesh, poly: &[Vec2], fill: FillSpec) -> Vec<Seed> {
+/// Particle seeds for `fill` inside `poly` on `mesh`, none inside `voids`
+/// (holes the shape covers, which have no cells).
+pub fn seeds(mesh: &TriMesh, poly: &[Vec2], voids: &[Vec<Vec2>], fill: FillSpec) -> Vec<Seed> {
     match fill {
         FillSpec::PerElement(n) => per_element(mesh, poly, n as usize),
-        FillSpec::Spacing(h) => lattice(poly, h),
+        FillSpec::Spacing(h) => {
+            let mut s = lattice(poly, h);
+            s.retain(|s| !voids.iter().any(|v| contains(v, s.position)));
+            s
+        }
     }
 }
 
@@ -150,7 +155,7 @@ mod tests {
             y: (0.0, 2.0),
         });
         for n in 1..4 {
-            let s = seeds(&mesh, &poly, FillSpec::PerElement(n));
+            let s = seeds(&mesh, &poly, &[], FillSpec::PerElement(n));
             assert_eq!(s.len(), 64 * (n * n) as usize);
             let area: f64 = s.iter().map(|s| s.area).sum();
             assert!((area - 2.0).abs() < 1e-12);
@@ -173,5 +178,26 @@ mod tests {
         let s = lattice(&poly, 0.1);
         // Centres (i+½)/10 with i + j ≤ 8 (strictly below x + y = 1): 45.
         assert_eq!(s.len(), 45);
+    }
+
+    #[test]
+    fn a_lattice_leaves_the_voids_empty() {
+        let mesh = rectangle(0.0, 0.0, 1.0, 1.0, 2, 2, Diagonal::Alternating).unwrap();
+        let square = |a: f64, b: f64| {
+            vec![
+                Vec2::new(a, a),
+                Vec2::new(b, a),
+                Vec2::new(b, b),
+                Vec2::new(a, b),
+            ]
+        };
+        let all = seeds(&mesh, &square(0.0, 1.0), &[], FillSpec::Spacing(0.1));
+        let holed = seeds(
+            &mesh,
+            &square(0.0, 1.0),
+            &[square(0.3, 0.7)],
+            FillSpec::Spacing(0.1),
+        );
+        assert_eq!((all.len(), holed.len()), (100, 100 - 16));
     }
 }

@@ -105,18 +105,24 @@ fn a_body_partly_outside_the_mesh_is_refused_by_how_much_it_sticks_out() {
 }
 
 /// A silo fill covers its inserts on purpose (the material flows round
-/// them), on the axis too: not outside the mesh.
+/// them), on the axis too: not outside the mesh; a lattice fill leaves
+/// them empty (before, its points inside an insert were refused as
+/// outside the mesh).
 #[test]
 fn a_silo_fill_around_inserts_is_not_outside_the_mesh() {
     for insert in [
         "[(0.1, 0.3), (0.3, 0.3), (0.2, 0.4)]",
         "[(0.0, 0.2), (0.15, 0.2), (0.0, 0.35)]",
     ] {
-        let text = SILO.replace(
-            "        fill:",
-            &format!("        inserts: [{insert}],\n        fill:"),
-        );
-        load(&text).unwrap_or_else(|e| panic!("{insert}: {e}"));
+        for fill in ["PerElement(1)", "Spacing(0.02)"] {
+            let text = SILO
+                .replace(
+                    "        fill:",
+                    &format!("        inserts: [{insert}],\n        fill:"),
+                )
+                .replace("fill: PerElement(1)", &format!("fill: {fill}"));
+            load(&text).unwrap_or_else(|e| panic!("{insert}, {fill}: {e}"));
+        }
     }
 }
 
