@@ -871,6 +871,34 @@ fn inflow<K: Kinematics>(
             }
         }
     }
+    // Against a typo that would exhaust memory: a portion, and all the
+    // portions released, of at most MAX_PARTICLES.
+    let portion = match *particles {
+        BlockParticles::Grid(nx, ny) => nx as f64 * ny as f64,
+        BlockParticles::Spacing(h) => {
+            ((max.x - min.x) / h).round().max(1.0) * ((max.y - min.y) / h).round().max(1.0)
+        }
+    };
+    let releases = if last > first && *period > 0.0 {
+        ((last - first) / period).floor() + 1.0
+    } else {
+        1.0
+    };
+    for (key, n, what) in [
+        ("particles", portion, "a portion"),
+        ("period", portion * releases, "all the portions released"),
+    ] {
+        if n > crate::fill::MAX_PARTICLES {
+            return Err(BuildError::at(
+                at.join(key),
+                format!(
+                    "source `{name}`: {what} would hold about {n:.2e} particles, more than {:.0e}: \
+                     use fewer particles per portion, or fewer portions",
+                    crate::fill::MAX_PARTICLES
+                ),
+            ));
+        }
+    }
     let layout = match *particles {
         BlockParticles::Grid(nx, ny) => BlockLayout::Grid { nx, ny },
         BlockParticles::Spacing(h) => BlockLayout::Spacing(h),

@@ -139,3 +139,25 @@ fn a_fraction_where_an_integer_belongs_says_an_integer_was_expected() {
     let e = error(&GOOD.replace("cells: (4, 4)", "cells: (-4, 4)"));
     assert!(e.message.contains("integer"), "{e}");
 }
+
+/// A source whose portion, or whose portions over the run, would hold more
+/// than 2e7 particles is refused at `particles:` or `period:` (before: the
+/// first ran out of memory building the portion).
+#[test]
+fn a_source_of_too_many_particles_is_refused() {
+    let text = FED.replace("particles: Grid(9, 3)", "particles: Spacing(1e-6)");
+    assert_refused_at(
+        &text,
+        position_of(&text, "particles: Spacing"),
+        "sources[0]: source `feed`: a portion would hold about",
+    );
+    let text = FED.replace(
+        "first: 0.0, last: 0.0",
+        "first: 0.0, period: 1e-9, last: 1.0",
+    );
+    assert_refused_at(
+        &text,
+        position_of(&text, "period:"),
+        "sources[0]: source `feed`: all the portions released would hold about",
+    );
+}
