@@ -64,7 +64,8 @@ impl FillingParams {
     /// `e = ρ_s/ρ − 1` (docs/equations.md §Filling model) is not positive.
     pub fn build_for_density(&self, density: f64) -> Result<Filling, ParamError> {
         let law = self.build()?;
-        if !(law.solid_density > density) {
+        // NaN densities are refused too.
+        if law.solid_density.partial_cmp(&density) != Some(std::cmp::Ordering::Greater) {
             return Err(ParamError::SolidNotDenserThanBulk {
                 solid: law.solid_density,
                 bulk: density,

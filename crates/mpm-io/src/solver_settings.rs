@@ -112,7 +112,7 @@ pub(crate) fn solver_params(
         ));
     }
     let floor = settings.density_floor.value;
-    if !(floor >= 0.0 && floor < 1.0) {
+    if !(0.0..1.0).contains(&floor) {
         return Err(refuse(
             "density_floor",
             format!(

@@ -82,7 +82,7 @@ pub(crate) fn check_open_at(
     what: &str,
 ) -> Result<(), BuildError> {
     match open_at {
-        Some(t) if !(t >= 0.0) => Err(BuildError::at(
+        Some(t) if t.is_nan() || t < 0.0 => Err(BuildError::at(
             at,
             format!(
                 "{what} must be a time ≥ 0 s (got {t}): the gate holds until then; \

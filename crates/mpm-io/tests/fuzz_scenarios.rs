@@ -13,8 +13,9 @@
 //! read the scenario" has none, and it is not reached from text.)
 //!
 //! A fixed number of cases from a fixed seed, so that CI runs the same
-//! inputs every time (a few seconds in release); `MPM_FUZZ_CASES` and
-//! `MPM_FUZZ_SEED` run more and others.
+//! inputs every time (a few seconds in release); `MPM_FUZZ_CASES`,
+//! `MPM_FUZZ_SEED` and `MPM_FUZZ_DEPTH` (mutations per case, 3) run more
+//! and others, `MPM_FUZZ_TRACE` prints each case.
 //! Mutations never insert a `0`, so a mesh size or a spacing is not cut
 //! tenfold (a silo of a million cells), and number edits at most halve or
 //! double a value.
@@ -271,9 +272,13 @@ fn mutated_shipped_scenarios_build_or_are_refused_at_a_line_and_column() {
         max_shrink_iters: 2000,
         ..Config::default()
     });
+    let depth = std::env::var("MPM_FUZZ_DEPTH")
+        .ok()
+        .and_then(|n| n.parse().ok())
+        .unwrap_or(3);
     let input = (
         0..scenarios.len(),
-        proptest::collection::vec(mutation(), 1..4),
+        proptest::collection::vec(mutation(), 1..=depth),
     );
     let result = runner.run(&input, |(k, mutations)| {
         let (path, original) = &scenarios[k];
