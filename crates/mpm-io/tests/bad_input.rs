@@ -6,7 +6,9 @@ mod common;
 
 use std::path::Path;
 
-use common::{assert_refused_at, error, load, with_solver, FED, GOOD, SILO, USL_ELEMENT};
+use common::{
+    assert_refused_at, error, load, silo_with, with_solver, FED, GOOD, SILO, USL_ELEMENT,
+};
 use mpm_io::output::RunLayout;
 use mpm_io::Location;
 
@@ -379,10 +381,7 @@ fn a_silo_overfilled_is_reported_at_the_fill_height() {
 /// (the second entry of the list), not at the mesh it would constrain.
 #[test]
 fn a_silo_partition_that_is_refused_is_reported_at_the_partition() {
-    let text = SILO.replace(
-        "        fill:",
-        "        partitions: [[(0.2, 0.1), (0.2, 0.3)], [(0.3, 0.1)]],\n        fill:",
-    );
+    let text = silo_with("partitions: [[(0.2, 0.1), (0.2, 0.3)], [(0.3, 0.1)]]");
     assert_refused_at(
         &text,
         (9, 48),

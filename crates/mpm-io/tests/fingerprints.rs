@@ -13,9 +13,12 @@
 //! MPM_BLESS_FINGERPRINTS=1 cargo test --release -p mpm-io --test fingerprints
 //! ```
 
+mod common;
+
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
+use common::{root, shipped_scenarios};
 use mpm_io::output::RunLayout;
 use mpm_io::MaterialRegistry;
 
@@ -23,29 +26,11 @@ use mpm_io::MaterialRegistry;
 /// few enough that the whole check takes seconds.
 const STEPS: u64 = 200;
 
-fn root() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..")
-}
-
 /// Every shipped scenario (verification problems first) and the small
 /// runs of `tests/fingerprints/` that reach what 200 steps of the shipped
 /// ones do not (discharge, a gate opening, the filling law), sorted by name.
 fn scenarios() -> Vec<PathBuf> {
-    let mut out = Vec::new();
-    for dir in [
-        "scenarios/verification",
-        "scenarios",
-        "crates/mpm-io/tests/fingerprints",
-    ] {
-        let mut files: Vec<PathBuf> = std::fs::read_dir(root().join(dir))
-            .unwrap()
-            .map(|e| e.unwrap().path())
-            .filter(|p| p.extension().is_some_and(|e| e == "ron"))
-            .collect();
-        files.sort();
-        out.extend(files);
-    }
-    out
+    shipped_scenarios()
 }
 
 /// FNV-1a over 64-bit words.

@@ -20,36 +20,24 @@
 //! tenfold (a silo of a million cells), and number edits at most halve or
 //! double a value.
 
+mod common;
+
 use std::path::{Path, PathBuf};
 
+use common::{root, shipped_scenarios};
 use mpm_io::MaterialRegistry;
 use proptest::prelude::*;
 use proptest::test_runner::{Config, RngSeed, TestRunner};
 
-fn root() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..")
-}
-
 /// `(path, text)` of every shipped scenario.
 fn shipped() -> Vec<(PathBuf, String)> {
-    let mut out = Vec::new();
-    for dir in [
-        "scenarios/verification",
-        "scenarios",
-        "crates/mpm-io/tests/fingerprints",
-    ] {
-        let mut files: Vec<PathBuf> = std::fs::read_dir(root().join(dir))
-            .unwrap()
-            .map(|e| e.unwrap().path())
-            .filter(|p| p.extension().is_some_and(|e| e == "ron"))
-            .collect();
-        files.sort();
-        for f in files {
+    shipped_scenarios()
+        .into_iter()
+        .map(|f| {
             let text = std::fs::read_to_string(&f).unwrap();
-            out.push((f, text));
-        }
-    }
-    out
+            (f, text)
+        })
+        .collect()
 }
 
 /// Characters a mutation inserts or writes over one: RON's punctuation,

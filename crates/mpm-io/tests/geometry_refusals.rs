@@ -9,7 +9,7 @@ mod common;
 
 use std::path::PathBuf;
 
-use common::{assert_refused_at, error, load, position_of, GOOD, SILO};
+use common::{assert_refused_at, error, load, position_of, silo_with, GOOD};
 
 const BOW_TIE: &str = "[(0.0, 0.0), (1.0, 1.0), (1.0, 0.0), (0.0, 1.0)]";
 
@@ -66,10 +66,7 @@ fn a_body_polygon_that_crosses_itself_is_refused_at_its_shape() {
 
 #[test]
 fn a_silo_insert_that_crosses_itself_is_refused_at_the_insert() {
-    let text = SILO.replace(
-        "        fill:",
-        "        inserts: [[(0.1, 0.3), (0.3, 0.4), (0.3, 0.3), (0.1, 0.4)]],\n        fill:",
-    );
+    let text = silo_with("inserts: [[(0.1, 0.3), (0.3, 0.4), (0.3, 0.3), (0.1, 0.4)]]");
     assert_refused_at(
         &text,
         position_of(&text, "[(0.1, 0.3)"),
@@ -115,11 +112,7 @@ fn a_silo_fill_around_inserts_is_not_outside_the_mesh() {
         "[(0.0, 0.2), (0.15, 0.2), (0.0, 0.35)]",
     ] {
         for fill in ["PerElement(1)", "Spacing(0.02)"] {
-            let text = SILO
-                .replace(
-                    "        fill:",
-                    &format!("        inserts: [{insert}],\n        fill:"),
-                )
+            let text = silo_with(&format!("inserts: [{insert}]"))
                 .replace("fill: PerElement(1)", &format!("fill: {fill}"));
             load(&text).unwrap_or_else(|e| panic!("{insert}, {fill}: {e}"));
         }

@@ -5,7 +5,7 @@
 
 mod common;
 
-use common::{assert_refused_at, error, position_of, GOOD, SILO};
+use common::{assert_refused_at, error, position_of, silo_with, GOOD, SILO};
 
 /// What no refusal may say.
 fn assert_no_internals(message: &str) {
@@ -109,10 +109,7 @@ fn silo_fill_errors_name_silo_fill() {
 
 #[test]
 fn a_silo_insert_outside_the_bin_is_named_as_the_insert() {
-    let text = SILO.replace(
-        "        fill:",
-        "        inserts: [[(0.2, 0.3), (0.5, 0.3), (0.3, 0.4)]],\n        fill:",
-    );
+    let text = silo_with("inserts: [[(0.2, 0.3), (0.5, 0.3), (0.3, 0.4)]]");
     let e = error(&text);
     assert_refused_at(
         &text,

@@ -7,7 +7,7 @@
 
 mod common;
 
-use common::{assert_refused_at, error, load, position_of, FED, GOOD, SILO};
+use common::{assert_refused_at, error, load, position_of, silo_with, FED, GOOD};
 use mpm_io::Location;
 
 /// `test.ron:3:14: gravity must be a finite vector (got (NaN, -9.81) m/s²)
@@ -54,17 +54,11 @@ fn negative_or_nan_output_intervals_are_refused_at_their_keys() {
 #[test]
 fn a_mean_over_interval_reversed_or_outside_the_run_is_refused() {
     for bad in ["(0.08, 0.02)", "(0.05, 0.5)", "(-0.1, 0.05)", "(0.05, NaN)"] {
-        let text = SILO.replace(
-            "        fill:",
-            &format!("        mean_over: {bad},\n        fill:"),
-        );
+        let text = silo_with(&format!("mean_over: {bad}"));
         assert_refused_at(&text, (9, 9), "silo.mean_over must be");
         assert!(error(&text).message.contains("t_end = 0.1 s"));
     }
-    let ok = SILO.replace(
-        "        fill:",
-        "        mean_over: (0.0, 0.1),\n        fill:",
-    );
+    let ok = silo_with("mean_over: (0.0, 0.1)");
     load(&ok).unwrap_or_else(|e| panic!("{e}"));
 }
 
@@ -72,10 +66,7 @@ fn a_mean_over_interval_reversed_or_outside_the_run_is_refused() {
 /// open from the start).
 #[test]
 fn a_gate_that_opens_before_the_start_is_refused() {
-    let text = SILO.replace(
-        "        fill:",
-        "        gate_open_at: -0.5,\n        fill:",
-    );
+    let text = silo_with("gate_open_at: -0.5");
     assert_refused_at(&text, (9, 9), "silo.gate_open_at must be");
     let text = FED.replace("law: Smooth)", "law: Smooth, open_at: -1.0)");
     assert_refused_at(

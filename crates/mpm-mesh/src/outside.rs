@@ -69,34 +69,3 @@ pub fn reach_outside(
     }
     worst
 }
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use crate::structured::{rectangle, Diagonal};
-
-    fn pts(p: &[(f64, f64)]) -> Vec<Vec2> {
-        p.iter().map(|&(x, y)| Vec2::new(x, y)).collect()
-    }
-
-    #[test]
-    fn an_outline_on_or_inside_the_mesh_reaches_nowhere() {
-        let mesh = rectangle(0.0, 0.0, 1.0, 2.0, 4, 8, Diagonal::Alternating).unwrap();
-        let whole = pts(&[(0.0, 0.0), (1.0, 0.0), (1.0, 2.0), (0.0, 2.0)]);
-        assert_eq!(reach_outside(&mesh, &whole, &[], 1e-9), None);
-        let inner = pts(&[(0.2, 0.2), (0.8, 0.2), (0.5, 1.5)]);
-        assert_eq!(reach_outside(&mesh, &inner, &[], 1e-9), None);
-    }
-
-    #[test]
-    fn the_farthest_point_outside_is_found() {
-        let mesh = rectangle(0.0, 0.0, 1.0, 2.0, 4, 8, Diagonal::Alternating).unwrap();
-        let tall = pts(&[(0.0, 0.0), (1.0, 0.0), (1.0, 3.0), (0.0, 3.0)]);
-        let r = reach_outside(&mesh, &tall, &[], 1e-9).unwrap();
-        assert!((r.distance - 1.0).abs() < 1e-12, "{r:?}");
-        assert_eq!(r.at.y, 3.0);
-        // A void over the part outside excuses it.
-        let void = pts(&[(-1.0, 2.0), (2.0, 2.0), (2.0, 4.0), (-1.0, 4.0)]);
-        assert_eq!(reach_outside(&mesh, &tall, &[void], 1e-9), None);
-    }
-}

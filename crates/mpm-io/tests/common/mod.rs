@@ -3,9 +3,34 @@
 
 #![allow(dead_code)] // each test file uses some of these
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 use mpm_io::{Location, MaterialRegistry, ScenarioError};
+
+/// The workspace's root.
+pub fn root() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
+
+/// Every shipped scenario: the verification problems, the paper's silos
+/// and the small runs of `tests/fingerprints/`, each folder sorted by name.
+pub fn shipped_scenarios() -> Vec<PathBuf> {
+    let mut out = Vec::new();
+    for dir in [
+        "scenarios/verification",
+        "scenarios",
+        "crates/mpm-io/tests/fingerprints",
+    ] {
+        let mut files: Vec<PathBuf> = std::fs::read_dir(root().join(dir))
+            .unwrap()
+            .map(|e| e.unwrap().path())
+            .filter(|p| p.extension().is_some_and(|e| e == "ron"))
+            .collect();
+        files.sort();
+        out.extend(files);
+    }
+    out
+}
 
 /// A block of elastic sand on a fixed floor.
 pub const GOOD: &str = r#"Scenario(
@@ -56,6 +81,16 @@ pub fn with_solver(text: &str, options: &str) -> String {
     text.replacen(
         "    time:",
         &format!("    solver: ({options}),\n    time:"),
+        1,
+    )
+}
+
+/// [`SILO`] with `entry` (`inserts: […]`, `mean_over: (…)`) before its
+/// `fill:`.
+pub fn silo_with(entry: &str) -> String {
+    SILO.replacen(
+        "        fill:",
+        &format!("        {entry},\n        fill:"),
         1,
     )
 }

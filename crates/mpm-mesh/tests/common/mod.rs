@@ -27,7 +27,7 @@ impl Rng {
     }
 }
 
-fn pts(v: &[(f64, f64)]) -> Vec<Vec2> {
+pub fn pts(v: &[(f64, f64)]) -> Vec<Vec2> {
     v.iter().map(|&(x, y)| Vec2::new(x, y)).collect()
 }
 
