@@ -107,7 +107,8 @@ impl PenaltyCoulomb {
             return Err(WallError::InvalidParameter {
                 name: "tangential penalty c_t",
                 value: c_t,
-                expected: "must be finite and > 0 (N/m); see PenaltyCoulomb::default_c_t",
+                expected: "must be finite and > 0 (N/m); left out, it is a tenth of the stability \
+                           limit m/Δt² of a typical wall node (m from the bulk density, Δt the step)",
             });
         }
         Ok(PenaltyCoulomb {

@@ -268,14 +268,9 @@ fn build_with<K: Kinematics, T: Transfer>(
         let refuse =
             |key: &'static str, m: String| BuildError::at(at.join(key), format!("{at}: {m}"));
         let Some(mid) = sc.materials.iter().position(|m| m.name == body.material) else {
-            let known: Vec<_> = sc.materials.iter().map(|m| m.name.as_str()).collect();
             return Err(refuse(
                 "material",
-                format!(
-                    "no material named `{}` (known: {})",
-                    body.material,
-                    known.join(", ")
-                ),
+                no_material(&body.material, &sc.materials),
             ));
         };
         check_fill(body.fill, &at.join("fill")).map_err(|e| e.about(at))?;
@@ -581,6 +576,15 @@ pub(crate) fn points(p: &[Point]) -> Vec<Vec2> {
     p.iter().map(|&(x, y)| Vec2::new(x, y)).collect()
 }
 
+/// That there is no material `name` among `materials`, and which there are.
+fn no_material(name: &str, materials: &[MaterialSpec]) -> String {
+    if materials.is_empty() {
+        return format!("no material named `{name}`: `materials` is empty, define it there");
+    }
+    let known: Vec<_> = materials.iter().map(|m| m.name.as_str()).collect();
+    format!("no material named `{name}` (known: {})", known.join(", "))
+}
+
 /// The closed outline of `body` (its entry `at`): at least three finite
 /// points that do not cross.
 fn body_outline(body: &BodySpec, at: &KeyPath) -> Result<Vec<Vec2>, BuildError> {
@@ -605,7 +609,12 @@ fn body_outline(body: &BodySpec, at: &KeyPath) -> Result<Vec<Vec2>, BuildError> 
         ));
     }
     if let ShapeSpec::Polygon(p) = &body.shape {
-        check_simple(p, &shape, &shape.to_string(), Corners::Numbered)?;
+        if at.keys().first() == Some(&crate::locate::Key::Field("silo")) {
+            let name = "the fill the silo makes (from half_width, outlet, hopper and fill.height)";
+            check_simple(p, at, name, Corners::Unnumbered)?;
+        } else {
+            check_simple(p, &shape, &shape.to_string(), Corners::Numbered)?;
+        }
     }
     Ok(poly)
 }
@@ -843,13 +852,9 @@ fn inflow<K: Kinematics>(
         first_layer,
     } = s;
     let Some(group) = materials.iter().position(|m| &m.name == material) else {
-        let known: Vec<_> = materials.iter().map(|m| m.name.as_str()).collect();
         return Err(BuildError::at(
             at.join("material"),
-            format!(
-                "source `{name}`: no material named `{material}` (known: {})",
-                known.join(", ")
-            ),
+            format!("source `{name}`: {}", no_material(material, materials)),
         ));
     };
     let (min, max) = (

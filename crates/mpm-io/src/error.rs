@@ -95,11 +95,40 @@ impl BuildError {
             BuildError::At { path, message } => ScenarioError::new(
                 file,
                 locate(text, path.keys()).map(|f| location_of(text, f.offset)),
-                message,
+                tidy_numbers(&message),
             ),
-            BuildError::Placed(e) => e,
+            BuildError::Placed(mut e) => {
+                e.message = tidy_numbers(&e.message);
+                e
+            }
         }
     }
+}
+
+/// `message` with every decimal number of more than 17 digits (what `{}`
+/// makes of `1e300` or `1e-300`) written with an exponent.
+pub fn tidy_numbers(message: &str) -> String {
+    let mut out = String::with_capacity(message.len());
+    let mut rest = message;
+    while let Some(start) = rest.find(|c: char| c.is_ascii_digit()) {
+        let len = rest[start..]
+            .find(|c: char| !(c.is_ascii_digit() || c == '.'))
+            .unwrap_or(rest.len() - start);
+        let number = &rest[start..start + len];
+        let digits = number.chars().filter(char::is_ascii_digit).count();
+        let after_name = rest[..start]
+            .chars()
+            .next_back()
+            .is_some_and(|c| c.is_alphanumeric() || c == '_');
+        out.push_str(&rest[..start]);
+        match number.parse::<f64>() {
+            Ok(x) if digits > 17 && !after_name => out.push_str(&format!("{x:e}")),
+            _ => out.push_str(number),
+        }
+        rest = &rest[start + len..];
+    }
+    out.push_str(rest);
+    out
 }
 
 /// The 1-based line and column of byte `offset` in `text`.
@@ -132,6 +161,14 @@ pub fn shift(start: Location, inner: ron::error::Position) -> Location {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn long_numbers_get_an_exponent() {
+        let huge = format!("got {} m, {} s", 1e300, -1e-300);
+        assert_eq!(tidy_numbers(&huge), "got 1e300 m, -1e-300 s");
+        let plain = "walls[12] `w2`: (0.5, 1.25) and 0.1234567890123456";
+        assert_eq!(tidy_numbers(plain), plain);
+    }
 
     #[test]
     fn locations_are_one_based() {

@@ -87,13 +87,17 @@ pub(crate) fn check_inside(
     let Some(r) = reach_outside(mesh, polygon, voids, crate::build::tolerance(mesh)) else {
         return Ok(());
     };
+    let how_far = if r.distance.is_finite() {
+        format!("{} m", short(r.distance))
+    } else {
+        "far".into()
+    };
     Err(BuildError::at(
         at.clone(),
         format!(
-            "{at}: its shape reaches {} m outside the mesh (at {}): only the part inside would be \
-             filled, while its initial stress counts the whole shape; make the shape fit the mesh, \
-             or the mesh cover the shape",
-            short(r.distance),
+            "{at}: its shape reaches {how_far} outside the mesh (at {}): only the part inside would \
+             be filled, while its initial stress counts the whole shape; make the shape fit the \
+             mesh, or the mesh cover the shape",
             pair(r.at)
         ),
     ))

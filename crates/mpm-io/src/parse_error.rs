@@ -14,8 +14,84 @@ use crate::error::location_of;
 pub fn reword(text: &str, e: &SpannedError) -> (Position, String) {
     match integer_expected(text, e) {
         Some(found) => found,
-        None => (e.span.start, e.code.to_string()),
+        None => (e.span.start, schema_words(&e.code.to_string())),
     }
+}
+
+/// What a scenario calls the schema's Rust types that RON's messages name
+/// (`Expected struct \`MaterialSpec\``, `in \`SiloFill\``).
+const SCHEMA_WORDS: &[(&str, &str)] = &[
+    ("MaterialSpec", "a material"),
+    ("BodySpec", "a body"),
+    ("BoundarySpec", "a boundary"),
+    ("WallSpec", "a wall"),
+    ("TractionSpec", "a traction"),
+    ("SourceSpec", "a source"),
+    ("OutletSpec", "`outlet`"),
+    ("ReferenceSpec", "`reference`"),
+    ("SolverSpec", "`solver`"),
+    ("SolverPreset", "`solver.preset`"),
+    ("SchemeKind", "`solver.scheme`"),
+    ("TransferKind", "`solver.transfer`"),
+    ("VolumetricKind", "`solver.volumetric`"),
+    ("DampingSpec", "`solver.damping`"),
+    ("LostKind", "`solver.lost_particles`"),
+    ("TimeSpec", "`time`"),
+    ("DtSpec", "`time.dt`"),
+    ("OutputSpec", "`output`"),
+    ("SiloSpec", "`silo`"),
+    ("SiloModel", "`silo.model`"),
+    ("HopperSpec", "`silo.hopper`"),
+    ("SiloFill", "`silo.fill`"),
+    ("MeshSpec", "`mesh`"),
+    ("DiagonalKind", "`diagonal`"),
+    ("KinematicsKind", "`kinematics`"),
+    ("InitialStress", "`stress`"),
+    ("ShapeSpec", "`shape`"),
+    ("FillSpec", "`fill`"),
+    ("VelocitySpec", "`velocity`"),
+    ("Region", "a region"),
+    ("Condition", "`condition`"),
+    ("BlockParticles", "`particles`"),
+    ("BlockAmountSpec", "`amount`"),
+];
+
+/// `message` with the schema's type names in the scenario's words, and a
+/// law's parameter struct (`DruckerPragerParams`) by its law's name.
+fn schema_words(message: &str) -> String {
+    let mut out = String::with_capacity(message.len());
+    let mut rest = message;
+    while let Some(open) = rest.find('`') {
+        let Some(close) = rest[open + 1..].find('`').map(|i| open + 1 + i) else {
+            break;
+        };
+        let name = &rest[open + 1..close];
+        let before = &rest[..open];
+        let words = SCHEMA_WORDS
+            .iter()
+            .find(|(rust, _)| *rust == name)
+            .map(|(_, words)| words.to_string())
+            .or_else(|| {
+                name.strip_suffix("Params")
+                    .filter(|law| !law.is_empty())
+                    .map(|law| format!("`{law}`"))
+            });
+        match words {
+            Some(words) => {
+                // "struct `MaterialSpec`", "enum `SchemeKind`": the word goes.
+                let before = before
+                    .strip_suffix("struct ")
+                    .or_else(|| before.strip_suffix("enum "))
+                    .unwrap_or(before);
+                out.push_str(before);
+                out.push_str(&words);
+            }
+            None => out.push_str(&rest[..=close]),
+        }
+        rest = &rest[close + 1..];
+    }
+    out.push_str(rest);
+    out
 }
 
 /// The byte offset of a 1-based line and column (in characters) of
@@ -119,6 +195,26 @@ mod tests {
         assert!(m.contains("`1e3`"), "{m}");
         let (_, m) = error("(size: 1.5, cells: (-4, 44))");
         assert!(m.contains("≥ 0") && m.contains("`-4`"), "{m}");
+    }
+
+    #[test]
+    fn the_schema_s_types_are_named_as_a_scenario_names_them() {
+        assert_eq!(
+            schema_words("Expected struct `MaterialSpec` but found `materials`"),
+            "Expected a material but found `materials`"
+        );
+        assert_eq!(
+            schema_words("Unexpected field named `x` in `SiloFill`, expected `height`"),
+            "Unexpected field named `x` in `silo.fill`, expected `height`"
+        );
+        assert_eq!(
+            schema_words("Unexpected field named `poison` in `LinearElasticParams`"),
+            "Unexpected field named `poison` in `LinearElastic`"
+        );
+        assert_eq!(
+            schema_words("Unexpected variant named `Usk` in enum `SchemeKind`"),
+            "Unexpected variant named `Usk` in `solver.scheme`"
+        );
     }
 
     #[test]

@@ -112,8 +112,17 @@ fn base_mesh(scene: &Scene, base: &Path) -> Result<TriMesh, BuildError> {
                 DiagonalKind::Alternating => Diagonal::Alternating,
                 DiagonalKind::Crossed => Diagonal::Crossed,
             };
-            rectangle(x.0, y.0, x.1, y.1, cells.0, cells.1, d)
-                .map_err(|e| BuildError::at(at.clone(), format!("mesh: {e}")))
+            rectangle(x.0, y.0, x.1, y.1, cells.0, cells.1, d).map_err(|e| match e {
+                MeshError::DegenerateCell { .. } => BuildError::at(
+                    at.clone(),
+                    format!(
+                        "mesh: the box ({}, {}) × ({}, {}) cannot be cut into {} × {} cells of \
+                         measurable area: give its extent in metres, and fewer cells for a small box",
+                        x.0, x.1, y.0, y.1, cells.0, cells.1
+                    ),
+                ),
+                e => BuildError::at(at.clone(), format!("mesh: {e}")),
+            })
         }
         MeshSpec::Polygon {
             outline,
@@ -222,6 +231,13 @@ fn in_scenario_words(e: MeshError, scene: &Scene) -> BuildError {
             format!(
                 "{at}.min_angle = {value}: give the smallest angle of the triangles in [0, 60)°; \
                  20–30 is usual (above 30 counts as 30)"
+            ),
+        ),
+        MeshError::Triangulation { x, y, .. } => BuildError::at(
+            at.clone(),
+            format!(
+                "mesh: the point ({x}, {y}) cannot be meshed: each coordinate must be 0, or between \
+                 1.8e-43 and 3.2e60 m in size"
             ),
         ),
         MeshError::RefinementIncomplete { vertices } => BuildError::at(

@@ -217,7 +217,14 @@ fn apply(text: &str, m: &Mutation) -> String {
 /// Build `text` (as `path`) and check the outcome: built, or an error at a
 /// line and column that lie in the text.
 fn check(text: &str, path: &Path, registry: &MaterialRegistry) -> Result<(), TestCaseError> {
-    match mpm_io::load_str(text, path, registry) {
+    let outcome = mpm_io::load_str(text, path, registry);
+    if std::env::var_os("MPM_FUZZ_TRACE").is_some() {
+        match &outcome {
+            Ok(_) => eprintln!("  = built"),
+            Err(e) => eprintln!("  = {e}"),
+        }
+    }
+    match outcome {
         Ok(_) => Ok(()),
         Err(e) => {
             let Some(l) = e.location else {

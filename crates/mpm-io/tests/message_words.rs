@@ -118,3 +118,26 @@ fn a_silo_insert_outside_the_bin_is_named_as_the_insert() {
     );
     assert_no_internals(&e.message);
 }
+
+/// What the fuzz test turned up: RON's messages named the schema's Rust
+/// types (`MaterialSpec`, `SiloFill`, `LinearElasticParams`), a wall law's
+/// a Rust function (`PenaltyCoulomb::default_c_t`), and `1e300` was
+/// printed with 300 digits.
+#[test]
+fn messages_name_no_rust_types_or_functions_and_keep_numbers_short() {
+    let e = error(&GOOD.replace("poisson: 0.3", "poison: 0.3"));
+    assert!(e.message.contains("in `LinearElastic`,"), "{e}");
+    assert!(!e.message.contains("Params"), "{e}");
+    let e = error(&SILO.replace("fill: PerElement(1))", "fill: PerElement(1), hight: 0.1)"));
+    assert!(e.message.contains("in `silo.fill`"), "{e}");
+    let e = error(&GOOD.replace("materials: [", "materials: [4, "));
+    assert!(!e.message.contains("Spec"), "{e}");
+    let e = error(&SILO.replace("friction_angle: 20.0", "friction_angle: 20.0, c_t: inf"));
+    assert!(!e.message.contains("::"), "{e}");
+    let e = error(&SILO.replace("outlet: 0.1", "outlet: 1e300"));
+    assert!(
+        e.message
+            .starts_with("silo.outlet (1e300 m) must be smaller"),
+        "{e}"
+    );
+}

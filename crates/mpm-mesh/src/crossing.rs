@@ -26,16 +26,19 @@ impl Crossing {
     }
 }
 
-/// The distance from `x` to the segment `a–b`.
+/// The distance from `x` to the segment `a–b` (`hypot`, so that far
+/// points give a finite distance rather than an overflow).
 pub fn distance_to_segment(x: Vec2, a: Vec2, b: Vec2) -> f64 {
     let d = b - a;
     let len2 = d.norm_squared();
-    let t = if len2 > 0.0 {
-        ((x - a).dot(&d) / len2).clamp(0.0, 1.0)
+    let t = (x - a).dot(&d) / len2;
+    let t = if t.is_finite() {
+        t.clamp(0.0, 1.0)
     } else {
         0.0
     };
-    (x - (a + d * t)).norm()
+    let r = x - (a + d * t);
+    r.x.hypot(r.y)
 }
 
 /// A point where the segments `p1–p2` and `q1–q2` meet (an end point of

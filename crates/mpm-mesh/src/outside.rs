@@ -61,7 +61,11 @@ pub fn reach_outside(
             .clamp(1.0, MAX_SAMPLES_PER_EDGE as f64) as usize;
         for k in 0..samples {
             let x = a + (b - a) * (k as f64 / samples as f64);
-            let distance = distance_to_mesh(mesh, x);
+            // A distance that is not a number is as far as can be.
+            let distance = match distance_to_mesh(mesh, x) {
+                d if d.is_nan() => f64::INFINITY,
+                d => d,
+            };
             if distance > tol && worst.is_none_or(|w| distance > w.distance) && !in_void(x) {
                 worst = Some(Reach { at: x, distance });
             }
