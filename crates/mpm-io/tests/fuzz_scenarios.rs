@@ -13,12 +13,13 @@
 //! read the scenario" has none, and it is not reached from text.)
 //!
 //! A fixed number of cases from a fixed seed, so that CI runs the same
-//! inputs every time (a few seconds in release); `MPM_FUZZ_CASES`,
-//! `MPM_FUZZ_SEED` and `MPM_FUZZ_DEPTH` (mutations per case, 3) run more
-//! and others, `MPM_FUZZ_TRACE` prints each case.
-//! Mutations never insert a `0`, so a mesh size or a spacing is not cut
-//! tenfold (a silo of a million cells), and number edits at most halve or
-//! double a value.
+//! inputs every time (1024, about 3 s in release; 256 in a debug build,
+//! about 17 s); `MPM_FUZZ_CASES`, `MPM_FUZZ_SEED` and `MPM_FUZZ_DEPTH`
+//! (mutations per case, 3) run more and others, `MPM_FUZZ_TRACE` prints
+//! each case and its outcome. Mutations never insert a `0`, so a mesh size
+//! or a spacing is not cut tenfold (a silo of a million cells), and number
+//! edits at most halve or double a value (or make it 0, ±1, NaN, ±inf,
+//! 1e±300, which the build refuses quickly).
 
 mod common;
 
@@ -254,7 +255,8 @@ fn mutated_shipped_scenarios_build_or_are_refused_at_a_line_and_column() {
     let cases = std::env::var("MPM_FUZZ_CASES")
         .ok()
         .and_then(|n| n.parse().ok())
-        .unwrap_or(1024);
+        // A quarter of them unoptimised (70 s for all of them there).
+        .unwrap_or(if cfg!(debug_assertions) { 256 } else { 1024 });
     let mut runner = TestRunner::new(Config {
         cases,
         rng_seed: RngSeed::Fixed(
