@@ -159,7 +159,7 @@ fn a_fill_that_does_not_fit_in_memory_is_refused_before_seeding() {
         let err = stderr(&o);
         assert!(
             err.contains(
-                "huge.ron:6:81: body 0: Spacing(0.00002) would make about 1.00e10 particles"
+                "huge.ron:6:81: bodies[0]: Spacing(0.00002) would make about 1.00e10 particles"
             ),
             "{err}"
         );

@@ -97,21 +97,24 @@ pub fn range_warnings(rows: &[ElementRow]) -> Vec<RangeWarning> {
 /// The density at which `pressure_at` (a law's
 /// [`crate::Material::reference_pressure`], rising with the density) gives
 /// `p`, searched between a tenth and ten times `density`; `None` if it is
-/// not there.
+/// not there. A density the law refuses (`pressure_at` gives `None`, as
+/// the filling law does at or above its solid density) counts as too
+/// dense above `density` and too loose below it.
 pub fn density_for_pressure(
     pressure_at: impl Fn(f64) -> Option<f64>,
     p: f64,
     density: f64,
 ) -> Option<f64> {
     let (mut lo, mut hi) = (0.1 * density, 10.0 * density);
-    let below = |rho: f64| pressure_at(rho).map(|q| q < p);
-    if below(lo)? == below(hi)? {
+    pressure_at(density)?;
+    let below = |rho: f64| pressure_at(rho).map_or(rho < density, |q| q < p);
+    if below(lo) == below(hi) {
         return None;
     }
     // Bisection in log ρ, to a relative 1e-10.
     for _ in 0..200 {
         let mid = (lo * hi).sqrt();
-        if below(mid)? {
+        if below(mid) {
             lo = mid;
         } else {
             hi = mid;

@@ -4,24 +4,25 @@
 //! says what to change, placed in the file (line and column) at the end by
 //! [`crate::locate`]; nothing here panics on user input.
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 use mpm_core::{
-    Apic, Axisymmetric, BlockAmount, BlockLayout, BodyLoad, CourantStep, Damping, Geostatic,
-    Inflow, InitialState, Janssen, Kinematics, LostParticles, NodeConstraints, ParticleInit,
-    PicFlip, PlaneStrain, ReleaseTimes, Scheme, Simulation, Solver, SolverParams, Transfer,
-    VolumetricStrain, ZeroStress,
+    Apic, Axisymmetric, BlockAmount, BlockLayout, BodyLoad, CourantStep, Geostatic, Inflow,
+    InitialState, Janssen, Kinematics, NodeConstraints, ParticleInit, PicFlip, PlaneStrain,
+    ReleaseTimes, Simulation, Solver, Transfer, ZeroStress,
 };
-use mpm_mesh::polygon::{mesh_polygon, MeshOptions, PolygonDomain};
-use mpm_mesh::structured::{rectangle, Diagonal};
 use mpm_mesh::{Mesh, TriMesh, Vec2};
 
 use crate::error::{BuildError, Location, ScenarioError};
 use crate::fill::{seeds, shape_polygon};
+use crate::geometry_checks::{check_apart, check_inside, check_simple, Corners};
 use crate::key_path;
 use crate::locate::KeyPath;
 use crate::registry::{Laws, MaterialRegistry};
 use crate::scenario::*;
+use crate::scene::scene;
+use crate::solver_settings::{solver_params, Settings};
+use crate::value_checks::{check_gravity, check_mean_over, check_open_at, check_output};
 
 /// A scenario ready to run.
 pub struct Built {
@@ -94,13 +95,14 @@ pub fn parse<'a>(text: &'a str, file: &Path) -> Result<Scenario<'a>, ScenarioErr
         .with_default_extension(ron::extensions::Extensions::IMPLICIT_SOME)
         .from_str::<Scenario>(text)
         .map_err(|e| {
+            let (at, message) = crate::parse_error::reword(text, &e);
             ScenarioError::new(
                 file,
                 Some(Location {
-                    line: e.span.start.line,
-                    col: e.span.start.col,
+                    line: at.line,
+                    col: at.col,
                 }),
-                format!("{}", e.code),
+                message,
             )
         })
 }
@@ -114,7 +116,8 @@ pub fn build(
 ) -> Result<Built, ScenarioError> {
     let ctx = Ctx {
         text,
-        file: file.to_path_buf(),
+        file,
+        settings: crate::solver_settings::settings(&scenario.solver),
     };
     build_placed(scenario, &ctx, registry).map_err(|e| e.place(text, file))
 }
@@ -134,8 +137,8 @@ fn build_placed(scenario: &Scenario, ctx: &Ctx, registry: &dyn Laws) -> Result<B
         }
     }
     let transfer = match (scenario.solver.transfer, scenario.solver.flip) {
-        (TransferKind::PicFlip, flip) => {
-            let flip = flip.unwrap_or(1.0);
+        (TransferKind::PicFlip, _) => {
+            let flip = ctx.settings.flip.value;
             Ok(PicFlip::new(flip).map_err(|_| {
                 BuildError::at(
                     key_path!["solver", "flip"],
@@ -162,7 +165,9 @@ fn build_placed(scenario: &Scenario, ctx: &Ctx, registry: &dyn Laws) -> Result<B
 
 struct Ctx<'a> {
     text: &'a str,
-    file: PathBuf,
+    file: &'a Path,
+    /// The solver's preset-governed settings.
+    settings: Settings,
 }
 
 fn build_with<K: Kinematics, T: Transfer>(
@@ -171,13 +176,42 @@ fn build_with<K: Kinematics, T: Transfer>(
     registry: &dyn Laws,
     transfer: T,
 ) -> Result<Built, BuildError> {
-    let (text, file) = (ctx.text, ctx.file.as_path());
+    let (text, file) = (ctx.text, ctx.file);
     let silo_wall_friction =
         crate::walls::silo_wall_friction(sc.silo.as_ref(), registry.wall_laws(), text, file)?;
     let scene = scene::<K>(sc, silo_wall_friction)?;
+    if !(sc.time.t_end.is_finite() && sc.time.t_end > 0.0) {
+        return Err(BuildError::at(
+            key_path!["time", "t_end"],
+            format!("time.t_end must be positive (got {} s)", sc.time.t_end),
+        ));
+    }
+    check_gravity(sc.gravity)?;
+    check_output(&sc.output)?;
+    if let Some(o) = &scene.outlet {
+        check_mean_over(
+            o.mean_over,
+            scene.outlet_at.join("mean_over"),
+            sc.time.t_end,
+        )?;
+    }
+    if let Some(silo) = &sc.silo {
+        check_open_at(
+            silo.gate_open_at,
+            key_path!["silo", "gate_open_at"],
+            "silo.gate_open_at",
+        )?;
+    }
+    for (k, w) in sc.walls.iter().enumerate() {
+        check_open_at(
+            w.open_at,
+            key_path!["walls", k, "open_at"],
+            &format!("walls[{k}] `{}`: open_at", w.name),
+        )?;
+    }
     let base = file.parent().unwrap_or(Path::new("."));
-    let mesh = build_mesh(&scene, base)?;
-    let mut solver_params = solver_params(&sc.solver, sc.gravity)?;
+    let mesh = crate::scene_mesh::build_mesh(&scene, base)?;
+    let mut solver_params = solver_params(&sc.solver, &ctx.settings, sc.gravity)?;
     if let Some(lost) = scene.lost_particles {
         solver_params.lost_particles = lost;
     }
@@ -215,42 +249,37 @@ fn build_with<K: Kinematics, T: Transfer>(
                 format!("material `{}` is defined twice", m.name),
             ));
         }
-        let group = law_group(ctx, registry.materials(), raw, id as u32)?;
+        let group = law_group(ctx, registry.materials(), raw, id as u32, m.density)?;
         sim.add_group(group);
         densities.push(m.density);
     }
 
-    // Bodies.
+    // Bodies: their shapes first (in the mesh, apart), then their fills.
+    let mut outlines = Vec::with_capacity(scene.bodies.len());
+    for (body, at) in &scene.bodies {
+        let poly = body_outline(body, at)?;
+        check_inside(&mesh, &poly, &scene.voids, at)?;
+        outlines.push((poly, at.clone()));
+    }
+    check_apart(&outlines)?;
     let g_abs = (sc.gravity.0.powi(2) + sc.gravity.1.powi(2)).sqrt();
     let mut seeded = 0usize;
-    for (b, (body, at)) in scene.bodies.iter().enumerate() {
+    for ((body, at), (poly, _)) in scene.bodies.iter().zip(&outlines) {
         let refuse =
-            |key: &'static str, m: String| BuildError::at(at.join(key), format!("body {b}: {m}"));
+            |key: &'static str, m: String| BuildError::at(at.join(key), format!("{at}: {m}"));
         let Some(mid) = sc.materials.iter().position(|m| m.name == body.material) else {
-            let known: Vec<_> = sc.materials.iter().map(|m| m.name.as_str()).collect();
             return Err(refuse(
                 "material",
-                format!(
-                    "no material named `{}` (known: {})",
-                    body.material,
-                    known.join(", ")
-                ),
+                no_material(&body.material, &sc.materials),
             ));
         };
-        check_fill(body.fill, &at.join("fill")).map_err(|e| e.about(format!("body {b}")))?;
+        check_fill(body.fill, &at.join("fill")).map_err(|e| e.about(at))?;
         if body.layers == 0 {
             return Err(refuse("layers", "`layers` must be at least 1".into()));
         }
-        let poly = shape_polygon(&body.shape);
-        if poly.len() < 3 {
-            return Err(refuse(
-                "shape",
-                "a shape needs at least three points".into(),
-            ));
-        }
-        crate::cost::fits_in_memory(&mesh, &poly, body.fill, seeded)
+        crate::cost::fits_in_memory(&mesh, poly, body.fill, seeded)
             .map_err(|e| refuse("fill", e.to_string()))?;
-        let seeds = seeds(&mesh, &poly, body.fill);
+        let seeds = seeds(&mesh, poly, &scene.voids, body.fill);
         if seeds.is_empty() {
             return Err(refuse(
                 "shape",
@@ -263,7 +292,7 @@ fn build_with<K: Kinematics, T: Transfer>(
                 (lo.min(p.y), hi.max(p.y))
             });
         let rho = densities[mid];
-        check_stress(body.stress, &at.join("stress")).map_err(|e| e.about(format!("body {b}")))?;
+        check_stress(body.stress, &at.join("stress")).map_err(|e| e.about(at))?;
         let state = initial_state::<K>(body.stress);
         let load = BodyLoad {
             density: rho,
@@ -289,7 +318,7 @@ fn build_with<K: Kinematics, T: Transfer>(
             .collect();
         seeded += inits.len();
         sim.add_particles(mid, &inits)
-            .map_err(|e| BuildError::at(at.clone(), format!("body {b}: {e}")))?;
+            .map_err(|e| BuildError::at(at.clone(), format!("{at}: {e}")))?;
     }
     if seeded == 0 && sc.sources.is_empty() {
         return Err(BuildError::at(
@@ -389,10 +418,17 @@ fn build_with<K: Kinematics, T: Transfer>(
             sim.dt()
         }
     };
-    if !(sc.time.t_end.is_finite() && sc.time.t_end > 0.0) {
+    if planned && !(dt.is_finite() && dt > 0.0) {
         return Err(BuildError::at(
-            key_path!["time", "t_end"],
-            format!("time.t_end must be positive (got {} s)", sc.time.t_end),
+            at_dt(),
+            format!(
+                "time.dt: the step comes out as {dt:e} s, from the stable limit h_min/c = \
+                 {dt_stable:e} s (h_min = {:e} m, c = {:e} m/s) over t_end = {} s: check the \
+                 materials' moduli and densities (the wave speed c) and t_end",
+                mesh.min_height(),
+                sim.max_wave_speed(),
+                sc.time.t_end
+            ),
         ));
     }
     if planned {
@@ -409,8 +445,8 @@ fn build_with<K: Kinematics, T: Transfer>(
         text,
         file,
     );
-    for (k, (w, at)) in scene.walls.iter().enumerate() {
-        sim.add_wall(walls.build_wall(k, w, at)?);
+    for (w, at) in &scene.walls {
+        sim.add_wall(walls.build_wall(w, at)?);
     }
     if let Some((a, b, t_open)) = scene.gate {
         sim.add_wall(walls.gate(a, b, t_open)?);
@@ -476,17 +512,24 @@ fn build_with<K: Kinematics, T: Transfer>(
         particle_steps: steps as f64 * particles as f64,
         mass: sim.observe().mass,
         solver: {
-            let p = sim.params();
+            let (s, p) = (&ctx.settings, sim.params());
             let floor = if p.density_floor > 0.0 {
                 format!("{}", p.density_floor)
             } else {
                 "none".into()
             };
+            let flip_origin = match sc.solver.transfer {
+                TransferKind::PicFlip => s.origin(&s.flip),
+                TransferKind::Apic => String::new(),
+            };
             format!(
-                "{:?}, {}, volumetric strain {:?}, density floor {floor}, damping {:?}",
+                "{:?}{}, {}{flip_origin}, volumetric strain {:?}{}, density floor {floor}{}, damping {:?}",
                 p.scheme,
+                s.origin(&s.scheme),
                 sim.transfer().describe(),
                 p.volumetric,
+                s.origin(&s.volumetric),
+                s.origin(&s.density_floor),
                 p.damping
             )
         },
@@ -532,157 +575,58 @@ fn law_group(
     registry: &MaterialRegistry,
     raw: &str,
     id: u32,
+    density: f64,
 ) -> Result<Box<dyn mpm_core::MaterialGroup>, ScenarioError> {
-    crate::registry::resolve(registry, ctx.text, &ctx.file, raw, |n, p| {
-        registry.group(n, p, id)
+    crate::registry::resolve(registry, ctx.text, ctx.file, raw, |n, p| {
+        registry.group(n, p, id, density)
     })
-}
-
-/// The mesh of the scene: walls and partitions become mesh edges
-/// (constraints of a polygon mesh), then the mesh is split along each
-/// partition so that it has a boundary on both faces. Meshing errors point
-/// at the scene's `mesh` (or `silo`), a partition's at that partition.
-fn build_mesh(scene: &Scene, base: &Path) -> Result<TriMesh, BuildError> {
-    // Before meshing, where a partition would be an anonymous constraint.
-    for (k, (p, at)) in scene.partitions.iter().enumerate() {
-        if p.len() < 2 {
-            return Err(BuildError::at(
-                at.clone(),
-                format!("partitions[{k}]: a partition needs at least two points"),
-            ));
-        }
-    }
-    let mut mesh = base_mesh(scene, base)?;
-    let tol = tolerance(&mesh);
-    for (k, (p, at)) in scene.partitions.iter().enumerate() {
-        mesh = mpm_mesh::split_along(&mesh, &points(p), tol)
-            .map_err(|e| BuildError::at(at.clone(), format!("partitions[{k}]: {e}")))?;
-    }
-    Ok(mesh)
 }
 
 pub(crate) fn points(p: &[Point]) -> Vec<Vec2> {
     p.iter().map(|&(x, y)| Vec2::new(x, y)).collect()
 }
 
-/// The scene's mesh before it is split along the partitions.
-fn base_mesh(scene: &Scene, base: &Path) -> Result<TriMesh, BuildError> {
-    let pt = |p: &Point| Vec2::new(p.0, p.1);
-    let refuse =
-        |e: &dyn std::fmt::Display| BuildError::at(scene.mesh_at.clone(), format!("mesh: {e}"));
-    match &scene.mesh {
-        MeshSpec::Gmsh(path) => mpm_mesh::read_msh_file(&base.join(path))
-            .map(|g| g.mesh)
-            .map_err(|e| refuse(&e)),
-        MeshSpec::Structured {
-            x,
-            y,
-            cells,
-            diagonal,
-        } => {
-            // Walls and partitions must lie on mesh edges; a structured mesh
-            // cannot be told, so wall_nodes / split_along check it.
-            let d = match diagonal {
-                DiagonalKind::Right => Diagonal::Right,
-                DiagonalKind::Left => Diagonal::Left,
-                DiagonalKind::Alternating => Diagonal::Alternating,
-                DiagonalKind::Crossed => Diagonal::Crossed,
-            };
-            rectangle(x.0, y.0, x.1, y.1, cells.0, cells.1, d).map_err(|e| refuse(&e))
-        }
-        MeshSpec::Polygon {
-            outline,
-            holes,
-            constraints,
-            size,
-            min_angle,
-        } => {
-            let domain = PolygonDomain {
-                outline: outline.iter().map(pt).collect(),
-                holes: holes.iter().map(|h| h.iter().map(pt).collect()).collect(),
-                constraints: constraints
-                    .iter()
-                    .chain(scene.walls.iter().map(|(w, _)| &w.path))
-                    .chain(scene.partitions.iter().map(|(p, _)| p))
-                    .map(|c| c.iter().map(pt).collect())
-                    .collect(),
-            };
-            mesh_polygon(
-                &domain,
-                &MeshOptions {
-                    target_size: *size,
-                    min_angle_deg: *min_angle,
-                },
-            )
-            .map_err(|e| refuse(&e))
-        }
+/// That there is no material `name` among `materials`, and which there are.
+fn no_material(name: &str, materials: &[MaterialSpec]) -> String {
+    if materials.is_empty() {
+        return format!("no material named `{name}`: `materials` is empty, define it there");
     }
+    let known: Vec<_> = materials.iter().map(|m| m.name.as_str()).collect();
+    format!("no material named `{name}` (known: {})", known.join(", "))
 }
 
-fn solver_params(s: &SolverSpec, gravity: Point) -> Result<SolverParams, BuildError> {
-    let refuse = |key: &'static str, m: String| BuildError::at(key_path!["solver", key], m);
-    if !(s.gravity_ramp >= 0.0 && s.gravity_ramp.is_finite()) {
-        return Err(refuse(
-            "gravity_ramp",
-            format!("solver.gravity_ramp must be ≥ 0 s (got {})", s.gravity_ramp),
+/// The closed outline of `body` (its entry `at`): at least three finite
+/// points that do not cross.
+fn body_outline(body: &BodySpec, at: &KeyPath) -> Result<Vec<Vec2>, BuildError> {
+    let shape = at.join("shape");
+    let poly = shape_polygon(&body.shape);
+    if poly.len() < 3 {
+        return Err(BuildError::at(
+            shape,
+            format!("{at}: a shape needs at least three points"),
         ));
     }
-    if !(s.density_floor >= 0.0 && s.density_floor < 1.0) {
-        return Err(refuse(
-            "density_floor",
+    if let Some(i) = poly
+        .iter()
+        .position(|p| !(p.x.is_finite() && p.y.is_finite()))
+    {
+        return Err(BuildError::at(
+            shape,
             format!(
-                "solver.density_floor must lie in [0, 1): a fraction of the initial density (got {})",
-                s.density_floor
+                "{at}: point {i} ({}, {}) of its shape is not a finite number",
+                poly[i].x, poly[i].y
             ),
         ));
     }
-    if !(s.mass_cutoff >= 0.0 && s.mass_cutoff < 1.0) {
-        return Err(refuse(
-            "mass_cutoff",
-            format!(
-                "solver.mass_cutoff must lie in [0, 1) (got {})",
-                s.mass_cutoff
-            ),
-        ));
+    if let ShapeSpec::Polygon(p) = &body.shape {
+        if at.keys().first() == Some(&crate::locate::Key::Field("silo")) {
+            let name = "the fill the silo makes (from half_width, outlet, hopper and fill.height)";
+            check_simple(p, at, name, Corners::Unnumbered)?;
+        } else {
+            check_simple(p, &shape, &shape.to_string(), Corners::Numbered)?;
+        }
     }
-    let damping = match s.damping {
-        DampingSpec::None => Damping::None,
-        DampingSpec::Local(a) if (0.0..1.0).contains(&a) => Damping::Local { alpha: a },
-        DampingSpec::Local(a) => {
-            return Err(refuse(
-                "damping",
-                format!("solver.damping: Local(α) needs 0 ≤ α < 1 (got {a})"),
-            ))
-        }
-        DampingSpec::Viscous(c) if c >= 0.0 && c.is_finite() => Damping::Viscous { coefficient: c },
-        DampingSpec::Viscous(c) => {
-            return Err(refuse(
-                "damping",
-                format!("solver.damping: Viscous(c) needs c ≥ 0 in 1/s (got {c})"),
-            ))
-        }
-    };
-    Ok(SolverParams {
-        dt: 1.0, // set once the wave speed is known
-        gravity: Vec2::new(gravity.0, gravity.1),
-        scheme: match s.scheme {
-            SchemeKind::Usl => Scheme::Usl,
-            SchemeKind::Musl => Scheme::Musl,
-        },
-        relative_mass_cutoff: s.mass_cutoff,
-        damping,
-        damping_until: s.damping_until.unwrap_or(f64::INFINITY),
-        gravity_ramp: s.gravity_ramp,
-        lost_particles: match s.lost_particles {
-            LostKind::Error => LostParticles::Error,
-            LostKind::Remove => LostParticles::Remove,
-        },
-        volumetric: match s.volumetric {
-            VolumetricKind::Element => VolumetricStrain::Element,
-            VolumetricKind::NodalAverage => VolumetricStrain::NodalAverage,
-        },
-        density_floor: s.density_floor,
-    })
+    Ok(poly)
 }
 
 /// Check a body's `fill` (written at `at`).
@@ -840,89 +784,6 @@ fn bulk_density<K: Kinematics, T: Transfer>(
         .unwrap_or(1.0)
 }
 
-/// The parts of a scenario after a silo (if any) has been expanded, each
-/// with the key path it comes from (where its errors point).
-struct Scene<'a> {
-    mesh: MeshSpec,
-    /// `mesh`, or `silo` for the mesh a silo makes.
-    mesh_at: KeyPath,
-    /// Each wall and where its geometry is written (`walls[k].path`, or
-    /// the part of the silo that makes it).
-    walls: Vec<(WallSpec<'a>, KeyPath)>,
-    partitions: Vec<(Vec<Point>, KeyPath)>,
-    /// Each body and its entry (`bodies[k]`, or `silo.fill`).
-    bodies: Vec<(BodySpec, KeyPath)>,
-    outlet: Option<OutletSpec>,
-    /// `outlet`, or `silo` for the outlet a silo makes.
-    outlet_at: KeyPath,
-    lost_particles: Option<LostParticles>,
-    gate: Option<(Point, Point, f64)>,
-}
-
-/// `silo_wall_friction`: the friction angle the silo's wall law reports.
-fn scene<'a, K: Kinematics>(
-    sc: &Scenario<'a>,
-    silo_wall_friction: Option<f64>,
-) -> Result<Scene<'a>, BuildError> {
-    let entries = |name: &'static str, n: usize| (0..n).map(move |k| key_path![name, k]);
-    let own = |mesh: MeshSpec| Scene {
-        mesh,
-        mesh_at: key_path!["mesh"],
-        walls: sc
-            .walls
-            .iter()
-            .cloned()
-            .zip(entries("walls", sc.walls.len()).map(|at| at.join("path")))
-            .collect(),
-        partitions: sc
-            .partitions
-            .iter()
-            .cloned()
-            .zip(entries("partitions", sc.partitions.len()))
-            .collect(),
-        bodies: sc
-            .bodies
-            .iter()
-            .cloned()
-            .zip(entries("bodies", sc.bodies.len()))
-            .collect(),
-        outlet: sc.outlet,
-        outlet_at: key_path!["outlet"],
-        lost_particles: None,
-        gate: None,
-    };
-    match (&sc.silo, &sc.mesh) {
-        (Some(_), Some(_)) => Err(BuildError::at(
-            key_path!["mesh"],
-            "give either `silo` or `mesh`: a silo makes its own mesh",
-        )),
-        (None, None) => Err(BuildError::at(
-            KeyPath::root(),
-            "the scenario needs a `mesh` (or a `silo`)",
-        )),
-        (None, Some(mesh)) => Ok(own(mesh.clone())),
-        (Some(silo), None) => {
-            if sc.outlet.is_some() {
-                return Err(BuildError::at(
-                    key_path!["outlet"],
-                    "a silo makes its own outlet: remove `outlet`",
-                ));
-            }
-            let e = crate::silo::expand::<K>(silo, silo_wall_friction)?;
-            let mut scene = own(e.mesh);
-            scene.mesh_at = key_path!["silo"];
-            scene.walls.splice(0..0, e.walls);
-            scene.partitions.extend(e.partitions);
-            scene.bodies.insert(0, (e.body, key_path!["silo", "fill"]));
-            scene.outlet = Some(e.outlet);
-            scene.outlet_at = key_path!["silo"];
-            scene.lost_particles = Some(LostParticles::Remove);
-            scene.gate = e.gate;
-            Ok(scene)
-        }
-    }
-}
-
 /// Check a body's initial `stress` (written at `at`).
 fn check_stress(s: InitialStress, at: &KeyPath) -> Result<(), BuildError> {
     let refuse = |key: Option<&'static str>, m: &str| {
@@ -1001,13 +862,9 @@ fn inflow<K: Kinematics>(
         first_layer,
     } = s;
     let Some(group) = materials.iter().position(|m| &m.name == material) else {
-        let known: Vec<_> = materials.iter().map(|m| m.name.as_str()).collect();
         return Err(BuildError::at(
             at.join("material"),
-            format!(
-                "source `{name}`: no material named `{material}` (known: {})",
-                known.join(", ")
-            ),
+            format!("source `{name}`: {}", no_material(material, materials)),
         ));
     };
     let (min, max) = (
@@ -1027,6 +884,34 @@ fn inflow<K: Kinematics>(
                     ),
                 ));
             }
+        }
+    }
+    // Against a typo that would exhaust memory: a portion, and all the
+    // portions released, of at most MAX_PARTICLES.
+    let portion = match *particles {
+        BlockParticles::Grid(nx, ny) => nx as f64 * ny as f64,
+        BlockParticles::Spacing(h) => {
+            ((max.x - min.x) / h).round().max(1.0) * ((max.y - min.y) / h).round().max(1.0)
+        }
+    };
+    let releases = if last > first && *period > 0.0 {
+        ((last - first) / period).floor() + 1.0
+    } else {
+        1.0
+    };
+    for (key, n, what) in [
+        ("particles", portion, "a portion"),
+        ("period", portion * releases, "all the portions released"),
+    ] {
+        if n > crate::fill::MAX_PARTICLES {
+            return Err(BuildError::at(
+                at.join(key),
+                format!(
+                    "source `{name}`: {what} would hold about {n:.2e} particles, more than {:.0e}: \
+                     use fewer particles per portion, or fewer portions",
+                    crate::fill::MAX_PARTICLES
+                ),
+            ));
         }
     }
     let layout = match *particles {

@@ -2,9 +2,46 @@
 //! triangles that lie in it, or by a square lattice.
 
 use mpm_mesh::polygon::point_in_loop as contains;
-use mpm_mesh::{Mesh, TriMesh, Vec2};
+use mpm_mesh::{signed_area, Mesh, TriMesh, Vec2};
 
 use crate::scenario::{FillSpec, ShapeSpec};
+
+/// The most particles a filling source may release: a thousand times the
+/// shipped silos', against a typo in a portion that would exhaust memory
+/// over the run (a body's fill is measured against the machine's memory
+/// instead, by `cost::fits_in_memory`).
+pub const MAX_PARTICLES: f64 = 2.0e7;
+
+/// About how many particles `fill` makes in `poly` on `mesh`
+/// (`PerElement`: the cells whose centroid lies in the shape; `Spacing`:
+/// the shape's area over the lattice cell), and how many lattice points a
+/// `Spacing` fill tries (over the shape's bounding box).
+pub fn estimated_count(mesh: &TriMesh, poly: &[Vec2], fill: FillSpec) -> (f64, f64) {
+    match fill {
+        FillSpec::PerElement(n) => {
+            let nodes = mesh.nodes();
+            let inside = mesh
+                .cells()
+                .iter()
+                .filter(|t| {
+                    let [a, b, c] = t.map(|k| nodes[k as usize]);
+                    contains(poly, (a + b + c) / 3.0)
+                })
+                .count();
+            let n = inside as f64 * f64::from(n) * f64::from(n);
+            (n, n)
+        }
+        FillSpec::Spacing(h) => {
+            let (mut lo, mut hi) = (poly[0], poly[0]);
+            for p in poly {
+                lo = lo.inf(p);
+                hi = hi.sup(p);
+            }
+            let tries = ((hi.x - lo.x) / h).round().max(1.0) * ((hi.y - lo.y) / h).round().max(1.0);
+            (signed_area(poly).abs() / (h * h), tries)
+        }
+    }
+}
 
 /// A particle position and the area of the section it represents.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -26,11 +63,16 @@ pub fn shape_polygon(shape: &ShapeSpec) -> Vec<Vec2> {
     }
 }
 
-/// Particle seeds for `fill` inside `poly` on `mesh`.
-pub fn seeds(mesh: &TriMesh, poly: &[Vec2], fill: FillSpec) -> Vec<Seed> {
+/// Particle seeds for `fill` inside `poly` on `mesh`, none inside `voids`
+/// (holes the shape covers, which have no cells).
+pub fn seeds(mesh: &TriMesh, poly: &[Vec2], voids: &[Vec<Vec2>], fill: FillSpec) -> Vec<Seed> {
     match fill {
         FillSpec::PerElement(n) => per_element(mesh, poly, n as usize),
-        FillSpec::Spacing(h) => lattice(poly, h),
+        FillSpec::Spacing(h) => {
+            let mut s = lattice(poly, h);
+            s.retain(|s| !voids.iter().any(|v| contains(v, s.position)));
+            s
+        }
     }
 }
 
@@ -103,7 +145,7 @@ mod tests {
             y: (0.0, 2.0),
         });
         for n in 1..4 {
-            let s = seeds(&mesh, &poly, FillSpec::PerElement(n));
+            let s = seeds(&mesh, &poly, &[], FillSpec::PerElement(n));
             assert_eq!(s.len(), 64 * (n * n) as usize);
             let area: f64 = s.iter().map(|s| s.area).sum();
             assert!((area - 2.0).abs() < 1e-12);
@@ -126,5 +168,26 @@ mod tests {
         let s = lattice(&poly, 0.1);
         // Centres (i+½)/10 with i + j ≤ 8 (strictly below x + y = 1): 45.
         assert_eq!(s.len(), 45);
+    }
+
+    #[test]
+    fn a_lattice_leaves_the_voids_empty() {
+        let mesh = rectangle(0.0, 0.0, 1.0, 1.0, 2, 2, Diagonal::Alternating).unwrap();
+        let square = |a: f64, b: f64| {
+            vec![
+                Vec2::new(a, a),
+                Vec2::new(b, a),
+                Vec2::new(b, b),
+                Vec2::new(a, b),
+            ]
+        };
+        let all = seeds(&mesh, &square(0.0, 1.0), &[], FillSpec::Spacing(0.1));
+        let holed = seeds(
+            &mesh,
+            &square(0.0, 1.0),
+            &[square(0.3, 0.7)],
+            FillSpec::Spacing(0.1),
+        );
+        assert_eq!((all.len(), holed.len()), (100, 100 - 16));
     }
 }

@@ -14,13 +14,19 @@ pub mod error;
 #[cfg(feature = "figures")]
 pub mod figures;
 pub mod fill;
+pub(crate) mod geometry_checks;
 pub mod locate;
 pub mod output;
+pub(crate) mod parse_error;
 pub mod registry;
 pub mod report;
 pub mod run;
 pub mod scenario;
+pub(crate) mod scene;
+pub(crate) mod scene_mesh;
 pub mod silo;
+pub mod solver_settings;
+pub(crate) mod value_checks;
 pub mod wall_laws;
 pub(crate) mod walls;
 

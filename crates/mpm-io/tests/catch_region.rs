@@ -33,7 +33,8 @@ fn what_falls_out_of_the_catch_region_is_discharge_and_nothing_is_removed() {
         PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../scenarios/plane-discharge-dp.ron");
     let text = std::fs::read_to_string(&path)
         .unwrap()
-        .replace("t_end: 2.5,", "t_end: 1.0,");
+        .replace("t_end: 2.5,", "t_end: 1.0,")
+        .replace("mean_over: (0.5, 2.5),", "mean_over: (0.5, 1.0),");
     let mut b = load(&text, &path);
     let t_end = b.t_end;
     while b.solver.time() < t_end - 1e-9 {

@@ -3,7 +3,8 @@
 //! Every message says what was wrong and, where it helps, what to change.
 //! These are errors in *input* (user data, scenario files); bugs are asserts.
 
-use crate::{CellId, NodeId};
+use crate::polygon::DomainPart;
+use crate::{CellId, NodeId, Vec2};
 
 /// Why a mesh could not be built or generated.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -65,7 +66,7 @@ pub enum MeshError {
     /// A polygon (outline, hole or constraint) has too few points.
     #[error("{what} has {count} points, needs at least {min}")]
     TooFewPoints {
-        what: String,
+        what: DomainPart,
         count: usize,
         min: usize,
     },
@@ -73,7 +74,7 @@ pub enum MeshError {
     /// A polygon point is NaN or infinite.
     #[error("{what}: point {index} = ({x}, {y}) is not finite")]
     NonFinitePoint {
-        what: String,
+        what: DomainPart,
         index: usize,
         x: f64,
         y: f64,
@@ -81,12 +82,36 @@ pub enum MeshError {
 
     /// A closed loop (outline or hole) encloses no area.
     #[error("{what} encloses zero area: its points are collinear or repeated")]
-    ZeroAreaLoop { what: String },
+    ZeroAreaLoop { what: DomainPart },
+
+    /// A loop (outline or hole) crosses or touches itself.
+    #[error(
+        "{what} crosses itself: its edge ({ax}, {ay})–({bx}, {by}) meets its edge ({cx}, {cy})–({dx}, {dy}) \
+         at ({x}, {y}); order the points along the boundary so that edges meet only at shared corners",
+        ax = .first[0].x, ay = .first[0].y, bx = .first[1].x, by = .first[1].y,
+        cx = .second[0].x, cy = .second[0].y, dx = .second[1].x, dy = .second[1].y,
+        x = .at.x, y = .at.y
+    )]
+    SelfCrossing {
+        what: DomainPart,
+        first: [Vec2; 2],
+        second: [Vec2; 2],
+        at: Vec2,
+    },
 
     /// A hole does not lie inside the outline.
     #[error("hole {hole}: point {index} = ({x}, {y}) lies outside the outline; holes must be strictly inside it")]
     HoleOutsideOutline {
         hole: usize,
+        index: usize,
+        x: f64,
+        y: f64,
+    },
+
+    /// A constraint (an interior wall or partition) leaves the outline.
+    #[error("constraint {constraint}: point {index} = ({x}, {y}) lies outside the outline; constraints must lie inside it or on it")]
+    ConstraintOutsideOutline {
+        constraint: usize,
         index: usize,
         x: f64,
         y: f64,

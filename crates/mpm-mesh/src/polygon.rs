@@ -4,8 +4,9 @@
 //! # Pipeline
 //!
 //! 1. **Validate** the domain (≥ 3 finite points per loop, non-zero loop
-//!    area, holes inside the outline, ≥ 2 points per constraint) and the
-//!    options (finite positive `target_size`, `min_angle_deg ∈ [0, 60)`).
+//!    area, loops that do not cross themselves, holes inside the outline,
+//!    ≥ 2 points per constraint) and the options (finite positive
+//!    `target_size`, `min_angle_deg ∈ [0, 60)`).
 //! 2. **Junctions**: every input segment (outline, hole and constraint
 //!    edges) is split where another segment's end point touches it (within
 //!    `1e-10 ×` the domain's diameter) or another segment crosses it, with
@@ -72,6 +73,26 @@ pub struct PolygonDomain {
     pub constraints: Vec<Vec<Vec2>>,
 }
 
+/// A part of a [`PolygonDomain`], as its errors name it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum DomainPart {
+    Outline,
+    /// `holes[k]`.
+    Hole(usize),
+    /// `constraints[k]`.
+    Constraint(usize),
+}
+
+impl std::fmt::Display for DomainPart {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            DomainPart::Outline => write!(f, "the outline"),
+            DomainPart::Hole(k) => write!(f, "hole {k}"),
+            DomainPart::Constraint(k) => write!(f, "constraint {k}"),
+        }
+    }
+}
+
 /// Size and quality requests for [`mesh_polygon`].
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct MeshOptions {
@@ -97,7 +118,12 @@ impl MeshOptions {
 /// about 1.5 times as many at 25° (1 589 064 for an estimate of 1 026 400
 /// on the unit square at `h` = 1.5 mm).
 pub fn estimated_cells(domain: &PolygonDomain, target_size: f64) -> f64 {
-    domain.area() / (0.25 * 3f64.sqrt() * target_size * target_size)
+    cells_in_area(domain.area(), target_size)
+}
+
+/// Equilateral triangles of side `h` in `area`: `area / (√3/4 h²)`.
+fn cells_in_area(area: f64, h: f64) -> f64 {
+    area / (0.25 * 3f64.sqrt() * h * h)
 }
 
 /// Signed area of a closed loop by the shoelace formula
@@ -157,13 +183,13 @@ fn open_loop(points: &[Vec2]) -> Vec<Vec2> {
     v
 }
 
-fn check_finite(what: &str, points: &[Vec2]) -> Result<(), MeshError> {
+fn check_finite(what: DomainPart, points: &[Vec2]) -> Result<(), MeshError> {
     match points
         .iter()
         .position(|p| !(p.x.is_finite() && p.y.is_finite()))
     {
         Some(index) => Err(MeshError::NonFinitePoint {
-            what: what.to_string(),
+            what,
             index,
             x: points[index].x,
             y: points[index].y,
@@ -172,11 +198,11 @@ fn check_finite(what: &str, points: &[Vec2]) -> Result<(), MeshError> {
     }
 }
 
-fn check_loop(what: &str, points: &[Vec2]) -> Result<(), MeshError> {
+fn check_loop(what: DomainPart, points: &[Vec2]) -> Result<(), MeshError> {
     check_finite(what, points)?;
     if points.len() < 3 {
         return Err(MeshError::TooFewPoints {
-            what: what.to_string(),
+            what,
             count: points.len(),
             min: 3,
         });
@@ -186,12 +212,44 @@ fn check_loop(what: &str, points: &[Vec2]) -> Result<(), MeshError> {
         .map(|p| p.norm_squared())
         .fold(0.0, f64::max)
         .max(1e-300);
-    if signed_area(points).abs() <= 1e-14 * scale {
-        return Err(MeshError::ZeroAreaLoop {
-            what: what.to_string(),
+    // All points on one line first: such a loop also folds back on itself,
+    // but "zero area" says more.
+    let p0 = points[0];
+    let spread: f64 = points
+        .windows(2)
+        .map(|w| cross(w[0] - p0, w[1] - p0).abs())
+        .sum();
+    if spread <= 1e-14 * scale {
+        return Err(MeshError::ZeroAreaLoop { what });
+    }
+    if let Some(c) = crate::crossing::self_crossing(points) {
+        let [first, second] = c.edges(points);
+        return Err(MeshError::SelfCrossing {
+            what,
+            first,
+            second,
+            at: c.at,
         });
     }
+    if signed_area(points).abs() <= 1e-14 * scale {
+        return Err(MeshError::ZeroAreaLoop { what });
+    }
     Ok(())
+}
+
+/// How far the frame lies outside the domain's bounding box (module docs):
+/// [`FRAME_MARGIN`] elements, but no more than that many diameters (an
+/// element larger than the domain would put the frame out of range).
+fn frame_margin(h: f64, diameter: f64) -> f64 {
+    FRAME_MARGIN * h.min(diameter)
+}
+
+/// The corners of the bounding box of `points`.
+pub(crate) fn bounds(points: &[Vec2]) -> (Vec2, Vec2) {
+    points.iter().fold(
+        (Vec2::repeat(f64::INFINITY), Vec2::repeat(f64::NEG_INFINITY)),
+        |(lo, hi), p| (lo.inf(p), hi.sup(p)),
+    )
 }
 
 /// Validated, cleaned-up input.
@@ -220,11 +278,11 @@ fn validate(domain: &PolygonDomain, opts: &MeshOptions) -> Result<Cleaned, MeshE
         });
     }
     let outline = open_loop(&domain.outline);
-    check_loop("the outline", &outline)?;
+    check_loop(DomainPart::Outline, &outline)?;
     let mut holes = Vec::with_capacity(domain.holes.len());
     for (k, hole) in domain.holes.iter().enumerate() {
         let hole = open_loop(hole);
-        check_loop(&format!("hole {k}"), &hole)?;
+        check_loop(DomainPart::Hole(k), &hole)?;
         if let Some(index) = hole.iter().position(|&p| !point_in_loop(&outline, p)) {
             return Err(MeshError::HoleOutsideOutline {
                 hole: k,
@@ -235,15 +293,34 @@ fn validate(domain: &PolygonDomain, opts: &MeshOptions) -> Result<Cleaned, MeshE
         }
         holes.push(hole);
     }
+    // A constraint point may lie on the outline (a wall along it), within
+    // a millionth of the outline's size.
+    let (lo, hi) = bounds(&outline);
+    let on = 1e-6 * (hi - lo).norm();
     let mut constraints = Vec::with_capacity(domain.constraints.len());
     for (k, c) in domain.constraints.iter().enumerate() {
-        let what = format!("constraint {k}");
-        check_finite(&what, c)?;
+        let what = DomainPart::Constraint(k);
+        check_finite(what, c)?;
         if c.len() < 2 {
             return Err(MeshError::TooFewPoints {
                 what,
                 count: c.len(),
                 min: 2,
+            });
+        }
+        let n = outline.len();
+        let outside = |p: Vec2| {
+            !point_in_loop(&outline, p)
+                && (0..n).all(|i| {
+                    crate::crossing::distance_to_segment(p, outline[i], outline[(i + 1) % n]) > on
+                })
+        };
+        if let Some(index) = c.iter().position(|&p| outside(p)) {
+            return Err(MeshError::ConstraintOutsideOutline {
+                constraint: k,
+                index,
+                x: c[index].x,
+                y: c[index].y,
             });
         }
         constraints.push(c.clone());
@@ -253,7 +330,20 @@ fn validate(domain: &PolygonDomain, opts: &MeshOptions) -> Result<Cleaned, MeshE
         holes,
         constraints,
     };
-    if estimated_cells(&domain, h) > MAX_ESTIMATED_CELLS {
+    // With interior constraints the whole frame round the outline is
+    // refined (module docs).
+    let refined = if domain.constraints.is_empty() {
+        domain.area()
+    } else {
+        let d = hi - lo + Vec2::repeat(2.0 * frame_margin(h, (hi - lo).norm()));
+        d.x * d.y
+    };
+    let estimate = cells_in_area(refined, h);
+    let boundary_points: f64 = collect_segments(&domain)
+        .iter()
+        .map(|s| ((s.q - s.p).norm() / h).ceil())
+        .sum();
+    if estimate > MAX_ESTIMATED_CELLS || boundary_points > MAX_ESTIMATED_CELLS {
         return Err(MeshError::InvalidParameter {
             name: "target_size",
             value: h,
@@ -421,7 +511,7 @@ pub fn mesh_polygon(domain: &PolygonDomain, opts: &MeshOptions) -> Result<TriMes
     if !exclude_outside {
         // Frame (see module docs): keeps the small angles between convex-hull
         // edges and the outline away from the domain.
-        let m = Vec2::repeat(FRAME_MARGIN * h);
+        let m = Vec2::repeat(frame_margin(h, diameter));
         let (a, b) = (lo - m, hi + m);
         let corners = [a, Vec2::new(b.x, a.y), b, Vec2::new(a.x, b.y)];
         for i in 0..4 {
@@ -560,6 +650,51 @@ mod tests {
         assert_eq!(signed_area(&cw), -1.0);
         assert!(point_in_loop(&square(), Vec2::new(0.5, 0.5)));
         assert!(!point_in_loop(&square(), Vec2::new(1.5, 0.5)));
+    }
+
+    #[test]
+    fn constraints_outside_the_outline_and_too_fine_boundaries_are_refused() {
+        let mut d = PolygonDomain::new(square());
+        d.constraints
+            .push(vec![Vec2::new(0.0, 0.0), Vec2::new(1.0e6, 0.0)]);
+        let e = mesh_polygon(&d, &MeshOptions::new(0.1)).unwrap_err();
+        assert_eq!(
+            e,
+            MeshError::ConstraintOutsideOutline {
+                constraint: 0,
+                index: 1,
+                x: 1.0e6,
+                y: 0.0
+            }
+        );
+        // On the outline is fine.
+        d.constraints[0][1] = square()[1];
+        assert!(mesh_polygon(&d, &MeshOptions::new(0.5)).is_ok());
+        // A long thin strip: little area, but a boundary of 2e9 points.
+        let strip = [(0.0, 0.0), (1.0e6, 0.0), (1.0e6, 1.0e-6), (0.0, 1.0e-6)]
+            .map(|(x, y)| Vec2::new(x, y))
+            .to_vec();
+        let e = mesh_polygon(&PolygonDomain::new(strip), &MeshOptions::new(1.0e-3)).unwrap_err();
+        assert!(e.to_string().contains("increase it"), "{e}");
+    }
+
+    #[test]
+    fn a_self_crossing_loop_is_refused_with_its_two_edges() {
+        let bow_tie = [(0.0, 0.0), (1.0, 1.0), (1.0, 0.0), (0.0, 1.0)]
+            .map(|(x, y)| Vec2::new(x, y))
+            .to_vec();
+        let e =
+            mesh_polygon(&PolygonDomain::new(bow_tie.clone()), &MeshOptions::new(0.1)).unwrap_err();
+        assert_eq!(
+            e,
+            MeshError::SelfCrossing {
+                what: DomainPart::Outline,
+                first: [bow_tie[0], bow_tie[1]],
+                second: [bow_tie[2], bow_tie[3]],
+                at: Vec2::new(0.5, 0.5),
+            }
+        );
+        assert!(e.to_string().contains("(1, 0)–(0, 1)"), "{e}");
     }
 
     #[test]

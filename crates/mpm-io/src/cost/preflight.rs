@@ -7,7 +7,7 @@
 use std::path::Path;
 
 use mpm_core::{Axisymmetric, PlaneStrain};
-use mpm_mesh::polygon::{estimated_cells, point_in_loop, PolygonDomain, MAX_ESTIMATED_CELLS};
+use mpm_mesh::polygon::{estimated_cells, PolygonDomain, MAX_ESTIMATED_CELLS};
 use mpm_mesh::{Mesh, TriMesh, Vec2};
 
 use super::estimate::duration;
@@ -156,27 +156,6 @@ pub fn preflight(sc: &Scenario, file: &Path, limits: &Limits) -> Result<(), Scen
     Err(ScenarioError::new(file, None, message))
 }
 
-/// The particles `fill` would seed in `poly` on `mesh`, estimated without
-/// seeding them: the triangles whose centroid is in the shape times `n²`,
-/// or the shape's area over the spacing squared.
-fn particle_estimate(mesh: &TriMesh, poly: &[Vec2], fill: FillSpec) -> f64 {
-    match fill {
-        FillSpec::PerElement(n) => {
-            let nodes = mesh.nodes();
-            let inside = mesh
-                .cells()
-                .iter()
-                .filter(|t| {
-                    let [a, b, c] = t.map(|k| nodes[k as usize]);
-                    point_in_loop(poly, (a + b + c) / 3.0)
-                })
-                .count();
-            inside as f64 * f64::from(n) * f64::from(n)
-        }
-        FillSpec::Spacing(h) => mpm_mesh::polygon::signed_area(poly).abs() / (h * h),
-    }
-}
-
 /// A fill whose particles would not fit (the sentence says by how much).
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[error("{0}")]
@@ -192,13 +171,13 @@ pub fn fits_in_memory(
     fill: FillSpec,
     seeded: usize,
 ) -> Result<(), TooManyParticles> {
-    let n = particle_estimate(mesh, poly, fill);
+    let (n, tries) = crate::fill::estimated_count(mesh, poly, fill);
     let total = n + seeded as f64;
     let need = run_bytes(total, mesh.cell_count() as f64, true);
     // Particle ids are u32.
     let ids = f64::from(u32::MAX);
     let available = available_memory().map(|b| b as f64);
-    if total < ids && available.is_none_or(|a| need <= a) {
+    if total < ids && tries < ids && available.is_none_or(|a| need <= a) {
         return Ok(());
     }
     let fill = match fill {
