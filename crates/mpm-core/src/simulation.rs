@@ -16,6 +16,7 @@ use crate::grid::Grid;
 use crate::group::MaterialGroup;
 use crate::observers::{self, Observables};
 use crate::particles::ParticleInit;
+use crate::profile::PhaseTimes;
 use crate::sinks::Sink;
 use crate::smoothing::{Smoother, VolumetricStrain};
 use crate::sources::Source;
@@ -146,6 +147,8 @@ pub struct Simulation<K: Kinematics, M: Mesh, T: Transfer = PicFlip> {
     pub(crate) balance: MassBalance,
     /// Scratch for the sources' particles.
     pub(crate) arrivals: Vec<ParticleInit>,
+    /// Wall time per phase, when profiling ([`Simulation::profile_phases`]).
+    pub(crate) phase_times: Option<PhaseTimes>,
     _kinematics: PhantomData<K>,
 }
 
@@ -207,6 +210,7 @@ impl<K: Kinematics, M: Mesh, T: Transfer> Simulation<K, M, T> {
             next_id: 0,
             balance: MassBalance::default(),
             arrivals: Vec::new(),
+            phase_times: None,
             _kinematics: PhantomData,
         })
     }
@@ -355,6 +359,17 @@ impl<K: Kinematics, M: Mesh, T: Transfer> Simulation<K, M, T> {
 
     pub fn constraints(&self) -> &NodeConstraints {
         &self.constraints
+    }
+
+    /// Time each phase of the steps from now on (`true`, from zero), or
+    /// stop (`false`).
+    pub fn profile_phases(&mut self, on: bool) {
+        self.phase_times = on.then(PhaseTimes::default);
+    }
+
+    /// Wall time per phase since profiling was turned on.
+    pub fn phase_times(&self) -> Option<&PhaseTimes> {
+        self.phase_times.as_ref()
     }
 
     pub fn time(&self) -> f64 {

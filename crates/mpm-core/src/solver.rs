@@ -10,6 +10,7 @@ use mpm_mesh::Mesh;
 use crate::error::StepError;
 use crate::group::MaterialGroup;
 use crate::observers::Observables;
+use crate::profile::PhaseTimes;
 use crate::simulation::{MassBalance, Simulation, StepReport};
 use crate::time_control::Clock;
 use crate::transfer::Transfer;
@@ -40,6 +41,9 @@ pub trait Solver: Send {
     fn describe_time_control(&self) -> String;
     /// `C h_min / c_max` at the current state.
     fn stable_dt(&self, courant: f64) -> f64;
+    /// Time each phase from now on, or stop ([`Simulation::profile_phases`]).
+    fn profile_phases(&mut self, on: bool);
+    fn phase_times(&self) -> Option<&PhaseTimes>;
 }
 
 impl<K: Kinematics, M: Mesh, T: Transfer> Solver for Simulation<K, M, T> {
@@ -93,5 +97,11 @@ impl<K: Kinematics, M: Mesh, T: Transfer> Solver for Simulation<K, M, T> {
     }
     fn stable_dt(&self, courant: f64) -> f64 {
         Simulation::stable_dt(self, courant)
+    }
+    fn profile_phases(&mut self, on: bool) {
+        Simulation::profile_phases(self, on)
+    }
+    fn phase_times(&self) -> Option<&PhaseTimes> {
+        Simulation::phase_times(self)
     }
 }

@@ -31,6 +31,7 @@ use crate::grid_update::{self, GridUpdate};
 use crate::group::MaterialGroup;
 use crate::p2g;
 use crate::particles::Particles;
+use crate::profile::{Laps, Phase};
 use crate::simulation::{LostParticles, Scheme, Simulation, StepReport};
 use crate::sinks;
 use crate::smoothing::VolumetricStrain;
@@ -52,31 +53,49 @@ impl<K: Kinematics, M: Mesh, T: Transfer> Simulation<K, M, T> {
         }
     }
 
-    /// The phases of one step, in order.
+    /// The phases of one step, in order (each timed when
+    /// [`Simulation::profile_phases`] is on).
     fn phases(&mut self) -> Result<StepReport, StepError> {
+        let mut laps = Laps::start(self.phase_times.is_some());
         let released = self.release()?;
+        laps.lap(&mut self.phase_times, Phase::Sources);
         let dt = self.choose_dt();
+        laps.lap(&mut self.phase_times, Phase::TimeStep);
         self.build_stencils();
+        laps.lap(&mut self.phase_times, Phase::Stencils);
         let gravity = self.gravity_now();
         self.particle_to_grid(gravity);
+        laps.lap(&mut self.phase_times, Phase::ParticleToGrid);
         let mass_cutoff = self.params.relative_mass_cutoff * grid_update::max_mass(&self.grid);
         self.update_grid(dt, mass_cutoff);
+        laps.lap(&mut self.phase_times, Phase::GridUpdate);
         self.grid_to_particle(dt);
+        laps.lap(&mut self.phase_times, Phase::GridToParticle);
         if self.params.scheme == Scheme::Musl {
             self.remap(mass_cutoff);
         }
+        laps.lap(&mut self.phase_times, Phase::Remap);
         self.strain_and_move(dt);
+        laps.lap(&mut self.phase_times, Phase::StrainAndMove);
         if self.params.volumetric == VolumetricStrain::NodalAverage {
             self.average_volumetric();
         }
+        laps.lap(&mut self.phase_times, Phase::VolumetricAverage);
         let counts = self.update_stress(dt);
+        laps.lap(&mut self.phase_times, Phase::StressUpdate);
 
         self.clock.advance(dt);
         self.counts = self.counts.merge(counts);
         self.check_stability()?;
+        laps.lap(&mut self.phase_times, Phase::Stability);
         let mut removed = self.relocate()?;
+        laps.lap(&mut self.phase_times, Phase::Relocation);
         if !self.sinks.is_empty() {
             removed += self.discharge();
+        }
+        laps.lap(&mut self.phase_times, Phase::Sinks);
+        if let Some(times) = self.phase_times.as_mut() {
+            times.steps += 1;
         }
         Ok(StepReport {
             counts,
