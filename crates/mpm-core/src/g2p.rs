@@ -78,11 +78,19 @@ pub fn update_volumes(p: &mut Particles, density_floor: f64) {
         .zip(p.strain_increment.par_iter())
         .zip(p.mass.par_iter().zip(p.initial_density.par_iter()))
         .for_each(|((v, de), (&m, &rho0))| {
-            *v *= de.trace().exp();
-            if density_floor > 0.0 {
-                *v = v.min(m / (density_floor * rho0));
-            }
+            *v = new_volume(*v, de, m, rho0, density_floor);
         });
+}
+
+/// One particle's volume after the increment `de` ([`update_volumes`]).
+#[inline(always)]
+pub fn new_volume(volume: f64, de: &Sym3, mass: f64, rho0: f64, density_floor: f64) -> f64 {
+    let v = volume * de.trace().exp();
+    if density_floor > 0.0 {
+        v.min(mass / (density_floor * rho0))
+    } else {
+        v
+    }
 }
 
 #[cfg(test)]

@@ -7,7 +7,9 @@
 use mpm_constitutive::{jaumann_rotate, Material, Sym3, UpdateCounts};
 use rayon::prelude::*;
 
+use crate::g2p::new_volume;
 use crate::particles::{ParticleInit, Particles};
+use crate::MIN_LEN;
 use mpm_mesh::CellId;
 
 /// A set of particles of one material, as the solver sees it.
@@ -25,7 +27,7 @@ pub trait MaterialGroup: Send + Sync {
     fn retain(&mut self, keep: &[bool]);
     /// Rotate each stress objectively by its spin increment and advance it
     /// by its strain increment (docs/equations.md §One explicit time step, 5).
-    fn update_stress(&mut self, dt: f64) -> UpdateCounts;
+    fn update_stress(&mut self, dt: f64, density_floor: f64) -> UpdateCounts;
     /// The largest dilatational wave speed over the group's particles.
     fn max_wave_speed(&self) -> f64;
     /// The largest `c_P + |V_P|` (wave speed plus particle speed).
@@ -85,20 +87,24 @@ impl<M: Material> MaterialGroup for Group<M> {
         self.state.retain(|_| *k.next().unwrap());
     }
 
-    fn update_stress(&mut self, dt: f64) -> UpdateCounts {
+    fn update_stress(&mut self, dt: f64, density_floor: f64) -> UpdateCounts {
         let material = &self.material;
         let p = &mut self.particles;
         p.stress
             .par_iter_mut()
             .zip(self.state.par_iter_mut())
+            .zip(p.volume.par_iter_mut())
             .zip(
                 p.strain_increment
                     .par_iter()
                     .zip(p.spin_increment.par_iter()),
             )
+            .zip(p.mass.par_iter().zip(p.initial_density.par_iter()))
+            .with_min_len(MIN_LEN)
             .fold(
                 UpdateCounts::default,
-                |mut counts, ((stress, state), (de, dw))| {
+                |mut counts, ((((stress, state), volume), (de, dw)), (&m, &rho0))| {
+                    *volume = new_volume(*volume, de, m, rho0, density_floor);
                     *stress = jaumann_rotate(stress, *dw);
                     counts.record(material.update(state, stress, de, dt));
                     counts

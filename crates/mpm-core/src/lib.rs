@@ -57,3 +57,7 @@ pub use time_control::{Clock, CourantStep, FixedStep, TimeController};
 pub use transfer::{Apic, PicFlip, Transfer};
 
 pub use mpm_mesh::Vec2;
+
+/// The fewest particles a parallel loop hands to one task: fewer, coarser
+/// tasks (on 2 cores the task overhead showed in the profile).
+pub(crate) const MIN_LEN: usize = 2048;

@@ -1,6 +1,6 @@
 //! Wall time per phase of the step (docs/performance.md), measured when a
 //! caller asks for it ([`Simulation::profile_phases`](crate::Simulation)):
-//! one clock read per phase, about 1 µs per step of 14 phases.
+//! one clock read per phase, about 1 µs per step of 12 phases.
 
 use std::time::{Duration, Instant};
 
@@ -17,13 +17,12 @@ pub enum Phase {
     StrainAndMove,
     VolumetricAverage,
     StressUpdate,
-    Stability,
     Relocation,
     Sinks,
 }
 
 impl Phase {
-    pub const ALL: [Phase; 13] = [
+    pub const ALL: [Phase; 12] = [
         Phase::Sources,
         Phase::TimeStep,
         Phase::Stencils,
@@ -34,7 +33,6 @@ impl Phase {
         Phase::StrainAndMove,
         Phase::VolumetricAverage,
         Phase::StressUpdate,
-        Phase::Stability,
         Phase::Relocation,
         Phase::Sinks,
     ];
@@ -52,8 +50,7 @@ impl Phase {
             Phase::StrainAndMove => "strain and move",
             Phase::VolumetricAverage => "volumetric average",
             Phase::StressUpdate => "stress update",
-            Phase::Stability => "stability check",
-            Phase::Relocation => "relocation",
+            Phase::Relocation => "stability and relocation",
             Phase::Sinks => "sinks",
         }
     }

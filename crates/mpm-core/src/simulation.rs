@@ -141,6 +141,10 @@ pub struct Simulation<K: Kinematics, M: Mesh, T: Transfer = PicFlip> {
     pub(crate) dt: f64,
     pub(crate) grid: Grid,
     pub(crate) stencils: Vec<Vec<M::Stencil>>,
+    /// Whether `stencils` hold every particle's shape functions where it
+    /// is now (the relocation leaves them so; adding particles or handing
+    /// out the groups mutably does not).
+    pub(crate) stencils_fresh: bool,
     pub(crate) smoother: Smoother,
     pub(crate) counts: UpdateCounts,
     pub(crate) next_id: u32,
@@ -205,6 +209,7 @@ impl<K: Kinematics, M: Mesh, T: Transfer> Simulation<K, M, T> {
             sources: Vec::new(),
             clock: Clock::default(),
             stencils: Vec::new(),
+            stencils_fresh: false,
             smoother: Smoother::default(),
             counts: UpdateCounts::default(),
             next_id: 0,
@@ -237,6 +242,7 @@ impl<K: Kinematics, M: Mesh, T: Transfer> Simulation<K, M, T> {
         group: usize,
         particles: &[ParticleInit],
     ) -> Result<(), SetupError> {
+        self.stencils_fresh = false;
         for p in particles {
             if !(p.mass > 0.0 && p.volume > 0.0 && p.mass.is_finite() && p.volume.is_finite()) {
                 return Err(SetupError::BadParticle {
@@ -350,6 +356,7 @@ impl<K: Kinematics, M: Mesh, T: Transfer> Simulation<K, M, T> {
     }
 
     pub fn groups_mut(&mut self) -> &mut [Box<dyn MaterialGroup>] {
+        self.stencils_fresh = false;
         &mut self.groups
     }
 

@@ -86,8 +86,6 @@ impl<K: Kinematics, M: Mesh, T: Transfer> Simulation<K, M, T> {
 
         self.clock.advance(dt);
         self.counts = self.counts.merge(counts);
-        self.check_stability()?;
-        laps.lap(&mut self.phase_times, Phase::Stability);
         let mut removed = self.relocate()?;
         laps.lap(&mut self.phase_times, Phase::Relocation);
         if !self.sinks.is_empty() {
@@ -146,8 +144,12 @@ impl<K: Kinematics, M: Mesh, T: Transfer> Simulation<K, M, T> {
     }
 
     /// Shape functions of every particle where it is now (they do not move
-    /// until the end of the step).
+    /// until the end of the step). The relocation of the step before has
+    /// left them so, unless particles were added since.
     fn build_stencils(&mut self) {
+        if self.stencils_fresh {
+            return;
+        }
         let mesh = &self.mesh;
         for (g, group) in self.groups.iter().enumerate() {
             let p = group.particles();
@@ -306,53 +308,23 @@ impl<K: Kinematics, M: Mesh, T: Transfer> Simulation<K, M, T> {
             .apply::<K, _>(&mut sets, &self.stencils, &self.grid.sums.mass, chunks);
     }
 
-    /// Volumes, then the objective stress update of every group.
+    /// Volumes and the objective stress update of every group, in one pass.
     fn update_stress(&mut self, dt: f64) -> mpm_constitutive::UpdateCounts {
         let mut counts = mpm_constitutive::UpdateCounts::default();
         for group in self.groups.iter_mut() {
-            g2p::update_volumes(group.particles_mut(), self.params.density_floor);
-            counts = counts.merge(group.update_stress(dt));
+            counts = counts.merge(group.update_stress(dt, self.params.density_floor));
         }
         counts
     }
 
-    /// Stop on the first particle whose state is no longer finite or that
-    /// moved farther than the smallest cell height in one step.
-    fn check_stability(&self) -> Result<(), StepError> {
-        let reach = self.mesh.min_height() / self.dt;
-        for group in &self.groups {
-            let p = group.particles();
-            let bad = (0..p.len()).into_par_iter().find_first(|&i| {
-                !(p.stress[i].is_finite() && p.velocity[i].norm() < reach && p.volume[i] > 0.0)
-            });
-            if let Some(i) = bad {
-                let reason = if !p.stress[i].is_finite() {
-                    "its stress is not finite".to_string()
-                } else if p.volume[i].is_nan() || p.volume[i] <= 0.0 {
-                    format!("its volume collapsed to {:e}", p.volume[i])
-                } else {
-                    format!(
-                        "its speed {:.4e} m/s carries it across a whole cell in one step",
-                        p.velocity[i].norm()
-                    )
-                };
-                return Err(StepError::Unstable {
-                    step: self.steps(),
-                    time: self.time(),
-                    particle: p.id[i],
-                    position: p.position[i],
-                    reason,
-                });
-            }
-        }
-        Ok(())
-    }
-
-    /// Keep the flagged particles of group `g` and their transfer state.
+    /// Keep the flagged particles of group `g`, their transfer state and
+    /// stencils.
     fn retain(&mut self, g: usize, keep: &[bool]) {
         self.groups[g].retain(keep);
         let mut k = keep.iter();
         self.transfer_state[g].retain(|_| *k.next().unwrap());
+        let mut k = keep.iter();
+        self.stencils[g].retain(|_| *k.next().unwrap());
     }
 
     /// Sinks: remove the particles they take; returns how many.
@@ -381,32 +353,58 @@ impl<K: Kinematics, M: Mesh, T: Transfer> Simulation<K, M, T> {
         removed
     }
 
-    /// Relocation: find each particle's new cell, walking from its old one;
-    /// handle the ones that left the mesh: one that left from a sink's
-    /// catch region ([`Sink::catches`](crate::Sink::catches), the region
-    /// below an outlet) is discharged, any other is an error or removed, as
-    /// the parameters say. Returns how many were taken out.
+    /// Relocation, with the stability check in the same pass: stop on the
+    /// first particle whose state is no longer finite or that moved
+    /// farther than the smallest cell height in one step; find every other
+    /// particle's new cell, walking from its old one, and its shape
+    /// functions there (the next step's stencil). Then handle the ones that
+    /// left the mesh: one that left from a sink's catch region
+    /// ([`Sink::catches`](crate::Sink::catches), the region below an
+    /// outlet) is discharged, any other is an error or removed, as the
+    /// parameters say. Returns how many were taken out.
     fn relocate(&mut self) -> Result<usize, StepError> {
-        let mut removed = 0;
+        let reach = self.mesh.min_height() / self.dt;
+        let mut lost = Vec::with_capacity(self.groups.len());
         for g in 0..self.groups.len() {
             let mesh = &self.mesh;
             let p = self.groups[g].particles_mut();
-            let lost: Vec<usize> = p
+            let (stress, velocity, volume) = (&p.stress, &p.velocity, &p.volume);
+            let outcomes: Vec<(usize, bool)> = p
                 .cell
                 .par_iter_mut()
+                .zip(self.stencils[g].par_iter_mut())
                 .zip(p.position.par_iter())
                 .enumerate()
-                .filter_map(|(i, (c, &x))| match mesh.locate(x, Some(*c)) {
-                    Some(found) => {
-                        *c = found;
-                        None
+                .with_min_len(crate::MIN_LEN)
+                .filter_map(|(i, ((c, st), &x))| {
+                    if !(stress[i].is_finite() && velocity[i].norm() < reach && volume[i] > 0.0) {
+                        return Some((i, true));
                     }
-                    None => Some(i),
+                    match mesh.locate_stencil(x, *c) {
+                        Some((found, next)) => {
+                            *c = found;
+                            *st = next;
+                            None
+                        }
+                        None => Some((i, false)),
+                    }
                 })
                 .collect();
-            if lost.is_empty() {
+            lost.push(outcomes);
+        }
+        for (g, outcomes) in lost.iter().enumerate() {
+            if let Some(&(i, _)) = outcomes.iter().find(|(_, unstable)| *unstable) {
+                return Err(self.unstable(g, i));
+            }
+        }
+        self.stencils_fresh = true;
+        let mut removed = 0;
+        for (g, outcomes) in lost.into_iter().enumerate() {
+            if outcomes.is_empty() {
                 continue;
             }
+            let lost: Vec<usize> = outcomes.into_iter().map(|(i, _)| i).collect();
+            let mesh = &self.mesh;
             let p = self.groups[g].particles();
             // The centre of the cell each lost particle left from (its
             // stencil is still the one of the step's start).
@@ -446,6 +444,30 @@ impl<K: Kinematics, M: Mesh, T: Transfer> Simulation<K, M, T> {
             self.retain(g, &keep);
         }
         Ok(removed)
+    }
+
+    /// The error for particle `i` of group `g`, which failed the stability
+    /// check: its stress is not finite, its volume collapsed, or it moved
+    /// farther than the smallest cell height in one step.
+    fn unstable(&self, g: usize, i: usize) -> StepError {
+        let p = self.groups[g].particles();
+        let reason = if !p.stress[i].is_finite() {
+            "its stress is not finite".to_string()
+        } else if p.volume[i].is_nan() || p.volume[i] <= 0.0 {
+            format!("its volume collapsed to {:e}", p.volume[i])
+        } else {
+            format!(
+                "its speed {:.4e} m/s carries it across a whole cell in one step",
+                p.velocity[i].norm()
+            )
+        };
+        StepError::Unstable {
+            step: self.steps(),
+            time: self.time(),
+            particle: p.id[i],
+            position: p.position[i],
+            reason,
+        }
     }
 }
 

@@ -61,12 +61,20 @@ fn argmin(l: [f64; 3]) -> (usize, f64) {
 /// Walks from `start` towards `x` through cell neighbours (see the module
 /// docs). `x` must be finite and `start` a valid cell.
 pub fn walk(mesh: &TriMesh, x: Vec2, start: CellId) -> WalkOutcome {
+    walk_with_values(mesh, x, start).0
+}
+
+/// [`walk`], with the barycentric coordinates of `x` in the cell it ended
+/// in (for `Found`: the shape functions there).
+#[inline]
+pub fn walk_with_values(mesh: &TriMesh, x: Vec2, start: CellId) -> (WalkOutcome, [f64; 3]) {
     let mut c = start;
+    let mut l = [0.0; 3];
     for _ in 0..MAX_WALK_STEPS {
-        let l = mesh.barycentric(c, x);
+        l = mesh.barycentric(c, x);
         let (_, lmin) = argmin(l);
         if lmin >= -LOCATE_TOL {
-            return WalkOutcome::Found(c);
+            return (WalkOutcome::Found(c), l);
         }
         let nb = mesh.neighbours[c as usize];
         // Most negative coordinate whose edge has a neighbour.
@@ -82,10 +90,10 @@ pub fn walk(mesh: &TriMesh, x: Vec2, start: CellId) -> WalkOutcome {
         }
         match next {
             Some(n) => c = n,
-            None => return WalkOutcome::Boundary(c),
+            None => return (WalkOutcome::Boundary(c), l),
         }
     }
-    WalkOutcome::NotConverged
+    (WalkOutcome::NotConverged, l)
 }
 
 /// The cell containing `x` among the bucket grid's candidates (see the
@@ -111,15 +119,25 @@ pub fn locate_in_buckets(mesh: &TriMesh, x: Vec2) -> Option<CellId> {
 /// Locates `x`: walk from `hint` if given (and valid), else or on failure the
 /// bucket grid. `None` if `x` is outside the mesh or not finite.
 pub fn locate(mesh: &TriMesh, x: Vec2, hint: Option<CellId>) -> Option<CellId> {
+    locate_with_values(mesh, x, hint).map(|(c, _)| c)
+}
+
+/// [`locate`], with the barycentric coordinates of `x` in the cell found.
+#[inline]
+pub fn locate_with_values(
+    mesh: &TriMesh,
+    x: Vec2,
+    hint: Option<CellId>,
+) -> Option<(CellId, [f64; 3])> {
     if !(x.x.is_finite() && x.y.is_finite()) {
         return None;
     }
     if let Some(h) = hint.filter(|&h| (h as usize) < mesh.cells.len()) {
-        if let WalkOutcome::Found(c) = walk(mesh, x, h) {
-            return Some(c);
+        if let (WalkOutcome::Found(c), l) = walk_with_values(mesh, x, h) {
+            return Some((c, l));
         }
     }
-    locate_in_buckets(mesh, x)
+    locate_in_buckets(mesh, x).map(|c| (c, mesh.barycentric(c, x)))
 }
 
 /// Brute force over all cells, for tests and checks: every cell with

@@ -30,6 +30,13 @@ pub trait Mesh: Send + Sync {
     fn locate(&self, x: Vec2, hint: Option<CellId>) -> Option<CellId>;
     /// Shape functions of `cell` evaluated at `x` (which should lie in it).
     fn stencil(&self, cell: CellId, x: Vec2) -> Self::Stencil;
+    /// [`Mesh::locate`] from `hint` and the shape functions where `x` is
+    /// found: what the relocation of a step gives the next one (a mesh may
+    /// reuse what locating computed).
+    #[inline]
+    fn locate_stencil(&self, x: Vec2, hint: CellId) -> Option<(CellId, Self::Stencil)> {
+        self.locate(x, Some(hint)).map(|c| (c, self.stencil(c, x)))
+    }
     /// Boundary edges `[a, b]` oriented so that the domain lies to their
     /// left (counter-clockwise around the domain): the outward normal of
     /// `a → b` is `(dy, −dx)/len`.

@@ -249,11 +249,17 @@ impl TriMesh {
 
     /// Barycentric coordinates `N_i(x)` of `x` with respect to `cell`
     /// (negative outside the cell): `N_i(x) = ∇N_i · (x − x_{i+1})`.
-    #[inline]
+    #[inline(always)]
     pub fn barycentric(&self, cell: CellId, x: Vec2) -> [f64; 3] {
-        let cell_nodes = &self.cells[cell as usize];
+        let [a, b, c] = self.cells[cell as usize];
         let g = &self.gradients[cell as usize];
-        [0, 1, 2].map(|i| g[i].dot(&(x - self.nodes[cell_nodes[(i + 1) % 3] as usize])))
+        let n = &self.nodes;
+        // λ_i = ∇N_i · (x − x_{i+1}): node i+1 lies on the edge opposite i.
+        [
+            g[0].dot(&(x - n[b as usize])),
+            g[1].dot(&(x - n[c as usize])),
+            g[2].dot(&(x - n[a as usize])),
+        ]
     }
 
     /// Centroid `(x₀ + x₁ + x₂)/3` of `cell`.
@@ -358,6 +364,13 @@ impl Mesh for TriMesh {
 
     fn locate(&self, x: Vec2, hint: Option<CellId>) -> Option<CellId> {
         crate::locate::locate(self, x, hint)
+    }
+
+    /// The walk's last barycentric coordinates are the shape functions.
+    #[inline]
+    fn locate_stencil(&self, x: Vec2, hint: CellId) -> Option<(CellId, TriStencil)> {
+        crate::locate::locate_with_values(self, x, Some(hint))
+            .map(|(c, l)| (c, self.stencil_from(c, l)))
     }
 
     /// `N_i(x)` are the barycentric coordinates of `x` in `cell`; `∇N_i` the
