@@ -59,6 +59,7 @@ pub fn strain_and_move<K: Kinematics, S: ShapeStencil>(
                 .zip(p.spin_increment.par_iter_mut()),
         )
         .zip(stencils.par_iter())
+        .with_min_len(crate::MIN_LEN)
         .for_each(|((xp, (de, dw)), st)| {
             (*de, *dw) = increments::<K, S>(st, strain_field, *xp, dt);
             *xp += crate::transfer::interpolate(st, move_field) * dt;
@@ -77,6 +78,7 @@ pub fn update_volumes(p: &mut Particles, density_floor: f64) {
         .par_iter_mut()
         .zip(p.strain_increment.par_iter())
         .zip(p.mass.par_iter().zip(p.initial_density.par_iter()))
+        .with_min_len(crate::MIN_LEN)
         .for_each(|((v, de), (&m, &rho0))| {
             *v = new_volume(*v, de, m, rho0, density_floor);
         });

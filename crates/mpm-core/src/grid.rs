@@ -42,13 +42,18 @@ impl Sums for NodalSums {
     }
 
     fn sum_of(&mut self, parts: &[NodalSums]) {
-        self.mass.par_iter_mut().enumerate().for_each(|(i, m)| {
-            *m = parts.iter().map(|p| p.mass[i]).sum();
-        });
+        self.mass
+            .par_iter_mut()
+            .enumerate()
+            .with_min_len(crate::MIN_LEN)
+            .for_each(|(i, m)| {
+                *m = parts.iter().map(|p| p.mass[i]).sum();
+            });
         self.momentum
             .par_iter_mut()
             .zip(self.force.par_iter_mut())
             .enumerate()
+            .with_min_len(crate::MIN_LEN)
             .for_each(|(i, (mv, f))| {
                 let mut a = Vec2::zeros();
                 let mut b = Vec2::zeros();

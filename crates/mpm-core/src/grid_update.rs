@@ -38,6 +38,7 @@ pub fn update_grid(grid: &mut Grid, u: &GridUpdate, walls: &mut [&mut dyn WallPa
         .par_iter_mut()
         .zip(active.par_iter_mut())
         .enumerate()
+        .with_min_len(crate::MIN_LEN)
         .for_each(|(i, (p, act))| {
             let m = sums.mass[i];
             *act = m > u.mass_cutoff;
@@ -58,6 +59,7 @@ pub fn update_grid(grid: &mut Grid, u: &GridUpdate, walls: &mut [&mut dyn WallPa
         .par_iter_mut()
         .zip(acceleration.par_iter_mut())
         .enumerate()
+        .with_min_len(crate::MIN_LEN)
         .for_each(|(i, (vs, a))| {
             if !active[i] {
                 *vs = Vec2::zeros();
@@ -95,15 +97,19 @@ pub fn project_off_walls<'a>(
 pub fn remap_velocity(grid: &mut Grid, mass_cutoff: f64, constraints: &NodeConstraints) {
     let Grid { sums, remapped, .. } = grid;
     remapped.resize(sums.mass.len(), Vec2::zeros());
-    remapped.par_iter_mut().enumerate().for_each(|(i, v)| {
-        let m = sums.mass[i];
-        if m <= mass_cutoff {
-            *v = Vec2::zeros();
-        } else {
-            *v = sums.momentum[i] / m;
-            constraints.apply(i, v);
-        }
-    });
+    remapped
+        .par_iter_mut()
+        .enumerate()
+        .with_min_len(crate::MIN_LEN)
+        .for_each(|(i, v)| {
+            let m = sums.mass[i];
+            if m <= mass_cutoff {
+                *v = Vec2::zeros();
+            } else {
+                *v = sums.momentum[i] / m;
+                constraints.apply(i, v);
+            }
+        });
 }
 
 /// The largest nodal mass (for the relative cutoff).

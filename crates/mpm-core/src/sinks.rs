@@ -55,7 +55,10 @@ impl Outlet {
 
 impl Sink for Outlet {
     fn takes_any(&self, p: &Particles) -> bool {
-        p.position.par_iter().any(|x| self.contains(*x))
+        p.position
+            .par_iter()
+            .with_min_len(crate::MIN_LEN)
+            .any(|x| self.contains(*x))
     }
 
     fn mark(&self, p: &Particles, keep: &mut [bool]) {

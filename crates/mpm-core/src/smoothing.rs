@@ -57,9 +57,13 @@ impl Sums for VolumetricSums {
     }
 
     fn sum_of(&mut self, parts: &[Self]) {
-        self.0.par_iter_mut().enumerate().for_each(|(i, a)| {
-            *a = parts.iter().map(|p| p.0[i]).sum();
-        });
+        self.0
+            .par_iter_mut()
+            .enumerate()
+            .with_min_len(crate::MIN_LEN)
+            .for_each(|(i, a)| {
+                *a = parts.iter().map(|p| p.0[i]).sum();
+            });
     }
 }
 
@@ -115,12 +119,14 @@ impl Smoother {
             .0
             .par_iter_mut()
             .zip(mass.par_iter())
+            .with_min_len(crate::MIN_LEN)
             .for_each(|(t, &m)| *t = if m > 0.0 { *t / m } else { 0.0 });
         let nodal = &self.sums.0;
         for (p, st) in sets.iter_mut().zip(stencils) {
             p.strain_increment
                 .par_iter_mut()
                 .zip(st.par_iter())
+                .with_min_len(crate::MIN_LEN)
                 .for_each(|(de, st)| {
                     let mean: f64 = st
                         .nodes()

@@ -225,6 +225,7 @@ impl<K: Kinematics, M: Mesh, T: Transfer> Simulation<K, M, T> {
                 .par_iter_mut()
                 .zip(states.par_iter_mut())
                 .zip(st.par_iter().zip(p.position.par_iter()))
+                .with_min_len(crate::MIN_LEN)
                 .for_each(|((v, state), (st, &x))| {
                     transfer.gather(
                         st,
@@ -284,18 +285,23 @@ impl<K: Kinematics, M: Mesh, T: Transfer> Simulation<K, M, T> {
         let field = &mut grid.gradient_field;
         field.resize(grid.velocity.len(), Vec2::zeros());
         let (mass, velocity, remapped) = (&grid.sums.mass, &grid.velocity, &grid.remapped);
-        field.par_iter_mut().enumerate().for_each(|(i, f)| {
-            *f = if mass[i] >= cutoff {
-                velocity[i]
-            } else {
-                remapped[i]
-            };
-        });
+        field
+            .par_iter_mut()
+            .enumerate()
+            .with_min_len(crate::MIN_LEN)
+            .for_each(|(i, f)| {
+                *f = if mass[i] >= cutoff {
+                    velocity[i]
+                } else {
+                    remapped[i]
+                };
+            });
         let field = &grid.gradient_field;
         for (states, st) in self.transfer_state.iter_mut().zip(&self.stencils) {
             states
                 .par_iter_mut()
                 .zip(st.par_iter())
+                .with_min_len(crate::MIN_LEN)
                 .for_each(|(state, st)| T::velocity_gradient(state, st, field));
         }
     }
