@@ -8,7 +8,7 @@ use mpm_constitutive::{jaumann_rotate, Material, Sym3, UpdateCounts};
 use rayon::prelude::*;
 
 use crate::g2p::new_volume;
-use crate::particles::{ParticleInit, Particles};
+use crate::particles::{remove_unflagged, ParticleInit, Particles};
 use crate::MIN_LEN;
 use mpm_mesh::CellId;
 
@@ -23,7 +23,8 @@ pub trait MaterialGroup: Send + Sync {
     /// Add a particle, initialising its material state from its stress and
     /// density.
     fn push(&mut self, id: u32, p: &ParticleInit, cell: CellId);
-    /// Keep the flagged particles (and their history), in order.
+    /// Keep the flagged particles (and their history); the last ones move
+    /// into the places of those removed ([`crate::particles::remove_unflagged`]).
     fn retain(&mut self, keep: &[bool]);
     /// Rotate each stress objectively by its spin increment and advance it
     /// by its strain increment (docs/equations.md §One explicit time step, 5).
@@ -83,8 +84,7 @@ impl<M: Material> MaterialGroup for Group<M> {
 
     fn retain(&mut self, keep: &[bool]) {
         self.particles.retain(keep);
-        let mut k = keep.iter();
-        self.state.retain(|_| *k.next().unwrap());
+        remove_unflagged(&mut self.state, keep);
     }
 
     fn update_stress(&mut self, dt: f64, density_floor: f64) -> UpdateCounts {

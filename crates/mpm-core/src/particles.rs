@@ -64,23 +64,36 @@ impl Particles {
         self.spin_increment.push(0.0);
     }
 
-    /// Keep the particles whose `keep` flag is set, in order.
+    /// Remove the particles whose flag in `keep` is false. The last
+    /// particles move into their places ([`remove_unflagged`]): the cost
+    /// is the particles removed, not the set, and the order is not kept.
     pub fn retain(&mut self, keep: &[bool]) {
         assert_eq!(keep.len(), self.len(), "one flag per particle");
-        fn filter<T: Copy>(v: &mut Vec<T>, keep: &[bool]) {
-            let mut k = keep.iter();
-            v.retain(|_| *k.next().unwrap());
+        remove_unflagged(&mut self.id, keep);
+        remove_unflagged(&mut self.position, keep);
+        remove_unflagged(&mut self.velocity, keep);
+        remove_unflagged(&mut self.mass, keep);
+        remove_unflagged(&mut self.volume, keep);
+        remove_unflagged(&mut self.initial_density, keep);
+        remove_unflagged(&mut self.stress, keep);
+        remove_unflagged(&mut self.layer, keep);
+        remove_unflagged(&mut self.cell, keep);
+        remove_unflagged(&mut self.strain_increment, keep);
+        remove_unflagged(&mut self.spin_increment, keep);
+    }
+}
+
+/// Remove the items of `v` whose flag in `keep` is false, from the last
+/// one down, each replaced by the item then last (`swap_remove`): the same
+/// flags move every array of a set alike, and the result depends on the
+/// flags alone. An outlet takes a few particles a step from a set of tens
+/// of thousands; keeping the order moved the whole tail every step
+/// (measured: 2.8 % of the flowing silo's step).
+pub fn remove_unflagged<T>(v: &mut Vec<T>, keep: &[bool]) {
+    debug_assert_eq!(keep.len(), v.len());
+    for i in (0..keep.len()).rev() {
+        if !keep[i] {
+            v.swap_remove(i);
         }
-        filter(&mut self.id, keep);
-        filter(&mut self.position, keep);
-        filter(&mut self.velocity, keep);
-        filter(&mut self.mass, keep);
-        filter(&mut self.volume, keep);
-        filter(&mut self.initial_density, keep);
-        filter(&mut self.stress, keep);
-        filter(&mut self.layer, keep);
-        filter(&mut self.cell, keep);
-        filter(&mut self.strain_increment, keep);
-        filter(&mut self.spin_increment, keep);
     }
 }

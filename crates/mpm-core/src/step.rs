@@ -30,7 +30,7 @@ use crate::grid::{Grid, NodalSums};
 use crate::grid_update::{self, GridUpdate};
 use crate::group::MaterialGroup;
 use crate::p2g;
-use crate::particles::Particles;
+use crate::particles::{remove_unflagged, Particles};
 use crate::profile::{Laps, Phase};
 use crate::simulation::{LostParticles, Scheme, Simulation, StepReport};
 use crate::sinks;
@@ -327,10 +327,8 @@ impl<K: Kinematics, M: Mesh, T: Transfer> Simulation<K, M, T> {
     /// stencils.
     fn retain(&mut self, g: usize, keep: &[bool]) {
         self.groups[g].retain(keep);
-        let mut k = keep.iter();
-        self.transfer_state[g].retain(|_| *k.next().unwrap());
-        let mut k = keep.iter();
-        self.stencils[g].retain(|_| *k.next().unwrap());
+        remove_unflagged(&mut self.transfer_state[g], keep);
+        remove_unflagged(&mut self.stencils[g], keep);
     }
 
     /// Sinks: remove the particles they take; returns how many.
