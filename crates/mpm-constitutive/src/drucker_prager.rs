@@ -48,6 +48,7 @@ pub struct DruckerPrager {
 ///   for the stress;
 /// - `p_tr ≤ 0`: tension on a cohesionless material, stress-free apex
 ///   **(choice)**, `σ = 0`.
+#[inline]
 pub fn return_to_cone(trial: &Sym3, m: f64) -> (Sym3, Update) {
     radial_return(trial, m, |_q_tr, mp| mp)
 }
@@ -57,6 +58,7 @@ pub fn return_to_cone(trial: &Sym3, m: f64) -> (Sym3, Update) {
 /// stress-free apex for `p ≤ 0`, otherwise `p` kept and the deviator scaled
 /// radially to `q = target(q_tr, m p)` (the flow `g = q` is purely
 /// deviatoric and radial in the deviatoric plane).
+#[inline]
 pub fn radial_return(trial: &Sym3, m: f64, target: impl FnOnce(f64, f64) -> f64) -> (Sym3, Update) {
     let p = trial.pressure();
     let q_tr = trial.q();
@@ -79,6 +81,7 @@ impl Material for DruckerPrager {
 
     fn init(&self, _stress: &Sym3, _density: f64) -> Self::State {}
 
+    #[inline]
     fn update(&self, _state: &mut (), stress: &mut Sym3, de: &Sym3, _dt: f64) -> Update {
         // Trial σ_tr = σ_n + D : Δε (σ_n already Jaumann-rotated by the core).
         let trial = *stress + self.elasticity.stress_increment(de);

@@ -193,6 +193,7 @@ impl Material for Filling {
         FillingState { eps_vol }
     }
 
+    #[inline]
     fn update(&self, state: &mut FillingState, stress: &mut Sym3, de: &Sym3, dt: f64) -> Update {
         // tr Δε is the increment of ln V (the core updates V ← V exp(tr Δε)).
         let d_vol = de.trace();

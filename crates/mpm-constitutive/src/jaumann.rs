@@ -12,6 +12,7 @@ use crate::Sym3;
 /// The Hughes–Winget rotation for the in-plane spin increment
 /// `Δω_xy = Δt · ½(∂v_x/∂y − ∂v_y/∂x)`, as `(cos θ, sin θ)` of
 /// `Q = [[c, s], [−s, c]]`.
+#[inline]
 pub fn hughes_winget(dw_xy: f64) -> (f64, f64) {
     let a = 0.5 * dw_xy;
     let d = 1.0 / (1.0 + a * a);
@@ -19,6 +20,7 @@ pub fn hughes_winget(dw_xy: f64) -> (f64, f64) {
 }
 
 /// `Q σ Qᵀ` for the rotation `(c, s)` of [`hughes_winget`].
+#[inline]
 pub fn rotate(stress: &Sym3, (c, s): (f64, f64)) -> Sym3 {
     let (xx, yy, xy) = (stress.xx, stress.yy, stress.xy);
     // Q = [[c, s], [−s, c]]
@@ -32,6 +34,7 @@ pub fn rotate(stress: &Sym3, (c, s): (f64, f64)) -> Sym3 {
 
 /// Rotate `stress` objectively over a step with in-plane spin increment
 /// `dw_xy` (the Jaumann part of seed eq. 9).
+#[inline]
 pub fn jaumann_rotate(stress: &Sym3, dw_xy: f64) -> Sym3 {
     rotate(stress, hughes_winget(dw_xy))
 }

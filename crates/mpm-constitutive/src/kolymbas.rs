@@ -155,6 +155,7 @@ impl Material for Kolymbas {
 
     fn init(&self, _stress: &Sym3, _density: f64) -> Self::State {}
 
+    #[inline]
     fn update(&self, _state: &mut (), stress: &mut Sym3, de: &Sym3, _dt: f64) -> Update {
         if de.norm() == 0.0 {
             // ‖d‖ = 0 makes every term of seed eq. 16 vanish.

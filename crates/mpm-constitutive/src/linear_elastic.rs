@@ -33,21 +33,25 @@ impl Elasticity {
     }
 
     /// Bulk modulus `K = E / (3(1 − 2ν))`.
+    #[inline]
     pub fn bulk(&self) -> f64 {
         self.young / (3.0 * (1.0 - 2.0 * self.poisson))
     }
 
     /// Shear modulus `G = E / (2(1 + ν))`.
+    #[inline]
     pub fn shear(&self) -> f64 {
         self.young / (2.0 * (1.0 + self.poisson))
     }
 
     /// Constrained (P-wave) modulus `K + 4G/3`.
+    #[inline]
     pub fn constrained(&self) -> f64 {
         self.bulk() + 4.0 / 3.0 * self.shear()
     }
 
     /// `D : Δε`.
+    #[inline]
     pub fn stress_increment(&self, de: &Sym3) -> Sym3 {
         apply_isotropic(self.bulk(), self.shear(), de)
     }
@@ -61,6 +65,7 @@ impl Elasticity {
 }
 
 /// `K tr(Δε) 1 + 2G dev(Δε)`: isotropic stiffness with moduli `K`, `G`.
+#[inline]
 pub fn apply_isotropic(bulk: f64, shear: f64, de: &Sym3) -> Sym3 {
     Sym3::isotropic(bulk * de.trace()) + de.deviator() * (2.0 * shear)
 }
@@ -88,6 +93,7 @@ impl Material for LinearElastic {
 
     fn init(&self, _stress: &Sym3, _density: f64) -> Self::State {}
 
+    #[inline]
     fn update(&self, _state: &mut (), stress: &mut Sym3, de: &Sym3, _dt: f64) -> Update {
         *stress += self.elasticity.stress_increment(de);
         Update::Elastic

@@ -134,6 +134,7 @@ impl Material for Perzyna {
 
     fn init(&self, _stress: &Sym3, _density: f64) -> Self::State {}
 
+    #[inline]
     fn update(&self, _state: &mut (), stress: &mut Sym3, de: &Sym3, dt: f64) -> Update {
         let trial = *stress + self.elasticity.stress_increment(de);
         let a = 3.0 * self.elasticity.shear() * dt.max(0.0) * self.fluidity;

@@ -39,32 +39,38 @@ impl Sym3 {
         Sym3::new(a, a, a, 0.0)
     }
 
+    #[inline]
     pub fn trace(&self) -> f64 {
         self.xx + self.yy + self.zz
     }
 
     /// Pressure `p = -tr σ / 3` (compression positive).
+    #[inline]
     pub fn pressure(&self) -> f64 {
         -self.trace() / 3.0
     }
 
     /// Deviator `s = σ - (tr σ / 3) I`.
+    #[inline]
     pub fn deviator(&self) -> Self {
         let m = self.trace() / 3.0;
         Sym3::new(self.xx - m, self.yy - m, self.zz - m, self.xy)
     }
 
     /// Double contraction `a : b` (the `xy` term counts twice: `xy` and `yx`).
+    #[inline]
     pub fn ddot(&self, o: &Sym3) -> f64 {
         self.xx * o.xx + self.yy * o.yy + self.zz * o.zz + 2.0 * self.xy * o.xy
     }
 
     /// Frobenius norm `sqrt(a : a)`.
+    #[inline]
     pub fn norm(&self) -> f64 {
         self.ddot(self).sqrt()
     }
 
     /// Equivalent (von Mises) shear stress `q = sqrt(3/2 s : s)`.
+    #[inline]
     pub fn q(&self) -> f64 {
         let s = self.deviator();
         (1.5 * s.ddot(&s)).sqrt()
@@ -74,6 +80,7 @@ impl Sym3 {
     /// 2D-plus-out-of-plane tensors `a b` is symmetric only when they commute;
     /// the laws that need a product use `½(ab + ba)` (Kolymbas, seed eq. 16),
     /// which this returns.
+    #[inline]
     pub fn sym_product(&self, o: &Sym3) -> Sym3 {
         // (ab)_xy = a_xx b_xy + a_xy b_yy ; (ba)_xy = b_xx a_xy + b_xy a_yy
         let ab_xy = self.xx * o.xy + self.xy * o.yy;
@@ -87,12 +94,14 @@ impl Sym3 {
     }
 
     /// `a a` (always symmetric).
+    #[inline]
     pub fn square(&self) -> Sym3 {
         self.sym_product(self)
     }
 
     /// Principal values, in descending order (the in-plane pair from the 2×2
     /// block, the out-of-plane one as it is).
+    #[inline]
     pub fn eigenvalues(&self) -> [f64; 3] {
         let c = 0.5 * (self.xx + self.yy);
         let r = (0.25 * (self.xx - self.yy).powi(2) + self.xy * self.xy).sqrt();
@@ -101,11 +110,13 @@ impl Sym3 {
         e
     }
 
+    #[inline]
     pub fn is_finite(&self) -> bool {
         self.xx.is_finite() && self.yy.is_finite() && self.zz.is_finite() && self.xy.is_finite()
     }
 
     /// Components as `[xx, yy, zz, xy]`.
+    #[inline]
     pub fn to_array(&self) -> [f64; 4] {
         [self.xx, self.yy, self.zz, self.xy]
     }
@@ -113,6 +124,7 @@ impl Sym3 {
 
 impl Add for Sym3 {
     type Output = Sym3;
+    #[inline]
     fn add(self, o: Sym3) -> Sym3 {
         Sym3::new(
             self.xx + o.xx,
@@ -125,6 +137,7 @@ impl Add for Sym3 {
 
 impl Sub for Sym3 {
     type Output = Sym3;
+    #[inline]
     fn sub(self, o: Sym3) -> Sym3 {
         Sym3::new(
             self.xx - o.xx,
@@ -137,6 +150,7 @@ impl Sub for Sym3 {
 
 impl Neg for Sym3 {
     type Output = Sym3;
+    #[inline]
     fn neg(self) -> Sym3 {
         Sym3::new(-self.xx, -self.yy, -self.zz, -self.xy)
     }
@@ -144,6 +158,7 @@ impl Neg for Sym3 {
 
 impl Mul<f64> for Sym3 {
     type Output = Sym3;
+    #[inline]
     fn mul(self, a: f64) -> Sym3 {
         Sym3::new(self.xx * a, self.yy * a, self.zz * a, self.xy * a)
     }
@@ -151,18 +166,21 @@ impl Mul<f64> for Sym3 {
 
 impl Mul<Sym3> for f64 {
     type Output = Sym3;
+    #[inline]
     fn mul(self, s: Sym3) -> Sym3 {
         s * self
     }
 }
 
 impl AddAssign for Sym3 {
+    #[inline]
     fn add_assign(&mut self, o: Sym3) {
         *self = *self + o;
     }
 }
 
 impl SubAssign for Sym3 {
+    #[inline]
     fn sub_assign(&mut self, o: Sym3) {
         *self = *self - o;
     }
