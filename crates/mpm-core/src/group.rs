@@ -8,7 +8,7 @@ use mpm_constitutive::{jaumann_rotate, Material, Sym3, UpdateCounts};
 use rayon::prelude::*;
 
 use crate::g2p::new_volume;
-use crate::particles::{remove_unflagged, ParticleInit, Particles};
+use crate::particles::{remove_at, ParticleInit, Particles};
 use crate::MIN_LEN;
 use mpm_mesh::CellId;
 
@@ -24,8 +24,13 @@ pub trait MaterialGroup: Send + Sync {
     /// density.
     fn push(&mut self, id: u32, p: &ParticleInit, cell: CellId);
     /// Keep the flagged particles (and their history); the last ones move
-    /// into the places of those removed ([`crate::particles::remove_unflagged`]).
-    fn retain(&mut self, keep: &[bool]);
+    /// into the places of those removed ([`crate::particles::remove_at`]).
+    fn retain(&mut self, keep: &[bool]) {
+        self.remove(&crate::particles::removed_indices(keep));
+    }
+    /// Remove the particles at `gone` (descending), the last ones moving
+    /// into their places.
+    fn remove(&mut self, gone: &[usize]);
     /// Rotate each stress objectively by its spin increment and advance it
     /// by its strain increment (docs/equations.md §One explicit time step, 5).
     fn update_stress(&mut self, dt: f64, density_floor: f64) -> UpdateCounts;
@@ -82,9 +87,9 @@ impl<M: Material> MaterialGroup for Group<M> {
         self.particles.push(id, p, cell);
     }
 
-    fn retain(&mut self, keep: &[bool]) {
-        self.particles.retain(keep);
-        remove_unflagged(&mut self.state, keep);
+    fn remove(&mut self, gone: &[usize]) {
+        self.particles.remove(gone);
+        remove_at(&mut self.state, gone);
     }
 
     fn update_stress(&mut self, dt: f64, density_floor: f64) -> UpdateCounts {

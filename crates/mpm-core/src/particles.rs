@@ -65,35 +65,43 @@ impl Particles {
     }
 
     /// Remove the particles whose flag in `keep` is false. The last
-    /// particles move into their places ([`remove_unflagged`]): the cost
-    /// is the particles removed, not the set, and the order is not kept.
+    /// particles move into their places ([`remove_at`]): the cost is the
+    /// particles removed, not the set, and the order is not kept.
     pub fn retain(&mut self, keep: &[bool]) {
         assert_eq!(keep.len(), self.len(), "one flag per particle");
-        remove_unflagged(&mut self.id, keep);
-        remove_unflagged(&mut self.position, keep);
-        remove_unflagged(&mut self.velocity, keep);
-        remove_unflagged(&mut self.mass, keep);
-        remove_unflagged(&mut self.volume, keep);
-        remove_unflagged(&mut self.initial_density, keep);
-        remove_unflagged(&mut self.stress, keep);
-        remove_unflagged(&mut self.layer, keep);
-        remove_unflagged(&mut self.cell, keep);
-        remove_unflagged(&mut self.strain_increment, keep);
-        remove_unflagged(&mut self.spin_increment, keep);
+        self.remove(&removed_indices(keep));
+    }
+
+    /// Remove the particles at `gone` (descending, as [`removed_indices`]
+    /// gives them).
+    pub fn remove(&mut self, gone: &[usize]) {
+        remove_at(&mut self.id, gone);
+        remove_at(&mut self.position, gone);
+        remove_at(&mut self.velocity, gone);
+        remove_at(&mut self.mass, gone);
+        remove_at(&mut self.volume, gone);
+        remove_at(&mut self.initial_density, gone);
+        remove_at(&mut self.stress, gone);
+        remove_at(&mut self.layer, gone);
+        remove_at(&mut self.cell, gone);
+        remove_at(&mut self.strain_increment, gone);
+        remove_at(&mut self.spin_increment, gone);
     }
 }
 
-/// Remove the items of `v` whose flag in `keep` is false, from the last
-/// one down, each replaced by the item then last (`swap_remove`): the same
-/// flags move every array of a set alike, and the result depends on the
-/// flags alone. An outlet takes a few particles a step from a set of tens
-/// of thousands; keeping the order moved the whole tail every step
-/// (measured: 2.8 % of the flowing silo's step).
-pub fn remove_unflagged<T>(v: &mut Vec<T>, keep: &[bool]) {
-    debug_assert_eq!(keep.len(), v.len());
-    for i in (0..keep.len()).rev() {
-        if !keep[i] {
-            v.swap_remove(i);
-        }
+/// The indices whose flag in `keep` is false, from the last down.
+pub fn removed_indices(keep: &[bool]) -> Vec<usize> {
+    (0..keep.len()).rev().filter(|&i| !keep[i]).collect()
+}
+
+/// Remove the items of `v` at `gone` (descending), each replaced by the
+/// item then last (`swap_remove`): the same indices move every array of a
+/// set alike, and the result depends on them alone. An outlet takes a few
+/// particles a step from a set of tens of thousands; keeping the order
+/// moved the whole tail every step (measured: 2.8 % of the flowing silo's
+/// step).
+pub fn remove_at<T>(v: &mut Vec<T>, gone: &[usize]) {
+    for &i in gone {
+        v.swap_remove(i);
     }
 }

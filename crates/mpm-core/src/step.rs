@@ -30,7 +30,7 @@ use crate::grid::{Grid, NodalSums};
 use crate::grid_update::{self, GridUpdate};
 use crate::group::MaterialGroup;
 use crate::p2g;
-use crate::particles::{remove_unflagged, Particles};
+use crate::particles::{remove_at, removed_indices, Particles};
 use crate::profile::{Laps, Phase};
 use crate::simulation::{LostParticles, Scheme, Simulation, StepReport};
 use crate::sinks;
@@ -326,9 +326,10 @@ impl<K: Kinematics, M: Mesh, T: Transfer> Simulation<K, M, T> {
     /// Keep the flagged particles of group `g`, their transfer state and
     /// stencils.
     fn retain(&mut self, g: usize, keep: &[bool]) {
-        self.groups[g].retain(keep);
-        remove_unflagged(&mut self.transfer_state[g], keep);
-        remove_unflagged(&mut self.stencils[g], keep);
+        let gone = removed_indices(keep);
+        self.groups[g].remove(&gone);
+        remove_at(&mut self.transfer_state[g], &gone);
+        remove_at(&mut self.stencils[g], &gone);
     }
 
     /// Sinks: remove the particles they take; returns how many.
