@@ -1,13 +1,24 @@
-//! `mpm bench`: particle-steps per second of a ~20 000-particle elastic
-//! column on triangles, at 1 and 2 threads and with the options that trade
-//! speed for accuracy, all in the same process and as ratios to the first
-//! row, so that they are meaningful on a shared, noisy machine.
+//! `mpm bench`: particle-steps per second (one particle through one whole
+//! step) of the elastic column and of the plane Drucker–Prager silo at its
+//! shipped and at refined resolutions, each at 1 and 2 threads, with the
+//! wall-time share of each phase of the step; and a STREAM-like memory
+//! bandwidth in GB/s (docs/performance.md).
+//!
+//! Every figure is measured in this process in rounds that alternate the
+//! rows (and the thread counts), and each row's figure is the median over
+//! the rounds, so that the ratios (the speedup over the 1-thread row) are
+//! meaningful on a shared, noisy machine; the absolute figures are not.
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use anyhow::{Context, Result};
+use clap::ValueEnum;
+use mpm_core::{Phase, PhaseTimes, Solver};
 use mpm_io::MaterialRegistry;
+use serde_json::{json, Value};
+
+use crate::stream;
 
 /// 36 × 70 quads → 5 040 triangles × 4 particles = 20 160 particles.
 pub const BENCH_SCENARIO: &str = r#"
@@ -23,25 +34,25 @@ Scenario(
 )
 "#;
 
-/// `(label, threads, solver options)` of each row; the first is the
-/// baseline.
-const ROWS: &[(&str, usize, &str)] = &[
-    ("USL", 1, "scheme: Usl, volumetric: Element"),
-    ("USL", 2, "scheme: Usl, volumetric: Element"),
-    ("MUSL", 1, "scheme: Musl, volumetric: Element"),
+/// The plane Drucker–Prager silo as shipped (mesh size 0.047 m,
+/// Δt = 1.25e-4 s).
+const SILO: &str = include_str!("../../../scenarios/plane-discharge-dp.ron");
+const SILO_SIZE: &str = "size: 0.047,";
+const SILO_DT: &str = "dt: Fixed(1.25e-4)";
+const SILO_H: f64 = 0.047;
+const SILO_STEP: f64 = 1.25e-4;
+
+/// `(label, solver options)` of the column's rows; the first is the
+/// baseline of the column's "× the first row".
+const COLUMN_ROWS: &[(&str, &str)] = &[
+    ("USL", "scheme: Usl, volumetric: Element"),
+    ("MUSL", "scheme: Musl, volumetric: Element"),
     (
         "USL, nodal-average volumetric strain",
-        1,
-        "scheme: Usl, volumetric: NodalAverage",
-    ),
-    (
-        "USL, nodal-average volumetric strain",
-        2,
         "scheme: Usl, volumetric: NodalAverage",
     ),
     (
         "MUSL, APIC",
-        1,
         "scheme: Musl, transfer: Apic, volumetric: Element",
     ),
 ];
@@ -50,50 +61,387 @@ const ROWS: &[(&str, usize, &str)] = &[
 /// so that a burst of load on the shared machine does not skew one row.
 const ROUNDS: usize = 3;
 
-pub fn run(steps: u64) -> Result<()> {
-    let registry = MaterialRegistry::with_builtin();
-    let mut rates = vec![Vec::with_capacity(ROUNDS); ROWS.len()];
-    for _ in 0..ROUNDS {
-        for (k, &(_, threads, options)) in ROWS.iter().enumerate() {
-            rates[k].push(measure(&registry, threads, options, steps)?);
-        }
-    }
-    let medians: Vec<f64> = rates
-        .iter_mut()
-        .map(|r| {
-            r.sort_by(f64::total_cmp);
-            r[r.len() / 2]
-        })
-        .collect();
-    for (&(label, threads, _), &rate) in ROWS.iter().zip(&medians) {
-        println!(
-            "{label}, {threads} thread(s): {rate:.4e} particle-steps/s  ({:.2}× the first row; median of {ROUNDS})",
-            rate / medians[0]
-        );
-    }
-    Ok(())
+/// The thread counts of every row; the first is the baseline of the
+/// speedup.
+const THREADS: [usize; 2] = [1, 2];
+
+/// The groups of rows `--rows` picks from.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum RowSet {
+    /// The 20 160-particle elastic column: USL, MUSL, nodal average, APIC.
+    Column,
+    /// The shipped plane DP silo (20 900 particles), flowing after 0.5 s.
+    Silo,
+    /// The silo refined to ~80 000 and ~330 000 particles.
+    Refined,
+    /// The silo refined to ~80 000 particles.
+    #[value(name = "silo-80k")]
+    Silo80k,
+    /// The silo refined to ~330 000 particles.
+    #[value(name = "silo-330k")]
+    Silo330k,
+    /// The silo refined to ~1 300 000 particles (long: not in the default).
+    #[value(name = "silo-1300k")]
+    Silo1300k,
+    /// Memory bandwidth: copy and triad over 3 × 64 MB of f64.
+    Stream,
+    /// Everything, the 1.3 M-particle silo included.
+    All,
 }
 
-/// Particle-steps per second of `steps` steps of the column with the solver
-/// `options`, on `threads` threads.
-fn measure(registry: &MaterialRegistry, threads: usize, options: &str, steps: u64) -> Result<f64> {
-    let text = BENCH_SCENARIO.replace("SOLVER", options);
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(threads)
-        .build()
-        .context("cannot build a thread pool")?;
-    pool.install(|| -> Result<f64> {
-        let mut built = mpm_io::load_str(&text, Path::new("bench"), registry)
-            .map_err(|e| anyhow::anyhow!("{e}"))?;
-        let solver = built.solver.as_mut();
-        let n = solver.particle_count() as f64;
-        for _ in 0..10 {
-            solver.step()?; // warm-up
+impl RowSet {
+    /// What `--rows` means when not given.
+    pub const DEFAULT: &'static str = "column,silo,refined,stream";
+
+    fn includes(self, other: RowSet) -> bool {
+        self == other
+            || self == RowSet::All
+            || (self == RowSet::Refined && matches!(other, RowSet::Silo80k | RowSet::Silo330k))
+    }
+}
+
+/// What `mpm bench` was asked for.
+pub struct Options {
+    /// Timed steps per round and thread count, for every row (default: per
+    /// row, see [`cases`]).
+    pub steps: Option<u64>,
+    /// Untimed steps before the timed ones, for every row (default: per
+    /// row).
+    pub warmup: Option<u64>,
+    pub rows: Vec<RowSet>,
+    pub json: Option<PathBuf>,
+}
+
+/// One benchmarked configuration, timed at each of [`THREADS`].
+struct Case {
+    /// The `--rows` group it belongs to.
+    set: RowSet,
+    label: String,
+    /// What is timed, in words (the state, the steps).
+    scenario: String,
+    text: String,
+    warmup: u64,
+    steps: u64,
+    /// Build a fresh state for every timed chunk (the column: USL with
+    /// FLIP goes unstable at its free top after a few hundred steps);
+    /// otherwise one state is warmed up once, at the largest thread count,
+    /// and timed in chunks that alternate the thread counts.
+    fresh: bool,
+}
+
+/// The silo's text with the mesh size divided by `refine` and the step
+/// with it.
+fn silo_text(refine: f64) -> String {
+    if refine == 1.0 {
+        return SILO.to_string();
+    }
+    let h = SILO_H / refine;
+    let dt = SILO_STEP / refine;
+    assert!(SILO.contains(SILO_SIZE) && SILO.contains(SILO_DT));
+    SILO.replace(SILO_SIZE, &format!("size: {h},"))
+        .replace(SILO_DT, &format!("dt: Fixed({dt:e})"))
+}
+
+/// The rows `options` asks for, in order.
+fn cases(options: &Options) -> Vec<Case> {
+    let wanted = |s: RowSet| options.rows.iter().any(|r| r.includes(s));
+    let mut out = Vec::new();
+    if wanted(RowSet::Column) {
+        let warmup = options.warmup.unwrap_or(10);
+        let steps = options.steps.unwrap_or(200);
+        for &(label, solver) in COLUMN_ROWS {
+            out.push(Case {
+                set: RowSet::Column,
+                label: format!("elastic column, {label}"),
+                scenario: format!(
+                    "elastic column (20 160 particles, Courant 0.5, {solver}): a fresh \
+                     column per round, {warmup} untimed steps, then {steps} timed"
+                ),
+                text: BENCH_SCENARIO.replace("SOLVER", solver),
+                warmup,
+                steps,
+                fresh: true,
+            });
         }
+    }
+    // (set, refinement, default warm-up, default timed steps per round).
+    let silos = [
+        (RowSet::Silo, 1.0, 4000, 500),
+        (RowSet::Silo80k, 2.0, 100, 120),
+        (RowSet::Silo330k, 4.0, 100, 30),
+        (RowSet::Silo1300k, 8.0, 100, 8),
+    ];
+    for (set, refine, warmup, steps) in silos {
+        if !wanted(set) {
+            continue;
+        }
+        let warmup = options.warmup.unwrap_or(warmup);
+        let steps = options.steps.unwrap_or(steps);
+        let (h, dt) = (SILO_H / refine, SILO_STEP / refine);
+        let state = if set == RowSet::Silo && options.warmup.is_none() {
+            "in its flowing state".to_string()
+        } else {
+            "early in the discharge, not yet the flowing state".to_string()
+        };
+        out.push(Case {
+            set,
+            label: if refine == 1.0 {
+                "plane DP silo".to_string()
+            } else {
+                format!("plane DP silo, h/{refine}")
+            },
+            scenario: format!(
+                "scenarios/plane-discharge-dp.ron with size {h} m, dt {dt:e} s: {warmup} \
+                 untimed steps (t = {:.4} s, {state}), then {steps} timed steps per round \
+                 and thread count, the thread counts alternating",
+                warmup as f64 * dt
+            ),
+            text: silo_text(refine),
+            warmup,
+            steps,
+            fresh: false,
+        });
+    }
+    out
+}
+
+/// What one case measured at one thread count.
+#[derive(Default)]
+struct Measured {
+    /// Particle-steps per second of each round.
+    rates: Vec<f64>,
+    /// Particles when the timing started (the first round).
+    particles: Option<usize>,
+    /// Wall time per phase over every timed step.
+    phases: PhaseTimes,
+}
+
+impl Measured {
+    fn median(&self) -> f64 {
+        median(&self.rates)
+    }
+}
+
+pub(crate) fn median(v: &[f64]) -> f64 {
+    let mut v = v.to_vec();
+    v.sort_by(f64::total_cmp);
+    v[v.len() / 2]
+}
+
+/// A built scenario, owned by whichever pool is stepping it.
+struct State {
+    solver: Box<dyn Solver>,
+}
+
+impl State {
+    fn build(text: &str, registry: &MaterialRegistry) -> Result<State> {
+        let built = mpm_io::load_str(text, Path::new("bench"), registry)
+            .map_err(|e| anyhow::anyhow!("{e}"))?;
+        Ok(State {
+            solver: built.solver,
+        })
+    }
+
+    fn advance(&mut self, steps: u64) -> Result<()> {
+        for _ in 0..steps {
+            self.solver.step()?;
+        }
+        Ok(())
+    }
+
+    /// Time `steps` steps with the phases profiled; adds to `into`.
+    fn time(&mut self, steps: u64, into: &mut Measured) -> Result<()> {
+        into.particles.get_or_insert(self.solver.particle_count());
+        self.solver.profile_phases(true);
+        let mut particle_steps = 0.0;
         let t0 = Instant::now();
         for _ in 0..steps {
-            solver.step()?;
+            particle_steps += self.solver.particle_count() as f64;
+            self.solver.step()?;
         }
-        Ok(n * steps as f64 / t0.elapsed().as_secs_f64())
-    })
+        let wall = t0.elapsed().as_secs_f64();
+        if let Some(t) = self.solver.phase_times() {
+            add_phases(&mut into.phases, t);
+        }
+        self.solver.profile_phases(false);
+        into.rates.push(particle_steps / wall.max(1e-12));
+        Ok(())
+    }
+}
+
+fn add_phases(sum: &mut PhaseTimes, t: &PhaseTimes) {
+    for (s, d) in sum.time.iter_mut().zip(&t.time) {
+        *s += *d;
+    }
+    sum.steps += t.steps;
+}
+
+/// One pool per entry of [`THREADS`].
+fn pools() -> Result<Vec<rayon::ThreadPool>> {
+    THREADS
+        .iter()
+        .map(|&n| {
+            rayon::ThreadPoolBuilder::new()
+                .num_threads(n)
+                .build()
+                .context("cannot build a thread pool")
+        })
+        .collect()
+}
+
+/// A row of the report: one case at one thread count.
+struct Row<'a> {
+    case: &'a Case,
+    threads: usize,
+    measured: &'a Measured,
+    baseline: f64,
+}
+
+impl Row<'_> {
+    fn rate(&self) -> f64 {
+        self.measured.median()
+    }
+
+    fn json(&self) -> Value {
+        let shares: Vec<Value> = self
+            .measured
+            .phases
+            .shares()
+            .into_iter()
+            .map(|(p, s)| json!({ "phase": p.name(), "share": s }))
+            .collect();
+        json!({
+            "row": self.case.set.to_possible_value().map(|v| v.get_name().to_string()),
+            "label": self.case.label,
+            "scenario": self.case.scenario,
+            "threads": self.threads,
+            "particles": self.measured.particles.unwrap_or(0),
+            "warmup_steps": self.case.warmup,
+            "steps": self.case.steps * ROUNDS as u64,
+            "rounds": ROUNDS,
+            "particle_steps_per_s": self.rate(),
+            "baseline_particle_steps_per_s": self.baseline,
+            "speedup": self.rate() / self.baseline,
+            "phase_shares": shares,
+        })
+    }
+}
+
+/// `stencils 4.1 %, P2G 20.3 %, …`: the phases of at least 0.1 %.
+fn shares_text(t: &PhaseTimes) -> String {
+    t.shares()
+        .into_iter()
+        .filter(|(_, s)| *s >= 1e-3)
+        .map(|(p, s): (Phase, f64)| format!("{} {:.1} %", p.name(), 100.0 * s))
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
+pub fn run(options: &Options) -> Result<()> {
+    let started = Instant::now();
+    let registry = MaterialRegistry::with_builtin();
+    let pools = pools()?;
+    let cases = cases(options);
+
+    // One state per non-fresh case, warmed up once on the largest pool.
+    let last = pools.len() - 1;
+    let mut states: Vec<Option<State>> = Vec::with_capacity(cases.len());
+    for case in &cases {
+        states.push(if case.fresh {
+            None
+        } else {
+            eprintln!("warming up {} ({} steps)…", case.label, case.warmup);
+            let state = pools[last].install(|| -> Result<State> {
+                let mut s = State::build(&case.text, &registry)?;
+                s.advance(case.warmup)?;
+                Ok(s)
+            })?;
+            Some(state)
+        });
+    }
+
+    let mut measured: Vec<Vec<Measured>> = cases
+        .iter()
+        .map(|_| THREADS.iter().map(|_| Measured::default()).collect())
+        .collect();
+    for round in 0..ROUNDS {
+        eprintln!("round {}/{ROUNDS}…", round + 1);
+        for (k, case) in cases.iter().enumerate() {
+            for (t, pool) in pools.iter().enumerate() {
+                let m = &mut measured[k][t];
+                pool.install(|| -> Result<()> {
+                    match &mut states[k] {
+                        Some(state) => state.time(case.steps, m),
+                        None => {
+                            let mut s = State::build(&case.text, &registry)?;
+                            s.advance(case.warmup)?;
+                            s.time(case.steps, m)
+                        }
+                    }
+                })
+                .with_context(|| format!("{} on {} thread(s)", case.label, THREADS[t]))?;
+            }
+        }
+    }
+    drop(states);
+
+    let mut json_rows = Vec::new();
+    let first = measured.first().map(|m| m[0].median());
+    for (case, m) in cases.iter().zip(&measured) {
+        let baseline = m[0].median();
+        for (t, &threads) in THREADS.iter().enumerate() {
+            let row = Row {
+                case,
+                threads,
+                measured: &m[t],
+                baseline,
+            };
+            let vs_first = match (case.set, first) {
+                (RowSet::Column, Some(f)) => format!(", {:.2}× the first row", row.rate() / f),
+                _ => String::new(),
+            };
+            println!(
+                "{}, {threads} thread(s): {:.4e} particle-steps/s  ({} particles; {:.2}× 1 thread{vs_first}; median of {ROUNDS})",
+                case.label,
+                row.rate(),
+                row.measured.particles.unwrap_or(0),
+                row.rate() / baseline,
+            );
+            println!("    phases: {}", shares_text(&row.measured.phases));
+            json_rows.push(row.json());
+        }
+    }
+
+    let bandwidth = if options.rows.iter().any(|r| r.includes(RowSet::Stream)) {
+        stream::run(&pools, ROUNDS)?
+    } else {
+        Vec::new()
+    };
+    for b in &bandwidth {
+        println!(
+            "STREAM {}, {} thread(s): {:.2} GB/s  ({:.2}× 1 thread; median of {ROUNDS})",
+            b.kernel,
+            b.threads,
+            b.gb_per_s,
+            b.gb_per_s / b.baseline_gb_per_s
+        );
+    }
+
+    let wall = started.elapsed();
+    println!("bench took {:.1} s", wall.as_secs_f64());
+    if let Some(path) = &options.json {
+        let doc = json!({
+            "command": "mpm bench",
+            "version": env!("CARGO_PKG_VERSION"),
+            "cores": crate::threads::cores(),
+            "rounds": ROUNDS,
+            "wall_s": wall.as_secs_f64(),
+            "rows": json_rows,
+            "bandwidth": bandwidth.iter().map(stream::Bandwidth::json).collect::<Vec<_>>(),
+        });
+        let text = serde_json::to_string_pretty(&doc)? + "\n";
+        std::fs::write(path, text).with_context(|| format!("cannot write {}", path.display()))?;
+        println!("wrote {}", path.display());
+    }
+    Ok(())
 }

@@ -7,6 +7,7 @@ mod interrupt;
 mod plot;
 mod progress;
 mod report;
+mod stream;
 mod threads;
 
 use std::path::{Path, PathBuf};
@@ -62,13 +63,40 @@ enum Command {
         #[command(flatten)]
         resources: Resources,
     },
-    /// Particle-steps per second of a ~20 000-particle elastic column: USL
-    /// at 1 and 2 threads, MUSL, the nodal-average volumetric strain and APIC,
-    /// as ratios to the first row (medians of three rounds).
+    /// Particle-steps per second (one particle through one whole step) at 1
+    /// and 2 threads, with the wall-time share of each phase, and the
+    /// memory bandwidth (docs/performance.md). Rows: the 20 160-particle
+    /// elastic column (USL, MUSL, nodal-average volumetric strain, APIC);
+    /// the plane Drucker–Prager silo as shipped, timed in its flowing state
+    /// after 0.5 s (4000 untimed steps); the silo refined to ~80 000 and
+    /// ~330 000 particles (h/2, h/4, Δt with h), timed early in the
+    /// discharge after 100 untimed steps; STREAM copy and triad in GB/s.
+    /// Each figure is the median of three rounds; the speedup is over the
+    /// 1-thread row of the same run. The defaults take about 2 minutes on
+    /// 2 cores.
     Bench {
-        /// Steps per measurement.
-        #[arg(long, default_value_t = 200)]
-        steps: u64,
+        /// Timed steps per round and thread count, for every row (default:
+        /// 200 for the column, 500 for the silo, 120, 30 and 8 for the
+        /// silo at h/2, h/4 and h/8).
+        #[arg(long, value_name = "N")]
+        steps: Option<u64>,
+        /// Untimed steps before the timed ones, for every row (default:
+        /// 10 for the column, 4000 (0.5 s) for the silo, 100 for the
+        /// refined silos).
+        #[arg(long, value_name = "N")]
+        warmup: Option<u64>,
+        /// The rows to run, comma-separated: column, silo, refined (=
+        /// silo-80k,silo-330k), silo-80k, silo-330k, silo-1300k (1.3 M
+        /// particles, about a minute, not in the default), stream, all.
+        #[arg(long, value_enum, value_delimiter = ',', value_name = "ROWS",
+              default_value = bench::RowSet::DEFAULT)]
+        rows: Vec<bench::RowSet>,
+        /// Also write the results as JSON to FILE (one object per row and
+        /// thread count: particle_steps_per_s, threads, particles,
+        /// scenario, steps, baseline_particle_steps_per_s, speedup,
+        /// phase_shares; and the bandwidth rows).
+        #[arg(long, value_name = "FILE")]
+        json: Option<PathBuf>,
     },
     /// Drive one material point of a law file's law along a laboratory
     /// path; writes element.csv and element.png.
@@ -188,8 +216,18 @@ fn real_main() -> Result<ExitCode> {
             let built = load(&text, &file, &registry, &resources.limits())?;
             check::run(built, &text, &file, !no_estimate)
         }
-        Command::Bench { steps } => {
-            bench::run(steps)?;
+        Command::Bench {
+            steps,
+            warmup,
+            rows,
+            json,
+        } => {
+            bench::run(&bench::Options {
+                steps,
+                warmup,
+                rows,
+                json,
+            })?;
             Ok(ExitCode::SUCCESS)
         }
         Command::Element(args) => {
