@@ -214,12 +214,76 @@ struct Measured {
     particles: Option<usize>,
     /// Wall time per phase over every timed step.
     phases: PhaseTimes,
+    /// Wall and CPU time over every timed step.
+    time: Timed,
 }
 
 impl Measured {
     fn median(&self) -> f64 {
         median(&self.rates)
     }
+}
+
+/// Wall and process CPU seconds summed over timed intervals (the CPU time
+/// when the system gives it: [`cpu_seconds`]).
+#[derive(Clone, Copy, Default)]
+pub(crate) struct Timed {
+    wall: f64,
+    cpu: Option<f64>,
+    intervals: usize,
+}
+
+impl Timed {
+    pub(crate) fn add(&mut self, (wall, cpu): (f64, Option<f64>)) {
+        self.cpu = match (self.cpu, cpu) {
+            (Some(a), Some(b)) => Some(a + b),
+            (None, c) if self.intervals == 0 => c,
+            _ => None,
+        };
+        self.wall += wall;
+        self.intervals += 1;
+    }
+
+    /// The cores the process kept busy: about the thread count on an idle
+    /// machine, less when other processes took cores.
+    pub(crate) fn cores_busy(&self) -> Option<f64> {
+        self.cpu.map(|c| c / self.wall.max(1e-12))
+    }
+}
+
+/// A timed interval: wall and process CPU time.
+pub(crate) struct Clock {
+    wall: Instant,
+    cpu: Option<f64>,
+}
+
+impl Clock {
+    pub(crate) fn start() -> Clock {
+        Clock {
+            cpu: cpu_seconds(),
+            wall: Instant::now(),
+        }
+    }
+
+    /// `(wall, cpu)` seconds since the start.
+    pub(crate) fn stop(&self) -> (f64, Option<f64>) {
+        let wall = self.wall.elapsed().as_secs_f64();
+        let cpu = cpu_seconds().zip(self.cpu).map(|(b, a)| b - a);
+        (wall, cpu)
+    }
+}
+
+/// User and system CPU seconds of this process so far, from
+/// `/proc/self/stat` (Linux; in USER_HZ = 100 ticks per second, so
+/// 10 ms resolution); `None` elsewhere.
+fn cpu_seconds() -> Option<f64> {
+    let stat = std::fs::read_to_string("/proc/self/stat").ok()?;
+    // The fields after the command (which may hold spaces) in brackets.
+    let rest = &stat[stat.rfind(')')? + 1..];
+    let fields: Vec<&str> = rest.split_whitespace().collect();
+    // utime and stime are fields 14 and 15 of the line, 12 and 13 here.
+    let ticks: f64 = fields.get(11)?.parse::<f64>().ok()? + fields.get(12)?.parse::<f64>().ok()?;
+    Some(ticks / 100.0)
 }
 
 pub(crate) fn median(v: &[f64]) -> f64 {
@@ -254,12 +318,13 @@ impl State {
         into.particles.get_or_insert(self.solver.particle_count());
         self.solver.profile_phases(true);
         let mut particle_steps = 0.0;
-        let t0 = Instant::now();
+        let clock = Clock::start();
         for _ in 0..steps {
             particle_steps += self.solver.particle_count() as f64;
             self.solver.step()?;
         }
-        let wall = t0.elapsed().as_secs_f64();
+        let (wall, cpu) = clock.stop();
+        into.time.add((wall, cpu));
         if let Some(t) = self.solver.phase_times() {
             add_phases(&mut into.phases, t);
         }
@@ -323,6 +388,7 @@ impl Row<'_> {
             "baseline_particle_steps_per_s": self.baseline,
             "speedup": self.rate() / self.baseline,
             "phase_shares": shares,
+            "cores_busy": self.measured.time.cores_busy(),
         })
     }
 }
@@ -335,6 +401,12 @@ fn shares_text(t: &PhaseTimes) -> String {
         .map(|(p, s): (Phase, f64)| format!("{} {:.1} %", p.name(), 100.0 * s))
         .collect::<Vec<_>>()
         .join(", ")
+}
+
+/// `; 1.9 cores busy`, or nothing when the CPU time is not known.
+pub(crate) fn busy_text(busy: Option<f64>) -> String {
+    busy.map(|b| format!("; {b:.1} cores busy"))
+        .unwrap_or_default()
 }
 
 pub fn run(options: &Options) -> Result<()> {
@@ -401,11 +473,12 @@ pub fn run(options: &Options) -> Result<()> {
                 _ => String::new(),
             };
             println!(
-                "{}, {threads} thread(s): {:.4e} particle-steps/s  ({} particles; {:.2}× 1 thread{vs_first}; median of {ROUNDS})",
+                "{}, {threads} thread(s): {:.4e} particle-steps/s  ({} particles; {:.2}× 1 thread{vs_first}; median of {ROUNDS}{})",
                 case.label,
                 row.rate(),
                 row.measured.particles.unwrap_or(0),
                 row.rate() / baseline,
+                busy_text(row.measured.time.cores_busy()),
             );
             println!("    phases: {}", shares_text(&row.measured.phases));
             json_rows.push(row.json());
@@ -419,11 +492,12 @@ pub fn run(options: &Options) -> Result<()> {
     };
     for b in &bandwidth {
         println!(
-            "STREAM {}, {} thread(s): {:.2} GB/s  ({:.2}× 1 thread; median of {ROUNDS})",
+            "STREAM {}, {} thread(s): {:.2} GB/s  ({:.2}× 1 thread; median of {ROUNDS}{})",
             b.kernel,
             b.threads,
             b.gb_per_s,
-            b.gb_per_s / b.baseline_gb_per_s
+            b.gb_per_s / b.baseline_gb_per_s,
+            busy_text(b.cores_busy),
         );
     }
 

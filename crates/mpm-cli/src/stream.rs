@@ -6,11 +6,12 @@
 //! the stored lines are not counted).
 
 use std::hint::black_box;
-use std::time::Instant;
 
 use anyhow::Result;
 use rayon::prelude::*;
 use serde_json::{json, Value};
+
+use crate::bench::{Clock, Timed};
 
 /// Elements per array: 8 Mi f64 = 64 MiB.
 const LEN: usize = 8 << 20;
@@ -24,6 +25,8 @@ pub struct Bandwidth {
     pub bytes_per_sweep: usize,
     pub gb_per_s: f64,
     pub baseline_gb_per_s: f64,
+    /// Process CPU seconds per wall second over the timed sweeps.
+    pub cores_busy: Option<f64>,
 }
 
 impl Bandwidth {
@@ -37,6 +40,7 @@ impl Bandwidth {
             "gb_per_s": self.gb_per_s,
             "baseline_gb_per_s": self.baseline_gb_per_s,
             "speedup": self.gb_per_s / self.baseline_gb_per_s,
+            "cores_busy": self.cores_busy,
         })
     }
 }
@@ -80,23 +84,29 @@ pub fn run(pools: &[rayon::ThreadPool], rounds: usize) -> Result<Vec<Bandwidth>>
     let s = 3.0;
     // rates[kernel][pool][round]
     let mut rates = vec![vec![Vec::new(); pools.len()]; 2];
+    // [kernel][pool]
+    let mut busy = vec![vec![Timed::default(); pools.len()]; 2];
     for _ in 0..rounds {
         for (t, pool) in pools.iter().enumerate() {
             pool.install(|| {
                 // Touch the arrays from these threads once, untimed.
                 copy(&mut c, &a);
-                let t0 = Instant::now();
+                let clock = Clock::start();
                 for _ in 0..SWEEPS {
                     copy(&mut c, &a);
                     black_box(&mut c);
                 }
-                rates[0][t].push((16 * LEN * SWEEPS) as f64 / t0.elapsed().as_secs_f64() / 1e9);
-                let t0 = Instant::now();
+                let time = clock.stop();
+                busy[0][t].add(time);
+                rates[0][t].push((16 * LEN * SWEEPS) as f64 / time.0 / 1e9);
+                let clock = Clock::start();
                 for _ in 0..SWEEPS {
                     triad(&mut a, &b, &c, s);
                     black_box(&mut a);
                 }
-                rates[1][t].push((24 * LEN * SWEEPS) as f64 / t0.elapsed().as_secs_f64() / 1e9);
+                let time = clock.stop();
+                busy[1][t].add(time);
+                rates[1][t].push((24 * LEN * SWEEPS) as f64 / time.0 / 1e9);
             });
         }
         // Keep the values bounded (a = 2 + 3a would overflow after many
@@ -117,6 +127,7 @@ pub fn run(pools: &[rayon::ThreadPool], rounds: usize) -> Result<Vec<Bandwidth>>
                 bytes_per_sweep: bytes,
                 gb_per_s: crate::bench::median(&rates[k][t]),
                 baseline_gb_per_s: baseline,
+                cores_busy: busy[k][t].cores_busy(),
             });
         }
     }

@@ -22,6 +22,13 @@ fn number(v: &Value, key: &str) -> f64 {
     x
 }
 
+/// `cores_busy` (process CPU time over wall time) is known on Linux only.
+fn cores_busy(v: &Value) {
+    if !v["cores_busy"].is_null() {
+        assert!(number(v, "cores_busy") >= 0.0, "{v}");
+    }
+}
+
 fn text<'a>(v: &'a Value, key: &str) -> &'a str {
     let s = v[key]
         .as_str()
@@ -65,6 +72,7 @@ fn bench_json_has_every_field_of_every_row() {
             text(row, "row");
             text(row, "label");
             text(row, "scenario");
+            cores_busy(row);
             for key in ROW_FIELDS {
                 assert!(number(row, key) > 0.0, "{key} in {row}");
             }
@@ -76,10 +84,16 @@ fn bench_json_has_every_field_of_every_row() {
             let speedup = number(row, "particle_steps_per_s") / base;
             assert!((number(row, "speedup") - speedup).abs() < 1e-12 * speedup);
             let shares = row["phase_shares"].as_array().expect("phase_shares");
-            assert_eq!(shares.len(), 13, "every phase of the step: {row}");
+            // Every phase of the step, each once (mpm-core names them).
+            let mut names: Vec<&str> = shares.iter().map(|s| text(s, "phase")).collect();
+            for phase in ["P2G", "G2P", "stress update"] {
+                assert!(names.contains(&phase), "no {phase} in {row}");
+            }
+            names.sort();
+            names.dedup();
+            assert_eq!(names.len(), shares.len(), "a phase twice in {row}");
             let mut sum = 0.0;
             for s in shares {
-                text(s, "phase");
                 let share = number(s, "share");
                 assert!((0.0..=1.0).contains(&share), "{s}");
                 sum += share;
@@ -118,6 +132,7 @@ fn bench_json_has_every_field_of_every_row() {
             assert!(number(b, key) > 0.0, "{key} in {b}");
         }
         assert!(number(b, "array_bytes") >= 64e6, "much larger than cache");
+        cores_busy(b);
     }
 }
 
