@@ -83,7 +83,7 @@ pub enum RowSet {
     /// The silo refined to ~1 300 000 particles (long: not in the default).
     #[value(name = "silo-1300k")]
     Silo1300k,
-    /// Memory bandwidth: copy and triad over 3 × 64 MB of f64.
+    /// Memory bandwidth: copy and triad over 3 × 64 MiB of f64.
     Stream,
     /// Everything, the 1.3 M-particle silo included.
     All,

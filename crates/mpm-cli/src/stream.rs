@@ -1,5 +1,5 @@
 //! A STREAM-like memory bandwidth for `mpm bench` (McCalpin's copy and
-//! triad): three f64 arrays of 64 MB each, far larger than any cache,
+//! triad): three f64 arrays of 64 MiB each, far larger than any cache,
 //! swept in one contiguous chunk per thread. The bytes counted are those
 //! read plus those written (copy `c = a`: 16 per element; triad
 //! `a = b + s c`: 24), as STREAM counts them (the write-allocate reads of
@@ -75,8 +75,8 @@ fn triad(a: &mut [f64], b: &[f64], c: &[f64], s: f64) {
 /// `bytes × SWEEPS / time`, in GB/s (10⁹ bytes).
 pub fn run(pools: &[rayon::ThreadPool], rounds: usize) -> Result<Vec<Bandwidth>> {
     eprintln!(
-        "STREAM: 3 arrays of {} MB…",
-        LEN * std::mem::size_of::<f64>() >> 20
+        "STREAM: 3 arrays of {} MiB…",
+        (LEN * std::mem::size_of::<f64>()) >> 20
     );
     let mut a = vec![1.0f64; LEN];
     let mut b = vec![2.0f64; LEN];
