@@ -110,6 +110,8 @@ pub struct Options {
     pub warmup: Option<u64>,
     pub rows: Vec<RowSet>,
     pub json: Option<PathBuf>,
+    /// The size of each STREAM array, MiB.
+    pub stream_mib: usize,
 }
 
 /// One benchmarked configuration, timed at each of [`THREADS`].
@@ -437,7 +439,9 @@ pub fn run(options: &Options) -> Result<()> {
         .map(|_| THREADS.iter().map(|_| Measured::default()).collect())
         .collect();
     for round in 0..ROUNDS {
-        eprintln!("round {}/{ROUNDS}…", round + 1);
+        if !cases.is_empty() {
+            eprintln!("round {}/{ROUNDS}…", round + 1);
+        }
         for (k, case) in cases.iter().enumerate() {
             for (t, pool) in pools.iter().enumerate() {
                 let m = &mut measured[k][t];
@@ -486,7 +490,7 @@ pub fn run(options: &Options) -> Result<()> {
     }
 
     let bandwidth = if options.rows.iter().any(|r| r.includes(RowSet::Stream)) {
-        stream::run(&pools, ROUNDS)?
+        stream::run(&pools, ROUNDS, options.stream_mib)?
     } else {
         Vec::new()
     };

@@ -97,6 +97,11 @@ enum Command {
         /// phase_shares; and the bandwidth rows).
         #[arg(long, value_name = "FILE")]
         json: Option<PathBuf>,
+        /// The size of each of the three STREAM arrays, MiB; make it
+        /// several times the last-level cache (`lscpu`) for a figure of
+        /// the memory itself.
+        #[arg(long, value_name = "MIB", default_value_t = stream::DEFAULT_MIB)]
+        stream_mib: usize,
     },
     /// Drive one material point of a law file's law along a laboratory
     /// path; writes element.csv and element.png.
@@ -221,12 +226,14 @@ fn real_main() -> Result<ExitCode> {
             warmup,
             rows,
             json,
+            stream_mib,
         } => {
             bench::run(&bench::Options {
                 steps,
                 warmup,
                 rows,
                 json,
+                stream_mib,
             })?;
             Ok(ExitCode::SUCCESS)
         }

@@ -1,5 +1,5 @@
 //! A STREAM-like memory bandwidth for `mpm bench` (McCalpin's copy and
-//! triad): three f64 arrays of 64 MiB each, far larger than any cache,
+//! triad): three f64 arrays of 64 MiB each (`--stream-mib`), larger than most caches,
 //! swept in one contiguous chunk per thread. The bytes counted are those
 //! read plus those written (copy `c = a`: 16 per element; triad
 //! `a = b + s c`: 24), as STREAM counts them (the write-allocate reads of
@@ -13,8 +13,8 @@ use serde_json::{json, Value};
 
 use crate::bench::{Clock, Timed};
 
-/// Elements per array: 8 Mi f64 = 64 MiB.
-const LEN: usize = 8 << 20;
+/// The size of each array unless `--stream-mib` says otherwise.
+pub const DEFAULT_MIB: usize = 64;
 /// Sweeps per timed measurement.
 const SWEEPS: usize = 4;
 
@@ -22,6 +22,7 @@ const SWEEPS: usize = 4;
 pub struct Bandwidth {
     pub kernel: &'static str,
     pub threads: usize,
+    pub array_bytes: usize,
     pub bytes_per_sweep: usize,
     pub gb_per_s: f64,
     pub baseline_gb_per_s: f64,
@@ -34,7 +35,7 @@ impl Bandwidth {
         json!({
             "kernel": self.kernel,
             "threads": self.threads,
-            "array_bytes": LEN * 8,
+            "array_bytes": self.array_bytes,
             "bytes_per_sweep": self.bytes_per_sweep,
             "sweeps": SWEEPS,
             "gb_per_s": self.gb_per_s,
@@ -73,14 +74,13 @@ fn triad(a: &mut [f64], b: &[f64], c: &[f64], s: f64) {
 /// Copy and triad at each pool's thread count, `rounds` rounds alternating
 /// the pools; each figure is the median over the rounds of
 /// `bytes × SWEEPS / time`, in GB/s (10⁹ bytes).
-pub fn run(pools: &[rayon::ThreadPool], rounds: usize) -> Result<Vec<Bandwidth>> {
-    eprintln!(
-        "STREAM: 3 arrays of {} MiB…",
-        (LEN * std::mem::size_of::<f64>()) >> 20
-    );
-    let mut a = vec![1.0f64; LEN];
-    let mut b = vec![2.0f64; LEN];
-    let mut c = vec![0.0f64; LEN];
+pub fn run(pools: &[rayon::ThreadPool], rounds: usize, mib: usize) -> Result<Vec<Bandwidth>> {
+    eprintln!("STREAM: 3 arrays of {mib} MiB…");
+    const LEN_PER_MIB: usize = (1 << 20) / std::mem::size_of::<f64>();
+    let len = mib.max(1) * LEN_PER_MIB;
+    let mut a = vec![1.0f64; len];
+    let mut b = vec![2.0f64; len];
+    let mut c = vec![0.0f64; len];
     let s = 3.0;
     // rates[kernel][pool][round]
     let mut rates = vec![vec![Vec::new(); pools.len()]; 2];
@@ -98,7 +98,7 @@ pub fn run(pools: &[rayon::ThreadPool], rounds: usize) -> Result<Vec<Bandwidth>>
                 }
                 let time = clock.stop();
                 busy[0][t].add(time);
-                rates[0][t].push((16 * LEN * SWEEPS) as f64 / time.0 / 1e9);
+                rates[0][t].push((16 * len * SWEEPS) as f64 / time.0 / 1e9);
                 let clock = Clock::start();
                 for _ in 0..SWEEPS {
                     triad(&mut a, &b, &c, s);
@@ -106,7 +106,7 @@ pub fn run(pools: &[rayon::ThreadPool], rounds: usize) -> Result<Vec<Bandwidth>>
                 }
                 let time = clock.stop();
                 busy[1][t].add(time);
-                rates[1][t].push((24 * LEN * SWEEPS) as f64 / time.0 / 1e9);
+                rates[1][t].push((24 * len * SWEEPS) as f64 / time.0 / 1e9);
             });
         }
         // Keep the values bounded (a = 2 + 3a would overflow after many
@@ -115,7 +115,7 @@ pub fn run(pools: &[rayon::ThreadPool], rounds: usize) -> Result<Vec<Bandwidth>>
         black_box(&mut b);
     }
     let mut out = Vec::new();
-    for (k, (kernel, bytes)) in [("copy", 16 * LEN), ("triad", 24 * LEN)]
+    for (k, (kernel, bytes)) in [("copy", 16 * len), ("triad", 24 * len)]
         .into_iter()
         .enumerate()
     {
@@ -124,6 +124,7 @@ pub fn run(pools: &[rayon::ThreadPool], rounds: usize) -> Result<Vec<Bandwidth>>
             out.push(Bandwidth {
                 kernel,
                 threads: pool.current_num_threads(),
+                array_bytes: 8 * len,
                 bytes_per_sweep: bytes,
                 gb_per_s: crate::bench::median(&rates[k][t]),
                 baseline_gb_per_s: baseline,
