@@ -72,8 +72,8 @@ enum Command {
     /// ~330 000 particles (h/2, h/4, Δt with h), timed early in the
     /// discharge after 100 untimed steps; STREAM copy and triad in GB/s.
     /// Each figure is the median of three rounds; the speedup is over the
-    /// 1-thread row of the same run. The defaults take about 2 minutes on
-    /// 2 cores.
+    /// 1-thread row of the same run. The default rows take about a minute
+    /// on 2 cores.
     Bench {
         /// Timed steps per round and thread count, for every row (default:
         /// 200 for the column, 500 for the silo, 120, 30 and 8 for the
@@ -85,9 +85,9 @@ enum Command {
         /// refined silos).
         #[arg(long, value_name = "N")]
         warmup: Option<u64>,
-        /// The rows to run, comma-separated: column, silo, refined (=
-        /// silo-80k,silo-330k), silo-80k, silo-330k, silo-1300k (1.3 M
-        /// particles, about a minute, not in the default), stream, all.
+        /// The rows to run, comma-separated (below). The 1.3 M-particle
+        /// silo runs only when asked for (silo-1300k or all): it adds
+        /// about a minute.
         #[arg(long, value_enum, value_delimiter = ',', value_name = "ROWS",
               default_value = bench::RowSet::DEFAULT)]
         rows: Vec<bench::RowSet>,
