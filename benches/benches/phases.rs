@@ -14,14 +14,14 @@
 //! | `g2p` | `Transfer::gather` (FLIP 1) of every particle |
 //! | `strain_and_move` | `g2p::strain_and_move` |
 //! | `volumetric_average` | `smoothing::Smoother::apply` |
-//! | `stress/<law>` | `Group::update_stress` of each built-in law on the silo's particles |
-//! | `relocation` | `Mesh::locate` from the old cell, after one step's move |
+//! | `stress/<law>` | `Group::update_stress` (volumes and stresses) of each built-in law on the silo's particles |
+//! | `relocation` | `Mesh::locate_stencil` from the old cell, after one step's move (the next step's stencils) |
 //! | `outlet` | `Sink::takes_any` and `Sink::mark` of the silo's `Outlet` |
 //!
 //! The outlet's `sinks::keep_flags` is crate-private: `outlet` times the
 //! two `Sink` calls it makes (and its allocation of the flags only when a
-//! particle is taken). The MUSL re-map, the stability check and the time
-//! step are not benched on their own: `mpm bench` reports their share of
+//! particle is taken). The MUSL re-map, the stability check (in the
+//! relocation's pass) and the time step are not benched on their own: `mpm bench` reports their share of
 //! the whole step (`Solver::profile_phases`).
 
 use std::path::Path;
@@ -45,6 +45,8 @@ use rayon::prelude::*;
 const SILO: &str = include_str!("../../scenarios/plane-discharge-dp.ron");
 const WARMUP_STEPS: u64 = 400;
 const DT: f64 = 1.25e-4;
+/// The silo's `density_floor`.
+const DENSITY_FLOOR: f64 = 0.5;
 const GRAVITY: Vec2 = Vec2::new(0.0, -9.81);
 type Stencil = <TriMesh as Mesh>::Stencil;
 
@@ -255,7 +257,7 @@ fn bench_law<M: Material + Clone>(
                 particles: group.particles.clone(),
                 state: group.state.clone(),
             },
-            |g| pool.install(|| g.update_stress(DT)),
+            |g| pool.install(|| g.update_stress(DT, DENSITY_FLOOR)),
             BatchSize::LargeInput,
         )
     });
@@ -327,15 +329,15 @@ fn phases(c: &mut Criterion) {
             })
         });
         g.bench_function(format!("relocation/{threads}t"), |b| {
-            let mut cells: Vec<Option<CellId>> = Vec::with_capacity(n);
+            let mut found: Vec<Option<(CellId, Stencil)>> = Vec::with_capacity(n);
             b.iter(|| {
                 pool.install(|| {
                     f.moved
                         .position
                         .par_iter()
                         .zip(f.particles.cell.par_iter())
-                        .map(|(&x, &c)| f.mesh.locate(x, Some(c)))
-                        .collect_into_vec(&mut cells)
+                        .map(|(&x, &c)| f.mesh.locate_stencil(x, c))
+                        .collect_into_vec(&mut found)
                 })
             })
         });
