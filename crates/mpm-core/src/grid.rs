@@ -45,7 +45,7 @@ impl Sums for NodalSums {
         self.mass
             .par_iter_mut()
             .enumerate()
-            .with_min_len(crate::MIN_LEN)
+            .with_min_len(crate::NODE_MIN_LEN)
             .for_each(|(i, m)| {
                 *m = parts.iter().map(|p| p.mass[i]).sum();
             });
@@ -53,7 +53,7 @@ impl Sums for NodalSums {
             .par_iter_mut()
             .zip(self.force.par_iter_mut())
             .enumerate()
-            .with_min_len(crate::MIN_LEN)
+            .with_min_len(crate::NODE_MIN_LEN)
             .for_each(|(i, (mv, f))| {
                 let mut a = Vec2::zeros();
                 let mut b = Vec2::zeros();

@@ -38,7 +38,7 @@ pub fn update_grid(grid: &mut Grid, u: &GridUpdate, walls: &mut [&mut dyn WallPa
         .par_iter_mut()
         .zip(active.par_iter_mut())
         .enumerate()
-        .with_min_len(crate::MIN_LEN)
+        .with_min_len(crate::NODE_MIN_LEN)
         .for_each(|(i, (p, act))| {
             let m = sums.mass[i];
             *act = m > u.mass_cutoff;
@@ -59,7 +59,7 @@ pub fn update_grid(grid: &mut Grid, u: &GridUpdate, walls: &mut [&mut dyn WallPa
         .par_iter_mut()
         .zip(acceleration.par_iter_mut())
         .enumerate()
-        .with_min_len(crate::MIN_LEN)
+        .with_min_len(crate::NODE_MIN_LEN)
         .for_each(|(i, (vs, a))| {
             if !active[i] {
                 *vs = Vec2::zeros();
@@ -100,7 +100,7 @@ pub fn remap_velocity(grid: &mut Grid, mass_cutoff: f64, constraints: &NodeConst
     remapped
         .par_iter_mut()
         .enumerate()
-        .with_min_len(crate::MIN_LEN)
+        .with_min_len(crate::NODE_MIN_LEN)
         .for_each(|(i, v)| {
             let m = sums.mass[i];
             if m <= mass_cutoff {

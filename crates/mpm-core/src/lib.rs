@@ -58,6 +58,15 @@ pub use transfer::{Apic, PicFlip, Transfer};
 
 pub use mpm_mesh::Vec2;
 
-/// The fewest particles a parallel loop hands to one task: fewer, coarser
-/// tasks (on 2 cores the task overhead showed in the profile).
-pub(crate) const MIN_LEN: usize = 2048;
+/// The fewest particles a parallel loop hands to one task. Small enough
+/// that the two threads finish a phase together (stealing evens out the
+/// load), large enough to keep the task overhead down: the flowing plane
+/// DP silo on 2 threads ran at 17.5 M particle-steps/s with rayon's
+/// default (1), 17-18 M with 64-512 and 14.5-15 M with 2048
+/// (docs/performance.md).
+pub(crate) const MIN_LEN: usize = 256;
+
+/// The fewest nodes a parallel loop over the grid hands to one task: the
+/// nodal work is a few operations a node, so a mesh of a few thousand
+/// nodes runs as one task.
+pub(crate) const NODE_MIN_LEN: usize = 4096;

@@ -60,7 +60,7 @@ impl Sums for VolumetricSums {
         self.0
             .par_iter_mut()
             .enumerate()
-            .with_min_len(crate::MIN_LEN)
+            .with_min_len(crate::NODE_MIN_LEN)
             .for_each(|(i, a)| {
                 *a = parts.iter().map(|p| p.0[i]).sum();
             });
@@ -119,7 +119,7 @@ impl Smoother {
             .0
             .par_iter_mut()
             .zip(mass.par_iter())
-            .with_min_len(crate::MIN_LEN)
+            .with_min_len(crate::NODE_MIN_LEN)
             .for_each(|(t, &m)| *t = if m > 0.0 { *t / m } else { 0.0 });
         let nodal = &self.sums.0;
         for (p, st) in sets.iter_mut().zip(stencils) {

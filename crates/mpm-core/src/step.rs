@@ -288,7 +288,7 @@ impl<K: Kinematics, M: Mesh, T: Transfer> Simulation<K, M, T> {
         field
             .par_iter_mut()
             .enumerate()
-            .with_min_len(crate::MIN_LEN)
+            .with_min_len(crate::NODE_MIN_LEN)
             .for_each(|(i, f)| {
                 *f = if mass[i] >= cutoff {
                     velocity[i]
