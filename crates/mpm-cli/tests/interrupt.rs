@@ -24,8 +24,17 @@ fn scenario_file() -> PathBuf {
         .replace("t_end: 0.35", "t_end: 1000.0")
         .replace("mean_over: (0.2, 0.35)", "mean_over: (0.2, 1000.0)")
         .replace("every: 0.1,", "every: 0.02,");
-    let path = Path::new(env!("CARGO_TARGET_TMPDIR")).join("interrupt-silo.ron");
-    std::fs::write(&path, text).unwrap();
+    // The tests run in parallel and each writes the file: written beside
+    // and renamed into place, so that no run reads it half-written (one
+    // did, and stopped on a parse error, before this).
+    let dir = Path::new(env!("CARGO_TARGET_TMPDIR"));
+    let path = dir.join("interrupt-silo.ron");
+    let part = dir.join(format!(
+        "interrupt-silo.ron.{:?}",
+        std::thread::current().id()
+    ));
+    std::fs::write(&part, text).unwrap();
+    std::fs::rename(&part, &path).unwrap();
     path
 }
 

@@ -5,16 +5,16 @@
 //! |---|---|---|
 //! | sources | [`Simulation::release`] | [`Source`](crate::Source) |
 //! | time step | [`Simulation::choose_dt`] | [`TimeController`](crate::TimeController) |
-//! | stencils | [`Simulation::build_stencils`] | [`Mesh`](mpm_mesh::Mesh) |
+//! | stencils (after particles were added) | [`Simulation::build_stencils`] | [`Mesh`](mpm_mesh::Mesh) |
 //! | P2G | [`Simulation::particle_to_grid`] (`p2g.rs`) | [`Transfer::carried`] |
 //! | grid update | [`Simulation::update_grid`] (`grid_update.rs`) | [`ContactLaw`](mpm_contact::ContactLaw) of each wall |
 //! | G2P velocities | [`Simulation::grid_to_particle`] | [`Transfer::gather`] |
 //! | re-map (MUSL) | [`Simulation::remap`] | |
 //! | strain and move | [`Simulation::strain_and_move`] (`g2p.rs`) | [`Kinematics`], [`Transfer::strain_field`] |
 //! | volumetric average | [`Simulation::average_volumetric`] (`smoothing.rs`) | |
-//! | stress update | [`Simulation::update_stress`] (`group.rs`) | [`Material`](mpm_constitutive::Material) |
-//! | clock, stability | [`Simulation::check_stability`] | |
-//! | relocation | [`Simulation::relocate`] | |
+//! | volumes, stress update | [`Simulation::update_stress`] (`group.rs`) | [`Material`](mpm_constitutive::Material) |
+//! | clock | [`Clock::advance`](crate::Clock) | |
+//! | stability and relocation (the next step's stencils) | [`Simulation::relocate`] | [`Mesh::locate_stencil`](mpm_mesh::Mesh) |
 //! | sinks | [`Simulation::discharge`] | [`Sink`](crate::Sink) |
 
 use std::ops::Range;
