@@ -369,6 +369,7 @@ impl<K: Kinematics, M: Mesh, T: Transfer> Simulation<K, M, T> {
     /// parameters say. Returns how many were taken out.
     fn relocate(&mut self) -> Result<usize, StepError> {
         let reach = self.mesh.min_height() / self.dt;
+        let reach2 = reach * reach;
         let mut lost = Vec::with_capacity(self.groups.len());
         for g in 0..self.groups.len() {
             let mesh = &self.mesh;
@@ -382,16 +383,16 @@ impl<K: Kinematics, M: Mesh, T: Transfer> Simulation<K, M, T> {
                 .enumerate()
                 .with_min_len(crate::MIN_LEN)
                 .filter_map(|(i, ((c, st), &x))| {
-                    if !(stress[i].is_finite() && velocity[i].norm() < reach && volume[i] > 0.0) {
+                    if !(stress[i].is_finite()
+                        && velocity[i].norm_squared() < reach2
+                        && volume[i] > 0.0)
+                    {
                         return Some((i, true));
                     }
-                    match mesh.locate_stencil(x, *c) {
-                        Some((found, next)) => {
-                            *c = found;
-                            *st = next;
-                            None
-                        }
-                        None => Some((i, false)),
+                    if mesh.relocate(x, c, st) {
+                        None
+                    } else {
+                        Some((i, false))
                     }
                 })
                 .collect();

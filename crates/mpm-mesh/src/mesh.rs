@@ -37,6 +37,20 @@ pub trait Mesh: Send + Sync {
     fn locate_stencil(&self, x: Vec2, hint: CellId) -> Option<(CellId, Self::Stencil)> {
         self.locate(x, Some(hint)).map(|c| (c, self.stencil(c, x)))
     }
+    /// Move a particle's `cell` and `stencil` to where `x` is now (walking
+    /// from `cell`); `false`, both untouched, if `x` left the mesh. A mesh
+    /// may write only what changed (the values, when the cell is the same).
+    #[inline]
+    fn relocate(&self, x: Vec2, cell: &mut CellId, stencil: &mut Self::Stencil) -> bool {
+        match self.locate_stencil(x, *cell) {
+            Some((c, st)) => {
+                *cell = c;
+                *stencil = st;
+                true
+            }
+            None => false,
+        }
+    }
     /// Boundary edges `[a, b]` oriented so that the domain lies to their
     /// left (counter-clockwise around the domain): the outward normal of
     /// `a → b` is `(dy, −dx)/len`.

@@ -373,6 +373,24 @@ impl Mesh for TriMesh {
             .map(|(c, l)| (c, self.stencil_from(c, l)))
     }
 
+    /// Most particles stay in their cell from one step to the next: then
+    /// only the values change (24 of the stencil's 88 bytes written).
+    #[inline]
+    fn relocate(&self, x: Vec2, cell: &mut CellId, stencil: &mut TriStencil) -> bool {
+        match crate::locate::locate_with_values(self, x, Some(*cell)) {
+            Some((c, l)) if c == *cell && stencil.nodes == self.cells[c as usize] => {
+                stencil.values = l;
+                true
+            }
+            Some((c, l)) => {
+                *cell = c;
+                *stencil = self.stencil_from(c, l);
+                true
+            }
+            None => false,
+        }
+    }
+
     /// `N_i(x)` are the barycentric coordinates of `x` in `cell`; `∇N_i` the
     /// cell's constant gradients (see the module docs).
     #[inline]
