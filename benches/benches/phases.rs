@@ -15,7 +15,7 @@
 //! | `strain_and_move` | `g2p::strain_and_move` |
 //! | `volumetric_average` | `smoothing::Smoother::apply` |
 //! | `stress/<law>` | `Group::update_stress` (volumes and stresses) of each built-in law on the silo's particles |
-//! | `relocation` | `Mesh::locate_stencil` from the old cell, after one step's move (the next step's stencils) |
+//! | `relocation` | `Mesh::relocate` from the old cell, after one step's move (the next step's cells and stencils) |
 //! | `outlet` | `Sink::takes_any` and `Sink::mark` of the silo's `Outlet` |
 //!
 //! The outlet's `sinks::keep_flags` is crate-private: `outlet` times the
@@ -39,7 +39,7 @@ use mpm_core::{
     PlaneStrain, Sink, Transfer, Vec2,
 };
 use mpm_io::MaterialRegistry;
-use mpm_mesh::{CellId, Mesh, TriMesh};
+use mpm_mesh::{Mesh, TriMesh};
 use rayon::prelude::*;
 
 const SILO: &str = include_str!("../../scenarios/plane-discharge-dp.ron");
@@ -329,15 +329,17 @@ fn phases(c: &mut Criterion) {
             })
         });
         g.bench_function(format!("relocation/{threads}t"), |b| {
-            let mut found: Vec<Option<(CellId, Stencil)>> = Vec::with_capacity(n);
+            let (mut cells, mut stencils) = (f.particles.cell.clone(), f.stencils.clone());
             b.iter(|| {
                 pool.install(|| {
+                    cells.copy_from_slice(&f.particles.cell);
                     f.moved
                         .position
                         .par_iter()
-                        .zip(f.particles.cell.par_iter())
-                        .map(|(&x, &c)| f.mesh.locate_stencil(x, c))
-                        .collect_into_vec(&mut found)
+                        .zip(cells.par_iter_mut().zip(stencils.par_iter_mut()))
+                        .for_each(|(&x, (c, st))| {
+                            f.mesh.relocate(x, c, st);
+                        })
                 })
             })
         });

@@ -14,7 +14,7 @@
 //! | volumetric average | [`Simulation::average_volumetric`] (`smoothing.rs`) | |
 //! | volumes, stress update | [`Simulation::update_stress`] (`group.rs`) | [`Material`](mpm_constitutive::Material) |
 //! | clock | [`Clock::advance`](crate::Clock) | |
-//! | stability and relocation (the next step's stencils) | [`Simulation::relocate`] | [`Mesh::locate_stencil`](mpm_mesh::Mesh) |
+//! | stability and relocation (the next step's stencils) | [`Simulation::relocate`] | [`Mesh::relocate`](mpm_mesh::Mesh) |
 //! | sinks | [`Simulation::discharge`] | [`Sink`](crate::Sink) |
 
 use std::ops::Range;
@@ -326,10 +326,15 @@ impl<K: Kinematics, M: Mesh, T: Transfer> Simulation<K, M, T> {
     /// Keep the flagged particles of group `g`, their transfer state and
     /// stencils.
     fn retain(&mut self, g: usize, keep: &[bool]) {
-        let gone = removed_indices(keep);
-        self.groups[g].remove(&gone);
-        remove_at(&mut self.transfer_state[g], &gone);
-        remove_at(&mut self.stencils[g], &gone);
+        self.remove(g, &removed_indices(keep));
+    }
+
+    /// Remove the particles of group `g` at `gone` (descending), with their
+    /// transfer state and stencils.
+    fn remove(&mut self, g: usize, gone: &[usize]) {
+        self.groups[g].remove(gone);
+        remove_at(&mut self.transfer_state[g], gone);
+        remove_at(&mut self.stencils[g], gone);
     }
 
     /// Sinks: remove the particles they take; returns how many.
@@ -435,9 +440,7 @@ impl<K: Kinematics, M: Mesh, T: Transfer> Simulation<K, M, T> {
                     position: p.position[i],
                 });
             }
-            let mut keep = vec![true; p.len()];
             for (&i, &c) in lost.iter().zip(&caught) {
-                keep[i] = false;
                 if c {
                     self.balance.discharged += p.mass[i];
                     self.balance.discharged_count += 1;
@@ -447,7 +450,8 @@ impl<K: Kinematics, M: Mesh, T: Transfer> Simulation<K, M, T> {
                 }
             }
             removed += lost.len();
-            self.retain(g, &keep);
+            let gone: Vec<usize> = lost.into_iter().rev().collect();
+            self.remove(g, &gone);
         }
         Ok(removed)
     }

@@ -30,22 +30,16 @@ pub trait Mesh: Send + Sync {
     fn locate(&self, x: Vec2, hint: Option<CellId>) -> Option<CellId>;
     /// Shape functions of `cell` evaluated at `x` (which should lie in it).
     fn stencil(&self, cell: CellId, x: Vec2) -> Self::Stencil;
-    /// [`Mesh::locate`] from `hint` and the shape functions where `x` is
-    /// found: what the relocation of a step gives the next one (a mesh may
-    /// reuse what locating computed).
-    #[inline]
-    fn locate_stencil(&self, x: Vec2, hint: CellId) -> Option<(CellId, Self::Stencil)> {
-        self.locate(x, Some(hint)).map(|c| (c, self.stencil(c, x)))
-    }
     /// Move a particle's `cell` and `stencil` to where `x` is now (walking
-    /// from `cell`); `false`, both untouched, if `x` left the mesh. A mesh
-    /// may write only what changed (the values, when the cell is the same).
+    /// from `cell`): what the relocation of a step gives the next one;
+    /// `false`, both untouched, if `x` left the mesh. A mesh may reuse what
+    /// locating computed and write only what changed.
     #[inline]
     fn relocate(&self, x: Vec2, cell: &mut CellId, stencil: &mut Self::Stencil) -> bool {
-        match self.locate_stencil(x, *cell) {
-            Some((c, st)) => {
+        match self.locate(x, Some(*cell)) {
+            Some(c) => {
                 *cell = c;
-                *stencil = st;
+                *stencil = self.stencil(c, x);
                 true
             }
             None => false,

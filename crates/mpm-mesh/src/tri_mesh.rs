@@ -367,12 +367,6 @@ impl Mesh for TriMesh {
     }
 
     /// The walk's last barycentric coordinates are the shape functions.
-    #[inline]
-    fn locate_stencil(&self, x: Vec2, hint: CellId) -> Option<(CellId, TriStencil)> {
-        crate::locate::locate_with_values(self, x, Some(hint))
-            .map(|(c, l)| (c, self.stencil_from(c, l)))
-    }
-
     /// Most particles stay in their cell from one step to the next: then
     /// only the values change (24 of the stencil's 88 bytes written).
     #[inline]
