@@ -16,6 +16,7 @@
 //! - observers ([`observers`]): energies and momenta, the flow rate, wall
 //!   tractions, the velocity profile.
 
+mod awake;
 pub mod beverloo;
 pub mod constraints;
 pub mod damping;

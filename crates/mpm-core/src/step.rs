@@ -46,11 +46,7 @@ impl<K: Kinematics, M: Mesh, T: Transfer> Simulation<K, M, T> {
     /// than each of its parallel loops sending its work over and waiting
     /// for it (measured: a context switch per loop, 20 % of the time).
     pub fn step(&mut self) -> Result<StepReport, StepError> {
-        if rayon::current_thread_index().is_some() {
-            self.phases()
-        } else {
-            rayon::scope(|_| self.phases())
-        }
+        crate::awake::run(|| self.phases())
     }
 
     /// The phases of one step, in order (each timed when
