@@ -16,11 +16,9 @@
 //! | `volumetric_average` | `smoothing::Smoother::apply` |
 //! | `stress/<law>` | `Group::update_stress` (volumes and stresses) of each built-in law on the silo's particles |
 //! | `relocation` | `Mesh::relocate` from the old cell, after one step's move (the next step's cells and stencils) |
-//! | `outlet` | `Sink::takes_any` and `Sink::mark` of the silo's `Outlet` |
+//! | `outlet` | `sinks::taken` of the silo's `Outlet` (the indices of the particles it takes) |
 //!
-//! The outlet's `sinks::keep_flags` is crate-private: `outlet` times the
-//! two `Sink` calls it makes (and its allocation of the flags only when a
-//! particle is taken). The MUSL re-map, the stability check (in the
+//! The MUSL re-map, the stability check (in the
 //! relocation's pass) and the time step are not benched on their own: `mpm bench` reports their share of
 //! the whole step (`Solver::profile_phases`).
 
@@ -33,6 +31,7 @@ use mpm_constitutive::{
 use mpm_contact::{PenaltyCoulomb, SlipVelocity, Wall, WallPass};
 use mpm_core::grid::{Grid, NodalSums};
 use mpm_core::grid_update::{self, GridUpdate};
+use mpm_core::sinks;
 use mpm_core::smoothing::Smoother;
 use mpm_core::{
     g2p, p2g, Damping, Group, MaterialGroup, NodeConstraints, Outlet, Particles, PicFlip,
@@ -344,18 +343,8 @@ fn phases(c: &mut Criterion) {
             })
         });
         g.bench_function(format!("outlet/{threads}t"), |b| {
-            let sink: &dyn Sink = &f.outlet;
-            b.iter(|| {
-                pool.install(|| {
-                    if sink.takes_any(&f.moved) {
-                        let mut keep = vec![true; n];
-                        sink.mark(&f.moved, &mut keep);
-                        keep.iter().filter(|k| !**k).count()
-                    } else {
-                        0
-                    }
-                })
-            })
+            let sinks: &[Box<dyn Sink>] = &[Box::new(f.outlet)];
+            b.iter(|| pool.install(|| sinks::taken(&f.moved, sinks).len()))
         });
         configure(&mut g, f.mesh.node_count());
         g.bench_function(format!("grid_update/{threads}t"), |b| {

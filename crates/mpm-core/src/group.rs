@@ -23,13 +23,8 @@ pub trait MaterialGroup: Send + Sync {
     /// Add a particle, initialising its material state from its stress and
     /// density.
     fn push(&mut self, id: u32, p: &ParticleInit, cell: CellId);
-    /// Keep the flagged particles (and their history); the last ones move
-    /// into the places of those removed ([`crate::particles::remove_at`]).
-    fn retain(&mut self, keep: &[bool]) {
-        self.remove(&crate::particles::removed_indices(keep));
-    }
-    /// Remove the particles at `gone` (descending), the last ones moving
-    /// into their places.
+    /// Remove the particles at `gone` (descending), with their history, the
+    /// last ones moving into their places ([`crate::particles::remove_at`]).
     fn remove(&mut self, gone: &[usize]);
     /// Rotate each stress objectively by its spin increment and advance it
     /// by its strain increment (docs/equations.md §One explicit time step, 5).

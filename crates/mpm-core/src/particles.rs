@@ -64,16 +64,9 @@ impl Particles {
         self.spin_increment.push(0.0);
     }
 
-    /// Remove the particles whose flag in `keep` is false. The last
-    /// particles move into their places ([`remove_at`]): the cost is the
-    /// particles removed, not the set, and the order is not kept.
-    pub fn retain(&mut self, keep: &[bool]) {
-        assert_eq!(keep.len(), self.len(), "one flag per particle");
-        self.remove(&removed_indices(keep));
-    }
-
-    /// Remove the particles at `gone` (descending, as [`removed_indices`]
-    /// gives them).
+    /// Remove the particles at `gone` (descending). The last particles
+    /// move into their places ([`remove_at`]): the cost is the particles
+    /// removed, not the set, and the order is not kept.
     pub fn remove(&mut self, gone: &[usize]) {
         remove_at(&mut self.id, gone);
         remove_at(&mut self.position, gone);
@@ -87,11 +80,6 @@ impl Particles {
         remove_at(&mut self.strain_increment, gone);
         remove_at(&mut self.spin_increment, gone);
     }
-}
-
-/// The indices whose flag in `keep` is false, from the last down.
-pub fn removed_indices(keep: &[bool]) -> Vec<usize> {
-    (0..keep.len()).rev().filter(|&i| !keep[i]).collect()
 }
 
 /// Remove the items of `v` at `gone` (descending), each replaced by the

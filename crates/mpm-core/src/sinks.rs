@@ -6,18 +6,22 @@
 //! sides or bottom a falling particle may leave the mesh before it reaches
 //! the box); any other particle that left the mesh counts as removed.
 
+use std::ops::Range;
+
 use mpm_mesh::Vec2;
 use rayon::prelude::*;
 
+use crate::p2g::chunk_range;
 use crate::particles::Particles;
 
-/// Takes particles out of the model. One call per group and step, the
-/// loop over its particles inside.
+/// Takes particles out of the model: the step asks it about every
+/// particle of every group once, after the particles have moved and been
+/// relocated, a range of particles a call, the ranges in parallel
+/// ([`taken`]).
 pub trait Sink: Send + Sync {
-    /// Whether the sink takes any particle of `p`.
-    fn takes_any(&self, p: &Particles) -> bool;
-    /// Clear `keep[i]` for each particle of `p` the sink takes.
-    fn mark(&self, p: &Particles, keep: &mut [bool]);
+    /// Append to `taken`, in ascending order, the indices in `range` of
+    /// the particles of `p` the sink takes.
+    fn take(&self, p: &Particles, range: Range<usize>, taken: &mut Vec<usize>);
     /// Whether a particle that left the mesh from the cell centred at
     /// `from` left through this sink (and counts as discharged). None by
     /// default.
@@ -54,17 +58,11 @@ impl Outlet {
 }
 
 impl Sink for Outlet {
-    fn takes_any(&self, p: &Particles) -> bool {
-        p.position
-            .par_iter()
-            .with_min_len(crate::MIN_LEN)
-            .any(|x| self.contains(*x))
-    }
-
-    fn mark(&self, p: &Particles, keep: &mut [bool]) {
-        for (k, x) in keep.iter_mut().zip(&p.position) {
+    fn take(&self, p: &Particles, range: Range<usize>, taken: &mut Vec<usize>) {
+        let start = range.start;
+        for (k, x) in p.position[range].iter().enumerate() {
             if self.contains(*x) {
-                *k = false;
+                taken.push(start + k);
             }
         }
     }
@@ -75,20 +73,80 @@ impl Sink for Outlet {
     }
 }
 
-/// The keep-flags of `p` against `sinks`, or `None` if no sink takes any
-/// of its particles (the common case: no allocation).
-pub(crate) fn keep_flags(p: &Particles, sinks: &[Box<dyn Sink>]) -> Option<Vec<bool>> {
-    let takers: Vec<&dyn Sink> = sinks
-        .iter()
-        .filter(|s| s.takes_any(p))
-        .map(|s| &**s)
+/// The particles of `p` that any of `sinks` takes, in ascending order: one
+/// parallel pass over the particles, a few ranges a thread, and nothing
+/// allocated but the (usually short) lists. An outlet takes a few
+/// particles a step; the keep flags of every particle that this replaced,
+/// built, counted and summed serially, were 3 % of the flowing silo's step
+/// on 2 threads (docs/performance.md).
+pub fn taken(p: &Particles, sinks: &[Box<dyn Sink>]) -> Vec<usize> {
+    let ranges = p.len().div_ceil(SINK_RANGE).max(1);
+    let lists: Vec<Vec<usize>> = (0..ranges)
+        .into_par_iter()
+        .map(|r| {
+            let mut list = Vec::new();
+            for s in sinks {
+                s.take(p, chunk_range(p.len(), ranges, r), &mut list);
+            }
+            if sinks.len() > 1 {
+                list.sort_unstable();
+                list.dedup();
+            }
+            list
+        })
         .collect();
-    if takers.is_empty() {
-        return None;
+    lists.concat()
+}
+
+/// Particles a sink is asked about in one call.
+const SINK_RANGE: usize = 2048;
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::particles::ParticleInit;
+    use mpm_constitutive::Sym3;
+
+    /// `n` particles on a line, particle `i` at `x = i`.
+    fn line(n: usize) -> Particles {
+        let mut p = Particles::default();
+        for i in 0..n {
+            let init = ParticleInit {
+                position: Vec2::new(i as f64, 0.0),
+                velocity: Vec2::zeros(),
+                mass: 1.0,
+                volume: 1.0,
+                stress: Sym3::ZERO,
+                layer: 0,
+            };
+            p.push(i as u32, &init, 0);
+        }
+        p
     }
-    let mut keep = vec![true; p.len()];
-    for s in takers {
-        s.mark(p, &mut keep);
+
+    fn outlet(from: f64, to: f64) -> Box<dyn Sink> {
+        Box::new(Outlet {
+            min: Vec2::new(from, -1.0),
+            max: Vec2::new(to, 1.0),
+            catch: None,
+        })
     }
-    Some(keep)
+
+    /// Two overlapping outlets over ranges that straddle the sink ranges'
+    /// boundaries: every particle either takes, once, in ascending order.
+    #[test]
+    fn taken_lists_each_taken_particle_once_in_order() {
+        let n = 3 * SINK_RANGE + 17;
+        let p = line(n);
+        let sinks = [
+            outlet(2040.0, 2060.0),
+            outlet(2050.0, 6200.0),
+            outlet(0.0, 0.0),
+        ];
+        let got = taken(&p, &sinks);
+        let want: Vec<usize> = std::iter::once(0).chain(2040..n).collect();
+        assert_eq!(got, want);
+        assert!(taken(&p, &[outlet(-5.0, -1.0)]).is_empty());
+        assert!(taken(&Particles::default(), &sinks).is_empty());
+    }
 }

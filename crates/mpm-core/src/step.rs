@@ -30,7 +30,7 @@ use crate::grid::{Grid, NodalSums};
 use crate::grid_update::{self, GridUpdate};
 use crate::group::MaterialGroup;
 use crate::p2g;
-use crate::particles::{remove_at, removed_indices, Particles};
+use crate::particles::{remove_at, Particles};
 use crate::profile::{Laps, Phase};
 use crate::simulation::{LostParticles, Scheme, Simulation, StepReport};
 use crate::sinks;
@@ -319,12 +319,6 @@ impl<K: Kinematics, M: Mesh, T: Transfer> Simulation<K, M, T> {
         counts
     }
 
-    /// Keep the flagged particles of group `g`, their transfer state and
-    /// stencils.
-    fn retain(&mut self, g: usize, keep: &[bool]) {
-        self.remove(g, &removed_indices(keep));
-    }
-
     /// Remove the particles of group `g` at `gone` (descending), with their
     /// transfer state and stencils.
     fn remove(&mut self, g: usize, gone: &[usize]) {
@@ -338,23 +332,15 @@ impl<K: Kinematics, M: Mesh, T: Transfer> Simulation<K, M, T> {
         let mut removed = 0;
         for g in 0..self.groups.len() {
             let p = self.groups[g].particles();
-            let Some(keep) = sinks::keep_flags(p, &self.sinks) else {
-                continue;
-            };
-            let gone = keep.iter().filter(|k| !**k).count();
-            if gone == 0 {
+            let mut gone = sinks::taken(p, &self.sinks);
+            if gone.is_empty() {
                 continue;
             }
-            self.balance.discharged += p
-                .mass
-                .iter()
-                .zip(&keep)
-                .filter(|(_, k)| !**k)
-                .map(|(m, _)| m)
-                .sum::<f64>();
-            self.balance.discharged_count += gone as u64;
-            removed += gone;
-            self.retain(g, &keep);
+            self.balance.discharged += gone.iter().map(|&i| p.mass[i]).sum::<f64>();
+            self.balance.discharged_count += gone.len() as u64;
+            removed += gone.len();
+            gone.reverse();
+            self.remove(g, &gone);
         }
         removed
     }
