@@ -90,6 +90,10 @@ impl Material for DruckerPrager {
         u
     }
 
+    fn elastic_moduli(&self, _state: &Self::State, _stress: &Sym3, _density: f64) -> (f64, f64) {
+        (self.elasticity.bulk(), self.elasticity.shear())
+    }
+
     fn wave_speed(&self, _state: &(), _stress: &Sym3, density: f64) -> f64 {
         (self.elasticity.constrained() / density).sqrt()
     }

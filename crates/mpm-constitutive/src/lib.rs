@@ -30,7 +30,7 @@ pub use filling::{Filling, FillingParams, FillingState};
 pub use jaumann::jaumann_rotate;
 pub use kolymbas::{Kolymbas, KolymbasParams};
 pub use linear_elastic::{Elasticity, ElasticityError, LinearElastic};
-pub use material::{Material, Update, UpdateCounts};
+pub use material::{moduli_from_constrained, Material, Update, UpdateCounts};
 pub use params::{dp_slope, LinearElasticParams, ParamError};
 pub use perzyna::{overstress_q, perzyna_return, Perzyna, PerzynaParams};
 pub use range::{density_for_pressure, range_warnings, RangeWarning, PRESSURE_LIMIT};

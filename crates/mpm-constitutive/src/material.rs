@@ -73,6 +73,17 @@ pub trait Material: Send + Sync + 'static {
     /// elastic complementary energy of their elastic part.
     fn stored_energy_density(&self, state: &Self::State, stress: &Sym3) -> f64;
 
+    /// The moduli `(K, G)` of the isotropic elastic stiffness the
+    /// quasi-static solve factorises (its modified Newton iterates with it;
+    /// the law's own `update` gives the stresses). By default those whose
+    /// constrained modulus `K + 4G/3` is `ρ c²` of [`Material::wave_speed`]
+    /// at Poisson's ratio 0.3, for laws without an elastic part of their
+    /// own (hypoplasticity).
+    fn elastic_moduli(&self, state: &Self::State, stress: &Sym3, density: f64) -> (f64, f64) {
+        let c = self.wave_speed(state, stress, density);
+        moduli_from_constrained(density * c * c, 0.3)
+    }
+
     /// The pressure (Pa, compression positive) a particle made at mass
     /// density `density` is at, for a law whose pressure follows from its
     /// density rather than from the stress it is given (the filling model,
@@ -81,4 +92,10 @@ pub trait Material: Send + Sync + 'static {
     fn reference_pressure(&self, _density: f64) -> Option<f64> {
         None
     }
+}
+
+/// `(K, G)` of constrained modulus `m = K + 4G/3` at Poisson's ratio `nu`.
+pub fn moduli_from_constrained(m: f64, nu: f64) -> (f64, f64) {
+    let young = m * (1.0 + nu) * (1.0 - 2.0 * nu) / (1.0 - nu);
+    (young / (3.0 * (1.0 - 2.0 * nu)), young / (2.0 * (1.0 + nu)))
 }

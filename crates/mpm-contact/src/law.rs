@@ -79,6 +79,19 @@ pub trait ContactLaw: Send + Sync {
         momentum: &mut Vec2,
         dt: f64,
     ) -> ContactForce;
+
+    /// The law's support at rest, for the quasi-static solve.
+    fn support(&self) -> Support;
+}
+
+/// What a wall gives the quasi-static solve (the initial state): Coulomb
+/// friction `|F_T| ≤ μ F_N`, unilateral (the body may leave the wall) or
+/// bilateral (a symmetry line). `μ = 0` is a smooth wall, `μ = ∞` a rough
+/// one (no slip).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Support {
+    pub mu: f64,
+    pub bilateral: bool,
 }
 
 /// The normal step shared by the unilateral laws: `Some(p*_N)` if the node

@@ -37,7 +37,7 @@ pub mod smooth;
 pub mod wall_nodes;
 
 pub use error::WallError;
-pub use law::{approach, check_friction, tangent, ContactForce, ContactLaw};
+pub use law::{approach, check_friction, tangent, ContactForce, ContactLaw, Support};
 pub use momentum_coulomb::MomentumCoulomb;
 pub use params::{friction_coefficient, WallContext, WallLawParams};
 pub use pass::{tractions, Wall, WallPass, WallTraction};

@@ -14,6 +14,7 @@
 //! No penalty parameter and no history: the node sticks exactly when the
 //! Coulomb limit can absorb its whole tangential momentum.
 
+use crate::law::Support;
 use crate::law::{approach, check_friction, tangent};
 use crate::{ContactForce, ContactLaw, Vec2, WallError, WallNode};
 
@@ -35,6 +36,13 @@ impl MomentumCoulomb {
 
 impl ContactLaw for MomentumCoulomb {
     type NodeState = ();
+
+    fn support(&self) -> Support {
+        Support {
+            mu: self.mu,
+            bilateral: false,
+        }
+    }
 
     fn apply(
         &self,

@@ -13,6 +13,7 @@
 
 use mpm_mesh::{Kinematics, TriMesh, Vec2};
 
+use crate::law::Support;
 use crate::{wall_nodes, ContactForce, ContactLaw, WallError, WallNode};
 
 /// Traction at one wall entry (docs/equations.md §Frictional wall contact:
@@ -59,6 +60,10 @@ pub trait WallPass: Send + Sync {
 
     /// Forget all history and forces (e.g. when a gate opens).
     fn reset(&mut self);
+
+    /// The wall's support at rest ([`ContactLaw::support`]), for the
+    /// quasi-static solve.
+    fn support(&self) -> Support;
 }
 
 /// Tractions of each entry of `wall` from [`WallPass::forces`] (a corner
@@ -147,6 +152,10 @@ impl<L: ContactLaw> Wall<L> {
 }
 
 impl<L: ContactLaw> WallPass for Wall<L> {
+    fn support(&self) -> Support {
+        self.law.support()
+    }
+
     fn name(&self) -> &str {
         &self.name
     }

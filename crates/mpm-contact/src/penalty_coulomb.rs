@@ -60,6 +60,7 @@
 //! `m/40` the sticking branch is unstable, which the Coulomb limit bounds
 //! (the node chatters between stick and slip, it does not blow up).
 
+use crate::law::Support;
 use crate::law::{approach, check_friction, tangent};
 use crate::{ContactForce, ContactLaw, Vec2, WallError, WallNode};
 
@@ -152,6 +153,13 @@ impl PenaltyCoulomb {
 
 impl ContactLaw for PenaltyCoulomb {
     type NodeState = PenaltyState;
+
+    fn support(&self) -> Support {
+        Support {
+            mu: self.mu,
+            bilateral: false,
+        }
+    }
 
     fn apply(
         &self,

@@ -2,6 +2,7 @@
 //! (`p*_N > 0`) is stopped, `p = 0`; a node moving away separates freely.
 //! Unbounded friction: `|F_T|` is not limited by `μ |F_cN|`.
 
+use crate::law::Support;
 use crate::law::{approach, tangent};
 use crate::{ContactForce, ContactLaw, Vec2, WallNode};
 
@@ -11,6 +12,13 @@ pub struct Rough;
 
 impl ContactLaw for Rough {
     type NodeState = ();
+
+    fn support(&self) -> Support {
+        Support {
+            mu: f64::INFINITY,
+            bilateral: false,
+        }
+    }
 
     fn apply(
         &self,

@@ -8,6 +8,7 @@
 //! the returned `F_cN` may be positive there: such a line can pull.
 
 use crate::law::approach;
+use crate::law::Support;
 use crate::{ContactForce, ContactLaw, Vec2, WallNode};
 
 /// Free slip; `bilateral` keeps `v_N = 0` in both directions.
@@ -20,6 +21,13 @@ pub struct Smooth {
 
 impl ContactLaw for Smooth {
     type NodeState = ();
+
+    fn support(&self) -> Support {
+        Support {
+            mu: 0.0,
+            bilateral: self.bilateral,
+        }
+    }
 
     fn apply(
         &self,

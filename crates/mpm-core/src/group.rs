@@ -38,6 +38,21 @@ pub trait MaterialGroup: Send + Sync {
     fn wave_speed_of(&self, stress: &Sym3, density: f64) -> f64;
     /// `Σ V_P w(σ_P)`: the stored elastic energy of the group.
     fn stored_energy(&self) -> f64;
+    /// The quasi-static solve's stress update (crate::quasi_static): the
+    /// stress of each particle after the strain increment `de[i]` from its
+    /// current stress and state (no rotation: small strain; step `dt`),
+    /// written to `out[i]`, by the law's own `update`. With `commit`, each
+    /// particle's stress and state become the updated ones.
+    fn static_update(
+        &mut self,
+        de: &[Sym3],
+        dt: f64,
+        commit: bool,
+        out: &mut [Sym3],
+    ) -> UpdateCounts;
+    /// `(K, G)` of particle `i`'s elastic stiffness
+    /// ([`Material::elastic_moduli`]).
+    fn elastic_moduli(&self, i: usize) -> (f64, f64);
 }
 
 /// The concrete group for a material `M`.
@@ -138,6 +153,44 @@ impl<M: Material> MaterialGroup for Group<M> {
                     + p.velocity[i].norm()
             })
             .reduce(|| 0.0, f64::max)
+    }
+
+    fn static_update(
+        &mut self,
+        de: &[Sym3],
+        dt: f64,
+        commit: bool,
+        out: &mut [Sym3],
+    ) -> UpdateCounts {
+        let material = &self.material;
+        let p = &mut self.particles;
+        p.stress
+            .par_iter_mut()
+            .zip(self.state.par_iter_mut())
+            .zip(de.par_iter().zip(out.par_iter_mut()))
+            .with_min_len(MIN_LEN)
+            .fold(
+                UpdateCounts::default,
+                |mut counts, ((stress, state), (de, out))| {
+                    let mut s = *stress;
+                    if commit {
+                        counts.record(material.update(state, &mut s, de, dt));
+                        *stress = s;
+                    } else {
+                        let mut trial = state.clone();
+                        counts.record(material.update(&mut trial, &mut s, de, dt));
+                    }
+                    *out = s;
+                    counts
+                },
+            )
+            .reduce(UpdateCounts::default, UpdateCounts::merge)
+    }
+
+    fn elastic_moduli(&self, i: usize) -> (f64, f64) {
+        let p = &self.particles;
+        self.material
+            .elastic_moduli(&self.state[i], &p.stress[i], p.mass[i] / p.volume[i])
     }
 
     fn stored_energy(&self) -> f64 {

@@ -33,8 +33,8 @@
 //! through the stock [`mpm_io::load_str`] and [`mpm_io::run()`], unchanged.
 
 use mpm_contact::{
-    friction_coefficient, ContactForce, ContactLaw, Vec2, WallContext, WallError, WallLawParams,
-    WallNode,
+    friction_coefficient, ContactForce, ContactLaw, Support, Vec2, WallContext, WallError,
+    WallLawParams, WallNode,
 };
 use mpm_io::Registries;
 
@@ -70,6 +70,15 @@ impl ContactLaw for AdhesiveCoulomb {
         *bonded = true;
         let limit = bond + self.mu * pn.max(0.0);
         mpm_contact::momentum_coulomb::exchange(node.normal, p, pn, dt, limit)
+    }
+
+    /// At rest the quasi-static solve sees the friction alone (the
+    /// adhesion holds nothing up in a bin pressed against its walls).
+    fn support(&self) -> Support {
+        Support {
+            mu: self.mu,
+            bilateral: false,
+        }
     }
 }
 
