@@ -84,6 +84,38 @@ pub trait Material: Send + Sync + 'static {
         moduli_from_constrained(density * c * c, 0.3)
     }
 
+    /// The tangent `∂σ/∂ε` of [`Material::update`] from `(state, stress)`
+    /// at the strain increment `de`, over `(ε_xx, ε_yy, ε_zz, γ_xy)` to
+    /// `(σ_xx, σ_yy, σ_zz, σ_xy)` (`out[i][j] = ∂σ_i/∂ε_j`, `γ_xy = 2ε_xy`):
+    /// the consistent tangent the quasi-static solve's Newton iterations
+    /// factorise. By default `update` differentiated by forward
+    /// differences (five updates), which is the law's own return mapping
+    /// and serves every law; a law with a closed form may give it instead.
+    fn tangent(&self, state: &Self::State, stress: &Sym3, de: &Sym3, dt: f64) -> [[f64; 4]; 4] {
+        let at = |de: &Sym3| {
+            let (mut st, mut s) = (state.clone(), *stress);
+            self.update(&mut st, &mut s, de, dt);
+            [s.xx, s.yy, s.zz, s.xy]
+        };
+        let base = at(de);
+        let size = [de.xx, de.yy, de.zz, 2.0 * de.xy]
+            .iter()
+            .fold(0.0f64, |m, x| m.max(x.abs()));
+        let h = TANGENT_STEP * size.max(TANGENT_FLOOR);
+        let columns: [[f64; 4]; 4] = std::array::from_fn(|j| {
+            let mut d = *de;
+            match j {
+                0 => d.xx += h,
+                1 => d.yy += h,
+                2 => d.zz += h,
+                _ => d.xy += 0.5 * h,
+            }
+            let s = at(&d);
+            std::array::from_fn(|i| (s[i] - base[i]) / h)
+        });
+        std::array::from_fn(|i| std::array::from_fn(|j| columns[j][i]))
+    }
+
     /// The pressure (Pa, compression positive) a particle made at mass
     /// density `density` is at, for a law whose pressure follows from its
     /// density rather than from the stress it is given (the filling model,
@@ -93,6 +125,13 @@ pub trait Material: Send + Sync + 'static {
         None
     }
 }
+
+/// The forward-difference step of [`Material::tangent`] over the largest
+/// strain component of the increment (at least [`TANGENT_FLOOR`]): near
+/// the square root of the rounding error, so truncation and rounding errors
+/// are both about `1e-7` of the tangent.
+pub const TANGENT_STEP: f64 = 1e-7;
+pub const TANGENT_FLOOR: f64 = 1e-6;
 
 /// `(K, G)` of constrained modulus `m = K + 4G/3` at Poisson's ratio `nu`.
 pub fn moduli_from_constrained(m: f64, nu: f64) -> (f64, f64) {

@@ -50,6 +50,9 @@ pub trait MaterialGroup: Send + Sync {
         commit: bool,
         out: &mut [Sym3],
     ) -> UpdateCounts;
+    /// Each particle's [`Material::tangent`] from its stress and state
+    /// over `de`, into `out`.
+    fn static_tangents(&self, de: &[Sym3], dt: f64, out: &mut [[[f64; 4]; 4]]);
     /// `(K, G)` of particle `i`'s elastic stiffness
     /// ([`Material::elastic_moduli`]).
     fn elastic_moduli(&self, i: usize) -> (f64, f64);
@@ -185,6 +188,19 @@ impl<M: Material> MaterialGroup for Group<M> {
                 },
             )
             .reduce(UpdateCounts::default, UpdateCounts::merge)
+    }
+
+    fn static_tangents(&self, de: &[Sym3], dt: f64, out: &mut [[[f64; 4]; 4]]) {
+        let material = &self.material;
+        let p = &self.particles;
+        p.stress
+            .par_iter()
+            .zip(self.state.par_iter())
+            .zip(de.par_iter().zip(out.par_iter_mut()))
+            .with_min_len(MIN_LEN)
+            .for_each(|((stress, state), (de, out))| {
+                *out = material.tangent(state, stress, de, dt);
+            });
     }
 
     fn elastic_moduli(&self, i: usize) -> (f64, f64) {

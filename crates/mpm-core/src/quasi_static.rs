@@ -13,39 +13,59 @@
 //! fill. A cell's few particles give it its stiffness in proportion to
 //! how full it is, which a conforming mesh of the fill would not.
 //!
-//! **Modified Newton: the elastic stiffness of the body, the consistent
-//! tangent of the walls.** Drucker–Prager with `g = q` is non-associated,
-//! so its consistent tangent is unsymmetric and changes every iteration;
-//! the body's part of the matrix is its elastic stiffness, and the residual
-//! uses the laws' true stresses: a plastic point is returned to its yield
-//! surface by the same `Material::update` the dynamic run calls, from the
-//! state at the start of the increment (backward Euler over the increment,
-//! no rotation: small strain). The walls' part is their exact tangent for
-//! the current stick/slip/open state: a slipping entry's friction `μ F_N`
-//! follows its normal penalty force, a coupling `μ k t nᵀ` as stiff as the
-//! penalty, and leaving it out of the matrix made the iterations diverge
-//! (measured on the Janssen bin of `tests/quasi_static.rs`: the residual
-//! grew 100× per iteration). That term is unsymmetric, so the matrix is
-//! factorised by faer's sparse LU, the symbolic factorisation computed
-//! once and reused, numerically again only when an entry changes state.
-//! The convergence is linear (plastic points): on the Janssen bin 100, 68,
-//! 62, 51 and 53 iterations to `1e-8` over the five increments, 0.09 s.
+//! **Newton with the laws' consistent tangents, a line search, and a
+//! predictor.** Each iteration factorises the tangent at the current
+//! displacements: every point's `∂σ/∂ε` of its own return mapping
+//! (`Material::tangent`, by default the law's `update` differentiated by
+//! forward differences; unsymmetric for Drucker–Prager with `g = q`) plus
+//! the walls' exact tangent for their stick/slip/open state. The matrix
+//! is unsymmetric either way, so it is factorised by faer's sparse LU: the
+//! symbolic factorisation once, the numeric one each iteration, its values
+//! assembled straight into the fixed pattern. The stresses are the laws'
+//! own: a point is updated by `Material::update` from its state at the
+//! start of the increment (backward Euler over the increment, small
+//! strain, no rotation). Three things make it converge on real silos,
+//! each measured on `scenarios/plane-discharge-dp.ron` with its outlet
+//! closed:
+//!
+//! - The first iteration of the first increment uses the elastic
+//!   stiffness: at zero stress a cohesionless law's tangent has no
+//!   stiffness in tension, and the step it gives is 60 times too long.
+//! - A backtracking line search halves the step while the residual grows:
+//!   a wall entry the matrix takes as open can be driven deep into its
+//!   wall in one step (relative residuals of 10⁴ without it, the
+//!   stick/slip/open states of a few entries cycling for ever).
+//! - Each later increment starts from the extrapolation of the last: under
+//!   gravity alone a cohesionless fill's state grows in proportion to the
+//!   load, and increments 2–5 converge with no iteration at all.
+//!
+//! The plane silo takes 12 iterations (0.8 s) to `1e-8` over five
+//! increments; the modified Newton with the elastic stiffness it replaced
+//! converged linearly, about 3 % per iteration (400 iterations did not
+//! reach `1e-8`).
 //!
 //! **Walls** are the penalty stick/slip law of the seed at rest: an entry
 //! pressed into its wall carries `F_N = k_N u·n` and `F_T = k_T (u·t − s)`
 //! up to `μ F_N` (then it slips, and its anchor `s` moves), and leaves the
-//! wall when `u·n < 0` unless bilateral (a symmetry line). `k = 10³` times
-//! the node's largest diagonal stiffness: the wall's penetration is a
-//! thousandth of the body's own deflection there. Nodes held by the
-//! scenario's kinematic conditions have no unknown in those components.
-
+//! wall when `u·n < 0` unless bilateral (a symmetry line). An entry just
+//! touching its wall (the fill's start) is frictionless until it presses:
+//! stick with no normal force would glue the fill to its walls in the
+//! first iteration (measured: 88 % of the points plastic after it). `k =
+//! 10` times the node's largest diagonal stiffness: the wall's
+//! penetration is a tenth of the body's own deflection at that node; a
+//! stiffer wall converges more slowly (the plane silo: 12 iterations at
+//! 10, 40 at 100; the axisymmetric silo with an insert 32 and 269). Nodes
+//! held by the scenario's kinematic conditions have no unknown in those
+//! components; a silo that discharges from `t = 0` has its outlet closed
+//! by a smooth wall for the solve (`closures`).
+//!
 use std::time::Instant;
 
 use faer::prelude::Solve as _;
 use faer::sparse::linalg::solvers::{Lu, SymbolicLu};
 use faer::sparse::{SparseColMat, Triplet};
 use mpm_constitutive::{Sym3, UpdateCounts};
-use mpm_contact::{tangent, ContactForce, Support};
+use mpm_contact::{tangent, ContactForce, Support, WallPass};
 use mpm_mesh::{Mesh, ShapeStencil, Vec2};
 
 use crate::simulation::Simulation;
@@ -60,7 +80,8 @@ pub struct QuasiStatic {
     /// Converged when `‖r‖ ≤ tolerance ‖f_ext‖` (the out-of-balance force
     /// against the applied weight, Euclidean norms over the unknowns).
     pub tolerance: f64,
-    /// Iterations allowed in one increment before it is halved.
+    /// Iterations allowed in one increment before it is halved (sooner if
+    /// it stalls).
     pub max_iterations: u32,
     /// How often one increment may be halved before the solve gives up.
     pub max_halvings: u32,
@@ -83,18 +104,29 @@ impl Default for QuasiStatic {
 const STATIC_DT: f64 = 1.0;
 
 /// The wall penalty over the node's largest diagonal stiffness.
-const PENALTY: f64 = 1e3;
+const PENALTY: f64 = 10.0;
+
+/// The share of each point's elastic stiffness added to its consistent
+/// tangent in the Newton matrix.
+const ELASTIC_SHARE: f64 = 1e-3;
+
+/// An increment that has not halved its residual over this many
+/// iterations has stalled: it is halved (or the solve gives up) without
+/// waiting for `max_iterations`.
+const STALL: usize = 50;
+
+/// The shortest step of the backtracking line search.
+const LINE_SEARCH_MIN: f64 = 1.0 / 64.0;
 
 /// One converged increment.
 #[derive(Clone, Debug, PartialEq)]
 pub struct IncrementReport {
     /// The share of gravity reached, `0 < load ≤ 1`.
     pub load: f64,
+    /// Newton iterations (each one numeric factorisation).
     pub iterations: u32,
-    /// `‖r‖ / ‖f_ext‖` after each iteration.
+    /// `‖r‖ / ‖f_ext‖` before each iteration and at convergence.
     pub residuals: Vec<f64>,
-    /// Numeric factorisations of the stiffness in the increment.
-    pub factorisations: u32,
     /// The particles' updates in the converged state.
     pub counts: UpdateCounts,
     /// Wall entries slipping and open (off their wall) at convergence.
@@ -114,8 +146,8 @@ pub struct QuasiStaticReport {
     pub nonzeros: usize,
     pub seconds: f64,
     /// The force of each wall on the body at each of its entries, as the
-    /// walls' own forces after a step (`Simulation::walls`), in the order
-    /// of their entries.
+    /// walls' own forces after a step (`Simulation::walls`, then the
+    /// closures), in the order of their entries.
     pub wall_forces: Vec<Vec<ContactForce>>,
 }
 
@@ -202,10 +234,13 @@ impl Entry {
         let f_n = self.k * gap;
         let f_t = self.k * (d.dot(&tangent(self.normal)) - self.anchor);
         let limit = self.support.mu * f_n.abs();
-        let (f_t, status) = if f_t.abs() <= limit {
+        // Stick needs a normal force to hold it: an entry just touching its
+        // wall (the fill's start) is frictionless until it presses.
+        let (f_t, status) = if f_t.abs() <= limit && limit > 0.0 {
             (f_t, Status::Stick)
         } else {
-            let slope = self.support.mu * self.k * f_t.signum() * f_n.signum();
+            let direction = if f_t == 0.0 { 0.0 } else { f_t.signum() };
+            let slope = self.support.mu * self.k * direction * f_n.signum();
             (limit * f_t.signum(), Status::Slip { slope })
         };
         (
@@ -221,19 +256,36 @@ impl Entry {
 impl<K: Kinematics, M: Mesh, T: Transfer> Simulation<K, M, T> {
     /// Replace every particle's stress and material state by the
     /// quasi-static state under the scenario's gravity (module docs), with
-    /// the walls active now. Particles do not move.
-    pub fn settle(&mut self, qs: &QuasiStatic) -> Result<QuasiStaticReport, QuasiStaticError> {
+    /// the walls active now and `closures`: walls that hold the body only
+    /// at rest (the closed outlet of a silo that discharges from `t = 0`).
+    /// Particles do not move.
+    pub fn settle(
+        &mut self,
+        qs: &QuasiStatic,
+        closures: &[Box<dyn WallPass>],
+    ) -> Result<QuasiStaticReport, QuasiStaticError> {
         let start = Instant::now();
-        let mut solve = Solve::new(self)?;
+        let mut solve = Solve::new(self, closures)?;
         let mut u = vec![0.0; solve.unknowns];
         let mut reports = Vec::new();
         let (mut load, mut step) = (0.0, 1.0 / qs.increments.max(1) as f64);
         let mut halvings = 0;
+        // The last converged increment `(load, u)`: the next starts from
+        // its extrapolation (under gravity alone a cohesionless fill's state
+        // grows in proportion to the load, so this is nearly the answer).
+        let mut last = (0.0, vec![0.0; solve.unknowns]);
         while load < 1.0 - 1e-12 {
             let next = (load + step).min(1.0);
+            if load > last.0 {
+                let ratio = (next - load) / (load - last.0);
+                for ((ui, c), p) in u.iter_mut().zip(&solve.committed).zip(&last.1) {
+                    *ui = c + ratio * (c - p);
+                }
+            }
             match solve.increment(self, qs, next, &mut u)? {
                 Some(mut report) => {
                     report.halvings = halvings;
+                    last = (load, solve.committed.clone());
                     solve.commit(self, &u);
                     reports.push(report);
                     load = next;
@@ -256,7 +308,7 @@ impl<K: Kinematics, M: Mesh, T: Transfer> Simulation<K, M, T> {
                         .join(", ");
                     return Err(QuasiStaticError::NotConverged {
                         load: next,
-                        iterations: qs.max_iterations,
+                        iterations: solve.last_residuals.len() as u32,
                         halvings,
                         tail,
                     });
@@ -288,20 +340,29 @@ struct Solve {
     walls: Vec<Vec<Option<Entry>>>,
     /// `Σ M_P N_I g` at full gravity.
     weight: Vec<f64>,
-    /// The elastic stiffness of the points alone, as triplets.
-    material: Vec<Triplet<usize, usize, f64>>,
+    /// Each point's elastic moduli `(K, G)`, in point order.
+    moduli: Vec<(f64, f64)>,
     symbolic: SymbolicLu<usize>,
+    /// The stiffness: its pattern (the points' couplings) is fixed, its
+    /// values are assembled again for each factorisation through the
+    /// slots, the place in the values of each point's 6×6 terms and of
+    /// each wall entry's 2×2 (`NONE`: not an unknown).
+    matrix: SparseColMat<usize, f64>,
+    point_slots: Vec<[u32; 36]>,
+    wall_slots: Vec<[u32; 4]>,
     /// The converged displacements at the start of the increment.
     committed: Vec<f64>,
     last_residuals: Vec<f64>,
-    /// Scratch: strain increments and trial stresses per group.
+    /// Scratch: strain increments, trial stresses and tangents per group.
     de: Vec<Vec<Sym3>>,
     stress: Vec<Vec<Sym3>>,
+    tangents: Vec<Vec<[[f64; 4]; 4]>>,
 }
 
 impl Solve {
     fn new<K: Kinematics, M: Mesh, T: Transfer>(
         sim: &Simulation<K, M, T>,
+        closures: &[Box<dyn WallPass>],
     ) -> Result<Solve, QuasiStaticError> {
         let mesh = &sim.mesh;
         let mut points = Vec::new();
@@ -359,7 +420,7 @@ impl Solve {
         }
         let mut diagonal = vec![0.0; unknowns];
         for (pt, &(bulk, shear)) in points.iter().zip(&moduli) {
-            let local = point_stiffness(pt, bulk, shear);
+            let local = point_stiffness(pt, &elastic_tangent(bulk, shear));
             let d = point_dofs(pt, &dofs);
             for a in 0..6 {
                 if d[a] == NONE {
@@ -382,9 +443,10 @@ impl Solve {
             }
         }
         let t = sim.time();
-        let walls = sim
+        let walls: Vec<Vec<Option<Entry>>> = sim
             .walls
             .iter()
+            .chain(closures)
             .map(|w| {
                 let active = w.is_active(t);
                 let support = w.support();
@@ -413,6 +475,32 @@ impl Solve {
                 .map_err(|e| QuasiStaticError::Singular(format!("{e:?}")))?;
         let symbolic = SymbolicLu::try_new(pattern.symbolic())
             .map_err(|e| QuasiStaticError::Singular(format!("{e:?}")))?;
+        // Where each point's and each wall entry's terms go in the values.
+        let slot = |row: u32, col: u32| -> u32 {
+            if row == NONE || col == NONE {
+                return NONE;
+            }
+            let sym = pattern.symbolic();
+            let (lo, hi) = (sym.col_ptr()[col as usize], sym.col_ptr()[col as usize + 1]);
+            lo as u32
+                + sym.row_idx()[lo..hi]
+                    .binary_search(&(row as usize))
+                    .expect("every node's own block is in the points' pattern")
+                    as u32
+        };
+        let point_slots = points
+            .iter()
+            .map(|pt| {
+                let d = point_dofs(pt, &dofs);
+                std::array::from_fn(|k| slot(d[k / 6], d[k % 6]))
+            })
+            .collect();
+        let wall_slots = walls
+            .iter()
+            .flatten()
+            .flatten()
+            .map(|e: &Entry| std::array::from_fn(|k| slot(e.dofs[k / 2], e.dofs[k % 2])))
+            .collect();
         let group_len = |g: usize| offsets[g + 1] - offsets[g];
         let groups = offsets.len() - 1;
         Ok(Solve {
@@ -423,14 +511,20 @@ impl Solve {
             stress: (0..groups)
                 .map(|g| vec![Sym3::ZERO; group_len(g)])
                 .collect(),
+            tangents: (0..groups)
+                .map(|g| vec![[[0.0; 4]; 4]; group_len(g)])
+                .collect(),
             points,
             offsets,
             dofs,
             unknowns,
             walls,
             weight,
-            material,
+            moduli,
             symbolic,
+            point_slots,
+            wall_slots,
+            matrix: pattern,
             committed: vec![0.0; unknowns],
             last_residuals: Vec::new(),
         })
@@ -448,12 +542,13 @@ impl Solve {
         let f_ext: Vec<f64> = self.weight.iter().map(|w| w * load).collect();
         let scale = norm(&f_ext).max(f64::MIN_POSITIVE);
         let mut statuses = self.statuses(u);
-        let mut factor = self.factorise(&statuses)?;
-        let mut factorisations = 1;
         let mut residuals = Vec::new();
         let mut r = vec![0.0; self.unknowns];
+        let mut trial = vec![0.0; self.unknowns];
+        let mut r_trial = vec![0.0; self.unknowns];
+        let mut du = vec![0.0; self.unknowns];
+        let mut counts = self.residual(sim, &f_ext, u, &mut r);
         for iteration in 1..=qs.max_iterations {
-            let counts = self.residual(sim, &f_ext, u, &mut r);
             let rel = norm(&r) / scale;
             residuals.push(rel);
             if !rel.is_finite() {
@@ -461,6 +556,10 @@ impl Solve {
                     load,
                     iterations: iteration,
                 });
+            }
+            // Stalled: not halved over the last STALL iterations.
+            if residuals.len() > STALL && rel > 0.5 * residuals[residuals.len() - 1 - STALL] {
+                break;
             }
             let now = self.statuses(u);
             if rel <= qs.tolerance && now == statuses {
@@ -473,22 +572,37 @@ impl Solve {
                     load,
                     iterations: iteration - 1,
                     residuals,
-                    factorisations,
                     counts,
                     slipping,
                     open,
                     halvings: 0,
                 }));
             }
-            if now != statuses {
-                statuses = now;
-                factor = self.factorise(&statuses)?;
-                factorisations += 1;
+            statuses = now;
+            // The first iteration from the committed state is elastic: a
+            // cohesionless law at zero stress has no stiffness in tension,
+            // which its tangent there would report.
+            let factor =
+                self.factorise(sim, u, &statuses, iteration == 1 && u == self.committed)?;
+            du.copy_from_slice(&r);
+            factor.solve_in_place(faer::ColMut::from_slice_mut(&mut du));
+            // Backtrack while the step raises the residual: a wall entry
+            // the matrix takes as open may be driven deep into its wall.
+            let before = norm(&r);
+            let mut step = 1.0;
+            loop {
+                for ((t, ui), di) in trial.iter_mut().zip(u.iter()).zip(&du) {
+                    *t = ui + step * di;
+                }
+                let c = self.residual(sim, &f_ext, &trial, &mut r_trial);
+                if norm(&r_trial) < before || step < LINE_SEARCH_MIN {
+                    counts = c;
+                    break;
+                }
+                step *= 0.5;
             }
-            factor.solve_in_place(faer::ColMut::from_slice_mut(&mut r));
-            for (ui, di) in u.iter_mut().zip(&r) {
-                *ui += di;
-            }
+            u.copy_from_slice(&trial);
+            std::mem::swap(&mut r, &mut r_trial);
         }
         self.last_residuals = residuals;
         Ok(None)
@@ -504,12 +618,49 @@ impl Solve {
             .collect()
     }
 
-    /// The LU factors of the points' elastic stiffness plus the walls'
+    /// The LU factors of the tangent stiffness at `u`: the points' laws'
+    /// consistent tangents (with a little of their elastic stiffness, so a
+    /// cell of points at the apex still holds its nodes) plus the walls'
     /// tangents for `statuses` (a slipping entry's friction follows its
     /// normal force: the unsymmetric `μ k t nᵀ`).
-    fn factorise(&self, statuses: &[Status]) -> Result<Lu<usize, f64>, QuasiStaticError> {
-        let mut triplets = self.material.clone();
-        for (e, s) in self.walls.iter().flatten().flatten().zip(statuses) {
+    fn factorise<K: Kinematics, M: Mesh, T: Transfer>(
+        &mut self,
+        sim: &Simulation<K, M, T>,
+        u: &[f64],
+        statuses: &[Status],
+        elastic: bool,
+    ) -> Result<Lu<usize, f64>, QuasiStaticError> {
+        self.strains(u);
+        for (g, group) in sim.groups.iter().enumerate() {
+            if elastic {
+                self.tangents[g].fill([[0.0; 4]; 4]);
+            } else {
+                group.static_tangents(&self.de[g], STATIC_DT, &mut self.tangents[g]);
+            }
+        }
+        let share = if elastic { 1.0 } else { ELASTIC_SHARE };
+        let values = self.matrix.val_mut();
+        values.fill(0.0);
+        let tangents = self.tangents.iter().flatten();
+        for (((pt, d), &(bulk, shear)), slots) in self
+            .points
+            .iter()
+            .zip(tangents)
+            .zip(&self.moduli)
+            .zip(&self.point_slots)
+        {
+            let e = elastic_tangent(bulk, shear);
+            let d: [[f64; 4]; 4] =
+                std::array::from_fn(|i| std::array::from_fn(|j| d[i][j] + share * e[i][j]));
+            let local = point_stiffness(pt, &d);
+            for (k, &slot) in slots.iter().enumerate() {
+                if slot != NONE {
+                    values[slot as usize] += local[k / 6][k % 6];
+                }
+            }
+        }
+        let entries = self.walls.iter().flatten().flatten();
+        for ((e, s), slots) in entries.zip(statuses).zip(&self.wall_slots) {
             let (n, t) = (e.normal, tangent(e.normal));
             // (row direction, column direction, coefficient)
             let terms: &[(Vec2, Vec2, f64)] = match *s {
@@ -518,22 +669,15 @@ impl Solve {
                 Status::Stick => &[(n, n, e.k), (t, t, e.k)],
             };
             for &(row, col, k) in terms {
-                for (&da, ra) in e.dofs.iter().zip([row.x, row.y]) {
-                    for (&db, cb) in e.dofs.iter().zip([col.x, col.y]) {
-                        if da != NONE && db != NONE {
-                            triplets.push(Triplet::new(da as usize, db as usize, k * ra * cb));
-                        }
+                let (row, col) = ([row.x, row.y], [col.x, col.y]);
+                for (m, &slot) in slots.iter().enumerate() {
+                    if slot != NONE {
+                        values[slot as usize] += k * row[m / 2] * col[m % 2];
                     }
                 }
             }
         }
-        let k = SparseColMat::<usize, f64>::try_new_from_triplets(
-            self.unknowns,
-            self.unknowns,
-            &triplets,
-        )
-        .map_err(|e| QuasiStaticError::Singular(format!("{e:?}")))?;
-        Lu::try_new_with_symbolic(self.symbolic.clone(), k.as_ref())
+        Lu::try_new_with_symbolic(self.symbolic.clone(), self.matrix.as_ref())
             .map_err(|e| QuasiStaticError::Singular(format!("{e:?}")))
     }
 
@@ -656,11 +800,23 @@ fn point_dofs(pt: &Point, dofs: &[[u32; 2]]) -> [u32; 6] {
     std::array::from_fn(|k| dofs[pt.nodes[k / 2] as usize][k % 2])
 }
 
-/// `V Bᵀ D B` of a point, over its nodes' components `(x₀, y₀, x₁, …)`,
-/// with `D` isotropic of moduli `K`, `G` over the strains
+/// The isotropic elastic `D` of moduli `K`, `G` over the strains
 /// `(ε_xx, ε_yy, ε_zz, γ_xy)`.
-fn point_stiffness(pt: &Point, bulk: f64, shear: f64) -> [[f64; 6]; 6] {
+fn elastic_tangent(bulk: f64, shear: f64) -> [[f64; 4]; 4] {
     let lambda = bulk - 2.0 / 3.0 * shear;
+    std::array::from_fn(|i| {
+        std::array::from_fn(|j| match (i, j) {
+            (3, 3) => shear,
+            (3, _) | (_, 3) => 0.0,
+            _ if i == j => lambda + 2.0 * shear,
+            _ => lambda,
+        })
+    })
+}
+
+/// `V Bᵀ D B` of a point, over its nodes' components `(x₀, y₀, x₁, …)`,
+/// with `D` over the strains `(ε_xx, ε_yy, ε_zz, γ_xy)`.
+fn point_stiffness(pt: &Point, d: &[[f64; 4]; 4]) -> [[f64; 6]; 6] {
     let b: [[f64; 4]; 6] = std::array::from_fn(|k| {
         let (a, c) = (k / 2, k % 2);
         let g = pt.gradients[a];
@@ -670,20 +826,12 @@ fn point_stiffness(pt: &Point, bulk: f64, shear: f64) -> [[f64; 6]; 6] {
             [0.0, g.y, 0.0, g.x]
         }
     });
-    let d = |i: usize, j: usize| -> f64 {
-        match (i, j) {
-            (3, 3) => shear,
-            (3, _) | (_, 3) => 0.0,
-            _ if i == j => lambda + 2.0 * shear,
-            _ => lambda,
-        }
-    };
     std::array::from_fn(|a| {
         std::array::from_fn(|c| {
             let mut s = 0.0;
             for i in 0..4 {
                 for j in 0..4 {
-                    s += b[a][i] * d(i, j) * b[c][j];
+                    s += b[a][i] * d[i][j] * b[c][j];
                 }
             }
             s * pt.volume

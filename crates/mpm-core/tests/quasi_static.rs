@@ -71,7 +71,7 @@ fn column<K: Kinematics>() {
         0,
     )));
     sim.add_particles(g, &fill::<K>(&mesh, height)).unwrap();
-    let report = sim.settle(&QuasiStatic::default()).unwrap();
+    let report = sim.settle(&QuasiStatic::default(), &[]).unwrap();
     assert_eq!(report.increments.len(), 5);
     for inc in &report.increments {
         assert!(*inc.residuals.last().unwrap() < 1e-8, "{inc:?}");
@@ -153,7 +153,7 @@ fn plastic_bin_with_friction_walls_follows_janssen() {
         .unwrap();
         sim.add_wall(Box::new(wall));
     }
-    let report = match sim.settle(&QuasiStatic::default()) {
+    let report = match sim.settle(&QuasiStatic::default(), &[]) {
         Ok(r) => r,
         Err(e) => panic!("{e}"),
     };
@@ -161,16 +161,11 @@ fn plastic_bin_with_friction_walls_follows_janssen() {
         assert!(*inc.residuals.last().unwrap() < 1e-8, "{inc:?}");
     }
     println!(
-        "iterations per increment: {:?}, factorisations {:?}, {:.3} s",
+        "iterations per increment: {:?}, {:.3} s",
         report
             .increments
             .iter()
             .map(|i| i.iterations)
-            .collect::<Vec<_>>(),
-        report
-            .increments
-            .iter()
-            .map(|i| i.factorisations)
             .collect::<Vec<_>>(),
         report.seconds
     );

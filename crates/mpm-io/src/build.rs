@@ -9,7 +9,7 @@ use std::path::Path;
 use mpm_core::{
     Apic, Axisymmetric, BlockAmount, BlockLayout, BodyLoad, CourantStep, Geostatic, Inflow,
     InitialState, Janssen, Kinematics, NodeConstraints, ParticleInit, PicFlip, PlaneStrain,
-    ReleaseTimes, Simulation, Solver, Transfer, ZeroStress,
+    QuasiStatic, ReleaseTimes, Simulation, Solver, Transfer, ZeroStress,
 };
 use mpm_mesh::{Mesh, TriMesh, Vec2};
 
@@ -21,6 +21,7 @@ use crate::locate::KeyPath;
 use crate::registry::{Laws, MaterialRegistry};
 use crate::scenario::*;
 use crate::scene::scene;
+use crate::scene::Scene;
 use crate::solver_settings::{solver_params, Settings};
 use crate::value_checks::{check_gravity, check_mean_over, check_open_at, check_output};
 
@@ -87,6 +88,76 @@ pub struct BuildInfo {
     /// The solver options in one line (scheme, PIC/FLIP, volumetric
     /// strain, density floor, damping).
     pub solver: String,
+    /// The quasi-static solve of the initial state, if the bodies asked
+    /// for it.
+    pub initial_state: Option<InitialSolve>,
+}
+
+/// What the quasi-static solve of the initial state did
+/// (`mpm_core::QuasiStaticReport` without the wall forces).
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct InitialSolve {
+    pub unknowns: usize,
+    pub nonzeros: usize,
+    pub seconds: f64,
+    pub increments: Vec<InitialIncrement>,
+}
+
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct InitialIncrement {
+    /// The share of gravity reached.
+    pub load: f64,
+    pub iterations: u32,
+    /// The relative residual it converged to.
+    pub residual: f64,
+    /// Particles on their yield surface (or at the apex) when converged.
+    pub plastic: u64,
+    pub slipping: usize,
+    pub open: usize,
+    pub halvings: u32,
+}
+
+impl From<&mpm_core::QuasiStaticReport> for InitialSolve {
+    fn from(r: &mpm_core::QuasiStaticReport) -> Self {
+        InitialSolve {
+            unknowns: r.unknowns,
+            nonzeros: r.nonzeros,
+            seconds: r.seconds,
+            increments: r
+                .increments
+                .iter()
+                .map(|i| InitialIncrement {
+                    load: i.load,
+                    iterations: i.iterations,
+                    residual: i.residuals.last().copied().unwrap_or(0.0),
+                    plastic: i.counts.plastic + i.counts.apex,
+                    slipping: i.slipping,
+                    open: i.open,
+                    halvings: i.halvings,
+                })
+                .collect(),
+        }
+    }
+}
+
+impl InitialSolve {
+    /// `5 increments, 100+68+62+51+53 iterations, 0.09 s`.
+    pub fn describe(&self) -> String {
+        let its: Vec<String> = self
+            .increments
+            .iter()
+            .map(|i| i.iterations.to_string())
+            .collect();
+        let halved: u32 = self.increments.iter().map(|i| i.halvings).sum();
+        format!(
+            "quasi-static FEM: {} unknowns, {} increments ({} halvings), {} iterations, {:.2} s",
+            self.unknowns,
+            self.increments.len(),
+            halved,
+            its.join("+"),
+            self.seconds
+        )
+    }
 }
 
 /// Parse a scenario's text. Errors carry the line and column.
@@ -264,6 +335,7 @@ fn build_with<K: Kinematics, T: Transfer>(
     check_apart(&outlines)?;
     let g_abs = (sc.gravity.0.powi(2) + sc.gravity.1.powi(2)).sqrt();
     let mut seeded = 0usize;
+    let fem = quasi_static_request(&scene.bodies)?;
     for ((body, at), (poly, _)) in scene.bodies.iter().zip(&outlines) {
         let refuse =
             |key: &'static str, m: String| BuildError::at(at.join(key), format!("{at}: {m}"));
@@ -472,6 +544,28 @@ fn build_with<K: Kinematics, T: Transfer>(
         }));
     }
 
+    // The quasi-static state, with the walls in place.
+    let initial_solve = match fem {
+        Some((qs, at)) => {
+            let report = sim
+                .settle(&qs, &closures(&scene, &walls, sim.time(), &at)?)
+                .map_err(|e| BuildError::at(at.join("stress"), format!("{at}: {e}")))?;
+            let dt_now = sim.stable_dt(1.0);
+            if planned && dt > dt_now && !sc.time.allow_unstable_dt {
+                return Err(BuildError::at(
+                    at_dt(),
+                    format!(
+                        "time.dt = {dt:.4e} s is above the stable limit h_min/c = {dt_now:.4e} s \
+                         of the quasi-static state (the laws' wave speeds grow with the stress); \
+                         use a smaller dt, or set `allow_unstable_dt: true` to run anyway"
+                    ),
+                ));
+            }
+            Some(report)
+        }
+        None => None,
+    };
+
     let beverloo = scene.outlet.and_then(|o| o.opening).map(|b| {
         let rho = densities.first().copied().unwrap_or(0.0);
         let g = (sc.gravity.0.powi(2) + sc.gravity.1.powi(2)).sqrt();
@@ -533,6 +627,7 @@ fn build_with<K: Kinematics, T: Transfer>(
                 p.damping
             )
         },
+        initial_state: initial_solve.as_ref().map(InitialSolve::from),
     };
     Ok(Built {
         solver: Box::new(sim),
@@ -784,6 +879,67 @@ fn bulk_density<K: Kinematics, T: Transfer>(
         .unwrap_or(1.0)
 }
 
+/// What closes the outlet in the quasi-static solve: a silo's mouth,
+/// smooth as its gate, unless the gate is shut at `t0` already. A
+/// scenario's own outlet box has no mouth to close, so it is refused (the
+/// body would fall through it).
+fn closures<K: Kinematics>(
+    scene: &Scene,
+    walls: &crate::walls::Walls<K>,
+    t0: f64,
+    at: &KeyPath,
+) -> Result<Vec<Box<dyn mpm_contact::WallPass>>, BuildError> {
+    if scene.gate.is_some_and(|(_, _, open_at)| open_at > t0) {
+        return Ok(Vec::new());
+    }
+    match (scene.mouth, &scene.outlet) {
+        (Some((a, b)), _) => Ok(vec![walls.gate(a, b, f64::INFINITY)?]),
+        (None, Some(_)) => Err(BuildError::at(
+            at.join("stress"),
+            format!(
+                "{at}: QuasiStaticFem solves the body at rest, but the scenario's `outlet` is                  open from the start and nothing closes it (a silo closes its outlet's mouth                  for the solve): describe the silo with `silo`, or start from Janssen or                  Geostatic"
+            ),
+        )),
+        (None, None) => Ok(Vec::new()),
+    }
+}
+
+/// The quasi-static solve the bodies ask for, and the first body that
+/// asks (where a failure of the solve is placed); refused unless every
+/// body asks for it or none does.
+fn quasi_static_request(
+    bodies: &[(BodySpec, KeyPath)],
+) -> Result<Option<(QuasiStatic, KeyPath)>, BuildError> {
+    let asks = |b: &BodySpec| matches!(b.stress, InitialStress::QuasiStaticFem { .. });
+    let Some((first, at)) = bodies.iter().find(|(b, _)| asks(b)) else {
+        return Ok(None);
+    };
+    if let Some((_, other)) = bodies.iter().find(|(b, _)| !asks(b)) {
+        return Err(BuildError::at(
+            other.join("stress"),
+            format!(
+                "{other}: {at} asks for QuasiStaticFem, which solves every body at once: give \
+                 every body `stress: QuasiStaticFem(...)`, or none"
+            ),
+        ));
+    }
+    let InitialStress::QuasiStaticFem {
+        increments,
+        tolerance,
+    } = first.stress
+    else {
+        unreachable!("found by `asks`")
+    };
+    Ok(Some((
+        QuasiStatic {
+            increments,
+            tolerance,
+            ..QuasiStatic::default()
+        },
+        at.clone(),
+    )))
+}
+
 /// Check a body's initial `stress` (written at `at`).
 fn check_stress(s: InitialStress, at: &KeyPath) -> Result<(), BuildError> {
     let refuse = |key: Option<&'static str>, m: &str| {
@@ -792,6 +948,15 @@ fn check_stress(s: InitialStress, at: &KeyPath) -> Result<(), BuildError> {
     };
     match s {
         InitialStress::Zero => Ok(()),
+        InitialStress::QuasiStaticFem { increments, tolerance } => {
+            if !(1..=1000).contains(&increments) {
+                refuse(Some("increments"), "QuasiStaticFem: increments must lie in 1 to 1000 (the seed uses 5)")
+            } else if !(tolerance > 0.0 && tolerance < 1.0) {
+                refuse(Some("tolerance"), "QuasiStaticFem: tolerance is a relative residual in (0, 1), e.g. 1e-8")
+            } else {
+                Ok(())
+            }
+        }
         InitialStress::Geostatic { k0: Some(k), friction_angle: None } if (0.0..=10.0).contains(&k) => Ok(()),
         InitialStress::Geostatic { k0: None, friction_angle: Some(f) } if f > 0.0 && f < 90.0 => Ok(()),
         InitialStress::Geostatic { .. } => refuse(None,
@@ -821,7 +986,8 @@ fn initial_state<K: Kinematics>(s: InitialStress) -> Box<dyn InitialState> {
         k0.unwrap_or_else(|| mpm_core::initial_state::jaky(phi.unwrap_or(0.0)))
     };
     match s {
-        InitialStress::Zero => Box::new(ZeroStress),
+        // The particles start stress free; the solve after the build sets them.
+        InitialStress::Zero | InitialStress::QuasiStaticFem { .. } => Box::new(ZeroStress),
         InitialStress::Geostatic { k0, friction_angle } => Box::new(Geostatic {
             k0: k_of(k0, friction_angle),
         }),

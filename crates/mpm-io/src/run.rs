@@ -92,6 +92,8 @@ pub struct Summary {
     /// domain + discharged + removed.
     pub mass_balance: MassBalance,
     pub updates: UpdateCounts,
+    /// The quasi-static solve of the initial state, if there was one.
+    pub initial_state: Option<crate::build::InitialSolve>,
     pub snapshots: usize,
     /// Mass through the outlet (scaled to the whole silo; `model` and
     /// `whole` hold both conventions).
@@ -351,6 +353,7 @@ pub fn run_with(
         mass_removed: solver.mass_removed(),
         mass_balance: balance,
         updates: solver.counts(),
+        initial_state: info.initial_state.clone(),
         snapshots: writer.pvd.entries().len(),
         mass_discharged: factor * solver.mass_discharged(),
         flow_rate_mean,
@@ -518,5 +521,9 @@ pub fn describe(info: &BuildInfo) -> String {
         dts = info.dt_stable,
         steps = info.steps,
         ps = info.particle_steps,
-    )
+    ) + &info
+        .initial_state
+        .as_ref()
+        .map(|s| format!("\n  initial     {}", s.describe()))
+        .unwrap_or_default()
 }

@@ -180,6 +180,18 @@ pub enum InitialStress {
         #[serde(default)]
         centre: f64,
     },
+    /// At rest, solved by the finite element method on the mesh with the
+    /// particles as integration points (docs/initial-state.md): gravity in
+    /// `increments` (default 5, as the seed), each converged to a relative
+    /// out-of-balance force below `tolerance` (default 1e-8), the laws'
+    /// own plasticity and the walls' Coulomb friction. Every body of the
+    /// scenario must ask for it (the solve is one for all of them).
+    QuasiStaticFem {
+        #[serde(default = "five")]
+        increments: u32,
+        #[serde(default = "tight")]
+        tolerance: f64,
+    },
 }
 
 fn one() -> u32 {
@@ -572,4 +584,12 @@ impl Default for OutputSpec {
 
 fn yes() -> bool {
     true
+}
+
+fn five() -> u32 {
+    5
+}
+
+fn tight() -> f64 {
+    1e-8
 }

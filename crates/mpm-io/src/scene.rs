@@ -41,6 +41,8 @@ pub(crate) struct Scene<'a> {
     pub outlet_at: KeyPath,
     pub lost_particles: Option<LostParticles>,
     pub gate: Option<(Point, Point, f64)>,
+    /// A silo's outlet mouth (`silo::Expanded::mouth`).
+    pub mouth: Option<(Point, Point)>,
 }
 
 /// What a refusal calls wall `w`, drawn by what `at` names: `walls[k]
@@ -131,6 +133,7 @@ pub(crate) fn scene<'a, K: Kinematics>(
             outlet_at: key_path!["outlet"],
             lost_particles: None,
             gate: None,
+            mouth: None,
         }
     };
     match (&sc.silo, &sc.mesh) {
@@ -169,6 +172,7 @@ pub(crate) fn scene<'a, K: Kinematics>(
             scene.outlet_at = key_path!["silo"];
             scene.lost_particles = Some(LostParticles::Remove);
             scene.gate = e.gate;
+            scene.mouth = Some(e.mouth);
             Ok(scene)
         }
     }

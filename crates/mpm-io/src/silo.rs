@@ -126,6 +126,9 @@ pub struct Expanded<'a> {
     /// The gate across the outlet, if it is closed at first:
     /// `(a, b, open_at)`.
     pub gate: Option<(Point, Point, f64)>,
+    /// The outlet's mouth `(a, b)`: where the gate runs, and what closes
+    /// the outlet in a quasi-static initial state.
+    pub mouth: (Point, Point),
 }
 
 /// Check and expand a silo description; `wall_friction_angle` is the one
@@ -450,6 +453,7 @@ fn finish<'a, K: Kinematics>(
         body,
         outlet,
         gate: s.gate_open_at.map(|t| ((x0, 0.0), (b, 0.0), t)),
+        mouth: ((x0, 0.0), (b, 0.0)),
     })
 }
 
