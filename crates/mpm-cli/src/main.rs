@@ -51,6 +51,22 @@ enum Command {
         #[command(flatten)]
         resources: Resources,
     },
+    /// Set up a scenario's initial state only (a quasi-static solve when
+    /// its bodies ask for `QuasiStaticFem`) and write what a run writes at
+    /// t = 0: the particle snapshot, the wall tractions and their figures,
+    /// and summary.json (with the solve's iterations per increment).
+    Init {
+        /// A RON scenario file.
+        scenario: PathBuf,
+        /// Output folder (default: runs/<the scenario file's stem>-init).
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Replace an earlier run's files in the output folder.
+        #[arg(long)]
+        overwrite: bool,
+        #[command(flatten)]
+        resources: Resources,
+    },
     /// Validate a scenario, print what would run and estimate what the run
     /// will cost (particle-steps, snapshots and disk, peak memory, wall
     /// time) from a few real steps timed on this machine.
@@ -174,6 +190,7 @@ fn real_main() -> Result<ExitCode> {
             let options = mpm_io::RunOptions {
                 stop: Some(interrupt.flag()),
                 overwrite,
+                initial_only: false,
             };
             let (summary, failure) =
                 mpm_io::run_with(&mut built, &text, &out, &mut |p| bar.update(p), options)?;
@@ -208,6 +225,45 @@ fn real_main() -> Result<ExitCode> {
             println!(
                 "done: {} steps, t = {:.4} s, {:.1} s wall, {:.3e} particle-steps/s on {} thread(s){memory}",
                 summary.steps, summary.t_end, summary.wall_s, summary.particle_steps_per_s, summary.threads
+            );
+            Ok(ExitCode::SUCCESS)
+        }
+        Command::Init {
+            scenario,
+            out,
+            overwrite,
+            resources,
+        } => {
+            threads::setup(resources.threads)?;
+            let (text, file) = read_scenario(Some(&scenario))?;
+            let mut built = load(&text, &file, &registry, &resources.limits())?;
+            let out = out.unwrap_or_else(|| {
+                let run = default_out(&file);
+                run.with_file_name(format!(
+                    "{}-init",
+                    run.file_name().unwrap_or_default().to_string_lossy()
+                ))
+            });
+            println!("{}", mpm_io::run::describe(&built.info));
+            let options = mpm_io::RunOptions {
+                overwrite,
+                initial_only: true,
+                ..Default::default()
+            };
+            let (summary, _) = mpm_io::run_with(&mut built, &text, &out, &mut |_| {}, options)?;
+            let files = mpm_io::figures::draw_all(&out)?;
+            println!(
+                "initial state written to {} ({} figures); largest wall tractions {}",
+                out.display(),
+                files.len(),
+                summary
+                    .traction_max
+                    .first()
+                    .map(|m| format!(
+                        "sigma {:.0} Pa, tau {:.0} Pa (interior nodes: {:.0}, {:.0})",
+                        m.sigma_max, m.tau_max, m.sigma_max_interior, m.tau_max_interior
+                    ))
+                    .unwrap_or_else(|| "none (no walls)".into())
             );
             Ok(ExitCode::SUCCESS)
         }

@@ -43,6 +43,9 @@ pub struct Built {
     pub beverloo: Option<f64>,
     /// What `mpm check` prints.
     pub info: BuildInfo,
+    /// The walls' forces in the quasi-static initial state, per wall of
+    /// the solver and entry: the tractions a run writes at `t = 0`.
+    pub initial_forces: Option<Vec<Vec<mpm_contact::ContactForce>>>,
 }
 
 /// What pictures need of the scene: walls and the outlet.
@@ -629,7 +632,13 @@ fn build_with<K: Kinematics, T: Transfer>(
         },
         initial_state: initial_solve.as_ref().map(InitialSolve::from),
     };
+    let initial_forces = initial_solve.as_ref().map(|r| {
+        let mut forces = r.wall_forces.clone();
+        forces.truncate(sim.walls().len());
+        forces
+    });
     Ok(Built {
+        initial_forces,
         solver: Box::new(sim),
         mesh,
         t_end: sc.time.t_end,

@@ -151,6 +151,8 @@ pub struct RunOptions<'a> {
     /// Replace an earlier run's files in the folder (removing first the
     /// files [`RunLayout`] names, nothing else) instead of refusing it.
     pub overwrite: bool,
+    /// Write only what a run writes at `t = 0` (`mpm init`): no step.
+    pub initial_only: bool,
 }
 
 /// Step `built` to its end time, writing into `out` (created if needed),
@@ -218,6 +220,12 @@ pub fn run_with(
     let first = solver.observe();
     writer.flow.sample(0.0, 0.0);
     writer.record(&first, solver);
+    // A quasi-static initial state has its walls' forces at t = 0;
+    // otherwise they are averaged over the first window of the run.
+    if let Some(forces) = &built.initial_forces {
+        writer.window.set(forces);
+        writer.take_tractions(solver)?;
+    }
     writer.snapshot(solver)?;
     let mut next_snap = snap_every;
     let mut next_row = series_every;
@@ -228,7 +236,7 @@ pub fn run_with(
     let mut interrupted = None;
     let total = built.planned_steps.unwrap_or(info.steps);
     let mut k = 0u64;
-    loop {
+    while !options.initial_only {
         k += 1;
         let count = solver.particle_count() as f64;
         let t0 = Instant::now();
@@ -254,7 +262,7 @@ pub fn run_with(
         };
         // The initial state's tractions (the step-0 snapshot has no contact
         // forces yet): averaged over the first window, recorded at its end.
-        let initial = t <= window + 0.5 * dt && !last;
+        let initial = t <= window + 0.5 * dt && !last && built.initial_forces.is_none();
         if initial || t >= next_output - window - 0.5 * dt {
             writer.window.accumulate(solver.walls());
         }
@@ -428,8 +436,17 @@ impl Writer {
     /// before it) and rewrite the file.
     fn wall_tractions(&mut self, solver: &dyn Solver) -> Result<(), OutputError> {
         // Before the first step no contact force exists yet: the initial
-        // state's tractions are recorded at the end of the first window.
-        if solver.walls().is_empty() || solver.steps() == 0 {
+        // state's tractions are recorded at the end of the first window
+        // (or from the quasi-static solve, `take_tractions`).
+        if solver.steps() == 0 {
+            return Ok(());
+        }
+        self.take_tractions(solver)
+    }
+
+    /// Write the window's tractions at the solver's time.
+    fn take_tractions(&mut self, solver: &dyn Solver) -> Result<(), OutputError> {
+        if solver.walls().is_empty() {
             return Ok(());
         }
         let t = solver.time();

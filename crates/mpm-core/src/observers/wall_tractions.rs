@@ -52,6 +52,16 @@ impl TractionWindow {
         self.steps += 1;
     }
 
+    /// Make the window one sample of these forces, per wall and entry (a
+    /// quasi-static solve's, `QuasiStaticReport::wall_forces`).
+    pub fn set(&mut self, forces: &[Vec<ContactForce>]) {
+        self.sums = forces
+            .iter()
+            .map(|w| w.iter().map(|f| (f.normal, f.tangential)).collect())
+            .collect();
+        self.steps = 1;
+    }
+
     /// The tractions at `t`, averaged over the window (the last step's
     /// forces where the window is empty), and their maxima; the window
     /// starts afresh.
