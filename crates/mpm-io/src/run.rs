@@ -236,7 +236,10 @@ pub fn run_with(
     let mut interrupted = None;
     let total = built.planned_steps.unwrap_or(info.steps);
     let mut k = 0u64;
-    while !options.initial_only {
+    loop {
+        if options.initial_only {
+            break;
+        }
         k += 1;
         let count = solver.particle_count() as f64;
         let t0 = Instant::now();
