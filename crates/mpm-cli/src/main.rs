@@ -40,14 +40,8 @@ enum Command {
         /// A RON scenario file (default: the built-in
         /// scenarios/plane-discharge-dp.ron).
         scenario: Option<PathBuf>,
-        /// Output folder (default: runs/<the scenario file's stem>, e.g.
-        /// runs/plane-discharge-dp for plane-discharge-dp.ron).
-        #[arg(long)]
-        out: Option<PathBuf>,
-        /// Replace an earlier run's files in the output folder (only the
-        /// files a run writes are removed).
-        #[arg(long)]
-        overwrite: bool,
+        #[command(flatten)]
+        folder: Folder,
         #[command(flatten)]
         resources: Resources,
     },
@@ -58,12 +52,8 @@ enum Command {
     Init {
         /// A RON scenario file.
         scenario: PathBuf,
-        /// Output folder (default: runs/<the scenario file's stem>-init).
-        #[arg(long)]
-        out: Option<PathBuf>,
-        /// Replace an earlier run's files in the output folder.
-        #[arg(long)]
-        overwrite: bool,
+        #[command(flatten)]
+        folder: Folder,
         #[command(flatten)]
         resources: Resources,
     },
@@ -136,6 +126,20 @@ enum Command {
     },
 }
 
+/// Where a run writes.
+#[derive(Args)]
+struct Folder {
+    /// Output folder (default: runs/<the scenario file's stem>, e.g.
+    /// runs/plane-discharge-dp for plane-discharge-dp.ron;
+    /// runs/plane-discharge-dp-init for `mpm init`).
+    #[arg(long)]
+    out: Option<PathBuf>,
+    /// Replace an earlier run's files in the output folder (only the
+    /// files a run writes are removed).
+    #[arg(long)]
+    overwrite: bool,
+}
+
 /// What a run may use of the machine.
 #[derive(Args)]
 struct Resources {
@@ -175,9 +179,8 @@ fn real_main() -> Result<ExitCode> {
     match cli.command {
         Command::Run {
             scenario,
-            out,
+            folder: Folder { out, overwrite },
             resources,
-            overwrite,
         } => {
             threads::setup(resources.threads)?;
             let interrupt = interrupt::Interrupt::install()?;
@@ -230,8 +233,7 @@ fn real_main() -> Result<ExitCode> {
         }
         Command::Init {
             scenario,
-            out,
-            overwrite,
+            folder: Folder { out, overwrite },
             resources,
         } => {
             threads::setup(resources.threads)?;

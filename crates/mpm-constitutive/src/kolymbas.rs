@@ -205,6 +205,12 @@ impl Material for Kolymbas {
         Update::Plastic
     }
 
+    /// No: its stiffness vanishes with the stress (measured on the plane
+    /// silo from a stress-free fill: the solve stalled near `5e-3`).
+    fn supports_quasi_static(&self) -> bool {
+        false
+    }
+
     fn wave_speed(&self, _state: &(), stress: &Sym3, density: f64) -> f64 {
         (self.stiffness_bound(stress) / density).sqrt()
     }

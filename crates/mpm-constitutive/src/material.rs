@@ -116,6 +116,14 @@ pub trait Material: Send + Sync + 'static {
         std::array::from_fn(|i| std::array::from_fn(|j| columns[j][i]))
     }
 
+    /// Whether the quasi-static solve of the initial state
+    /// (docs/initial-state.md) can start from a stress-free fill of this
+    /// law: true by default; false for a law with no stiffness at zero
+    /// stress (hypoplasticity), where the iterations stall.
+    fn supports_quasi_static(&self) -> bool {
+        true
+    }
+
     /// The pressure (Pa, compression positive) a particle made at mass
     /// density `density` is at, for a law whose pressure follows from its
     /// density rather than from the stress it is given (the filling model,

@@ -56,6 +56,8 @@ pub trait MaterialGroup: Send + Sync {
     /// `(K, G)` of particle `i`'s elastic stiffness
     /// ([`Material::elastic_moduli`]).
     fn elastic_moduli(&self, i: usize) -> (f64, f64);
+    /// [`Material::supports_quasi_static`].
+    fn supports_quasi_static(&self) -> bool;
 }
 
 /// The concrete group for a material `M`.
@@ -201,6 +203,10 @@ impl<M: Material> MaterialGroup for Group<M> {
             .for_each(|((stress, state), (de, out))| {
                 *out = material.tangent(state, stress, de, dt);
             });
+    }
+
+    fn supports_quasi_static(&self) -> bool {
+        self.material.supports_quasi_static()
     }
 
     fn elastic_moduli(&self, i: usize) -> (f64, f64) {

@@ -157,6 +157,11 @@ pub enum QuasiStaticError {
     #[error("the quasi-static solve has nothing to solve: no particle lies in the mesh")]
     Empty,
     #[error(
+        "the quasi-static solve does not take the law `{law}` (Material::supports_quasi_static): \
+         start this body from Janssen or Geostatic instead"
+    )]
+    Unsupported { law: &'static str },
+    #[error(
         "the quasi-static stiffness could not be factorised ({0}): the body is not held \
          (no wall or fixed node keeps it from moving as a rigid body); add walls under it \
          or kinematic conditions"
@@ -392,6 +397,9 @@ impl Solve {
         offsets.push(points.len());
         if points.is_empty() {
             return Err(QuasiStaticError::Empty);
+        }
+        if let Some(g) = sim.groups.iter().find(|g| !g.supports_quasi_static()) {
+            return Err(QuasiStaticError::Unsupported { law: g.law_name() });
         }
         let mut dofs = vec![[NONE; 2]; mesh.node_count()];
         let mut unknowns = 0u32;

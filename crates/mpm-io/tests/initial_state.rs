@@ -94,3 +94,25 @@ fn a_run_from_the_quasi_static_state_stays_near_rest() {
     );
     assert!(fem < 0.1 * janssen, "{fem:e} against Janssen's {janssen:e}");
 }
+
+/// A law the solve cannot start from rest (Kolymbas: no stiffness at zero
+/// stress) is refused before anything is solved, at the body's `stress`.
+#[test]
+fn a_law_without_a_quasi_static_start_is_refused_at_the_body() {
+    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("../../scenarios/plane-discharge-kolymbas.ron");
+    let text = with_stress(&std::fs::read_to_string(path).unwrap(), "QuasiStaticFem()");
+    let file = PathBuf::from("kolymbas.ron");
+    let sc = mpm_io::parse(&text, &file).unwrap();
+    let e = match mpm_io::build(&sc, &text, &file, &MaterialRegistry::with_builtin()) {
+        Ok(_) => panic!("Kolymbas with QuasiStaticFem was built"),
+        Err(e) => e.to_string(),
+    };
+    let line = text
+        .lines()
+        .position(|l| l.contains("QuasiStaticFem"))
+        .unwrap()
+        + 1;
+    assert!(e.starts_with(&format!("kolymbas.ron:{line}:")), "{e}");
+    assert!(e.contains("`kolymbas`") && e.contains("Janssen"), "{e}");
+}
