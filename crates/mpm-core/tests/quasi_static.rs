@@ -6,7 +6,7 @@ use mpm_constitutive::{DruckerPragerParams, LinearElastic, Sym3};
 use mpm_contact::{PenaltyCoulomb, Wall};
 use mpm_core::{
     Axisymmetric, Group, Kinematics, NodeConstraints, ParticleInit, PlaneStrain, QuasiStatic,
-    Simulation, SolverParams, Vec2,
+    QuasiStaticError, QuasiStaticReport, Simulation, SolverParams, Vec2,
 };
 use mpm_mesh::{rectangle, Diagonal, Mesh, TriMesh};
 
@@ -121,6 +121,48 @@ fn elastic_column_under_self_weight_axisymmetric() {
 /// `K` the ratio the solve itself gives in the bin's middle at mid-depth.
 #[test]
 fn plastic_bin_with_friction_walls_follows_janssen() {
+    let (mut sim, w) = plastic_bin();
+    let report = match sim.settle(&QuasiStatic::default(), &[]) {
+        Ok(r) => r,
+        Err(e) => panic!("{e}"),
+    };
+    check_janssen(&sim, &report, w);
+}
+
+/// An increment that cannot reach its tolerance is halved up to
+/// `max_halvings` times, then the solve stops with the increment, its last
+/// residuals and the advice; the particles keep no state from it.
+#[test]
+fn an_increment_that_does_not_converge_is_halved_then_reported() {
+    let (mut sim, _) = plastic_bin();
+    let qs = QuasiStatic {
+        tolerance: 1e-30, // below round-off: never met
+        max_iterations: 20,
+        max_halvings: 2,
+        ..QuasiStatic::default()
+    };
+    match sim.settle(&qs, &[]) {
+        Err(e @ QuasiStaticError::NotConverged { load, halvings, .. }) => {
+            println!("{e}");
+            assert_eq!(halvings, 2);
+            assert!(
+                (load - 0.05).abs() < 1e-12,
+                "the first increment halved twice: {load}"
+            );
+            let m = e.to_string();
+            assert!(m.contains("last ones: ") && m.contains("tolerance"), "{m}");
+        }
+        other => panic!("expected NotConverged, got {other:?}"),
+    }
+    let p = sim.groups()[0].particles();
+    assert!(
+        p.stress.iter().all(|s| *s == Sym3::ZERO),
+        "a failed solve left stresses behind"
+    );
+}
+
+/// The Drucker–Prager bin of `plastic_bin_with_friction_walls_follows_janssen`, and its width.
+fn plastic_bin() -> (Simulation<PlaneStrain, TriMesh>, f64) {
     let (w, height) = (1.0, 3.0);
     let mesh = rectangle(0.0, 0.0, w, height + 0.3, 10, 33, Diagonal::Alternating).unwrap();
     let mut c = NodeConstraints::new(mesh.node_count());
@@ -153,10 +195,11 @@ fn plastic_bin_with_friction_walls_follows_janssen() {
         .unwrap();
         sim.add_wall(Box::new(wall));
     }
-    let report = match sim.settle(&QuasiStatic::default(), &[]) {
-        Ok(r) => r,
-        Err(e) => panic!("{e}"),
-    };
+    (sim, w)
+}
+
+fn check_janssen(sim: &Simulation<PlaneStrain, TriMesh>, report: &QuasiStaticReport, w: f64) {
+    let (height, mu) = (3.0, 20f64.to_radians().tan());
     for inc in &report.increments {
         assert!(*inc.residuals.last().unwrap() < 1e-8, "{inc:?}");
     }
