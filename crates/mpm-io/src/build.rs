@@ -98,7 +98,7 @@ pub struct BuildInfo {
 
 /// What the quasi-static solve of the initial state did
 /// (`mpm_core::QuasiStaticReport` without the wall forces).
-#[derive(Debug, Clone, serde::Serialize)]
+#[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
 pub struct InitialSolve {
     pub unknowns: usize,
     pub nonzeros: usize,
@@ -106,7 +106,7 @@ pub struct InitialSolve {
     pub increments: Vec<InitialIncrement>,
 }
 
-#[derive(Debug, Clone, serde::Serialize)]
+#[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
 pub struct InitialIncrement {
     /// The share of gravity reached.
     pub load: f64,

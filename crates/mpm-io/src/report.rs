@@ -165,7 +165,11 @@ pub fn render(s: &SummaryFile, figures: &[String]) -> String {
         num(s.step_wall_s)
     );
     let _ = writeln!(md, "| particle-steps/s | {} |", num(s.particle_steps_per_s));
-    let _ = writeln!(md, "| threads | {} |\n", u(s.threads));
+    let _ = writeln!(md, "| threads | {} |", u(s.threads));
+    if let Some(i) = &s.initial_state {
+        let _ = writeln!(md, "| initial state | {} |", i.describe());
+    }
+    let _ = writeln!(md);
 
     mass_balance(&mut md, s);
 

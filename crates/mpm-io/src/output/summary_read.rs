@@ -25,6 +25,8 @@ pub struct SummaryFile {
     pub wall_s: Option<f64>,
     pub step_wall_s: Option<f64>,
     pub threads: Option<u64>,
+    /// The quasi-static solve of the initial state, if the run had one.
+    pub initial_state: Option<crate::build::InitialSolve>,
     pub particle_steps_per_s: Option<f64>,
     pub mass_initial: Option<f64>,
     pub mass_final: Option<f64>,
