@@ -15,7 +15,15 @@
 //! worker sleeps inside a step. Between steps (output, observers) nothing
 //! spins.
 
-use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+
+/// Steps running [`run`] now, in any pool of this process. Two
+/// simulations stepping at once (the test harness runs tests on several
+/// threads) must not both keep the workers spinning: each worker would
+/// spin inside the other's job, and a silo test that takes 84 s ran for
+/// over 10 minutes. Only the first step in keeps them awake; the others
+/// run as plain scopes.
+static ACTIVE: AtomicUsize = AtomicUsize::new(0);
 
 /// Idle polls between two yields to the operating system: a spinning
 /// worker lets another process have its core now and then.
@@ -26,6 +34,17 @@ const POLLS_PER_OS_YIELD: u32 = 256;
 /// work until `f` returns.
 pub(crate) fn run<R: Send>(f: impl FnOnce() -> R + Send) -> R {
     if rayon::current_num_threads() == 1 {
+        return rayon::scope(|_| f());
+    }
+    struct Leave;
+    impl Drop for Leave {
+        fn drop(&mut self) {
+            ACTIVE.fetch_sub(1, Ordering::AcqRel);
+        }
+    }
+    let first = ACTIVE.fetch_add(1, Ordering::AcqRel) == 0;
+    let _leave = Leave;
+    if !first {
         return rayon::scope(|_| f());
     }
     let done = AtomicBool::new(false);
