@@ -175,6 +175,9 @@ fn main() -> ExitCode {
 
 fn real_main() -> Result<ExitCode> {
     let cli = Cli::parse();
+    // One simulation steps at a time here: the workers may spin through
+    // each step (crates/mpm-core/src/awake.rs).
+    mpm_core::keep_awake();
     let registry = MaterialRegistry::with_builtin();
     match cli.command {
         Command::Run {

@@ -25,6 +25,19 @@ use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 /// run as plain scopes.
 static ACTIVE: AtomicUsize = AtomicUsize::new(0);
 
+/// Whether [`run`] keeps the workers awake at all: off unless a program
+/// that steps one simulation at a time asks for it ([`keep_awake`]; the
+/// `mpm` binary does). Tests step several simulations on the harness's
+/// threads at once, where spinning workers slowed a test from 84 s to
+/// over 10 minutes in a clean-checkout CI run, even with [`ACTIVE`].
+static ENABLED: AtomicBool = AtomicBool::new(false);
+
+/// Keep the pool's workers awake for the length of each step, from now
+/// on (module docs). Results do not change (bit-identical); only time.
+pub fn keep_awake() {
+    ENABLED.store(true, Ordering::Release);
+}
+
 /// Idle polls between two yields to the operating system: a spinning
 /// worker lets another process have its core now and then.
 const POLLS_PER_OS_YIELD: u32 = 256;
@@ -33,7 +46,7 @@ const POLLS_PER_OS_YIELD: u32 = 256;
 /// already a worker), with every other thread of the pool polling for
 /// work until `f` returns.
 pub(crate) fn run<R: Send>(f: impl FnOnce() -> R + Send) -> R {
-    if rayon::current_num_threads() == 1 {
+    if rayon::current_num_threads() == 1 || !ENABLED.load(Ordering::Acquire) {
         return rayon::scope(|_| f());
     }
     struct Leave;

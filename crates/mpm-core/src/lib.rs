@@ -17,6 +17,7 @@
 //!   tractions, the velocity profile.
 
 mod awake;
+pub use awake::keep_awake;
 pub mod beverloo;
 pub mod constraints;
 pub mod damping;
