@@ -52,6 +52,21 @@ enum Command {
     Init {
         /// A RON scenario file.
         scenario: PathBuf,
+        /// Settle a saved state instead of the scenario's fills: a run's
+        /// particle snapshot (RUN_DIR/particles_NNNN.vtu), its particles
+        /// at rest and stress free, loaded with gravity in the scenario's
+        /// QuasiStaticFem increments (5 if it names none), on the
+        /// scenario's mesh, walls and materials.
+        #[arg(long, value_name = "PARTICLES_VTU")]
+        from: Option<PathBuf>,
+        /// With --from: gravity in this many increments.
+        #[arg(long, requires = "from")]
+        increments: Option<u32>,
+        /// With --from: converged when the out-of-balance force is below
+        /// this share of the weight (a saved flowing state's loose surface
+        /// particles can hold it near 1e-4; 1e-3 settles those).
+        #[arg(long, requires = "from")]
+        tolerance: Option<f64>,
         #[command(flatten)]
         folder: Folder,
         #[command(flatten)]
@@ -236,12 +251,28 @@ fn real_main() -> Result<ExitCode> {
         }
         Command::Init {
             scenario,
+            from,
+            increments,
+            tolerance,
             folder: Folder { out, overwrite },
             resources,
         } => {
             threads::setup(resources.threads)?;
             let (text, file) = read_scenario(Some(&scenario))?;
-            let mut built = load(&text, &file, &registry, &resources.limits())?;
+            let mut built = match &from {
+                None => load(&text, &file, &registry, &resources.limits())?,
+                Some(path) => {
+                    let frame = mpm_io::output::read_particles_vtu(path)
+                        .with_context(|| format!("reading the saved state {}", path.display()))?;
+                    let saved = mpm_io::SavedState {
+                        frame: &frame,
+                        file: path,
+                        increments,
+                        tolerance,
+                    };
+                    load_saved(&text, &file, &registry, &resources.limits(), saved)?
+                }
+            };
             let out = out.unwrap_or_else(|| {
                 let run = default_out(&file);
                 run.with_file_name(format!(
@@ -268,7 +299,11 @@ fn real_main() -> Result<ExitCode> {
                         "sigma {:.0} Pa, tau {:.0} Pa (interior nodes: {:.0}, {:.0})",
                         m.sigma_max, m.tau_max, m.sigma_max_interior, m.tau_max_interior
                     ))
-                    .unwrap_or_else(|| "none (no walls)".into())
+                    .unwrap_or_else(|| {
+                        "none at t = 0 (only a quasi-static solve gives them there; a run \
+                         averages them over its first traction window)"
+                            .into()
+                    })
             );
             Ok(ExitCode::SUCCESS)
         }
@@ -336,6 +371,19 @@ fn load(text: &str, file: &Path, registry: &MaterialRegistry, limits: &Limits) -
     let scenario = scenario_or_exit(mpm_io::parse(text, file))?;
     scenario_or_exit(mpm_io::cost::preflight(&scenario, file, limits))?;
     scenario_or_exit(mpm_io::build(&scenario, text, file, registry))
+}
+
+/// [`load`] with a saved state's particles in place of the fills.
+fn load_saved(
+    text: &str,
+    file: &Path,
+    registry: &MaterialRegistry,
+    limits: &Limits,
+    saved: mpm_io::SavedState,
+) -> Result<Built> {
+    let scenario = scenario_or_exit(mpm_io::parse(text, file))?;
+    scenario_or_exit(mpm_io::cost::preflight(&scenario, file, limits))?;
+    scenario_or_exit(mpm_io::build_from(&scenario, text, file, registry, saved))
 }
 
 /// `runs/<file stem>`: a folder name without the spaces and brackets that

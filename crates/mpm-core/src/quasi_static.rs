@@ -169,14 +169,18 @@ pub enum QuasiStaticError {
     Singular(String),
     #[error(
         "the quasi-static increment to {load:.4} of gravity did not converge in {iterations} \
-         iterations after {halvings} halvings (relative residuals, last ones: {tail}); \
-         loosen `tolerance`, allow more `max_iterations`, or use more `increments`"
+         iterations after {halvings} halvings (relative residuals, last ones: {tail}; the \
+         largest out-of-balance force at the node at {worst}); loosen `tolerance`, allow more \
+         `max_iterations`, or use more `increments` (a residual that stalls at 1e-4 to 1e-3 at \
+         a free surface is a few loose particles there, as in a saved flowing state)"
     )]
     NotConverged {
         load: f64,
         iterations: u32,
         halvings: u32,
         tail: String,
+        /// `(x, y)` of the node with the largest out-of-balance force.
+        worst: String,
     },
     #[error(
         "the quasi-static increment to {load:.4} of gravity diverged (a residual is not finite \
@@ -316,6 +320,9 @@ impl<K: Kinematics, M: Mesh, T: Transfer> Simulation<K, M, T> {
                         iterations: solve.last_residuals.len() as u32,
                         halvings,
                         tail,
+                        worst: solve
+                            .worst_node
+                            .map_or_else(|| "-".into(), |x| format!("({:.3}, {:.3}) m", x.x, x.y)),
                     });
                 }
             }
@@ -358,6 +365,8 @@ struct Solve {
     /// The converged displacements at the start of the increment.
     committed: Vec<f64>,
     last_residuals: Vec<f64>,
+    /// The node of the largest residual when an increment last failed.
+    worst_node: Option<Vec2>,
     /// Scratch: strain increments, trial stresses and tangents per group.
     de: Vec<Vec<Sym3>>,
     stress: Vec<Vec<Sym3>>,
@@ -535,6 +544,7 @@ impl Solve {
             matrix: pattern,
             committed: vec![0.0; unknowns],
             last_residuals: Vec::new(),
+            worst_node: None,
         })
     }
 
@@ -590,8 +600,7 @@ impl Solve {
             // The first iteration from the committed state is elastic: a
             // cohesionless law at zero stress has no stiffness in tension,
             // which its tangent there would report.
-            let factor =
-                self.factorise(sim, u, &statuses, iteration == 1 && u == self.committed)?;
+            let factor = self.factorise(sim, &statuses, iteration == 1 && u == self.committed)?;
             du.copy_from_slice(&r);
             factor.solve_in_place(faer::ColMut::from_slice_mut(&mut du));
             // Backtrack while the step raises the residual: a wall entry
@@ -613,6 +622,11 @@ impl Solve {
             std::mem::swap(&mut r, &mut r_trial);
         }
         self.last_residuals = residuals;
+        // Where the out-of-balance force is largest, for the message.
+        let worst = (0..r.len()).max_by(|&a, &b| r[a].abs().total_cmp(&r[b].abs()));
+        self.worst_node = worst
+            .and_then(|k| self.dofs.iter().position(|d| d.contains(&(k as u32))))
+            .map(|n| sim.mesh.nodes()[n]);
         Ok(None)
     }
 
@@ -626,7 +640,8 @@ impl Solve {
             .collect()
     }
 
-    /// The LU factors of the tangent stiffness at `u`: the points' laws'
+    /// The LU factors of the tangent stiffness at the state of the last
+    /// residual (whose strains `self.de` holds): the points' laws'
     /// consistent tangents (with a little of their elastic stiffness, so a
     /// cell of points at the apex still holds its nodes) plus the walls'
     /// tangents for `statuses` (a slipping entry's friction follows its
@@ -634,11 +649,9 @@ impl Solve {
     fn factorise<K: Kinematics, M: Mesh, T: Transfer>(
         &mut self,
         sim: &Simulation<K, M, T>,
-        u: &[f64],
         statuses: &[Status],
         elastic: bool,
     ) -> Result<Lu<usize, f64>, QuasiStaticError> {
-        self.strains(u);
         for (g, group) in sim.groups.iter().enumerate() {
             if elastic {
                 self.tangents[g].fill([[0.0; 4]; 4]);

@@ -151,6 +151,7 @@ fn an_increment_that_does_not_converge_is_halved_then_reported() {
             );
             let m = e.to_string();
             assert!(m.contains("last ones: ") && m.contains("tolerance"), "{m}");
+            assert!(m.contains("at the node at ("), "names where: {m}");
         }
         other => panic!("expected NotConverged, got {other:?}"),
     }

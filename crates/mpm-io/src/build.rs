@@ -18,6 +18,7 @@ use crate::fill::{seeds, shape_polygon};
 use crate::geometry_checks::{check_apart, check_inside, check_simple, Corners};
 use crate::key_path;
 use crate::locate::KeyPath;
+use crate::output::OwnedParticleFrame;
 use crate::registry::{Laws, MaterialRegistry};
 use crate::scenario::*;
 use crate::scene::scene;
@@ -100,6 +101,10 @@ pub struct BuildInfo {
 /// (`mpm_core::QuasiStaticReport` without the wall forces).
 #[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
 pub struct InitialSolve {
+    /// The saved state solved instead of the bodies' fills (`mpm init
+    /// --from`), if any.
+    #[serde(default)]
+    pub from: Option<SavedStateUse>,
     pub unknowns: usize,
     pub nonzeros: usize,
     pub seconds: f64,
@@ -123,6 +128,7 @@ pub struct InitialIncrement {
 impl From<&mpm_core::QuasiStaticReport> for InitialSolve {
     fn from(r: &mpm_core::QuasiStaticReport) -> Self {
         InitialSolve {
+            from: None,
             unknowns: r.unknowns,
             nonzeros: r.nonzeros,
             seconds: r.seconds,
@@ -152,8 +158,14 @@ impl InitialSolve {
             .map(|i| i.iterations.to_string())
             .collect();
         let halved: u32 = self.increments.iter().map(|i| i.halvings).sum();
+        let from = self.from.as_ref().map_or_else(String::new, |f| {
+            format!(
+                " of the saved state {} ({} particles, {} below the mouth left out)",
+                f.file, f.particles, f.below_mouth
+            )
+        });
         format!(
-            "quasi-static FEM: {} unknowns, {} increments ({} halvings), {} iterations, {:.2} s",
+            "quasi-static FEM{from}: {} unknowns, {} increments ({} halvings), {} iterations, {:.2} s",
             self.unknowns,
             self.increments.len(),
             halved,
@@ -192,8 +204,86 @@ pub fn build(
         text,
         file,
         settings: crate::solver_settings::settings(&scenario.solver),
+        saved: None,
     };
     build_placed(scenario, &ctx, registry).map_err(|e| e.place(text, file))
+}
+
+/// A saved particle state (a run's `particles_NNNN.vtu`) to settle by the
+/// quasi-static solve in place of the bodies' fills: `mpm init --from`.
+#[derive(Clone, Copy)]
+pub struct SavedState<'a> {
+    pub frame: &'a OwnedParticleFrame,
+    pub file: &'a Path,
+    /// In place of the scenario's (or the default) `QuasiStaticFem`
+    /// settings.
+    pub increments: Option<u32>,
+    pub tolerance: Option<f64>,
+}
+
+/// Which saved state was solved, and what of it was left out.
+#[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
+pub struct SavedStateUse {
+    pub file: String,
+    /// The particles solved.
+    pub particles: usize,
+    /// Particles below the silo's outlet mouth (in the outlet, falling
+    /// from it): left out, as the solve closes the mouth.
+    pub below_mouth: usize,
+}
+
+/// [`build`] with the particles of `saved` (at rest, stress free) in place
+/// of the bodies' fills, settled under gravity by the quasi-static solve:
+/// the scenario's `QuasiStaticFem` settings if its bodies ask for them,
+/// else the defaults (5 increments, tolerance 1e-8). The scenario gives
+/// the mesh, the walls and the materials (by `material_id`, the order of
+/// `materials`). A state the scenario cannot take is refused naming the
+/// saved file.
+pub fn build_from(
+    scenario: &Scenario,
+    text: &str,
+    file: &Path,
+    registry: &dyn Laws,
+    saved: SavedState,
+) -> Result<Built, ScenarioError> {
+    check_saved(saved, scenario.materials.len())?;
+    let ctx = Ctx {
+        text,
+        file,
+        settings: crate::solver_settings::settings(&scenario.solver),
+        saved: Some(saved),
+    };
+    build_placed(scenario, &ctx, registry).map_err(|e| e.place(text, file))
+}
+
+/// Refuse a saved state that lacks what the solve needs, or names a
+/// material the scenario does not have.
+fn check_saved(saved: SavedState, materials: usize) -> Result<(), ScenarioError> {
+    let f = saved.frame;
+    let refuse = |m: String| ScenarioError::new(saved.file, None, m);
+    if f.is_empty() {
+        return Err(refuse("the saved state holds no particle".into()));
+    }
+    if saved.increments == Some(0) || saved.tolerance.is_some_and(|t| !(t > 0.0 && t < 1.0)) {
+        return Err(refuse(
+            "the solve needs at least 1 increment and a tolerance in (0, 1)".into(),
+        ));
+    }
+    if f.mass.len() != f.len() || f.volume.len() != f.len() {
+        return Err(refuse(
+            "the saved state has no `mass` and `volume` arrays (written by an mpm before \
+             they were saved): rerun to write its snapshots again"
+                .into(),
+        ));
+    }
+    if let Some(m) = f.material_id.iter().find(|&&m| m as usize >= materials) {
+        return Err(refuse(format!(
+            "a particle has material_id {m}, and the scenario defines {materials} material(s) \
+             (ids 0..{materials}, the order of `materials`): solve it with the scenario that \
+             wrote it"
+        )));
+    }
+    Ok(())
 }
 
 /// [`build`], its refusals not yet placed in the file.
@@ -242,6 +332,8 @@ struct Ctx<'a> {
     file: &'a Path,
     /// The solver's preset-governed settings.
     settings: Settings,
+    /// Particles to solve in place of the bodies' fills.
+    saved: Option<SavedState<'a>>,
 }
 
 fn build_with<K: Kinematics, T: Transfer>(
@@ -391,11 +483,31 @@ fn build_with<K: Kinematics, T: Transfer>(
                 }
             })
             .collect();
+        if ctx.saved.is_some() {
+            continue;
+        }
         seeded += inits.len();
         sim.add_particles(mid, &inits)
             .map_err(|e| BuildError::at(at.clone(), format!("{at}: {e}")))?;
     }
-    if seeded == 0 && sc.sources.is_empty() {
+    let from = match ctx.saved {
+        Some(saved) => Some(add_saved(&mut sim, saved, scene.mouth)?),
+        None => None,
+    };
+    // A saved state is always settled.
+    let fem = match (fem, ctx.saved) {
+        (fem, Some(saved)) => {
+            let (qs, at) = fem.unwrap_or_else(|| (QuasiStatic::default(), key_path!["bodies"]));
+            let qs = QuasiStatic {
+                increments: saved.increments.unwrap_or(qs.increments),
+                tolerance: saved.tolerance.unwrap_or(qs.tolerance),
+                ..qs
+            };
+            Some((qs, at))
+        }
+        (fem, None) => fem,
+    };
+    if seeded == 0 && from.is_none() && sc.sources.is_empty() {
         return Err(BuildError::at(
             key_path!["bodies"],
             "the scenario has no particles: add a body (or a source that releases them)",
@@ -552,7 +664,13 @@ fn build_with<K: Kinematics, T: Transfer>(
         Some((qs, at)) => {
             let report = sim
                 .settle(&qs, &closures(&scene, &walls, sim.time(), &at)?)
-                .map_err(|e| BuildError::at(at.join("stress"), format!("{at}: {e}")))?;
+                .map_err(|e| {
+                    let what = match ctx.saved {
+                        Some(saved) => format!("the saved state {}", saved.file.display()),
+                        None => at.to_string(),
+                    };
+                    BuildError::at(at.join("stress"), format!("{what}: {e}"))
+                })?;
             let dt_now = sim.stable_dt(1.0);
             if planned && dt > dt_now && !sc.time.allow_unstable_dt {
                 return Err(BuildError::at(
@@ -630,7 +748,10 @@ fn build_with<K: Kinematics, T: Transfer>(
                 p.damping
             )
         },
-        initial_state: initial_solve.as_ref().map(InitialSolve::from),
+        initial_state: initial_solve.as_ref().map(|r| InitialSolve {
+            from,
+            ..InitialSolve::from(r)
+        }),
     };
     let initial_forces = initial_solve.as_ref().map(|r| {
         let mut forces = r.wall_forces.clone();
@@ -886,6 +1007,48 @@ fn bulk_density<K: Kinematics, T: Transfer>(
             },
         )
         .unwrap_or(1.0)
+}
+
+/// Add the particles of `saved` to their materials' groups, at rest and
+/// stress free (the solve loads them with gravity from zero, as it does a
+/// fill), leaving out those below a silo's mouth (the solve closes it).
+fn add_saved<K: Kinematics, T: Transfer>(
+    sim: &mut Simulation<K, TriMesh, T>,
+    saved: SavedState,
+    mouth: Option<(Point, Point)>,
+) -> Result<SavedStateUse, BuildError> {
+    let f = saved.frame;
+    let floor = mouth.map_or(f64::NEG_INFINITY, |(a, b)| a.1.min(b.1));
+    let mut below_mouth = 0;
+    for group in 0..sim.groups().len() {
+        let inits: Vec<ParticleInit> = (0..f.len())
+            .filter(|&i| f.material_id[i] as usize == group)
+            .filter(|&i| {
+                let keep = f.positions[i].y >= floor;
+                below_mouth += usize::from(!keep);
+                keep
+            })
+            .map(|i| ParticleInit {
+                position: f.positions[i],
+                velocity: Vec2::zeros(),
+                mass: f.mass[i],
+                volume: f.volume[i],
+                stress: mpm_constitutive::Sym3::ZERO,
+                layer: f.layer_id[i],
+            })
+            .collect();
+        sim.add_particles(group, &inits).map_err(|e| {
+            BuildError::at(
+                key_path!["bodies"],
+                format!("the saved state {}: {e}", saved.file.display()),
+            )
+        })?;
+    }
+    Ok(SavedStateUse {
+        file: saved.file.display().to_string(),
+        particles: f.len() - below_mouth,
+        below_mouth,
+    })
 }
 
 /// What closes the outlet in the quasi-static solve: a silo's mouth,

@@ -30,7 +30,7 @@ pub(crate) mod value_checks;
 pub mod wall_laws;
 pub(crate) mod walls;
 
-pub use build::{build, parse, BuildInfo, Built};
+pub use build::{build, build_from, parse, BuildInfo, Built, SavedState};
 pub use error::{Location, ScenarioError};
 pub use registry::{LawError, Laws, MaterialRegistry, Registries};
 pub use run::{run, run_with, Progress, RunError, RunOptions, Summary};

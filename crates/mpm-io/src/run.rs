@@ -9,18 +9,18 @@ use std::path::Path;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Instant;
 
-use mpm_constitutive::{Sym3, UpdateCounts};
+use mpm_constitutive::UpdateCounts;
 use mpm_core::observers::{
     velocity_profile, FlowRate, TractionMax, TractionWindow, VelocityProfile,
 };
 use mpm_core::{MassBalance, Observables, Solver, StepError};
-use mpm_mesh::{Mesh, Vec2};
+use mpm_mesh::Mesh;
 
 use crate::build::{BuildInfo, Built};
 use crate::conventions::{removed_warning, series_values, MassFigures, SERIES_CONVENTION_COLUMNS};
 use crate::output::{
     claim, write_atomic_bytes, write_json, write_mesh_vtu, write_particles_vtu, FolderError,
-    OutputError, ParticleFrame, PvdCollection, RunLayout, Series,
+    OutputError, OwnedParticleFrame, PvdCollection, RunLayout, Series,
 };
 use crate::scenario::ReferenceSpec;
 
@@ -485,33 +485,15 @@ impl Writer {
             return Ok(());
         }
         let frame_no = self.pvd.entries().len();
-        write_particles_vtu(
-            &self.files.particles_vtu(frame_no),
-            &ParticleFrame {
-                positions: &frame.positions,
-                velocities: &frame.velocities,
-                stress: &frame.stress,
-                material_id: &frame.material_id,
-                layer_id: &frame.layer_id,
-            },
-        )?;
+        write_particles_vtu(&self.files.particles_vtu(frame_no), &frame.frame())?;
         self.pvd
             .push(solver.time(), RunLayout::particles_vtu_name(frame_no))
     }
 }
 
-/// All particles of all groups, concatenated.
-#[derive(Default)]
-pub struct GatheredParticles {
-    pub positions: Vec<Vec2>,
-    pub velocities: Vec<Vec2>,
-    pub stress: Vec<Sym3>,
-    pub material_id: Vec<u32>,
-    pub layer_id: Vec<u32>,
-}
-
-pub fn gather(solver: &dyn Solver) -> GatheredParticles {
-    let mut g = GatheredParticles::default();
+/// All particles of all groups, concatenated, as a snapshot holds them.
+pub fn gather(solver: &dyn Solver) -> OwnedParticleFrame {
+    let mut g = OwnedParticleFrame::default();
     for group in solver.groups() {
         let p = group.particles();
         g.positions.extend_from_slice(&p.position);
@@ -520,6 +502,9 @@ pub fn gather(solver: &dyn Solver) -> GatheredParticles {
         g.material_id
             .extend(std::iter::repeat_n(group.material_id(), p.len()));
         g.layer_id.extend_from_slice(&p.layer);
+        g.id.extend_from_slice(&p.id);
+        g.mass.extend_from_slice(&p.mass);
+        g.volume.extend_from_slice(&p.volume);
     }
     g
 }

@@ -336,6 +336,9 @@ fn thirty_thousand_particles_times_ten_snapshots_draw_quickly() {
                 stress: &stress,
                 material_id: &vec![0; nx * ny],
                 layer_id: &layer,
+                id: &(0..(nx * ny) as u32).collect::<Vec<_>>(),
+                mass: &vec![1.0; nx * ny],
+                volume: &vec![1e-3; nx * ny],
             },
         )
         .unwrap();

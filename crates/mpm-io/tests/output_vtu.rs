@@ -6,30 +6,12 @@ use std::path::Path;
 
 use mpm_constitutive::Sym3;
 use mpm_io::output::{
-    read_particles_vtu, read_vtu, write_mesh_vtu, write_particles_vtu, ParticleFrame, RunLayout,
-    VtuValues,
+    read_particles_vtu, read_vtu, write_mesh_vtu, write_particles_vtu, OwnedParticleFrame,
+    ParticleFrame, RunLayout, VtuValues,
 };
 use mpm_mesh::Vec2;
 
-struct Owned {
-    positions: Vec<Vec2>,
-    velocities: Vec<Vec2>,
-    stress: Vec<Sym3>,
-    material_id: Vec<u32>,
-    layer_id: Vec<u32>,
-}
-
-impl Owned {
-    fn frame(&self) -> ParticleFrame<'_> {
-        ParticleFrame {
-            positions: &self.positions,
-            velocities: &self.velocities,
-            stress: &self.stress,
-            material_id: &self.material_id,
-            layer_id: &self.layer_id,
-        }
-    }
-}
+type Owned = OwnedParticleFrame;
 
 /// Deterministic particles in a 2 m × 6 m silo: jittered positions,
 /// velocities and a lithostatic stress with noise, so that the data do not
@@ -42,13 +24,7 @@ fn particles(n: usize) -> Owned {
         seed ^= seed << 17;
         (seed >> 11) as f64 / (1u64 << 53) as f64
     };
-    let mut o = Owned {
-        positions: Vec::new(),
-        velocities: Vec::new(),
-        stress: Vec::new(),
-        material_id: Vec::new(),
-        layer_id: Vec::new(),
-    };
+    let mut o = Owned::default();
     for i in 0..n {
         let x = 2.0 * rand();
         let y = 6.0 * rand();
@@ -60,6 +36,9 @@ fn particles(n: usize) -> Owned {
             .push(Sym3::new(0.5 * sv, sv, 0.45 * sv, 100.0 * (rand() - 0.5)));
         o.material_id.push((i % 2) as u32);
         o.layer_id.push((y / 0.5) as u32);
+        o.id.push(i as u32);
+        o.mass.push(1500.0 * 0.01 * (1.0 + 0.1 * rand()));
+        o.volume.push(0.01 * (1.0 + 0.1 * rand()));
     }
     o
 }
@@ -81,6 +60,9 @@ fn assert_frames_equal(a: &Owned, path: &Path) {
     assert_eq!(b.stress, a.stress);
     assert_eq!(b.material_id, a.material_id);
     assert_eq!(b.layer_id, a.layer_id);
+    assert_eq!(b.id, a.id);
+    assert_eq!(b.mass, a.mass);
+    assert_eq!(b.volume, a.volume);
 }
 
 #[test]
@@ -105,6 +87,9 @@ fn particle_vtu_round_trips_every_value_exactly() {
         ],
         material_id: vec![0, 1, 7],
         layer_id: vec![3, 2, u32::MAX],
+        id: vec![0, 41, u32::MAX],
+        mass: vec![1.0, 1e-12, 2.5e3],
+        volume: vec![1e-3, 1e-300, 0.1 + 0.2],
     };
     write_particles_vtu(&path, &o.frame()).unwrap();
     assert_frames_equal(&o, &path);
@@ -169,6 +154,9 @@ fn particle_vtu_header_follows_the_vtk_xml_layout() {
         "type=\"Float64\" Name=\"q\" format=\"appended\"",
         "type=\"UInt32\" Name=\"material_id\"",
         "type=\"UInt32\" Name=\"layer_id\"",
+        "type=\"UInt32\" Name=\"id\"",
+        "type=\"Float64\" Name=\"mass\"",
+        "type=\"Float64\" Name=\"volume\"",
         "<Points>",
         "type=\"Int64\" Name=\"connectivity\"",
         "type=\"Int64\" Name=\"offsets\"",
@@ -233,6 +221,9 @@ fn particle_frame_of_unequal_lengths_is_a_caller_bug() {
         stress: &[Sym3::ZERO],
         material_id: &[0, 0],
         layer_id: &[0, 0],
+        id: &[0, 1],
+        mass: &[1.0, 1.0],
+        volume: &[1.0, 1.0],
     };
     let _ = write_particles_vtu(&dir.path().join("p.vtu"), &frame);
 }

@@ -12,7 +12,7 @@
 //! | `geometry.json` | [`write_json`] of [`crate::build::Geometry`] | [`read_geometry`] | walls, gates, the outlet box, the axis labels |
 //! | `series.csv`, `element.csv` | [`Series::write`] | [`read_csv`], [`read_series_column`] | time series, one header line, full-precision values |
 //! | `wall_tractions.csv` | [`write_atomic_bytes`] | [`read_tractions`] | per output time and wall node, `t,wall,s,x,y,sigma_n,tau` |
-//! | `particles_NNNN.vtu` | [`write_particles_vtu`] | [`read_particles_vtu`] | one particle frame: position, velocity, stress tensor, `p`, `q`, material and layer ids |
+//! | `particles_NNNN.vtu` | [`write_particles_vtu`] | [`read_particles_vtu`] | one particle frame: position, velocity, stress tensor, `p`, `q`, material and layer ids, particle id, mass and volume |
 //! | `particles.pvd` | [`PvdCollection`] | [`read_pvd`] | the frames and their times, for ParaView; rewritten after every frame |
 //! | `mesh.vtu` | [`write_mesh_vtu`] | [`read_mesh_vtu`] | the triangle mesh |
 //! | `*.png` | `draw_line_chart`, `draw_two_panel` (feature `figures`) | | flow rate against time with the Beverloo line, wall tractions, driver curves |

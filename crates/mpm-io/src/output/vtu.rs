@@ -51,6 +51,13 @@ pub struct ParticleFrame<'a> {
     pub material_id: &'a [u32],
     /// Initial layer of each particle (flow-pattern colouring).
     pub layer_id: &'a [u32],
+    /// The particle's id, stable over the run.
+    pub id: &'a [u32],
+    /// Mass and volume (per metre of depth in plane strain, of the whole
+    /// ring in axisymmetry): with the rest, what a quasi-static solve of
+    /// the saved state needs (`mpm init --from`).
+    pub mass: &'a [f64],
+    pub volume: &'a [f64],
 }
 
 impl ParticleFrame<'_> {
@@ -70,6 +77,9 @@ impl ParticleFrame<'_> {
             ("stress", self.stress.len()),
             ("material_id", self.material_id.len()),
             ("layer_id", self.layer_id.len()),
+            ("id", self.id.len()),
+            ("mass", self.mass.len()),
+            ("volume", self.volume.len()),
         ] {
             assert_eq!(
                 len, n,
@@ -235,7 +245,8 @@ fn tensor9(s: &Sym3) -> [f64; 9] {
 /// Write one particle frame: one `VTK_VERTEX` cell per particle, points at
 /// `z = 0`, point data `velocity` (3 components, `v_z = 0`), `stress` (9,
 /// full symmetric tensor), `p` (pressure, compression positive), `q` (von
-/// Mises equivalent deviatoric stress), `material_id`, `layer_id`.
+/// Mises equivalent deviatoric stress), `material_id`, `layer_id`, `id`,
+/// `mass`, `volume`.
 ///
 /// Panics if the frame's slices differ in length (a caller bug).
 #[track_caller]
@@ -262,6 +273,11 @@ pub fn write_particles_vtu(path: &Path, frame: &ParticleFrame<'_>) -> Result<(),
             &u32_bytes(frame.material_id),
         )?;
         b.array(ind, Ty::UInt32, "layer_id", 1, &u32_bytes(frame.layer_id))?;
+        b.array(ind, Ty::UInt32, "id", 1, &u32_bytes(frame.id))?;
+        let mass = f64_bytes(frame.mass.iter().copied());
+        b.array(ind, Ty::Float64, "mass", 1, &mass)?;
+        let volume = f64_bytes(frame.volume.iter().copied());
+        b.array(ind, Ty::Float64, "volume", 1, &volume)?;
         b.line("      </PointData>");
         b.points(frame.positions)?;
         let conn: Vec<i64> = (0..n as i64).collect();

@@ -10,7 +10,7 @@ use flate2::read::ZlibDecoder;
 use mpm_constitutive::Sym3;
 use mpm_mesh::Vec2;
 
-use super::OutputError;
+use super::{OutputError, ParticleFrame};
 
 /// Values of one `DataArray`, in the file's element type.
 #[derive(Clone, Debug, PartialEq)]
@@ -83,6 +83,35 @@ pub struct OwnedParticleFrame {
     pub stress: Vec<Sym3>,
     pub material_id: Vec<u32>,
     pub layer_id: Vec<u32>,
+    /// `id`, `mass` and `volume` are empty when read from a file written
+    /// before they were saved (ParaView pictures need none of them).
+    pub id: Vec<u32>,
+    pub mass: Vec<f64>,
+    pub volume: Vec<f64>,
+}
+
+impl OwnedParticleFrame {
+    pub fn len(&self) -> usize {
+        self.positions.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.positions.is_empty()
+    }
+
+    /// The frame borrowed, as [`super::write_particles_vtu`] takes it.
+    pub fn frame(&self) -> ParticleFrame<'_> {
+        ParticleFrame {
+            positions: &self.positions,
+            velocities: &self.velocities,
+            stress: &self.stress,
+            material_id: &self.material_id,
+            layer_id: &self.layer_id,
+            id: &self.id,
+            mass: &self.mass,
+            volume: &self.volume,
+        }
+    }
 }
 
 /// Value of attribute `key` in the text of one XML start tag.
@@ -246,8 +275,9 @@ pub fn read_vtu(path: &Path) -> Result<VtuData, OutputError> {
 }
 
 /// Read a particle frame back from a file [`super::write_particles_vtu`]
-/// wrote (positions, velocity, stress, ids; `p` and `q` follow from the
-/// stress).
+/// wrote (positions, velocity, stress, ids, mass and volume; `p` and `q`
+/// follow from the stress). A file written before `id`, `mass` and
+/// `volume` were saved reads with those empty.
 pub fn read_particles_vtu(path: &Path) -> Result<OwnedParticleFrame, OutputError> {
     let data = read_vtu(path)?;
     let n = data.number_of_points;
@@ -274,6 +304,12 @@ pub fn read_particles_vtu(path: &Path) -> Result<OwnedParticleFrame, OutputError
             .map(|c| Vec2::new(c[0], c[1]))
             .collect()
     };
+    let optional = |name: &str| -> Result<Vec<f64>, OutputError> {
+        match data.array("PointData", name) {
+            Some(_) => Ok(get("PointData", name, 1)?.to_f64()),
+            None => Ok(Vec::new()),
+        }
+    };
     let ids = |v: &VtuValues| -> Vec<u32> {
         match v {
             VtuValues::UInt32(x) => x.clone(),
@@ -290,6 +326,12 @@ pub fn read_particles_vtu(path: &Path) -> Result<OwnedParticleFrame, OutputError
             .collect(),
         material_id: ids(get("PointData", "material_id", 1)?),
         layer_id: ids(get("PointData", "layer_id", 1)?),
+        id: match data.array("PointData", "id") {
+            Some(_) => ids(get("PointData", "id", 1)?),
+            None => Vec::new(),
+        },
+        mass: optional("mass")?,
+        volume: optional("volume")?,
     })
 }
 
