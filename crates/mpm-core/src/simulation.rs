@@ -135,6 +135,8 @@ pub struct Simulation<K: Kinematics, M: Mesh, T: Transfer = PicFlip> {
     pub(crate) walls: Vec<Box<dyn WallPass>>,
     pub(crate) sinks: Vec<Box<dyn Sink>>,
     pub(crate) sources: Vec<Box<dyn Source>>,
+    /// Per source, the time of its last release.
+    pub(crate) last_release: Vec<Option<f64>>,
     pub(crate) time_control: Box<dyn TimeController>,
     pub(crate) clock: Clock,
     /// The last step taken (the controller's first before any).
@@ -207,6 +209,7 @@ impl<K: Kinematics, M: Mesh, T: Transfer> Simulation<K, M, T> {
             walls: Vec::new(),
             sinks: Vec::new(),
             sources: Vec::new(),
+            last_release: Vec::new(),
             clock: Clock::default(),
             stencils: Vec::new(),
             stencils_fresh: false,
@@ -305,6 +308,7 @@ impl<K: Kinematics, M: Mesh, T: Transfer> Simulation<K, M, T> {
             }
         }
         self.sources.push(source);
+        self.last_release.push(None);
         Ok(())
     }
 

@@ -30,13 +30,17 @@ use crate::grid::{Grid, NodalSums};
 use crate::grid_update::{self, GridUpdate};
 use crate::group::MaterialGroup;
 use crate::p2g;
-use crate::particles::{remove_at, Particles};
+use crate::particles::{remove_at, ParticleInit, Particles};
 use crate::profile::{Laps, Phase};
 use crate::simulation::{LostParticles, Scheme, Simulation, StepReport};
 use crate::sinks;
 use crate::smoothing::VolumetricStrain;
 use crate::transfer::Transfer;
 use crate::Kinematics;
+
+/// Below this speed (m/s) a particle in a source's block counts as resting
+/// there even without gravity to set the scale.
+const MOVING: f64 = 1e-3;
 
 impl<K: Kinematics, M: Mesh, T: Transfer> Simulation<K, M, T> {
     /// Advance one step, of the length the time controller chooses.
@@ -122,6 +126,27 @@ impl<K: Kinematics, M: Mesh, T: Transfer> Simulation<K, M, T> {
             arrivals.clear();
             self.sources[k].release(t, &mut arrivals);
             if !arrivals.is_empty() {
+                // Material at rest in the block fills it; portions released
+                // before and still falling out of it (a short period) are
+                // faster than half a period of free fall.
+                let resting = self.last_release[k].map_or(f64::INFINITY, |t0| {
+                    (0.5 * self.params.gravity.norm() * (t - t0)).max(MOVING)
+                });
+                if let Some(x) = self.occupant(&arrivals, resting) {
+                    return Err(StepError::Source {
+                        step: self.steps(),
+                        time: t,
+                        reason: format!(
+                            "source `{}`: its block already holds material at rest (a particle at \
+                             ({:.4}, {:.4}) m): the silo is full up to the release height, or \
+                             the last portion has not fallen clear of the block; release fewer \
+                             portions, raise the block or lengthen the period",
+                            self.sources[k].name(),
+                            x.x,
+                            x.y
+                        ),
+                    });
+                }
                 let group = self.sources[k].group();
                 self.add_particles(group, &arrivals)
                     .map_err(|e: SetupError| StepError::Source {
@@ -132,11 +157,28 @@ impl<K: Kinematics, M: Mesh, T: Transfer> Simulation<K, M, T> {
                 let mass: f64 = arrivals.iter().map(|p| p.mass).sum();
                 self.balance.released += mass;
                 self.balance.released_count += arrivals.len() as u64;
+                self.last_release[k] = Some(t);
                 released += arrivals.len();
             }
             self.arrivals = arrivals;
         }
         Ok(released)
+    }
+
+    /// A particle slower than `resting` (m/s) inside the bounding box of
+    /// `arrivals`, if any.
+    fn occupant(&self, arrivals: &[ParticleInit], resting: f64) -> Option<Vec2> {
+        let (lo, hi) = arrivals.iter().fold(
+            (Vec2::repeat(f64::INFINITY), Vec2::repeat(f64::NEG_INFINITY)),
+            |(lo, hi), p| (lo.inf(&p.position), hi.sup(&p.position)),
+        );
+        self.groups
+            .iter()
+            .flat_map(|g| g.particles().velocity.iter().zip(&g.particles().position))
+            .find(|(v, x)| {
+                v.norm() < resting && x.x >= lo.x && x.x <= hi.x && x.y >= lo.y && x.y <= hi.y
+            })
+            .map(|(_, x)| *x)
     }
 
     /// Shape functions of every particle where it is now (they do not move

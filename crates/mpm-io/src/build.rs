@@ -523,7 +523,8 @@ fn build_with<K: Kinematics, T: Transfer>(
     // Sources.
     for (k, s) in sc.sources.iter().enumerate() {
         let at = key_path!["sources", k];
-        let source = inflow::<K>(s, &at, &sc.materials, &scene.walls).map_err(|e| e.about(&at))?;
+        let source = inflow::<K>(s, &at, &sc.materials, &scene.walls, sc.time.t_end)
+            .map_err(|e| e.about(&at))?;
         sim.add_source(Box::new(source)).map_err(|e| {
             let place = match e {
                 mpm_core::SetupError::SourceOutsideMesh { .. } => at.join("region"),
@@ -1179,12 +1180,13 @@ fn initial_state<K: Kinematics>(s: InitialStress) -> Box<dyn InitialState> {
 }
 
 /// The inflow `s` (the entry `at`) on kinematics `K`; its block must not
-/// overlap a wall of `walls`.
+/// overlap a wall of `walls`, nor release after `t_end`.
 fn inflow<K: Kinematics>(
     s: &SourceSpec,
     at: &KeyPath,
     materials: &[MaterialSpec],
     walls: &[(WallSpec, KeyPath)],
+    t_end: f64,
 ) -> Result<Inflow, BuildError> {
     let SourceSpec::Inflow {
         name,
@@ -1205,6 +1207,17 @@ fn inflow<K: Kinematics>(
             format!("source `{name}`: {}", no_material(material, materials)),
         ));
     };
+    // A `last` after the end is a run cut short (the releases stop with
+    // it); a `first` after it would release nothing.
+    if *first > t_end {
+        return Err(BuildError::at(
+            at.join("first"),
+            format!(
+                "source `{name}`: first = {first} s is after the run's end, t_end = {t_end} s: \
+                 it would release nothing; set first ≤ t_end or run longer"
+            ),
+        ));
+    }
     let (min, max) = (
         Vec2::new(region.0 .0, region.0 .1),
         Vec2::new(region.1 .0, region.1 .1),

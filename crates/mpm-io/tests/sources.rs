@@ -93,9 +93,12 @@ fn mass_bookkeeping_balances_at_every_step_with_releases_and_discharge() {
         PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/fingerprints/tiny-half-silo-gate.ron"),
     )
     .unwrap()
+    // A fill 0.3 m high (not 0.5): the feed's portions must land below
+    // its block, or the next release would find them there at rest.
+    .replace("fill: (material: \"sand\", height: 0.5", "fill: (material: \"sand\", height: 0.3")
     .replace(
         "    solver:",
-        r#"    sources: [Inflow(name: "feed", material: "sand", region: ((0.05, 0.52), (0.35, 0.58)),
+        r#"    sources: [Inflow(name: "feed", material: "sand", region: ((0.05, 0.54), (0.35, 0.58)),
                       particles: Spacing(0.02), amount: Density(1500.0),
                       first: 0.0, period: 0.05, last: 0.3)],
     solver:"#,
@@ -107,7 +110,7 @@ fn mass_bookkeeping_balances_at_every_step_with_releases_and_discharge() {
     }
     let m = b.solver.mass_balance();
     println!("half silo with a feed: {m:?}");
-    assert_eq!(m.released_count, 7 * 15 * 3);
+    assert_eq!(m.released_count, 7 * 15 * 2);
     assert!(m.discharged > 0.0 && m.released > 0.0, "{m:?}");
 }
 
@@ -143,4 +146,51 @@ fn a_release_outside_the_mesh_is_refused_naming_the_source() {
         .err()
         .expect("an unknown material must be refused");
     assert!(e.to_string().contains("no material named `gravel`"), "{e}");
+}
+
+/// A release into a block that already holds material (the silo filled up
+/// to the release height) stops the run at that release, naming the
+/// source; the portion just before, still falling out of the block, does
+/// not count (it falls faster than half a period's free fall). Here the block
+/// sits 1 cm above the floor: the first portion lands inside it and comes
+/// to rest, and the second release (t = 0.05 s) finds it there.
+#[test]
+fn a_release_into_a_full_block_stops_the_run_naming_the_source() {
+    let mut b = load_text(&fill_with("region: ((0.02, 0.01), (0.38, 0.04))"))
+        .unwrap_or_else(|e| panic!("{e}"));
+    let e = loop {
+        if let Err(e) = b.solver.step() {
+            break e;
+        }
+        assert!(b.solver.time() < 0.2, "no release refused");
+    };
+    let m = e.to_string();
+    println!("{m}");
+    assert!(
+        m.contains("`feed`") && m.contains("already holds material"),
+        "{m}"
+    );
+    let t = b.solver.time();
+    assert!(
+        (0.05 - 1e-3..0.05 + 1e-3).contains(&t),
+        "refused at t = {t}"
+    );
+    check_balance(&b);
+}
+
+/// A source whose first release is after the run's end would release
+/// nothing: refused at its `first`. (A `last` after the end is a run cut
+/// short, and runs.)
+#[test]
+fn a_first_release_after_t_end_is_refused_naming_the_source() {
+    let text = fill_with("region: ((0.02, 1.0), (0.38, 1.03))")
+        .replace("first: 0.0", "first: 3.5")
+        .replace("last: 0.95", "last: 3.6");
+    let m = load_text(&text).err().expect("refused").to_string();
+    println!("{m}");
+    assert!(m.contains("sources[0]") && m.contains("`feed`"), "{m}");
+    assert!(m.contains("first = 3.5 s is after the run's end"), "{m}");
+    let cut_short =
+        fill_with("region: ((0.02, 1.0), (0.38, 1.03))").replace("last: 0.95", "last: 3.6");
+    assert!(load_text(&cut_short).is_ok());
 }
