@@ -21,6 +21,7 @@ pub use awake::keep_awake;
 pub mod beverloo;
 pub mod constraints;
 pub mod damping;
+pub mod design_loads;
 pub mod error;
 pub mod g2p;
 pub mod grid;
