@@ -46,6 +46,9 @@ pub struct Built {
     /// The walls' forces in the quasi-static initial state, per wall of
     /// the solver and entry: the tractions a run writes at `t = 0`.
     pub initial_forces: Option<Vec<Vec<mpm_contact::ContactForce>>>,
+    /// A silo's design view input (EN 1991-4's pressures, or why they
+    /// cannot be given); `None` without a silo. Read by no step.
+    pub design: Option<crate::output::DesignFile>,
 }
 
 /// What pictures need of the scene: walls and the outlet.
@@ -254,6 +257,10 @@ fn build_with<K: Kinematics, T: Transfer>(
     let silo_wall_friction =
         crate::walls::silo_wall_friction(sc.silo.as_ref(), registry.wall_laws(), text, file)?;
     let scene = scene::<K>(sc, silo_wall_friction)?;
+    let design = sc
+        .silo
+        .as_ref()
+        .map(|s| crate::silo_design::design_file(sc, s, silo_wall_friction));
     if !(sc.time.t_end.is_finite() && sc.time.t_end > 0.0) {
         return Err(BuildError::at(
             key_path!["time", "t_end"],
@@ -639,6 +646,7 @@ fn build_with<K: Kinematics, T: Transfer>(
     });
     Ok(Built {
         initial_forces,
+        design,
         solver: Box::new(sim),
         mesh,
         t_end: sc.time.t_end,

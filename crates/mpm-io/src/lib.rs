@@ -8,6 +8,8 @@
 pub mod build;
 pub mod conventions;
 pub mod cost;
+pub mod design_report;
+pub mod design_view;
 pub mod downstream;
 pub mod element;
 pub mod error;
@@ -25,6 +27,7 @@ pub mod scenario;
 pub(crate) mod scene;
 pub(crate) mod scene_mesh;
 pub mod silo;
+pub mod silo_design;
 pub mod solver_settings;
 pub(crate) mod value_checks;
 pub mod wall_laws;

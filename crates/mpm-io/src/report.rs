@@ -121,6 +121,12 @@ fn mass_balance(md: &mut String, s: &SummaryFile) {
 
 /// The Markdown report of the run whose `summary.json` is `s`.
 pub fn render(s: &SummaryFile, figures: &[String]) -> String {
+    render_with(s, "", figures)
+}
+
+/// [`render`] with `design` (the design view's Markdown,
+/// [`crate::design_report::design_section`]) before the figures.
+pub fn render_with(s: &SummaryFile, design: &str, figures: &[String]) -> String {
     let mut md = String::new();
     let name = s
         .name
@@ -299,6 +305,7 @@ pub fn render(s: &SummaryFile, figures: &[String]) -> String {
         md.push('\n');
     }
 
+    md.push_str(design);
     if !figures.is_empty() {
         let _ = writeln!(md, "## Figures\n");
         for f in figures {
@@ -326,7 +333,8 @@ pub fn report(run_dir: &Path) -> Result<String, ReportError> {
         })
         .unwrap_or_default();
     figures.sort();
-    let md = render(&summary, &figures);
+    let design = crate::design_report::design_section(run_dir)?;
+    let md = render_with(&summary, &design, &figures);
     let out = layout.report_md();
     write_atomic_bytes(&out, md.as_bytes()).map_err(|source| ReportError::Write {
         path: out.clone(),

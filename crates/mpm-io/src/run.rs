@@ -19,8 +19,8 @@ use mpm_mesh::{Mesh, Vec2};
 use crate::build::{BuildInfo, Built};
 use crate::conventions::{removed_warning, series_values, MassFigures, SERIES_CONVENTION_COLUMNS};
 use crate::output::{
-    claim, write_atomic_bytes, write_json, write_mesh_vtu, write_particles_vtu, FolderError,
-    OutputError, ParticleFrame, PvdCollection, RunLayout, Series,
+    claim, write_atomic_bytes, write_design, write_json, write_mesh_vtu, write_particles_vtu,
+    FolderError, OutputError, ParticleFrame, PvdCollection, RunLayout, Series,
 };
 use crate::scenario::ReferenceSpec;
 
@@ -188,6 +188,13 @@ pub fn run_with(
         }
     })?;
     write_json(&files.geometry_json(), &built.geometry)?;
+    if let Some(design) = &built.design {
+        write_design(
+            &files.design_loads_json(),
+            &files.design_loads_csv(),
+            design,
+        )?;
+    }
     write_mesh_vtu(&files.mesh_vtu(), built.mesh.nodes(), built.mesh.cells())?;
 
     let solver = built.solver.as_mut();

@@ -68,6 +68,11 @@ pub struct SiloSpec<'a> {
     pub flow_window: f64,
     #[serde(default)]
     pub mean_over: Option<(f64, f64)>,
+    /// The solid's values for the design view's code pressures
+    /// (docs/design-loads.md); read only by the design view, never by the
+    /// run.
+    #[serde(default)]
+    pub design: Option<crate::silo_design::DesignSpec>,
 }
 
 fn default_min_angle() -> f64 {

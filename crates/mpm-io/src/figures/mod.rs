@@ -8,6 +8,8 @@
 //! | `flow_pattern_NNNN.png` | snapshot `NNNN`: particles as dots coloured by layer, walls thick black, open gates and the outlet dashed grey, equal scale ([`flow_pattern`]) | `particles.pvd` and its `.vtu` files |
 //! | `wall_tractions_NNNN.png` | the `NNNN`-th output time's `σ_n` (thick) and `τ` (thin) drawn along the walls, into the material, with a scale bar in Pa ([`wall_tractions`]) | `wall_tractions.csv` (walls from `geometry.json`, else from the nodes; sides from `mesh.vtu`) |
 //! | `wall_tractions_profile_NNNN.png` | `σ_n` and `τ` against the arc length along each wall ([`traction_profile`]) | `wall_tractions.csv` |
+//! | `design_loads_NNNN.png` | the computed `σ_n` and `|τ|` on the bin's walls against depth over EN 1991-4's filling (solid) and discharge (dotted) pressures and Janssen's (dashed) ([`design_loads`]) | `design_loads.json` (a silo the code describes), `wall_tractions.csv` |
+//! | `mobilised_NNNN.png` | `σ_h/σ_v` near the walls and `τ/σ_n` on them against depth, with the code's `K` and `μ` ([`design_loads`]) | as above, and the particle snapshot at that time for `σ_h/σ_v` |
 //!
 //! A figure whose inputs are absent is skipped, not an error; a file that
 //! is there but malformed is an error naming it. Snapshots are drawn in
@@ -20,6 +22,7 @@
 //! reads and writes run files does not build plotters.
 
 pub mod canvas;
+pub mod design_loads;
 pub mod flow_pattern;
 pub mod flow_rate;
 pub mod traction_profile;
@@ -310,8 +313,56 @@ pub fn draw_all(run_dir: &Path) -> Result<Vec<PathBuf>, FigureError> {
     for r in per_frame.into_iter().chain(per_time) {
         written.extend(r?);
     }
+    written.extend(draw_design(run_dir, &layout, &name)?);
     written.sort();
     Ok(written)
+}
+
+/// The design view's figures of every output time, if the run has a silo
+/// the code describes ([`design_loads`]).
+fn draw_design(
+    run_dir: &Path,
+    layout: &RunLayout,
+    name: &str,
+) -> Result<Vec<PathBuf>, FigureError> {
+    let crate::design_report::Design::Run(run) = crate::design_report::load(run_dir)? else {
+        return Ok(Vec::new());
+    };
+    let per_time: Vec<Result<Vec<PathBuf>, FigureError>> = (0..run.tractions.snapshots.len())
+        .into_par_iter()
+        .map(|j| {
+            let snap = &run.tractions.snapshots[j];
+            let loads = layout.design_loads_png(j);
+            design_loads::draw_design_loads(&loads, &run, snap, name)?;
+            let frame = run
+                .frames
+                .iter()
+                .find(|f| crate::design_report::same_time(f.0, snap.t))
+                .map(|(_, p)| read_particles_vtu(p))
+                .transpose()?;
+            let particles = frame.as_ref().map(|f| {
+                let pos: Vec<Point> = f.positions.iter().map(|v| (v.x, v.y)).collect();
+                let stress: Vec<[f64; 2]> = f.stress.iter().map(|s| [s.xx, s.yy]).collect();
+                (pos, stress)
+            });
+            let mobilised = layout.mobilised_png(j);
+            design_loads::draw_mobilised(
+                &mobilised,
+                &run,
+                snap,
+                particles
+                    .as_ref()
+                    .map(|(p, s)| (p.as_slice(), s.as_slice())),
+                name,
+            )?;
+            Ok(vec![loads, mobilised])
+        })
+        .collect();
+    let mut out = Vec::new();
+    for r in per_time {
+        out.extend(r?);
+    }
+    Ok(out)
 }
 
 /// `"{name}: {what}"`, or `what` alone when that would not fit across a

@@ -52,6 +52,29 @@ impl RunLayout {
         self.file("wall_tractions.csv")
     }
 
+    /// `design_loads.json`: a silo as EN 1991-4 reads it, or why it
+    /// cannot (docs/design-loads.md).
+    pub fn design_loads_json(&self) -> PathBuf {
+        self.file("design_loads.json")
+    }
+
+    /// `design_loads.csv`: the code's pressures along the bin's walls.
+    pub fn design_loads_csv(&self) -> PathBuf {
+        self.file("design_loads.csv")
+    }
+
+    /// `design_loads_NNNN.png`: the `output`-th output time's tractions on
+    /// the bin's walls beside the code's pressures.
+    pub fn design_loads_png(&self, output: usize) -> PathBuf {
+        self.file(&format!("design_loads_{output:04}.png"))
+    }
+
+    /// `mobilised_NNNN.png`: the `output`-th output time's mobilised
+    /// `σ_h/σ_v` and `τ/σ_n` beside the code's `K` and `μ`.
+    pub fn mobilised_png(&self, output: usize) -> PathBuf {
+        self.file(&format!("mobilised_{output:04}.png"))
+    }
+
     /// `mesh.vtu`: the triangle mesh.
     pub fn mesh_vtu(&self) -> PathBuf {
         self.file("mesh.vtu")
@@ -128,7 +151,7 @@ impl RunLayout {
     /// methods above, numbered ones with any number, not `mpm element`'s
     /// two nor the lock.
     pub fn is_run_file(name: &str) -> bool {
-        const FIXED: [&str; 9] = [
+        const FIXED: [&str; 11] = [
             "scenario.ron",
             "summary.json",
             "series.csv",
@@ -138,12 +161,16 @@ impl RunLayout {
             "particles.pvd",
             "report.md",
             "flow_rate.png",
+            "design_loads.json",
+            "design_loads.csv",
         ];
-        const NUMBERED: [(&str, &str); 4] = [
+        const NUMBERED: [(&str, &str); 6] = [
             ("particles_", ".vtu"),
             ("flow_pattern_", ".png"),
             ("wall_tractions_", ".png"),
             ("wall_tractions_profile_", ".png"),
+            ("design_loads_", ".png"),
+            ("mobilised_", ".png"),
         ];
         FIXED.contains(&name)
             || NUMBERED.iter().any(|(stem, ext)| {

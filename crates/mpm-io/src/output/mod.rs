@@ -15,6 +15,7 @@
 //! | `particles_NNNN.vtu` | [`write_particles_vtu`] | [`read_particles_vtu`] | one particle frame: position, velocity, stress tensor, `p`, `q`, material and layer ids |
 //! | `particles.pvd` | [`PvdCollection`] | [`read_pvd`] | the frames and their times, for ParaView; rewritten after every frame |
 //! | `mesh.vtu` | [`write_mesh_vtu`] | [`read_mesh_vtu`] | the triangle mesh |
+//! | `design_loads.json`, `design_loads.csv` | [`write_design`] | [`read_design`] | a silo's EN 1991-4 pressures: the silo as the code reads it (or why not), the pressures along the bin's walls (docs/design-loads.md) |
 //! | `*.png` | `draw_line_chart`, `draw_two_panel` (feature `figures`) | | flow rate against time with the Beverloo line, wall tractions, driver curves |
 //!
 //! Before a run writes anything it claims its folder ([`claim`]): it takes
@@ -25,6 +26,7 @@
 //! (see [`vtu`]), which ParaView and VTK read directly.
 
 pub mod atomic;
+pub mod design_loads;
 mod error;
 pub mod folder;
 pub mod geometry_read;
@@ -41,6 +43,7 @@ pub mod vtu;
 pub mod vtu_read;
 
 pub use atomic::{write_atomic, write_atomic_bytes};
+pub use design_loads::{design_csv, read_design, write_design, DesignFile, DesignSilo};
 pub use error::OutputError;
 pub use folder::{claim, FolderError, RunLock};
 pub use geometry_read::{read_geometry, GeometryFile, Point, WallPath};

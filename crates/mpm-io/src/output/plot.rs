@@ -33,6 +33,9 @@ pub(crate) const FAMILY: &str = "sans-serif";
 pub enum LineStyle {
     Solid,
     Dashed,
+    /// Short dashes with short gaps (a second broken line beside
+    /// `Dashed`).
+    Dotted,
     /// Markers only, no line (measurements, scattered samples).
     Points,
 }
@@ -199,7 +202,7 @@ fn draw_chart<DB: DrawingBackend>(
             LineStyle::Points => ctx
                 .draw_series(finite_points(s).map(|p| Circle::new(p, radius, colour.filled())))
                 .map_err(err)?,
-            LineStyle::Solid | LineStyle::Dashed => {
+            LineStyle::Solid | LineStyle::Dashed | LineStyle::Dotted => {
                 let mut runs = finite_runs(&s.points);
                 // Always draw at least one (possibly empty) run, so that the
                 // series still has a legend entry.
@@ -227,6 +230,14 @@ fn draw_chart<DB: DrawingBackend>(
                     EmptyElement::at((lx, ly))
                         + PathElement::new(vec![(0, 0), (sample * 2 / 5, 0)], line)
                         + PathElement::new(vec![(sample * 3 / 5, 0), (sample, 0)], line)
+                });
+            }
+            LineStyle::Dotted => {
+                anno.legend(move |(lx, ly)| {
+                    let dot = |k: i32| {
+                        PathElement::new(vec![(k * sample / 7, 0), ((k + 1) * sample / 7, 0)], line)
+                    };
+                    EmptyElement::at((lx, ly)) + dot(0) + dot(2) + dot(4) + dot(6)
                 });
             }
             LineStyle::Points => {
@@ -337,6 +348,9 @@ fn draw_run<'a, 'b, DB: DrawingBackend + 'a>(
 ) -> Result<&'b mut SeriesAnno<'a, DB>, DrawingAreaErrorKind<DB::ErrorType>> {
     if style == LineStyle::Dashed {
         ctx.draw_series(DashedLineSeries::new(run, dash, gap, line))
+    } else if style == LineStyle::Dotted {
+        let short = (dash / 3).max(2);
+        ctx.draw_series(DashedLineSeries::new(run, short, short, line))
     } else {
         ctx.draw_series(LineSeries::new(run, line))
     }

@@ -1,0 +1,194 @@
+//! What EN 1991-4's pressures ([`mpm_core::design_loads`]) need of a
+//! scenario's silo, read off the scenario itself (docs/design-loads.md):
+//! the section (`Axisymmetric`: circular of radius `half_width`; `Whole`
+//! and `Half`: a plane bin of width `2 half_width`), `h_c` from the
+//! transition (or the floor) to the fill's level top (`h_o = 0`),
+//! `γ = ρ |g|` of the fill's material, `μ = tan φ_w` of the wall law, and
+//! from the optional `silo.design` block `K`, `φ_i`, `φ_r` and the factors
+//! `a_K`, `a_μ`, `a_φ`. `φ_i` defaults to the fill's initial stress's
+//! `friction_angle`, `φ_r` to `φ_i`. A silo the code cannot describe (no
+//! wall friction, a `Rough` wall, no `φ_i`) gets a refusal that says what
+//! to add, and the run is untouched: the design view is only written
+//! beside it.
+
+use mpm_core::design_loads::{DesignLoads, Factors, Hopper, Section, SiloData};
+use serde::Deserialize;
+
+use crate::output::{DesignFile, DesignSilo};
+use crate::scenario::{InitialStress, Scenario};
+use crate::silo::{SiloModel, SiloSpec};
+
+/// `silo.design`: the solid's values for the code's pressures that the
+/// scenario does not give elsewhere (all optional).
+#[derive(Debug, Clone, Copy, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DesignSpec {
+    /// The lateral pressure ratio's mean value `K_m`; default
+    /// `1.1 (1 − sin φ_i)`.
+    #[serde(default)]
+    pub k: Option<f64>,
+    /// The angle of internal friction `φ_i` (°); default the fill's
+    /// initial stress's `friction_angle`.
+    #[serde(default)]
+    pub friction_angle: Option<f64>,
+    /// The angle of repose `φ_r` (°); default `φ_i`.
+    #[serde(default)]
+    pub repose_angle: Option<f64>,
+    /// The conversion factors (≥ 1; default 1: mean values only).
+    #[serde(default = "one")]
+    pub a_k: f64,
+    #[serde(default = "one")]
+    pub a_mu: f64,
+    #[serde(default = "one")]
+    pub a_phi: f64,
+}
+
+fn one() -> f64 {
+    1.0
+}
+
+/// The law's name: the identifier that starts `Name(…)`.
+fn law_name(raw: &str) -> &str {
+    let raw = raw.trim_start();
+    let end = raw
+        .find(|c: char| !(c.is_alphanumeric() || c == '_'))
+        .unwrap_or(raw.len());
+    &raw[..end]
+}
+
+/// The names the silo builder gives the bin's walls.
+fn bin_walls(model: SiloModel) -> Vec<String> {
+    match model {
+        SiloModel::Whole => vec!["left".into(), "right".into()],
+        SiloModel::Half | SiloModel::Axisymmetric => vec!["bin".into()],
+    }
+}
+
+/// The design view's input for `silo` of `sc`, `wall_friction` the angle
+/// (°) its wall law reports; a refusal (in the file) when the code cannot
+/// describe it.
+pub fn design_file(sc: &Scenario, silo: &SiloSpec, wall_friction: Option<f64>) -> DesignFile {
+    match design_silo(sc, silo, wall_friction) {
+        Ok((silo, loads)) => DesignFile {
+            refused: None,
+            silo: Some(silo),
+            loads: Some(loads),
+        },
+        Err(message) => DesignFile {
+            refused: Some(message),
+            silo: None,
+            loads: None,
+        },
+    }
+}
+
+fn design_silo(
+    sc: &Scenario,
+    silo: &SiloSpec,
+    wall_friction: Option<f64>,
+) -> Result<(DesignSilo, DesignLoads), String> {
+    let law = law_name(silo.wall.get_ron());
+    if law == "Rough" {
+        return Err(
+            "silo.wall is Rough (no slip at all): the code's pressures need a wall \
+                    friction coefficient; describe the wall with a Coulomb law, e.g. \
+                    PenaltyCoulomb(friction_angle: 20.0)"
+                .into(),
+        );
+    }
+    let phi_w = wall_friction.unwrap_or(0.0);
+    if !(phi_w > 0.0 && phi_w < 90.0) {
+        return Err(format!(
+            "silo.wall `{law}` has no wall friction (friction angle {phi_w}°): the code's \
+             pressures need a wall friction coefficient μ = tan φ_w > 0"
+        ));
+    }
+    let spec = silo.design.unwrap_or(DesignSpec {
+        k: None,
+        friction_angle: None,
+        repose_angle: None,
+        a_k: 1.0,
+        a_mu: 1.0,
+        a_phi: 1.0,
+    });
+    let stress_phi = match silo.fill.stress {
+        InitialStress::Janssen { friction_angle, .. }
+        | InitialStress::Geostatic { friction_angle, .. } => friction_angle,
+        _ => None,
+    };
+    let phi_i = spec.friction_angle.or(stress_phi).ok_or_else(|| {
+        "the code's pressures need the angle of internal friction φ_i: give \
+         silo.design: (friction_angle: …) (°), or a Janssen or Geostatic fill stress with \
+         friction_angle"
+            .to_string()
+    })?;
+    let density = sc
+        .materials
+        .iter()
+        .find(|m| m.name == silo.fill.material)
+        .map(|m| m.density)
+        .ok_or_else(|| {
+            format!(
+                "the fill's material `{}` is not defined",
+                silo.fill.material
+            )
+        })?;
+    let g = sc.gravity.0.hypot(sc.gravity.1);
+    let transition = silo.hopper.map_or(0.0, |h| h.height);
+    let (w, b) = (silo.half_width, silo.outlet);
+    let section = match silo.model {
+        SiloModel::Axisymmetric => Section::Circular { radius: w },
+        SiloModel::Whole | SiloModel::Half => Section::PlaneBin { width: 2.0 * w },
+    };
+    let hopper = silo.hopper.map(|h| {
+        let tan_beta = (w - b) / h.height;
+        Hopper {
+            h_h: w / tan_beta,
+            beta_deg: tan_beta.atan().to_degrees(),
+        }
+    });
+    let data = SiloData {
+        section,
+        h_c: silo.fill.height - transition,
+        h_o: 0.0,
+        gamma: density * g,
+        k: spec.k,
+        mu: phi_w.to_radians().tan(),
+        phi_i_deg: phi_i,
+        phi_r_deg: spec.repose_angle.unwrap_or(phi_i),
+        factors: Factors {
+            a_k: spec.a_k,
+            a_mu: spec.a_mu,
+            a_phi: spec.a_phi,
+        },
+        hopper,
+    };
+    let loads = DesignLoads::new(data).map_err(|e| format!("silo.design: {e}"))?;
+    Ok((
+        DesignSilo {
+            model: format!("{:?}", silo.model),
+            half_width: w,
+            outlet: b,
+            transition,
+            surface: silo.fill.height,
+            band: silo.size,
+            walls: bin_walls(silo.model),
+            data,
+        },
+        loads,
+    ))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_law_name_is_the_leading_identifier() {
+        assert_eq!(law_name("  Rough"), "Rough");
+        assert_eq!(
+            law_name("PenaltyCoulomb(friction_angle: 20.0)"),
+            "PenaltyCoulomb"
+        );
+    }
+}
