@@ -3,7 +3,9 @@
 //! state and cost, its mass balance, its mean flow rate against Beverloo's
 //! and the reference's, and its largest wall tractions against the
 //! reference's at the reference's times (each matched to the nearest output
-//! time). Fields missing from the summary show as "—". Drawing the PNGs
+//! time), and with a silo the design view (EN 1991-4's pressures beside
+//! the tractions, [`crate::design_report`]). Fields missing from the
+//! summary show as "—". Drawing the PNGs
 //! is not the report's part: it lists those it finds, so it needs no
 //! `figures` feature.
 
