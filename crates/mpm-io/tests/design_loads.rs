@@ -150,3 +150,56 @@ fn the_design_view_leaves_the_run_untouched_and_the_report_tables_it() {
     );
     assert!(md.contains("| t (s) | σ_h/σ_v |"), "{md}");
 }
+
+/// The design view's figures: one `design_loads_NNNN.png` and one
+/// `mobilised_NNNN.png` per output time of a silo the code describes, of
+/// their size, with the computed points drawn: the first wall's σ_n
+/// points in the palette's blue (0, 114, 178), the τ/σ_n points in its
+/// vermillion (213, 94, 0), which nothing else in those figures uses, in
+/// more pixels than the legend's marker.
+#[cfg(feature = "figures")]
+#[test]
+fn the_design_figures_are_drawn_for_every_output_time() {
+    use mpm_io::figures::{draw_all, DESIGN_SIZE};
+    let dir = tempfile::tempdir().unwrap();
+    let text = with_solver(SILO, USL_ELEMENT)
+        .replace("t_end: 0.1", "t_end: 0.02")
+        .replacen(
+            "        fill:",
+            "        design: (friction_angle: 30.0),\n        fill:",
+            1,
+        );
+    run_into(&text, dir.path());
+    let files = draw_all(dir.path()).unwrap();
+    let layout = mpm_io::output::RunLayout::new(dir.path());
+    let outputs = mpm_io::output::read_tractions(&layout.wall_tractions_csv())
+        .unwrap()
+        .snapshots
+        .len();
+    assert!(outputs > 0);
+    for j in 0..outputs {
+        for path in [layout.design_loads_png(j), layout.mobilised_png(j)] {
+            assert!(files.contains(&path), "{} not drawn", path.display());
+            let bytes = std::fs::read(&path).unwrap();
+            let mut reader = png::Decoder::new(std::io::Cursor::new(bytes))
+                .read_info()
+                .unwrap();
+            let mut buf = vec![0; reader.output_buffer_size()];
+            let info = reader.next_frame(&mut buf).unwrap();
+            assert_eq!((info.width, info.height), DESIGN_SIZE);
+            let colour: [u8; 3] = if path == layout.mobilised_png(j) {
+                [213, 94, 0]
+            } else {
+                [0, 114, 178]
+            };
+            let n = info.color_type.samples();
+            let hits = buf[..info.buffer_size()]
+                .chunks_exact(n)
+                .filter(|c| c[..3] == colour)
+                .count();
+            // The legend's marker alone is a disc of radius 3 px (under 30
+            // pixels); measured: 740 and 117–157 pixels.
+            assert!(hits > 60, "{}: {hits} pixels of {colour:?}", path.display());
+        }
+    }
+}

@@ -41,6 +41,7 @@ use canvas::{extent, pad, world_image_size};
 use wall_tractions::{diagram_points, SidedWall, DIAGRAM_FRACTION};
 
 pub use canvas::world_image_size as equal_scale_image_size;
+pub use design_loads::DESIGN_SIZE;
 pub use flow_rate::FLOW_RATE_SIZE;
 pub use traction_profile::PROFILE_SIZE;
 pub use wall_tractions::TRACTION_FOOTER;
