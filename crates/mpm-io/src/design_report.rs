@@ -218,7 +218,9 @@ pub fn design_section(run_dir: &Path) -> Result<String, OutputError> {
             md,
             "| t (s) | wall | part | σ_n / filling | at | σ_n / discharge | at | τ / filling | at | τ / discharge | at |\n|---|---|---|---|---|---|---|---|---|---|---|"
         );
-        let mut worst: Option<(f64, String, Largest)> = None;
+        // The largest σ_n/p_he after t = 0 on each part (wall, floor,
+        // hopper), over the bin's walls.
+        let mut worst: [Option<(f64, String, Largest)>; 3] = [None, None, None];
         for snap in &run.tractions.snapshots {
             for r in ratios(silo, loads, snap) {
                 let cells = [
@@ -243,26 +245,40 @@ pub fn design_section(run_dir: &Path) -> Result<String, OutputError> {
                     cells[3].0,
                     cells[3].1
                 );
-                if snap.t > 0.0 {
-                    if let Some(l) = r.sigma_discharge {
-                        if worst.as_ref().is_none_or(|w| l.ratio > w.2.ratio) {
-                            worst = Some((snap.t, format!("{} ({})", r.wall, r.part.name()), l));
-                        }
+                let slot = &mut worst[r.part as usize];
+                if let (true, Some(l)) = (snap.t > 0.0, r.sigma_discharge) {
+                    if slot.as_ref().is_none_or(|w| l.ratio > w.2.ratio) {
+                        *slot = Some((snap.t, r.wall.clone(), l));
                     }
                 }
             }
         }
-        if let Some((t, at, l)) = worst {
+        let mut first = true;
+        for (part, w) in [Part::Wall, Part::Floor, Part::Hopper]
+            .into_iter()
+            .zip(worst)
+        {
+            let Some((t, wall, l)) = w else { continue };
+            if first {
+                let _ = writeln!(
+                    md,
+                    "\nLargest σ_n over the code's discharge pressure after t = 0:\n"
+                );
+                first = false;
+            }
             let _ = writeln!(
                 md,
-                "\nLargest σ_n over the code's discharge pressure after t = 0: {:.3} ({} Pa against {} Pa) at t = {} s on {at}, x = {}, y = {} m{}.",
+                "- {}: {:.3} ({} Pa against {} Pa) at t = {} s on `{wall}`, x = {}, y = {} m{}",
+                part.name(),
                 l.ratio,
                 pa_text(l.computed),
                 pa_text(l.code),
                 four(t),
                 four(l.x),
                 four(l.y),
-                l.depth.map_or(String::new(), |z| format!(", z = {} m", four(z)))
+                l.depth
+                    .filter(|_| part == Part::Wall)
+                    .map_or(String::new(), |z| format!(", z = {} m", four(z)))
             );
         }
         md.push('\n');

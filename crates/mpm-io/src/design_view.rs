@@ -213,7 +213,7 @@ pub fn ratios(silo: &DesignSilo, loads: &DesignLoads, snap: &TractionSnapshot) -
                 let floor = RATIO_FLOOR * top(pick);
                 for (r, c) in &here {
                     let Some(code) = pick(c) else { continue };
-                    if !(code > floor && code > 0.0) || !interior(silo, r) {
+                    if !(code > floor && code > 0.0 && interior(silo, r)) {
                         continue;
                     }
                     let computed = if normal { r.sigma_n } else { r.tau.abs() };

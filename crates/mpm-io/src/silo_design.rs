@@ -111,6 +111,36 @@ fn design_silo(
         a_mu: 1.0,
         a_phi: 1.0,
     });
+    for (key, a) in [
+        ("a_k", spec.a_k),
+        ("a_mu", spec.a_mu),
+        ("a_phi", spec.a_phi),
+    ] {
+        if !(a.is_finite() && a >= 1.0) {
+            return Err(format!(
+                "silo.design.{key} is a conversion factor, at least 1 (got {a}): 1 gives the mean values"
+            ));
+        }
+    }
+    if let Some(k) = spec.k {
+        if !(k > 0.0 && k < 1.0) {
+            return Err(format!(
+                "silo.design.k is the lateral pressure ratio K, in (0, 1) (got {k})"
+            ));
+        }
+    }
+    for (key, v) in [
+        ("friction_angle", spec.friction_angle),
+        ("repose_angle", spec.repose_angle),
+    ] {
+        if let Some(v) = v {
+            if !(v > 0.0 && v < 90.0) {
+                return Err(format!(
+                    "silo.design.{key} is an angle in (0°, 90°) (got {v}°)"
+                ));
+            }
+        }
+    }
     let stress_phi = match silo.fill.stress {
         InitialStress::Janssen { friction_angle, .. }
         | InitialStress::Geostatic { friction_angle, .. } => friction_angle,

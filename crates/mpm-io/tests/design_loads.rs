@@ -87,7 +87,10 @@ fn a_silo_the_code_cannot_describe_gets_a_reason_not_an_error() {
     assert_eq!(given.design.unwrap().refused, None);
     // A bad factor is the design view's refusal too, not the run's.
     let bad = refused(&silo_with("design: (friction_angle: 30.0, a_k: 0.5)"));
-    assert!(bad.contains("a_K"), "{bad}");
+    assert!(
+        bad.starts_with("silo.design.a_k is a conversion factor, at least 1"),
+        "{bad}"
+    );
 }
 
 fn run_into(text: &str, out: &Path) {

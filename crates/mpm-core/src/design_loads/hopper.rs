@@ -50,7 +50,7 @@ pub fn filling_factor(beta: f64, mu_h: f64) -> f64 {
 /// (`sin φ_wh / sin φ_i > 1`: no `ε`).
 pub fn discharge_factor(beta: f64, phi_i: f64, phi_wh: f64) -> Option<f64> {
     let ratio = phi_wh.sin() / phi_i.sin();
-    if !(ratio.abs() <= 1.0) {
+    if ratio.is_nan() || ratio.abs() > 1.0 {
         return None;
     }
     let eps = phi_wh + ratio.asin();

@@ -300,6 +300,13 @@ impl DesignLoads {
             } else {
                 data.phi_i_deg / f.a_phi
             };
+            if phi_i_deg >= 90.0 {
+                return Err(DesignError::OutOfRange {
+                    what: "the upper angle of internal friction a_φ φ_i",
+                    range: "(0°, 90°)",
+                    value: phi_i_deg,
+                });
+            }
             let z_o = vertical::characteristic_depth(a_over_u, k, mu);
             if data.h_o >= z_o {
                 return Err(DesignError::SurfaceTooDeep { h_o: data.h_o, z_o });
