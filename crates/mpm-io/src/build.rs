@@ -267,10 +267,8 @@ fn check_saved(saved: SavedState, materials: usize) -> Result<(), ScenarioError>
     if f.is_empty() {
         return Err(refuse("the saved state holds no particle".into()));
     }
-    if saved.increments == Some(0) || saved.tolerance.is_some_and(|t| !(t > 0.0 && t < 1.0)) {
-        return Err(refuse(
-            "the solve needs at least 1 increment and a tolerance in (0, 1)".into(),
-        ));
+    if let Some((_, m)) = quasi_static_refusal(saved.increments, saved.tolerance) {
+        return Err(refuse(format!("the solve's {m}")));
     }
     if f.mass.len() != f.len() || f.volume.len() != f.len() {
         return Err(refuse(
@@ -1121,6 +1119,28 @@ fn quasi_static_request(
     )))
 }
 
+/// What is wrong with the quasi-static solve's `increments` or
+/// `tolerance` (`None`: not given), as `(key, message)`; the scenario's
+/// `QuasiStaticFem` and `mpm init --from`'s options are held to the same.
+fn quasi_static_refusal(
+    increments: Option<u32>,
+    tolerance: Option<f64>,
+) -> Option<(&'static str, &'static str)> {
+    if increments.is_some_and(|n| !(1..=1000).contains(&n)) {
+        Some((
+            "increments",
+            "increments must lie in 1 to 1000 (the seed uses 5)",
+        ))
+    } else if tolerance.is_some_and(|t| !(t > 0.0 && t < 1.0)) {
+        Some((
+            "tolerance",
+            "tolerance is a relative residual in (0, 1), e.g. 1e-8",
+        ))
+    } else {
+        None
+    }
+}
+
 /// Check a body's initial `stress` (written at `at`).
 fn check_stress(s: InitialStress, at: &KeyPath) -> Result<(), BuildError> {
     let refuse = |key: Option<&'static str>, m: &str| {
@@ -1130,12 +1150,9 @@ fn check_stress(s: InitialStress, at: &KeyPath) -> Result<(), BuildError> {
     match s {
         InitialStress::Zero => Ok(()),
         InitialStress::QuasiStaticFem { increments, tolerance } => {
-            if !(1..=1000).contains(&increments) {
-                refuse(Some("increments"), "QuasiStaticFem: increments must lie in 1 to 1000 (the seed uses 5)")
-            } else if !(tolerance > 0.0 && tolerance < 1.0) {
-                refuse(Some("tolerance"), "QuasiStaticFem: tolerance is a relative residual in (0, 1), e.g. 1e-8")
-            } else {
-                Ok(())
+            match quasi_static_refusal(Some(increments), Some(tolerance)) {
+                Some((key, m)) => refuse(Some(key), &format!("QuasiStaticFem: {m}")),
+                None => Ok(()),
             }
         }
         InitialStress::Geostatic { k0: Some(k), friction_angle: None } if (0.0..=10.0).contains(&k) => Ok(()),

@@ -148,7 +148,15 @@ fn saved_states_the_scenario_cannot_take_are_refused_naming_the_file() {
             tolerance: Some(0.0),
             ..saved(&frame, &path)
         },
-        &["tolerance"],
+        &["tolerance is a relative residual"],
+    );
+    refused(
+        &frame,
+        SavedState {
+            increments: Some(0),
+            ..saved(&frame, &path)
+        },
+        &["increments must lie in 1 to 1000"],
     );
     refused(
         &OwnedParticleFrame::default(),
