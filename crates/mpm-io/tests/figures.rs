@@ -7,7 +7,8 @@ use std::path::{Path, PathBuf};
 use std::sync::OnceLock;
 
 use mpm_io::figures::{
-    draw_all, equal_scale_image_size, FLOW_RATE_SIZE, PROFILE_SIZE, TRACTION_FOOTER,
+    draw_all, equal_scale_image_size, FLOW_RATE_SIZE, MASS_BALANCE_SIZE, PROFILE_SIZE,
+    TRACTION_FOOTER,
 };
 use mpm_io::output::RunLayout;
 use mpm_io::MaterialRegistry;
@@ -105,7 +106,7 @@ fn draw_all_writes_every_figure_and_they_are_not_blank() {
     let layout = RunLayout::new(dir);
     let files = draw_all(dir).unwrap_or_else(|e| panic!("{e}"));
     let snapshots = 5; // t = 0, 0.1, …, 0.4
-    let mut expected = vec![layout.flow_rate_png()];
+    let mut expected = vec![layout.flow_rate_png(), layout.flow_pattern_panels_png()];
     for k in 0..snapshots {
         expected.extend([
             layout.flow_pattern_png(k),
@@ -155,6 +156,46 @@ fn draw_all_writes_every_figure_and_they_are_not_blank() {
         assert_eq!((w, h), PROFILE_SIZE, "{n}");
         assert!(ink(&px) > 0.02, "{n} is nearly blank");
     }
+    // The panels: the snapshots nearest the reference's times (0 and
+    // 0.24 s: the frames at 0 and 0.2 s), side by side, as tall as one
+    // snapshot's plot and a title strip; the first holds both layers.
+    let (w, h, px) = read_png(&layout.flow_pattern_panels_png());
+    assert_eq!(h, pattern_size.1 + 40, "panels: {w} × {h}");
+    assert!(w >= 480 && w % 2 == 0, "two panels: {w} × {h}");
+    assert!(ink(&px) > 0.02, "the panels are nearly blank");
+    let left: Vec<[u8; 3]> = px
+        .chunks_exact(w as usize)
+        .flat_map(|row| row[..w as usize / 2].to_vec())
+        .collect();
+    assert!(count_colour(&left, [0, 85, 160]) > 200, "panel 1: no blue");
+    assert!(
+        count_colour(&left, [240, 150, 0]) > 200,
+        "panel 1: no orange"
+    );
+    // A discharge releases nothing: no mass balance.
+    assert!(!layout.mass_balance_png().exists());
+}
+
+#[test]
+fn a_run_with_sources_draws_its_mass_balance() {
+    let dir = tempfile::tempdir().unwrap();
+    let layout = RunLayout::new(dir.path());
+    // Two portions of 20 kg/m released, 5 kg/m discharged by the end.
+    std::fs::write(
+        layout.series_csv(),
+        "t,mass_model,mass_removed_model,mass_discharged_model\n\
+         0,0,0,0\n0.2,20,0,0\n0.4,40,0,0\n0.6,35,0,5\n",
+    )
+    .unwrap();
+    let files = draw_all(dir.path()).unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(files, vec![layout.mass_balance_png()]);
+    let (w, h, px) = read_png(&layout.mass_balance_png());
+    assert_eq!((w, h), MASS_BALANCE_SIZE);
+    // The released mass in black, the mass in the mesh in blue, the
+    // discharged in vermillion.
+    for c in [[0, 0, 0], [0, 114, 178], [213, 94, 0]] {
+        assert!(count_colour(&px, c) > 100, "no {c:?} line");
+    }
 }
 
 #[test]
@@ -165,6 +206,7 @@ fn a_folder_without_tractions_or_outlet_draws_the_rest() {
     let files = draw_all(copy.path()).unwrap_or_else(|e| panic!("{e}"));
     let mut expected: Vec<PathBuf> = (0..5).map(|k| layout.flow_pattern_png(k)).collect();
     expected.push(layout.flow_rate_png());
+    expected.push(layout.flow_pattern_panels_png());
     expected.sort();
     assert_eq!(files, expected);
 
@@ -186,10 +228,12 @@ fn a_folder_without_tractions_or_outlet_draws_the_rest() {
         }
     }
     let files = draw_all(copy.path()).unwrap_or_else(|e| panic!("{e}"));
-    let expected: Vec<PathBuf> = [0, 1, 3, 4]
+    let mut expected: Vec<PathBuf> = [0, 1, 3, 4]
         .into_iter()
         .map(|k| layout.flow_pattern_png(k))
         .collect();
+    expected.push(layout.flow_pattern_panels_png());
+    expected.sort();
     assert_eq!(files, expected);
 
     // An empty folder draws nothing.
@@ -286,7 +330,7 @@ fn a_folder_without_axis_labels_or_unit_still_draws_and_reports() {
         std::fs::write(&file, v.to_string()).unwrap();
     }
     let files = draw_all(copy.path()).unwrap_or_else(|e| panic!("{e}"));
-    assert_eq!(files.len(), 1 + 3 * 5, "{files:?}");
+    assert_eq!(files.len(), 2 + 3 * 5, "{files:?}");
     let md = mpm_io::report::report(copy.path()).unwrap_or_else(|e| panic!("{e}"));
     assert!(md.contains("| | — | run / this |"), "{md}");
     let md = mpm_io::report::render(
@@ -364,7 +408,7 @@ fn thirty_thousand_particles_times_ten_snapshots_draw_quickly() {
         files.len(),
         rayon::current_num_threads()
     );
-    assert_eq!(files.len(), 30);
+    assert_eq!(files.len(), 31);
     assert!(wall < 20.0, "{wall} s");
     if let Ok(keep) = std::env::var("FIGURES_KEEP") {
         for f in &files {

@@ -68,6 +68,20 @@ pub fn world_image_size(x: (f64, f64), y: (f64, f64), footer: u32) -> (u32, u32)
     (width, height)
 }
 
+/// The size of one panel of a row of equal-scale pictures of `x × y`
+/// (world ranges): as [`world_image_size`], without its minimum width
+/// (a row of tall panels would be mostly margin), at least 240 pixels wide.
+pub fn panel_image_size(x: (f64, f64), y: (f64, f64)) -> (u32, u32) {
+    let (w, h) = world_image_size(x, y, 0);
+    let (dx, dy) = ((x.1 - x.0).abs(), (y.1 - y.0).abs());
+    let plot_w = if dx > 0.0 && dy > 0.0 && dx < dy {
+        (LONG_SIDE * dx / dy).round() as u32
+    } else {
+        w.saturating_sub(2 * MARGIN + Y_LABEL_AREA)
+    };
+    ((plot_w + 2 * MARGIN + Y_LABEL_AREA).max(240), h)
+}
+
 /// `r` widened about its centre to `len`.
 fn widen(r: (f64, f64), len: f64) -> (f64, f64) {
     let c = 0.5 * (r.0 + r.1);
@@ -113,40 +127,57 @@ pub(crate) fn draw_world(
         Option<&Root<'_>>,
     ) -> Result<(), String>,
 ) -> Result<(), OutputError> {
-    render_png(path, size, |root| {
-        let err = |e: DrawingAreaErrorKind<_>| e.to_string();
-        let (chart_area, footer) = if spec.footer > 0 && spec.footer < size.1 {
-            let (a, b) = root.split_vertically(size.1 - spec.footer);
-            (a, Some(b))
-        } else {
-            (root.clone(), None)
-        };
-        // First pass: where the plotting area lands; then widen the ranges
-        // to equal scale and draw for real.
-        let (w, h) = {
-            let probe = chart_builder(&chart_area, spec.title)
-                .build_cartesian_2d(spec.x.0..spec.x.1, spec.y.0..spec.y.1)
-                .map_err(err)?;
-            probe.plotting_area().dim_in_pixel()
-        };
-        let frame = equal_scale(spec.x, spec.y, w, h);
-        root.fill(&WHITE).map_err(err)?;
-        let mut ctx = chart_builder(&chart_area, spec.title)
-            .build_cartesian_2d(frame.x.0..frame.x.1, frame.y.0..frame.y.1)
+    render_png(path, size, |root| draw_world_in(root, root, spec, draw))
+}
+
+/// Draw an equal-scale picture into `area`, a part of the image `root`
+/// (a panel of a figure of several; `root` itself for one picture);
+/// `draw` gets the whole image `root`, whose pixel coordinates the
+/// chart's `backend_coord` gives.
+pub(crate) fn draw_world_in(
+    root: &Root<'_>,
+    area: &Root<'_>,
+    spec: &WorldSpec<'_>,
+    draw: impl FnOnce(
+        &Root<'_>,
+        &mut WorldChart<'_, '_>,
+        Frame,
+        Option<&Root<'_>>,
+    ) -> Result<(), String>,
+) -> Result<(), String> {
+    let err = |e: DrawingAreaErrorKind<_>| e.to_string();
+    let height = area.dim_in_pixel().1;
+    let (chart_area, footer) = if spec.footer > 0 && spec.footer < height {
+        let (a, b) = area.split_vertically(height - spec.footer);
+        (a, Some(b))
+    } else {
+        (area.clone(), None)
+    };
+    // First pass: where the plotting area lands; then widen the ranges
+    // to equal scale and draw for real.
+    let (w, h) = {
+        let probe = chart_builder(&chart_area, spec.title)
+            .build_cartesian_2d(spec.x.0..spec.x.1, spec.y.0..spec.y.1)
             .map_err(err)?;
-        ctx.configure_mesh()
-            .x_desc(spec.x_label)
-            .y_desc(spec.y_label)
-            .label_style((FAMILY, 14.0))
-            .axis_desc_style((FAMILY, 16.0))
-            .bold_line_style(RGBColor(228, 228, 228))
-            .light_line_style(WHITE)
-            .x_label_formatter(&|v| tick_label(*v))
-            .y_label_formatter(&|v| tick_label(*v))
-            .draw()
-            .map_err(err)?;
-        draw(root, &mut ctx, frame, footer.as_ref())
-    })
+        probe.plotting_area().dim_in_pixel()
+    };
+    let frame = equal_scale(spec.x, spec.y, w, h);
+    area.fill(&WHITE).map_err(err)?;
+    let mut ctx = chart_builder(&chart_area, spec.title)
+        .build_cartesian_2d(frame.x.0..frame.x.1, frame.y.0..frame.y.1)
+        .map_err(err)?;
+    ctx.configure_mesh()
+        .x_desc(spec.x_label)
+        .y_desc(spec.y_label)
+        .label_style((FAMILY, 14.0))
+        .axis_desc_style((FAMILY, 16.0))
+        .bold_line_style(RGBColor(228, 228, 228))
+        .light_line_style(WHITE)
+        .x_label_formatter(&|v| tick_label(*v))
+        .y_label_formatter(&|v| tick_label(*v))
+        .draw()
+        .map_err(err)?;
+    draw(root, &mut ctx, frame, footer.as_ref())
 }
 
 /// Draw each `(point, colour)` as a `side × side` square of pixels centred

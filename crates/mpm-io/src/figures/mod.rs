@@ -5,6 +5,8 @@
 //! | file | shows | needs |
 //! |---|---|---|
 //! | `flow_rate.png` | the discharge rate against time, with Beverloo's rate, the reference's and the run's mean as labelled dashed lines ([`flow_rate`]) | `series.csv` with `flow_rate`, and an outlet (`geometry.json`) or a mean flow rate (`summary.json`) |
+//! | `flow_pattern_panels.png` | up to six snapshots side by side, as `flow_pattern_NNNN.png` draws each: those nearest the reference's traction times when it has them (the seed's filling figure), else spread over the run ([`flow_pattern::panel_frames`]) | `particles.pvd` and at least two of its `.vtu` files |
+//! | `mass_balance.png` | a run with sources: the mass released against time, and where it is (in the mesh, discharged, removed) ([`mass_balance`]) | `series.csv` with the `_model` mass columns |
 //! | `flow_pattern_NNNN.png` | snapshot `NNNN`: particles as dots coloured by layer, walls thick black, open gates and the outlet dashed grey, equal scale ([`flow_pattern`]) | `particles.pvd` and its `.vtu` files |
 //! | `wall_tractions_NNNN.png` | the `NNNN`-th output time's `σ_n` (thick) and `τ` (thin) drawn along the walls, into the material, with a scale bar in Pa ([`wall_tractions`]) | `wall_tractions.csv` (walls from `geometry.json`, else from the nodes; sides from `mesh.vtu`) |
 //! | `wall_tractions_profile_NNNN.png` | `σ_n` and `τ` against the arc length along each wall ([`traction_profile`]) | `wall_tractions.csv` |
@@ -25,6 +27,7 @@ pub mod canvas;
 pub mod design_loads;
 pub mod flow_pattern;
 pub mod flow_rate;
+pub mod mass_balance;
 pub mod traction_profile;
 pub mod wall_tractions;
 
@@ -43,6 +46,7 @@ use wall_tractions::{diagram_points, SidedWall, DIAGRAM_FRACTION};
 pub use canvas::world_image_size as equal_scale_image_size;
 pub use design_loads::DESIGN_SIZE;
 pub use flow_rate::FLOW_RATE_SIZE;
+pub use mass_balance::MASS_BALANCE_SIZE;
 pub use traction_profile::PROFILE_SIZE;
 pub use wall_tractions::TRACTION_FOOTER;
 
@@ -154,6 +158,20 @@ pub fn draw_all(run_dir: &Path) -> Result<Vec<PathBuf>, FigureError> {
         }
     }
 
+    // The mass balance of a run with sources.
+    if let Some(series) = input(layout.series_csv()) {
+        if let Some(masses) = mass_balance::MassSeries::read(&series)? {
+            if masses.has_releases() {
+                let unit = match summary.kinematics.as_deref() {
+                    Some(k) if k.to_ascii_lowercase().contains("axi") => "kg",
+                    _ => "kg/m",
+                };
+                let path = layout.mass_balance_png();
+                mass_balance::draw_mass_balance(&path, &masses, unit, &name)?;
+                written.push(path);
+            }
+        }
+    }
     // The scene: walls (completed from the tractions' nodes), the box shown,
     // the particle spacing.
     let frames: Vec<(usize, PvdEntry, PathBuf)> = pvd
@@ -313,6 +331,23 @@ pub fn draw_all(run_dir: &Path) -> Result<Vec<PathBuf>, FigureError> {
         .collect();
     for r in per_frame.into_iter().chain(per_time) {
         written.extend(r?);
+    }
+    // Up to six snapshots side by side.
+    if frames.len() >= 2 {
+        let times: Vec<f64> = frames.iter().map(|(_, e, _)| e.t).collect();
+        let wanted: Vec<f64> = summary
+            .reference
+            .as_ref()
+            .map(|r| r.tractions.iter().map(|x| x.0).collect())
+            .unwrap_or_default();
+        let chosen = flow_pattern::panel_frames(&times, &wanted)
+            .into_par_iter()
+            .map(|i| Ok((frames[i].1.t, read_particles_vtu(&frames[i].2)?)))
+            .collect::<Result<Vec<_>, OutputError>>()?;
+        let panels: Vec<_> = chosen.iter().map(|(t, f)| (*t, f)).collect();
+        let path = layout.flow_pattern_panels_png();
+        flow_pattern::draw_flow_pattern_panels(&path, &panels, &view, &name)?;
+        written.push(path);
     }
     written.extend(draw_design(run_dir, &layout, &name)?);
     written.sort();

@@ -128,6 +128,18 @@ impl RunLayout {
         self.file(&format!("flow_pattern_{frame:04}.png"))
     }
 
+    /// `flow_pattern_panels.png`: up to six particle frames side by side
+    /// (the reference's times, else spread over the run).
+    pub fn flow_pattern_panels_png(&self) -> PathBuf {
+        self.file("flow_pattern_panels.png")
+    }
+
+    /// `mass_balance.png`: a run with sources, the mass released and where
+    /// it is against time.
+    pub fn mass_balance_png(&self) -> PathBuf {
+        self.file("mass_balance.png")
+    }
+
     /// `wall_tractions_NNNN.png`: the `output`-th output time's tractions
     /// drawn along the walls.
     pub fn wall_tractions_png(&self, output: usize) -> PathBuf {
@@ -151,7 +163,7 @@ impl RunLayout {
     /// methods above, numbered ones with any number, not `mpm element`'s
     /// two nor the lock.
     pub fn is_run_file(name: &str) -> bool {
-        const FIXED: [&str; 11] = [
+        const FIXED: [&str; 13] = [
             "scenario.ron",
             "summary.json",
             "series.csv",
@@ -161,6 +173,8 @@ impl RunLayout {
             "particles.pvd",
             "report.md",
             "flow_rate.png",
+            "flow_pattern_panels.png",
+            "mass_balance.png",
             "design_loads.json",
             "design_loads.csv",
         ];
