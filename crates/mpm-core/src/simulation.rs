@@ -71,6 +71,10 @@ pub struct SolverParams {
     /// A particle's density stays above this fraction of its initial one
     /// (`0`: no floor; `g2p::update_volumes`).
     pub density_floor: f64,
+    /// With [`VolumetricStrain::NodalAverage`]: densities relax towards
+    /// the mean around each particle over this time (s; `0`: off;
+    /// [`crate::smoothing::density_relaxation`]).
+    pub density_relaxation: f64,
 }
 
 impl Default for SolverParams {
@@ -86,6 +90,7 @@ impl Default for SolverParams {
             lost_particles: LostParticles::Error,
             volumetric: VolumetricStrain::Element,
             density_floor: 0.0,
+            density_relaxation: 0.0,
         }
     }
 }

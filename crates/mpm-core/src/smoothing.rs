@@ -72,71 +72,153 @@ impl Sums for VolumetricSums {
 pub struct Smoother {
     sums: VolumetricSums,
     partials: Vec<VolumetricSums>,
+    /// `Σ m N ln ρ` for the density relaxation.
+    log_density: VolumetricSums,
+    log_partials: Vec<VolumetricSums>,
 }
 
+/// Add `Σ m N value(i)` of the particles `range` of `p` to `out`.
 fn scatter<S: ShapeStencil>(
     out: &mut VolumetricSums,
     p: &Particles,
     stencils: &[S],
     range: Range<usize>,
+    value: impl Fn(&Particles, usize) -> f64,
 ) {
     for i in range {
-        let m_theta = p.mass[i] * p.strain_increment[i].trace();
+        let m_v = p.mass[i] * value(p, i);
         for (&node, &n) in stencils[i].nodes().iter().zip(stencils[i].values()) {
-            out.0[node as usize] += n * m_theta;
+            out.0[node as usize] += n * m_v;
         }
     }
+}
+
+/// A particle's volumetric increment `Δθ`.
+fn theta(p: &Particles, i: usize) -> f64 {
+    p.strain_increment[i].trace()
+}
+
+/// A particle's log density `ln(m / V)`.
+fn log_density(p: &Particles, i: usize) -> f64 {
+    (p.mass[i] / p.volume[i]).ln()
+}
+
+/// The nodal averages `Σ m N v / Σ m N` of `value` over all `sets`, in
+/// `sums` (`partials` the per-thread scratch).
+fn nodal_average<S: ShapeStencil>(
+    sums: &mut VolumetricSums,
+    partials: &mut Vec<VolumetricSums>,
+    sets: &[&Particles],
+    stencils: &[Vec<S>],
+    mass: &[f64],
+    chunks: usize,
+    value: fn(&Particles, usize) -> f64,
+) {
+    let nodes = mass.len();
+    if sums.0.len() != nodes {
+        *sums = VolumetricSums::zeros(nodes);
+    }
+    p2g::parallel_scatter(sums, partials, nodes, sets, chunks, |out, s, range| {
+        scatter(out, sets[s], &stencils[s], range, value)
+    });
+    sums.0
+        .par_iter_mut()
+        .zip(mass.par_iter())
+        .with_min_len(crate::NODE_MIN_LEN)
+        .for_each(|(t, &m)| *t = if m > 0.0 { *t / m } else { 0.0 });
+}
+
+/// `Σ N_I v_I` of nodal values `nodal` at a particle with stencil `st`.
+#[inline(always)]
+fn at_particle<S: ShapeStencil>(st: &S, nodal: &[f64]) -> f64 {
+    st.nodes()
+        .iter()
+        .zip(st.values())
+        .map(|(&k, &n)| n * nodal[k as usize])
+        .sum()
 }
 
 impl Smoother {
     /// Replace the volumetric part of every particle's strain increment
     /// (already computed) by its nodal average over all `sets`, whose
     /// lumped nodal masses `Σ m N` (from the same stencils) are `mass`.
+    ///
+    /// With `relax > 0`, also move each particle's density the fraction
+    /// `relax` of the way (in `ln ρ`) to the nodal average of the
+    /// densities around it, as an added volumetric increment
+    /// `relax (ln ρ_P − Σ N_I ⟨ln ρ⟩_I)`: see [`density_relaxation`].
     pub fn apply<K: Kinematics, S: ShapeStencil>(
         &mut self,
         sets: &mut [&mut Particles],
         stencils: &[Vec<S>],
         mass: &[f64],
         chunks: usize,
+        relax: f64,
     ) {
-        let nodes = mass.len();
-        if self.sums.0.len() != nodes {
-            self.sums = VolumetricSums::zeros(nodes);
-        }
         {
             let shared: Vec<&Particles> = sets.iter().map(|p| &**p).collect();
-            p2g::parallel_scatter(
+            nodal_average(
                 &mut self.sums,
                 &mut self.partials,
-                nodes,
                 &shared,
+                stencils,
+                mass,
                 chunks,
-                |out, s, range| scatter(out, shared[s], &stencils[s], range),
+                theta,
             );
+            if relax > 0.0 {
+                nodal_average(
+                    &mut self.log_density,
+                    &mut self.log_partials,
+                    &shared,
+                    stencils,
+                    mass,
+                    chunks,
+                    log_density,
+                );
+            }
         }
-        // Δθ_I in place of Σ m N Δθ.
-        self.sums
-            .0
-            .par_iter_mut()
-            .zip(mass.par_iter())
-            .with_min_len(crate::NODE_MIN_LEN)
-            .for_each(|(t, &m)| *t = if m > 0.0 { *t / m } else { 0.0 });
         let nodal = &self.sums.0;
+        let nodal_log = &self.log_density.0;
         for (p, st) in sets.iter_mut().zip(stencils) {
+            let p = &mut **p;
+            let (mass_p, volume) = (&p.mass, &p.volume);
             p.strain_increment
                 .par_iter_mut()
                 .zip(st.par_iter())
+                .enumerate()
                 .with_min_len(crate::MIN_LEN)
-                .for_each(|(de, st)| {
-                    let mean: f64 = st
-                        .nodes()
-                        .iter()
-                        .zip(st.values())
-                        .map(|(&k, &n)| n * nodal[k as usize])
-                        .sum();
-                    spread::<K>(de, mean - de.trace());
+                .for_each(|(i, (de, st))| {
+                    let mut d = at_particle(st, nodal) - de.trace();
+                    if relax > 0.0 {
+                        let own = (mass_p[i] / volume[i]).ln();
+                        d += relax * (own - at_particle(st, nodal_log));
+                    }
+                    spread::<K>(de, d);
                 });
         }
+    }
+}
+
+/// The share of the way to the surrounding density a particle moves in a
+/// step of `dt` when densities relax over `time` (s): `dt / time`, at most
+/// 1; `0` for `time ≤ 0` (off).
+///
+/// Why: a linear triangle has one volumetric strain per element, so the
+/// particles in one element share their volume change whatever their
+/// densities. Portions that land at different times (the filling
+/// problem) sit together at different densities, and a law whose
+/// pressure is a steep function of density (the filling model: ×2.6 per
+/// 1 % of compaction) then carries the load on its few densest particles
+/// (docs/scenarios.md §4). Nothing in the element's kinematics can even
+/// them out; this relaxation does, towards the mass-weighted mean of
+/// `ln ρ` at the element's nodes. For a convex stored energy it releases
+/// energy, never adds it; a uniform density is left alone.
+pub fn density_relaxation(dt: f64, time: f64) -> f64 {
+    if time > 0.0 && dt > 0.0 {
+        (dt / time).min(1.0)
+    } else {
+        0.0
     }
 }
 

@@ -78,7 +78,7 @@ impl<K: Kinematics, M: Mesh, T: Transfer> Simulation<K, M, T> {
         self.strain_and_move(dt);
         laps.lap(&mut self.phase_times, Phase::StrainAndMove);
         if self.params.volumetric == VolumetricStrain::NodalAverage {
-            self.average_volumetric();
+            self.average_volumetric(dt);
         }
         laps.lap(&mut self.phase_times, Phase::VolumetricAverage);
         let counts = self.update_stress(dt);
@@ -344,12 +344,19 @@ impl<K: Kinematics, M: Mesh, T: Transfer> Simulation<K, M, T> {
         }
     }
 
-    /// The nodal average of the volumetric strain increments.
-    fn average_volumetric(&mut self) {
+    /// The nodal average of the volumetric strain increments (and the
+    /// density relaxation, when the parameters ask for it).
+    fn average_volumetric(&mut self, dt: f64) {
         let chunks = rayon::current_num_threads();
+        let relax = crate::smoothing::density_relaxation(dt, self.params.density_relaxation);
         let mut sets: Vec<_> = self.groups.iter_mut().map(|g| g.particles_mut()).collect();
-        self.smoother
-            .apply::<K, _>(&mut sets, &self.stencils, &self.grid.sums.mass, chunks);
+        self.smoother.apply::<K, _>(
+            &mut sets,
+            &self.stencils,
+            &self.grid.sums.mass,
+            chunks,
+            relax,
+        );
     }
 
     /// Volumes and the objective stress update of every group, in one pass.

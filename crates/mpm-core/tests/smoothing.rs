@@ -3,7 +3,7 @@
 
 use mpm_constitutive::Sym3;
 use mpm_core::g2p::increments;
-use mpm_core::smoothing::Smoother;
+use mpm_core::smoothing::{density_relaxation, Smoother};
 use mpm_core::{Axisymmetric, Kinematics, ParticleInit, Particles, PlaneStrain, Vec2};
 use mpm_mesh::{rectangle, Diagonal, Mesh, ShapeStencil, TriMesh};
 use proptest::prelude::*;
@@ -47,6 +47,17 @@ fn smooth<K: Kinematics>(
     stencils: Vec<<TriMesh as Mesh>::Stencil>,
     chunks: usize,
 ) {
+    smooth_relaxing::<K>(mesh, p, stencils, chunks, 0.0);
+}
+
+/// [`smooth`] with the density relaxation's share `relax`.
+fn smooth_relaxing<K: Kinematics>(
+    mesh: &TriMesh,
+    p: &mut Particles,
+    stencils: Vec<<TriMesh as Mesh>::Stencil>,
+    chunks: usize,
+    relax: f64,
+) {
     // The lumped nodal masses Σ m N, as the step's P2G leaves them.
     let mut mass = vec![0.0; mesh.nodes().len()];
     for (st, &m) in stencils.iter().zip(&p.mass) {
@@ -55,7 +66,7 @@ fn smooth<K: Kinematics>(
         }
     }
     let mut smoother = Smoother::default();
-    smoother.apply::<K, _>(&mut [p], &[stencils], &mass, chunks);
+    smoother.apply::<K, _>(&mut [p], &[stencils], &mass, chunks, relax);
 }
 
 fn point() -> impl Strategy<Value = (f64, f64, f64)> {
@@ -150,5 +161,117 @@ proptest! {
     ) {
         check_random::<PlaneStrain>(&pts, &vel, chunks);
         check_random::<Axisymmetric>(&pts, &vel, chunks);
+    }
+}
+
+/// The density relaxation on a body at rest (no strain increments) whose
+/// particles hold densities `rho(i)`: returns each particle's `ln ρ`
+/// before and after the step's volumetric increment, and the masses.
+fn relaxed<K: Kinematics>(
+    pts: &[(f64, f64, f64)],
+    rho: impl Fn(usize) -> f64,
+    relax: f64,
+    chunks: usize,
+) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
+    let mesh = mesh();
+    let still = vec![Vec2::zeros(); mesh.nodes().len()];
+    let (mut p, st) = particles::<K>(&mesh, pts, &still);
+    for i in 0..p.len() {
+        p.volume[i] = p.mass[i] / rho(i);
+    }
+    let before: Vec<f64> = (0..p.len()).map(|i| rho(i).ln()).collect();
+    smooth_relaxing::<K>(&mesh, &mut p, st, chunks, relax);
+    // The volume grows by exp(Δθ), so ln ρ falls by Δθ.
+    let after = before
+        .iter()
+        .zip(&p.strain_increment)
+        .map(|(l, de)| l - de.trace())
+        .collect();
+    (before, after, p.mass.clone())
+}
+
+/// Mass-weighted mean and variance of `v`.
+fn mean_var(v: &[f64], m: &[f64]) -> (f64, f64) {
+    let total: f64 = m.iter().sum();
+    let mean = v.iter().zip(m).map(|(x, w)| x * w).sum::<f64>() / total;
+    let var = v
+        .iter()
+        .zip(m)
+        .map(|(x, w)| w * (x - mean).powi(2))
+        .sum::<f64>()
+        / total;
+    (mean, var)
+}
+
+/// A uniform density is left alone: the relaxation adds nothing (to 1e-15
+/// in ln ρ) at any share, in both kinematics.
+#[test]
+fn relaxation_leaves_a_uniform_density_alone() {
+    let pts: Vec<_> = (0..150)
+        .map(|k| {
+            let t = k as f64;
+            (
+                (t * 0.618_034).fract(),
+                (t * 0.414_214).fract(),
+                1.0 + (t * 0.3).sin(),
+            )
+        })
+        .collect();
+    for relax in [0.1, 1.0] {
+        let (b, a, _) = relaxed::<PlaneStrain>(&pts, |_| 1500.0, relax, 2);
+        let (b2, a2, _) = relaxed::<Axisymmetric>(&pts, |_| 1500.0, relax, 2);
+        for (x, y) in b.iter().zip(&a).chain(b2.iter().zip(&a2)) {
+            assert!((x - y).abs() < 1e-15 * x.abs(), "{x} -> {y}");
+        }
+    }
+}
+
+#[test]
+fn the_share_is_dt_over_the_time_at_most_one_and_zero_when_off() {
+    assert_eq!(density_relaxation(1e-4, 0.05), 1e-4 / 0.05);
+    assert_eq!(density_relaxation(0.1, 0.05), 1.0);
+    assert_eq!(density_relaxation(1e-4, 0.0), 0.0);
+    assert_eq!(density_relaxation(0.0, 0.05), 0.0);
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(32))]
+
+    /// Densities scattered over a body at rest: one relaxed step keeps
+    /// the mass-weighted mean of ln ρ (Σ_P m_P Σ_I N_I ⟨ln ρ⟩_I =
+    /// Σ_I M_I ⟨ln ρ⟩_I = Σ_P m_P ln ρ_P; to 1e-12) and shrinks its
+    /// variance, more for the larger share; without a share nothing moves.
+    /// Why it must: the smoothed value is `A x` with `A_PQ = Σ_I N_I(P)
+    /// m_Q N_I(Q) / M_I`, row-stochastic and self-adjoint and positive
+    /// semi-definite in the mass-weighted inner product (`m_P A_PQ` is
+    /// symmetric), so its eigenvalues lie in [0, 1] and those of the step
+    /// `(1 − r) I + r A` in [1 − r, 1], falling with `r`.
+    #[test]
+    fn relaxation_keeps_the_mean_log_density_and_narrows_its_spread(
+        pts in prop::collection::vec(point(), 2..120),
+        seed in 0.0..1.0f64,
+        chunks in 1usize..4,
+    ) {
+        let rho = |i: usize| 1000.0 + 600.0 * ((i as f64 * 0.7548 + seed) * 12.9898).sin().abs();
+        let (b, a0, m) = relaxed::<PlaneStrain>(&pts, rho, 0.0, chunks);
+        prop_assert_eq!(&a0, &b);
+        let (mean0, var0) = mean_var(&b, &m);
+        let mut last = var0;
+        for relax in [0.2, 0.6] {
+            for axisymmetric in [false, true] {
+                let (_, a, m) = if axisymmetric {
+                    relaxed::<Axisymmetric>(&pts, rho, relax, chunks)
+                } else {
+                    relaxed::<PlaneStrain>(&pts, rho, relax, chunks)
+                };
+                let (mean, var) = mean_var(&a, &m);
+                prop_assert!((mean - mean0).abs() < 1e-12 * mean0.abs(), "mean {} -> {}", mean0, mean);
+                prop_assert!(var <= var0 * (1.0 + 1e-12), "variance {} -> {}", var0, var);
+                if !axisymmetric {
+                    prop_assert!(var <= last * (1.0 + 1e-12), "share {}: {} after {}", relax, var, last);
+                    last = var;
+                }
+            }
+        }
     }
 }

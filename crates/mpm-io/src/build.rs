@@ -743,8 +743,13 @@ fn build_with<K: Kinematics, T: Transfer>(
                 TransferKind::PicFlip => s.origin(&s.flip),
                 TransferKind::Apic => String::new(),
             };
+            let relax = if p.density_relaxation > 0.0 {
+                format!(", densities relaxing over {} s", p.density_relaxation)
+            } else {
+                String::new()
+            };
             format!(
-                "{:?}{}, {}{flip_origin}, volumetric strain {:?}{}, density floor {floor}{}, damping {:?}",
+                "{:?}{}, {}{flip_origin}, volumetric strain {:?}{}{relax}, density floor {floor}{}, damping {:?}",
                 p.scheme,
                 s.origin(&s.scheme),
                 sim.transfer().describe(),

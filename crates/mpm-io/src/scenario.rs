@@ -433,6 +433,13 @@ pub struct SolverSpec {
     /// (`0`: no floor). Beyond it the grains have come apart.
     #[serde(default)]
     pub density_floor: Option<f64>,
+    /// With `volumetric: NodalAverage`: the particles' densities relax
+    /// towards the mean around them over this time (s; `0`, the default:
+    /// off). Against particles of one element holding different densities
+    /// for good (portions landing at different times);
+    /// `mpm_core::smoothing::density_relaxation`.
+    #[serde(default)]
+    pub density_relaxation: f64,
 }
 
 impl Default for SolverSpec {
@@ -449,6 +456,7 @@ impl Default for SolverSpec {
             lost_particles: LostKind::Error,
             volumetric: None,
             density_floor: None,
+            density_relaxation: 0.0,
         }
     }
 }

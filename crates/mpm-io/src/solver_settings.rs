@@ -120,6 +120,21 @@ pub(crate) fn solver_params(
             ),
         ));
     }
+    let relaxation = s.density_relaxation;
+    if !(relaxation >= 0.0 && relaxation.is_finite()) {
+        return Err(refuse(
+            "density_relaxation",
+            format!("solver.density_relaxation must be a time ≥ 0 in s (0: off; got {relaxation})"),
+        ));
+    }
+    if relaxation > 0.0 && settings.volumetric.value != VolumetricKind::NodalAverage {
+        return Err(refuse(
+            "density_relaxation",
+            "solver.density_relaxation relaxes densities towards their nodal average: it needs \
+             volumetric: NodalAverage"
+                .to_string(),
+        ));
+    }
     if !(s.mass_cutoff >= 0.0 && s.mass_cutoff < 1.0) {
         return Err(refuse(
             "mass_cutoff",
@@ -173,6 +188,7 @@ pub(crate) fn solver_params(
             VolumetricKind::NodalAverage => VolumetricStrain::NodalAverage,
         },
         density_floor: floor,
+        density_relaxation: relaxation,
     })
 }
 
@@ -202,5 +218,37 @@ mod tests {
         assert_eq!(d.volumetric.value, VolumetricKind::NodalAverage);
         assert_eq!(d.density_floor.value, 0.5);
         assert_eq!(d.origin(&d.density_floor), " (default)");
+    }
+
+    #[test]
+    fn density_relaxation_is_a_time_and_needs_the_nodal_average() {
+        let params = |volumetric, t| {
+            let spec = SolverSpec {
+                volumetric: Some(volumetric),
+                density_relaxation: t,
+                ..SolverSpec::default()
+            };
+            solver_params(&spec, &settings(&spec), (0.0, -9.81))
+        };
+        let p = params(VolumetricKind::NodalAverage, 0.05).unwrap();
+        assert_eq!(p.density_relaxation, 0.05);
+        assert_eq!(
+            params(VolumetricKind::Element, 0.0)
+                .unwrap()
+                .density_relaxation,
+            0.0
+        );
+        for (v, t, says) in [
+            (VolumetricKind::NodalAverage, -1.0, "a time ≥ 0"),
+            (VolumetricKind::NodalAverage, f64::NAN, "a time ≥ 0"),
+            (
+                VolumetricKind::Element,
+                0.05,
+                "needs volumetric: NodalAverage",
+            ),
+        ] {
+            let e = params(v, t).unwrap_err().to_string();
+            assert!(e.contains("density_relaxation") && e.contains(says), "{e}");
+        }
     }
 }
