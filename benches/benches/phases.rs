@@ -323,6 +323,7 @@ fn phases(c: &mut Criterion) {
                         &stencils,
                         &f.grid.sums.mass,
                         threads,
+                        0.0,
                     )
                 })
             })

@@ -72,9 +72,12 @@ impl Sums for VolumetricSums {
 pub struct Smoother {
     sums: VolumetricSums,
     partials: Vec<VolumetricSums>,
-    /// `Σ m N ln ρ` for the density relaxation.
+    /// `Σ m N ln ρ / Σ m N` over the particles the density relaxation
+    /// takes part in, and their `Σ m N`.
     log_density: VolumetricSums,
     log_partials: Vec<VolumetricSums>,
+    relaxed_mass: VolumetricSums,
+    mass_partials: Vec<VolumetricSums>,
 }
 
 /// Add `Σ m N value(i)` of the particles `range` of `p` to `out`.
@@ -98,13 +101,50 @@ fn theta(p: &Particles, i: usize) -> f64 {
     p.strain_increment[i].trace()
 }
 
-/// A particle's log density `ln(m / V)`.
-fn log_density(p: &Particles, i: usize) -> f64 {
-    (p.mass[i] / p.volume[i]).ln()
+/// Whether particle `i` takes part in the density relaxation: not when it
+/// has dilated below the density it started with (grains come apart at a
+/// free surface): pulling such a particle towards the compacted ones
+/// around it would compress it at a rate (the difference over the
+/// relaxation time) that a rate-dependent law reads as a real one — the
+/// filling model's bulk viscosity made 0.4 MPa of it at a surface
+/// particle 7 times looser than its neighbours, and the run blew up.
+#[inline(always)]
+fn relaxes(p: &Particles, i: usize) -> bool {
+    p.mass[i] >= p.initial_density[i] * p.volume[i]
 }
 
-/// The nodal averages `Σ m N v / Σ m N` of `value` over all `sets`, in
-/// `sums` (`partials` the per-thread scratch).
+/// A particle's log density `ln(m / V)` if it [`relaxes`], else 0.
+fn log_density(p: &Particles, i: usize) -> f64 {
+    if relaxes(p, i) {
+        (p.mass[i] / p.volume[i]).ln()
+    } else {
+        0.0
+    }
+}
+
+/// 1 if the particle [`relaxes`], else 0 (its weight in the average).
+fn relaxing(p: &Particles, i: usize) -> f64 {
+    f64::from(u8::from(relaxes(p, i)))
+}
+
+/// The nodal sums `Σ m N v` of `value` over all `sets`, in `sums`
+/// (`partials` the per-thread scratch), on the `sums`' nodes.
+fn nodal_sum<S: ShapeStencil>(
+    sums: &mut VolumetricSums,
+    partials: &mut Vec<VolumetricSums>,
+    sets: &[&Particles],
+    stencils: &[Vec<S>],
+    chunks: usize,
+    value: fn(&Particles, usize) -> f64,
+) {
+    let nodes = sums.0.len();
+    p2g::parallel_scatter(sums, partials, nodes, sets, chunks, |out, s, range| {
+        scatter(out, sets[s], &stencils[s], range, value)
+    });
+}
+
+/// The nodal averages `Σ m N v / mass` of `value` over all `sets`, in
+/// `sums` (`partials` the per-thread scratch); `mass` the weights `Σ m N`.
 fn nodal_average<S: ShapeStencil>(
     sums: &mut VolumetricSums,
     partials: &mut Vec<VolumetricSums>,
@@ -118,9 +158,7 @@ fn nodal_average<S: ShapeStencil>(
     if sums.0.len() != nodes {
         *sums = VolumetricSums::zeros(nodes);
     }
-    p2g::parallel_scatter(sums, partials, nodes, sets, chunks, |out, s, range| {
-        scatter(out, sets[s], &stencils[s], range, value)
-    });
+    nodal_sum(sums, partials, sets, stencils, chunks, value);
     sums.0
         .par_iter_mut()
         .zip(mass.par_iter())
@@ -147,6 +185,8 @@ impl Smoother {
     /// `relax` of the way (in `ln ρ`) to the nodal average of the
     /// densities around it, as an added volumetric increment
     /// `relax (ln ρ_P − Σ N_I ⟨ln ρ⟩_I)`: see [`density_relaxation`].
+    /// Particles dilated below their initial density take no part, in the
+    /// averages or the increments ([`relaxes`]).
     pub fn apply<K: Kinematics, S: ShapeStencil>(
         &mut self,
         sets: &mut [&mut Particles],
@@ -167,12 +207,24 @@ impl Smoother {
                 theta,
             );
             if relax > 0.0 {
+                if self.relaxed_mass.0.len() != mass.len() {
+                    self.relaxed_mass = VolumetricSums::zeros(mass.len());
+                }
+                // The weights: Σ m N of the particles that take part.
+                nodal_sum(
+                    &mut self.relaxed_mass,
+                    &mut self.mass_partials,
+                    &shared,
+                    stencils,
+                    chunks,
+                    relaxing,
+                );
                 nodal_average(
                     &mut self.log_density,
                     &mut self.log_partials,
                     &shared,
                     stencils,
-                    mass,
+                    &self.relaxed_mass.0,
                     chunks,
                     log_density,
                 );
@@ -182,7 +234,7 @@ impl Smoother {
         let nodal_log = &self.log_density.0;
         for (p, st) in sets.iter_mut().zip(stencils) {
             let p = &mut **p;
-            let (mass_p, volume) = (&p.mass, &p.volume);
+            let (mass_p, volume, rho0) = (&p.mass, &p.volume, &p.initial_density);
             p.strain_increment
                 .par_iter_mut()
                 .zip(st.par_iter())
@@ -190,7 +242,7 @@ impl Smoother {
                 .with_min_len(crate::MIN_LEN)
                 .for_each(|(i, (de, st))| {
                     let mut d = at_particle(st, nodal) - de.trace();
-                    if relax > 0.0 {
+                    if relax > 0.0 && mass_p[i] >= rho0[i] * volume[i] {
                         let own = (mass_p[i] / volume[i]).ln();
                         d += relax * (own - at_particle(st, nodal_log));
                     }

@@ -178,6 +178,7 @@ fn relaxed<K: Kinematics>(
     let (mut p, st) = particles::<K>(&mesh, pts, &still);
     for i in 0..p.len() {
         p.volume[i] = p.mass[i] / rho(i);
+        p.initial_density[i] = RHO0;
     }
     let before: Vec<f64> = (0..p.len()).map(|i| rho(i).ln()).collect();
     smooth_relaxing::<K>(&mesh, &mut p, st, chunks, relax);
@@ -189,6 +190,10 @@ fn relaxed<K: Kinematics>(
         .collect();
     (before, after, p.mass.clone())
 }
+
+/// The initial density of the particles of [`relaxed`]: those below it
+/// (dilated) take no part in the relaxation.
+const RHO0: f64 = 1000.0;
 
 /// Mass-weighted mean and variance of `v`.
 fn mean_var(v: &[f64], m: &[f64]) -> (f64, f64) {
@@ -222,6 +227,46 @@ fn relaxation_leaves_a_uniform_density_alone() {
         let (b2, a2, _) = relaxed::<Axisymmetric>(&pts, |_| 1500.0, relax, 2);
         for (x, y) in b.iter().zip(&a).chain(b2.iter().zip(&a2)) {
             assert!((x - y).abs() < 1e-15 * x.abs(), "{x} -> {y}");
+        }
+    }
+}
+
+/// A particle dilated below its initial density (grains apart at a free
+/// surface) is left out: it gets no relaxation increment, and the others
+/// relax as if it were not there.
+#[test]
+fn dilated_particles_take_no_part() {
+    let pts: Vec<_> = (0..150)
+        .map(|k| {
+            let t = k as f64;
+            (
+                (t * 0.618_034).fract(),
+                (t * 0.414_214).fract(),
+                1.0 + (t * 0.3).sin(),
+            )
+        })
+        .collect();
+    let dense = |i: usize| 1000.0 + 500.0 * (i as f64 * 0.37).sin().abs();
+    // Every seventh particle dilated to a quarter of its initial density.
+    let with_loose = |i: usize| if i % 7 == 0 { 250.0 } else { dense(i) };
+    let (b, a, _) = relaxed::<PlaneStrain>(&pts, with_loose, 0.5, 2);
+    let mut moved = 0;
+    for (i, (x, y)) in b.iter().zip(&a).enumerate() {
+        if i % 7 == 0 {
+            assert_eq!(x, y, "particle {i} is dilated, yet relaxed");
+        } else if (x - y).abs() > 1e-6 {
+            moved += 1;
+        }
+    }
+    assert!(moved > 100, "only {moved} particles relaxed");
+    // The dense ones relax among themselves: the loose ones are absent
+    // from the averages, so whatever their density the others' increments
+    // are the same.
+    let (_, a2, _) =
+        relaxed::<PlaneStrain>(&pts, |i| if i % 7 == 0 { 500.0 } else { dense(i) }, 0.5, 2);
+    for (i, (x, y)) in a.iter().zip(&a2).enumerate() {
+        if i % 7 != 0 {
+            assert_eq!(x, y, "particle {i} felt the dilated particles' density");
         }
     }
 }
