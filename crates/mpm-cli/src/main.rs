@@ -132,6 +132,11 @@ enum Command {
     Plot {
         /// A run folder, as `mpm run` wrote it (e.g. runs/plane-discharge-dp).
         run_dir: PathBuf,
+        /// Another run of the same silo: draw both runs' last wall tractions
+        /// over each other into RUN_DIR/compare_tractions.png (e.g. a
+        /// filling run against its final state settled by `mpm init --from`).
+        #[arg(long, value_name = "OTHER_DIR")]
+        compare: Option<PathBuf>,
     },
     /// Compare a run with its reference figures; prints Markdown and
     /// writes RUN_DIR/report.md.
@@ -337,8 +342,8 @@ fn real_main() -> Result<ExitCode> {
             element::run(&args, &registry)?;
             Ok(ExitCode::SUCCESS)
         }
-        Command::Plot { run_dir } => {
-            plot::run(&run_dir)?;
+        Command::Plot { run_dir, compare } => {
+            plot::run(&run_dir, compare.as_deref())?;
             Ok(ExitCode::SUCCESS)
         }
         Command::Report { run_dir } => {

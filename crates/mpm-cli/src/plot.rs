@@ -1,13 +1,26 @@
-//! `mpm plot RUN_DIR`: redraw a run's figures from its files.
+//! `mpm plot RUN_DIR [--compare OTHER_DIR]`: redraw a run's figures from
+//! its files (and its last tractions over another run's).
 
 use std::path::Path;
 
 use anyhow::{Context, Result};
 
-pub fn run(dir: &Path) -> Result<()> {
+pub fn run(dir: &Path, compare: Option<&Path>) -> Result<()> {
     anyhow::ensure!(dir.is_dir(), "{} is not a folder", dir.display());
-    let files = mpm_io::figures::draw_all(dir)
+    let mut files = mpm_io::figures::draw_all(dir)
         .with_context(|| format!("cannot draw the figures of {}", dir.display()))?;
+    if let Some(other) = compare {
+        anyhow::ensure!(other.is_dir(), "{} is not a folder", other.display());
+        files.push(
+            mpm_io::figures::draw_compare_tractions(dir, other).with_context(|| {
+                format!(
+                    "cannot compare the tractions of {} with those of {}",
+                    dir.display(),
+                    other.display()
+                )
+            })?,
+        );
+    }
     if files.is_empty() {
         println!("nothing to draw in {}", dir.display());
     }

@@ -7,8 +7,8 @@ use std::path::{Path, PathBuf};
 use std::sync::OnceLock;
 
 use mpm_io::figures::{
-    draw_all, equal_scale_image_size, FLOW_RATE_SIZE, MASS_BALANCE_SIZE, PROFILE_SIZE,
-    TRACTION_FOOTER,
+    draw_all, draw_compare_tractions, equal_scale_image_size, COMPARE_SIZE, FLOW_RATE_SIZE,
+    MASS_BALANCE_SIZE, PROFILE_SIZE, TRACTION_FOOTER,
 };
 use mpm_io::output::RunLayout;
 use mpm_io::MaterialRegistry;
@@ -465,4 +465,23 @@ fn a_gated_hoppers_figures_show_the_gate_dashed_after_it_opens() {
     println!("grey {grey_closed} → {grey_open}, black {black_closed} → {black_open}");
     assert!(grey_open > grey_closed + 40, "no dashed gate");
     assert!(black_open + 100 < black_closed, "the closed gate stays");
+}
+
+/// Two runs' last tractions over each other: the figure lands in the first
+/// folder; a folder without tractions is an error naming the file.
+#[test]
+fn two_runs_tractions_are_compared() {
+    let copy = copy_of_run();
+    let path = draw_compare_tractions(copy.path(), run_dir()).unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(path, RunLayout::new(copy.path()).compare_tractions_png());
+    let (w, h, px) = read_png(&path);
+    assert_eq!((w, h), COMPARE_SIZE);
+    assert!(ink(&px) > 0.02, "the comparison is nearly blank");
+    // The floor's σ_n in vermillion (the second loaded wall's colour).
+    assert!(count_colour(&px, [213, 94, 0]) > 100, "no floor tractions");
+    let empty = tempfile::tempdir().unwrap();
+    let e = draw_compare_tractions(copy.path(), empty.path())
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("wall_tractions.csv"), "{e}");
 }

@@ -6,6 +6,7 @@
 //! |---|---|---|
 //! | `flow_rate.png` | the discharge rate against time, with Beverloo's rate, the reference's and the run's mean as labelled dashed lines ([`flow_rate`]) | `series.csv` with `flow_rate`, and an outlet (`geometry.json`) or a mean flow rate (`summary.json`) |
 //! | `flow_pattern_panels.png` | up to six snapshots side by side, as `flow_pattern_NNNN.png` draws each: those nearest the reference's traction times when it has them (the seed's filling figure), else spread over the run ([`flow_pattern::panel_frames`]) | `particles.pvd` and at least two of its `.vtu` files |
+//! | `compare_tractions.png` | only with `mpm plot RUN_DIR --compare OTHER_DIR`: the two runs' last tractions over each other against the arc length, σ_n thick, τ thin, this run solid, the other dashed ([`compare_tractions`]) | both folders' `wall_tractions.csv` |
 //! | `mass_balance.png` | a run with sources: the mass released against time, and where it is (in the mesh, discharged, removed) ([`mass_balance`]) | `series.csv` with the `_model` mass columns |
 //! | `flow_pattern_NNNN.png` | snapshot `NNNN`: particles as dots coloured by layer, walls thick black, open gates and the outlet dashed grey, equal scale ([`flow_pattern`]) | `particles.pvd` and its `.vtu` files |
 //! | `wall_tractions_NNNN.png` | the `NNNN`-th output time's `σ_n` (thick) and `τ` (thin) drawn along the walls, into the material, with a scale bar in Pa ([`wall_tractions`]) | `wall_tractions.csv` (walls from `geometry.json`, else from the nodes; sides from `mesh.vtu`) |
@@ -24,6 +25,7 @@
 //! reads and writes run files does not build plotters.
 
 pub mod canvas;
+pub mod compare_tractions;
 pub mod design_loads;
 pub mod flow_pattern;
 pub mod flow_rate;
@@ -44,6 +46,7 @@ use canvas::{extent, pad, world_image_size};
 use wall_tractions::{diagram_points, SidedWall, DIAGRAM_FRACTION};
 
 pub use canvas::world_image_size as equal_scale_image_size;
+pub use compare_tractions::{draw_compare_tractions, COMPARE_SIZE};
 pub use design_loads::DESIGN_SIZE;
 pub use flow_rate::FLOW_RATE_SIZE;
 pub use mass_balance::MASS_BALANCE_SIZE;

@@ -134,6 +134,12 @@ impl RunLayout {
         self.file("flow_pattern_panels.png")
     }
 
+    /// `compare_tractions.png`: `mpm plot --compare`'s two runs' last
+    /// tractions over each other.
+    pub fn compare_tractions_png(&self) -> PathBuf {
+        self.file("compare_tractions.png")
+    }
+
     /// `mass_balance.png`: a run with sources, the mass released and where
     /// it is against time.
     pub fn mass_balance_png(&self) -> PathBuf {
@@ -163,7 +169,7 @@ impl RunLayout {
     /// methods above, numbered ones with any number, not `mpm element`'s
     /// two nor the lock.
     pub fn is_run_file(name: &str) -> bool {
-        const FIXED: [&str; 13] = [
+        const FIXED: [&str; 14] = [
             "scenario.ron",
             "summary.json",
             "series.csv",
@@ -175,6 +181,7 @@ impl RunLayout {
             "flow_rate.png",
             "flow_pattern_panels.png",
             "mass_balance.png",
+            "compare_tractions.png",
             "design_loads.json",
             "design_loads.csv",
         ];
