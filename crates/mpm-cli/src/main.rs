@@ -40,6 +40,14 @@ enum Command {
         /// A RON scenario file (default: the built-in
         /// scenarios/plane-discharge-dp.ron).
         scenario: Option<PathBuf>,
+        /// Continue the run in RUN_DIR from its checkpoint (checkpoint.bin,
+        /// which a run rewrites at each snapshot) to the scenario's end
+        /// time, bit for bit as if it had not stopped: the scenario must be
+        /// the one the run started with (RUN_DIR/scenario.ron); the files
+        /// written up to the checkpoint are kept, series.csv and
+        /// wall_tractions.csv continued, later snapshots replaced.
+        #[arg(long, value_name = "RUN_DIR", conflicts_with_all = ["out", "overwrite"])]
+        restart: Option<PathBuf>,
         #[command(flatten)]
         folder: Folder,
         #[command(flatten)]
@@ -197,6 +205,7 @@ fn real_main() -> Result<ExitCode> {
     match cli.command {
         Command::Run {
             scenario,
+            restart,
             folder: Folder { out, overwrite },
             resources,
         } => {
@@ -204,14 +213,24 @@ fn real_main() -> Result<ExitCode> {
             let interrupt = interrupt::Interrupt::install()?;
             let (text, file) = read_scenario(scenario.as_deref())?;
             let mut built = load(&text, &file, &registry, &resources.limits())?;
-            let out = out.unwrap_or_else(|| default_out(&file));
+            let out = restart
+                .clone()
+                .or(out)
+                .unwrap_or_else(|| default_out(&file));
             println!("{}", mpm_io::run::describe(&built.info));
             println!("  output      {}", out.display());
+            if restart.is_some() {
+                println!(
+                    "  restart     from {}",
+                    out.join("checkpoint.bin").display()
+                );
+            }
             let mut bar = progress::Bar::new(built.info.steps);
             let options = mpm_io::RunOptions {
                 stop: Some(interrupt.flag()),
                 overwrite,
                 initial_only: false,
+                restart: restart.is_some(),
             };
             let (summary, failure) =
                 mpm_io::run_with(&mut built, &text, &out, &mut |p| bar.update(p), options)?;

@@ -254,6 +254,15 @@ impl Material for Filling {
     }
 }
 
+impl mpm_checkpoint::Record for FillingState {
+    fn write(&self, w: &mut mpm_checkpoint::Writer) {
+        w.f64(self.eps_vol);
+    }
+    fn read(r: &mut mpm_checkpoint::Reader) -> Result<FillingState, mpm_checkpoint::DecodeError> {
+        Ok(FillingState { eps_vol: r.f64()? })
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -51,7 +51,7 @@ impl UpdateCounts {
 /// the core calls `update` in parallel over particles.
 pub trait Material: Send + Sync + 'static {
     /// Per-particle history (e.g. `ε_vol` for the filling model).
-    type State: Clone + Send + Sync + 'static;
+    type State: Clone + Send + Sync + mpm_checkpoint::Record + 'static;
 
     /// A short name for reports (`"linear_elastic"`, `"drucker_prager"`, …).
     fn name(&self) -> &'static str;

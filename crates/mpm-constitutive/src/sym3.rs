@@ -186,6 +186,16 @@ impl SubAssign for Sym3 {
     }
 }
 
+impl mpm_checkpoint::Record for Sym3 {
+    fn write(&self, w: &mut mpm_checkpoint::Writer) {
+        w.put(&[self.xx, self.yy, self.zz, self.xy]);
+    }
+    fn read(r: &mut mpm_checkpoint::Reader) -> Result<Sym3, mpm_checkpoint::DecodeError> {
+        let [xx, yy, zz, xy] = r.get::<[f64; 4]>()?;
+        Ok(Sym3 { xx, yy, zz, xy })
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

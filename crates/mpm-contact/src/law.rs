@@ -64,7 +64,7 @@ pub trait ContactLaw: Send + Sync {
     /// Per-node history (stick/slip state, the previous tangential force).
     /// `Default` must be the separated state: the pass resets a node to it
     /// when the node carries no mass.
-    type NodeState: Clone + Send + Sync + Default + 'static;
+    type NodeState: Clone + Send + Sync + Default + mpm_checkpoint::Record + 'static;
 
     /// Correct `momentum` — the node's free updated momentum
     /// `p* = m v + Δt F` — for the wall entry `node` (its unit outward
@@ -111,6 +111,19 @@ pub fn check_friction(mu: f64) -> Result<f64, crate::WallError> {
             name: "wall friction coefficient mu",
             value: mu,
             expected: "must be finite and ≥ 0 (mu = tan φ_w)",
+        })
+    }
+}
+
+impl mpm_checkpoint::Record for ContactForce {
+    fn write(&self, w: &mut mpm_checkpoint::Writer) {
+        w.f64(self.normal);
+        w.f64(self.tangential);
+    }
+    fn read(r: &mut mpm_checkpoint::Reader) -> Result<ContactForce, mpm_checkpoint::DecodeError> {
+        Ok(ContactForce {
+            normal: r.f64()?,
+            tangential: r.f64()?,
         })
     }
 }

@@ -40,7 +40,7 @@ pub use error::WallError;
 pub use law::{approach, check_friction, tangent, ContactForce, ContactLaw, Support};
 pub use momentum_coulomb::MomentumCoulomb;
 pub use params::{friction_coefficient, WallContext, WallLawParams};
-pub use pass::{tractions, Wall, WallPass, WallTraction};
+pub use pass::{is_closed, tractions, Wall, WallPass, WallTraction};
 pub use penalty_coulomb::{PenaltyCoulomb, PenaltyState, SlipVelocity, DEFAULT_PENALTY_RATIO};
 pub use rough::Rough;
 pub use segment_nodes::segment_nodes;

@@ -11,6 +11,7 @@
 //! entries of a corner node act in turn on the same momentum (see
 //! [`mod@crate::wall_nodes`]).
 
+use mpm_checkpoint::{DecodeError, Reader, Writer};
 use mpm_mesh::{Kinematics, TriMesh, Vec2};
 
 use crate::law::Support;
@@ -61,6 +62,13 @@ pub trait WallPass: Send + Sync {
     /// Forget all history and forces (e.g. when a gate opens).
     fn reset(&mut self);
 
+    /// Write the law state and last forces of every entry (a checkpoint).
+    fn save_state(&self, w: &mut Writer);
+
+    /// Take back what [`WallPass::save_state`] wrote, refusing another
+    /// wall's.
+    fn load_state(&mut self, r: &mut Reader) -> Result<(), DecodeError>;
+
     /// The wall's support at rest ([`ContactLaw::support`]), for the
     /// quasi-static solve.
     fn support(&self) -> Support;
@@ -100,8 +108,9 @@ pub struct Wall<L: ContactLaw> {
     nodes: Vec<WallNode>,
     states: Vec<L::NodeState>,
     forces: Vec<ContactForce>,
-    /// A gate: active while `t < t_open`.
-    active_until: Option<f64>,
+    /// A gate's switch times, ascending: active (closed) before the first,
+    /// then open and closed in turn at each (empty: always active).
+    switches: Vec<f64>,
 }
 
 impl<L: ContactLaw> Wall<L> {
@@ -115,7 +124,7 @@ impl<L: ContactLaw> Wall<L> {
             nodes,
             states: vec![L::NodeState::default(); n],
             forces: vec![ContactForce::default(); n],
-            active_until: None,
+            switches: Vec::new(),
         }
     }
 
@@ -132,8 +141,16 @@ impl<L: ContactLaw> Wall<L> {
     }
 
     /// Make the wall a gate that opens (stops acting) at `t_open`.
-    pub fn opening_at(mut self, t_open: f64) -> Wall<L> {
-        self.active_until = Some(t_open);
+    pub fn opening_at(self, t_open: f64) -> Wall<L> {
+        self.switching_at(vec![t_open])
+    }
+
+    /// Make the wall a gate that is closed (acts) until `switches[0]`,
+    /// then opens, closes at `switches[1]`, opens again at `switches[2]`,
+    /// … (`switches` ascending; the scenario checks them).
+    pub fn switching_at(mut self, switches: Vec<f64>) -> Wall<L> {
+        debug_assert!(switches.windows(2).all(|w| w[0] < w[1]), "{switches:?}");
+        self.switches = switches;
         self
     }
 
@@ -146,8 +163,9 @@ impl<L: ContactLaw> Wall<L> {
         &self.states
     }
 
-    pub fn active_until(&self) -> Option<f64> {
-        self.active_until
+    /// A gate's switch times (empty: not a gate).
+    pub fn switches(&self) -> &[f64] {
+        &self.switches
     }
 }
 
@@ -179,7 +197,7 @@ impl<L: ContactLaw> WallPass for Wall<L> {
     }
 
     fn is_active(&self, t: f64) -> bool {
-        self.active_until.is_none_or(|t_open| t < t_open)
+        is_closed(&self.switches, t)
     }
 
     fn nodes(&self) -> &[WallNode] {
@@ -194,4 +212,36 @@ impl<L: ContactLaw> WallPass for Wall<L> {
         self.states.fill(L::NodeState::default());
         self.forces.fill(ContactForce::default());
     }
+
+    fn save_state(&self, w: &mut Writer) {
+        w.str(&self.name);
+        w.put(&self.states);
+        w.put(&self.forces);
+    }
+
+    fn load_state(&mut self, r: &mut Reader) -> Result<(), DecodeError> {
+        let name = r.str()?;
+        if name != self.name {
+            return Err(DecodeError::Mismatch(format!(
+                "the wall `{name}` where this run has `{}`",
+                self.name
+            )));
+        }
+        let (states, forces): (Vec<L::NodeState>, Vec<ContactForce>) = (r.get()?, r.get()?);
+        if states.len() != self.nodes.len() || forces.len() != self.nodes.len() {
+            return Err(DecodeError::Mismatch(format!(
+                "{} entries of wall `{name}` where this run has {}",
+                states.len(),
+                self.nodes.len()
+            )));
+        }
+        (self.states, self.forces) = (states, forces);
+        Ok(())
+    }
+}
+
+/// Whether a gate with `switches` (closed before the first, then open and
+/// closed in turn) is closed at `t`: an even number of switches is due.
+pub fn is_closed(switches: &[f64], t: f64) -> bool {
+    switches.iter().take_while(|&&s| s <= t).count() % 2 == 0
 }

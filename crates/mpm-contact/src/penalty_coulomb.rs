@@ -225,6 +225,34 @@ impl ContactLaw for PenaltyCoulomb {
     }
 }
 
+impl mpm_checkpoint::Record for PenaltyState {
+    fn write(&self, w: &mut mpm_checkpoint::Writer) {
+        match *self {
+            PenaltyState::Separated => w.u8(0),
+            PenaltyState::Sticking { f_t } => {
+                w.u8(1);
+                w.f64(f_t);
+            }
+            PenaltyState::Sliding { direction } => {
+                w.u8(2);
+                w.f64(direction);
+            }
+        }
+    }
+    fn read(r: &mut mpm_checkpoint::Reader) -> Result<PenaltyState, mpm_checkpoint::DecodeError> {
+        match r.u8()? {
+            0 => Ok(PenaltyState::Separated),
+            1 => Ok(PenaltyState::Sticking { f_t: r.f64()? }),
+            2 => Ok(PenaltyState::Sliding {
+                direction: r.f64()?,
+            }),
+            b => Err(mpm_checkpoint::DecodeError::Mismatch(format!(
+                "a penalty contact state of {b}"
+            ))),
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

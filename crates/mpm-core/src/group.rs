@@ -4,6 +4,7 @@
 //! are monomorphised over the concrete [`Material`] (docs/architecture.md
 //! §Traits).
 
+use mpm_checkpoint::{DecodeError, Reader, Writer};
 use mpm_constitutive::{jaumann_rotate, Material, Sym3, UpdateCounts};
 use rayon::prelude::*;
 
@@ -58,6 +59,11 @@ pub trait MaterialGroup: Send + Sync {
     fn elastic_moduli(&self, i: usize) -> (f64, f64);
     /// [`Material::supports_quasi_static`].
     fn supports_quasi_static(&self) -> bool;
+    /// Write the particles and their material history (a checkpoint).
+    fn save(&self, w: &mut Writer);
+    /// Replace the particles and history with what [`MaterialGroup::save`]
+    /// wrote, refusing another law's.
+    fn load(&mut self, r: &mut Reader) -> Result<(), DecodeError>;
 }
 
 /// The concrete group for a material `M`.
@@ -207,6 +213,34 @@ impl<M: Material> MaterialGroup for Group<M> {
 
     fn supports_quasi_static(&self) -> bool {
         self.material.supports_quasi_static()
+    }
+
+    fn save(&self, w: &mut Writer) {
+        w.str(self.material.name());
+        w.u32(self.material_id);
+        w.put(&self.particles);
+        w.put(&self.state);
+    }
+
+    fn load(&mut self, r: &mut Reader) -> Result<(), DecodeError> {
+        let (law, id) = (r.str()?, r.u32()?);
+        if law != self.material.name() || id != self.material_id {
+            return Err(DecodeError::Mismatch(format!(
+                "material {id} (`{law}`) where this run has material {} (`{}`)",
+                self.material_id,
+                self.material.name()
+            )));
+        }
+        let (particles, state): (Particles, Vec<M::State>) = (r.get()?, r.get()?);
+        if state.len() != particles.len() {
+            return Err(DecodeError::Mismatch(format!(
+                "{} particles with {} material states",
+                particles.len(),
+                state.len()
+            )));
+        }
+        (self.particles, self.state) = (particles, state);
+        Ok(())
     }
 
     fn elastic_moduli(&self, i: usize) -> (f64, f64) {

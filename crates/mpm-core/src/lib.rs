@@ -19,6 +19,7 @@
 mod awake;
 pub use awake::keep_awake;
 pub mod beverloo;
+pub mod checkpoint;
 pub mod constraints;
 pub mod damping;
 pub mod design_loads;
@@ -61,6 +62,7 @@ pub use sources::{BlockAmount, BlockLayout, Inflow, ReleaseTimes, Source};
 pub use time_control::{Clock, CourantStep, FixedStep, TimeController};
 pub use transfer::{Apic, PicFlip, Transfer};
 
+pub use mpm_checkpoint as codec;
 pub use mpm_mesh::Vec2;
 
 /// The fewest particles a parallel loop hands to one task. Small enough

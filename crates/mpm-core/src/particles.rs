@@ -2,6 +2,7 @@
 //! particles of one material group; the group keeps the material history
 //! beside it (see [`crate::group`]).
 
+use mpm_checkpoint::{DecodeError, Reader, Record, Writer};
 use mpm_constitutive::Sym3;
 use mpm_mesh::{CellId, Vec2};
 
@@ -91,5 +92,56 @@ impl Particles {
 pub fn remove_at<T>(v: &mut Vec<T>, gone: &[usize]) {
     for &i in gone {
         v.swap_remove(i);
+    }
+}
+
+/// Every field, in declaration order (a checkpoint).
+impl Record for Particles {
+    fn write(&self, w: &mut Writer) {
+        w.put(&self.id);
+        w.put(&self.position);
+        w.put(&self.velocity);
+        w.put(&self.mass);
+        w.put(&self.volume);
+        w.put(&self.initial_density);
+        w.put(&self.stress);
+        w.put(&self.layer);
+        w.put(&self.cell);
+        w.put(&self.strain_increment);
+        w.put(&self.spin_increment);
+    }
+    fn read(r: &mut Reader) -> Result<Particles, DecodeError> {
+        let p = Particles {
+            id: r.get()?,
+            position: r.get()?,
+            velocity: r.get()?,
+            mass: r.get()?,
+            volume: r.get()?,
+            initial_density: r.get()?,
+            stress: r.get()?,
+            layer: r.get()?,
+            cell: r.get()?,
+            strain_increment: r.get()?,
+            spin_increment: r.get()?,
+        };
+        let n = p.len();
+        let lens = [
+            p.position.len(),
+            p.velocity.len(),
+            p.mass.len(),
+            p.volume.len(),
+            p.initial_density.len(),
+            p.stress.len(),
+            p.layer.len(),
+            p.cell.len(),
+            p.strain_increment.len(),
+            p.spin_increment.len(),
+        ];
+        if lens.iter().any(|&l| l != n) {
+            return Err(DecodeError::Mismatch(format!(
+                "particle fields of unequal lengths ({n} ids, {lens:?})"
+            )));
+        }
+        Ok(p)
     }
 }

@@ -3,6 +3,7 @@
 //! mesh type and transfer scheme (one virtual call per step, none per
 //! particle).
 
+use mpm_checkpoint::{DecodeError, Reader, Writer};
 use mpm_constitutive::UpdateCounts;
 use mpm_contact::WallPass;
 use mpm_mesh::Mesh;
@@ -44,6 +45,10 @@ pub trait Solver: Send {
     /// Time each phase from now on, or stop ([`Simulation::profile_phases`]).
     fn profile_phases(&mut self, on: bool);
     fn phase_times(&self) -> Option<&PhaseTimes>;
+    /// [`Simulation::save_checkpoint`].
+    fn save_checkpoint(&self, w: &mut Writer);
+    /// [`Simulation::load_checkpoint`].
+    fn load_checkpoint(&mut self, r: &mut Reader) -> Result<(), DecodeError>;
 }
 
 impl<K: Kinematics, M: Mesh, T: Transfer> Solver for Simulation<K, M, T> {
@@ -103,5 +108,11 @@ impl<K: Kinematics, M: Mesh, T: Transfer> Solver for Simulation<K, M, T> {
     }
     fn phase_times(&self) -> Option<&PhaseTimes> {
         Simulation::phase_times(self)
+    }
+    fn save_checkpoint(&self, w: &mut Writer) {
+        Simulation::save_checkpoint(self, w)
+    }
+    fn load_checkpoint(&mut self, r: &mut Reader) -> Result<(), DecodeError> {
+        Simulation::load_checkpoint(self, r)
     }
 }

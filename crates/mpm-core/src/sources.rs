@@ -9,6 +9,7 @@
 //! filling problem (portions released every 0.2 s, docs/scenarios.md
 //! §Filling).
 
+use mpm_checkpoint::{DecodeError, Reader, Writer};
 use mpm_mesh::{Kinematics, Vec2};
 
 use crate::error::SetupError;
@@ -26,6 +27,10 @@ pub trait Source: Send + Sync {
     /// stresses as released; layer tags aside), for checks before the run:
     /// that they lie in the mesh, and the stable step of their material.
     fn particles(&self) -> Vec<ParticleInit>;
+    /// Write what the source has done so far (a checkpoint).
+    fn save_state(&self, w: &mut Writer);
+    /// Take back what [`Source::save_state`] wrote.
+    fn load_state(&mut self, r: &mut Reader) -> Result<(), DecodeError>;
 }
 
 /// How the particles of a block are laid out.
@@ -223,6 +228,24 @@ impl Source for Inflow {
 
     fn particles(&self) -> Vec<ParticleInit> {
         self.portion.clone()
+    }
+
+    /// The count of portions released.
+    fn save_state(&self, w: &mut Writer) {
+        w.str(&self.name);
+        w.u64(self.released);
+    }
+
+    fn load_state(&mut self, r: &mut Reader) -> Result<(), DecodeError> {
+        let name = r.str()?;
+        if name != self.name {
+            return Err(DecodeError::Mismatch(format!(
+                "the source `{name}` where this run has `{}`",
+                self.name
+            )));
+        }
+        self.released = r.u64()?;
+        Ok(())
     }
 }
 

@@ -13,6 +13,8 @@
 //!   `tests/fingerprints/tiny-filling-drop.ron` at Courant 0.5 fixed from
 //!   the start goes unstable at step 310).
 
+use mpm_checkpoint::{DecodeError, Reader, Record, Writer};
+
 use crate::error::SetupError;
 
 /// Chooses each step's `Δt`.
@@ -29,6 +31,12 @@ pub trait TimeController: Send + Sync {
 
     /// A short description for `mpm check`.
     fn describe(&self) -> String;
+
+    /// Write the controller's state (a checkpoint).
+    fn save_state(&self, w: &mut Writer);
+
+    /// Take back what [`TimeController::save_state`] wrote.
+    fn load_state(&mut self, r: &mut Reader) -> Result<(), DecodeError>;
 }
 
 /// One `Δt` for every step.
@@ -46,6 +54,13 @@ impl TimeController for FixedStep {
 
     fn describe(&self) -> String {
         format!("fixed {:.4e} s", self.0)
+    }
+
+    /// Nothing: the step is the scenario's.
+    fn save_state(&self, _w: &mut Writer) {}
+
+    fn load_state(&mut self, _r: &mut Reader) -> Result<(), DecodeError> {
+        Ok(())
     }
 }
 
@@ -129,6 +144,16 @@ impl TimeController for CourantStep {
             self.courant, self.every, self.min, self.max
         )
     }
+
+    /// The step chosen at the last evaluation.
+    fn save_state(&self, w: &mut Writer) {
+        w.f64(self.last);
+    }
+
+    fn load_state(&mut self, r: &mut Reader) -> Result<(), DecodeError> {
+        self.last = r.f64()?;
+        Ok(())
+    }
 }
 
 /// Simulated time as the sum of the steps taken. A run of equal steps is
@@ -170,6 +195,26 @@ impl Clock {
     }
 
     /// The mean step so far (`0` before the first).
+    /// Write every field (a checkpoint).
+    pub fn save(&self, w: &mut Writer) {
+        w.put(&[self.start, self.dt, self.dt_min, self.dt_max]);
+        w.u64(self.steps_since);
+        w.u64(self.steps);
+    }
+
+    /// The clock [`Clock::save`] wrote.
+    pub fn load(r: &mut Reader) -> Result<Clock, DecodeError> {
+        let [start, dt, dt_min, dt_max] = <[f64; 4]>::read(r)?;
+        Ok(Clock {
+            start,
+            dt,
+            dt_min,
+            dt_max,
+            steps_since: r.u64()?,
+            steps: r.u64()?,
+        })
+    }
+
     pub fn dt_mean(&self) -> f64 {
         if self.steps == 0 {
             0.0

@@ -641,8 +641,8 @@ fn build_with<K: Kinematics, T: Transfer>(
     for (w, at) in &scene.walls {
         sim.add_wall(walls.build_wall(w, at)?);
     }
-    if let Some((a, b, t_open)) = scene.gate {
-        sim.add_wall(walls.gate(a, b, t_open)?);
+    if let Some((a, b, switches)) = &scene.gate {
+        sim.add_wall(walls.gate(*a, *b, switches.clone())?);
     }
     if let Some(o) = &scene.outlet {
         if !(o.flow_window > 0.0 && o.symmetry_factor > 0.0) {
@@ -786,10 +786,10 @@ fn build_with<K: Kinematics, T: Transfer>(
                     open_at: w.open_at,
                 })
                 // The outlet's gate (the wall `walls.gate` builds).
-                .chain(scene.gate.map(|(a, b, t)| WallGeometry {
+                .chain(scene.gate.as_ref().map(|(a, b, times)| WallGeometry {
                     name: "gate".into(),
-                    path: vec![a, b],
-                    open_at: Some(t),
+                    path: vec![*a, *b],
+                    open_at: times.first().copied(),
                 }))
                 .collect(),
             outlet: scene.outlet.map(|o| (o.min, o.max)),
@@ -1068,11 +1068,15 @@ fn closures<K: Kinematics>(
     t0: f64,
     at: &KeyPath,
 ) -> Result<Vec<Box<dyn mpm_contact::WallPass>>, BuildError> {
-    if scene.gate.is_some_and(|(_, _, open_at)| open_at > t0) {
+    if scene
+        .gate
+        .as_ref()
+        .is_some_and(|(_, _, times)| mpm_contact::is_closed(times, t0))
+    {
         return Ok(Vec::new());
     }
     match (scene.mouth, &scene.outlet) {
-        (Some((a, b)), _) => Ok(vec![walls.gate(a, b, f64::INFINITY)?]),
+        (Some((a, b)), _) => Ok(vec![walls.gate(a, b, vec![f64::INFINITY])?]),
         (None, Some(_)) => Err(BuildError::at(
             at.join("stress"),
             format!(

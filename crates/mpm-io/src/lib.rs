@@ -6,6 +6,7 @@
 //! this crate; here we only wire, read and write (docs/architecture.md).
 
 pub mod build;
+pub mod checkpoint;
 pub mod conventions;
 pub mod cost;
 pub mod design_report;
@@ -16,6 +17,7 @@ pub mod error;
 #[cfg(feature = "figures")]
 pub mod figures;
 pub mod fill;
+pub mod gate;
 pub(crate) mod geometry_checks;
 pub mod locate;
 pub mod output;

@@ -16,11 +16,14 @@ use mpm_core::observers::{
 use mpm_core::{MassBalance, Observables, Solver, StepError};
 use mpm_mesh::Mesh;
 
+use mpm_core::codec::{self, DecodeError, Reader, Record};
+
 use crate::build::{BuildInfo, Built};
+use crate::checkpoint::{self, CheckpointError};
 use crate::conventions::{removed_warning, series_values, MassFigures, SERIES_CONVENTION_COLUMNS};
 use crate::output::{
     claim, write_atomic_bytes, write_design, write_json, write_mesh_vtu, write_particles_vtu,
-    FolderError, OutputError, OwnedParticleFrame, PvdCollection, RunLayout, Series,
+    FolderError, OutputError, OwnedParticleFrame, PvdCollection, RunLayout, RunLock, Series,
 };
 use crate::scenario::ReferenceSpec;
 
@@ -127,6 +130,13 @@ pub struct Summary {
     /// more than 0.1 % of the mass left the mesh elsewhere than through the
     /// outlet.
     pub warnings: Vec<String>,
+    /// The time of the checkpoint this run was restarted from, if it was
+    /// (`mpm run --restart`).
+    pub restarted_from: Option<f64>,
+    /// The size of the last checkpoint written (bytes), and the wall time
+    /// spent writing checkpoints (s).
+    pub checkpoint_bytes: u64,
+    pub checkpoint_s: f64,
 }
 
 /// A run that could not write its files (a failed step is not an error of
@@ -138,6 +148,8 @@ pub enum RunError {
     Folder(#[from] FolderError),
     #[error(transparent)]
     Output(#[from] OutputError),
+    #[error(transparent)]
+    Checkpoint(#[from] CheckpointError),
 }
 
 /// How a run may be steered from outside.
@@ -153,6 +165,53 @@ pub struct RunOptions<'a> {
     pub overwrite: bool,
     /// Write only what a run writes at `t = 0` (`mpm init`): no step.
     pub initial_only: bool,
+    /// Go on from the folder's `checkpoint.bin` (written at the last
+    /// snapshot of an earlier run of the same scenario) instead of from
+    /// the start: the files it wrote before that snapshot are kept, the
+    /// series and tractions continued.
+    pub restart: bool,
+}
+
+/// Where the run loop stands between two steps.
+#[derive(Clone, Copy, Debug)]
+struct LoopState {
+    /// Steps taken.
+    k: u64,
+    next_snap: f64,
+    next_row: f64,
+    step_wall: f64,
+    particle_steps: f64,
+    /// Wall time of the runs before a restart (s).
+    wall_before: f64,
+    mass_initial: f64,
+}
+
+impl Record for LoopState {
+    fn write(&self, w: &mut codec::Writer) {
+        w.u64(self.k);
+        w.put(&[
+            self.next_snap,
+            self.next_row,
+            self.step_wall,
+            self.particle_steps,
+            self.wall_before,
+            self.mass_initial,
+        ]);
+    }
+    fn read(r: &mut Reader) -> Result<LoopState, DecodeError> {
+        let k = r.u64()?;
+        let [next_snap, next_row, step_wall, particle_steps, wall_before, mass_initial] =
+            r.get::<[f64; 6]>()?;
+        Ok(LoopState {
+            k,
+            next_snap,
+            next_row,
+            step_wall,
+            particle_steps,
+            wall_before,
+            mass_initial,
+        })
+    }
 }
 
 /// Step `built` to its end time, writing into `out` (created if needed),
@@ -179,8 +238,17 @@ pub fn run_with(
     options: RunOptions,
 ) -> Result<(Summary, Option<StepError>), RunError> {
     let started = Instant::now();
-    let _lock = claim(out, options.overwrite)?;
     let files = RunLayout::new(out);
+    let _lock = if options.restart {
+        RunLock::acquire(out)?
+    } else {
+        claim(out, options.overwrite)?
+    };
+    let resume = if options.restart {
+        Some(checkpoint::read(&files.checkpoint_bin(), scenario_text)?)
+    } else {
+        None
+    };
     write_atomic_bytes(&files.scenario_ron(), scenario_text.as_bytes()).map_err(|source| {
         OutputError::Write {
             path: files.scenario_ron(),
@@ -224,25 +292,63 @@ pub fn run_with(
         },
         profile_above: built.output.profile_above,
     };
-    let first = solver.observe();
-    writer.flow.sample(0.0, 0.0);
-    writer.record(&first, solver);
-    // A quasi-static initial state has its walls' forces at t = 0;
-    // otherwise they are averaged over the first window of the run.
-    if let Some(forces) = &built.initial_forces {
-        writer.window.set(forces);
-        writer.take_tractions(solver)?;
+    let mut state = LoopState {
+        k: 0,
+        next_snap: snap_every,
+        next_row: series_every,
+        step_wall: 0.0,
+        particle_steps: 0.0,
+        wall_before: 0.0,
+        mass_initial: 0.0,
+    };
+    let checkpoint_path = files.checkpoint_bin();
+    let mut restarted_from = None;
+    if let Some(bytes) = &resume {
+        let bad = |e| checkpoint::corrupt(&checkpoint_path, e);
+        let mut r = Reader::new(bytes);
+        state = r.get().map_err(bad)?;
+        writer.load(&mut r).map_err(bad)?;
+        solver.load_checkpoint(&mut r).map_err(bad)?;
+        r.finish().map_err(bad)?;
+        let done = match built.planned_steps {
+            Some(n) => state.k >= n,
+            None => solver.time() >= t_end - 1e-9 * solver.dt(),
+        };
+        if done {
+            return Err(CheckpointError::Complete {
+                path: checkpoint_path,
+                t: solver.time(),
+            }
+            .into());
+        }
+        restarted_from = Some(solver.time());
+    } else {
+        let first = solver.observe();
+        state.mass_initial = first.mass;
+        writer.flow.sample(0.0, 0.0);
+        writer.record(&first, solver);
+        // A quasi-static initial state has its walls' forces at t = 0;
+        // otherwise they are averaged over the first window of the run.
+        if let Some(forces) = &built.initial_forces {
+            writer.window.set(forces);
+            writer.take_tractions(solver)?;
+        }
+        writer.snapshot(solver)?;
     }
-    writer.snapshot(solver)?;
-    let mut next_snap = snap_every;
-    let mut next_row = series_every;
+    let LoopState {
+        mut k,
+        mut next_snap,
+        mut next_row,
+        mut step_wall,
+        mut particle_steps,
+        wall_before,
+        mass_initial,
+    } = state;
+    let (mut checkpoint_bytes, mut checkpoint_s) = (0u64, 0.0);
 
-    let mut step_wall = 0.0;
-    let mut particle_steps = 0.0;
     let mut failure = None;
     let mut interrupted = None;
     let total = built.planned_steps.unwrap_or(info.steps);
-    let mut k = 0u64;
     loop {
         if options.initial_only {
             break;
@@ -289,6 +395,22 @@ pub fn run_with(
             writer.snapshot(solver)?;
             writer.series.write(&files.series_csv())?;
             next_snap += snap_every;
+            // The state as the next step finds it.
+            let t0 = Instant::now();
+            let mut w = checkpoint::start(scenario_text);
+            w.put(&LoopState {
+                k,
+                next_snap,
+                next_row,
+                step_wall,
+                particle_steps,
+                wall_before: wall_before + started.elapsed().as_secs_f64(),
+                mass_initial,
+            });
+            writer.save(&mut w);
+            solver.save_checkpoint(&mut w);
+            checkpoint_bytes = checkpoint::write(&checkpoint_path, w)? as u64;
+            checkpoint_s += t0.elapsed().as_secs_f64();
         }
         progress(Progress {
             step: k,
@@ -328,7 +450,7 @@ pub fn run_with(
     let clock = *solver.clock();
     let flow_rate_mean = built.outlet.and_then(|_| writer.flow.mean(mean_window));
     let model = MassFigures {
-        mass_initial: first.mass,
+        mass_initial,
         mass_final: last.mass,
         mass_removed: solver.mass_removed(),
         mass_discharged: solver.mass_discharged(),
@@ -358,7 +480,7 @@ pub fn run_with(
         dt_max: clock.dt_max,
         dt_mean: clock.dt_mean(),
         t_end: solver.time(),
-        wall_s: started.elapsed().as_secs_f64(),
+        wall_s: wall_before + started.elapsed().as_secs_f64(),
         step_wall_s: step_wall,
         threads: rayon::current_num_threads(),
         particle_steps_per_s: if step_wall > 0.0 {
@@ -366,7 +488,7 @@ pub fn run_with(
         } else {
             0.0
         },
-        mass_initial: first.mass,
+        mass_initial,
         mass_final: last.mass,
         mass_removed: solver.mass_removed(),
         mass_balance: balance,
@@ -387,6 +509,9 @@ pub fn run_with(
             ..model.scaled(factor)
         },
         warnings: removed_warning(&balance).into_iter().collect(),
+        restarted_from,
+        checkpoint_bytes,
+        checkpoint_s,
     };
     write_json(&files.summary_json(), &summary)?;
     Ok((summary, failure))
@@ -412,6 +537,36 @@ struct Writer {
 }
 
 impl Writer {
+    /// The series, tractions, snapshot list and observers so far (a
+    /// checkpoint).
+    fn save(&self, w: &mut codec::Writer) {
+        w.put(&self.pvd.entries().to_vec());
+        w.put(&self.series);
+        w.put(&self.flow);
+        w.str(&self.tractions);
+        w.put(&self.traction_max);
+        w.put(&self.window);
+        w.put(&self.profiles);
+    }
+
+    /// Take back what [`Writer::save`] wrote.
+    fn load(&mut self, r: &mut Reader) -> Result<(), DecodeError> {
+        self.pvd = PvdCollection::restored(self.files.particles_pvd(), r.get()?);
+        let series: Series = r.get()?;
+        if series.columns() != self.series.columns() {
+            return Err(DecodeError::Mismatch(
+                "a series of other columns (written by another version)".into(),
+            ));
+        }
+        self.series = series;
+        self.flow = r.get()?;
+        self.tractions = r.str()?;
+        self.traction_max = r.get()?;
+        self.window = r.get()?;
+        self.profiles = r.get()?;
+        Ok(())
+    }
+
     fn record(&mut self, o: &Observables, solver: &dyn Solver) {
         let removed = solver.mass_removed();
         let factor = self.flow.factor();

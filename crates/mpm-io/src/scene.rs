@@ -40,7 +40,7 @@ pub(crate) struct Scene<'a> {
     /// `outlet`, or `silo` for the outlet a silo makes.
     pub outlet_at: KeyPath,
     pub lost_particles: Option<LostParticles>,
-    pub gate: Option<(Point, Point, f64)>,
+    pub gate: Option<(Point, Point, Vec<f64>)>,
     /// A silo's outlet mouth (`silo::Expanded::mouth`).
     pub mouth: Option<(Point, Point)>,
 }

@@ -16,6 +16,7 @@ use ron::value::RawValue;
 use serde::Deserialize;
 
 use crate::error::BuildError;
+use crate::gate::GateSwitch;
 use crate::geometry_checks::{check_simple, Corners};
 use crate::key_path;
 use crate::locate::{Key, KeyPath};
@@ -62,6 +63,10 @@ pub struct SiloSpec<'a> {
     /// A gate closes the outlet until this time (s).
     #[serde(default)]
     pub gate_open_at: Option<f64>,
+    /// The gate's schedule: closed at first, then `[Open(t0), Close(t1),
+    /// Open(t2), …]` ([`crate::gate`]; instead of `gate_open_at`).
+    #[serde(default)]
+    pub gate: Option<Vec<GateSwitch>>,
     pub fill: SiloFill,
     /// Flow-rate window and averaging interval (see `OutletSpec`).
     #[serde(default = "default_flow_window")]
@@ -129,8 +134,8 @@ pub struct Expanded<'a> {
     pub body: BodySpec,
     pub outlet: OutletSpec,
     /// The gate across the outlet, if it is closed at first:
-    /// `(a, b, open_at)`.
-    pub gate: Option<(Point, Point, f64)>,
+    /// `(a, b, switch times)` ([`crate::gate::switch_times`]).
+    pub gate: Option<(Point, Point, Vec<f64>)>,
     /// The outlet's mouth `(a, b)`: where the gate runs, and what closes
     /// the outlet in a quasi-static initial state.
     pub mouth: (Point, Point),
@@ -457,7 +462,8 @@ fn finish<'a, K: Kinematics>(
         partitions,
         body,
         outlet,
-        gate: s.gate_open_at.map(|t| ((x0, 0.0), (b, 0.0), t)),
+        gate: crate::gate::switch_times(s.gate.as_deref(), s.gate_open_at)?
+            .map(|times| ((x0, 0.0), (b, 0.0), times)),
         mouth: ((x0, 0.0), (b, 0.0)),
     })
 }

@@ -55,7 +55,7 @@ impl<P: WallLawParams> WallLawEntry for Entry<P> {
         let law = parse_params::<P>(params)?.build(context).map_err(invalid)?;
         Ok(crate::walls::gated(
             mpm_contact::Wall::new(name, law, nodes),
-            open_at,
+            open_at.map(|t| vec![t]),
         ))
     }
 

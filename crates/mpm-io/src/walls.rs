@@ -96,12 +96,14 @@ impl<'a, K: Kinematics> Walls<'a, K> {
 
     /// A gate across the outlet: the mesh nodes on the segment `a → b` (an
     /// interior line of the mesh) act as a smooth floor for the material
-    /// above until `t_open` (a silo's `gate_open_at`, where errors point).
+    /// above until `switches[0]`, and again from `switches[1]` to
+    /// `switches[2]`, … (a silo's `gate` or `gate_open_at`, where errors
+    /// point).
     pub(crate) fn gate(
         &self,
         a: Point,
         b: Point,
-        t_open: f64,
+        switches: Vec<f64>,
     ) -> Result<Box<dyn WallPass>, BuildError> {
         let (a, b) = (Vec2::new(a.0, a.1), Vec2::new(b.0, b.1));
         let nodes = mpm_contact::segment_nodes::<K>(self.mesh, a, b, tolerance(self.mesh))
@@ -113,7 +115,7 @@ impl<'a, K: Kinematics> Walls<'a, K> {
             })?;
         Ok(gated(
             Wall::new("gate", Smooth { bilateral: false }, nodes),
-            Some(t_open),
+            Some(switches),
         ))
     }
 }
@@ -178,13 +180,14 @@ pub(crate) fn silo_wall_friction(
     })
 }
 
-/// `w` boxed, as a gate that opens at `open_at` if given.
+/// `w` boxed, as a gate with the switch times `switches` if given
+/// ([`Wall::switching_at`]).
 pub(crate) fn gated<L: ContactLaw + 'static>(
     w: Wall<L>,
-    open_at: Option<f64>,
+    switches: Option<Vec<f64>>,
 ) -> Box<dyn WallPass> {
-    match open_at {
-        Some(t) => Box::new(w.opening_at(t)),
+    match switches {
+        Some(times) => Box::new(w.switching_at(times)),
         None => Box::new(w),
     }
 }

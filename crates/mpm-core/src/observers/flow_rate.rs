@@ -57,6 +57,22 @@ impl FlowRate {
     }
 }
 
+/// The window, factor and whole history (a checkpoint).
+impl mpm_checkpoint::Record for FlowRate {
+    fn write(&self, w: &mut mpm_checkpoint::Writer) {
+        w.f64(self.window);
+        w.f64(self.factor);
+        w.put(&self.history);
+    }
+    fn read(r: &mut mpm_checkpoint::Reader) -> Result<FlowRate, mpm_checkpoint::DecodeError> {
+        Ok(FlowRate {
+            window: r.f64()?,
+            factor: r.f64()?,
+            history: r.get()?,
+        })
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -47,3 +47,23 @@ pub fn velocity_profile<'a>(
             .collect(),
     }
 }
+
+impl mpm_checkpoint::Record for VelocityProfile {
+    fn write(&self, w: &mut mpm_checkpoint::Writer) {
+        w.f64(self.t);
+        w.len(self.strips.len());
+        for &(x, v, n) in &self.strips {
+            w.put(&(x, (v, n)));
+        }
+    }
+    fn read(
+        r: &mut mpm_checkpoint::Reader,
+    ) -> Result<VelocityProfile, mpm_checkpoint::DecodeError> {
+        let t = r.f64()?;
+        let strips: Vec<(f64, (f64, usize))> = r.get()?;
+        Ok(VelocityProfile {
+            t,
+            strips: strips.into_iter().map(|(x, (v, n))| (x, v, n)).collect(),
+        })
+    }
+}

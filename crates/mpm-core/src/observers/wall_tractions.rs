@@ -113,3 +113,39 @@ impl TractionWindow {
         (rows, max)
     }
 }
+
+/// The sums so far and their count (a checkpoint).
+impl mpm_checkpoint::Record for TractionWindow {
+    fn write(&self, w: &mut mpm_checkpoint::Writer) {
+        w.put(&self.sums);
+        w.put(&self.steps);
+    }
+    fn read(r: &mut mpm_checkpoint::Reader) -> Result<TractionWindow, mpm_checkpoint::DecodeError> {
+        Ok(TractionWindow {
+            sums: r.get()?,
+            steps: r.get()?,
+        })
+    }
+}
+
+impl mpm_checkpoint::Record for TractionMax {
+    fn write(&self, w: &mut mpm_checkpoint::Writer) {
+        w.put(&[
+            self.t,
+            self.sigma_max,
+            self.tau_max,
+            self.sigma_max_interior,
+            self.tau_max_interior,
+        ]);
+    }
+    fn read(r: &mut mpm_checkpoint::Reader) -> Result<TractionMax, mpm_checkpoint::DecodeError> {
+        let [t, sigma_max, tau_max, sigma_max_interior, tau_max_interior] = r.get::<[f64; 5]>()?;
+        Ok(TractionMax {
+            t,
+            sigma_max,
+            tau_max,
+            sigma_max_interior,
+            tau_max_interior,
+        })
+    }
+}

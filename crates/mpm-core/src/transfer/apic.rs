@@ -193,3 +193,16 @@ impl Transfer for Apic {
         state.spin
     }
 }
+
+impl mpm_checkpoint::Record for ApicState {
+    fn write(&self, w: &mut mpm_checkpoint::Writer) {
+        w.put(&self.gradient);
+        w.f64(self.spin);
+    }
+    fn read(r: &mut mpm_checkpoint::Reader) -> Result<ApicState, mpm_checkpoint::DecodeError> {
+        Ok(ApicState {
+            gradient: r.get()?,
+            spin: r.f64()?,
+        })
+    }
+}

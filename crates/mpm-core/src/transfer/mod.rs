@@ -24,7 +24,7 @@ use mpm_mesh::{ShapeStencil, Vec2};
 /// A particle–grid velocity transfer (module docs).
 pub trait Transfer: Send + Sync + 'static {
     /// What the scheme keeps per particle between steps.
-    type State: Copy + Default + Send + Sync + std::fmt::Debug + 'static;
+    type State: Copy + Default + Send + Sync + std::fmt::Debug + mpm_checkpoint::Record + 'static;
     /// What a particle carries to its nodes in one scatter, prepared once
     /// per particle from its state and stencil.
     type Carried: Copy;

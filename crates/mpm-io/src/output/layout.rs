@@ -47,6 +47,12 @@ impl RunLayout {
         self.file("series.csv")
     }
 
+    /// `checkpoint.bin`: the state at the last snapshot, to restart from
+    /// (`mpm run --restart`; [`crate::checkpoint`]).
+    pub fn checkpoint_bin(&self) -> PathBuf {
+        self.file("checkpoint.bin")
+    }
+
     /// `wall_tractions.csv`: the tractions at every wall node and output.
     pub fn wall_tractions_csv(&self) -> PathBuf {
         self.file("wall_tractions.csv")
@@ -151,8 +157,9 @@ impl RunLayout {
     /// methods above, numbered ones with any number, not `mpm element`'s
     /// two nor the lock.
     pub fn is_run_file(name: &str) -> bool {
-        const FIXED: [&str; 11] = [
+        const FIXED: [&str; 12] = [
             "scenario.ron",
+            "checkpoint.bin",
             "summary.json",
             "series.csv",
             "wall_tractions.csv",

@@ -22,9 +22,15 @@ impl PvdCollection {
     /// An empty collection to be written at `path` (nothing is written
     /// until the first `push`).
     pub fn new(path: impl Into<PathBuf>) -> Self {
+        PvdCollection::restored(path, Vec::new())
+    }
+
+    /// A collection that lists `entries` already (a restarted run's; see
+    /// [`PvdCollection::entries`]).
+    pub fn restored(path: impl Into<PathBuf>, entries: Vec<(f64, String)>) -> Self {
         PvdCollection {
             path: path.into(),
-            entries: Vec::new(),
+            entries,
         }
     }
 

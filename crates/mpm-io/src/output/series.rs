@@ -155,3 +155,23 @@ pub fn read_series_column(path: &Path, name: &str) -> Result<Option<Vec<(f64, f6
     };
     Ok(Some(rows.iter().map(|r| (r[jt], r[jv])).collect()))
 }
+
+/// The columns and rows so far (a checkpoint).
+impl mpm_checkpoint::Record for Series {
+    fn write(&self, w: &mut mpm_checkpoint::Writer) {
+        w.put(&self.columns);
+        w.put(&self.values);
+    }
+    fn read(r: &mut mpm_checkpoint::Reader) -> Result<Series, mpm_checkpoint::DecodeError> {
+        let columns: Vec<String> = r.get()?;
+        let values: Vec<f64> = r.get()?;
+        if columns.is_empty() || values.len() % columns.len() != 0 {
+            return Err(mpm_checkpoint::DecodeError::Mismatch(format!(
+                "a series of {} values in {} columns",
+                values.len(),
+                columns.len()
+            )));
+        }
+        Ok(Series { columns, values })
+    }
+}

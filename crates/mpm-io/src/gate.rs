@@ -1,0 +1,75 @@
+//! A silo's gate schedule (`silo.gate`): the gate across the outlet is
+//! closed at first, and opens and closes at the times the scenario lists,
+//! e.g. `gate: Some([Open(0.5), Close(1.0), Open(1.5)])`. The older
+//! `gate_open_at: Some(t)` is the schedule `[Open(t)]` (docs/scenarios.md
+//! §The gate).
+
+use serde::Deserialize;
+
+use crate::error::BuildError;
+use crate::key_path;
+
+/// One switch of the gate.
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+pub enum GateSwitch {
+    /// The gate opens (stops holding the material) at this time (s).
+    Open(f64),
+    /// The gate closes again at this time (s).
+    Close(f64),
+}
+
+/// The gate's switch times, ascending (closed before the first, then open
+/// and closed in turn; `None`: no gate), from `silo.gate` or
+/// `silo.gate_open_at`, checked: both given, a schedule that does not
+/// start with `Open` or alternate, and times that are not ≥ 0 and
+/// increasing are refused at the key.
+pub fn switch_times(
+    schedule: Option<&[GateSwitch]>,
+    open_at: Option<f64>,
+) -> Result<Option<Vec<f64>>, BuildError> {
+    let Some(schedule) = schedule else {
+        return Ok(open_at.map(|t| vec![t]));
+    };
+    if open_at.is_some() {
+        return Err(BuildError::at(
+            key_path!["silo", "gate"],
+            "silo.gate and silo.gate_open_at both given: write the schedule alone \
+             (`gate_open_at: Some(t)` is `gate: Some([Open(t)])`)",
+        ));
+    }
+    if schedule.is_empty() {
+        return Err(BuildError::at(
+            key_path!["silo", "gate"],
+            "silo.gate lists no switch: give at least `[Open(t)]`, or leave the key out \
+             for no gate",
+        ));
+    }
+    let mut times = Vec::with_capacity(schedule.len());
+    for (k, s) in schedule.iter().enumerate() {
+        let (t, opens) = match *s {
+            GateSwitch::Open(t) => (t, true),
+            GateSwitch::Close(t) => (t, false),
+        };
+        let bad = |m: String| Err(BuildError::at(key_path!["silo", "gate", k], m));
+        if opens != (k % 2 == 0) {
+            let want = if k % 2 == 0 { "Open" } else { "Close" };
+            return bad(format!(
+                "silo.gate[{k}] must be {want}(…): the gate is closed at first, so the \
+                 schedule opens it, closes it, opens it, … in turn"
+            ));
+        }
+        if !(t.is_finite() && t >= 0.0) {
+            return bad(format!("silo.gate[{k}] must be a time ≥ 0 s (got {t})"));
+        }
+        if let Some(&before) = times.last() {
+            if t <= before {
+                return bad(format!(
+                    "silo.gate[{k}] at {t} s is not after the switch before it ({before} s): \
+                     list the switches in time order"
+                ));
+            }
+        }
+        times.push(t);
+    }
+    Ok(Some(times))
+}

@@ -1,0 +1,205 @@
+//! Checkpoint and restart (docs/architecture.md §Checkpoint and restart):
+//! a run stopped after a snapshot and continued with `restart` from that
+//! snapshot's `checkpoint.bin` ends bit for bit where the same run, not
+//! stopped, ends — every particle's position, velocity and stress, the
+//! mass balance, and the files `series.csv`, `wall_tractions.csv`,
+//! `particles.pvd` and every particle snapshot — for a column filled by a
+//! source and for a half silo that discharges through its outlet past a
+//! gate, with wall friction (penalty stick/slip history) and an adaptive
+//! step. A checkpoint of another scenario, a damaged one and a missing one
+//! are refused, naming the file.
+
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicBool, Ordering};
+
+use mpm_io::checkpoint::CheckpointError;
+use mpm_io::output::RunLayout;
+use mpm_io::{MaterialRegistry, RunError, RunOptions};
+
+fn read(rel: &str) -> (PathBuf, String) {
+    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join(rel);
+    let text = std::fs::read_to_string(&path).unwrap();
+    (path, text)
+}
+
+/// The fill column cut to 1 s with a snapshot every 0.25 s: 20 portions
+/// released every 0.05 s, still falling and landing when it stops.
+fn fill_column() -> (PathBuf, String) {
+    let (path, text) = read("../../scenarios/verification/fill-column.ron");
+    let text = text
+        .replace("t_end: 3.0", "t_end: 1.0")
+        .replace("every: 0.5", "every: 0.25");
+    assert!(text.contains("t_end: 1.0") && text.contains("every: 0.25"));
+    (path, text)
+}
+
+fn silo() -> (PathBuf, String) {
+    read("tests/fingerprints/tiny-half-silo-gate.ron")
+}
+
+/// Run `text` into `out`; stop after the first step that reaches
+/// `stop_at` (s) if given; continue from the checkpoint if `restart`.
+fn run(
+    (path, text): &(PathBuf, String),
+    out: &Path,
+    stop_at: Option<f64>,
+    restart: bool,
+) -> Result<(mpm_io::Summary, u64), RunError> {
+    let mut built = mpm_io::load_str(text, path, &MaterialRegistry::with_builtin())
+        .unwrap_or_else(|e| panic!("{e}"));
+    let stop = AtomicBool::new(false);
+    let (s, failure) = mpm_io::run_with(
+        &mut built,
+        text,
+        out,
+        &mut |p| {
+            if stop_at.is_some_and(|t| p.time >= t) {
+                stop.store(true, Ordering::SeqCst);
+            }
+        },
+        RunOptions {
+            stop: Some(&stop),
+            restart,
+            ..Default::default()
+        },
+    )?;
+    assert!(failure.is_none(), "{failure:?}");
+    Ok((s, state_digest(&*built.solver)))
+}
+
+/// FNV-1a of every particle's id, position, velocity and stress bits and
+/// of the mass balance.
+fn state_digest(solver: &dyn mpm_core::Solver) -> u64 {
+    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    let mut word = |w: u64| {
+        for b in w.to_le_bytes() {
+            h = (h ^ b as u64).wrapping_mul(0x0100_0000_01b3);
+        }
+    };
+    for g in solver.groups() {
+        let p = g.particles();
+        for i in 0..p.len() {
+            word(p.id[i] as u64);
+            for x in [p.position[i], p.velocity[i]] {
+                word(x.x.to_bits());
+                word(x.y.to_bits());
+            }
+            let s = p.stress[i];
+            for v in [s.xx, s.yy, s.zz, s.xy] {
+                word(v.to_bits());
+            }
+        }
+    }
+    let m = solver.mass_balance();
+    for v in [m.supplied, m.released, m.discharged, m.removed] {
+        word(v.to_bits());
+    }
+    for c in [m.released_count, m.discharged_count, m.removed_count] {
+        word(c);
+    }
+    word(solver.steps());
+    word(solver.time().to_bits());
+    h
+}
+
+/// The files two runs must share byte for byte (`checkpoint.bin` holds
+/// wall times too).
+fn compared_files(dir: &Path) -> Vec<String> {
+    let mut names: Vec<String> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .filter(|n| n.ends_with(".vtu") || n.ends_with(".csv") || n == "particles.pvd")
+        .collect();
+    names.sort();
+    names
+}
+
+/// Stop `scenario` at `stop_at`, restart it, and compare with a run that
+/// was not stopped; returns the restarted run's summary.
+fn stopped_and_restarted_matches_one_run(
+    scenario: &(PathBuf, String),
+    stop_at: f64,
+) -> mpm_io::Summary {
+    let whole = tempfile::tempdir().unwrap();
+    let (full, full_digest) = run(scenario, whole.path(), None, false).unwrap();
+    assert!(full.completed);
+    let parts = tempfile::tempdir().unwrap();
+    let (first, _) = run(scenario, parts.path(), Some(stop_at), false).unwrap();
+    assert!(first.interrupted && first.t_end < full.t_end, "{first:?}");
+    let (second, digest) = run(scenario, parts.path(), None, true).unwrap();
+    assert!(second.completed);
+    let from = second.restarted_from.expect("restarted");
+    assert!(from > 0.0 && from <= stop_at, "restarted from {from} s");
+    assert_eq!(digest, full_digest, "the particles' final state differs");
+    assert_eq!(second.steps, full.steps);
+    assert_eq!(second.mass_balance, full.mass_balance);
+    assert_eq!(second.traction_max.len(), full.traction_max.len());
+    let names = compared_files(whole.path());
+    assert_eq!(names, compared_files(parts.path()));
+    assert!(
+        names.iter().any(|n| n == "series.csv") && names.len() > 4,
+        "{names:?}"
+    );
+    for n in &names {
+        let a = std::fs::read(whole.path().join(n)).unwrap();
+        let b = std::fs::read(parts.path().join(n)).unwrap();
+        assert!(a == b, "{n} differs after the restart");
+    }
+    println!(
+        "restarted from t = {from} s: {} steps, checkpoint {} bytes, {:.3} s writing checkpoints",
+        second.steps, second.checkpoint_bytes, second.checkpoint_s
+    );
+    second
+}
+
+#[test]
+fn a_filling_run_stopped_and_restarted_ends_bit_identical() {
+    let s = stopped_and_restarted_matches_one_run(&fill_column(), 0.6);
+    assert_eq!(s.mass_balance.released_count, 20 * 27);
+}
+
+#[test]
+fn a_discharging_silo_stopped_and_restarted_ends_bit_identical() {
+    let s = stopped_and_restarted_matches_one_run(&silo(), 0.17);
+    assert!(s.mass_balance.discharged_count > 0, "{:?}", s.mass_balance);
+}
+
+#[test]
+fn a_checkpoint_of_another_scenario_a_damaged_and_a_missing_one_are_refused() {
+    let scenario = silo();
+    let dir = tempfile::tempdir().unwrap();
+    let file = RunLayout::new(dir.path()).checkpoint_bin();
+    let named = |e: &RunError| {
+        let m = e.to_string();
+        assert!(m.contains(&file.display().to_string()), "{m}");
+        m
+    };
+    let e = run(&scenario, dir.path(), None, true).unwrap_err();
+    assert!(
+        matches!(e, RunError::Checkpoint(CheckpointError::Missing { .. })),
+        "{}",
+        named(&e)
+    );
+    named(&e);
+    run(&scenario, dir.path(), Some(0.12), false).unwrap();
+    assert!(file.is_file());
+    let other = (
+        scenario.0.clone(),
+        scenario.1.replace("t_end: 0.35", "t_end: 0.4"),
+    );
+    let e = run(&other, dir.path(), None, true).unwrap_err();
+    assert!(named(&e).contains("another scenario"), "{e}");
+    let mut bytes = std::fs::read(&file).unwrap();
+    let k = bytes.len() / 2;
+    bytes[k] ^= 0x10;
+    std::fs::write(&file, &bytes).unwrap();
+    let e = run(&scenario, dir.path(), None, true).unwrap_err();
+    assert!(named(&e).contains("check sum"), "{e}");
+    std::fs::write(&file, &bytes[..100]).unwrap();
+    let e = run(&scenario, dir.path(), None, true).unwrap_err();
+    assert!(
+        matches!(e, RunError::Checkpoint(CheckpointError::Corrupt { .. })),
+        "{}",
+        named(&e)
+    );
+}
