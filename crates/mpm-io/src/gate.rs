@@ -2,7 +2,7 @@
 //! closed at first, and opens and closes at the times the scenario lists,
 //! e.g. `gate: Some([Open(0.5), Close(1.0), Open(1.5)])`. The older
 //! `gate_open_at: Some(t)` is the schedule `[Open(t)]` (docs/scenarios.md
-//! §The gate).
+//! §Gate schedule).
 
 use serde::Deserialize;
 

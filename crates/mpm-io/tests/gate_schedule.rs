@@ -1,4 +1,4 @@
-//! A silo's gate schedule (docs/scenarios.md §The gate): the gate, closed
+//! A silo's gate schedule (docs/scenarios.md §Gate schedule): the gate, closed
 //! at first, opens, closes while the silo discharges, and opens again.
 //! While it is closed no material crosses the gate line, the flow out of
 //! the outlet stops once what had passed the line has fallen out, and it

@@ -1,0 +1,105 @@
+//! `mpm run SCENARIO --restart RUN_DIR` through the real binary
+//! (docs/architecture.md §Checkpoint and restart): a run interrupted with
+//! SIGINT after its first checkpoint and restarted ends with the same
+//! `series.csv` and `wall_tractions.csv` as a run that was not stopped (the
+//! bit-for-bit check of the whole state is `mpm-io`'s `tests/restart.rs`);
+//! a restart of a finished run, of a folder without a checkpoint, and with
+//! `--out` beside it are refused.
+#![cfg(unix)]
+
+mod common;
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Stdio};
+use std::time::{Duration, Instant};
+
+use common::{mpm, out_dir};
+
+/// The tiny half silo of the fingerprints with a snapshot every 0.05 s.
+fn scenario_file() -> PathBuf {
+    let src = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../mpm-io/tests/fingerprints/tiny-half-silo-gate.ron");
+    let text = std::fs::read_to_string(src)
+        .unwrap()
+        .replace("every: 0.1,", "every: 0.05,");
+    let path = Path::new(env!("CARGO_TARGET_TMPDIR")).join("restart-silo.ron");
+    std::fs::write(&path, text).unwrap();
+    path
+}
+
+fn s(p: &Path) -> &str {
+    p.to_str().unwrap()
+}
+
+#[test]
+fn an_interrupted_run_restarted_ends_with_the_files_of_one_that_was_not_stopped() {
+    let scenario = scenario_file();
+    let whole = out_dir("restart-whole");
+    let out = mpm(&["run", s(&scenario), "--out", s(&whole)]);
+    assert!(out.status.success());
+
+    let parts = out_dir("restart-parts");
+    let mut child = Command::new(env!("CARGO_BIN_EXE_mpm"))
+        .args(["run", s(&scenario), "--out", s(&parts)])
+        .stdout(Stdio::null())
+        .stderr(Stdio::null())
+        .spawn()
+        .unwrap();
+    let checkpoint = parts.join("checkpoint.bin");
+    let t0 = Instant::now();
+    while !checkpoint.exists() && t0.elapsed() < Duration::from_secs(60) {
+        std::thread::sleep(Duration::from_millis(2));
+    }
+    assert!(checkpoint.exists(), "no checkpoint within a minute");
+    let _ = Command::new("kill")
+        .args(["-INT", &child.id().to_string()])
+        .status();
+    let status = child.wait().unwrap();
+    let restart = mpm(&["run", s(&scenario), "--restart", s(&parts)]);
+    let stderr = String::from_utf8_lossy(&restart.stderr).into_owned();
+    if status.success() {
+        // The run had finished before the signal: nothing to continue.
+        assert!(!restart.status.success());
+        assert!(stderr.contains("reached its end time already"), "{stderr}");
+        assert!(stderr.contains(s(&checkpoint)), "{stderr}");
+        return;
+    }
+    assert!(restart.status.success(), "{stderr}");
+    let stdout = String::from_utf8_lossy(&restart.stdout).into_owned();
+    assert!(stdout.contains("restart     from"), "{stdout}");
+    for f in ["series.csv", "wall_tractions.csv", "particles.pvd"] {
+        let a = std::fs::read(whole.join(f)).unwrap();
+        let b = std::fs::read(parts.join(f)).unwrap();
+        assert!(a == b, "{f} differs after the restart");
+    }
+    // Finished now: a second restart has nothing to do.
+    let again = mpm(&["run", s(&scenario), "--restart", s(&parts)]);
+    assert!(!again.status.success());
+    let stderr = String::from_utf8_lossy(&again.stderr).into_owned();
+    assert!(stderr.contains("reached its end time already"), "{stderr}");
+}
+
+#[test]
+fn a_restart_without_a_checkpoint_or_with_out_is_refused() {
+    let scenario = scenario_file();
+    let empty = out_dir("restart-empty");
+    std::fs::create_dir_all(&empty).unwrap();
+    let out = mpm(&["run", s(&scenario), "--restart", s(&empty)]);
+    assert!(!out.status.success());
+    let stderr = String::from_utf8_lossy(&out.stderr).into_owned();
+    assert!(
+        stderr.contains("no checkpoint to restart from") && stderr.contains("checkpoint.bin"),
+        "{stderr}"
+    );
+    let out = mpm(&[
+        "run",
+        s(&scenario),
+        "--restart",
+        s(&empty),
+        "--out",
+        s(&empty),
+    ]);
+    assert!(!out.status.success());
+    let stderr = String::from_utf8_lossy(&out.stderr).into_owned();
+    assert!(stderr.contains("cannot be used with"), "{stderr}");
+}
