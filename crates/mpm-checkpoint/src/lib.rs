@@ -51,18 +51,18 @@ impl Writer {
     pub fn f64(&mut self, x: f64) {
         self.u64(x.to_bits());
     }
-    pub fn len(&mut self, n: usize) {
+    pub fn length(&mut self, n: usize) {
         self.u64(n as u64);
     }
     pub fn bytes(&mut self, b: &[u8]) {
-        self.len(b.len());
+        self.length(b.len());
         self.buf.extend_from_slice(b);
     }
     pub fn str(&mut self, s: &str) {
         self.bytes(s.as_bytes());
     }
     /// Any [`Record`].
-    pub fn put<R: Record + ?Sized>(&mut self, r: &R) {
+    pub fn put<R: Record>(&mut self, r: &R) {
         r.write(self);
     }
     pub fn as_bytes(&self) -> &[u8] {
@@ -113,7 +113,7 @@ impl<'a> Reader<'a> {
     }
     /// A length, refused if it is longer than what is left (so a corrupt
     /// length cannot ask for a huge allocation).
-    pub fn len(&mut self) -> Result<usize, DecodeError> {
+    pub fn length(&mut self) -> Result<usize, DecodeError> {
         let n = self.u64()?;
         let left = (self.buf.len() - self.at) as u64;
         if n > left {
@@ -126,7 +126,7 @@ impl<'a> Reader<'a> {
         Ok(n as usize)
     }
     pub fn bytes(&mut self) -> Result<&'a [u8], DecodeError> {
-        let n = self.len()?;
+        let n = self.length()?;
         self.take(n, "bytes")
     }
     pub fn str(&mut self) -> Result<String, DecodeError> {
@@ -254,13 +254,13 @@ impl<T: Record> Record for Option<T> {
 
 impl<T: Record> Record for Vec<T> {
     fn write(&self, w: &mut Writer) {
-        w.len(self.len());
+        w.length(self.len());
         for x in self {
             x.write(w);
         }
     }
     fn read(r: &mut Reader) -> Result<Vec<T>, DecodeError> {
-        let n = r.len()?;
+        let n = r.length()?;
         (0..n).map(|_| T::read(r)).collect()
     }
 }

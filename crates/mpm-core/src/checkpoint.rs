@@ -27,16 +27,16 @@ use crate::Kinematics;
 impl<K: Kinematics, M: Mesh, T: Transfer> Simulation<K, M, T> {
     /// Write the state (module docs) to `w`.
     pub fn save_checkpoint(&self, w: &mut Writer) {
-        w.len(self.groups.len());
+        w.length(self.groups.len());
         for g in &self.groups {
             g.save(w);
         }
         w.put(&self.transfer_state);
-        w.len(self.walls.len());
+        w.length(self.walls.len());
         for wall in &self.walls {
             wall.save_state(w);
         }
-        w.len(self.sources.len());
+        w.length(self.sources.len());
         for s in &self.sources {
             s.save_state(w);
         }

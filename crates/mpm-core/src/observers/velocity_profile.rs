@@ -51,7 +51,7 @@ pub fn velocity_profile<'a>(
 impl mpm_checkpoint::Record for VelocityProfile {
     fn write(&self, w: &mut mpm_checkpoint::Writer) {
         w.f64(self.t);
-        w.len(self.strips.len());
+        w.length(self.strips.len());
         for &(x, v, n) in &self.strips {
             w.put(&(x, (v, n)));
         }
