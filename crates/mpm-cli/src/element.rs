@@ -117,6 +117,15 @@ pub fn run(args: &ElementArgs, registry: &MaterialRegistry) -> Result<()> {
         last.q,
         last.q / last.p
     );
+    if let mpm_constitutive::Path::SimpleShear { .. } = run.spec.path {
+        // The mobilised friction τ/p (μ(I) of the rate for the μ(I) law).
+        println!(
+            "  final  γ = {:.6}  σ_xy = {:.2} Pa  σ_xy/p = {:.6}",
+            last.strain_shear,
+            last.sigma_shear,
+            last.sigma_shear / last.p
+        );
+    }
     for f in written {
         println!("  wrote  {}", f.display());
     }

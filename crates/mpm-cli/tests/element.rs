@@ -172,3 +172,28 @@ fn the_isotropic_defaults_stay_in_range_and_thirty_percent_is_warned() {
         );
     }
 }
+
+/// The μ(I) law file (`scenarios/laws/mu-i.ron`) along steady simple
+/// shear at 1 kPa: `σ_xy/p` at the end is `μ(I)` of the imposed rate,
+/// `μ_s + (μ_2 − μ_s)/(I_0/I + 1)` with `I = γ̇ d/sqrt(p/ρ_s)`, at three
+/// rates (to 1e-4: the Jaumann rotation turns the stress off the shear
+/// direction by about τ/G = 1.5e-3, which changes the ratio by ~1e-6).
+#[test]
+fn mu_i_simple_shear_shows_mu_of_i_at_its_rate() {
+    let (mu_s, mu_2, i0, d, rho_s) = (0.58206, 0.84368, 0.279, 0.53e-3, 2450.0);
+    for rate in ["1", "100", "1000"] {
+        let out = out_dir(&format!("element-mu-i-{rate}"));
+        let (rows, err) = element(
+            "mu-i.ron",
+            &["--path", "simple-shear", "--confining", "1e3", "--rate", rate],
+            &out,
+        );
+        assert!(err.is_empty(), "{err}");
+        let last = rows.last().unwrap();
+        let (p, tau) = (last[4], last[7]);
+        let i = rate.parse::<f64>().unwrap() * d / (p / rho_s).sqrt();
+        let mu = mu_s + (mu_2 - mu_s) / (i0 / i + 1.0);
+        println!("γ̇ = {rate}: I = {i:.4e}, σ_xy/p = {:.6}, μ(I) = {mu:.6}", tau / p);
+        assert!((tau / p / mu - 1.0).abs() < 1e-4, "{rate}: {}", tau / p);
+    }
+}

@@ -8,8 +8,9 @@
 //! Laws (each with a parameter struct in physical units, angles in degrees):
 //! [`LinearElastic`] ([`LinearElasticParams`]), [`DruckerPrager`]
 //! ([`DruckerPragerParams`]), [`Perzyna`] ([`PerzynaParams`]), [`Kolymbas`]
-//! ([`KolymbasParams`]) and the filling model [`Filling`]
-//! ([`FillingParams`]). [`driver`] runs one material point along laboratory
+//! ([`KolymbasParams`]), the filling model [`Filling`]
+//! ([`FillingParams`]) and the μ(I) rheology [`MuI`] ([`MuIParams`],
+//! friction as coefficients). [`driver`] runs one material point along laboratory
 //! paths.
 
 pub mod driver;
@@ -19,6 +20,7 @@ pub mod jaumann;
 pub mod kolymbas;
 pub mod linear_elastic;
 pub mod material;
+pub mod mu_i;
 pub mod params;
 pub mod perzyna;
 pub mod range;
@@ -31,6 +33,7 @@ pub use jaumann::jaumann_rotate;
 pub use kolymbas::{Kolymbas, KolymbasParams};
 pub use linear_elastic::{Elasticity, ElasticityError, LinearElastic};
 pub use material::{moduli_from_constrained, Material, Update, UpdateCounts};
+pub use mu_i::{mu_i_overstress, MuI, MuIParams};
 pub use params::{dp_slope, LinearElasticParams, ParamError};
 pub use perzyna::{overstress_q, perzyna_return, Perzyna, PerzynaParams};
 pub use range::{density_for_pressure, range_warnings, RangeWarning, PRESSURE_LIMIT};

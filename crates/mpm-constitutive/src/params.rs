@@ -2,7 +2,7 @@
 //! and the typed error that says which value is refused and what to change.
 //!
 //! Each struct has `build(&self) -> Result<Law, ParamError>`. Angles are in
-//! **degrees**, moduli and pressures in Pa, fluidity in 1/s, viscosity in
+//! **degrees** (the μ(I) law's friction is coefficients), moduli and pressures in Pa, fluidity in 1/s, viscosity in
 //! Pa·s, density in kg/m³.
 
 use crate::linear_elastic::{ElasticityError, LinearElastic};
@@ -68,6 +68,29 @@ pub enum ParamError {
     FloorPressure(f64),
     #[error("`max_substeps` must be at least 1 (got {0})")]
     MaxSubsteps(usize),
+    #[error(
+        "μ(I) friction coefficients must satisfy 0 < mu_s < mu_2 (got mu_s = {mu_s}, mu_2 = {mu_2}): \
+         give them as coefficients (tan of the angle), not degrees, e.g. mu_s: 0.382, mu_2: 0.643"
+    )]
+    MuIFriction { mu_s: f64, mu_2: f64 },
+    #[error(
+        "μ(I) inertial number I_0 must be positive and finite (got {0}): give `i0` > 0, e.g. 0.279"
+    )]
+    InertialNumber(f64),
+    #[error(
+        "grain diameter must be positive and finite (got {0} m): give `grain_diameter` in metres, e.g. 0.53e-3"
+    )]
+    GrainDiameter(f64),
+    #[error(
+        "grain density must be positive and finite (got {0} kg/m³): give `grain_density` > 0, e.g. 2450.0"
+    )]
+    GrainDensity(f64),
+    #[error(
+        "grain density ρ_s = {grain} kg/m³ is below the material's density ρ = {bulk} kg/m³: \
+         the solid fraction ρ/ρ_s must lie in (0, 1]; raise `grain_density` (e.g. 2650.0 for \
+         quartz, 2450.0 for glass) or lower the material's `density`"
+    )]
+    GrainNotDenserThanBulk { grain: f64, bulk: f64 },
 }
 
 /// Check a friction angle in degrees and return `m = 18 sin φ / (9 − sin² φ)`

@@ -25,7 +25,7 @@ use std::path::Path;
 
 use mpm_constitutive::{
     run_path, DruckerPragerParams, ElementRow, FillingParams, KolymbasParams, LinearElasticParams,
-    Material, PathSpec, PerzynaParams,
+    Material, MuIParams, PathSpec, PerzynaParams,
 };
 use mpm_core::{Group, MaterialGroup};
 use serde::de::DeserializeOwned;
@@ -183,7 +183,10 @@ impl MaterialRegistry {
     /// - `Perzyna(young, poisson, friction_angle, fluidity, exponent)`;
     /// - `Kolymbas(c1, c2, c3, c4[, floor_pressure, max_substeps])`;
     /// - `Filling(kappa, poisson, e0, p0, friction_angle, bulk_viscosity,
-    ///   fluidity, exponent, solid_density)`.
+    ///   fluidity, exponent, solid_density)`;
+    /// - `MuI(young, poisson, mu_s, mu_2, i0, grain_diameter,
+    ///   grain_density)` (friction as coefficients; the grain density is
+    ///   checked against the material's).
     ///
     /// Units are those of [`mpm_constitutive::params`]: Pa, degrees, 1/s,
     /// Pa·s, kg/m³.
@@ -194,6 +197,9 @@ impl MaterialRegistry {
         r.register("Perzyna", |p: PerzynaParams| p.build());
         r.register("Kolymbas", |p: KolymbasParams| p.build());
         r.register_with_density("Filling", |p: FillingParams, density| {
+            p.build_for_density(density)
+        });
+        r.register_with_density("MuI", |p: MuIParams, density| {
             p.build_for_density(density)
         });
         r

@@ -29,6 +29,11 @@ const LAWS: &[(&str, &str)] = &[
         "(kappa: 0.02, poisson: 0.3, e0: 0.9, p0: 600.0, friction_angle: 30.0, \
          bulk_viscosity: 1.0e4, fluidity: 1.0e4, exponent: 1.0, solid_density: 2850.0)",
     ),
+    (
+        "MuI",
+        "(young: 1.0e6, poisson: 0.3, mu_s: 0.58206, mu_2: 0.84366, i0: 0.279, \
+         grain_diameter: 0.53e-3, grain_density: 2450.0)",
+    ),
 ];
 
 const SCENARIO: &str = r#"Scenario(
@@ -77,6 +82,7 @@ fn each_builtin_law_parses_and_builds_from_ron() {
             "Filling",
             "Kolymbas",
             "LinearElastic",
+            "MuI",
             "Perzyna"
         ]
     );
@@ -267,6 +273,7 @@ fn the_shipped_law_files_run_along_every_path() {
         "perzyna.ron",
         "kolymbas.ron",
         "filling.ron",
+        "mu-i.ron",
     ] {
         let (text, path) = law_file(file);
         let confining = if file == "filling.ron" { 600.0 } else { 100e3 };

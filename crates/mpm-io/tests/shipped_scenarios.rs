@@ -48,6 +48,7 @@ fn plane_silos_have_the_seed_discretisation() {
         "plane-discharge-dp.ron",
         "plane-discharge-viscoplastic.ron",
         "plane-discharge-kolymbas.ron",
+        "plane-discharge-mu-i.ron",
     ] {
         check(f, Some((3011, 5768, 20736)), 1.25e-4);
     }
@@ -60,4 +61,5 @@ fn plane_silos_have_the_seed_discretisation() {
 fn axisymmetric_silos_have_the_seed_discretisation() {
     check("axisym-discharge.ron", Some((5080, 9818, 31000)), 2.5e-5);
     check("axisym-insert.ron", Some((5125, 9876, 31232)), 2.5e-5);
+    check("axisym-discharge-mu-i.ron", Some((5080, 9818, 31000)), 2.5e-5);
 }
