@@ -185,7 +185,14 @@ fn mu_i_simple_shear_shows_mu_of_i_at_its_rate() {
         let out = out_dir(&format!("element-mu-i-{rate}"));
         let (rows, err) = element(
             "mu-i.ron",
-            &["--path", "simple-shear", "--confining", "1e3", "--rate", rate],
+            &[
+                "--path",
+                "simple-shear",
+                "--confining",
+                "1e3",
+                "--rate",
+                rate,
+            ],
             &out,
         );
         assert!(err.is_empty(), "{err}");
@@ -193,7 +200,10 @@ fn mu_i_simple_shear_shows_mu_of_i_at_its_rate() {
         let (p, tau) = (last[4], last[7]);
         let i = rate.parse::<f64>().unwrap() * d / (p / rho_s).sqrt();
         let mu = mu_s + (mu_2 - mu_s) / (i0 / i + 1.0);
-        println!("γ̇ = {rate}: I = {i:.4e}, σ_xy/p = {:.6}, μ(I) = {mu:.6}", tau / p);
+        println!(
+            "γ̇ = {rate}: I = {i:.4e}, σ_xy/p = {:.6}, μ(I) = {mu:.6}",
+            tau / p
+        );
         assert!((tau / p / mu - 1.0).abs() < 1e-4, "{rate}: {}", tau / p);
     }
 }

@@ -249,10 +249,7 @@ mod tests {
             bad(|p| p.mu_2 = f64::INFINITY),
             ParamError::MuIFriction { .. }
         ));
-        assert!(matches!(
-            bad(|p| p.i0 = 0.0),
-            ParamError::InertialNumber(_)
-        ));
+        assert!(matches!(bad(|p| p.i0 = 0.0), ParamError::InertialNumber(_)));
         assert!(matches!(
             bad(|p| p.grain_diameter = -1e-3),
             ParamError::GrainDiameter(_)

@@ -187,13 +187,19 @@ proptest! {
         dt in prop_oneof![Just(0.0), Just(1e-300), 1e-9f64..1.0, Just(1e300)],
         sign in prop_oneof![Just(1.0), Just(0.0), Just(-1.0)],
     ) {
-        let p = sign * 10f64.powf(log_p);
-        let mut s = dev.deviator() * (scale * p.abs()) - Sym3::isotropic(p);
+        let size = 10f64.powf(log_p);
+        let p = sign * size;
+        let mut s = dev.deviator() * (scale * size) - Sym3::isotropic(p);
+        // The pressure as the law sees it (p = 0 rounds to either sign).
+        let p = s.pressure();
         let u = law.update(&mut (), &mut s, &Sym3::ZERO, dt);
         prop_assert!(s.is_finite(), "{s:?} {u:?}");
         prop_assert!(s.pressure() >= 0.0);
         prop_assert!(tau(&s) <= law.mu_2 * s.pressure() * (1.0 + 1e-12), "{s:?} {u:?}");
-        if p <= 0.0 && scale > 0.0 && dev.deviator().norm() > 0.0 {
+        // Tension or p = 0 with a deviator returns σ = 0, where ½ s:s does
+        // not underflow (the deviator's components above 1e-150 Pa; below
+        // that τ rounds to 0 and the stress is left as it is, finite).
+        if p <= 0.0 && log_p > -150.0 && scale > 1e-3 && dev.deviator().norm() > 1e-3 {
             prop_assert_eq!((s, u), (Sym3::ZERO, Update::Apex));
         }
     }
@@ -214,9 +220,9 @@ proptest! {
 /// cone `q = m p` is the circle `τ = q/√3 = (m/√3) p`, so μ(I) with
 /// `μ_s = m/√3` has the same yield surface and the same radial return
 /// (this is how the shipped μ(I) silos match the seed's φ = 29.38°,
-/// m = 1.00816, μ_s = 0.58206). Along a drained plane-strain compression
-/// the curves agree to 1e-9 of the confining pressure at an axial rate of
-/// 1e-6 1/s (I ≈ 8e-11), and the difference, ≈ (μ_2 − μ_s)(I/I_0) p, grows
+/// m = 1.00816, μ_s = 0.58206). Along drained triaxial compression and
+/// simple shear the curves agree to 1e-9 of the confining pressure at a
+/// rate of 1e-6 1/s (I ≈ 8e-11), and the difference, ≈ (μ_2 − μ_s)(I/I_0) p, grows
 /// in proportion to the rate: at 10 1/s it is 1000 times that at
 /// 1e-2 1/s, within 5 % (I/I_0 ≤ 3e-3 there, so μ(I) is still linear).
 #[test]
@@ -241,28 +247,42 @@ fn slow_shearing_is_drucker_prager_with_mu_s() {
     }
     .build()
     .unwrap();
-    let path = |rate| {
-        PathSpec::new(
-            Path::PlaneStrain {
+    // Drained triaxial compression at 100 kPa, well past failure (the
+    // Drucker–Prager sand fails near 15 %), and constant-volume simple
+    // shear: the worst difference along either path.
+    let paths = |rate| {
+        [
+            Path::Triaxial {
                 confining: 1e5,
-                axial_strain: 0.2,
+                axial_strain: 0.3,
                 rate,
             },
-            400,
-        )
+            Path::SimpleShear {
+                confining: 1e5,
+                shear_strain: 0.3,
+                rate,
+            },
+        ]
     };
     let worst = |rate: f64| {
-        let a = run_path(&law, &path(rate));
-        let b = run_path(&dp, &path(rate));
-        assert!(a.iter().any(|r| r.update == Update::Plastic));
-        a.iter()
-            .zip(&b)
-            .map(|(x, y)| (x.stress - y.stress).norm() / 1e5)
-            .fold(0.0, f64::max)
+        let mut worst = 0.0f64;
+        for path in paths(rate) {
+            let spec = PathSpec::new(path, 600);
+            let a = run_path(&law, &spec);
+            let b = run_path(&dp, &spec);
+            assert!(
+                a.iter().any(|r| r.update == Update::Plastic),
+                "{path:?}: never flowed"
+            );
+            for (x, y) in a.iter().zip(&b) {
+                worst = worst.max((x.stress - y.stress).norm() / 1e5);
+            }
+        }
+        worst
     };
     let (slow, mid, fast) = (worst(1e-6), worst(1e-2), worst(10.0));
     println!(
-        "μ(I) vs DP along plane strain: {slow:.2e} at 1e-6 1/s, {mid:.2e} at 1e-2, {fast:.2e} at 10"
+        "μ(I) vs DP along triaxial and simple shear: {slow:.2e} at 1e-6 1/s, {mid:.2e} at 1e-2, {fast:.2e} at 10"
     );
     assert!(slow < 1e-9, "{slow}");
     let ratio = fast / mid;

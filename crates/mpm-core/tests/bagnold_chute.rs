@@ -18,7 +18,8 @@
 
 use mpm_constitutive::{MuI, MuIParams, Sym3};
 use mpm_core::{
-    Group, NodeConstraints, ParticleInit, PlaneStrain, Scheme, Simulation, SolverParams, Vec2,
+    Group, NodeConstraints, ParticleInit, PicFlip, PlaneStrain, Scheme, Simulation, SolverParams,
+    Vec2,
 };
 use mpm_mesh::{rectangle, CellId, Diagonal, Mesh, NodeId, TriMesh, TriStencil};
 
@@ -97,21 +98,24 @@ impl Mesh for PeriodicStrip {
 
 const G: f64 = 9.81;
 /// Layer thickness (m).
-const H: f64 = 0.1;
+const H: f64 = 0.05;
 /// Solid fraction `φ` and grain density (glass, kg/m³).
 const PHI: f64 = 0.6;
 const RHO_S: f64 = 2450.0;
 /// Elements across the layer, and along the slope.
 const NY: usize = 20;
 const NX: usize = 2;
+/// Particles along each side of a square of the mesh (9 a square).
+const PER_CELL: usize = 3;
+/// The FLIP share of the particle velocity update (the rest PIC).
+const FLIP: f64 = 0.997;
 
 /// Glass beads' friction (Jop et al. 2006: μ_s = tan 20.9°, μ_2 = tan
-/// 32.76°, I_0 = 0.279) with a grain of `d = H/10 = 1 cm`, so that the
-/// layer is thin in grains and the flow settles within about a second
-/// (the momentum diffuses over `H` in ~ (H/d) sqrt(H/g)/3 ≈ 0.3 s); the
-/// profile depends on `d` only through `I_θ/d`. Soft elasticity (E = 1 MPa,
-/// the seed's) keeps the step long; the elastic shear strain stays below
-/// 2e-3.
+/// 32.76°, I_0 = 0.279) with a grain of `d = H/5 = 1 cm`, so that the layer
+/// is thin in grains and the flow settles within about a second (the
+/// profile depends on `d` only through `I_θ/d`: a finer grain is a faster,
+/// slower-settling flow). Soft elasticity (E = 1 MPa, the seed's) keeps
+/// the step long; the elastic shear strain stays below 1e-3.
 fn law() -> MuI {
     MuIParams {
         young: 1e6,
@@ -119,7 +123,7 @@ fn law() -> MuI {
         mu_s: 20.9f64.to_radians().tan(),
         mu_2: 32.76f64.to_radians().tan(),
         i0: 0.279,
-        grain_diameter: H / 10.0,
+        grain_diameter: H / 5.0,
         grain_density: RHO_S,
     }
     .build()
@@ -136,12 +140,14 @@ fn bagnold(law: &MuI, theta: f64, z: f64) -> f64 {
 }
 
 struct Chute {
-    sim: Simulation<PlaneStrain, PeriodicStrip>,
+    sim: Simulation<PlaneStrain, PeriodicStrip, PicFlip>,
+    /// Each particle's starting height, by id.
+    z0: Vec<f64>,
 }
 
 impl Chute {
     /// The layer at rest under its lithostatic, isotropic stress
-    /// `σ = −φ ρ_s g cos θ (H − z) I`, or moving with `velocity(z)`, four
+    /// `σ = −φ ρ_s g cos θ (H − z) I`, or moving with `velocity(z)`, nine
     /// particles in each square of the mesh.
     fn new(theta: f64, velocity: impl Fn(f64) -> f64) -> Chute {
         let h = H / NY as f64;
@@ -162,9 +168,12 @@ impl Chute {
             scheme: Scheme::Musl,
             ..Default::default()
         };
-        let mut sim = Simulation::<PlaneStrain, _>::new(mesh, params, fixed).unwrap();
+        // 0.3 % PIC in the FLIP update (see the Bagnold test for why).
+        let transfer = PicFlip::new(FLIP).unwrap();
+        let mut sim =
+            Simulation::<PlaneStrain, _, _>::with_transfer(mesh, params, fixed, transfer).unwrap();
         let g = sim.add_group(Box::new(Group::new(law, 0)));
-        let per_cell = 2;
+        let per_cell = PER_CELL;
         let a = h / per_cell as f64;
         let mut particles = Vec::new();
         for j in 0..NY * per_cell {
@@ -182,12 +191,15 @@ impl Chute {
             }
         }
         sim.add_particles(g, &particles).unwrap();
-        Chute { sim }
+        let z0 = particles.iter().map(|p| p.position.y).collect();
+        Chute { sim, z0 }
     }
 
     fn run_to(&mut self, t: f64) {
         while self.sim.time() < t {
-            self.sim.step().unwrap();
+            if let Err(e) = self.sim.step() {
+                panic!("t = {}: {e}", self.sim.time());
+            }
         }
     }
 
@@ -198,6 +210,15 @@ impl Chute {
             .iter()
             .zip(&p.velocity)
             .map(|(x, v)| (x.y, v.x))
+            .collect()
+    }
+
+    /// `(z0, u)` of every particle, `z0` where it started.
+    fn labelled(&self) -> Vec<(f64, f64)> {
+        let p = self.sim.groups()[0].particles();
+        p.id.iter()
+            .zip(&p.velocity)
+            .map(|(&i, v)| (self.z0[i as usize], v.x))
             .collect()
     }
 }
@@ -216,12 +237,23 @@ fn band(points: &[(f64, f64)], lo: f64, hi: f64, exact: impl Fn(f64) -> f64) -> 
 
 /// θ = 25° (tan θ = 0.466, between μ_s = 0.382 and μ_2 = 0.644; I_θ =
 /// 0.133): from rest, the layer reaches the Bagnold profile, whose surface
-/// velocity is 0.648 m/s. Measured over the top row of particles (z within
-/// H/40 of the surface, compared with the analytical u at the same
-/// particles) after 2 s: the surface velocity within 5 % of the analytical
-/// one, and the shape `u(H/2)/u_surface` (particles within H/40 of
-/// mid-depth; analytical 1 − 2^{−3/2} = 0.646) within 5 %. The velocity
-/// changes by less than 1 % over the last 0.25 s (steady).
+/// velocity is 0.229 m/s (H = 5 cm, d = 1 cm, φ = 0.6). Particles are
+/// compared by where they started (`z0`; the particle positions of the
+/// layer's top sink by 1 % over the run, a drift of the FLIP positions
+/// that the volumes do not show). After 2 s: the surface velocity (the top
+/// row of particles, against the analytical u at the same particles)
+/// within 5 %, and the shape `u(H/2)/u_surface` (particles within H/40 of
+/// mid-depth; analytical 1 − 2^{−3/2} = 0.646 at exactly H/2) within 5 %;
+/// the surface velocity changes by less than 1 % over the last 0.25 s
+/// (steady). Measured: surface −0.00 %, shape −0.29 %.
+///
+/// The figure depends on the transfer: with pure FLIP the velocity noise
+/// turns the stress off the shear direction, so a larger `τ` (a larger
+/// `I`) carries the same `σ_xy` and the layer runs fast (surface +6.4 %
+/// with 9 particles a square, +10 % with 4); 1 % PIC slows it (−8.8 %
+/// with 4 a square) by its numerical viscosity ~ (1 − flip) h²/Δt. The
+/// test runs 0.3 % PIC and 9 particles a square, where both are small
+/// (with 4 a square: +2.7 %; on a mesh twice as fine: +5.0 %).
 #[test]
 fn the_layer_reaches_the_bagnold_profile() {
     let theta = 25f64.to_radians();
@@ -230,9 +262,9 @@ fn the_layer_reaches_the_bagnold_profile() {
     let mut chute = Chute::new(theta, |_| 0.0);
     chute.run_to(1.75);
     let a = H / (2 * NY) as f64;
-    let (before, _) = band(&chute.points(), H - a, H, exact);
+    let (before, _) = band(&chute.labelled(), H - a, H, exact);
     chute.run_to(2.0);
-    let pts = chute.points();
+    let pts = chute.labelled();
     let (surface, surface_exact) = band(&pts, H - a, H, exact);
     let (mid, mid_exact) = band(&pts, 0.5 * H - 0.5 * a, 0.5 * H + 0.5 * a, exact);
     let shape = mid / surface;
@@ -247,7 +279,10 @@ fn the_layer_reaches_the_bagnold_profile() {
     );
     for k in 0..NY {
         let (u, e) = band(&pts, k as f64 * 2.0 * a, (k + 1) as f64 * 2.0 * a, exact);
-        println!("  z = {:.4}: u = {u:.4}, analytical {e:.4}", (k as f64 + 0.5) * 2.0 * a);
+        println!(
+            "  z = {:.4}: u = {u:.4}, analytical {e:.4}",
+            (k as f64 + 0.5) * 2.0 * a
+        );
     }
     assert!((surface / surface_exact - 1.0).abs() < 0.05);
     assert!((shape / shape_exact - 1.0).abs() < 0.05);
@@ -255,22 +290,22 @@ fn the_layer_reaches_the_bagnold_profile() {
 }
 
 /// θ = 15° (tan θ = 0.268 < μ_s = 0.382): the layer, started with the
-/// 25° Bagnold profile (0.648 m/s at the surface), decelerates at least
-/// at g (μ_s cos θ − sin θ) = 1.08 m/s² and stops: after 1.5 s no particle
-/// moves faster than 2 % of the initial surface velocity (what is left
-/// is the elastic ringing of the stopped layer).
+/// 25° Bagnold profile (0.229 m/s at the surface), decelerates at least
+/// at g (μ_s cos θ − sin θ) = 1.08 m/s² and stops: after 1 s no particle
+/// moves faster than 1 % of the initial surface velocity. Measured: it is
+/// below 0.2 % from t = 0.2 s on (what is left is a slow elastic sway).
 #[test]
 fn below_mu_s_the_layer_stops() {
     let law = law();
     let start = |z: f64| bagnold(&law, 25f64.to_radians(), z);
     let u0 = start(H);
     let mut chute = Chute::new(15f64.to_radians(), start);
-    chute.run_to(1.5);
+    chute.run_to(1.0);
     let fastest = chute
         .points()
         .iter()
         .map(|(_, u)| u.abs())
         .fold(0.0, f64::max);
-    println!("θ = 15°: fastest particle {fastest:.2e} m/s after 1.5 s (started at {u0:.3})");
-    assert!(fastest < 0.02 * u0, "{fastest}");
+    println!("θ = 15°: fastest particle {fastest:.2e} m/s after 1 s (started at {u0:.3})");
+    assert!(fastest < 0.01 * u0, "{fastest}");
 }

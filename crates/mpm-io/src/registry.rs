@@ -199,9 +199,7 @@ impl MaterialRegistry {
         r.register_with_density("Filling", |p: FillingParams, density| {
             p.build_for_density(density)
         });
-        r.register_with_density("MuI", |p: MuIParams, density| {
-            p.build_for_density(density)
-        });
+        r.register_with_density("MuI", |p: MuIParams, density| p.build_for_density(density));
         r
     }
 

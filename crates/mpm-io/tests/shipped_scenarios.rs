@@ -61,5 +61,9 @@ fn plane_silos_have_the_seed_discretisation() {
 fn axisymmetric_silos_have_the_seed_discretisation() {
     check("axisym-discharge.ron", Some((5080, 9818, 31000)), 2.5e-5);
     check("axisym-insert.ron", Some((5125, 9876, 31232)), 2.5e-5);
-    check("axisym-discharge-mu-i.ron", Some((5080, 9818, 31000)), 2.5e-5);
+    check(
+        "axisym-discharge-mu-i.ron",
+        Some((5080, 9818, 31000)),
+        2.5e-5,
+    );
 }
