@@ -238,22 +238,23 @@ fn band(points: &[(f64, f64)], lo: f64, hi: f64, exact: impl Fn(f64) -> f64) -> 
 /// θ = 25° (tan θ = 0.466, between μ_s = 0.382 and μ_2 = 0.644; I_θ =
 /// 0.133): from rest, the layer reaches the Bagnold profile, whose surface
 /// velocity is 0.229 m/s (H = 5 cm, d = 1 cm, φ = 0.6). Particles are
-/// compared by where they started (`z0`; the particle positions of the
-/// layer's top sink by 1 % over the run, a drift of the FLIP positions
-/// that the volumes do not show). After 2 s: the surface velocity (the top
-/// row of particles, against the analytical u at the same particles)
-/// within 5 %, and the shape `u(H/2)/u_surface` (particles within H/40 of
-/// mid-depth; analytical 1 − 2^{−3/2} = 0.646 at exactly H/2) within 5 %;
-/// the surface velocity changes by less than 1 % over the last 0.25 s
-/// (steady). Measured: surface −0.00 %, shape −0.29 %.
+/// compared by where they started (`z0`: the positions of the layer's top
+/// sink by about 2 % over the run, a drift of the FLIP positions that the
+/// volumes do not show). After 2 s: the surface velocity (the particles
+/// that started within H/40 of the surface, against the analytical u at
+/// the same particles) within 5 %, and the shape `u(H/2)/u_surface`
+/// (particles within H/40 of mid-depth; analytical 1 − 2^{−3/2} = 0.646 at
+/// exactly H/2) within 5 %; the surface velocity changes by less than 1 %
+/// over the last 0.25 s (steady). Measured: surface −0.00 %, shape
+/// −0.29 %.
 ///
-/// The figure depends on the transfer: with pure FLIP the velocity noise
-/// turns the stress off the shear direction, so a larger `τ` (a larger
-/// `I`) carries the same `σ_xy` and the layer runs fast (surface +6.4 %
-/// with 9 particles a square, +10 % with 4); 1 % PIC slows it (−8.8 %
-/// with 4 a square) by its numerical viscosity ~ (1 − flip) h²/Δt. The
-/// test runs 0.3 % PIC and 9 particles a square, where both are small
-/// (with 4 a square: +2.7 %; on a mesh twice as fine: +5.0 %).
+/// The figure depends on the transfer. Pure FLIP runs fast (surface
+/// +6.4 % with 9 particles a square, +10 % with 4; presumably its velocity
+/// noise turns the stress off the shear direction, so that a larger `τ`,
+/// a larger `I`, carries the same `σ_xy`); 1 % PIC runs slow (−8.8 % with 4
+/// a square), by its numerical viscosity ~ (1 − flip) h²/Δt. The test runs
+/// 0.3 % PIC and 9 particles a square (0.3 % PIC with 4 a square: +2.7 %,
+/// and +5.0 % on a mesh twice as fine).
 #[test]
 fn the_layer_reaches_the_bagnold_profile() {
     let theta = 25f64.to_radians();
