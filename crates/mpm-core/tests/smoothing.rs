@@ -37,6 +37,20 @@ fn particles<K: Kinematics>(
     (p, stencils)
 }
 
+/// 150 points spread over the mesh (golden-ratio steps), masses 0–2.
+fn spread_points() -> Vec<(f64, f64, f64)> {
+    (0..150)
+        .map(|k| {
+            let t = k as f64;
+            (
+                (t * 0.618_034).fract(),
+                (t * 0.414_214).fract(),
+                1.0 + (t * 0.3).sin(),
+            )
+        })
+        .collect()
+}
+
 fn mesh() -> TriMesh {
     rectangle(0.1, 0.1, 1.1, 1.1, 6, 6, Diagonal::Alternating).unwrap()
 }
@@ -79,16 +93,7 @@ fn point() -> impl Strategy<Value = (f64, f64, f64)> {
 #[test]
 fn uniform_increments_are_left_alone() {
     let mesh = mesh();
-    let pts: Vec<_> = (0..150)
-        .map(|k| {
-            let t = k as f64;
-            (
-                (t * 0.618_034).fract(),
-                (t * 0.414_214).fract(),
-                1.0 + (t * 0.3).sin(),
-            )
-        })
-        .collect();
+    let pts = spread_points();
     fn check<K: Kinematics>(mesh: &TriMesh, pts: &[(f64, f64, f64)], nodal: &[Vec2]) {
         let (mut p, st) = particles::<K>(mesh, pts, nodal);
         let before = p.strain_increment.clone();
@@ -212,16 +217,7 @@ fn mean_var(v: &[f64], m: &[f64]) -> (f64, f64) {
 /// in ln ρ) at any share, in both kinematics.
 #[test]
 fn relaxation_leaves_a_uniform_density_alone() {
-    let pts: Vec<_> = (0..150)
-        .map(|k| {
-            let t = k as f64;
-            (
-                (t * 0.618_034).fract(),
-                (t * 0.414_214).fract(),
-                1.0 + (t * 0.3).sin(),
-            )
-        })
-        .collect();
+    let pts = spread_points();
     for relax in [0.1, 1.0] {
         let (b, a, _) = relaxed::<PlaneStrain>(&pts, |_| 1500.0, relax, 2);
         let (b2, a2, _) = relaxed::<Axisymmetric>(&pts, |_| 1500.0, relax, 2);
@@ -236,16 +232,7 @@ fn relaxation_leaves_a_uniform_density_alone() {
 /// relax as if it were not there.
 #[test]
 fn dilated_particles_take_no_part() {
-    let pts: Vec<_> = (0..150)
-        .map(|k| {
-            let t = k as f64;
-            (
-                (t * 0.618_034).fract(),
-                (t * 0.414_214).fract(),
-                1.0 + (t * 0.3).sin(),
-            )
-        })
-        .collect();
+    let pts = spread_points();
     let dense = |i: usize| 1000.0 + 500.0 * (i as f64 * 0.37).sin().abs();
     // Every seventh particle dilated to a quarter of its initial density.
     let with_loose = |i: usize| if i % 7 == 0 { 250.0 } else { dense(i) };
