@@ -117,7 +117,7 @@ fn element(law: &str, extra: &[&str], out: &Path) -> (Vec<Vec<f64>>, String) {
 /// 1500 kg/m³): by default the triaxial test starts there and stays there
 /// (σ_r = 600 Pa), reaching q/p = m = 1.02857 at φ = 30°
 /// (docs/equations.md §Filling model), with no warning. At the old default,
-/// 100 kPa, the first step collapses it to 718 Pa: warned, with the
+/// 100 kPa, the first step collapses it to 717.7 Pa: warned, with the
 /// density that holds 100 kPa (1585.4 kg/m³).
 #[test]
 fn the_filling_law_starts_at_its_own_pressure_and_warns_at_another() {
@@ -139,9 +139,9 @@ fn the_filling_law_starts_at_its_own_pressure_and_warns_at_another() {
         &["--path", "triaxial", "--confining", "100e3"],
         &out_dir("element-filling-100kpa"),
     );
-    assert!((rows[1][4] - 717.8).abs() < 0.1, "p1 = {}", rows[1][4]);
+    assert!((rows[1][4] - 717.7).abs() < 0.1, "p1 = {}", rows[1][4]);
     assert!(
-        err.contains("warning: the law does not hold the confining pressure 100000 Pa: the first increment took p to 717.8 Pa"),
+        err.contains("warning: the law does not hold the confining pressure 100000 Pa: the first increment took p to 717.7 Pa"),
         "{err}"
     );
     assert!(err.contains("--confining 600.0"), "{err}");

@@ -11,6 +11,9 @@
 //!
 //! `G = 3/2 (1 − 2ν)/(1 + ν) (1+e0)/κ p exp ε_vol`   (seed eq. 15 and below),
 //!
+//! with `p` the pressure of eq. 14, its viscous part included (the seed:
+//! "the shear modulus dependent on pressure, p", the mean normal stress),
+//!
 //! plus the Perzyna viscoplastic flow of seed eq. 13 (`g = q`), integrated by
 //! the same backward-Euler return as [`crate::perzyna`].
 
@@ -156,9 +159,29 @@ impl Filling {
         1.5 * (1.0 - 2.0 * self.poisson) / (1.0 + self.poisson) * k
     }
 
-    /// `G = 3/2 (1 − 2ν)/(1 + ν) K` (docs/equations.md §Filling model).
+    /// `G = 3/2 (1 − 2ν)/(1 + ν) K` (docs/equations.md §Filling model): the
+    /// shear modulus at rest, where the pressure is the elastic one.
     pub fn shear_modulus(&self, eps_vol: f64) -> f64 {
         self.shear_of_bulk(self.tangent_bulk(eps_vol))
+    }
+
+    /// `G = 3/2 (1 − 2ν)/(1 + ν) (1+e0)/κ p exp ε_vol` at the pressure `p`
+    /// (seed eq. 15: elastic plus viscous; never below the elastic one, so
+    /// a tension-free `p ≤ 0` gives the modulus at rest).
+    pub fn shear_modulus_at(&self, eps_vol: f64, p: f64) -> f64 {
+        let (p_el, k) = self.pressure_and_bulk(eps_vol);
+        self.shear_at(p_el, k, p)
+    }
+
+    /// [`Filling::shear_modulus_at`] from `(p_el, K)` of `ε_vol`: `K p/p_el`,
+    /// as `K/p_el = (1+e0)/κ exp ε_vol` does not depend on the pressure.
+    fn shear_at(&self, p_el: f64, k: f64, p: f64) -> f64 {
+        let k_at_p = if p > p_el && p_el > 0.0 {
+            (k / p_el * p).min(f64::MAX)
+        } else {
+            k
+        };
+        self.shear_of_bulk(k_at_p)
     }
 
     /// `ε_vol = ln((1+e)/(1+e0))` with `e = ρ_s/ρ − 1`, i.e.
@@ -210,9 +233,14 @@ impl Material for Filling {
         };
         let (p_el, k) = self.pressure_and_bulk(eps);
         let p = p_el + p_visc;
-        // Seed eq. 15: s° = 2G (e − eᵛᵖ); G **(choice)** at the end-of-step
-        // ε_vol, from the elastic pressure only (the tangent of eq. 14).
-        let g = self.shear_of_bulk(k);
+        // Seed eq. 15: s° = 2G (e − eᵛᵖ); G at the end-of-step ε_vol and
+        // this step's pressure p, viscous part included (the seed's G is
+        // "dependent on pressure, p", the mean normal stress of eq. 14). In
+        // an impact it is the viscous pressure that gives loose material
+        // its shear stiffness: with the elastic pressure alone a portion
+        // at 1000 kg/m³ (p_el ≈ 0) has none and splashes across the floor
+        // like a liquid (docs/equations.md §Filling model).
+        let g = self.shear_at(p_el, k, p);
         let s_tr = stress.deviator() + de.deviator() * (2.0 * g);
         let trial = s_tr - Sym3::isotropic(p);
         // **(choice)** The static cone uses the total pressure p of the
@@ -223,23 +251,26 @@ impl Material for Filling {
         u
     }
 
-    /// `sqrt((K + 4G/3)/ρ)` with the tangent moduli; the bulk viscosity
-    /// does not enter (it limits the step through `Δt < ρ h²/μ`-type bounds,
-    /// which the core has to check separately).
-    fn wave_speed(&self, state: &FillingState, _stress: &Sym3, density: f64) -> f64 {
-        let k = self.tangent_bulk(state.eps_vol);
-        let g = self.shear_of_bulk(k);
+    /// `sqrt((K + 4G/3)/ρ)` with the tangent bulk modulus and `G` at the
+    /// stress's pressure (viscous part included, as in `update`); the bulk
+    /// viscosity itself does not enter (it limits the step through
+    /// `Δt < ρ h²/μ`-type bounds, which the core has to check separately).
+    fn wave_speed(&self, state: &FillingState, stress: &Sym3, density: f64) -> f64 {
+        let (p_el, k) = self.pressure_and_bulk(state.eps_vol);
+        let g = self.shear_at(p_el, k, stress.pressure());
         ((k + 4.0 / 3.0 * g) / density).sqrt()
     }
 
-    /// `p²/(2K) + s:s/(4G)` with the current tangent moduli (the complementary
-    /// energy of the linearised elastic part).
+    /// `p_el²/(2K) + s:s/(4G)` with the current tangent moduli (the
+    /// complementary energy of the linearised elastic part; `G` at the
+    /// stress's pressure). The viscous pressure stores nothing: counted as
+    /// `p²/(2K)` with the tangent `K ≈ 0` of a loose particle it read as
+    /// 1e90 J in an impact.
     fn stored_energy_density(&self, state: &FillingState, stress: &Sym3) -> f64 {
-        let k = self.tangent_bulk(state.eps_vol);
-        let g = self.shear_of_bulk(k);
-        let p = stress.pressure();
+        let (p_el, k) = self.pressure_and_bulk(state.eps_vol);
+        let g = self.shear_at(p_el, k, stress.pressure());
         let dev = stress.deviator();
-        let vol = if k > 0.0 { 0.5 * p * p / k } else { 0.0 };
+        let vol = if k > 0.0 { 0.5 * p_el * p_el / k } else { 0.0 };
         let sh = if g > 0.0 {
             dev.ddot(&dev) / (4.0 * g)
         } else {
@@ -288,6 +319,35 @@ mod tests {
         let h = 1e-6;
         let k_fd = -(f.elastic_pressure(h) - f.elastic_pressure(-h)) / (2.0 * h);
         assert!((k_fd / f.tangent_bulk(0.0) - 1.0).abs() < 1e-6);
+    }
+
+    #[test]
+    fn shear_modulus_carries_the_viscous_pressure() {
+        // Seed eq. 15 with p of eq. 14: compacting at ε̇ = −10 1/s adds
+        // μ|ε̇| = 1e5 Pa to the pressure and raises G by (p_el + 1e5)/p_el.
+        // A small simple shear γ on top, elastic (far below the cone),
+        // gives s_xy = G γ with that G (rel 1e-9: one step, no return).
+        let f = seed();
+        let dt = 1e-4;
+        let mut st = FillingState { eps_vol: 0.0 };
+        let mut s = Sym3::isotropic(-600.0);
+        let gamma = 1e-9;
+        let de = Sym3::new(-1e-3 / 3.0, -1e-3 / 3.0, -1e-3 / 3.0, 0.5 * gamma);
+        f.update(&mut st, &mut s, &de, dt);
+        let p = s.pressure();
+        let p_el = f.elastic_pressure(st.eps_vol);
+        assert!((p - p_el - 1e5).abs() < 1e-6 * p, "p {p}, p_el {p_el}");
+        let g = f.shear_modulus_at(st.eps_vol, p);
+        assert!((g / f.shear_modulus(st.eps_vol) - p / p_el).abs() < 1e-9 * p / p_el);
+        assert!(
+            (s.xy / (g * gamma) - 1.0).abs() < 1e-9,
+            "{} {}",
+            s.xy,
+            g * gamma
+        );
+        // At rest (no viscous part) it is the modulus of the elastic pressure.
+        assert_eq!(f.shear_modulus_at(0.0, 600.0), f.shear_modulus(0.0));
+        assert_eq!(f.shear_modulus_at(0.0, -5.0), f.shear_modulus(0.0));
     }
 
     #[test]
