@@ -97,6 +97,11 @@ pub struct Found {
 /// Find `path` in the RON `text`, or its nearest ancestor that is written
 /// there; `None` only if the text holds no value at all.
 pub fn locate(text: &str, path: &[Key]) -> Option<Found> {
+    descend(text, path).map(|(found, _)| found)
+}
+
+/// [`locate`], and where the value of the deepest key found starts.
+fn descend(text: &str, path: &[Key]) -> Option<(Found, usize)> {
     let mut s = Scanner::new(text);
     s.skip_blank();
     while s.at(b"#!") {
@@ -113,7 +118,7 @@ pub fn locate(text: &str, path: &[Key]) -> Option<Found> {
     let mut value = s.pos;
     for (depth, key) in path.iter().enumerate() {
         s.pos = value;
-        let Some(entries) = s.entries_of_value() else {
+        let Some((_, entries)) = s.entries_of_value() else {
             break;
         };
         let hit = match *key {
@@ -131,7 +136,37 @@ pub fn locate(text: &str, path: &[Key]) -> Option<Found> {
         };
         value = e.value;
     }
-    Some(found)
+    Some((found, value))
+}
+
+/// The byte range of the value written at `path` (all of it: a number, a
+/// name, `Some(…)`, a struct with its group), if all of the path is
+/// written in `text`.
+pub fn value_span(text: &str, path: &[Key]) -> Option<std::ops::Range<usize>> {
+    let (found, value) = descend(text, path)?;
+    if found.depth != path.len() {
+        return None;
+    }
+    let mut s = Scanner::new(text);
+    s.pos = value;
+    s.skip_value()?;
+    Some(value..s.pos)
+}
+
+/// Where a new named field of the struct at `path` may be written: just
+/// after its opening bracket (inside a `Some(…)`, after a struct or variant
+/// name). `None` if `path` is not all written or its value is no struct (a
+/// number, a name, a list or tuple: a group with positional entries).
+pub fn group_start(text: &str, path: &[Key]) -> Option<usize> {
+    let (found, value) = descend(text, path)?;
+    if found.depth != path.len() {
+        return None;
+    }
+    let mut s = Scanner::new(text);
+    s.pos = value;
+    s.entries_of_value()
+        .filter(|(_, entries)| entries.iter().all(|e| e.name.is_some()))
+        .map(|(open, _)| open)
 }
 
 /// The byte offset of `path` in `text` if all of it is written there.
@@ -357,19 +392,21 @@ impl<'a> Scanner<'a> {
     }
 
     /// The entries of the value here: of its group, after the struct or
-    /// variant name if it has one, and inside a `Some(…)`. `None` for a
-    /// value without a group (a number, a string, a unit variant).
-    fn entries_of_value(&mut self) -> Option<Vec<Entry>> {
+    /// variant name if it has one, and inside a `Some(…)`; with the offset
+    /// just past the group's opening bracket. `None` for a value without a
+    /// group (a number, a string, a unit variant).
+    fn entries_of_value(&mut self) -> Option<(usize, Vec<Entry>)> {
         self.skip_blank();
         let name = self.ident();
         self.skip_blank();
+        let open = self.pos + 1;
         let entries = self.entries()?;
         match (name, entries.as_slice()) {
             (Some((a, b)), [only]) if &self.b[a..b] == b"Some" && only.name.is_none() => {
                 self.pos = only.value;
                 self.entries_of_value()
             }
-            _ => Some(entries),
+            _ => Some((open, entries)),
         }
     }
 }
@@ -454,6 +491,29 @@ Scenario(
         let bare = "(\n  time: (dt: Courant(0.5)),\n)";
         assert_eq!(at(bare, key_path!["time", "dt"].keys()), Some((2, 10)));
         assert_eq!(locate(" // nothing\n", &[]), None);
+    }
+
+    #[test]
+    fn value_spans_and_group_starts() {
+        let span = |p: KeyPath| value_span(TEXT, p.keys()).map(|r| &TEXT[r]);
+        assert_eq!(span(key_path!["solver", "flip"]), Some("0.5"));
+        assert_eq!(span(key_path!["time", "dt"]), Some("Fixed(1e-3)"));
+        assert_eq!(span(key_path!["time", "t_end"]), Some("-1.0"));
+        assert_eq!(
+            span(key_path!["silo"]),
+            Some("Some((fill: (stress: Janssen(k0: 0.5))))")
+        );
+        assert_eq!(span(key_path!["silo", "fill", "stress", "k0"]), Some("0.5"));
+        assert_eq!(span(key_path!["solver", "scheme"]), None);
+        // Inside the group: after `(`, through a variant name and `Some(`.
+        let open = |p: KeyPath| group_start(TEXT, p.keys()).map(|o| &TEXT[o..o + 6]);
+        assert_eq!(open(key_path!["solver"]), Some("flip_x"));
+        assert_eq!(open(key_path!["silo"]), Some("fill: "));
+        assert_eq!(open(key_path!["time"]), Some("t_end:"));
+        assert_eq!(open(key_path!["time", "dt"]), None);
+        assert_eq!(open(key_path!["boundaries"]), None);
+        assert_eq!(open(key_path!["solver", "flip"]), None);
+        assert_eq!(open(key_path!["nothing"]), None);
     }
 
     #[test]

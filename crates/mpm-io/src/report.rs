@@ -57,8 +57,9 @@ fn ratio(a: Option<f64>, b: Option<f64>) -> String {
     }
 }
 
-/// The output time nearest to `t`.
-fn nearest(rows: &[TractionMaxRow], t: f64) -> Option<&TractionMaxRow> {
+/// The output time nearest to `t` (also `mpm study`'s figures at the
+/// reference's times).
+pub fn nearest(rows: &[TractionMaxRow], t: f64) -> Option<&TractionMaxRow> {
     rows.iter()
         .min_by(|a, b| (a.t - t).abs().total_cmp(&(b.t - t).abs()))
 }

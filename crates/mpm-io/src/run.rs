@@ -88,6 +88,12 @@ pub struct Summary {
     /// Particle-steps per second of stepping (one particle through one
     /// whole step).
     pub particle_steps_per_s: f64,
+    /// Particle-steps taken (one particle through one whole step), over
+    /// the restarts too: the run's cost in work.
+    pub particle_steps: f64,
+    /// The most resident memory the process had used when the run ended
+    /// (`VmHWM`, bytes; `None` where the system does not say).
+    pub peak_memory_bytes: Option<u64>,
     pub mass_initial: f64,
     pub mass_final: f64,
     pub mass_removed: f64,
@@ -488,6 +494,8 @@ pub fn run_with(
         } else {
             0.0
         },
+        particle_steps,
+        peak_memory_bytes: crate::cost::peak_memory(),
         mass_initial,
         mass_final: last.mass,
         mass_removed: solver.mass_removed(),

@@ -31,7 +31,7 @@ mod error;
 pub mod folder;
 pub mod geometry_read;
 pub mod layout;
-pub(crate) mod number;
+pub mod number;
 #[cfg(feature = "figures")]
 pub mod plot;
 pub mod pvd;

@@ -7,7 +7,7 @@
 /// notation otherwise so that `1e-9` does not print as `0.000000001` and
 /// `1e300` not as 301 digits. Non-finite values print as `NaN`, `inf`,
 /// `-inf`, which `str::parse::<f64>` (and numpy, pandas) read back.
-pub(crate) fn format_f64(v: f64) -> String {
+pub fn format_f64(v: f64) -> String {
     let a = v.abs();
     if v == 0.0 || !v.is_finite() || (1e-3..1e7).contains(&a) {
         format!("{v}")
@@ -18,7 +18,7 @@ pub(crate) fn format_f64(v: f64) -> String {
 
 /// Tick text: up to four significant digits, no float noise
 /// (`0.30000000000000004` → `0.3`), scientific beyond `[1e-3, 1e4)`.
-pub(crate) fn tick_label(v: f64) -> String {
+pub fn tick_label(v: f64) -> String {
     let a = v.abs();
     if a < 1e-12 {
         return "0".into();

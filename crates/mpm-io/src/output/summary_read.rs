@@ -28,6 +28,10 @@ pub struct SummaryFile {
     /// The quasi-static solve of the initial state, if the run had one.
     pub initial_state: Option<crate::build::InitialSolve>,
     pub particle_steps_per_s: Option<f64>,
+    /// Particle-steps taken, and the process's peak resident memory
+    /// (bytes); absent in older summaries.
+    pub particle_steps: Option<f64>,
+    pub peak_memory_bytes: Option<u64>,
     pub mass_initial: Option<f64>,
     pub mass_final: Option<f64>,
     pub mass_removed: Option<f64>,
