@@ -8,6 +8,7 @@ mod plot;
 mod progress;
 mod report;
 mod stream;
+mod study;
 mod threads;
 
 use std::path::{Path, PathBuf};
@@ -146,6 +147,14 @@ enum Command {
         #[arg(long, value_name = "OTHER_DIR")]
         compare: Option<PathBuf>,
     },
+    /// A sweep over scenario values: runs every combination of the
+    /// `--vary` values (each an `mpm run` of the scenario with the values
+    /// written in, resumed where an interrupted sweep stopped), and writes
+    /// each run's figures, their error against a reference run and the
+    /// cost to DIR/study.csv and study.md, with error-against-cost figures
+    /// (docs/study.md). `--emit` writes a Slurm or GNU parallel file
+    /// instead, `--collect` gathers the runs afterwards.
+    Study(study::StudyArgs),
     /// Compare a run with its reference figures; prints Markdown and
     /// writes RUN_DIR/report.md.
     Report {
@@ -365,6 +374,7 @@ fn real_main() -> Result<ExitCode> {
             plot::run(&run_dir, compare.as_deref())?;
             Ok(ExitCode::SUCCESS)
         }
+        Command::Study(args) => study::run(args, &registry),
         Command::Report { run_dir } => {
             report::run(&run_dir)?;
             Ok(ExitCode::SUCCESS)

@@ -1,0 +1,140 @@
+//! What `mpm study` reads of one finished run folder: the figures its
+//! scenario produces (from `summary.json` and `series.csv`) and its cost.
+
+use std::path::Path;
+
+use anyhow::{Context, Result};
+use mpm_io::output::{read_csv, read_summary, RunLayout, SummaryFile};
+
+/// A figure of a run: its column name, value, and whether the value is an
+/// error by itself (the energy drift) rather than a figure to compare
+/// with the reference's.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Figure {
+    pub name: String,
+    pub value: f64,
+    pub is_error: bool,
+}
+
+/// One run's figures and cost.
+#[derive(Debug, Clone, Default)]
+pub struct Measured {
+    /// `completed`, `failed: <why>`, `interrupted`, or `missing`.
+    pub status: String,
+    pub figures: Vec<Figure>,
+    pub particles: Option<u64>,
+    pub steps: Option<u64>,
+    pub dt: Option<f64>,
+    pub particle_steps: Option<f64>,
+    pub wall_s: Option<f64>,
+    pub peak_memory_bytes: Option<u64>,
+    pub threads: Option<u64>,
+}
+
+/// The output times at which the largest wall tractions are figures: the
+/// scenario's reference times if it names some, else the last output
+/// time; none without walls.
+pub fn traction_times(s: &SummaryFile) -> Vec<f64> {
+    let reference: Vec<f64> = s
+        .reference
+        .iter()
+        .flat_map(|r| r.tractions.iter().map(|t| t.0))
+        .collect();
+    if !reference.is_empty() {
+        return reference;
+    }
+    s.traction_max.last().map(|r| vec![r.t]).unwrap_or_default()
+}
+
+/// `max_t |E(t) − E(0)| / max_t (kinetic + strain energy)` from a
+/// `series.csv`: the total energy's drift as a share of the mechanical
+/// energy in play (free of the potential energy's datum). `None` without
+/// the columns or with no energy in play.
+fn energy_drift(series: &Path) -> Option<f64> {
+    let (columns, rows) = read_csv(series).ok()?;
+    let col = |name: &str| columns.iter().position(|c| c == name);
+    let (ke, se, te) = (col("kinetic_energy")?, col("strain_energy")?, col("total_energy")?);
+    let e0 = rows.first()?[te];
+    let scale = rows.iter().map(|r| r[ke] + r[se]).fold(0.0, f64::max);
+    let drift = rows.iter().map(|r| (r[te] - e0).abs()).fold(0.0, f64::max);
+    (scale > 0.0).then_some(drift / scale)
+}
+
+/// The particle-steps of a run (from the rate and the stepping time in
+/// summaries older than the `particle_steps` field).
+pub fn particle_steps(s: &SummaryFile) -> Option<f64> {
+    s.particle_steps
+        .or_else(|| Some(s.particle_steps_per_s? * s.step_wall_s?))
+}
+
+/// The figures and cost of the run in `dir`, `σ_max`/`τ_max` at `times`
+/// (each at the nearest output time, if the run got there). A folder
+/// without a summary is `missing`.
+pub fn measure(dir: &Path, times: &[f64]) -> Result<Measured> {
+    let files = RunLayout::new(dir);
+    let path = files.summary_json();
+    if !path.is_file() {
+        return Ok(Measured {
+            status: "missing".into(),
+            ..Default::default()
+        });
+    }
+    let s = read_summary(&path).with_context(|| format!("cannot read {}", path.display()))?;
+    let status = match (s.completed, &s.error) {
+        (Some(true), _) => "completed".to_string(),
+        (_, Some(e)) if e.starts_with("interrupted") => "interrupted".into(),
+        (_, Some(e)) => format!("failed: {e}"),
+        _ => "stopped".into(),
+    };
+    let mut figures = Vec::new();
+    let mut push = |name: String, value: Option<f64>, is_error: bool| {
+        if let Some(value) = value.filter(|v| v.is_finite()) {
+            figures.push(Figure {
+                name,
+                value,
+                is_error,
+            });
+        }
+    };
+    push("flow_rate".into(), s.flow_rate_mean, false);
+    let reached = |t: f64| s.t_end.is_none_or(|end| t <= end + 1e-9 * end.abs().max(1.0));
+    for &t in times.iter().filter(|&&t| reached(t)) {
+        let row = mpm_io::report::nearest(&s.traction_max, t);
+        let label = mpm_io::output::number::tick_label(t);
+        push(format!("sigma_max@{label}"), row.map(|r| r.sigma_max), false);
+        push(format!("tau_max@{label}"), row.map(|r| r.tau_max), false);
+    }
+    push("energy_drift".into(), energy_drift(&files.series_csv()), true);
+    Ok(Measured {
+        status,
+        figures,
+        particles: s.particles,
+        steps: s.steps,
+        dt: s.dt,
+        particle_steps: particle_steps(&s),
+        wall_s: s.wall_s,
+        peak_memory_bytes: s.peak_memory_bytes,
+        threads: s.threads,
+    })
+}
+
+/// The reference's summary for [`traction_times`] and its [`Measured`]:
+/// `path` is a run folder or its `summary.json`.
+pub fn reference_dir(path: &Path) -> Result<&Path> {
+    let dir = if path.is_file() {
+        path.parent().unwrap_or(Path::new("."))
+    } else {
+        path
+    };
+    anyhow::ensure!(
+        RunLayout::new(dir).summary_json().is_file(),
+        "--reference {}: no summary.json there (give a run folder or its summary.json)",
+        path.display()
+    );
+    Ok(dir)
+}
+
+/// The summary of the run in `dir`, if it has one.
+pub fn summary_of(dir: &Path) -> Option<SummaryFile> {
+    read_summary(&RunLayout::new(dir).summary_json()).ok()
+}

@@ -1,0 +1,203 @@
+//! `mpm study SCENARIO --vary KEY=V1,V2,… [--vary …] --out DIR`: a sweep
+//! over scenario values (the full product), each run an `mpm run` of a
+//! variant of the scenario's text with the values written in
+//! (docs/study.md). The parts: the `--vary` keys and the substitution
+//! ([`keys`]), the variants and the study folder ([`sweep`]), running them
+//! ([`execute`]), reading a run ([`measure`]), the table ([`collect`]) and
+//! its figures ([`plot`]), and the files for a cluster scheduler
+//! ([`emit`]).
+
+mod collect;
+mod emit;
+mod execute;
+mod keys;
+mod measure;
+mod plot;
+mod sweep;
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use anyhow::{Context, Result};
+use clap::Args;
+use mpm_io::cost::Limits;
+use mpm_io::MaterialRegistry;
+
+use emit::Emit;
+use execute::{Plan, State};
+use sweep::{StudyDir, Sweep};
+
+/// `mpm study`'s arguments.
+#[derive(Args)]
+pub struct StudyArgs {
+    /// A RON scenario file.
+    #[arg(required_unless_present = "collect")]
+    scenario: Option<PathBuf>,
+    /// A scenario value by its key path and the values it takes, as RON
+    /// text: `time.dt=Courant(0.2),Courant(0.1)`, `silo.size=0.04,0.02`,
+    /// `solver.scheme=Usl,Musl`, `bodies[0].fill=PerElement(2),PerElement(3)`,
+    /// `solver.flip=Some(0.5)`. Commas inside brackets belong to the value.
+    /// A key not written in the scenario (a defaulted field) is added to
+    /// its parent, which must be written. Repeat for more keys: the sweep
+    /// runs every combination.
+    #[arg(long = "vary", value_name = "KEY=V1,V2,…", required_unless_present = "collect")]
+    vary: Vec<String>,
+    /// The run the errors are measured against: `finest` (the run with
+    /// each key at its finest value: the smallest if all its values are
+    /// numbers, else the last listed), `last` (each key at its last listed
+    /// value: for a key whose finest value is the largest, such as the
+    /// particles per element), or a run folder (or its summary.json) of a
+    /// separate run of the same problem. Default: finest.
+    #[arg(long, value_name = "finest|last|RUN")]
+    reference: Option<String>,
+    /// The study folder: study.json, variants/<run>.ron, runs/<run>/,
+    /// logs/<run>.log, study.csv, study.md and error_*.png.
+    #[arg(long, required_unless_present = "collect")]
+    out: Option<PathBuf>,
+    /// Runs at once (default: as many as cores). On the 2-core machine of
+    /// docs/study.md two single-threaded runs at once finished a sweep
+    /// sooner than one two-threaded run at a time.
+    #[arg(long, value_name = "N")]
+    jobs: Option<usize>,
+    /// Threads of each run (default: the cores shared out among the runs
+    /// at once, at least 1). `--jobs 1` alone runs one at a time on all
+    /// cores.
+    #[arg(long, value_name = "N")]
+    threads_per_run: Option<usize>,
+    /// Do not run: write DIR/study.slurm (a Slurm job array, one task per
+    /// run) or DIR/study.parallel (a GNU parallel command file, one line
+    /// per run) and the variant scenarios; gather the results afterwards
+    /// with --collect DIR.
+    #[arg(long, value_enum, value_name = "slurm|parallel")]
+    emit: Option<Emit>,
+    /// Gather the finished runs of the study in DIR into study.csv,
+    /// study.md and the figures (after --emit, or to redo them).
+    #[arg(long, value_name = "DIR", conflicts_with_all = ["scenario", "vary", "out", "emit"])]
+    collect: Option<PathBuf>,
+    /// As `mpm run --max-cells`, for every run.
+    #[arg(long, value_name = "CELLS", default_value_t = Limits::DEFAULT_MAX_CELLS)]
+    max_cells: f64,
+}
+
+pub fn run(args: StudyArgs, registry: &MaterialRegistry) -> Result<ExitCode> {
+    if let Some(dir) = &args.collect {
+        let dir = StudyDir(dir.clone());
+        if let Some(r) = &args.reference {
+            let mut sweep = Sweep::load(&dir)?;
+            sweep.reference = r.clone();
+            sweep.save(&dir)?;
+        }
+        report(&collect::write_all(&dir)?, &dir);
+        return Ok(ExitCode::SUCCESS);
+    }
+    let (Some(scenario), Some(out)) = (&args.scenario, &args.out) else {
+        unreachable!("clap requires them without --collect");
+    };
+    let vary = args
+        .vary
+        .iter()
+        .map(|v| keys::parse_vary(v))
+        .collect::<Result<Vec<_>>>()?;
+    let reference = args.reference.clone().unwrap_or_else(|| "finest".into());
+    let sweep = Sweep::new(scenario, vary, reference)?;
+    let (text, _) = crate::read_scenario(Some(scenario))?;
+    let dir = StudyDir(std::fs::canonicalize(out).unwrap_or_else(|_| out.clone()));
+    for sub in ["variants", "runs", "logs"] {
+        let d = dir.0.join(sub);
+        std::fs::create_dir_all(&d).with_context(|| format!("cannot create {}", d.display()))?;
+    }
+    let dir = StudyDir(std::fs::canonicalize(&dir.0)?);
+    sweep.save(&dir)?;
+
+    // Every variant written and checked (parsed and built as `mpm run`
+    // would) before any runs: a bad value stops the study at once.
+    let limits = Limits {
+        max_cells: args.max_cells,
+    };
+    let mut todo = Vec::new();
+    let mut finished = 0;
+    for v in &sweep.variants {
+        let named = || format!("variant {} of the study", v.slug);
+        let variant = sweep.text(&text, v).with_context(named)?;
+        let path = dir.variant(&v.slug);
+        mpm_io::output::write_atomic_bytes(&path, variant.as_bytes())
+            .with_context(|| format!("cannot write {}", path.display()))?;
+        if args.emit.is_none() && execute::state(&dir.run(&v.slug), &variant) == State::Finished {
+            finished += 1;
+            continue;
+        }
+        crate::load(&variant, &path, registry, &limits).with_context(named)?;
+        todo.push((v, variant));
+    }
+    println!(
+        "study of {}: {} run(s) ({}), into {}",
+        scenario.display(),
+        sweep.variants.len(),
+        sweep
+            .vary
+            .iter()
+            .map(|v| format!("{} × {}", v.values.len(), v.key))
+            .collect::<Vec<_>>()
+            .join(", "),
+        dir.0.display()
+    );
+    if let Some(emit) = args.emit {
+        let file = emit::write(emit, &sweep, &dir)?;
+        println!(
+            "  wrote {} and {} variant scenario(s); gather the runs with `mpm study --collect {}`",
+            file.display(),
+            sweep.variants.len(),
+            dir.0.display()
+        );
+        return Ok(ExitCode::SUCCESS);
+    }
+    if finished > 0 {
+        println!("  {finished} run(s) finished earlier: not run again");
+    }
+    let cores = crate::threads::cores();
+    let jobs = args.jobs.unwrap_or(cores).max(1);
+    let plan = Plan {
+        jobs,
+        threads: args.threads_per_run.unwrap_or((cores / jobs).max(1)),
+        max_cells: args.max_cells,
+    };
+    let interrupt = crate::interrupt::Interrupt::install()?;
+    let outcomes = execute::run_all(&dir, &todo, plan, interrupt.flag())?;
+    let table = collect::write_all(&dir)?;
+    report(&table, &dir);
+    if interrupt.flag().load(std::sync::atomic::Ordering::SeqCst) {
+        eprintln!("interrupted: run the same command again to go on where it stopped");
+        return Ok(interrupt.exit_code());
+    }
+    let failed: Vec<&str> = outcomes
+        .iter()
+        .filter(|o| !o.ok)
+        .map(|o| o.slug.as_str())
+        .collect();
+    if !failed.is_empty() {
+        eprintln!(
+            "error: {} run(s) failed: {} (their logs are in {})",
+            failed.len(),
+            failed.join(", "),
+            dir.0.join("logs").display()
+        );
+        return Ok(ExitCode::FAILURE);
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+/// What the study wrote.
+fn report(table: &collect::Table, dir: &StudyDir) {
+    let done = table
+        .rows
+        .iter()
+        .filter(|(_, m)| m.status == "completed")
+        .count();
+    println!(
+        "  {done} of {} run(s) completed; reference: {}\n  wrote {} and {}",
+        table.rows.len(),
+        table.reference_text(),
+        dir.0.join("study.csv").display(),
+        dir.0.join("study.md").display()
+    );
+}

@@ -1,0 +1,222 @@
+//! The sweep: the full product of the `--vary` values, one variant per
+//! combination, its folder name (slug) and its scenario text; and the
+//! study's folder (`study.json`, `variants/`, `runs/`, `logs/`).
+
+use std::path::{Path, PathBuf};
+
+use anyhow::{bail, Context, Result};
+use serde_json::{json, Value};
+
+use super::keys::{parse_key, substitute, Vary};
+
+/// One run of the sweep: the value of each varied key (in `--vary` order).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Variant {
+    pub slug: String,
+    pub values: Vec<String>,
+}
+
+/// The sweep as `study.json` holds it, for running it and collecting it.
+#[derive(Debug, Clone)]
+pub struct Sweep {
+    pub scenario: PathBuf,
+    pub vary: Vec<Vary>,
+    pub variants: Vec<Variant>,
+    /// `finest`, `last`, or a run folder or summary.json.
+    pub reference: String,
+}
+
+/// The files of a study folder.
+pub struct StudyDir(pub PathBuf);
+
+impl StudyDir {
+    pub fn manifest(&self) -> PathBuf {
+        self.0.join("study.json")
+    }
+    pub fn variant(&self, slug: &str) -> PathBuf {
+        self.0.join("variants").join(format!("{slug}.ron"))
+    }
+    pub fn run(&self, slug: &str) -> PathBuf {
+        self.0.join("runs").join(slug)
+    }
+    pub fn log(&self, slug: &str) -> PathBuf {
+        self.0.join("logs").join(format!("{slug}.log"))
+    }
+}
+
+/// `key=value` pairs as a folder name: letters, digits and `.-_=` only,
+/// the pairs joined by `__`.
+fn slug(vary: &[Vary], values: &[String]) -> String {
+    let safe = |s: &str| {
+        let mut out = String::new();
+        for c in s.chars() {
+            let c = if c.is_ascii_alphanumeric() || ".-".contains(c) {
+                c
+            } else {
+                '_'
+            };
+            if !(c == '_' && out.ends_with('_')) {
+                out.push(c);
+            }
+        }
+        out.trim_matches('_').to_string()
+    };
+    vary.iter()
+        .zip(values)
+        .map(|(v, x)| format!("{}={}", safe(&v.key), safe(x)))
+        .collect::<Vec<_>>()
+        .join("__")
+}
+
+/// Every combination of the values, the first key varying slowest; two
+/// combinations whose slugs would be the same get `-2`, `-3`, ….
+pub fn variants(vary: &[Vary]) -> Vec<Variant> {
+    let mut combos: Vec<Vec<String>> = vec![Vec::new()];
+    for v in vary {
+        combos = combos
+            .into_iter()
+            .flat_map(|c| {
+                v.values.iter().map(move |x| {
+                    let mut c = c.clone();
+                    c.push(x.clone());
+                    c
+                })
+            })
+            .collect();
+    }
+    let mut out: Vec<Variant> = Vec::new();
+    for values in combos {
+        let base = slug(vary, &values);
+        let mut slug = base.clone();
+        let mut k = 1;
+        while out.iter().any(|o| o.slug == slug) {
+            k += 1;
+            slug = format!("{base}-{k}");
+        }
+        out.push(Variant { slug, values });
+    }
+    out
+}
+
+impl Sweep {
+    pub fn new(scenario: &Path, vary: Vec<Vary>, reference: String) -> Result<Sweep> {
+        if vary.is_empty() {
+            bail!("mpm study needs at least one --vary KEY=V1,V2,…");
+        }
+        for (i, v) in vary.iter().enumerate() {
+            if vary[..i].iter().any(|w| w.path == v.path) {
+                bail!("--vary {} is given twice", v.key);
+            }
+        }
+        let variants = variants(&vary);
+        Ok(Sweep {
+            scenario: scenario.to_path_buf(),
+            vary,
+            variants,
+            reference,
+        })
+    }
+
+    /// The scenario text of `variant`: `text` with each key's value
+    /// substituted, headed by a comment naming them.
+    pub fn text(&self, text: &str, variant: &Variant) -> Result<String> {
+        let mut out = text.to_string();
+        for (v, value) in self.vary.iter().zip(&variant.values) {
+            out = substitute(&out, &v.path, value)?;
+        }
+        let pairs: Vec<String> = self
+            .vary
+            .iter()
+            .zip(&variant.values)
+            .map(|(v, x)| format!("{}={x}", v.key))
+            .collect();
+        Ok(format!(
+            "// mpm study variant of {}: {}\n{out}",
+            self.scenario.display(),
+            pairs.join(", ")
+        ))
+    }
+
+    /// Write `study.json` into `dir`.
+    pub fn save(&self, dir: &StudyDir) -> Result<()> {
+        let manifest = json!({
+            "scenario": self.scenario,
+            "reference": self.reference,
+            "vary": self.vary.iter().map(|v| json!({"key": v.key, "values": v.values})).collect::<Vec<_>>(),
+            "runs": self.variants.iter().map(|r| json!({"slug": r.slug, "values": r.values})).collect::<Vec<_>>(),
+        });
+        std::fs::create_dir_all(&dir.0)
+            .with_context(|| format!("cannot create {}", dir.0.display()))?;
+        let path = dir.manifest();
+        let text = serde_json::to_string_pretty(&manifest)? + "\n";
+        mpm_io::output::write_atomic_bytes(&path, text.as_bytes())
+            .with_context(|| format!("cannot write {}", path.display()))
+    }
+
+    /// Read back `study.json` of `dir`.
+    pub fn load(dir: &StudyDir) -> Result<Sweep> {
+        let path = dir.manifest();
+        let text = std::fs::read_to_string(&path).with_context(|| {
+            format!(
+                "cannot read {}: is {} a study folder (mpm study … --out DIR)?",
+                path.display(),
+                dir.0.display()
+            )
+        })?;
+        let m: Value = serde_json::from_str(&text)
+            .with_context(|| format!("{} is not JSON", path.display()))?;
+        let bad = || anyhow::anyhow!("{} is not a study.json mpm study wrote", path.display());
+        let strings = |v: &Value| -> Option<Vec<String>> {
+            v.as_array()?
+                .iter()
+                .map(|x| x.as_str().map(str::to_string))
+                .collect()
+        };
+        let mut vary = Vec::new();
+        for v in m["vary"].as_array().ok_or_else(bad)? {
+            let key = v["key"].as_str().ok_or_else(bad)?.to_string();
+            vary.push(Vary {
+                path: parse_key(&key)?,
+                key,
+                values: strings(&v["values"]).ok_or_else(bad)?,
+            });
+        }
+        let mut variants = Vec::new();
+        for r in m["runs"].as_array().ok_or_else(bad)? {
+            variants.push(Variant {
+                slug: r["slug"].as_str().ok_or_else(bad)?.to_string(),
+                values: strings(&r["values"]).ok_or_else(bad)?,
+            });
+        }
+        Ok(Sweep {
+            scenario: PathBuf::from(m["scenario"].as_str().ok_or_else(bad)?),
+            reference: m["reference"].as_str().unwrap_or("finest").to_string(),
+            vary,
+            variants,
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::super::keys::parse_vary;
+    use super::*;
+
+    #[test]
+    fn the_product_in_order_with_safe_unique_slugs() {
+        let vary = vec![
+            parse_vary("time.dt=Courant(0.2),Courant(0.1)").unwrap(),
+            parse_vary("bodies[0].fill=PerElement(1),PerElement(2)").unwrap(),
+        ];
+        let v = variants(&vary);
+        assert_eq!(v.len(), 4);
+        assert_eq!(v[1].values, ["Courant(0.2)", "PerElement(2)"]);
+        assert_eq!(
+            v[1].slug,
+            "time.dt=Courant_0.2__bodies_0_.fill=PerElement_2"
+        );
+        let same = vec![parse_vary("a=(1),[1]").unwrap()];
+        let v = variants(&same);
+        assert_eq!((v[0].slug.as_str(), v[1].slug.as_str()), ("a=1", "a=1-2"));
+    }
+}
