@@ -38,8 +38,9 @@ pub struct Table {
 /// The index of the finest of a key's values: the one whose runs took the
 /// most particle-steps on average (`costs`, one per value: a finer mesh,
 /// a smaller step, more particles per element all cost more), the later
-/// one of equals; the last listed when the costs are all equal or not all
-/// known (a scheme, a law).
+/// one of equals; the last listed when the costs are within 10 % of each
+/// other (a scheme, a law, a FLIP share: their costs differ only by what
+/// the runs did) or not all known.
 fn finest(costs: &[Option<f64>]) -> usize {
     let last = costs.len().saturating_sub(1);
     let Some(c) = costs.iter().copied().collect::<Option<Vec<f64>>>() else {
@@ -50,7 +51,7 @@ fn finest(costs: &[Option<f64>]) -> usize {
         .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &x| {
             (lo.min(x), hi.max(x))
         });
-    if !(hi > lo * (1.0 + 1e-9)) {
+    if !(hi > 1.1 * lo) {
         return last;
     }
     (0..c.len()).max_by(|&a, &b| c[a].total_cmp(&c[b])).unwrap_or(last)
@@ -329,6 +330,7 @@ mod tests {
         assert_eq!(finest(&[Some(1.0), Some(4.0), Some(2.0)]), 1);
         assert_eq!(finest(&[Some(4.0), Some(4.0), Some(2.0)]), 1);
         assert_eq!(finest(&[Some(3.0), Some(3.0)]), 1);
+        assert_eq!(finest(&[Some(3.1), Some(3.0)]), 1);
         assert_eq!(finest(&[Some(3.0), None, Some(1.0)]), 2);
     }
 }

@@ -104,7 +104,12 @@ pub fn measure(dir: &Path, times: &[f64]) -> Result<Measured> {
         push(format!("sigma_max@{label}"), row.map(|r| r.sigma_max), false);
         push(format!("tau_max@{label}"), row.map(|r| r.tau_max), false);
     }
-    push("energy_drift".into(), energy_drift(&files.series_csv()), true);
+    // Only while the mass stays (no outlet, no source, no lost particle):
+    // otherwise the energy leaves or enters with it.
+    let kept = matches!((s.mass_initial, s.mass_final), (Some(a), Some(b)) if (a - b).abs() <= 1e-9 * a.abs());
+    if kept {
+        push("energy_drift".into(), energy_drift(&files.series_csv()), true);
+    }
     Ok(Measured {
         status,
         figures,
