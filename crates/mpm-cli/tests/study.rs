@@ -41,7 +41,10 @@ fn summaries(out: &Path) -> Vec<(String, SystemTime)> {
         .map(|e| {
             let e = e.unwrap();
             let m = std::fs::metadata(e.path().join("summary.json")).unwrap();
-            (e.file_name().to_string_lossy().into_owned(), m.modified().unwrap())
+            (
+                e.file_name().to_string_lossy().into_owned(),
+                m.modified().unwrap(),
+            )
         })
         .collect();
     v.sort();
@@ -57,7 +60,9 @@ fn column(csv: &str, name: &str) -> Vec<String> {
         .split(',')
         .position(|c| c == name)
         .unwrap_or_else(|| panic!("no column {name} in {csv}"));
-    lines.map(|l| l.split(',').nth(k).unwrap().to_string()).collect()
+    lines
+        .map(|l| l.split(',').nth(k).unwrap().to_string())
+        .collect()
 }
 
 #[test]
@@ -67,7 +72,10 @@ fn a_sweep_writes_a_row_per_run_resumes_and_collects_the_same_table() {
     assert!(first.status.success());
     let csv = std::fs::read_to_string(out.join("study.csv")).unwrap();
     assert_eq!(csv.lines().count(), 5, "{csv}");
-    assert!(column(&csv, "status").iter().all(|s| s == "completed"), "{csv}");
+    assert!(
+        column(&csv, "status").iter().all(|s| s == "completed"),
+        "{csv}"
+    );
     // The values reached the runs: two particle counts, two steps.
     let distinct = |name: &str| {
         let mut c = column(&csv, name);
@@ -111,7 +119,10 @@ fn a_sweep_writes_a_row_per_run_resumes_and_collects_the_same_table() {
     let written = std::fs::read_to_string(out.join("study.csv")).unwrap();
     std::fs::remove_file(out.join("study.csv")).unwrap();
     assert!(mpm(&["study", "--collect", s(&out)]).status.success());
-    assert_eq!(std::fs::read_to_string(out.join("study.csv")).unwrap(), written);
+    assert_eq!(
+        std::fs::read_to_string(out.join("study.csv")).unwrap(),
+        written
+    );
 }
 
 #[test]
@@ -130,7 +141,10 @@ fn emit_writes_a_command_per_run_and_the_variants() {
     // Nothing ran: --collect gathers four missing runs.
     assert!(mpm(&["study", "--collect", s(&out)]).status.success());
     let csv = std::fs::read_to_string(out.join("study.csv")).unwrap();
-    assert!(column(&csv, "status").iter().all(|s| s == "missing"), "{csv}");
+    assert!(
+        column(&csv, "status").iter().all(|s| s == "missing"),
+        "{csv}"
+    );
 }
 
 #[test]
@@ -142,7 +156,14 @@ fn a_key_the_scenario_cannot_take_is_refused_by_name() {
     let err = String::from_utf8_lossy(&e.stderr);
     assert!(err.contains("nosuch.x"), "{err}");
     // A defaulted field that is no field: the parse error names it.
-    let e = mpm(&["study", s(&bar), "--vary", "solver.nosuch=1,2", "--out", s(&out)]);
+    let e = mpm(&[
+        "study",
+        s(&bar),
+        "--vary",
+        "solver.nosuch=1,2",
+        "--out",
+        s(&out),
+    ]);
     assert!(!e.status.success());
     let err = String::from_utf8_lossy(&e.stderr);
     assert!(err.contains("nosuch"), "{err}");
@@ -163,5 +184,8 @@ fn a_bad_value_is_refused_naming_the_variant() {
     assert!(!e.status.success());
     let err = String::from_utf8_lossy(&e.stderr);
     assert!(err.contains("variant time.dt=Courant_-1.0"), "{err}");
-    assert!(std::fs::read_dir(out.join("runs")).unwrap().next().is_none());
+    assert!(std::fs::read_dir(out.join("runs"))
+        .unwrap()
+        .next()
+        .is_none());
 }

@@ -54,7 +54,9 @@ fn finest(costs: &[Option<f64>]) -> usize {
     if !(hi > 1.1 * lo) {
         return last;
     }
-    (0..c.len()).max_by(|&a, &b| c[a].total_cmp(&c[b])).unwrap_or(last)
+    (0..c.len())
+        .max_by(|&a, &b| c[a].total_cmp(&c[b]))
+        .unwrap_or(last)
 }
 
 impl Sweep {
@@ -123,9 +125,7 @@ impl Table {
             .collect();
         let costs: Vec<Option<f64>> = summaries
             .iter()
-            .map(|s| {
-                particle_steps(s.as_ref().filter(|s| s.completed == Some(true))?)
-            })
+            .map(|s| particle_steps(s.as_ref().filter(|s| s.completed == Some(true))?))
             .collect();
         let base = sweep.base_values(&costs);
         let reference = sweep.resolve_reference(&base)?;
@@ -271,9 +271,7 @@ impl Table {
                 head.push("error".into());
             }
         }
-        head.extend(
-            ["particle-steps", "wall (s)", "peak memory", "status"].map(String::from),
-        );
+        head.extend(["particle-steps", "wall (s)", "peak memory", "status"].map(String::from));
         let _ = writeln!(md, "| {} |", head.join(" | "));
         let _ = writeln!(md, "|{}", "---|".repeat(head.len()));
         for (k, (v, m)) in self.rows.iter().enumerate() {

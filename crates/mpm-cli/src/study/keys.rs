@@ -26,7 +26,9 @@ pub fn parse_key(key: &str) -> Result<KeyPath> {
             None => (part, ""),
         };
         let is_ident = |s: &str| {
-            s.chars().next().is_some_and(|c| c.is_ascii_alphabetic() || c == '_')
+            s.chars()
+                .next()
+                .is_some_and(|c| c.is_ascii_alphabetic() || c == '_')
                 && s.chars().all(|c| c.is_ascii_alphanumeric() || c == '_')
         };
         if !is_ident(name) {
@@ -100,7 +102,11 @@ pub fn parse_vary(arg: &str) -> Result<Vary> {
 pub fn substitute(text: &str, path: &KeyPath, value: &str) -> Result<String> {
     let keys = path.keys();
     if let Some(span) = value_span(text, keys) {
-        return Ok(format!("{}{value}{}", &text[..span.start], &text[span.end..]));
+        return Ok(format!(
+            "{}{value}{}",
+            &text[..span.start],
+            &text[span.end..]
+        ));
     }
     let written = locate(text, keys).map_or(0, |f| f.depth);
     let parent = &keys[..keys.len().saturating_sub(1)];
@@ -192,7 +198,10 @@ mod tests {
         let t = substitute(TEXT, &parse_key("solver.scheme").unwrap(), "Musl").unwrap();
         assert!(t.contains("solver: (scheme: Musl, flip: 1.0),"), "{t}");
         let t = substitute(TEXT, &parse_key("silo.fill").unwrap(), "Some(0.5)").unwrap();
-        assert!(t.contains("silo: Some((fill: Some(0.5), size: 0.1)),"), "{t}");
+        assert!(
+            t.contains("silo: Some((fill: Some(0.5), size: 0.1)),"),
+            "{t}"
+        );
         let t = substitute(TEXT, &parse_key("output").unwrap(), "(every: 1.0)").unwrap();
         assert!(t.contains("Scenario(output: (every: 1.0), \n"), "{t}");
     }
@@ -205,6 +214,9 @@ mod tests {
         let e = substitute(TEXT, &parse_key("bodies[3].fill").unwrap(), "1").unwrap_err();
         assert!(e.to_string().contains("no such entry in bodies"), "{e}");
         let e = substitute(TEXT, &parse_key("time.dt.x").unwrap(), "1").unwrap_err();
-        assert!(e.to_string().contains("time.dt is not written as a struct"), "{e}");
+        assert!(
+            e.to_string().contains("time.dt is not written as a struct"),
+            "{e}"
+        );
     }
 }

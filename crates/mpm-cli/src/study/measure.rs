@@ -53,7 +53,11 @@ pub fn traction_times(s: &SummaryFile) -> Vec<f64> {
 fn energy_drift(series: &Path) -> Option<f64> {
     let (columns, rows) = read_csv(series).ok()?;
     let col = |name: &str| columns.iter().position(|c| c == name);
-    let (ke, se, te) = (col("kinetic_energy")?, col("strain_energy")?, col("total_energy")?);
+    let (ke, se, te) = (
+        col("kinetic_energy")?,
+        col("strain_energy")?,
+        col("total_energy")?,
+    );
     let e0 = rows.first()?[te];
     let scale = rows.iter().map(|r| r[ke] + r[se]).fold(0.0, f64::max);
     let drift = rows.iter().map(|r| (r[te] - e0).abs()).fold(0.0, f64::max);
@@ -97,18 +101,29 @@ pub fn measure(dir: &Path, times: &[f64]) -> Result<Measured> {
         }
     };
     push("flow_rate".into(), s.flow_rate_mean, false);
-    let reached = |t: f64| s.t_end.is_none_or(|end| t <= end + 1e-9 * end.abs().max(1.0));
+    let reached = |t: f64| {
+        s.t_end
+            .is_none_or(|end| t <= end + 1e-9 * end.abs().max(1.0))
+    };
     for &t in times.iter().filter(|&&t| reached(t)) {
         let row = mpm_io::report::nearest(&s.traction_max, t);
         let label = mpm_io::output::number::tick_label(t);
-        push(format!("sigma_max@{label}"), row.map(|r| r.sigma_max), false);
+        push(
+            format!("sigma_max@{label}"),
+            row.map(|r| r.sigma_max),
+            false,
+        );
         push(format!("tau_max@{label}"), row.map(|r| r.tau_max), false);
     }
     // Only while the mass stays (no outlet, no source, no lost particle):
     // otherwise the energy leaves or enters with it.
     let kept = matches!((s.mass_initial, s.mass_final), (Some(a), Some(b)) if (a - b).abs() <= 1e-9 * a.abs());
     if kept {
-        push("energy_drift".into(), energy_drift(&files.series_csv()), true);
+        push(
+            "energy_drift".into(),
+            energy_drift(&files.series_csv()),
+            true,
+        );
     }
     Ok(Measured {
         status,

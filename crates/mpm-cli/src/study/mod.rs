@@ -40,7 +40,11 @@ pub struct StudyArgs {
     /// A key not written in the scenario (a defaulted field) is added to
     /// its parent, which must be written. Repeat for more keys: the sweep
     /// runs every combination.
-    #[arg(long = "vary", value_name = "KEY=V1,V2,…", required_unless_present = "collect")]
+    #[arg(
+        long = "vary",
+        value_name = "KEY=V1,V2,…",
+        required_unless_present = "collect"
+    )]
     vary: Vec<String>,
     /// The run the errors are measured against: `finest` (the run with
     /// each key at its finest value: the smallest if all its values are

@@ -13,7 +13,13 @@ use super::collect::Table;
 fn file_name(figure: &str) -> String {
     let safe: String = figure
         .chars()
-        .map(|c| if c.is_ascii_alphanumeric() || c == '.' { c } else { '_' })
+        .map(|c| {
+            if c.is_ascii_alphanumeric() || c == '.' {
+                c
+            } else {
+                '_'
+            }
+        })
         .collect();
     format!("error_{safe}.png")
 }
