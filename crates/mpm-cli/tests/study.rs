@@ -166,7 +166,7 @@ fn a_key_the_scenario_cannot_take_is_refused_by_name() {
     ]);
     assert!(!e.status.success());
     let err = String::from_utf8_lossy(&e.stderr);
-    assert!(err.contains("nosuch"), "{err}");
+    assert!(err.contains("field named `nosuch` in `solver`"), "{err}");
 }
 
 #[test]

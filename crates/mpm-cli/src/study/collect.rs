@@ -51,7 +51,7 @@ fn finest(costs: &[Option<f64>]) -> usize {
         .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &x| {
             (lo.min(x), hi.max(x))
         });
-    if !(hi > 1.1 * lo) {
+    if hi <= 1.1 * lo {
         return last;
     }
     (0..c.len())

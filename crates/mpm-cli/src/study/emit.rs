@@ -52,6 +52,12 @@ pub fn slurm(sweep: &Sweep, dir: &StudyDir) -> String {
         .iter()
         .map(|v| format!("  '{}'\n", v.slug))
         .collect();
+    // Double quotes, for $SLUG to expand.
+    let run = format!(
+        "mpm run \"{}\" --out \"{}\" --overwrite --threads \"${{SLURM_CPUS_PER_TASK:-1}}\"",
+        dir.variant("$SLUG").display(),
+        dir.run("$SLUG").display()
+    );
     format!(
         "#!/bin/bash\n\
          # mpm study of {scenario}: {n} runs, one array task each.\n\
@@ -71,12 +77,6 @@ pub fn slurm(sweep: &Sweep, dir: &StudyDir) -> String {
         last = sweep.variants.len().saturating_sub(1),
         logs = dir.0.join("logs").display(),
         slugs = slugs.concat(),
-        // Double quotes, for $SLUG to expand.
-        run = format!(
-            "mpm run \"{}\" --out \"{}\" --overwrite --threads \"${{SLURM_CPUS_PER_TASK:-1}}\"",
-            dir.variant("$SLUG").display(),
-            dir.run("$SLUG").display()
-        ),
     )
 }
 
