@@ -212,6 +212,8 @@ mod tests {
         assert!(e.to_string().contains("nosuch.x"), "{e}");
         assert!(e.to_string().contains("neither is nosuch"), "{e}");
         let e = substitute(TEXT, &parse_key("bodies[3].fill").unwrap(), "1").unwrap_err();
+        assert!(e.to_string().contains("neither is bodies[3]"), "{e}");
+        let e = substitute(TEXT, &parse_key("bodies[3]").unwrap(), "1").unwrap_err();
         assert!(e.to_string().contains("no such entry in bodies"), "{e}");
         let e = substitute(TEXT, &parse_key("time.dt.x").unwrap(), "1").unwrap_err();
         assert!(
