@@ -92,6 +92,9 @@ fn a_sweep_writes_a_row_per_run_resumes_and_collects_the_same_table() {
     assert!(csv.contains(reference), "{csv}");
     assert!(out.join("study.md").is_file());
     assert!(out.join("error_energy_drift.png").is_file());
+    // The energy drift is an error by itself: no error column of its own.
+    let header = csv.lines().next().unwrap();
+    assert!(header.contains(",energy_drift,") && !header.contains("error_energy_drift"));
 
     // Again: nothing runs.
     let before = summaries(&out);

@@ -64,11 +64,67 @@ fn energy_drift(series: &Path) -> Option<f64> {
     (scale > 0.0).then_some(drift / scale)
 }
 
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_period_from_the_crossings_past_noise() {
+        let dir = std::env::temp_dir().join(format!("mpm-study-period-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let path = dir.join("series.csv");
+        let mut text = String::from("t,vcom_x,vcom_y\n");
+        for k in 0..=400 {
+            let t = k as f64 * 0.05;
+            // Period 4 s along x, noise about zero along y.
+            let vx = (std::f64::consts::TAU * t / 4.0).cos();
+            let vy = 1e-3 * if k % 2 == 0 { 1.0 } else { -1.0 };
+            text += &format!("{t},{vx},{vy}\n");
+        }
+        std::fs::write(&path, text).unwrap();
+        let p = period(&path).unwrap();
+        assert!((p - 4.0).abs() < 1e-3, "period {p}");
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+}
+
 /// The particle-steps of a run (from the rate and the stepping time in
 /// summaries older than the `particle_steps` field).
 pub fn particle_steps(s: &SummaryFile) -> Option<f64> {
     s.particle_steps
         .or_else(|| Some(s.particle_steps_per_s? * s.step_wall_s?))
+}
+
+/// The mean period of the centre of mass's oscillation from a
+/// `series.csv`: along the axis its velocity swings most, the time between
+/// its downward zero crossings (interpolated; a crossing counts once the
+/// velocity has been above a tenth of its amplitude, so noise about zero
+/// is none), averaged over all of them (the vibrating bar's period).
+/// `None` with fewer than two crossings.
+fn period(series: &Path) -> Option<f64> {
+    let (columns, rows) = read_csv(series).ok()?;
+    let col = |name: &str| columns.iter().position(|c| c == name);
+    let t = col("t")?;
+    let amplitude = |j: usize| rows.iter().map(|r| r[j].abs()).fold(0.0, f64::max);
+    let (vx, vy) = (col("vcom_x")?, col("vcom_y")?);
+    let v = if amplitude(vx) >= amplitude(vy) {
+        vx
+    } else {
+        vy
+    };
+    let armed_above = 0.1 * amplitude(v);
+    let mut crossings = Vec::new();
+    let mut armed = false;
+    for pair in rows.windows(2) {
+        let (a, b) = (&pair[0], &pair[1]);
+        armed |= a[v] > armed_above;
+        if armed && a[v] > 0.0 && b[v] <= 0.0 {
+            crossings.push(a[t] + (b[t] - a[t]) * a[v] / (a[v] - b[v]));
+            armed = false;
+        }
+    }
+    let n = crossings.len();
+    (n >= 2).then(|| (crossings[n - 1] - crossings[0]) / (n - 1) as f64)
 }
 
 /// The figures and cost of the run in `dir`, `σ_max`/`τ_max` at `times`
@@ -119,6 +175,7 @@ pub fn measure(dir: &Path, times: &[f64]) -> Result<Measured> {
     // otherwise the energy leaves or enters with it.
     let kept = matches!((s.mass_initial, s.mass_final), (Some(a), Some(b)) if (a - b).abs() <= 1e-9 * a.abs());
     if kept {
+        push("period".into(), period(&files.series_csv()), false);
         push(
             "energy_drift".into(),
             energy_drift(&files.series_csv()),
