@@ -64,30 +64,6 @@ fn energy_drift(series: &Path) -> Option<f64> {
     (scale > 0.0).then_some(drift / scale)
 }
 
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn the_period_from_the_crossings_past_noise() {
-        let dir = std::env::temp_dir().join(format!("mpm-study-period-{}", std::process::id()));
-        std::fs::create_dir_all(&dir).unwrap();
-        let path = dir.join("series.csv");
-        let mut text = String::from("t,vcom_x,vcom_y\n");
-        for k in 0..=400 {
-            let t = k as f64 * 0.05;
-            // Period 4 s along x, noise about zero along y.
-            let vx = (std::f64::consts::TAU * t / 4.0).cos();
-            let vy = 1e-3 * if k % 2 == 0 { 1.0 } else { -1.0 };
-            text += &format!("{t},{vx},{vy}\n");
-        }
-        std::fs::write(&path, text).unwrap();
-        let p = period(&path).unwrap();
-        assert!((p - 4.0).abs() < 1e-3, "period {p}");
-        std::fs::remove_dir_all(&dir).unwrap();
-    }
-}
-
 /// The particle-steps of a run (from the rate and the stepping time in
 /// summaries older than the `particle_steps` field).
 pub fn particle_steps(s: &SummaryFile) -> Option<f64> {
@@ -214,4 +190,28 @@ pub fn reference_dir(path: &Path) -> Result<&Path> {
 /// The summary of the run in `dir`, if it has one.
 pub fn summary_of(dir: &Path) -> Option<SummaryFile> {
     read_summary(&RunLayout::new(dir).summary_json()).ok()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_period_from_the_crossings_past_noise() {
+        let dir = std::env::temp_dir().join(format!("mpm-study-period-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let path = dir.join("series.csv");
+        let mut text = String::from("t,vcom_x,vcom_y\n");
+        for k in 0..=400 {
+            let t = k as f64 * 0.05;
+            // Period 4 s along x, noise about zero along y.
+            let vx = (std::f64::consts::TAU * t / 4.0).cos();
+            let vy = 1e-3 * if k % 2 == 0 { 1.0 } else { -1.0 };
+            text += &format!("{t},{vx},{vy}\n");
+        }
+        std::fs::write(&path, text).unwrap();
+        let p = period(&path).unwrap();
+        assert!((p - 4.0).abs() < 1e-3, "period {p}");
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
 }
