@@ -133,9 +133,13 @@ pub fn run_all(
                 let t0 = Instant::now();
                 match run_one(dir, v, text, plan) {
                     Ok(ok) => {
+                        let word = match (ok, stop.load(Ordering::SeqCst)) {
+                            (true, _) => "done   ",
+                            (false, true) => "stopped",
+                            (false, false) => "FAILED ",
+                        };
                         println!(
-                            "  {} {} ({:.1} s{})",
-                            if ok { "done  " } else { "FAILED" },
+                            "  {word} {} ({:.1} s{})",
                             v.slug,
                             t0.elapsed().as_secs_f64(),
                             if ok {
