@@ -126,6 +126,17 @@ fn a_sweep_writes_a_row_per_run_resumes_and_collects_the_same_table() {
         std::fs::read_to_string(out.join("study.csv")).unwrap(),
         written
     );
+
+    // Against a separate run (here one of the sweep's, by its summary).
+    let other = out.join("runs").join(&before[0].0);
+    let summary = other.join("summary.json");
+    let again = mpm(&["study", "--collect", s(&out), "--reference", s(&summary)]);
+    assert!(again.status.success());
+    let md = std::fs::read_to_string(out.join("study.md")).unwrap();
+    assert!(
+        md.contains(&format!("reference: the run in {}", other.display())),
+        "{md}"
+    );
 }
 
 #[test]

@@ -36,7 +36,7 @@ pub struct StudyArgs {
     /// A scenario value by its key path and the values it takes, as RON
     /// text: `time.dt=Courant(0.2),Courant(0.1)`, `silo.size=0.04,0.02`,
     /// `solver.scheme=Usl,Musl`, `bodies[0].fill=PerElement(2),PerElement(3)`,
-    /// `solver.flip=Some(0.5)`. Commas inside brackets belong to the value.
+    /// `solver.flip=1.0,0.95`. Commas inside brackets belong to the value.
     /// A key not written in the scenario (a defaulted field) is added to
     /// its parent, which must be written. Repeat for more keys: the sweep
     /// runs every combination.
@@ -47,11 +47,12 @@ pub struct StudyArgs {
     )]
     vary: Vec<String>,
     /// The run the errors are measured against: `finest` (the run with
-    /// each key at its finest value: the smallest if all its values are
-    /// numbers, else the last listed), `last` (each key at its last listed
-    /// value: for a key whose finest value is the largest, such as the
-    /// particles per element), or a run folder (or its summary.json) of a
-    /// separate run of the same problem. Default: finest.
+    /// each key at its finest value: the value whose runs took the most
+    /// particle-steps, i.e. the smallest mesh size or step, the most
+    /// particles per element; the last listed where the values cost within
+    /// 10 % of each other, as schemes do), `last` (each key at its last
+    /// listed value), or a run folder (or its summary.json) of a separate
+    /// run of the same problem. Default: finest.
     #[arg(long, value_name = "finest|last|RUN")]
     reference: Option<String>,
     /// The study folder: study.json, variants/<run>.ron, runs/<run>/,
