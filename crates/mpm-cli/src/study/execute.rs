@@ -36,7 +36,7 @@ pub fn state(dir: &Path, text: &str) -> State {
         return State::Fresh;
     }
     if let Ok(s) = read_summary(&files.summary_json()) {
-        let failed = s.completed == Some(false) && s.error.is_some() && !is_interrupted(dir);
+        let failed = s.completed == Some(false) && s.error.is_some() && s.interrupted != Some(true);
         if s.completed == Some(true) || failed {
             return State::Finished;
         }
@@ -46,16 +46,6 @@ pub fn state(dir: &Path, text: &str) -> State {
     } else {
         State::Fresh
     }
-}
-
-/// Whether the summary in `dir` says the run was asked to stop
-/// (`interrupted` is not among [`mpm_io::output::SummaryFile`]'s fields).
-fn is_interrupted(dir: &Path) -> bool {
-    std::fs::read_to_string(RunLayout::new(dir).summary_json())
-        .ok()
-        .and_then(|t| serde_json::from_str::<serde_json::Value>(&t).ok())
-        .and_then(|v| v["interrupted"].as_bool())
-        .unwrap_or(false)
 }
 
 /// How the sweep uses the machine.

@@ -116,10 +116,10 @@ pub fn measure(dir: &Path, times: &[f64]) -> Result<Measured> {
         });
     }
     let s = read_summary(&path).with_context(|| format!("cannot read {}", path.display()))?;
-    let status = match (s.completed, &s.error) {
-        (Some(true), _) => "completed".to_string(),
-        (_, Some(e)) if e.starts_with("interrupted") => "interrupted".into(),
-        (_, Some(e)) => format!("failed: {e}"),
+    let status = match (s.completed, s.interrupted, &s.error) {
+        (Some(true), ..) => "completed".to_string(),
+        (_, Some(true), _) => "interrupted".into(),
+        (_, _, Some(e)) => format!("failed: {e}"),
         _ => "stopped".into(),
     };
     let mut figures = Vec::new();

@@ -16,6 +16,8 @@ pub struct SummaryFile {
     pub name: Option<String>,
     pub kinematics: Option<String>,
     pub completed: Option<bool>,
+    /// Whether the run stopped because it was asked to.
+    pub interrupted: Option<bool>,
     pub error: Option<String>,
     pub particles: Option<u64>,
     pub particles_final: Option<u64>,
