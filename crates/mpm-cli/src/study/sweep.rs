@@ -118,7 +118,7 @@ impl Sweep {
     }
 
     /// The scenario text of `variant`: `text` with each key's value
-    /// substituted, headed by a comment naming them.
+    /// substituted, headed by a comment naming the scenario file and them.
     pub fn text(&self, text: &str, variant: &Variant) -> Result<String> {
         let mut out = text.to_string();
         for (v, value) in self.vary.iter().zip(&variant.values) {
@@ -130,9 +130,15 @@ impl Sweep {
             .zip(&variant.values)
             .map(|(v, x)| format!("{}={x}", v.key))
             .collect();
+        // The file's name only: the same sweep given by another path (from
+        // another folder) makes the same text, so its runs count as done.
+        let name = self
+            .scenario
+            .file_name()
+            .unwrap_or_default()
+            .to_string_lossy();
         Ok(format!(
-            "// mpm study variant of {}: {}\n{out}",
-            self.scenario.display(),
+            "// mpm study variant of {name}: {}\n{out}",
             pairs.join(", ")
         ))
     }
