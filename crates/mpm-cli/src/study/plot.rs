@@ -11,17 +11,7 @@ use super::collect::Table;
 
 /// A figure's name as a file name.
 fn file_name(figure: &str) -> String {
-    let safe: String = figure
-        .chars()
-        .map(|c| {
-            if c.is_ascii_alphanumeric() || c == '.' {
-                c
-            } else {
-                '_'
-            }
-        })
-        .collect();
-    format!("error_{safe}.png")
+    format!("error_{}.png", super::sweep::safe(figure))
 }
 
 /// Draw the figures into `dir`; returns their file names.

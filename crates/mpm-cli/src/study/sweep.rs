@@ -44,23 +44,26 @@ impl StudyDir {
     }
 }
 
-/// `key=value` pairs as a folder name: letters, digits and `.-_=` only,
-/// the pairs joined by `__`.
-fn slug(vary: &[Vary], values: &[String]) -> String {
-    let safe = |s: &str| {
-        let mut out = String::new();
-        for c in s.chars() {
-            let c = if c.is_ascii_alphanumeric() || ".-".contains(c) {
-                c
-            } else {
-                '_'
-            };
-            if !(c == '_' && out.ends_with('_')) {
-                out.push(c);
-            }
+/// `s` made safe for a file name: letters, digits, `.` and `-` kept, runs
+/// of anything else one `_`, none at the ends.
+pub fn safe(s: &str) -> String {
+    let mut out = String::new();
+    for c in s.chars() {
+        let c = if c.is_ascii_alphanumeric() || ".-".contains(c) {
+            c
+        } else {
+            '_'
+        };
+        if !(c == '_' && out.ends_with('_')) {
+            out.push(c);
         }
-        out.trim_matches('_').to_string()
-    };
+    }
+    out.trim_matches('_').to_string()
+}
+
+/// `key=value` pairs as a folder name ([`safe`] each side), the pairs
+/// joined by `__`.
+fn slug(vary: &[Vary], values: &[String]) -> String {
     vary.iter()
         .zip(values)
         .map(|(v, x)| format!("{}={}", safe(&v.key), safe(x)))
