@@ -16,6 +16,8 @@ pub struct SummaryFile {
     pub name: Option<String>,
     pub kinematics: Option<String>,
     pub completed: Option<bool>,
+    /// Whether the run stopped because it was asked to.
+    pub interrupted: Option<bool>,
     pub error: Option<String>,
     pub particles: Option<u64>,
     pub particles_final: Option<u64>,
@@ -28,6 +30,10 @@ pub struct SummaryFile {
     /// The quasi-static solve of the initial state, if the run had one.
     pub initial_state: Option<crate::build::InitialSolve>,
     pub particle_steps_per_s: Option<f64>,
+    /// Particle-steps taken, and the process's peak resident memory
+    /// (bytes); absent in older summaries.
+    pub particle_steps: Option<f64>,
+    pub peak_memory_bytes: Option<u64>,
     pub mass_initial: Option<f64>,
     pub mass_final: Option<f64>,
     pub mass_removed: Option<f64>,
