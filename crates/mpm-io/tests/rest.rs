@@ -68,3 +68,65 @@ fn a_bin_at_rest_is_held_by_reactions_equal_to_its_weight() {
     println!("damped to the end: Σ R_y / W = {damped:.5}");
     assert!(damped < 0.97, "{damped}");
 }
+
+/// A Drucker–Prager column 0.2 m wide and 0.4 m high against a smooth
+/// symmetry wall, released onto a rough floor 1.2 m long that ends at a
+/// rough wall, with `transfer` settings,
+/// run for 1.5 s (it has collapsed into a heap and stopped by 0.6 s).
+fn heap(transfer: &str) -> String {
+    format!(
+        r#"Scenario(
+    kinematics: PlaneStrain,
+    mesh: Structured(x: (0.0, 1.2), y: (0.0, 0.45), cells: (48, 18), diagonal: Alternating),
+    materials: [(name: "sand", density: 1500.0,
+                 law: DruckerPrager(young: 1.0e6, poisson: 0.3, friction_angle: 30.0))],
+    bodies: [(material: "sand", shape: Rectangle(x: (0.0, 0.2), y: (0.0, 0.4)), fill: PerElement(2))],
+    walls: [
+        (name: "axis", path: [(0.0, 0.45), (0.0, 0.0)], law: Smooth),
+        (name: "floor", path: [(0.0, 0.0), (1.2, 0.0)], law: Rough),
+        (name: "end", path: [(1.2, 0.0), (1.2, 0.45)], law: Rough),
+    ],
+    solver: ({transfer}),
+    time: (t_end: 1.5, dt: Courant(0.5)),
+)"#
+    )
+}
+
+/// The heap's particle kinetic energy over its potential-energy drop, and
+/// its fastest particle (m/s).
+fn settled(transfer: &str) -> (f64, f64) {
+    let mut b = load(&heap(transfer)).unwrap_or_else(|e| panic!("{e}"));
+    let pe0 = b.solver.observe().potential_energy;
+    for _ in 0..b.info.steps {
+        b.solver.step().unwrap_or_else(|e| panic!("{e}"));
+    }
+    let o = b.solver.observe();
+    let fastest = b.solver.groups()[0]
+        .particles()
+        .velocity
+        .iter()
+        .map(|v| v.norm())
+        .fold(0.0, f64::max);
+    (o.kinetic_energy / (pe0 - o.potential_energy), fastest)
+}
+
+/// A heap brought to rest under pure FLIP keeps particle velocities the
+/// grid never sees: 1.5 s after release (it stopped spreading by 0.6 s)
+/// the particles' kinetic energy is 9.6e-3 of the potential energy the
+/// collapse released, and single particles still move at 2.0 m/s (they
+/// carry velocity fields that map to no nodal momentum, so no nodal
+/// force ever acts on them). A PIC share of 1 % (`flip: 0.99`) takes 1 %
+/// of that field away each step: 1.1e-7 and 4 mm/s (`flip: 0.95`: 3.0e-7,
+/// 1.2 cm/s). The test asks for the issue's bound, below 1e-6, with the
+/// cure, and for the uncured figure above 1e-3 (what is cured).
+/// (APIC, the other remedy, throws a particle out of the top of this box
+/// at 0.62 s: docs/extremes.md.)
+#[test]
+fn a_settled_heap_keeps_no_particle_velocity_with_a_pic_share() {
+    let (flip, fastest) = settled("flip: 1.0");
+    println!("FLIP: KE/ΔPE = {flip:.3e}, fastest particle {fastest:.3} m/s");
+    let (cured, fastest) = settled("flip: 0.99");
+    println!("flip 0.99: KE/ΔPE = {cured:.3e}, fastest particle {fastest:.3e} m/s");
+    assert!(cured < 1e-6, "{cured}");
+    assert!(flip > 1e-3, "{flip}");
+}
