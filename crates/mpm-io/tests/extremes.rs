@@ -165,3 +165,56 @@ fn a_nearly_incompressible_splash_into_a_corner_stays_bounded() {
         r.max_speed
     );
 }
+
+/// The fingerprint's filling-model drop (`tests/fingerprints/`), thrown
+/// down at 2 m/s and run to 0.5 s: its block compacts on the floor, and
+/// the largest wave speed grows 11.1-fold from the start's (`h_min/c_max`
+/// at the start over its smallest value in the run; the test asks for
+/// tenfold). With the step fixed from the start (`Courant(0.3)`) it goes
+/// unstable (at step 900, stopped by the stability check); with the
+/// adaptive step (`Adaptive(courant: 0.3, …)`) it ends at t_end, no
+/// particle faster than the fall's `√(v0² + 2 g h)` from its top (0.5 m)
+/// by more than a factor 2 (a splash concentrates the energy on a few
+/// particles: 1.37 measured; an unstable run grows without bound).
+#[test]
+fn the_adaptive_step_follows_a_wave_speed_that_grows_tenfold() {
+    let text = std::fs::read_to_string(
+        common::root().join("crates/mpm-io/tests/fingerprints/tiny-filling-drop.ron"),
+    )
+    .unwrap();
+    let fixed = text
+        .replace("t_end: 0.25", "t_end: 0.5")
+        .replace("translation: (0.0, -0.5)", "translation: (0.0, -2.0)");
+    let mut b = load(&fixed).unwrap();
+    let err = (0..b.info.steps)
+        .find_map(|_| b.solver.step().err())
+        .expect("a step fixed from the loose start goes unstable");
+    println!("fixed: {err}");
+    assert!(err.to_string().contains("unstable"), "{err}");
+
+    let adaptive = fixed.replace(
+        "dt: Courant(0.3)",
+        "dt: Adaptive(courant: 0.3, min: 1e-8, max: 1e-2)",
+    );
+    assert_ne!(adaptive, fixed);
+    let mut b = load(&adaptive).unwrap();
+    let limit0 = b.solver.stable_dt(1.0);
+    let (mut smallest, mut fastest) = (limit0, 0.0f64);
+    while b.solver.time() < b.t_end {
+        b.solver.step().unwrap_or_else(|e| panic!("adaptive: {e}"));
+        smallest = smallest.min(b.solver.stable_dt(1.0));
+        fastest = fastest.max(max_speed(&b));
+    }
+    let growth = limit0 / smallest;
+    let fall = (2.0f64.powi(2) + 2.0 * G * 0.5).sqrt();
+    println!(
+        "adaptive: the wave speed grew {growth:.1}-fold; fastest particle {fastest:.2} m/s \
+         ({:.2} of the fall); {} steps, Δt {:.2e}–{:.2e} s",
+        fastest / fall,
+        b.solver.steps(),
+        b.solver.clock().dt_min,
+        b.solver.clock().dt_max
+    );
+    assert!(growth > 10.0, "{growth}");
+    assert!(fastest < 2.0 * fall, "{fastest}");
+}
