@@ -218,3 +218,129 @@ fn the_adaptive_step_follows_a_wave_speed_that_grows_tenfold() {
     assert!(growth > 10.0, "{growth}");
     assert!(fastest < 2.0 * fall, "{fastest}");
 }
+
+/// A 0.2 m Drucker–Prager square thrown at 50 m/s onto a floor with
+/// Coulomb friction, for 10 ms with the adaptive step (it reaches the
+/// floor after 1 ms; 50 m/s is 1.7 times the material's wave speed): the
+/// run ends without error, and the kinetic plus potential energy never
+/// rises above its start by more than 1 % of the kinetic energy (it is
+/// dissipated, or stored elastically; measured −1.9e-9). Single particles
+/// do get faster than the impact: the corners of the block squirt out
+/// sideways along the floor at up to 89 m/s (1.78 times; 59 m/s with APIC)
+/// while the energy stays bounded, so the speed bound is twice the impact
+/// speed (a run that goes unstable passes it by orders of magnitude).
+#[test]
+fn a_50_m_s_impact_on_a_wall_stays_bounded() {
+    let text = drop_block(
+        "DruckerPrager(young: 1.0e6, poisson: 0.3, friction_angle: 30.0)",
+        1500.0,
+    )
+    .replace(
+        "fill: PerElement(2))",
+        "fill: PerElement(2), velocity: Rigid(translation: (0.0, -50.0)))",
+    )
+    .replace("y: (0.1, 0.3)", "y: (0.05, 0.25)")
+    .replace("t_end: 0.25", "t_end: 0.01");
+    let r = run(&text);
+    let kinetic = r.start.kinetic_energy;
+    println!(
+        "50 m/s impact: fastest particle {:.2} m/s, energy rise {:+.2e} of the kinetic energy",
+        r.max_speed,
+        r.energy_rise / kinetic
+    );
+    assert!(r.max_speed < 100.0, "{}", r.max_speed);
+    assert!(r.energy_rise < 0.01 * kinetic, "{}", r.energy_rise);
+}
+
+/// A body of one particle (its mass lands on the three nodes of one cell)
+/// dropped from 0.3 m onto a floor with `solver` settings, for 0.6 s: where
+/// it ends, its speed there, and the fastest it went.
+fn one_particle(solver: &str) -> (mpm_core::Vec2, f64, f64) {
+    let text = drop_block(
+        "DruckerPrager(young: 1.0e6, poisson: 0.3, friction_angle: 30.0)",
+        1500.0,
+    )
+    .replace(
+        "shape: Rectangle(x: (0.2, 0.4), y: (0.1, 0.3)), fill: PerElement(2)",
+        "shape: Rectangle(x: (0.3, 0.31), y: (0.3, 0.31)), fill: Spacing(0.01)",
+    )
+    .replace("t_end: 0.25", "t_end: 0.6");
+    let mut b = load(&common::with_solver(&text, solver)).unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(b.info.particles, 1);
+    let mut fastest = 0.0f64;
+    while b.solver.time() < b.t_end {
+        b.solver.step().unwrap_or_else(|e| panic!("{solver}: {e}"));
+        fastest = fastest.max(max_speed(&b));
+    }
+    let p = b.solver.groups()[0].particles();
+    (p.position[0], p.velocity[0].norm(), fastest)
+}
+
+/// One particle, USL: it falls as a point should and comes to rest on the
+/// floor. After 0.6 s it has not passed through it (it rests within one
+/// cell height, the reach of the grid's contact: measured y = 0.045 m), is
+/// slower than 0.1 m/s (measured 6.9 mm/s) and was never faster than the
+/// free fall from 0.3 m by more than 5 % (measured 2.238 against 2.426).
+#[test]
+fn a_body_of_one_particle_falls_and_rests_on_a_floor() {
+    let (x, v, fastest) = one_particle("scheme: Usl");
+    println!(
+        "one particle, USL: at ({:.4}, {:.4}) m, {v:.2e} m/s; fastest {fastest:.3} m/s",
+        x.x, x.y
+    );
+    assert!(x.y > -0.05 && x.y < 0.3, "{x:?}");
+    assert!(v < 0.1, "{v}");
+    assert!(fastest < 1.05 * (2.0 * G * 0.3).sqrt(), "{fastest}");
+}
+
+/// Open (docs/extremes.md): the same particle with MUSL, the default,
+/// lands at 2.23 m/s and leaves the floor at 3.08 m/s, to fly out of the
+/// top of the mesh (0.5 m) at 0.45 s. MUSL's strain field is the particle
+/// momentum re-mapped, which for a particle alone in its cell is uniform:
+/// it compresses where the wall removes the velocity into it, but cannot
+/// expand again, so the particle keeps a stress of −91 kPa that pushes it
+/// off the floor as long as it touches it. The same with PIC (`flip: 0`).
+#[test]
+#[ignore = "open: under MUSL a lone particle locks in the compression of its landing and bounces off with energy gained"]
+fn a_body_of_one_particle_rests_on_a_floor_with_musl() {
+    let (x, v, fastest) = one_particle("scheme: Musl");
+    assert!(x.y > -0.05 && x.y < 0.3, "{x:?}");
+    assert!(v < 0.1, "{v}");
+    assert!(fastest < 1.05 * (2.0 * G * 0.3).sqrt(), "{fastest}");
+}
+
+/// Every particle discharged: a block falls through an outlet that spans
+/// the whole floor; after the last has gone the run goes on with no
+/// particles, to its end, with a fixed and with an adaptive step (which
+/// then takes its largest), the mass balance exact.
+#[test]
+fn a_run_goes_on_after_every_particle_is_discharged() {
+    let base = r#"Scenario(
+    kinematics: PlaneStrain,
+    mesh: Structured(x: (0.0, 1.0), y: (-0.5, 1.0), cells: (10, 15)),
+    materials: [(name: "sand", density: 1500.0, law: LinearElastic(young: 1.0e6, poisson: 0.3))],
+    bodies: [(material: "sand", shape: Rectangle(x: (0.3, 0.7), y: (0.5, 0.7)), fill: PerElement(2))],
+    outlet: (min: (0.0, -0.5), max: (1.0, 0.0)),
+    time: (t_end: 1.0, dt: DT),
+)"#;
+    for dt in [
+        "Courant(0.5)",
+        "Adaptive(courant: 0.5, min: 1e-6, max: 2e-3)",
+    ] {
+        let mut b = load(&base.replace("DT", dt)).unwrap_or_else(|e| panic!("{e}"));
+        let m0 = b.solver.observe().mass;
+        let mut empty_steps = 0;
+        while b.solver.time() < b.t_end * (1.0 - 1e-12) {
+            let r = b.solver.step().unwrap_or_else(|e| panic!("{dt}: {e}"));
+            assert!(r.dt.is_finite() && r.dt > 0.0, "{dt}: Δt = {}", r.dt);
+            if b.solver.particle_count() == 0 {
+                empty_steps += 1;
+            }
+        }
+        println!("{dt}: {empty_steps} steps with no particle");
+        assert!(empty_steps > 10, "{dt}: not emptied");
+        assert!((b.solver.mass_discharged() - m0).abs() <= 1e-12 * m0);
+        let o = b.solver.observe();
+        assert!(o.mass == 0.0 && o.kinetic_energy == 0.0, "{o:?}");
+    }
+}
