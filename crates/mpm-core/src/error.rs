@@ -2,8 +2,11 @@
 
 use mpm_mesh::Vec2;
 
-/// Why a step could not be completed. The simulation is left as it was
-/// after the last good step's output, so what was written is kept.
+/// Why a step could not be completed. The step that fails is the one in
+/// which a value went bad (the stability check runs at every step's end),
+/// and the run stops there: what it wrote before is kept, and the state it
+/// reached (which may hold the values that are not finite) is written
+/// last, for the diagnosis.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum StepError {
     #[error(

@@ -411,6 +411,9 @@ impl<K: Kinematics, M: Mesh, T: Transfer> Simulation<K, M, T> {
             let mesh = &self.mesh;
             let p = self.groups[g].particles_mut();
             let (stress, velocity, volume) = (&p.stress, &p.velocity, &p.volume);
+            // NaN fails every comparison: a non-finite speed or volume is
+            // caught here, and a non-finite position before it is looked
+            // for in the mesh (which would call it lost).
             let outcomes: Vec<(usize, bool)> = p
                 .cell
                 .par_iter_mut()
@@ -421,7 +424,8 @@ impl<K: Kinematics, M: Mesh, T: Transfer> Simulation<K, M, T> {
                 .filter_map(|(i, ((c, st), &x))| {
                     if !(stress[i].is_finite()
                         && velocity[i].norm_squared() < reach2
-                        && volume[i] > 0.0)
+                        && volume[i] > 0.0
+                        && x.iter().all(|c| c.is_finite()))
                     {
                         return Some((i, true));
                     }
@@ -488,12 +492,27 @@ impl<K: Kinematics, M: Mesh, T: Transfer> Simulation<K, M, T> {
     }
 
     /// The error for particle `i` of group `g`, which failed the stability
-    /// check: its stress is not finite, its volume collapsed, or it moved
-    /// farther than the smallest cell height in one step.
+    /// check: its stress, velocity or position is not finite, its volume
+    /// collapsed, or it moved farther than the smallest cell height in one
+    /// step.
     fn unstable(&self, g: usize, i: usize) -> StepError {
         let p = self.groups[g].particles();
-        let reason = if !p.stress[i].is_finite() {
-            "its stress is not finite".to_string()
+        let finite = |v: &Vec2| v.iter().all(|c| c.is_finite());
+        let spoiled: Vec<&str> = [
+            ("stress", p.stress[i].is_finite()),
+            ("velocity", finite(&p.velocity[i])),
+            ("position", finite(&p.position[i])),
+        ]
+        .into_iter()
+        .filter(|(_, ok)| !ok)
+        .map(|(what, _)| what)
+        .collect();
+        let reason = if let Some((last, rest)) = spoiled.split_last() {
+            if rest.is_empty() {
+                format!("its {last} is not finite")
+            } else {
+                format!("its {} and {last} are not finite", rest.join(", "))
+            }
         } else if p.volume[i].is_nan() || p.volume[i] <= 0.0 {
             format!("its volume collapsed to {:e}", p.volume[i])
         } else {

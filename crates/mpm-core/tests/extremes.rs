@@ -10,10 +10,14 @@
 //! stable Courant number `C = Δt c / h_min` there and checks that the
 //! step the scenarios allow (`Fixed` up to the limit `h_min / c`, i.e.
 //! `C ≤ 1`, the default scheme MUSL) is safe against it.
+//!
+//! And the stability check itself: a value that is not finite stops the
+//! step it appears in, naming the step, the particle and what is wrong.
 
 use mpm_constitutive::{LinearElastic, Sym3};
 use mpm_core::{
-    Group, NodeConstraints, ParticleInit, PlaneStrain, Scheme, Simulation, SolverParams, Vec2,
+    Group, NodeConstraints, ParticleInit, PlaneStrain, Scheme, Simulation, SolverParams, StepError,
+    Vec2,
 };
 use mpm_mesh::{rectangle, Diagonal, Mesh, TriMesh};
 
@@ -58,6 +62,21 @@ fn particles(mesh: &TriMesh, eps: f64) -> Vec<ParticleInit> {
 /// many steps; a stable one exchanges energy without growth) and stop
 /// with no error.
 fn stable(scheme: Scheme, eps: f64, courant: f64) -> bool {
+    let mut sim = square(scheme, eps);
+    let dt = sim.stable_dt(courant);
+    sim.set_dt(dt);
+    let e0 = sim.observe().kinetic_energy;
+    for _ in 0..600 {
+        if sim.step().is_err() {
+            return false;
+        }
+    }
+    let o = sim.observe();
+    o.kinetic_energy + o.strain_energy < 2.0 * e0
+}
+
+/// The free elastic square of 4 × 4 cells of [`particles`] at `eps`.
+fn square(scheme: Scheme, eps: f64) -> Simulation<PlaneStrain, TriMesh> {
     let mesh = rectangle(0.0, 0.0, 1.0, 1.0, 4, 4, Diagonal::Alternating).unwrap();
     let params = SolverParams {
         gravity: Vec2::zeros(),
@@ -73,16 +92,8 @@ fn stable(scheme: Scheme, eps: f64, courant: f64) -> bool {
         0,
     )));
     sim.add_particles(g, &particles(&mesh, eps)).unwrap();
-    let dt = sim.stable_dt(courant);
-    sim.set_dt(dt);
-    let e0 = sim.observe().kinetic_energy;
-    for _ in 0..600 {
-        if sim.step().is_err() {
-            return false;
-        }
-    }
-    let o = sim.observe();
-    o.kinetic_energy + o.strain_energy < 2.0 * e0
+    sim.set_dt(sim.stable_dt(0.5));
+    sim
 }
 
 /// The largest stable Courant number in `(0, 2]`, to 1 % by bisection
@@ -122,4 +133,42 @@ fn particles_gathered_at_an_edge_keep_the_default_step_stable() {
         assert!(musl > 1.0, "ε = {eps}: MUSL unstable above C = {musl}");
     }
     assert!(stable(Scheme::Musl, 0.01, 1.0));
+}
+
+/// A velocity, position or stress that is not finite — put into one
+/// particle after ten good steps — stops the next step with `Unstable`,
+/// naming that step and what is not finite (every such field of the
+/// particle named). A spoiled value spreads
+/// through the particle's nodes to its neighbours within the step (here
+/// to the whole small body, so the particle named is the first, 0); in a
+/// run, where a value goes bad inside a step, the check at that step's
+/// end names the particle it went bad in. A NaN position is caught before
+/// the mesh would call the particle lost.
+#[test]
+fn a_value_that_is_not_finite_stops_the_step_it_appears_in() {
+    let spoil: [(&str, fn(&mut mpm_core::Particles)); 4] = [
+        ("velocity", |p| p.velocity[7].x = f64::NAN),
+        ("velocity", |p| p.velocity[7].y = f64::INFINITY),
+        ("position", |p| p.position[7].x = f64::NAN),
+        ("stress", |p| p.stress[7].xy = f64::NAN),
+    ];
+    for (what, spoil) in spoil {
+        let mut sim = square(Scheme::Musl, 1.0 / 3.0);
+        for _ in 0..10 {
+            sim.step().unwrap();
+        }
+        spoil(sim.groups_mut()[0].particles_mut());
+        match sim.step() {
+            Err(StepError::Unstable {
+                step: 11,
+                reason,
+                particle,
+                ..
+            }) => {
+                println!("{what}: particle {particle}: {reason}");
+                assert!(reason.contains("not finite"), "{what}: {reason}");
+            }
+            other => panic!("{what}: {other:?}"),
+        }
+    }
 }
