@@ -146,7 +146,8 @@ fn particles_gathered_at_an_edge_keep_the_default_step_stable() {
 /// the mesh would call the particle lost.
 #[test]
 fn a_value_that_is_not_finite_stops_the_step_it_appears_in() {
-    let spoil: [(&str, fn(&mut mpm_core::Particles)); 4] = [
+    type Spoil = fn(&mut mpm_core::Particles);
+    let spoil: [(&str, Spoil); 4] = [
         ("velocity", |p| p.velocity[7].x = f64::NAN),
         ("velocity", |p| p.velocity[7].y = f64::INFINITY),
         ("position", |p| p.position[7].x = f64::NAN),
