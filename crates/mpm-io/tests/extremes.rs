@@ -136,9 +136,9 @@ fn laws_at_the_ends_of_their_ranges_stay_finite_and_bounded() {
 /// without the walls), and when the splash reaches the corners of the box
 /// (t ≈ 0.23 s) the pressure there jumps to several MPa and the speeds grow
 /// to 19 m/s, eight times the free fall, by 0.25 s; the same with the
-/// element's own volumetric strain, with APIC, and with frictionless
-/// penalty or momentum side walls; `Rough` sides reach 5.9 m/s. The
-/// assertion is the test above's.
+/// element's own volumetric strain and with APIC; `Rough` sides reach
+/// 5.9 m/s. With `scheme: Usl` it passes: it is MUSL's, as is the lone
+/// particle's bounce below. The assertion is the test above's.
 #[test]
 #[ignore = "open: a nearly incompressible splash into a corner of walls goes unstable"]
 fn a_nearly_incompressible_splash_into_a_corner_stays_bounded() {
