@@ -72,7 +72,8 @@ fn a_bin_at_rest_is_held_by_reactions_equal_to_its_weight() {
 /// A Drucker–Prager column 0.2 m wide and 0.4 m high against a smooth
 /// symmetry wall, released onto a rough floor 1.2 m long that ends at a
 /// rough wall, with `transfer` settings,
-/// run for 1.5 s (it has collapsed into a heap and stopped by 0.6 s).
+/// run for 1.5 s (it collapses into a heap; under pure FLIP single
+/// particles still slide on to the end wall, 1.2 m away, at 0.95 s).
 fn heap(transfer: &str) -> String {
     format!(
         r#"Scenario(
@@ -111,7 +112,7 @@ fn settled(transfer: &str) -> (f64, f64) {
 }
 
 /// A heap brought to rest under pure FLIP keeps particle velocities the
-/// grid never sees: 1.5 s after release (it stopped spreading by 0.6 s)
+/// grid never sees: 1.5 s after release
 /// the particles' kinetic energy is 9.6e-3 of the potential energy the
 /// collapse released, and single particles still move at 2.0 m/s (they
 /// carry velocity fields that map to no nodal momentum, so no nodal
