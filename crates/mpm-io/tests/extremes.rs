@@ -167,24 +167,30 @@ fn a_nearly_incompressible_splash_into_a_corner_stays_bounded() {
 }
 
 /// The fingerprint's filling-model drop (`tests/fingerprints/`), thrown
-/// down at 2 m/s and run to 0.5 s: its block compacts on the floor, and
-/// the largest wave speed grows 11.1-fold from the start's (`h_min/c_max`
+/// down at 3 m/s and run to 0.5 s: its block compacts on the floor, and
+/// the largest wave speed grows 11.5-fold from the start's (`h_min/c_max`
 /// at the start over its smallest value in the run; the test asks for
-/// tenfold). With the step fixed from the start (`Courant(0.3)`) it goes
-/// unstable (at step 900, stopped by the stability check); with the
-/// adaptive step (`Adaptive(courant: 0.3, …)`) it ends at t_end, no
-/// particle faster than the fall's `√(v0² + 2 g h)` from its top (0.5 m)
-/// by more than a factor 2 (a splash concentrates the energy on a few
-/// particles: 1.37 measured; an unstable run grows without bound).
+/// tenfold; at 2 m/s it was 11.1-fold until the filling model's shear
+/// modulus took the viscous pressure, 9.7-fold since). With the step fixed
+/// from the start (`Courant(0.3)`) it goes unstable (at step 339, stopped
+/// by the stability check); with the adaptive step
+/// (`Adaptive(courant: 0.3, …)`) it ends at t_end, no particle faster than
+/// the fall's `√(v0² + 2 g h)` from its top (0.5 m) by more than a factor
+/// 2 (a splash concentrates the energy on a few particles: 1.14 measured;
+/// an unstable run grows without bound).
 #[test]
 fn the_adaptive_step_follows_a_wave_speed_that_grows_tenfold() {
     let text = std::fs::read_to_string(
         common::root().join("crates/mpm-io/tests/fingerprints/tiny-filling-drop.ron"),
     )
     .unwrap();
+    // The fingerprint file's own step is Courant(0.2); this test sets its
+    // own, so that the fingerprint can change its step without it.
     let fixed = text
         .replace("t_end: 0.25", "t_end: 0.5")
-        .replace("translation: (0.0, -0.5)", "translation: (0.0, -2.0)");
+        .replace("translation: (0.0, -0.5)", "translation: (0.0, -3.0)")
+        .replace("dt: Courant(0.2)", "dt: Courant(0.3)");
+    assert!(fixed.contains("dt: Courant(0.3)"), "the step was not set");
     let mut b = load(&fixed).unwrap();
     let err = (0..b.info.steps)
         .find_map(|_| b.solver.step().err())
@@ -206,7 +212,7 @@ fn the_adaptive_step_follows_a_wave_speed_that_grows_tenfold() {
         fastest = fastest.max(max_speed(&b));
     }
     let growth = limit0 / smallest;
-    let fall = (2.0f64.powi(2) + 2.0 * G * 0.5).sqrt();
+    let fall = (3.0f64.powi(2) + 2.0 * G * 0.5).sqrt();
     println!(
         "adaptive: the wave speed grew {growth:.1}-fold; fastest particle {fastest:.2} m/s \
          ({:.2} of the fall); {} steps, Δt {:.2e}–{:.2e} s",
