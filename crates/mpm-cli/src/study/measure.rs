@@ -103,6 +103,41 @@ fn period(series: &Path) -> Option<f64> {
     (n >= 2).then(|| (crossings[n - 1] - crossings[0]) / (n - 1) as f64)
 }
 
+/// The mean vertical stress σ_yy of the last particle snapshot over the
+/// particles that started within a twentieth of the body's height of its
+/// mid-height (matched by id to the first snapshot): the self-weight
+/// column's figure, `−ρ g H / 2` at rest (the check of
+/// `crates/mpm-io/tests/verification.rs`). `None` without two snapshots
+/// with ids, or with no stress there.
+fn sigma_yy_mid(files: &RunLayout) -> Option<f64> {
+    let last = (1..)
+        .take_while(|&k| files.particles_vtu(k).is_file())
+        .last()?;
+    let first = mpm_io::output::read_particles_vtu(&files.particles_vtu(0)).ok()?;
+    let end = mpm_io::output::read_particles_vtu(&files.particles_vtu(last)).ok()?;
+    let ys = first.positions.iter().map(|p| p.y);
+    let (lo, hi) = ys.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), y| {
+        (a.min(y), b.max(y))
+    });
+    let (mid, band) = (0.5 * (lo + hi), 0.05 * (hi - lo));
+    let start: std::collections::HashMap<u32, f64> = first
+        .id
+        .iter()
+        .zip(&first.positions)
+        .map(|(&i, p)| (i, p.y))
+        .collect();
+    let picked: Vec<f64> = (0..end.id.len())
+        .filter(|&i| {
+            start
+                .get(&end.id[i])
+                .is_some_and(|y| (y - mid).abs() < band)
+        })
+        .map(|i| end.stress[i].yy)
+        .collect();
+    let mean = picked.iter().sum::<f64>() / picked.len() as f64;
+    (!picked.is_empty() && mean != 0.0).then_some(mean)
+}
+
 /// The figures and cost of the run in `dir`, `σ_max`/`τ_max` at `times`
 /// (each at the nearest output time, if the run got there). A folder
 /// without a summary is `missing`.
@@ -157,6 +192,7 @@ pub fn measure(dir: &Path, times: &[f64]) -> Result<Measured> {
             energy_drift(&files.series_csv()),
             true,
         );
+        push("sigma_yy_mid".into(), sigma_yy_mid(&files), false);
     }
     Ok(Measured {
         status,
