@@ -4,6 +4,7 @@ M=./target/release/mpm
 BAR=scenarios/verification/vibrating-bar.ron
 COL=scenarios/verification/self-weight-column.ron
 O=/tmp/accuracy
+mkdir -p $O
 sed 's/flip: 1.0, /transfer: Apic, /' $BAR > $O/vibrating-bar-apic.ron
 sed 's/flip: 0.0, /transfer: Apic, /' $COL > $O/self-weight-column-apic.ron
 S="--jobs 2"
