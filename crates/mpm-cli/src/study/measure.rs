@@ -233,6 +233,46 @@ mod tests {
     use super::*;
 
     #[test]
+    fn sigma_yy_mid_averages_the_band_by_initial_height() {
+        use mpm_constitutive::Sym3;
+        use mpm_core::Vec2;
+        use mpm_io::output::{write_particles_vtu, ParticleFrame};
+        let dir = std::env::temp_dir().join(format!("mpm-study-syy-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let files = RunLayout::new(&dir);
+        // Eleven particles at y = 0, 0.2, …, 2 (mid-height 1, band ±0.1);
+        // by the last frame they have moved and are listed in reverse, so
+        // only the ids say which started at mid-height.
+        let write = |k: usize, ys: &[f64], ids: &[u32], syy: &[f64]| {
+            let n = ys.len();
+            let positions: Vec<Vec2> = ys.iter().map(|&y| Vec2::new(0.0, y)).collect();
+            let stress: Vec<Sym3> = syy.iter().map(|&s| Sym3::new(0.0, s, 0.0, 0.0)).collect();
+            let (zero, ones) = (vec![Vec2::new(0.0, 0.0); n], vec![1.0; n]);
+            let frame = ParticleFrame {
+                positions: &positions,
+                velocities: &zero,
+                stress: &stress,
+                material_id: &vec![0; n],
+                layer_id: &vec![0; n],
+                id: ids,
+                mass: &ones,
+                volume: &ones,
+            };
+            write_particles_vtu(&files.particles_vtu(k), &frame).unwrap();
+        };
+        let ids: Vec<u32> = (0..11).collect();
+        let ys: Vec<f64> = (0..11).map(|i| 0.2 * i as f64).collect();
+        write(0, &ys, &ids, &[0.0; 11]);
+        let rev_ids: Vec<u32> = ids.iter().rev().copied().collect();
+        let moved: Vec<f64> = ys.iter().rev().map(|y| y - 0.3).collect();
+        let syy: Vec<f64> = rev_ids.iter().map(|&i| -100.0 * i as f64).collect();
+        write(1, &moved, &rev_ids, &syy);
+        // Particle 5 (y = 1 at the start) alone lies in the band.
+        assert_eq!(sigma_yy_mid(&files), Some(-500.0));
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
     fn the_period_from_the_crossings_past_noise() {
         let dir = std::env::temp_dir().join(format!("mpm-study-period-{}", std::process::id()));
         std::fs::create_dir_all(&dir).unwrap();
