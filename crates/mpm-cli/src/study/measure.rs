@@ -103,6 +103,41 @@ fn period(series: &Path) -> Option<f64> {
     (n >= 2).then(|| (crossings[n - 1] - crossings[0]) / (n - 1) as f64)
 }
 
+/// The mean vertical stress σ_yy of the last particle snapshot over the
+/// particles that started within a twentieth of the body's height of its
+/// mid-height (matched by id to the first snapshot): the self-weight
+/// column's figure, `−ρ g H / 2` at rest (the check of
+/// `crates/mpm-io/tests/verification.rs`). `None` without two snapshots
+/// with ids, or with no stress there.
+fn sigma_yy_mid(files: &RunLayout) -> Option<f64> {
+    let last = (1..)
+        .take_while(|&k| files.particles_vtu(k).is_file())
+        .last()?;
+    let first = mpm_io::output::read_particles_vtu(&files.particles_vtu(0)).ok()?;
+    let end = mpm_io::output::read_particles_vtu(&files.particles_vtu(last)).ok()?;
+    let ys = first.positions.iter().map(|p| p.y);
+    let (lo, hi) = ys.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), y| {
+        (a.min(y), b.max(y))
+    });
+    let (mid, band) = (0.5 * (lo + hi), 0.05 * (hi - lo));
+    let start: std::collections::HashMap<u32, f64> = first
+        .id
+        .iter()
+        .zip(&first.positions)
+        .map(|(&i, p)| (i, p.y))
+        .collect();
+    let picked: Vec<f64> = (0..end.id.len())
+        .filter(|&i| {
+            start
+                .get(&end.id[i])
+                .is_some_and(|y| (y - mid).abs() < band)
+        })
+        .map(|i| end.stress[i].yy)
+        .collect();
+    let mean = picked.iter().sum::<f64>() / picked.len() as f64;
+    (!picked.is_empty() && mean != 0.0).then_some(mean)
+}
+
 /// The figures and cost of the run in `dir`, `σ_max`/`τ_max` at `times`
 /// (each at the nearest output time, if the run got there). A folder
 /// without a summary is `missing`.
@@ -157,6 +192,7 @@ pub fn measure(dir: &Path, times: &[f64]) -> Result<Measured> {
             energy_drift(&files.series_csv()),
             true,
         );
+        push("sigma_yy_mid".into(), sigma_yy_mid(&files), false);
     }
     Ok(Measured {
         status,
@@ -195,6 +231,46 @@ pub fn summary_of(dir: &Path) -> Option<SummaryFile> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn sigma_yy_mid_averages_the_band_by_initial_height() {
+        use mpm_constitutive::Sym3;
+        use mpm_core::Vec2;
+        use mpm_io::output::{write_particles_vtu, ParticleFrame};
+        let dir = std::env::temp_dir().join(format!("mpm-study-syy-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let files = RunLayout::new(&dir);
+        // Eleven particles at y = 0, 0.2, …, 2 (mid-height 1, band ±0.1);
+        // by the last frame they have moved and are listed in reverse, so
+        // only the ids say which started at mid-height.
+        let write = |k: usize, ys: &[f64], ids: &[u32], syy: &[f64]| {
+            let n = ys.len();
+            let positions: Vec<Vec2> = ys.iter().map(|&y| Vec2::new(0.0, y)).collect();
+            let stress: Vec<Sym3> = syy.iter().map(|&s| Sym3::new(0.0, s, 0.0, 0.0)).collect();
+            let (zero, ones) = (vec![Vec2::new(0.0, 0.0); n], vec![1.0; n]);
+            let frame = ParticleFrame {
+                positions: &positions,
+                velocities: &zero,
+                stress: &stress,
+                material_id: &vec![0; n],
+                layer_id: &vec![0; n],
+                id: ids,
+                mass: &ones,
+                volume: &ones,
+            };
+            write_particles_vtu(&files.particles_vtu(k), &frame).unwrap();
+        };
+        let ids: Vec<u32> = (0..11).collect();
+        let ys: Vec<f64> = (0..11).map(|i| 0.2 * i as f64).collect();
+        write(0, &ys, &ids, &[0.0; 11]);
+        let rev_ids: Vec<u32> = ids.iter().rev().copied().collect();
+        let moved: Vec<f64> = ys.iter().rev().map(|y| y - 0.3).collect();
+        let syy: Vec<f64> = rev_ids.iter().map(|&i| -100.0 * i as f64).collect();
+        write(1, &moved, &rev_ids, &syy);
+        // Particle 5 (y = 1 at the start) alone lies in the band.
+        assert_eq!(sigma_yy_mid(&files), Some(-500.0));
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
 
     #[test]
     fn the_period_from_the_crossings_past_noise() {
