@@ -125,6 +125,27 @@ impl<'a> Reader<'a> {
         }
         Ok(n as usize)
     }
+    /// A count of values of at least `min_bytes` each, refused if they
+    /// could not fit in what is left; a count of values that may write
+    /// nothing (`()`, the state of a transfer without one) is refused
+    /// above 2³² only.
+    pub fn count(&mut self, min_bytes: usize) -> Result<usize, DecodeError> {
+        let n = self.u64()?;
+        let left = (self.buf.len() - self.at) as u64;
+        let fits = if min_bytes == 0 {
+            n <= u64::from(u32::MAX)
+        } else {
+            n.checked_mul(min_bytes as u64).is_some_and(|b| b <= left)
+        };
+        if !fits {
+            return Err(DecodeError::Truncated {
+                at: self.at,
+                len: self.buf.len(),
+                what: "a count",
+            });
+        }
+        Ok(n as usize)
+    }
     pub fn bytes(&mut self) -> Result<&'a [u8], DecodeError> {
         let n = self.length()?;
         self.take(n, "bytes")
@@ -164,6 +185,10 @@ impl<'a> Reader<'a> {
 
 /// A value a checkpoint holds: written and read back field by field.
 pub trait Record: Sized {
+    /// The fewest bytes a value writes: a count of values is refused if
+    /// that many could not fit in what is left (0, the default, for a
+    /// value that may write nothing, such as `()`).
+    const MIN_BYTES: usize = 0;
     fn write(&self, w: &mut Writer);
     fn read(r: &mut Reader) -> Result<Self, DecodeError>;
 }
@@ -176,6 +201,7 @@ impl Record for () {
 }
 
 impl Record for bool {
+    const MIN_BYTES: usize = 1;
     fn write(&self, w: &mut Writer) {
         w.u8(*self as u8);
     }
@@ -189,6 +215,7 @@ impl Record for bool {
 }
 
 impl Record for u32 {
+    const MIN_BYTES: usize = 4;
     fn write(&self, w: &mut Writer) {
         w.u32(*self);
     }
@@ -198,6 +225,7 @@ impl Record for u32 {
 }
 
 impl Record for u64 {
+    const MIN_BYTES: usize = 8;
     fn write(&self, w: &mut Writer) {
         w.u64(*self);
     }
@@ -207,6 +235,7 @@ impl Record for u64 {
 }
 
 impl Record for usize {
+    const MIN_BYTES: usize = 8;
     fn write(&self, w: &mut Writer) {
         w.u64(*self as u64);
     }
@@ -216,6 +245,7 @@ impl Record for usize {
 }
 
 impl Record for f64 {
+    const MIN_BYTES: usize = 8;
     fn write(&self, w: &mut Writer) {
         w.f64(*self);
     }
@@ -225,6 +255,7 @@ impl Record for f64 {
 }
 
 impl Record for String {
+    const MIN_BYTES: usize = 8;
     fn write(&self, w: &mut Writer) {
         w.str(self);
     }
@@ -234,6 +265,7 @@ impl Record for String {
 }
 
 impl<T: Record> Record for Option<T> {
+    const MIN_BYTES: usize = 1;
     fn write(&self, w: &mut Writer) {
         match self {
             None => w.u8(0),
@@ -253,6 +285,7 @@ impl<T: Record> Record for Option<T> {
 }
 
 impl<T: Record> Record for Vec<T> {
+    const MIN_BYTES: usize = 8;
     fn write(&self, w: &mut Writer) {
         w.length(self.len());
         for x in self {
@@ -260,12 +293,13 @@ impl<T: Record> Record for Vec<T> {
         }
     }
     fn read(r: &mut Reader) -> Result<Vec<T>, DecodeError> {
-        let n = r.length()?;
+        let n = r.count(T::MIN_BYTES)?;
         (0..n).map(|_| T::read(r)).collect()
     }
 }
 
 impl<T: Record + Copy + Default, const N: usize> Record for [T; N] {
+    const MIN_BYTES: usize = N * T::MIN_BYTES;
     fn write(&self, w: &mut Writer) {
         for x in self {
             x.write(w);
@@ -281,6 +315,7 @@ impl<T: Record + Copy + Default, const N: usize> Record for [T; N] {
 }
 
 impl<A: Record, B: Record> Record for (A, B) {
+    const MIN_BYTES: usize = A::MIN_BYTES + B::MIN_BYTES;
     fn write(&self, w: &mut Writer) {
         self.0.write(w);
         self.1.write(w);
@@ -291,6 +326,7 @@ impl<A: Record, B: Record> Record for (A, B) {
 }
 
 impl Record for Vector2<f64> {
+    const MIN_BYTES: usize = 16;
     fn write(&self, w: &mut Writer) {
         w.f64(self.x);
         w.f64(self.y);
@@ -301,6 +337,7 @@ impl Record for Vector2<f64> {
 }
 
 impl Record for Matrix2<f64> {
+    const MIN_BYTES: usize = 32;
     fn write(&self, w: &mut Writer) {
         for x in self.iter() {
             w.f64(*x);
@@ -353,5 +390,37 @@ mod tests {
         let mut huge = b.clone();
         huge[..8].copy_from_slice(&u64::MAX.to_le_bytes());
         assert!(Reader::new(&huge).get::<Vec<f64>>().is_err());
+        // 3 f64 fit in the 24 bytes after a count of 4: refused before
+        // reading them.
+        let mut r = Reader::new(&b[..32]);
+        assert!(matches!(
+            r.get::<Vec<f64>>(),
+            Err(DecodeError::Truncated {
+                at: 8,
+                what: "a count",
+                ..
+            })
+        ));
+    }
+
+    /// A transfer without per-particle state (FLIP, PIC) writes a count
+    /// and no bytes per particle; the count once had to fit in the bytes
+    /// left, so a checkpoint of more particles than the bytes after their
+    /// count (a filling run after 5.5 s) could not be read back.
+    #[test]
+    fn counts_of_values_that_write_nothing_read_back() {
+        let mut w = Writer::new();
+        let states: Vec<Vec<()>> = vec![vec![(); 100_000], vec![(); 3]];
+        w.put(&states);
+        w.f64(1.0);
+        let b = w.into_bytes();
+        let mut r = Reader::new(&b);
+        let back: Vec<Vec<()>> = r.get().unwrap();
+        assert_eq!(back.iter().map(Vec::len).collect::<Vec<_>>(), [100_000, 3]);
+        assert_eq!(r.f64().unwrap(), 1.0);
+        r.finish().unwrap();
+        let mut huge = Writer::new();
+        huge.u64(u64::MAX);
+        assert!(Reader::new(huge.as_bytes()).get::<Vec<()>>().is_err());
     }
 }
