@@ -324,6 +324,7 @@ fn phases(c: &mut Criterion) {
                         &f.grid.sums.mass,
                         threads,
                         0.0,
+                        None,
                     )
                 })
             })

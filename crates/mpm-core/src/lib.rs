@@ -25,6 +25,7 @@ pub mod damping;
 pub mod design_loads;
 pub mod error;
 pub mod g2p;
+pub mod gap_closing;
 pub mod grid;
 pub mod grid_update;
 pub mod group;

@@ -12,6 +12,7 @@ use mpm_mesh::{Mesh, Vec2};
 use crate::constraints::NodeConstraints;
 use crate::damping::Damping;
 use crate::error::SetupError;
+use crate::gap_closing::{GapClosing, GridDensity};
 use crate::grid::Grid;
 use crate::group::MaterialGroup;
 use crate::observers::{self, Observables};
@@ -75,6 +76,10 @@ pub struct SolverParams {
     /// the mean around each particle over this time (s; `0`: off;
     /// [`crate::smoothing::density_relaxation`]).
     pub density_relaxation: f64,
+    /// With [`VolumetricStrain::NodalAverage`]: particles denser than the
+    /// grid around them dilate towards it (`None`: off;
+    /// [`crate::gap_closing`]).
+    pub gap_closing: Option<GapClosing>,
 }
 
 impl Default for SolverParams {
@@ -91,6 +96,7 @@ impl Default for SolverParams {
             volumetric: VolumetricStrain::Element,
             density_floor: 0.0,
             density_relaxation: 0.0,
+            gap_closing: None,
         }
     }
 }
@@ -153,6 +159,9 @@ pub struct Simulation<K: Kinematics, M: Mesh, T: Transfer = PicFlip> {
     /// out the groups mutably does not).
     pub(crate) stencils_fresh: bool,
     pub(crate) smoother: Smoother,
+    /// The mesh's nodal volumes for [`SolverParams::gap_closing`], built
+    /// at its first use.
+    pub(crate) grid_density: Option<GridDensity>,
     pub(crate) counts: UpdateCounts,
     pub(crate) next_id: u32,
     pub(crate) balance: MassBalance,
@@ -219,6 +228,7 @@ impl<K: Kinematics, M: Mesh, T: Transfer> Simulation<K, M, T> {
             stencils: Vec::new(),
             stencils_fresh: false,
             smoother: Smoother::default(),
+            grid_density: None,
             counts: UpdateCounts::default(),
             next_id: 0,
             balance: MassBalance::default(),

@@ -26,6 +26,7 @@ use mpm_constitutive::Sym3;
 use mpm_mesh::ShapeStencil;
 use rayon::prelude::*;
 
+use crate::gap_closing::GridDensity;
 use crate::grid::Sums;
 use crate::p2g;
 use crate::particles::Particles;
@@ -187,6 +188,10 @@ impl Smoother {
     /// `relax (ln ρ_P − Σ N_I ⟨ln ρ⟩_I)`: see [`density_relaxation`].
     /// Particles dilated below their initial density take no part, in the
     /// averages or the increments ([`relaxes`]).
+    ///
+    /// With `gap = Some((grid, share, tolerance))`, also add the dilation
+    /// of particles denser than the grid around them
+    /// ([`GridDensity::increment`], `crate::gap_closing`).
     pub fn apply<K: Kinematics, S: ShapeStencil>(
         &mut self,
         sets: &mut [&mut Particles],
@@ -194,6 +199,7 @@ impl Smoother {
         mass: &[f64],
         chunks: usize,
         relax: f64,
+        gap: Option<(&GridDensity, f64, f64)>,
     ) {
         {
             let shared: Vec<&Particles> = sets.iter().map(|p| &**p).collect();
@@ -242,6 +248,10 @@ impl Smoother {
                 .with_min_len(crate::MIN_LEN)
                 .for_each(|(i, (de, st))| {
                     let mut d = at_particle(st, nodal) - de.trace();
+                    if let Some((grid, share, tolerance)) = gap {
+                        let rho = mass_p[i] / volume[i];
+                        d += grid.increment(st, mass, rho, rho0[i], share, tolerance);
+                    }
                     if relax > 0.0 && mass_p[i] >= rho0[i] * volume[i] {
                         let own = (mass_p[i] / volume[i]).ln();
                         d += relax * (own - at_particle(st, nodal_log));

@@ -26,6 +26,7 @@ use rayon::prelude::*;
 use crate::damping::Damping;
 use crate::error::{SetupError, StepError};
 use crate::g2p;
+use crate::gap_closing::GridDensity;
 use crate::grid::{Grid, NodalSums};
 use crate::grid_update::{self, GridUpdate};
 use crate::group::MaterialGroup;
@@ -345,10 +346,25 @@ impl<K: Kinematics, M: Mesh, T: Transfer> Simulation<K, M, T> {
     }
 
     /// The nodal average of the volumetric strain increments (and the
-    /// density relaxation, when the parameters ask for it).
+    /// density relaxation and gap closing, when the parameters ask for
+    /// them).
     fn average_volumetric(&mut self, dt: f64) {
         let chunks = rayon::current_num_threads();
         let relax = crate::smoothing::density_relaxation(dt, self.params.density_relaxation);
+        let gap = self.params.gap_closing.map(|g| {
+            let grid = self
+                .grid_density
+                .get_or_insert_with(|| GridDensity::new::<K, M>(&self.mesh));
+            grid.cover(self.groups.iter().map(|g| &g.particles().cell[..]));
+            (
+                crate::smoothing::density_relaxation(dt, g.time),
+                g.tolerance,
+            )
+        });
+        let gap = gap.map(|(share, tol)| {
+            let grid = self.grid_density.as_ref().expect("built above");
+            (grid, share, tol)
+        });
         let mut sets: Vec<_> = self.groups.iter_mut().map(|g| g.particles_mut()).collect();
         self.smoother.apply::<K, _>(
             &mut sets,
@@ -356,6 +372,7 @@ impl<K: Kinematics, M: Mesh, T: Transfer> Simulation<K, M, T> {
             &self.grid.sums.mass,
             chunks,
             relax,
+            gap,
         );
     }
 

@@ -80,7 +80,7 @@ fn smooth_relaxing<K: Kinematics>(
         }
     }
     let mut smoother = Smoother::default();
-    smoother.apply::<K, _>(&mut [p], &[stencils], &mass, chunks, relax);
+    smoother.apply::<K, _>(&mut [p], &[stencils], &mass, chunks, relax, None);
 }
 
 fn point() -> impl Strategy<Value = (f64, f64, f64)> {

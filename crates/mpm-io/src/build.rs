@@ -748,6 +748,13 @@ fn build_with<K: Kinematics, T: Transfer>(
             } else {
                 String::new()
             };
+            let relax = match p.gap_closing {
+                Some(g) => format!(
+                    "{relax}, gaps closing over {} s beyond {} in ln ρ",
+                    g.time, g.tolerance
+                ),
+                None => relax,
+            };
             format!(
                 "{:?}{}, {}{flip_origin}, volumetric strain {:?}{}{relax}, density floor {floor}{}, damping {:?}",
                 p.scheme,

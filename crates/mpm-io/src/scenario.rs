@@ -440,6 +440,21 @@ pub struct SolverSpec {
     /// `mpm_core::smoothing::density_relaxation`.
     #[serde(default)]
     pub density_relaxation: f64,
+    /// With `volumetric: NodalAverage`: particles denser than the grid
+    /// around them by more than `tolerance` (in `ln ρ`) dilate towards it
+    /// over `time` (s), closing the gaps a single velocity field leaves
+    /// between portions that land on each other (`None`, the default:
+    /// off); `mpm_core::gap_closing`.
+    #[serde(default)]
+    pub gap_closing: Option<GapClosingSpec>,
+}
+
+/// `gap_closing: Some((time: 0.05, tolerance: 0.2))`.
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct GapClosingSpec {
+    pub time: f64,
+    pub tolerance: f64,
 }
 
 impl Default for SolverSpec {
@@ -457,6 +472,7 @@ impl Default for SolverSpec {
             volumetric: None,
             density_floor: None,
             density_relaxation: 0.0,
+            gap_closing: None,
         }
     }
 }

@@ -6,6 +6,7 @@
 //! `scenarios/*.ron` and docs/equations.md (PIC/FLIP, MUSL, the nodal
 //! average, the density floor).
 
+use mpm_core::gap_closing::GapClosing;
 use mpm_core::{Damping, LostParticles, Scheme, SolverParams, VolumetricStrain};
 use mpm_mesh::Vec2;
 
@@ -135,6 +136,34 @@ pub(crate) fn solver_params(
                 .to_string(),
         ));
     }
+    if let Some(g) = s.gap_closing {
+        if !(g.time > 0.0 && g.time.is_finite()) {
+            return Err(refuse(
+                "gap_closing",
+                format!(
+                    "solver.gap_closing.time must be a time > 0 in s (got {})",
+                    g.time
+                ),
+            ));
+        }
+        if !(g.tolerance >= 0.0 && g.tolerance.is_finite()) {
+            return Err(refuse(
+                "gap_closing",
+                format!(
+                    "solver.gap_closing.tolerance must be ≥ 0, a difference of ln ρ (got {})",
+                    g.tolerance
+                ),
+            ));
+        }
+        if settings.volumetric.value != VolumetricKind::NodalAverage {
+            return Err(refuse(
+                "gap_closing",
+                "solver.gap_closing adds to the nodal average of the volumetric strain: it \
+                 needs volumetric: NodalAverage"
+                    .to_string(),
+            ));
+        }
+    }
     if !(s.mass_cutoff >= 0.0 && s.mass_cutoff < 1.0) {
         return Err(refuse(
             "mass_cutoff",
@@ -189,6 +218,10 @@ pub(crate) fn solver_params(
         },
         density_floor: floor,
         density_relaxation: relaxation,
+        gap_closing: s.gap_closing.map(|g| GapClosing {
+            time: g.time,
+            tolerance: g.tolerance,
+        }),
     })
 }
 
@@ -249,6 +282,53 @@ mod tests {
         ] {
             let e = params(v, t).unwrap_err().to_string();
             assert!(e.contains("density_relaxation") && e.contains(says), "{e}");
+        }
+    }
+
+    #[test]
+    fn gap_closing_needs_a_time_a_tolerance_and_the_nodal_average() {
+        let params = |volumetric, time, tolerance| {
+            let spec = SolverSpec {
+                volumetric: Some(volumetric),
+                gap_closing: Some(crate::scenario::GapClosingSpec { time, tolerance }),
+                ..SolverSpec::default()
+            };
+            solver_params(&spec, &settings(&spec), (0.0, -9.81))
+        };
+        let p = params(VolumetricKind::NodalAverage, 0.05, 0.2).unwrap();
+        assert_eq!(
+            p.gap_closing,
+            Some(GapClosing {
+                time: 0.05,
+                tolerance: 0.2
+            })
+        );
+        let off = SolverSpec::default();
+        assert_eq!(
+            solver_params(&off, &settings(&off), (0.0, -9.81))
+                .unwrap()
+                .gap_closing,
+            None
+        );
+        for (v, time, tol, says) in [
+            (VolumetricKind::NodalAverage, 0.0, 0.2, "a time > 0"),
+            (
+                VolumetricKind::NodalAverage,
+                f64::INFINITY,
+                0.2,
+                "a time > 0",
+            ),
+            (VolumetricKind::NodalAverage, 0.05, -0.1, "must be ≥ 0"),
+            (VolumetricKind::NodalAverage, 0.05, f64::NAN, "must be ≥ 0"),
+            (
+                VolumetricKind::Element,
+                0.05,
+                0.2,
+                "needs volumetric: NodalAverage",
+            ),
+        ] {
+            let e = params(v, time, tol).unwrap_err().to_string();
+            assert!(e.contains("gap_closing") && e.contains(says), "{e}");
         }
     }
 }

@@ -1,0 +1,161 @@
+//! Closing the gaps that one velocity field leaves between bodies that
+//! meet (docs/equations.md §Gap closing).
+//!
+//! Material points interact only through the nodes of the elements they
+//! sit in. A falling portion is slowed by the nodes it shares with the
+//! material at rest below it before its points reach that material, and
+//! comes to rest about half an element above it (measured: portions of
+//! 0.20 × 0.10 m dropped onto a bed on the 0.082 m mesh of the filling
+//! problem stop 0.04 m above it). Nothing closes such a gap afterwards:
+//! the particles on either side share the element's strain, so their
+//! volumes and the gap shrink together. A fill built of portions then
+//! holds its mass at 1 000 kg/m³ over the area it occupies while its
+//! particles' own densities are 1 530 (docs/scenarios.md §4), and stands
+//! half as tall again as it should.
+//!
+//! The cure here: a particle denser than the grid around it, by more than
+//! a tolerance, dilates towards the grid's density over a relaxation
+//! time. The grid's density at a node is its lumped mass over its lumped
+//! volume `ρ_I = m_I / V_I` (`V_I = Σ_e ∫ N_I dV`), at the particle
+//! `ρ_g = Σ_I N_I ρ_I`. The added volumetric increment is
+//!
+//! ```text
+//! Δθ_gap = r max(0, ln(ρ_P / max(ρ_g, ρ0_P)) − tol),   r = min(1, Δt / time),
+//! ```
+//!
+//! A dilation lowers the particle's pressure, so the weight above
+//! closes the gap by moving the particles, as it would have had they
+//! touched. Only dilation: a compression read as a strain rate by a
+//! rate-dependent law (the filling model's bulk viscosity) gives pressure
+//! spikes. Two guards keep the grid's density from reading too low
+//! where no gap is:
+//!
+//! - only particles whose element's nodes are all **covered** (every
+//!   element around the node holds a particle) take part: at a free
+//!   surface the elements cut by it are partly empty and their nodes'
+//!   density is low for want of material, not because of a gap;
+//! - the **tolerance** in `ln ρ`: the lumped nodal mass of a cloud of
+//!   points varies from node to node with where the points sit in their
+//!   elements (0.03 in `ln ρ` for a regular lattice, `tests/gap_closing.rs`;
+//!   more for the scattered points of a landed fill). Without a band the
+//!   dilation-only relaxation dilated on every low reading and never
+//!   compressed, and the weight compacted the filling run's fill until its
+//!   mass over the area it occupies was 1.18 × its particles' own density
+//!   at 10 s (band 0.1: 1.05; 0.2: 0.93; without gap closing 0.68).
+
+use mpm_mesh::{CellId, Mesh, ShapeStencil, Vec2};
+
+use crate::Kinematics;
+
+/// When particles denser than the grid around them dilate towards it
+/// (the module docs): over `time` (s), beyond `tolerance` in `ln ρ`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct GapClosing {
+    pub time: f64,
+    pub tolerance: f64,
+}
+
+/// The mesh's lumped nodal volumes and which nodes are covered by
+/// material, kept between steps.
+#[derive(Clone, Debug, Default)]
+pub struct GridDensity {
+    /// `V_I = Σ_e ∫ N_I dV` (one-point rule at the centroid).
+    nodal_volume: Vec<f64>,
+    /// The cells around each node: `node_cells[start[I]..start[I + 1]]`.
+    start: Vec<usize>,
+    node_cells: Vec<CellId>,
+    /// Scratch: cells holding a particle.
+    filled: Vec<bool>,
+    /// Nodes whose every cell holds a particle.
+    covered: Vec<bool>,
+}
+
+impl GridDensity {
+    /// The nodal volumes and node–cell adjacency of `mesh`.
+    pub fn new<K: Kinematics, M: Mesh>(mesh: &M) -> GridDensity {
+        let nodes = mesh.node_count();
+        let mut nodal_volume = vec![0.0; nodes];
+        let mut around: Vec<Vec<CellId>> = vec![Vec::new(); nodes];
+        for c in 0..mesh.cell_count() as CellId {
+            // The stencil's node list does not depend on the point.
+            let corners = mesh.stencil(c, mesh.nodes()[0]);
+            let ids = corners.nodes();
+            let centroid = ids
+                .iter()
+                .map(|&k| mesh.nodes()[k as usize])
+                .fold(Vec2::zeros(), |a, b| a + b)
+                / ids.len() as f64;
+            let at = mesh.stencil(c, centroid);
+            let volume = K::volume_of_area(mesh.cell_area(c), centroid);
+            for (&k, &n) in at.nodes().iter().zip(at.values()) {
+                nodal_volume[k as usize] += n * volume;
+                around[k as usize].push(c);
+            }
+        }
+        let mut start = Vec::with_capacity(nodes + 1);
+        start.push(0);
+        for a in &around {
+            start.push(start.last().unwrap() + a.len());
+        }
+        GridDensity {
+            nodal_volume,
+            start,
+            node_cells: around.concat(),
+            filled: vec![false; mesh.cell_count()],
+            covered: vec![false; nodes],
+        }
+    }
+
+    /// Mark the nodes covered by material, from the cells of all
+    /// particles (`cells`: one slice per group).
+    pub fn cover<'a>(&mut self, cells: impl IntoIterator<Item = &'a [CellId]>) {
+        self.filled.fill(false);
+        for group in cells {
+            for &c in group {
+                self.filled[c as usize] = true;
+            }
+        }
+        let GridDensity {
+            start,
+            node_cells,
+            filled,
+            covered,
+            ..
+        } = self;
+        for (k, cov) in covered.iter_mut().enumerate() {
+            *cov = node_cells[start[k]..start[k + 1]]
+                .iter()
+                .all(|&c| filled[c as usize]);
+        }
+    }
+
+    /// The volumetric increment `Δθ_gap` (module docs) of a particle of
+    /// density `rho` (initial density `rho0`) with stencil `st`, the nodal
+    /// masses `mass`, the share `share` and the tolerance `tolerance`.
+    #[inline]
+    pub fn increment<S: ShapeStencil>(
+        &self,
+        st: &S,
+        mass: &[f64],
+        rho: f64,
+        rho0: f64,
+        share: f64,
+        tolerance: f64,
+    ) -> f64 {
+        if !st.nodes().iter().all(|&k| self.covered[k as usize]) {
+            return 0.0;
+        }
+        let grid: f64 = st
+            .nodes()
+            .iter()
+            .zip(st.values())
+            .map(|(&k, &n)| n * mass[k as usize] / self.nodal_volume[k as usize])
+            .sum();
+        share * ((rho / grid.max(rho0)).ln() - tolerance).max(0.0)
+    }
+
+    /// `V_I` of every node.
+    pub fn nodal_volumes(&self) -> &[f64] {
+        &self.nodal_volume
+    }
+}
