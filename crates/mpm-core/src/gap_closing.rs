@@ -151,7 +151,12 @@ impl GridDensity {
             .zip(st.values())
             .map(|(&k, &n)| n * mass[k as usize] / self.nodal_volume[k as usize])
             .sum();
-        share * ((rho / grid.max(rho0)).ln() - tolerance).max(0.0)
+        let ratio = rho / grid.max(rho0);
+        // ln r ≤ r − 1: no logarithm for the particles within the band.
+        if ratio - 1.0 <= tolerance {
+            return 0.0;
+        }
+        share * (ratio.ln() - tolerance).max(0.0)
     }
 
     /// `V_I` of every node.
