@@ -144,7 +144,8 @@ fn update(grid: &mut Grid, walls: &mut [Wall<PenaltyCoulomb>], constraints: &Nod
         damping: Damping::None,
         constraints,
     };
-    grid_update::update_grid(grid, &u, &mut walls);
+    let mut solved = grid_update::SolvedMomenta::default();
+    grid_update::update_grid(grid, &u, &mut walls, None, &mut solved);
 }
 
 fn gather(p: &mut Particles, stencils: &[Stencil], nodes: &[Vec2], grid: &Grid) {

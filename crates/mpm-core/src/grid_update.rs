@@ -5,10 +5,15 @@
 use mpm_mesh::Vec2;
 use rayon::prelude::*;
 
+use crate::consistent_mass::ConsistentMass;
 use crate::constraints::NodeConstraints;
 use crate::damping::Damping;
 use crate::grid::Grid;
 use mpm_contact::WallPass;
+
+/// The nearly consistent mass of this step, when the solver uses it: the
+/// assembled matrix and `(α, sweeps)` ([`crate::consistent_mass`]).
+pub type MassSolve<'a> = Option<(&'a mut ConsistentMass, (f64, u32))>;
 
 /// What the grid update needs besides the grid.
 pub struct GridUpdate<'a> {
@@ -21,10 +26,33 @@ pub struct GridUpdate<'a> {
     pub constraints: &'a NodeConstraints,
 }
 
+/// What the grid update leaves beside the grid: with the nearly consistent
+/// mass, the solved momenta (scratch, kept between steps).
+#[derive(Clone, Debug, Default)]
+pub struct SolvedMomenta {
+    /// `b̂` of `p*`, before the walls.
+    pub free: Vec<Vec2>,
+    /// `b̂` of the mapped momentum `(m v)_I`: `v = b̂/m` is the nodal
+    /// velocity FLIP's acceleration is measured from.
+    pub start: Vec<Vec2>,
+}
+
 /// `p* = m v + Δt f` at every node with enough mass (zero elsewhere), then
 /// the walls correct `p*` (contact, `mpm-contact`), then
 /// `v* = p*/m` with the kinematic conditions, and `a = (v* − v)/Δt`.
-pub fn update_grid(grid: &mut Grid, u: &GridUpdate, walls: &mut [&mut dyn WallPass]) {
+///
+/// With the nearly consistent mass (`mass`), `p*` and `m v` are first
+/// replaced by the lumped momenta whose velocities solve `M_α v* = p*`
+/// (the kinematic conditions held in the solve) and `M_α v = m v`
+/// ([`ConsistentMass::momentum`]); the walls then correct the first as
+/// they correct `p*`.
+pub fn update_grid(
+    grid: &mut Grid,
+    u: &GridUpdate,
+    walls: &mut [&mut dyn WallPass],
+    mass: MassSolve,
+    solved: &mut SolvedMomenta,
+) {
     let Grid {
         sums,
         velocity,
@@ -52,6 +80,23 @@ pub fn update_grid(grid: &mut Grid, u: &GridUpdate, walls: &mut [&mut dyn WallPa
             }
             *p = sums.momentum[i] + u.damping.apply(f, m, sums.momentum[i] / m) * u.dt;
         });
+    let start: &[Vec2] = match mass {
+        Some((matrix, sweeps)) => {
+            let (free, start) = (&mut solved.free, &mut solved.start);
+            matrix.momentum(
+                sweeps,
+                &sums.mass,
+                active,
+                momentum,
+                Some(u.constraints),
+                free,
+            );
+            std::mem::swap(momentum, free);
+            matrix.momentum(sweeps, &sums.mass, active, &sums.momentum, None, start);
+            start
+        }
+        None => &sums.momentum,
+    };
     for w in walls.iter_mut() {
         w.apply(&sums.mass, momentum, u.mass_cutoff, u.dt);
     }
@@ -70,7 +115,7 @@ pub fn update_grid(grid: &mut Grid, u: &GridUpdate, walls: &mut [&mut dyn WallPa
             let mut v_new = momentum[i] / m;
             u.constraints.apply(i, &mut v_new);
             *vs = v_new;
-            *a = (v_new - sums.momentum[i] / m) / u.dt;
+            *a = (v_new - start[i] / m) / u.dt;
         });
 }
 
@@ -93,9 +138,36 @@ pub fn project_off_walls<'a>(
 }
 
 /// Turn re-mapped momentum into constrained nodal velocities (MUSL), in
-/// `grid.remapped`.
-pub fn remap_velocity(grid: &mut Grid, mass_cutoff: f64, constraints: &NodeConstraints) {
-    let Grid { sums, remapped, .. } = grid;
+/// `grid.remapped`; with the nearly consistent mass (`mass`), the
+/// velocities solve `M_α v = (m v)` with the kinematic conditions held
+/// (`solved`: scratch).
+pub fn remap_velocity(
+    grid: &mut Grid,
+    mass_cutoff: f64,
+    constraints: &NodeConstraints,
+    mass: MassSolve,
+    solved: &mut Vec<Vec2>,
+) {
+    let Grid {
+        sums,
+        remapped,
+        active,
+        ..
+    } = grid;
+    let momentum: &[Vec2] = match mass {
+        Some((matrix, sweeps)) => {
+            matrix.momentum(
+                sweeps,
+                &sums.mass,
+                active,
+                &sums.momentum,
+                Some(constraints),
+                solved,
+            );
+            solved
+        }
+        None => &sums.momentum,
+    };
     remapped.resize(sums.mass.len(), Vec2::zeros());
     remapped
         .par_iter_mut()
@@ -106,7 +178,7 @@ pub fn remap_velocity(grid: &mut Grid, mass_cutoff: f64, constraints: &NodeConst
             if m <= mass_cutoff {
                 *v = Vec2::zeros();
             } else {
-                *v = sums.momentum[i] / m;
+                *v = momentum[i] / m;
                 constraints.apply(i, v);
             }
         });

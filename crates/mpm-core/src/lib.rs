@@ -20,6 +20,7 @@ mod awake;
 pub use awake::keep_awake;
 pub mod beverloo;
 pub mod checkpoint;
+pub mod consistent_mass;
 pub mod constraints;
 pub mod damping;
 pub mod design_loads;
@@ -44,6 +45,7 @@ pub mod time_control;
 pub mod traction;
 pub mod transfer;
 
+pub use consistent_mass::MassMatrix;
 pub use constraints::NodeConstraints;
 pub use damping::Damping;
 pub use error::{SetupError, StepError};

@@ -9,10 +9,12 @@ use mpm_constitutive::UpdateCounts;
 use mpm_contact::WallPass;
 use mpm_mesh::{Mesh, Vec2};
 
+use crate::consistent_mass::{ConsistentMass, MassMatrix};
 use crate::constraints::NodeConstraints;
 use crate::damping::Damping;
 use crate::error::SetupError;
 use crate::grid::Grid;
+use crate::grid_update::SolvedMomenta;
 use crate::group::MaterialGroup;
 use crate::observers::{self, Observables};
 use crate::particles::ParticleInit;
@@ -75,6 +77,9 @@ pub struct SolverParams {
     /// the mean around each particle over this time (s; `0`: off;
     /// [`crate::smoothing::density_relaxation`]).
     pub density_relaxation: f64,
+    /// The lumped mass (the default) or the nearly consistent one
+    /// ([`crate::consistent_mass`]).
+    pub mass: MassMatrix,
 }
 
 impl Default for SolverParams {
@@ -91,6 +96,7 @@ impl Default for SolverParams {
             volumetric: VolumetricStrain::Element,
             density_floor: 0.0,
             density_relaxation: 0.0,
+            mass: MassMatrix::Lumped,
         }
     }
 }
@@ -153,6 +159,11 @@ pub struct Simulation<K: Kinematics, M: Mesh, T: Transfer = PicFlip> {
     /// out the groups mutably does not).
     pub(crate) stencils_fresh: bool,
     pub(crate) smoother: Smoother,
+    /// The consistent mass of the step (assembled only when
+    /// `params.mass` asks for it).
+    pub(crate) consistent_mass: ConsistentMass,
+    /// The nearly consistent mass's solved momenta (scratch).
+    pub(crate) solved: SolvedMomenta,
     pub(crate) counts: UpdateCounts,
     pub(crate) next_id: u32,
     pub(crate) balance: MassBalance,
@@ -219,6 +230,8 @@ impl<K: Kinematics, M: Mesh, T: Transfer> Simulation<K, M, T> {
             stencils: Vec::new(),
             stencils_fresh: false,
             smoother: Smoother::default(),
+            consistent_mass: ConsistentMass::default(),
+            solved: SolvedMomenta::default(),
             counts: UpdateCounts::default(),
             next_id: 0,
             balance: MassBalance::default(),

@@ -217,6 +217,15 @@ impl<K: Kinematics, M: Mesh, T: Transfer> Simulation<K, M, T> {
         scatter(&mut self.grid, &self.groups, |out, p, s, range| {
             p2g::scatter_all::<K, T, _>(out, p, &states[s], &stencils[s], nodes, range, gravity)
         });
+        if self.params.mass.is_consistent() {
+            let sets: Vec<_> = self.groups.iter().map(|g| g.particles()).collect();
+            self.consistent_mass.assemble(
+                self.grid.len(),
+                &sets,
+                stencils,
+                rayon::current_num_threads(),
+            );
+        }
     }
 
     /// The grid update with tractions, damping, the walls active now and
@@ -234,6 +243,11 @@ impl<K: Kinematics, M: Mesh, T: Transfer> Simulation<K, M, T> {
         } else {
             Damping::None
         };
+        let mass = self
+            .params
+            .mass
+            .sweeps()
+            .map(|s| (&mut self.consistent_mass, s));
         grid_update::update_grid(
             &mut self.grid,
             &GridUpdate {
@@ -244,6 +258,8 @@ impl<K: Kinematics, M: Mesh, T: Transfer> Simulation<K, M, T> {
                 constraints: &self.constraints,
             },
             &mut walls,
+            mass,
+            &mut self.solved,
         );
     }
 
@@ -287,7 +303,18 @@ impl<K: Kinematics, M: Mesh, T: Transfer> Simulation<K, M, T> {
         scatter(&mut self.grid, &self.groups, |out, p, s, range| {
             p2g::scatter_momentum(out, p, &stencils[s], range)
         });
-        grid_update::remap_velocity(&mut self.grid, mass_cutoff, &self.constraints);
+        let mass = self
+            .params
+            .mass
+            .sweeps()
+            .map(|s| (&mut self.consistent_mass, s));
+        grid_update::remap_velocity(
+            &mut self.grid,
+            mass_cutoff,
+            &self.constraints,
+            mass,
+            &mut self.solved.free,
+        );
         let time = self.time();
         let active = self.walls.iter().filter(|w| w.is_active(time));
         grid_update::project_off_walls(&mut self.grid.remapped, active.map(|w| &**w));

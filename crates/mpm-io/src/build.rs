@@ -748,15 +748,21 @@ fn build_with<K: Kinematics, T: Transfer>(
             } else {
                 String::new()
             };
+            let mass_origin = if sc.solver.mass.is_some() {
+                ""
+            } else {
+                " (default)"
+            };
             format!(
-                "{:?}{}, {}{flip_origin}, volumetric strain {:?}{}{relax}, density floor {floor}{}, damping {:?}",
+                "{:?}{}, {}{flip_origin}, volumetric strain {:?}{}{relax}, density floor {floor}{}, damping {:?}, {}{mass_origin}",
                 p.scheme,
                 s.origin(&s.scheme),
                 sim.transfer().describe(),
                 p.volumetric,
                 s.origin(&s.volumetric),
                 s.origin(&s.density_floor),
-                p.damping
+                p.damping,
+                crate::solver_settings::describe_mass(p.mass),
             )
         },
         initial_state: initial_solve.as_ref().map(|r| InitialSolve {

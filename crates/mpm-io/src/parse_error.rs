@@ -36,6 +36,7 @@ const SCHEMA_WORDS: &[(&str, &str)] = &[
     ("VolumetricKind", "`solver.volumetric`"),
     ("DampingSpec", "`solver.damping`"),
     ("LostKind", "`solver.lost_particles`"),
+    ("MassSpec", "`solver.mass`"),
     ("TimeSpec", "`time`"),
     ("DtSpec", "`time.dt`"),
     ("OutputSpec", "`output`"),

@@ -440,6 +440,24 @@ pub struct SolverSpec {
     /// `mpm_core::smoothing::density_relaxation`.
     #[serde(default)]
     pub density_relaxation: f64,
+    /// The mass matrix nodal momenta are turned into velocities with:
+    /// `Lumped` (the default, the seed's) or `NearlyConsistent(alpha: 0.5,
+    /// iterations: 3)`, `M_α = α M + (1 − α) M_l` solved by that many
+    /// Jacobi sweeps (docs/equations.md §Nearly consistent mass).
+    #[serde(default)]
+    pub mass: Option<MassSpec>,
+}
+
+/// `solver.mass`.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub enum MassSpec {
+    /// The row-sum mass.
+    #[default]
+    Lumped,
+    /// `α M + (1 − α) M_l`, `0 ≤ α < 1`, by `iterations ≥ 1` Jacobi sweeps
+    /// preconditioned by the lumped mass.
+    NearlyConsistent { alpha: f64, iterations: u32 },
 }
 
 impl Default for SolverSpec {
@@ -457,6 +475,7 @@ impl Default for SolverSpec {
             volumetric: None,
             density_floor: None,
             density_relaxation: 0.0,
+            mass: None,
         }
     }
 }

@@ -6,13 +6,13 @@
 //! `scenarios/*.ron` and docs/equations.md (PIC/FLIP, MUSL, the nodal
 //! average, the density floor).
 
-use mpm_core::{Damping, LostParticles, Scheme, SolverParams, VolumetricStrain};
+use mpm_core::{Damping, LostParticles, MassMatrix, Scheme, SolverParams, VolumetricStrain};
 use mpm_mesh::Vec2;
 
 use crate::error::BuildError;
 use crate::key_path;
 use crate::scenario::{
-    DampingSpec, LostKind, Point, SchemeKind, SolverPreset, SolverSpec, VolumetricKind,
+    DampingSpec, LostKind, MassSpec, Point, SchemeKind, SolverPreset, SolverSpec, VolumetricKind,
 };
 
 impl SolverPreset {
@@ -168,6 +168,7 @@ pub(crate) fn solver_params(
             ))
         }
     };
+    let mass = mass_matrix(s.mass.unwrap_or_default()).map_err(|m| refuse("mass", m))?;
     Ok(SolverParams {
         dt: 1.0, // set once the wave speed is known
         gravity: Vec2::new(gravity.0, gravity.1),
@@ -189,7 +190,41 @@ pub(crate) fn solver_params(
         },
         density_floor: floor,
         density_relaxation: relaxation,
+        mass,
     })
+}
+
+/// `solver.mass` checked: `0 ≤ α < 1` (the seed's range: with particles
+/// as the only integration points the consistent mass alone, `α = 1`, is
+/// singular, and the sweeps need not converge), at least one sweep.
+fn mass_matrix(m: MassSpec) -> Result<MassMatrix, String> {
+    match m {
+        MassSpec::Lumped => Ok(MassMatrix::Lumped),
+        MassSpec::NearlyConsistent { alpha, .. } if !(0.0..1.0).contains(&alpha) => Err(format!(
+            "solver.mass: NearlyConsistent needs 0 ≤ alpha < 1 (got {alpha}): alpha = 1, the \
+             consistent mass alone, is singular with particles as its only integration points \
+             (seed §3.1); 0.5 is usual"
+        )),
+        MassSpec::NearlyConsistent { iterations: 0, .. } => Err(
+            "solver.mass: NearlyConsistent needs iterations ≥ 1 (got 0: that is the lumped \
+             mass; write mass: Lumped)"
+                .into(),
+        ),
+        MassSpec::NearlyConsistent { alpha, iterations } => {
+            Ok(MassMatrix::NearlyConsistent { alpha, iterations })
+        }
+    }
+}
+
+/// `solver.mass` in words, for `mpm check`'s solver line.
+pub fn describe_mass(m: MassMatrix) -> String {
+    match m {
+        MassMatrix::Lumped => "lumped mass".into(),
+        MassMatrix::NearlyConsistent { alpha, iterations } => format!(
+            "nearly consistent mass (α = {alpha}, {iterations} Jacobi sweep{})",
+            if iterations == 1 { "" } else { "s" }
+        ),
+    }
 }
 
 #[cfg(test)]
@@ -218,6 +253,36 @@ mod tests {
         assert_eq!(d.volumetric.value, VolumetricKind::NodalAverage);
         assert_eq!(d.density_floor.value, 0.5);
         assert_eq!(d.origin(&d.density_floor), " (default)");
+    }
+
+    #[test]
+    fn the_mass_matrix_is_checked_by_name() {
+        let params = |mass| {
+            let spec = SolverSpec {
+                mass,
+                ..SolverSpec::default()
+            };
+            solver_params(&spec, &settings(&spec), (0.0, -9.81))
+        };
+        assert_eq!(params(None).unwrap().mass, MassMatrix::Lumped);
+        let nc = |alpha, iterations| Some(MassSpec::NearlyConsistent { alpha, iterations });
+        assert_eq!(
+            params(nc(0.5, 3)).unwrap().mass,
+            MassMatrix::NearlyConsistent {
+                alpha: 0.5,
+                iterations: 3
+            }
+        );
+        assert!(params(nc(0.0, 1)).is_ok());
+        for (alpha, iterations, says) in [
+            (1.0, 3, "0 ≤ alpha < 1 (got 1)"),
+            (-0.1, 3, "0 ≤ alpha < 1 (got -0.1)"),
+            (f64::NAN, 3, "0 ≤ alpha < 1 (got NaN)"),
+            (0.5, 0, "iterations ≥ 1"),
+        ] {
+            let e = params(nc(alpha, iterations)).unwrap_err().to_string();
+            assert!(e.contains("solver.mass") && e.contains(says), "{e}");
+        }
     }
 
     #[test]

@@ -17,7 +17,19 @@ fn a_silo_without_solver_settings_gets_the_shipped_silos_settings() {
     assert_eq!(
         b.info.solver,
         "Musl (default), PIC/FLIP, flip 1 (default), volumetric strain NodalAverage (default), \
-         density floor 0.5 (default), damping None"
+         density floor 0.5 (default), damping None, lumped mass (default)"
+    );
+    let b = load(&with_solver(
+        SILO,
+        "mass: NearlyConsistent(alpha: 0.5, iterations: 3)",
+    ))
+    .unwrap_or_else(|e| panic!("{e}"));
+    assert!(
+        b.info
+            .solver
+            .ends_with("damping None, nearly consistent mass (α = 0.5, 3 Jacobi sweeps)"),
+        "{}",
+        b.info.solver
     );
 }
 
@@ -27,7 +39,7 @@ fn the_seed_preset_gives_the_papers_settings_and_written_fields_win() {
     assert_eq!(
         b.info.solver,
         "Usl (preset Seed), PIC/FLIP, flip 0 (preset Seed), volumetric strain Element (preset Seed), \
-         density floor none (preset Seed), damping None"
+         density floor none (preset Seed), damping None, lumped mass (default)"
     );
     let b = load(&with_solver(
         SILO,
@@ -37,7 +49,7 @@ fn the_seed_preset_gives_the_papers_settings_and_written_fields_win() {
     assert_eq!(
         b.info.solver,
         "Musl, PIC/FLIP, flip 0.5, volumetric strain Element (preset Seed), density floor 0.4, \
-         damping None"
+         damping None, lumped mass (default)"
     );
     // APIC takes no flip from the preset.
     let b = load(&with_solver(SILO, "transfer: Apic")).unwrap_or_else(|e| panic!("{e}"));

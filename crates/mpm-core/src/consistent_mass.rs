@@ -1,0 +1,291 @@
+//! The nearly consistent mass `M_α = α M + (1 − α) M_l` of the seed's
+//! §3.1 (docs/equations.md §Nearly consistent mass): `M_IJ = Σ_P m_P N_I
+//! N_J` the consistent mass of the particles, `M_l` its row sums (the
+//! lumped mass `m_I` of P2G). Wherever the step turns a nodal momentum `b`
+//! into a velocity (the grid update's `v` and `v*`, the MUSL re-map), it
+//! solves `M_α x = b` on the active nodes instead of taking `b/m`, by
+//! Jacobi sweeps preconditioned by the lumped mass.
+//!
+//! Written with `R = M − M_l`, whose rows sum to zero (the partition of
+//! unity), `(R x)_I = Σ_{J≠I} M_IJ (x_J − x_I)`: only the off-diagonal
+//! entries are stored, and a uniform field gives `R x = 0` to the last
+//! bit. `M_α = M_l + α R`, so `M_α x = b` is `x = (b − α R x)/m` and the
+//! sweep is
+//!
+//! ```text
+//! x⁰ = b/m,    xᵏ⁺¹ = (b − α R xᵏ)/m
+//! ```
+//!
+//! The step keeps working with momenta: [`ConsistentMass::momentum`]
+//! returns `b̂ = b − α R xᴷ`, the lumped momentum whose `b̂/m` is the
+//! solved velocity, so the walls correct it as they correct `p*` today
+//! and the rest of the step is unchanged. With `α = 0` (or no sweep)
+//! `b̂ = b`, bit for bit.
+//!
+//! Convergence: `M` is positive semi-definite and `M_l − M` diagonally
+//! dominant, so the eigenvalues of `M_l⁻¹ M` lie in `[0, 1]` and those of
+//! the sweep's matrix `−α M_l⁻¹ R = α (I − M_l⁻¹ M)` in `[0, α]`: each
+//! sweep shrinks the error by `α` at worst (the checkerboard modes, where
+//! few particles make `M` nearly singular) and far more on smooth fields.
+//! `α = 1` (the consistent mass alone) need not converge and is refused
+//! (the seed: `0 ≤ α < 1`). Couplings to inactive nodes (below the mass
+//! cutoff) are left out, as if lumped onto the diagonal: the matrix on the
+//! active nodes stays symmetric positive definite and a uniform field is
+//! still exact.
+
+use mpm_mesh::{ShapeStencil, Vec2};
+use rayon::prelude::*;
+
+use crate::constraints::NodeConstraints;
+use crate::p2g::chunk_range;
+use crate::particles::Particles;
+
+/// Which mass matrix turns nodal momenta into velocities
+/// (`SolverParams::mass`).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub enum MassMatrix {
+    /// The row-sum (diagonal) mass: `v = (m v)/m` (the seed's, and the
+    /// default).
+    #[default]
+    Lumped,
+    /// `M_α = α M + (1 − α) M_l`, `0 ≤ α < 1`, solved by `iterations`
+    /// Jacobi sweeps preconditioned by the lumped mass.
+    NearlyConsistent { alpha: f64, iterations: u32 },
+}
+
+impl MassMatrix {
+    /// `(α, sweeps)` of the nearly consistent mass (`None`: lumped). With
+    /// `α = 0` the step still assembles and goes through the solve, which
+    /// then hands every momentum back unchanged: bit for bit the lumped
+    /// step, at the cost of the assembly.
+    pub fn sweeps(self) -> Option<(f64, u32)> {
+        match self {
+            MassMatrix::NearlyConsistent { alpha, iterations } => Some((alpha, iterations)),
+            MassMatrix::Lumped => None,
+        }
+    }
+
+    /// Whether the step needs the consistent mass assembled.
+    pub fn is_consistent(self) -> bool {
+        self.sweeps().is_some()
+    }
+}
+
+/// The off-diagonal entries `M_IJ` (`I ≠ J`) of the particles' consistent
+/// mass, by rows (both `(I, J)` and `(J, I)` stored, so a row is gathered
+/// without a scatter), and the sweep's scratch.
+///
+/// The sparsity pattern is every pair of nodes that have shared a
+/// particle's stencil: it grows when a particle enters a cell that held
+/// none before (the assembly finds a pair missing and rebuilds it with
+/// the pairs of all stencils), and is never shrunk.
+#[derive(Clone, Debug, Default)]
+pub struct ConsistentMass {
+    /// Row `I` is `cols[start[I]..start[I + 1]]`, ascending.
+    start: Vec<usize>,
+    cols: Vec<u32>,
+    values: Vec<f64>,
+    /// Per-chunk partial values for the deterministic parallel assembly.
+    partials: Vec<Vec<f64>>,
+    /// The sweep's iterate `x` (scratch).
+    x: Vec<Vec2>,
+    /// How many times the pattern was built (for tests and profiling).
+    builds: usize,
+}
+
+impl ConsistentMass {
+    /// The stored entries (both triangles of the matrix).
+    pub fn entries(&self) -> usize {
+        self.cols.len()
+    }
+
+    /// How many times the sparsity pattern was (re)built.
+    pub fn pattern_builds(&self) -> usize {
+        self.builds
+    }
+
+    /// `M_IJ`, `I ≠ J` (`0` outside the pattern).
+    pub fn entry(&self, i: usize, j: usize) -> f64 {
+        self.slot(i, j as u32).map_or(0.0, |k| self.values[k])
+    }
+
+    fn slot(&self, i: usize, j: u32) -> Option<usize> {
+        let row = self.start.get(i..=i + 1)?;
+        self.cols[row[0]..row[1]]
+            .iter()
+            .position(|&c| c == j)
+            .map(|k| row[0] + k)
+    }
+
+    /// Assemble `M_IJ = Σ_P m_P N_I N_J` over the particles of `sets` with
+    /// their `stencils`, on a mesh of `nodes` nodes, over `chunks` chunks
+    /// summed in chunk order (bit-identical for a given count).
+    pub fn assemble<S: ShapeStencil>(
+        &mut self,
+        nodes: usize,
+        sets: &[&Particles],
+        stencils: &[Vec<S>],
+        chunks: usize,
+    ) {
+        if self.start.len() != nodes + 1 || !self.try_assemble(sets, stencils, chunks) {
+            self.build_pattern(nodes, sets, stencils);
+            let complete = self.try_assemble(sets, stencils, chunks);
+            debug_assert!(complete, "the pattern holds every stencil's pairs");
+        }
+    }
+
+    /// The assembly into the current pattern; `false` if a stencil holds a
+    /// pair outside it.
+    fn try_assemble<S: ShapeStencil>(
+        &mut self,
+        sets: &[&Particles],
+        stencils: &[Vec<S>],
+        chunks: usize,
+    ) -> bool {
+        let chunks = chunks.max(1);
+        let nnz = self.cols.len();
+        let mut partials = std::mem::take(&mut self.partials);
+        partials.resize_with(chunks, Vec::new);
+        let this = &*self;
+        let complete = partials
+            .par_iter_mut()
+            .enumerate()
+            .map(|(c, part)| {
+                part.clear();
+                part.resize(nnz, 0.0);
+                let mut complete = true;
+                for (p, st) in sets.iter().zip(stencils) {
+                    for i in chunk_range(p.len(), chunks, c) {
+                        complete &= this.scatter(part, p.mass[i], &st[i]);
+                    }
+                }
+                complete
+            })
+            .reduce(|| true, |a, b| a && b);
+        if complete {
+            self.values.resize(nnz, 0.0);
+            self.values
+                .par_iter_mut()
+                .enumerate()
+                .with_min_len(crate::NODE_MIN_LEN)
+                .for_each(|(k, v)| *v = partials.iter().map(|p| p[k]).sum());
+        }
+        self.partials = partials;
+        complete
+    }
+
+    /// `out[slot(I, J)] += m N_I N_J` for the pairs of one stencil;
+    /// `false` if one is not in the pattern.
+    #[inline]
+    fn scatter<S: ShapeStencil>(&self, out: &mut [f64], m: f64, st: &S) -> bool {
+        let (nodes, values) = (st.nodes(), st.values());
+        let mut complete = true;
+        for (a, &i) in nodes.iter().enumerate() {
+            for (b, &j) in nodes.iter().enumerate() {
+                if a == b {
+                    continue;
+                }
+                match self.slot(i as usize, j) {
+                    Some(k) => out[k] += m * (values[a] * values[b]),
+                    None => complete = false,
+                }
+            }
+        }
+        complete
+    }
+
+    /// The pattern: the pairs already in it and those of every stencil.
+    fn build_pattern<S: ShapeStencil>(
+        &mut self,
+        nodes: usize,
+        sets: &[&Particles],
+        stencils: &[Vec<S>],
+    ) {
+        let mut rows: Vec<Vec<u32>> = vec![Vec::new(); nodes];
+        if self.start.len() == nodes + 1 {
+            for (i, row) in rows.iter_mut().enumerate() {
+                row.extend_from_slice(&self.cols[self.start[i]..self.start[i + 1]]);
+            }
+        }
+        for (p, st) in sets.iter().zip(stencils) {
+            for s in &st[..p.len()] {
+                for &i in s.nodes() {
+                    for &j in s.nodes() {
+                        if i != j {
+                            rows[i as usize].push(j);
+                        }
+                    }
+                }
+            }
+        }
+        self.start.clear();
+        self.cols.clear();
+        self.start.push(0);
+        for row in &mut rows {
+            row.sort_unstable();
+            row.dedup();
+            self.cols.extend_from_slice(row);
+            self.start.push(self.cols.len());
+        }
+        self.values.clear();
+        self.builds += 1;
+    }
+
+    /// `b̂` such that `b̂/m` solves `M_α x = b` on the `active` nodes after
+    /// `sweeps` Jacobi sweeps (`mass` the lumped `m_I`); with
+    /// `constraints`, the iterate's held components are zero in every
+    /// sweep (the solve on the free components). Inactive nodes keep `b`.
+    /// `α = 0` or no sweep: `b̂ = b` exactly.
+    pub fn momentum(
+        &mut self,
+        (alpha, sweeps): (f64, u32),
+        mass: &[f64],
+        active: &[bool],
+        b: &[Vec2],
+        constraints: Option<&NodeConstraints>,
+        out: &mut Vec<Vec2>,
+    ) {
+        out.clear();
+        out.extend_from_slice(b);
+        if alpha == 0.0 || sweeps == 0 {
+            return;
+        }
+        let mut x = std::mem::take(&mut self.x);
+        x.resize(b.len(), Vec2::zeros());
+        for _ in 0..sweeps {
+            x.par_iter_mut()
+                .enumerate()
+                .with_min_len(crate::NODE_MIN_LEN)
+                .for_each(|(i, x)| {
+                    *x = if active[i] {
+                        let mut v = out[i] / mass[i];
+                        if let Some(c) = constraints {
+                            c.apply(i, &mut v);
+                        }
+                        v
+                    } else {
+                        Vec2::zeros()
+                    };
+                });
+            let (start, cols, values, x) = (&self.start, &self.cols, &self.values, &x);
+            out.par_iter_mut()
+                .enumerate()
+                .with_min_len(crate::NODE_MIN_LEN)
+                .for_each(|(i, o)| {
+                    if !active[i] {
+                        return;
+                    }
+                    let xi = x[i];
+                    let mut r = Vec2::zeros();
+                    for k in start[i]..start[i + 1] {
+                        let j = cols[k] as usize;
+                        if active[j] {
+                            r += (x[j] - xi) * values[k];
+                        }
+                    }
+                    *o = b[i] - r * alpha;
+                });
+        }
+        self.x = x;
+    }
+}
