@@ -33,7 +33,7 @@
 //! active nodes stays symmetric positive definite and a uniform field is
 //! still exact.
 
-use mpm_mesh::{ShapeStencil, Vec2};
+use mpm_mesh::{CellId, Mesh, NodeId, ShapeStencil, Vec2};
 use rayon::prelude::*;
 
 use crate::constraints::NodeConstraints;
@@ -75,10 +75,10 @@ impl MassMatrix {
 /// mass, by rows (both `(I, J)` and `(J, I)` stored, so a row is gathered
 /// without a scatter), and the sweep's scratch.
 ///
-/// The sparsity pattern is every pair of nodes that have shared a
-/// particle's stencil: it grows when a particle enters a cell that held
-/// none before (the assembly finds a pair missing and rebuilds it with
-/// the pairs of all stencils), and is never shrunk.
+/// The sparsity pattern is every pair of nodes of a cell's stencil, built
+/// once; should a particle's stencil hold a pair outside it (a mesh whose
+/// stencils reach past their cell), the assembly finds it missing and
+/// rebuilds the pattern with the pairs of all stencils added.
 #[derive(Clone, Debug, Default)]
 pub struct ConsistentMass {
     /// Row `I` is `cols[start[I]..start[I + 1]]`, ascending.
@@ -89,6 +89,10 @@ pub struct ConsistentMass {
     partials: Vec<Vec<f64>>,
     /// The sweep's iterate `x` (scratch).
     x: Vec<Vec2>,
+    /// Per cell, the nodes of its stencil and the slots of their pairs
+    /// `(a, b), (b, a), (a, c), (c, a), (b, c), (c, b)` (three-node
+    /// stencils).
+    cell_slots: Vec<([NodeId; 3], [u32; 6])>,
     /// How many times the pattern was built (for tests and profiling).
     builds: usize,
 }
@@ -118,17 +122,21 @@ impl ConsistentMass {
     }
 
     /// Assemble `M_IJ = Σ_P m_P N_I N_J` over the particles of `sets` with
-    /// their `stencils`, on a mesh of `nodes` nodes, over `chunks` chunks
-    /// summed in chunk order (bit-identical for a given count).
-    pub fn assemble<S: ShapeStencil>(
+    /// their `stencils` on `mesh`, over `chunks` chunks summed in chunk
+    /// order (bit-identical for a given count).
+    pub fn assemble<M: Mesh>(
         &mut self,
-        nodes: usize,
+        mesh: &M,
         sets: &[&Particles],
-        stencils: &[Vec<S>],
+        stencils: &[Vec<M::Stencil>],
         chunks: usize,
     ) {
-        if self.start.len() != nodes + 1 || !self.try_assemble(sets, stencils, chunks) {
-            self.build_pattern(nodes, sets, stencils);
+        let nodes = mesh.node_count();
+        if self.start.len() != nodes + 1 {
+            self.build_pattern(mesh, &[], &[]);
+        }
+        if !self.try_assemble(sets, stencils, chunks) {
+            self.build_pattern(mesh, sets, stencils);
             let complete = self.try_assemble(sets, stencils, chunks);
             debug_assert!(complete, "the pattern holds every stencil's pairs");
         }
@@ -156,7 +164,7 @@ impl ConsistentMass {
                 let mut complete = true;
                 for (p, st) in sets.iter().zip(stencils) {
                     for i in chunk_range(p.len(), chunks, c) {
-                        complete &= this.scatter(part, p.mass[i], &st[i]);
+                        complete &= this.scatter(part, p.mass[i], p.cell[i], &st[i]);
                     }
                 }
                 complete
@@ -174,11 +182,26 @@ impl ConsistentMass {
         complete
     }
 
-    /// `out[slot(I, J)] += m N_I N_J` for the pairs of one stencil;
-    /// `false` if one is not in the pattern.
+    /// `out[slot(I, J)] += m N_I N_J` for the pairs of one stencil (in
+    /// `cell`); `false` if one is not in the pattern. A three-node
+    /// stencil with the nodes its cell's table was made for takes the
+    /// slots from the table; any other looks them up.
     #[inline]
-    fn scatter<S: ShapeStencil>(&self, out: &mut [f64], m: f64, st: &S) -> bool {
+    fn scatter<S: ShapeStencil>(&self, out: &mut [f64], m: f64, cell: CellId, st: &S) -> bool {
         let (nodes, values) = (st.nodes(), st.values());
+        if let (Some(t), [a, b, c]) = (self.cell_slots.get(cell as usize), nodes) {
+            if t.0 == [*a, *b, *c] {
+                let w = [
+                    m * (values[0] * values[1]),
+                    m * (values[0] * values[2]),
+                    m * (values[1] * values[2]),
+                ];
+                for (k, &slot) in t.1.iter().enumerate() {
+                    out[slot as usize] += w[k / 2];
+                }
+                return true;
+            }
+        }
         let mut complete = true;
         for (a, &i) in nodes.iter().enumerate() {
             for (b, &j) in nodes.iter().enumerate() {
@@ -186,7 +209,7 @@ impl ConsistentMass {
                     continue;
                 }
                 match self.slot(i as usize, j) {
-                    Some(k) => out[k] += m * (values[a] * values[b]),
+                    Some(k) => out[k] += m * (values[a.min(b)] * values[a.max(b)]),
                     None => complete = false,
                 }
             }
@@ -194,28 +217,42 @@ impl ConsistentMass {
         complete
     }
 
-    /// The pattern: the pairs already in it and those of every stencil.
-    fn build_pattern<S: ShapeStencil>(
+    /// The pattern: the pairs already in it, those of every cell's stencil
+    /// on `mesh` (a linear triangle's nodes; the point it is evaluated at
+    /// does not change them) and those of the particles' `stencils`; and
+    /// each cell's table of slots.
+    fn build_pattern<M: Mesh>(
         &mut self,
-        nodes: usize,
+        mesh: &M,
         sets: &[&Particles],
-        stencils: &[Vec<S>],
+        stencils: &[Vec<M::Stencil>],
     ) {
+        let nodes = mesh.node_count();
         let mut rows: Vec<Vec<u32>> = vec![Vec::new(); nodes];
         if self.start.len() == nodes + 1 {
             for (i, row) in rows.iter_mut().enumerate() {
                 row.extend_from_slice(&self.cols[self.start[i]..self.start[i + 1]]);
             }
         }
-        for (p, st) in sets.iter().zip(stencils) {
-            for s in &st[..p.len()] {
-                for &i in s.nodes() {
-                    for &j in s.nodes() {
-                        if i != j {
-                            rows[i as usize].push(j);
-                        }
+        let mut add = |s: &[NodeId]| {
+            for &i in s {
+                for &j in s {
+                    if i != j {
+                        rows[i as usize].push(j);
                     }
                 }
+            }
+        };
+        let anywhere = mesh.nodes().first().copied().unwrap_or_else(Vec2::zeros);
+        let cells: Vec<M::Stencil> = (0..mesh.cell_count() as CellId)
+            .map(|c| mesh.stencil(c, anywhere))
+            .collect();
+        for s in &cells {
+            add(s.nodes());
+        }
+        for (p, st) in sets.iter().zip(stencils) {
+            for s in &st[..p.len()] {
+                add(s.nodes());
             }
         }
         self.start.clear();
@@ -228,6 +265,26 @@ impl ConsistentMass {
             self.start.push(self.cols.len());
         }
         self.values.clear();
+        self.cell_slots = cells
+            .iter()
+            .map(|s| match s.nodes() {
+                &[a, b, c] => {
+                    let slot = |i: NodeId, j: NodeId| self.slot(i as usize, j).unwrap() as u32;
+                    (
+                        [a, b, c],
+                        [
+                            slot(a, b),
+                            slot(b, a),
+                            slot(a, c),
+                            slot(c, a),
+                            slot(b, c),
+                            slot(c, b),
+                        ],
+                    )
+                }
+                _ => ([NodeId::MAX; 3], [0; 6]),
+            })
+            .collect();
         self.builds += 1;
     }
 

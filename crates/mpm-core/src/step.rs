@@ -220,7 +220,7 @@ impl<K: Kinematics, M: Mesh, T: Transfer> Simulation<K, M, T> {
         if self.params.mass.is_consistent() {
             let sets: Vec<_> = self.groups.iter().map(|g| g.particles()).collect();
             self.consistent_mass.assemble(
-                self.grid.len(),
+                &self.mesh,
                 &sets,
                 stencils,
                 rayon::current_num_threads(),

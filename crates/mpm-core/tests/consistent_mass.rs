@@ -97,10 +97,10 @@ fn the_assembled_rows_sum_to_the_lumped_mass() {
     let n = mesh.node_count();
     let (m, d) = lumped_and_diagonal(n, &p, &st);
     let mut cm = ConsistentMass::default();
-    cm.assemble(n, &[&p], std::slice::from_ref(&st), 1);
+    cm.assemble(&mesh, &[&p], std::slice::from_ref(&st), 1);
     assert_eq!(cm.pattern_builds(), 1);
     let mut two = ConsistentMass::default();
-    two.assemble(n, &[&p], std::slice::from_ref(&st), 2);
+    two.assemble(&mesh, &[&p], std::slice::from_ref(&st), 2);
     for i in 0..n {
         let off: f64 = (0..n).filter(|&j| j != i).map(|j| cm.entry(i, j)).sum();
         assert!(
@@ -115,7 +115,7 @@ fn the_assembled_rows_sum_to_the_lumped_mass() {
         }
     }
     // Assembling again keeps the pattern.
-    cm.assemble(n, &[&p], std::slice::from_ref(&st), 1);
+    cm.assemble(&mesh, &[&p], std::slice::from_ref(&st), 1);
     assert_eq!(cm.pattern_builds(), 1);
 }
 
@@ -134,7 +134,7 @@ fn a_uniform_field_is_reproduced_exactly() {
         "the layout leaves a node without mass"
     );
     let mut cm = ConsistentMass::default();
-    cm.assemble(n, &[&p], std::slice::from_ref(&st), 1);
+    cm.assemble(&mesh, &[&p], std::slice::from_ref(&st), 1);
     let g = Vec2::new(0.3, -9.81);
     let b: Vec<Vec2> = m.iter().map(|&m| g * m).collect();
     let mut out = Vec::new();
@@ -163,7 +163,7 @@ fn the_sweeps_converge_to_the_solution() {
     let (m, _) = lumped_and_diagonal(n, &p, &st);
     let active: Vec<bool> = m.iter().map(|&m| m > 0.0).collect();
     let mut cm = ConsistentMass::default();
-    cm.assemble(n, &[&p], std::slice::from_ref(&st), 2);
+    cm.assemble(&mesh, &[&p], std::slice::from_ref(&st), 2);
     let mut seed = 7u64;
     let b: Vec<Vec2> = (0..n)
         .map(|i| {
