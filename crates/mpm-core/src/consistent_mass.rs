@@ -103,6 +103,13 @@ impl ConsistentMass {
         self.cols.len()
     }
 
+    /// The stored entries by rows: row `I` holds the columns
+    /// `cols[start[I]..start[I + 1]]` (ascending, `I` itself left out) and
+    /// their `M_IJ` in `values`.
+    pub fn rows(&self) -> (&[usize], &[u32], &[f64]) {
+        (&self.start, &self.cols, &self.values)
+    }
+
     /// How many times the sparsity pattern was (re)built.
     pub fn pattern_builds(&self) -> usize {
         self.builds

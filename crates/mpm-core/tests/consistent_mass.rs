@@ -225,3 +225,146 @@ fn the_sweeps_converge_to_the_solution() {
     assert_eq!((x[5].x, x[6]), (0.0, Vec2::zeros()));
     assert!(x[5].y != 0.0);
 }
+
+/// The two solves the issue names, side by side on a mesh of the plane
+/// silo's size (3 111 nodes, 6 000 triangles, 4 particles each): per step,
+/// the assembly and three solves (`v*`, `v`, the MUSL re-map) by three
+/// Jacobi sweeps, against the assembly, faer's sparse Cholesky numeric
+/// factorisation with the symbolic one reused, and three solves. A
+/// measurement, run by hand (`cargo test --release -p mpm-core --test
+/// consistent_mass -- --ignored --nocapture`; docs/accuracy-vs-speed.md);
+/// it checks that both reach the same solution.
+#[test]
+#[ignore = "a timing, run by hand"]
+fn jacobi_sweeps_against_a_sparse_cholesky() {
+    use faer::prelude::Solve as _;
+    use faer::sparse::linalg::solvers::{Llt, SymbolicLlt};
+    use faer::sparse::{SparseColMatRef, SymbolicSparseColMat};
+    use faer::Side;
+    use std::time::Instant;
+
+    let mesh = rectangle(0.0, 0.0, 6.0, 5.0, 60, 50, Diagonal::Alternating).unwrap();
+    let n = mesh.node_count();
+    let mut seed = 3u64;
+    let mut p = Particles::default();
+    let mut st = Vec::new();
+    for c in 0..mesh.cell_count() as u32 {
+        let [a, b, d] = mesh.cell_nodes(c);
+        for _ in 0..4 {
+            let (mut s, mut t) = (rng(&mut seed), rng(&mut seed));
+            if s + t > 1.0 {
+                (s, t) = (1.0 - s, 1.0 - t);
+            }
+            let x = a + (b - a) * s + (d - a) * t;
+            let init = ParticleInit {
+                position: x,
+                velocity: Vec2::zeros(),
+                mass: 1.0,
+                volume: 1.0,
+                stress: Sym3::ZERO,
+                layer: 0,
+            };
+            p.push(p.len() as u32, &init, c);
+            st.push(mesh.stencil(c, x));
+        }
+    }
+    let (m, _) = lumped_and_diagonal(n, &p, &st);
+    let active = vec![true; n];
+    let b: Vec<Vec2> = (0..n)
+        .map(|i| Vec2::new(rng(&mut seed) - 0.5, rng(&mut seed)) * m[i])
+        .collect();
+    let alpha = 0.5;
+    let mut cm = ConsistentMass::default();
+    cm.assemble(&mesh, &[&p], std::slice::from_ref(&st), 1);
+    // The Cholesky's pattern: the stored one with the diagonal, by
+    // columns (symmetric, so the rows), and where each row's diagonal goes.
+    let (start, cols, _) = cm.rows();
+    let (mut col_ptr, mut row_idx, mut diag) = (vec![0usize], Vec::new(), Vec::new());
+    for i in 0..n {
+        let row = &cols[start[i]..start[i + 1]];
+        let k = row.partition_point(|&j| (j as usize) < i);
+        row_idx.extend(row[..k].iter().map(|&j| j as usize));
+        diag.push(row_idx.len());
+        row_idx.push(i);
+        row_idx.extend(row[k..].iter().map(|&j| j as usize));
+        col_ptr.push(row_idx.len());
+    }
+    let symbolic = SymbolicSparseColMat::new_checked(n, n, col_ptr, None, row_idx);
+    let llt_symbolic = SymbolicLlt::try_new(symbolic.as_ref(), Side::Lower).unwrap();
+    let mut values = vec![0.0; symbolic.row_idx().len()];
+    let rounds = 50;
+    let (mut jacobi, mut cholesky, mut assembly) = (0.0, 0.0, 0.0);
+    let (mut x_j, mut x_c) = (Vec::new(), vec![0.0; 2 * n]);
+    for _ in 0..rounds {
+        let t = Instant::now();
+        cm.assemble(&mesh, &[&p], std::slice::from_ref(&st), 1);
+        assembly += t.elapsed().as_secs_f64();
+        for _ in 0..3 {
+            cm.momentum((alpha, 3), &m, &active, &b, None, &mut x_j);
+        }
+        jacobi += t.elapsed().as_secs_f64();
+
+        let t = Instant::now();
+        cm.assemble(&mesh, &[&p], std::slice::from_ref(&st), 1);
+        let (start, _, off) = cm.rows();
+        for i in 0..n {
+            let (lo, hi) = (start[i], start[i + 1]);
+            let d = diag[i];
+            let k = d - (col_ptr_of(&symbolic, i));
+            let row_sum: f64 = off[lo..hi].iter().sum();
+            for (q, &v) in off[lo..hi].iter().enumerate() {
+                let slot = if q < k {
+                    col_ptr_of(&symbolic, i) + q
+                } else {
+                    col_ptr_of(&symbolic, i) + q + 1
+                };
+                values[slot] = alpha * v;
+            }
+            // M_II = m_I − Σ_{J≠I} M_IJ; M_α,II = (1 − α) m_I + α M_II.
+            values[d] = m[i] - alpha * row_sum;
+        }
+        let a = SparseColMatRef::new(symbolic.as_ref(), &values);
+        let llt = Llt::try_new_with_symbolic(llt_symbolic.clone(), a, Side::Lower).unwrap();
+        for _ in 0..3 {
+            for (i, b) in b.iter().enumerate() {
+                x_c[i] = b.x;
+                x_c[n + i] = b.y;
+            }
+            llt.solve_in_place(faer::MatMut::from_column_major_slice_mut(&mut x_c, n, 2));
+        }
+        cholesky += t.elapsed().as_secs_f64();
+    }
+    let (jacobi, cholesky, assembly) = (
+        jacobi / rounds as f64,
+        cholesky / rounds as f64,
+        assembly / rounds as f64,
+    );
+    let mut exact = Vec::new();
+    cm.momentum((alpha, 80), &m, &active, &b, None, &mut exact);
+    let (mut d3, mut dc, mut norm) = (0.0f64, 0.0f64, 0.0f64);
+    for i in 0..n {
+        let x = exact[i] / m[i];
+        d3 = d3.max((x_j[i] / m[i] - x).norm());
+        dc = dc.max((Vec2::new(x_c[i], x_c[n + i]) - x).norm());
+        norm = norm.max(x.norm());
+    }
+    println!(
+        "{n} nodes, {} particles: assembly {:.3} ms; assembly + 3 solves by 3 Jacobi sweeps {:.3} ms; assembly + \
+         numeric Cholesky (symbolic reused) + 3 solves {:.3} ms ({:.1} ×); largest difference from \
+         the converged solution: 3 sweeps {:.1e}, Cholesky {:.1e} (of {norm:.2})",
+        p.len(),
+        1e3 * assembly,
+        1e3 * jacobi,
+        1e3 * cholesky,
+        cholesky / jacobi,
+        d3 / norm,
+        dc / norm
+    );
+    assert!(dc / norm < 1e-12, "Cholesky off by {dc}");
+    assert!(d3 / norm < 0.05, "3 sweeps off by {d3}");
+}
+
+/// Where column `i` starts in `s`.
+fn col_ptr_of(s: &faer::sparse::SymbolicSparseColMat<usize>, i: usize) -> usize {
+    s.col_ptr()[i]
+}
