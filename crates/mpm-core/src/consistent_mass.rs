@@ -65,6 +65,20 @@ impl MassMatrix {
         }
     }
 
+    /// The factor on the stable step `h_min/c`: `√(1 − 2α/3)` (a linear
+    /// element's highest frequency grows by its inverse with `M_α`: the
+    /// checkerboard mode's consistent mass is a third of its lumped one);
+    /// `1` lumped. Measured on the vibrating bar (USL): the largest stable
+    /// Courant number falls from 0.7–0.8 lumped to 0.6–0.7 at `α = 0.5`
+    /// and 0.5–0.6 at `α = 0.75` (`0.75 × 0.82 = 0.61`, `0.75 × 0.71 =
+    /// 0.53`).
+    pub fn step_factor(self) -> f64 {
+        match self {
+            MassMatrix::Lumped => 1.0,
+            MassMatrix::NearlyConsistent { alpha, .. } => (1.0 - 2.0 * alpha / 3.0).sqrt(),
+        }
+    }
+
     /// Whether the step needs the consistent mass assembled.
     pub fn is_consistent(self) -> bool {
         self.sweeps().is_some()

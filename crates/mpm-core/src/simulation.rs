@@ -461,16 +461,17 @@ impl<K: Kinematics, M: Mesh, T: Transfer> Simulation<K, M, T> {
             .fold(0.0, f64::max)
     }
 
-    /// `C h_min / c_max` (docs/equations.md §One explicit time step).
+    /// `C h_min / c_max` (docs/equations.md §One explicit time step),
+    /// times the mass matrix's [`MassMatrix::step_factor`] (`1` lumped).
     pub fn stable_dt(&self, courant: f64) -> f64 {
-        courant * self.mesh.min_height() / self.max_wave_speed()
+        courant * self.mesh.min_height() / self.max_wave_speed() * self.params.mass.step_factor()
     }
 
     /// `h_min / max_P (c_P + |V_P|)`: the Courant-1 step of the current
     /// state with the particles' own speeds (docs/equations.md §Time step
-    /// control).
+    /// control), times [`MassMatrix::step_factor`].
     pub fn signal_limit(&self) -> f64 {
-        signal_limit(&self.mesh, &self.groups)
+        signal_limit(&self.mesh, &self.groups) * self.params.mass.step_factor()
     }
 }
 

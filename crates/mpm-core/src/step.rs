@@ -105,6 +105,7 @@ impl<K: Kinematics, M: Mesh, T: Transfer> Simulation<K, M, T> {
 
     /// The step the time controller chooses now.
     fn choose_dt(&mut self) -> f64 {
+        let factor = self.params.mass.step_factor();
         let Simulation {
             time_control,
             clock,
@@ -112,7 +113,7 @@ impl<K: Kinematics, M: Mesh, T: Transfer> Simulation<K, M, T> {
             mesh,
             ..
         } = self;
-        let mut limit = || crate::simulation::signal_limit(mesh, groups);
+        let mut limit = || crate::simulation::signal_limit(mesh, groups) * factor;
         self.dt = time_control.next(clock.steps, clock.time(), &mut limit);
         self.dt
     }

@@ -128,13 +128,15 @@ fn bar_period(mass: Option<&str>) -> f64 {
 /// mass `M` between two solves), and a linear element's leading period
 /// error is `(kh)² (3 − 4α)/24`: `(kh)²/8 = 4.9e-4` lumped, a third of it
 /// at `α = 0.5`, zero at `α = 3/4`. Measured: `6.08e-4` lumped, `2.33e-4`
-/// at `α = 0.5` (2.6 × less), `0.50e-4` at `α = 0.75` (12 × less): the
+/// at `α = 0.5` (2.6 × less), `0.53e-4` at `α = 0.75` (11.5 × less): the
 /// leading term as predicted (slope `1.9e-4` per unit of `3 − 4α` against
 /// `1.6e-4`) over a floor of about `0.5e-4` (the finite amplitude, the
 /// particles' quadrature, the figure's resolution). Asserted with margin:
 /// lumped within `[5e-4, 7e-4]`, `α = 0.5` at least 2 × and `α = 0.75` at
-/// least 6 × below it. The periods with 2, 4 and 8 sweeps agree with 3 to
-/// `1e-6` relative: 3 sweeps have converged on this smooth mode.
+/// least 6 × below it. The periods with 2 and 8 sweeps agree with 3 to
+/// `1e-6` relative: 3 sweeps have converged on this smooth mode. (With the
+/// option the Courant step is `√(1 − 2α/3)` shorter; the time
+/// integration's share of the error is below `1e-5` either way.)
 #[test]
 fn the_vibrating_bars_period_error_falls_with_the_nearly_consistent_mass() {
     let error = |mass| (bar_period(mass) - 10.0).abs() / 10.0;
