@@ -58,7 +58,9 @@ fn state(b: &Built) -> Vec<u64> {
 /// (the sweeps hand every momentum back unchanged): the run is the lumped
 /// one to the last bit. On the tiny half silo (penalty walls, a gate, the
 /// outlet, MUSL, the nodal average) over its whole 0.35 s, and on the bar
-/// (USL, rollers) over 300 steps.
+/// (USL, rollers) over 300 steps. And at `alpha = 0.5` the results move,
+/// the silo's walls still hold its particles and it discharges about as
+/// much.
 #[test]
 fn alpha_zero_is_bit_identical_to_the_lumped_mass() {
     let silo = root().join("crates/mpm-io/tests/fingerprints/tiny-half-silo-gate.ron");
@@ -70,7 +72,13 @@ fn alpha_zero_is_bit_identical_to_the_lumped_mass() {
                 b.solver.step().unwrap_or_else(|e| panic!("{e}"));
             }
             let balance = b.solver.mass_balance();
-            (state(&b), balance.discharged_count, b.solver.observe())
+            let removed = balance.removed_count;
+            (
+                state(&b),
+                balance.discharged_count,
+                b.solver.observe(),
+                removed,
+            )
         };
         let lumped = run(None);
         let zero = run(Some("NearlyConsistent(alpha: 0.0, iterations: 3)"));
@@ -93,6 +101,23 @@ fn alpha_zero_is_bit_identical_to_the_lumped_mass() {
             half.0 != lumped.0,
             "{}: alpha = 0.5 changed nothing",
             file.display()
+        );
+        println!(
+            "{}: discharged {} lumped, {} at alpha 0.5; left the mesh elsewhere {} and {}",
+            file.display(),
+            lumped.1,
+            half.1,
+            lumped.3,
+            half.3
+        );
+        // The walls hold with alpha = 0.5: nothing leaves the mesh but
+        // through the outlet, and about as much does (measured: 156
+        // particles lumped, 160 at alpha 0.5).
+        assert_eq!((lumped.3, half.3), (0, 0), "{}", file.display());
+        let (a, b) = (lumped.1 as f64, half.1 as f64);
+        assert!(
+            (b - a).abs() <= 0.25 * a,
+            "discharged {a} lumped, {b} at alpha 0.5"
         );
     }
 }
