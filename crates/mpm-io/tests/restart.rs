@@ -164,6 +164,22 @@ fn a_discharging_silo_stopped_and_restarted_ends_bit_identical() {
     assert!(s.mass_balance.discharged_count > 0, "{:?}", s.mass_balance);
 }
 
+/// With the nearly consistent mass: it keeps no state between steps (the
+/// matrix is assembled each step on a pattern built from the mesh), so the
+/// restarted run is the one never stopped.
+#[test]
+fn a_silo_with_the_nearly_consistent_mass_restarts_bit_identical() {
+    let (path, text) = silo();
+    let text = text.replacen(
+        "solver: (",
+        "solver: (mass: NearlyConsistent(alpha: 0.5, iterations: 3), ",
+        1,
+    );
+    assert!(text.contains("NearlyConsistent"));
+    let s = stopped_and_restarted_matches_one_run(&(path, text), 0.17);
+    assert!(s.mass_balance.discharged_count > 0, "{:?}", s.mass_balance);
+}
+
 #[test]
 fn a_checkpoint_of_another_scenario_a_damaged_and_a_missing_one_are_refused() {
     let scenario = silo();
