@@ -9,11 +9,13 @@ use mpm_constitutive::UpdateCounts;
 use mpm_contact::WallPass;
 use mpm_mesh::{Mesh, Vec2};
 
+use crate::consistent_mass::{ConsistentMass, MassMatrix};
 use crate::constraints::NodeConstraints;
 use crate::damping::Damping;
 use crate::error::SetupError;
 use crate::gap_closing::{GapClosing, GridDensity};
 use crate::grid::Grid;
+use crate::grid_update::SolvedMomenta;
 use crate::group::MaterialGroup;
 use crate::observers::{self, Observables};
 use crate::particles::ParticleInit;
@@ -80,6 +82,9 @@ pub struct SolverParams {
     /// grid around them dilate towards it (`None`: off;
     /// [`crate::gap_closing`]).
     pub gap_closing: Option<GapClosing>,
+    /// The lumped mass (the default) or the nearly consistent one
+    /// ([`crate::consistent_mass`]).
+    pub mass: MassMatrix,
 }
 
 impl Default for SolverParams {
@@ -97,6 +102,7 @@ impl Default for SolverParams {
             density_floor: 0.0,
             density_relaxation: 0.0,
             gap_closing: None,
+            mass: MassMatrix::Lumped,
         }
     }
 }
@@ -162,6 +168,11 @@ pub struct Simulation<K: Kinematics, M: Mesh, T: Transfer = PicFlip> {
     /// The mesh's nodal volumes for [`SolverParams::gap_closing`], built
     /// at its first use.
     pub(crate) grid_density: Option<GridDensity>,
+    /// The consistent mass of the step (assembled only when
+    /// `params.mass` asks for it).
+    pub(crate) consistent_mass: ConsistentMass,
+    /// The nearly consistent mass's solved momenta (scratch).
+    pub(crate) solved: SolvedMomenta,
     pub(crate) counts: UpdateCounts,
     pub(crate) next_id: u32,
     pub(crate) balance: MassBalance,
@@ -229,6 +240,8 @@ impl<K: Kinematics, M: Mesh, T: Transfer> Simulation<K, M, T> {
             stencils_fresh: false,
             smoother: Smoother::default(),
             grid_density: None,
+            consistent_mass: ConsistentMass::default(),
+            solved: SolvedMomenta::default(),
             counts: UpdateCounts::default(),
             next_id: 0,
             balance: MassBalance::default(),
@@ -458,16 +471,17 @@ impl<K: Kinematics, M: Mesh, T: Transfer> Simulation<K, M, T> {
             .fold(0.0, f64::max)
     }
 
-    /// `C h_min / c_max` (docs/equations.md §One explicit time step).
+    /// `C h_min / c_max` (docs/equations.md §One explicit time step),
+    /// times the mass matrix's [`MassMatrix::step_factor`] (`1` lumped).
     pub fn stable_dt(&self, courant: f64) -> f64 {
-        courant * self.mesh.min_height() / self.max_wave_speed()
+        courant * self.mesh.min_height() / self.max_wave_speed() * self.params.mass.step_factor()
     }
 
     /// `h_min / max_P (c_P + |V_P|)`: the Courant-1 step of the current
     /// state with the particles' own speeds (docs/equations.md §Time step
-    /// control).
+    /// control), times [`MassMatrix::step_factor`].
     pub fn signal_limit(&self) -> f64 {
-        signal_limit(&self.mesh, &self.groups)
+        signal_limit(&self.mesh, &self.groups) * self.params.mass.step_factor()
     }
 }
 

@@ -106,6 +106,7 @@ impl<K: Kinematics, M: Mesh, T: Transfer> Simulation<K, M, T> {
 
     /// The step the time controller chooses now.
     fn choose_dt(&mut self) -> f64 {
+        let factor = self.params.mass.step_factor();
         let Simulation {
             time_control,
             clock,
@@ -113,7 +114,7 @@ impl<K: Kinematics, M: Mesh, T: Transfer> Simulation<K, M, T> {
             mesh,
             ..
         } = self;
-        let mut limit = || crate::simulation::signal_limit(mesh, groups);
+        let mut limit = || crate::simulation::signal_limit(mesh, groups) * factor;
         self.dt = time_control.next(clock.steps, clock.time(), &mut limit);
         self.dt
     }
@@ -218,6 +219,15 @@ impl<K: Kinematics, M: Mesh, T: Transfer> Simulation<K, M, T> {
         scatter(&mut self.grid, &self.groups, |out, p, s, range| {
             p2g::scatter_all::<K, T, _>(out, p, &states[s], &stencils[s], nodes, range, gravity)
         });
+        if self.params.mass.is_consistent() {
+            let sets: Vec<_> = self.groups.iter().map(|g| g.particles()).collect();
+            self.consistent_mass.assemble(
+                &self.mesh,
+                &sets,
+                stencils,
+                rayon::current_num_threads(),
+            );
+        }
     }
 
     /// The grid update with tractions, damping, the walls active now and
@@ -235,6 +245,11 @@ impl<K: Kinematics, M: Mesh, T: Transfer> Simulation<K, M, T> {
         } else {
             Damping::None
         };
+        let mass = self
+            .params
+            .mass
+            .sweeps()
+            .map(|s| (&mut self.consistent_mass, s));
         grid_update::update_grid(
             &mut self.grid,
             &GridUpdate {
@@ -245,6 +260,8 @@ impl<K: Kinematics, M: Mesh, T: Transfer> Simulation<K, M, T> {
                 constraints: &self.constraints,
             },
             &mut walls,
+            mass,
+            &mut self.solved,
         );
     }
 
@@ -288,7 +305,18 @@ impl<K: Kinematics, M: Mesh, T: Transfer> Simulation<K, M, T> {
         scatter(&mut self.grid, &self.groups, |out, p, s, range| {
             p2g::scatter_momentum(out, p, &stencils[s], range)
         });
-        grid_update::remap_velocity(&mut self.grid, mass_cutoff, &self.constraints);
+        let mass = self
+            .params
+            .mass
+            .sweeps()
+            .map(|s| (&mut self.consistent_mass, s));
+        grid_update::remap_velocity(
+            &mut self.grid,
+            mass_cutoff,
+            &self.constraints,
+            mass,
+            &mut self.solved.free,
+        );
         let time = self.time();
         let active = self.walls.iter().filter(|w| w.is_active(time));
         grid_update::project_off_walls(&mut self.grid.remapped, active.map(|w| &**w));

@@ -447,6 +447,12 @@ pub struct SolverSpec {
     /// off); `mpm_core::gap_closing`.
     #[serde(default)]
     pub gap_closing: Option<GapClosingSpec>,
+    /// The mass matrix nodal momenta are turned into velocities with:
+    /// `Lumped` (the default, the seed's) or `NearlyConsistent(alpha: 0.5,
+    /// iterations: 3)`, `M_α = α M + (1 − α) M_l` solved by that many
+    /// Jacobi sweeps (docs/equations.md §Nearly consistent mass).
+    #[serde(default)]
+    pub mass: Option<MassSpec>,
 }
 
 /// `gap_closing: Some((time: 0.05, tolerance: 0.2))`.
@@ -455,6 +461,18 @@ pub struct SolverSpec {
 pub struct GapClosingSpec {
     pub time: f64,
     pub tolerance: f64,
+}
+
+/// `solver.mass`.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub enum MassSpec {
+    /// The row-sum mass.
+    #[default]
+    Lumped,
+    /// `α M + (1 − α) M_l`, `0 ≤ α < 1`, by `iterations ≥ 1` Jacobi sweeps
+    /// preconditioned by the lumped mass.
+    NearlyConsistent { alpha: f64, iterations: u32 },
 }
 
 impl Default for SolverSpec {
@@ -473,6 +491,7 @@ impl Default for SolverSpec {
             density_floor: None,
             density_relaxation: 0.0,
             gap_closing: None,
+            mass: None,
         }
     }
 }
