@@ -77,10 +77,15 @@ fn mass_balance(md: &mut String, s: &SummaryFile) {
         ("discharged", |x| x.mass_discharged),
         ("removed (lost particles)", |x| x.mass_removed),
     ];
-    let balance = |x: &MassFiguresFile| match (x.mass_initial, x.mass_final, x.mass_discharged) {
-        (Some(m0), Some(m1), Some(d)) => Some(m0 - m1 - d - x.mass_removed.unwrap_or(0.0)),
-        _ => None,
-    };
+    // What the sources released, of the model and of the whole silo.
+    let released = s.mass_balance.map_or(0.0, |b| b.released);
+    let balance =
+        |x: &MassFiguresFile, added: f64| match (x.mass_initial, x.mass_final, x.mass_discharged) {
+            (Some(m0), Some(m1), Some(d)) => {
+                Some(m0 + added - m1 - d - x.mass_removed.unwrap_or(0.0))
+            }
+            _ => None,
+        };
     let share = |b: Option<f64>| match (b, m.mass_initial) {
         (Some(b), Some(m0)) if m0 != 0.0 => format!(" ({:.2e} of initial)", b / m0),
         _ => String::new(),
@@ -106,10 +111,22 @@ fn mass_balance(md: &mut String, s: &SummaryFile) {
         } else {
             let _ = writeln!(md, "| {name} | {} |", num(a));
         }
+        if name == "initial" && released > 0.0 {
+            if whole {
+                let (a, b) = (Some(released), Some(f * released));
+                let _ = writeln!(md, "| released by the sources | {} | {} |", num(a), num(b));
+            } else {
+                let _ = writeln!(md, "| released by the sources | {} |", num(Some(released)));
+            }
+        }
     }
-    let (bm, bw) = (balance(&m), balance(&w));
+    let (bm, bw) = (balance(&m, released), balance(&w, f * released));
     if bm.is_some() {
-        let label = "initial − final − discharged − removed";
+        let label = if released > 0.0 {
+            "initial + released − final − discharged − removed"
+        } else {
+            "initial − final − discharged − removed"
+        };
         if whole {
             let _ = writeln!(md, "| {label} | {}{} | {} |", num(bm), share(bm), num(bw));
         } else {
@@ -474,5 +491,26 @@ mod tests {
             ..s
         };
         assert_eq!(render(&old, &[]), md);
+    }
+
+    /// A filling run: nothing at first, 4 200 kg released, all of it in
+    /// the silo at the end. The balance counts what the sources released
+    /// (it read −4 200 kg before).
+    #[test]
+    fn released_mass_enters_the_balance() {
+        let s = SummaryFile {
+            mass_initial: Some(0.0),
+            mass_final: Some(4200.0),
+            mass_removed: Some(0.0),
+            mass_discharged: Some(0.0),
+            mass_balance: Some(crate::output::summary_read::MassBalanceFile { released: 4200.0 }),
+            ..Default::default()
+        };
+        let md = render(&s, &[]);
+        assert!(md.contains("| released by the sources | 4200 |"), "{md}");
+        assert!(
+            md.contains("| initial + released − final − discharged − removed | 0 |"),
+            "{md}"
+        );
     }
 }

@@ -50,7 +50,18 @@ pub struct SummaryFile {
     /// older summaries; [`crate::conventions`]).
     pub model: Option<MassFiguresFile>,
     pub whole: Option<MassFiguresFile>,
+    /// The solver's mass balance (the model's), for the mass sources
+    /// released.
+    pub mass_balance: Option<MassBalanceFile>,
     pub warnings: Vec<String>,
+}
+
+/// `summary.json`'s `mass_balance`, the part the report reads.
+#[derive(Debug, Clone, Copy, Default, Deserialize)]
+#[serde(default)]
+pub struct MassBalanceFile {
+    /// Mass the sources released (kg, of the model).
+    pub released: f64,
 }
 
 /// [`crate::conventions::MassFigures`] as read back.
