@@ -212,9 +212,17 @@ fn main() -> ExitCode {
 
 fn real_main() -> Result<ExitCode> {
     let cli = Cli::parse();
-    // One simulation steps at a time here: the workers may spin through
-    // each step (crates/mpm-core/src/awake.rs).
-    mpm_core::keep_awake();
+    // Workers spinning through each step (crates/mpm-core/src/awake.rs)
+    // hung a two-thread filling run: the step's thread asleep in a join of
+    // the time step's reduction, the other worker polling for work that it
+    // never found (docs/performance.md §A hang with the workers kept
+    // awake). Until that is understood only `mpm bench` keeps them awake
+    // (its runs are short and its figures were measured so), or any
+    // command with MPM_KEEP_AWAKE=1.
+    if matches!(cli.command, Command::Bench { .. }) || std::env::var_os("MPM_KEEP_AWAKE").is_some()
+    {
+        mpm_core::keep_awake();
+    }
     let registry = MaterialRegistry::with_builtin();
     match cli.command {
         Command::Run {
