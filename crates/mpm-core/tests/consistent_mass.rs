@@ -17,6 +17,15 @@ fn rng(seed: &mut u64) -> f64 {
     (*seed >> 11) as f64 / (1u64 << 53) as f64
 }
 
+/// A uniformly random point of the triangle `a b d`.
+fn point_in(a: Vec2, b: Vec2, d: Vec2, seed: &mut u64) -> Vec2 {
+    let (mut s, mut t) = (rng(seed), rng(seed));
+    if s + t > 1.0 {
+        (s, t) = (1.0 - s, 1.0 - t);
+    }
+    a + (b - a) * s + (d - a) * t
+}
+
 /// A 4 × 3 mesh with `per_cell` particles of random masses at random
 /// places in every cell but the last (whose nodes that no other cell
 /// shares stay without mass), and their stencils.
@@ -28,11 +37,7 @@ fn layout(per_cell: usize) -> (TriMesh, Particles, Vec<<TriMesh as Mesh>::Stenci
     for c in 0..mesh.cell_count() as u32 - 1 {
         let [a, b, d] = mesh.cell_nodes(c);
         for _ in 0..per_cell {
-            let (mut s, mut t) = (rng(&mut seed), rng(&mut seed));
-            if s + t > 1.0 {
-                (s, t) = (1.0 - s, 1.0 - t);
-            }
-            let x = a + (b - a) * s + (d - a) * t;
+            let x = point_in(a, b, d, &mut seed);
             let init = ParticleInit {
                 position: x,
                 velocity: Vec2::zeros(),
@@ -251,11 +256,7 @@ fn jacobi_sweeps_against_a_sparse_cholesky() {
     for c in 0..mesh.cell_count() as u32 {
         let [a, b, d] = mesh.cell_nodes(c);
         for _ in 0..4 {
-            let (mut s, mut t) = (rng(&mut seed), rng(&mut seed));
-            if s + t > 1.0 {
-                (s, t) = (1.0 - s, 1.0 - t);
-            }
-            let x = a + (b - a) * s + (d - a) * t;
+            let x = point_in(a, b, d, &mut seed);
             let init = ParticleInit {
                 position: x,
                 velocity: Vec2::zeros(),
