@@ -379,20 +379,17 @@ impl<K: Kinematics, M: Mesh, T: Transfer> Simulation<K, M, T> {
     fn average_volumetric(&mut self, dt: f64) {
         let chunks = rayon::current_num_threads();
         let relax = crate::smoothing::density_relaxation(dt, self.params.density_relaxation);
-        let gap = self.params.gap_closing.map(|g| {
-            let grid = self
-                .grid_density
-                .get_or_insert_with(|| GridDensity::new::<K, M>(&self.mesh));
-            grid.cover(self.groups.iter().map(|g| &g.particles().cell[..]));
-            (
-                crate::smoothing::density_relaxation(dt, g.time),
-                g.tolerance,
-            )
-        });
-        let gap = gap.map(|(share, tol)| {
-            let grid = self.grid_density.as_ref().expect("built above");
-            (grid, share, tol)
-        });
+        let gap = match self.params.gap_closing {
+            Some(g) => {
+                let grid = self
+                    .grid_density
+                    .get_or_insert_with(|| GridDensity::new::<K, M>(&self.mesh));
+                grid.cover(self.groups.iter().map(|g| &g.particles().cell[..]));
+                let share = crate::smoothing::density_relaxation(dt, g.time);
+                Some((&*grid, share, g.tolerance))
+            }
+            None => None,
+        };
         let mut sets: Vec<_> = self.groups.iter_mut().map(|g| g.particles_mut()).collect();
         self.smoother.apply::<K, _>(
             &mut sets,
