@@ -212,15 +212,10 @@ fn main() -> ExitCode {
 
 fn real_main() -> Result<ExitCode> {
     let cli = Cli::parse();
-    // Workers spinning through each step (crates/mpm-core/src/awake.rs)
-    // hung a two-thread filling run: the step's thread asleep in a join of
-    // the time step's reduction, the other worker polling for work that it
-    // never found (docs/performance.md §A hang with the workers kept
-    // awake). Until that is understood only `mpm bench` keeps them awake
-    // (its runs are short and its figures were measured so), or any
-    // command with MPM_KEEP_AWAKE=1.
-    if matches!(cli.command, Command::Bench { .. }) || std::env::var_os("MPM_KEEP_AWAKE").is_some()
-    {
+    // The pool's other workers poll for the step's work for the length of
+    // each step (crates/mpm-core/src/awake.rs, docs/performance.md item 7);
+    // MPM_KEEP_AWAKE=0 lets them sleep, as rayon does by default.
+    if std::env::var_os("MPM_KEEP_AWAKE").is_none_or(|v| v != "0") {
         mpm_core::keep_awake();
     }
     let registry = MaterialRegistry::with_builtin();

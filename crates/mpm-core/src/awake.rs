@@ -60,30 +60,96 @@ pub(crate) fn run<R: Send>(f: impl FnOnce() -> R + Send) -> R {
     if !first {
         return rayon::scope(|_| f());
     }
+    with_pollers(f)
+}
+
+/// [`run`] without its checks: `f` on this pool, the pool's other threads
+/// polling until it returns.
+fn with_pollers<R: Send>(f: impl FnOnce() -> R + Send) -> R {
     let done = AtomicBool::new(false);
+    let started = AtomicUsize::new(0);
+    let others = rayon::current_num_threads() - 1;
     rayon::scope(|s| {
         let me = rayon::current_thread_index();
-        let done = &done;
+        let (done, started) = (&done, &started);
         s.spawn_broadcast(move |_, ctx| {
             if Some(ctx.index()) == me {
                 return;
             }
+            started.fetch_add(1, Ordering::AcqRel);
             let mut idle = 0;
             while !done.load(Ordering::Acquire) {
                 if rayon::yield_now() == Some(rayon::Yield::Executed) {
                     idle = 0;
                 } else {
                     idle += 1;
-                    if idle % POLLS_PER_OS_YIELD == 0 {
-                        std::thread::yield_now();
-                    } else {
-                        std::hint::spin_loop();
-                    }
+                    pause(idle);
                 }
             }
         });
+        // Every poller must be at the bottom of its thread's stack before
+        // the step posts work. A worker that stole a piece of the step
+        // first would, waiting inside that piece for a nested join, pick
+        // up its poller there (rayon looks at a worker's broadcast queue
+        // whenever it waits), and the poller, spinning until the step is
+        // done, would sit on top of the piece the step waits for: a
+        // deadlock (`tests::no_deadlock_when_a_worker_steals_first`).
+        let mut idle = 0;
+        while started.load(Ordering::Acquire) < others {
+            idle += 1;
+            pause(idle);
+        }
         let result = f();
         done.store(true, Ordering::Release);
         result
     })
+}
+
+/// One idle poll's pause: a spin, and every [`POLLS_PER_OS_YIELD`]th a
+/// yield to the operating system.
+fn pause(idle: u32) {
+    if idle % POLLS_PER_OS_YIELD == 0 {
+        std::thread::yield_now();
+    } else {
+        std::hint::spin_loop();
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use rayon::prelude::*;
+    use std::sync::mpsc;
+    use std::time::Duration;
+
+    /// Steps of a nested parallel reduction (rayon's `max` is a tree of
+    /// joins, like the time step's `max_signal_speed`) with the pollers
+    /// on, in a two-thread pool. Without the wait for the pollers to
+    /// start, this hung within the first 10 000–40 000 of them in each
+    /// of four runs (as two-thread filling runs did at t = 5.2 s, 6.7 s
+    /// and after 25 s); with it, 100 000 take about 2.5 s.
+    #[test]
+    fn no_deadlock_when_a_worker_steals_first() {
+        let (tx, rx) = mpsc::channel();
+        std::thread::spawn(move || {
+            let pool = rayon::ThreadPoolBuilder::new()
+                .num_threads(2)
+                .build()
+                .unwrap();
+            for k in 0..100_000u64 {
+                let step = || {
+                    (0..2048usize)
+                        .into_par_iter()
+                        .with_min_len(16)
+                        .map(|i| i as u64 ^ k)
+                        .max()
+                };
+                let max = pool.install(|| super::with_pollers(step));
+                assert_eq!(max, (0..2048u64).map(|i| i ^ k).max());
+            }
+            tx.send(()).unwrap();
+        });
+        // A hang leaves the pool's threads behind; the test fails anyway.
+        rx.recv_timeout(Duration::from_secs(120))
+            .expect("the steps stopped: deadlock");
+    }
 }
