@@ -214,6 +214,7 @@ fn fixture() -> Fixture {
         &f.stencils,
         &grid.velocity,
         &grid.velocity,
+        Some(&grid.sums.mass),
         DT,
     );
     f.grid = grid;
@@ -309,6 +310,7 @@ fn phases(c: &mut Criterion) {
                         &f.stencils,
                         &f.grid.velocity,
                         &f.grid.velocity,
+                        Some(&f.grid.sums.mass),
                         DT,
                     )
                 })

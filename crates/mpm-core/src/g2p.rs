@@ -44,11 +44,20 @@ pub fn increments<K: Kinematics, S: ShapeStencil>(
 /// Strain and spin increments from the nodal velocities `strain_field`
 /// (USL: `v*`; MUSL: the re-mapped `v**`), evaluated where the stencils were
 /// built, then the move `X ← X + Δt Σ N v*` with `v* = move_field`.
+///
+/// `alone`, under MUSL, the nodal masses: a particle that is alone on its
+/// nodes (every node's mass is its own share, [`is_alone`]) takes its
+/// strain from `v*` as under USL. Re-mapped, a lone particle's momentum is
+/// uniform over its nodes, so its strain field sees only what the walls
+/// take away: it compresses on landing and can never expand again, and
+/// the locked-in stress pushes it off the floor with energy gained
+/// (docs/extremes.md §Mass and particles).
 pub fn strain_and_move<K: Kinematics, S: ShapeStencil>(
     p: &mut Particles,
     stencils: &[S],
     strain_field: &[Vec2],
     move_field: &[Vec2],
+    alone: Option<&[f64]>,
     dt: f64,
 ) {
     p.position
@@ -58,12 +67,27 @@ pub fn strain_and_move<K: Kinematics, S: ShapeStencil>(
                 .par_iter_mut()
                 .zip(p.spin_increment.par_iter_mut()),
         )
-        .zip(stencils.par_iter())
+        .zip(stencils.par_iter().zip(p.mass.par_iter()))
         .with_min_len(crate::MIN_LEN)
-        .for_each(|((xp, (de, dw)), st)| {
-            (*de, *dw) = increments::<K, S>(st, strain_field, *xp, dt);
+        .for_each(|((xp, (de, dw)), (st, &m))| {
+            let field = match alone {
+                Some(mass) if is_alone(st, mass, m) => move_field,
+                _ => strain_field,
+            };
+            (*de, *dw) = increments::<K, S>(st, field, *xp, dt);
             *xp += crate::transfer::interpolate(st, move_field) * dt;
         });
+}
+
+/// Whether a particle of mass `m` is alone on the nodes of its stencil:
+/// each node's mass `m_I` is no more than its own share `N_I m` (to a
+/// relative 1e-9, the rounding of the scatter's sums).
+#[inline]
+pub fn is_alone<S: ShapeStencil>(st: &S, nodal_mass: &[f64], m: f64) -> bool {
+    st.nodes()
+        .iter()
+        .zip(st.values())
+        .all(|(&node, &n)| nodal_mass[node as usize] <= n * m * (1.0 + 1e-9))
 }
 
 /// `V ← V exp(tr Δε)` (docs/equations.md §One explicit time step, 5), and with a

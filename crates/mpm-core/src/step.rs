@@ -325,9 +325,9 @@ impl<K: Kinematics, M: Mesh, T: Transfer> Simulation<K, M, T> {
     /// Strain and spin increments from the nodal velocities (USL: `v*`;
     /// MUSL: the re-mapped ones), then the move with `v*`.
     fn strain_and_move(&mut self, dt: f64) {
-        let strain_field = match self.params.scheme {
-            Scheme::Usl => &self.grid.velocity,
-            Scheme::Musl => &self.grid.remapped,
+        let (strain_field, alone) = match self.params.scheme {
+            Scheme::Usl => (&self.grid.velocity, None),
+            Scheme::Musl => (&self.grid.remapped, Some(&self.grid.sums.mass[..])),
         };
         for (g, group) in self.groups.iter_mut().enumerate() {
             g2p::strain_and_move::<K, _>(
@@ -335,6 +335,7 @@ impl<K: Kinematics, M: Mesh, T: Transfer> Simulation<K, M, T> {
                 &self.stencils[g],
                 strain_field,
                 &self.grid.velocity,
+                alone,
                 dt,
             );
         }

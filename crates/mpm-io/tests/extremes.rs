@@ -299,17 +299,20 @@ fn a_body_of_one_particle_falls_and_rests_on_a_floor() {
     assert!(fastest < 1.05 * (2.0 * G * 0.3).sqrt(), "{fastest}");
 }
 
-/// Open (docs/extremes.md): the same particle with MUSL, the default,
-/// lands at 2.23 m/s and leaves the floor at 3.08 m/s, to fly out of the
-/// top of the mesh (0.5 m) at 0.45 s. MUSL's strain field is the particle
-/// momentum re-mapped, which for a particle alone in its cell is uniform:
-/// it compresses where the wall removes the velocity into it, but cannot
-/// expand again, so the particle keeps a stress of −91 kPa that pushes it
-/// off the floor as long as it touches it. The same with PIC (`flip: 0`).
+/// The same particle with MUSL, the default. MUSL's strain field is the
+/// particle momentum re-mapped, which for a particle alone on its nodes is
+/// uniform: it compressed where the wall removed the velocity into it but
+/// could never expand again, and the locked-in −91 kPa pushed it off the
+/// floor: it landed at 2.23 m/s, left at 3.08 m/s and flew out of the
+/// mesh's top at 0.45 s (the same with PIC). A particle alone on its nodes
+/// now takes its strain from `v*`, as under USL (`g2p::is_alone`).
 #[test]
-#[ignore = "open: under MUSL a lone particle locks in the compression of its landing and bounces off with energy gained"]
 fn a_body_of_one_particle_rests_on_a_floor_with_musl() {
     let (x, v, fastest) = one_particle("scheme: Musl");
+    println!(
+        "one particle, MUSL: at ({:.4}, {:.4}) m, {v:.2e} m/s; fastest {fastest:.3} m/s",
+        x.x, x.y
+    );
     assert!(x.y > -0.05 && x.y < 0.3, "{x:?}");
     assert!(v < 0.1, "{v}");
     assert!(fastest < 1.05 * (2.0 * G * 0.3).sqrt(), "{fastest}");
