@@ -167,7 +167,9 @@ pub(crate) fn scene<'a, K: Kinematics>(
             scene.voids = e.voids.iter().map(|v| points(v)).collect();
             scene.walls.splice(0..0, e.walls);
             scene.partitions.extend(e.partitions);
-            scene.bodies.insert(0, (e.body, key_path!["silo", "fill"]));
+            if let Some(body) = e.body {
+                scene.bodies.insert(0, (body, key_path!["silo", "fill"]));
+            }
             scene.outlet = Some(e.outlet);
             scene.outlet_at = key_path!["silo"];
             scene.lost_particles = Some(LostParticles::Remove);

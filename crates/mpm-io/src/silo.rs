@@ -67,7 +67,10 @@ pub struct SiloSpec<'a> {
     /// Open(t2), …]` ([`crate::gate`]; instead of `gate_open_at`).
     #[serde(default)]
     pub gate: Option<Vec<GateSwitch>>,
-    pub fill: SiloFill,
+    /// The fill at the start; `None` (or left out): the silo starts empty,
+    /// to be filled by the scenario's `sources`.
+    #[serde(default)]
+    pub fill: Option<SiloFill>,
     /// Flow-rate window and averaging interval (see `OutletSpec`).
     #[serde(default = "default_flow_window")]
     pub flow_window: f64,
@@ -131,7 +134,7 @@ pub struct Expanded<'a> {
     pub voids: Vec<Vec<Point>>,
     pub walls: Vec<(WallSpec<'a>, KeyPath)>,
     pub partitions: Vec<(Vec<Point>, KeyPath)>,
-    pub body: BodySpec,
+    pub body: Option<BodySpec>,
     pub outlet: OutletSpec,
     /// The gate across the outlet, if it is closed at first:
     /// `(a, b, switch times)` ([`crate::gate::switch_times`]).
@@ -168,7 +171,9 @@ pub fn expand<'a, K: Kinematics>(
     positive(&["outlet"], s.outlet)?;
     positive(&["catch_depth"], s.catch_depth)?;
     positive(&["size"], s.size)?;
-    positive(&["fill", "height"], s.fill.height)?;
+    if let Some(fill) = &s.fill {
+        positive(&["fill", "height"], fill.height)?;
+    }
     if s.outlet >= s.half_width {
         return Err(BuildError::at(
             key_path!["silo", "outlet"],
@@ -191,12 +196,12 @@ pub fn expand<'a, K: Kinematics>(
             h.height
         }
     };
-    if s.fill.height > s.height {
+    if let Some(fill) = s.fill.as_ref().filter(|f| f.height > s.height) {
         return Err(BuildError::at(
             key_path!["silo", "fill", "height"],
             format!(
                 "silo.fill.height ({} m) is above the walls' top ({} m)",
-                s.fill.height, s.height
+                fill.height, s.height
             ),
         ));
     }
@@ -334,7 +339,7 @@ fn finish<'a, K: Kinematics>(
     // A half plane model is cut at a symmetry line; an axisymmetric one
     // at the axis, which the kinematics hold.
     let cut_at_symmetry_line = s.model == SiloModel::Half;
-    let (w, b, d, h) = (s.half_width, s.outlet, s.catch_depth, s.height);
+    let (b, d, h) = (s.outlet, s.catch_depth, s.height);
     let wall = |name: String, path: Vec<Point>, law: &'a RawValue| WallSpec {
         name,
         path,
@@ -399,39 +404,10 @@ fn finish<'a, K: Kinematics>(
         }
     }
 
-    // The fill: the bin below the fill level (the hopper's slopes if any).
-    let fh = s.fill.height;
-    let mut right: Vec<Point> = vec![(b, 0.0)];
-    if transition > 0.0 {
-        if fh <= transition {
-            let x = b + (w - b) * fh / transition;
-            right.push((x, fh));
-        } else {
-            right.push((w, transition));
-            right.push((w, fh));
-        }
-    } else {
-        right.push((w, 0.0));
-        right.push((w, fh));
-    }
-    let shape: Vec<Point> = if half {
-        let mut p = vec![(0.0, 0.0)];
-        p.extend(right.iter().copied());
-        p.push((0.0, fh));
-        p
-    } else {
-        let mut p = right.clone();
-        p.extend(right.iter().rev().map(|&(x, y)| (-x, y)));
-        p
-    };
-    let body = BodySpec {
-        material: s.fill.material.clone(),
-        shape: ShapeSpec::Polygon(shape),
-        fill: s.fill.fill,
-        velocity: VelocitySpec::Rest,
-        layers: s.fill.layers,
-        stress: janssen_from_silo::<K>(s, wall_friction_angle),
-    };
+    let body = s
+        .fill
+        .as_ref()
+        .map(|fill| fill_body::<K>(s, fill, half, transition, wall_friction_angle));
     let x0 = if half { 0.0 } else { -b };
     let outlet = OutletSpec {
         min: (x0 - 1e-9, -d - 1e-9),
@@ -504,13 +480,61 @@ fn symmetry_law() -> &'static RawValue {
     RawValue::from_ron("Symmetry").expect("`Symmetry` is valid RON")
 }
 
+/// The fill body: the bin below the fill level (the hopper's slopes if
+/// any), the whole width or its right half.
+fn fill_body<K: Kinematics>(
+    s: &SiloSpec,
+    fill: &SiloFill,
+    half: bool,
+    transition: f64,
+    wall_friction_angle: Option<f64>,
+) -> BodySpec {
+    let (w, b) = (s.half_width, s.outlet);
+    let fh = fill.height;
+    let mut right: Vec<Point> = vec![(b, 0.0)];
+    if transition > 0.0 {
+        if fh <= transition {
+            let x = b + (w - b) * fh / transition;
+            right.push((x, fh));
+        } else {
+            right.push((w, transition));
+            right.push((w, fh));
+        }
+    } else {
+        right.push((w, 0.0));
+        right.push((w, fh));
+    }
+    let shape: Vec<Point> = if half {
+        let mut p = vec![(0.0, 0.0)];
+        p.extend(right.iter().copied());
+        p.push((0.0, fh));
+        p
+    } else {
+        let mut p = right.clone();
+        p.extend(right.iter().rev().map(|&(x, y)| (-x, y)));
+        p
+    };
+    BodySpec {
+        material: fill.material.clone(),
+        shape: ShapeSpec::Polygon(shape),
+        fill: fill.fill,
+        velocity: VelocitySpec::Rest,
+        layers: fill.layers,
+        stress: janssen_from_silo::<K>(s, fill, wall_friction_angle),
+    }
+}
+
 /// The fill's initial stress, with a `Janssen` state's missing wall
 /// friction and hydraulic radius taken from the silo: the friction angle
 /// the wall law reports (`Rough` 89°, `Smooth` 0°, a Coulomb law its
 /// `friction_angle`; [`mpm_contact::params`]) and `R = w` (plane) or `w/2`
 /// (axisymmetric) for the bin's half-width (radius) `w`.
-fn janssen_from_silo<K: Kinematics>(s: &SiloSpec, law_friction: Option<f64>) -> InitialStress {
-    match s.fill.stress {
+fn janssen_from_silo<K: Kinematics>(
+    s: &SiloSpec,
+    fill: &SiloFill,
+    law_friction: Option<f64>,
+) -> InitialStress {
+    match fill.stress {
         InitialStress::Janssen {
             k0,
             friction_angle,

@@ -141,7 +141,12 @@ fn design_silo(
             }
         }
     }
-    let stress_phi = match silo.fill.stress {
+    let fill = silo.fill.as_ref().ok_or_else(|| {
+        "the code's pressures are those of the silo's fill: silo.design needs silo.fill \
+         (a silo filled by sources has no fill height to compute them for)"
+            .to_string()
+    })?;
+    let stress_phi = match fill.stress {
         InitialStress::Janssen { friction_angle, .. }
         | InitialStress::Geostatic { friction_angle, .. } => friction_angle,
         _ => None,
@@ -155,14 +160,9 @@ fn design_silo(
     let density = sc
         .materials
         .iter()
-        .find(|m| m.name == silo.fill.material)
+        .find(|m| m.name == fill.material)
         .map(|m| m.density)
-        .ok_or_else(|| {
-            format!(
-                "the fill's material `{}` is not defined",
-                silo.fill.material
-            )
-        })?;
+        .ok_or_else(|| format!("the fill's material `{}` is not defined", fill.material))?;
     let g = sc.gravity.0.hypot(sc.gravity.1);
     let transition = silo.hopper.map_or(0.0, |h| h.height);
     let (w, b) = (silo.half_width, silo.outlet);
@@ -179,7 +179,7 @@ fn design_silo(
     });
     let data = SiloData {
         section,
-        h_c: silo.fill.height - transition,
+        h_c: fill.height - transition,
         h_o: 0.0,
         gamma: density * g,
         k: spec.k,
@@ -200,7 +200,7 @@ fn design_silo(
             half_width: w,
             outlet: b,
             transition,
-            surface: silo.fill.height,
+            surface: fill.height,
             band: silo.size,
             walls: bin_walls(silo.model),
             data,

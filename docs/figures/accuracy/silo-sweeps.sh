@@ -3,7 +3,7 @@
 # §Silos (run from the repository root). Every run is cut to 1 s of
 # discharge, the flow rate averaged over 0.5-1.0 s (the plane silo) or
 # 0.2-0.6 s (the axisymmetric one), single-threaded runs.
-M=./target/release/mpm
+M=${M:-./target/release/mpm}
 P=scenarios/plane-discharge-dp.ron
 A=scenarios/axisym-discharge.ron
 O=${O:-/tmp/accuracy}
