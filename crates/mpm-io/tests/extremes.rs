@@ -131,22 +131,25 @@ fn laws_at_the_ends_of_their_ranges_stay_finite_and_bounded() {
     }
 }
 
-/// Open (docs/extremes.md): the ν = 0.499 block of the test above between
-/// smooth side walls 0.2 m from it. It lands and spreads at about 2 m/s (as
-/// without the walls), and when the splash reaches the corners of the box
-/// (t ≈ 0.23 s) the pressure there jumps to several MPa and the speeds grow
-/// to 19 m/s, eight times the free fall, by 0.25 s; the same with the
-/// element's own volumetric strain and with APIC; `Rough` sides reach
-/// 5.9 m/s. With `scheme: Usl` it passes: it is MUSL's, as is the lone
-/// particle's bounce below. The assertion is the test above's.
+/// The ν = 0.499 block of the test above between smooth side walls 0.2 m
+/// from it, with a PIC share of 1 % (`flip: 0.99`). It lands and spreads
+/// at about 2 m/s; under pure FLIP (the default), when the splash reaches
+/// the corners of the box (t ≈ 0.23 s) the kinetic energy jumps from
+/// about 22 J to 210 J and speeds grow to 19 m/s, eight times the free
+/// fall, by 0.25 s (the same with the element's own volumetric strain,
+/// with APIC, with Courant 0.25 or 0.1; passing under USL). The energy is
+/// the FLIP velocities the grid does not see (docs/extremes.md §Bodies at
+/// rest): with the PIC share the block's kinetic energy after landing is
+/// 1–2 J instead of 20–25, and the splash stays bounded (measured: fastest
+/// 1.76 m/s, 0.72 of the free fall; bound 3 ×).
 #[test]
-#[ignore = "open: a nearly incompressible splash into a corner of walls goes unstable"]
 fn a_nearly_incompressible_splash_into_a_corner_stays_bounded() {
     let sides = "    walls: [
         (name: \"floor\", path: [(0.0, 0.0), (0.6, 0.0)], law: PenaltyCoulomb(friction_angle: 20.0)),
         (name: \"left\", path: [(0.0, 0.5), (0.0, 0.0)], law: Smooth),
         (name: \"right\", path: [(0.6, 0.0), (0.6, 0.5)], law: Smooth),
     ],
+    solver: (flip: 0.99),
 ";
     let text = drop_block_between(
         "DruckerPrager(young: 1.0e6, poisson: 0.499, friction_angle: 30.0)",
@@ -159,6 +162,11 @@ fn a_nearly_incompressible_splash_into_a_corner_stays_bounded() {
     )
     .replace("x: (-0.4, 1.0), y: (0.0, 0.5), cells: (28, 10)", "x: (0.0, 0.6), y: (0.0, 0.5), cells: (12, 10)");
     let r = run(&text);
+    println!(
+        "splash into a corner, flip 0.99: fastest {:.3} m/s, energy rise {:+.2e} of m g h",
+        r.max_speed,
+        r.energy_rise / (r.start.mass * G * 0.3)
+    );
     assert!(
         r.max_speed < 3.0 * (2.0 * G * 0.3).sqrt(),
         "{}",
