@@ -36,6 +36,20 @@ pub fn describe(e: &Estimate) -> String {
     } else {
         "no particles in the timed steps".into()
     };
+    // The run will hold many more particles than the timed steps: the
+    // timed rate gives an upper bound (Estimate::wall_s_least).
+    let wall = if e.wall_s > 2.0 * e.wall_s_least {
+        format!(
+            "between {} and {}; the timed steps held {:.0} particles on average, the run will \
+             hold {:.0}",
+            duration(e.wall_s_least),
+            duration(e.wall_s),
+            e.timed_particles,
+            e.particle_steps / e.steps.max(1) as f64
+        )
+    } else {
+        duration(e.wall_s)
+    };
     format!(
         "  estimate    from {timed} steps timed on {threads} thread(s) ({timed_s}), extrapolated: an estimate\n\
          \x20   particles       {p} at the start, at most {pmax}\n\
@@ -54,7 +68,7 @@ pub fn describe(e: &Estimate) -> String {
         snap = bytes(e.snapshot_bytes),
         disk = bytes(e.disk_bytes),
         mem = bytes(e.peak_memory),
-        wall = duration(e.wall_s),
+        wall = wall,
         steps = duration(e.step_wall_s),
         per_snap = duration(e.snapshot_wall_s),
     )

@@ -71,10 +71,19 @@ pub struct Estimate {
     pub wall_s: f64,
     pub step_wall_s: f64,
     pub snapshot_wall_s: f64,
+    /// The least the whole run can take (s): every step at the cost of a
+    /// timed one. Below `wall_s` when the run will hold many more particles
+    /// than the timed steps did (its sources release them later): a step's
+    /// cost is a fixed part (the grid) and a part per particle, and the
+    /// timed rate, taken at few particles, counts the fixed part once per
+    /// particle, so `wall_s` is then an upper bound.
+    pub wall_s_least: f64,
     /// Particle-steps per second measured over the timed steps.
     pub rate: f64,
-    /// The steps timed, their wall time (s) and the threads.
+    /// The steps timed, the particles they held on average, their wall
+    /// time (s) and the threads.
     pub timed_steps: u64,
+    pub timed_particles: f64,
     pub timed_wall_s: f64,
     pub threads: usize,
     /// Why the timed steps failed, if they did (the run would too).
@@ -93,11 +102,11 @@ impl Estimate {
                 super::bytes(WARN_DISK_BYTES)
             ));
         }
-        if self.wall_s > WARN_WALL_S {
+        if self.wall_s_least > WARN_WALL_S {
             w.push(format!(
                 "the run would take about {} (more than an hour) on {} thread(s): \
                  coarsen the mesh or the fill, or shorten time.t_end",
-                duration(self.wall_s),
+                duration(self.wall_s_least),
                 self.threads
             ));
         }
@@ -307,6 +316,8 @@ fn timed(built: &mut Built, text: &str, file: &Path, dir: &Path) -> Result<Estim
     let timed_snapshots = summary.snapshots.max(1) as f64;
     let snapshot_wall_s = (timed_wall_s - summary.step_wall_s).max(0.0) / timed_snapshots;
     let wall_s = step_wall_s + snapshot_wall_s * snapshots as f64;
+    let wall_s_least =
+        (per_step * steps as f64).min(step_wall_s) + snapshot_wall_s * snapshots as f64;
 
     // Disk: the VTU scales with the particles, the figures do not.
     let timed_particles = (stepped / summary.steps.max(1) as f64).max(1.0);
@@ -354,8 +365,10 @@ fn timed(built: &mut Built, text: &str, file: &Path, dir: &Path) -> Result<Estim
         wall_s,
         step_wall_s,
         snapshot_wall_s,
+        wall_s_least,
         rate,
         timed_steps: summary.steps,
+        timed_particles,
         timed_wall_s,
         threads: summary.threads,
         failure: failure.map(|e| e.to_string()),
