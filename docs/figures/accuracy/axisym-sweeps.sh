@@ -9,6 +9,5 @@ mkdir -p $O
 J="--jobs ${JOBS:-1} --threads-per-run 1"
 CUT="--vary time.t_end=0.6 --vary silo.mean_over=(0.2,0.6)"
 sed 's/flip: 1.0, /transfer: Apic, /' $A > $O/axisym-discharge-apic.ron
-$M study $A --vary solver.flip=1.0,0.99,0.9 $CUT $J --out $O/axisym-flip
+$M study $A --vary solver.flip=1.0,0.99 $CUT $J --out $O/axisym-flip
 $M study $O/axisym-discharge-apic.ron $CUT $J --out $O/axisym-apic
-$M study $A --vary solver.scheme=Usl --vary solver.flip=1.0,0.99 $CUT $J --out $O/axisym-usl

@@ -37,7 +37,7 @@ def table(folder):
             continue
         s = json.load(open(os.path.join(folder, "runs", r["run"], "summary.json")))
         w, bev = s["flow_rate_mean"], s["beverloo"]
-        cells = [f"`{r[k]}`" for k in keys] + [f"{w:.0f}", f"{w / bev:.3f}" if bev else "—"]
+        cells = [f"`{r[k]}`" for k in keys] + [f"{w:.4g}", f"{w / bev:.3f}" if bev else "—"]
         cells += [f"{float(r[c]):.0f}" if r[c] else "—" for c in figs]
         cells += [f"{float(r['particle_steps']):.2e}", f"{float(r['wall_s']):.0f}"]
         print("| " + " | ".join(cells) + " |")
