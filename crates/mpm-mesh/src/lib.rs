@@ -8,6 +8,9 @@
 //!   neighbours; point location by neighbour walking ([`locate`]) with a
 //!   [`BucketGrid`] fallback.
 //! - [`rectangle`]: structured meshes of a box.
+//! - [`QuadGrid`]: a structured grid of rectangles with [`Bilinear`] or
+//!   uGIMP ([`Gimp`]) shape functions, the second discretisation
+//!   (docs/accuracy-vs-speed.md §Structured quadrilateral grid).
 //! - [`mesh_polygon`]: constrained-Delaunay meshes of polygonal domains
 //!   with holes and interior walls.
 //! - [`self_crossing`], [`overlap_area`], [`reach_outside`]: checks of the
@@ -24,6 +27,8 @@ pub mod outside;
 pub mod overlap;
 pub mod polygon;
 pub mod polyline;
+pub mod quad_grid;
+pub mod quad_shape;
 pub mod split;
 pub mod structured;
 pub mod tri_mesh;
@@ -42,6 +47,7 @@ pub use polygon::{
     MAX_MIN_ANGLE_DEG,
 };
 pub use polyline::{Coverage, Gap, Polyline};
+pub use quad_grid::{Bilinear, Gimp, QuadGrid, QuadShape, QuadStencil};
 pub use split::{split_along, SplitError};
 pub use structured::{rectangle, Diagonal};
 pub use tri_mesh::{MeshStats, TriMesh, TriStencil, DEGENERATE_TOL};
