@@ -35,15 +35,26 @@
 //! **At the grid's boundary the box is clipped to the grid** (no ghost
 //! nodes): `a = max(ξ − ℓ, 0)`, `b = min(ξ + ℓ, n)`. The hats of the nodes
 //! that exist sum to 1 over `[0, n]`, so the clipped means still sum to 1
-//! (`Σ S_I = 1`, `Σ S_I' = 0`, `0 ≤ S_I ≤ 1`); what is lost within `ℓ` of
-//! the boundary is linear reproduction (`Σ S_I I` is the centre of the
-//! clipped box, not `ξ`) and the continuity of `S'` where the box first
-//! touches the boundary. Differentiating the quotient, with `a' = 1` if
-//! `ξ − ℓ > 0` (else 0) and `b' = 1` if `ξ + ℓ < n`:
+//! (`Σ S_I = 1`, `0 ≤ S_I ≤ 1`); what is lost within `ℓ` of the boundary
+//! is the reproduction of positions (`Σ S_I I` is the centre of the
+//! clipped box, not `ξ`).
+//!
+//! The gradient is GIMP's: the mean of the hat's derivative over the
+//! (clipped) box, the `(1/V_p) ∫_{Ω_p} ∇N_I` the weak form integrates,
 //!
 //! ```text
-//! S_I' = (N_I(b) b' − N_I(a) a' − S_I (b' − a')) / (b − a).
+//! S_I' = (N_I(b) − N_I(a)) / (b − a),
 //! ```
+//!
+//! which is `dS_I/dξ` where the box lies inside the grid, and keeps
+//! `Σ S_I' = 0` and `Σ I S_I' = 1` (a linear field's gradient exactly)
+//! where it is clipped. There it is *not* the derivative of the clipped
+//! mean: that derivative, `(N_I(b) b' − N_I(a) a' − S_I (b' − a'))/(b − a)`
+//! with `a'`, `b'` 0 or 1 as the box's ends are clipped or not, halves
+//! the gradient of a particle whose box touches a fixed boundary (with
+//! `ℓ = h/4`: `S_1' = ½` instead of 1 at `ξ = ¼`), and it made the
+//! vibrating bar, fixed at `x = 0`, 2.5 % too soft (a period 1.2 % too
+//! long, docs/accuracy-vs-speed.md §Structured quadrilateral grid).
 //!
 //! With `ℓ ≤ ½` the box lies in `[k − 1, k + 1]`, `k` the node nearest `ξ`,
 //! so nodes `k − 1, k, k + 1` carry the whole weight: three per axis, nine
@@ -89,8 +100,7 @@ pub(crate) fn gimp_1d(xi: f64, n: usize, lp: f64) -> (usize, [f64; 3], [f64; 3])
     let xi = xi.clamp(0.0, nf);
     let k = (xi.round() as usize).min(n);
     let (lo, hi) = (xi - lp, xi + lp);
-    let (a, da) = if lo > 0.0 { (lo, 1.0) } else { (0.0, 0.0) };
-    let (b, db) = if hi < nf { (hi, 1.0) } else { (nf, 0.0) };
+    let (a, b) = (lo.max(0.0), hi.min(nf));
     let len = b - a;
     let mut w = [0.0; 3];
     let mut d = [0.0; 3];
@@ -102,7 +112,7 @@ pub(crate) fn gimp_1d(xi: f64, n: usize, lp: f64) -> (usize, [f64; 3], [f64; 3])
         let node = node as f64;
         let s = (hat_integral(b - node) - hat_integral(a - node)) / len;
         w[m] = s;
-        d[m] = (hat(b - node) * db - hat(a - node) * da - s * (db - da)) / len;
+        d[m] = (hat(b - node) - hat(a - node)) / len;
     }
     (k, w, d)
 }
@@ -142,8 +152,9 @@ mod tests {
         }
     }
 
-    /// Near a boundary the clipped weights still sum to 1 and their
-    /// derivatives to 0, and the node beyond the grid gets nothing.
+    /// Near a boundary the clipped weights still sum to 1, their
+    /// derivatives to 0 and their first moments' derivatives to 1, and
+    /// the node beyond the grid gets nothing.
     #[test]
     fn clipped_gimp_is_a_partition_of_unity() {
         for &lp in &[0.05, 0.25, 0.5] {
@@ -153,6 +164,8 @@ mod tests {
                     let (c, w, d) = gimp_1d(xi, n, lp);
                     assert!((w.iter().sum::<f64>() - 1.0).abs() < 1e-13, "{xi}: {w:?}");
                     assert!(d.iter().sum::<f64>().abs() < 1e-12, "{xi}: {d:?}");
+                    let moment: f64 = (0..3).map(|m| (c as f64 - 1.0 + m as f64) * d[m]).sum();
+                    assert!((moment - 1.0).abs() < 1e-12, "{xi}: Σ I S' = {moment}");
                     if c == 0 {
                         assert_eq!((w[0], d[0]), (0.0, 0.0));
                     }

@@ -73,9 +73,9 @@ fn sums<S: QuadShape>(g: &QuadGrid<S>, x: Vec2) -> Sums {
     out
 }
 
-/// The shared checks: Σ N = 1, Σ ∇N = 0, 0 ≤ N ≤ 1, and where `linear`,
-/// Σ N x = x and Σ x ⊗ ∇N = I.
-fn check(s: &Sums, x: Vec2, linear: bool) -> Result<(), TestCaseError> {
+/// The shared checks: Σ N = 1, Σ ∇N = 0, 0 ≤ N ≤ 1, Σ x ⊗ ∇N = I, and
+/// where `positions`, Σ N x = x.
+fn check(s: &Sums, x: Vec2, positions: bool) -> Result<(), TestCaseError> {
     prop_assert!((s.unity - 1.0).abs() < 1e-12, "Σ N = {}", s.unity);
     prop_assert!(
         s.gradient.norm() < 1e-12 * s.scale,
@@ -88,15 +88,15 @@ fn check(s: &Sums, x: Vec2, linear: bool) -> Result<(), TestCaseError> {
         s.min,
         s.max
     );
-    if linear {
+    let e = (s.identity - Matrix2::identity()).abs().max();
+    prop_assert!(e < 1e-11, "Σ x ⊗ ∇N = {}", s.identity);
+    if positions {
         prop_assert!(
             (s.position - x).norm() < 1e-12,
             "Σ N x = {:?}, x = {:?}",
             s.position,
             x
         );
-        let e = (s.identity - Matrix2::identity()).abs().max();
-        prop_assert!(e < 1e-11, "Σ x ⊗ ∇N = {}", s.identity);
     }
     Ok(())
 }
@@ -153,8 +153,8 @@ proptest! {
         check(&sums(&g, x), x, true)?;
     }
 
-    /// uGIMP with any half-width in (0, h/2]: partition of unity and
-    /// values in [0, 1] everywhere; linear reproduction where the
+    /// uGIMP with any half-width in (0, h/2]: partition of unity, values
+    /// in [0, 1] and Σ x ⊗ ∇N = I everywhere; Σ N x = x where the
     /// particle's box lies inside the grid; within the half-width of the
     /// boundary, `Σ N x` is the centre of the clipped box instead
     /// (quad_shape.rs, the documented clipping).
@@ -180,9 +180,11 @@ proptest! {
     /// Gradients are the derivatives of the values: central differences
     /// with a step of 1e-6 h, away (by 1e-5 h) from where a factor has a
     /// kink (bilinear: the faces; uGIMP: where the box's edge crosses a
-    /// node or first touches the boundary, S' jumps there only at the
-    /// boundary, S'' elsewhere). The difference is O(δ² S''') = 1e-12 in
-    /// cell units, held to 1e-7 of the largest gradient.
+    /// node, S'' jumps there), and for uGIMP where the box lies inside
+    /// the grid (in the clipped band the gradient is the mean of ∇N over
+    /// the box, not the derivative of the clipped mean: quad_shape.rs).
+    /// The difference is O(δ² S''') = 0 on the quadratic pieces, round-off
+    /// ~1e-16/1e-6 relative, held to 1e-7 of the largest gradient.
     #[test]
     fn gradients_are_derivatives(u in 0.0f64..=1.0, v in 0.0f64..=1.0, gimp in any::<bool>()) {
         let (nx, ny) = (4, 6);
@@ -193,10 +195,12 @@ proptest! {
         let t = ((x.x - BOX.0) / h.x, (x.y - BOX.1) / h.y);
         if gimp {
             let g = grid(nx, ny, Gimp::PerSide(2));
-            // ℓ = h/4: kinks at |ξ − I| = ℓ, 1 − ℓ, 1 + ℓ, and the clip at
-            // ξ = ℓ and n − ℓ: all at fractional parts ¼ and ¾.
+            // ℓ = h/4: kinks at |ξ − I| = ℓ, 1 − ℓ, 1 + ℓ: all at
+            // fractional parts ¼ and ¾.
             let kinks = [0.25, 0.75];
             prop_assume!(from_kinks(t.0, &kinks) > 1e-5 && from_kinks(t.1, &kinks) > 1e-5);
+            let inside = |t: f64, n: usize| t > 0.25 && t < n as f64 - 0.25;
+            prop_assume!(inside(t.0, nx) && inside(t.1, ny));
             gradients_match(&g, x, delta, 1e-7)?;
         } else {
             let g = grid(nx, ny, Bilinear);
