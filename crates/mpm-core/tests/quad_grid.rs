@@ -404,7 +404,7 @@ fn table(problem: &str, cells: impl Fn(usize) -> (usize, usize), runs: &[(&str, 
 /// under the file's USL and under MUSL (USL does not survive refinement
 /// on triangles), 25 s; the column as the file has it.
 #[test]
-#[ignore = "a measurement (about two minutes): run by hand with --ignored --nocapture"]
+#[ignore = "a measurement (50 s on the 2-core machine): run by hand with --ignored --nocapture"]
 fn measure_triangles_bilinear_gimp() {
     let (lo, hi) = bar_body();
     for (label, s) in [
