@@ -16,6 +16,33 @@ pub trait ShapeStencil: Copy + Send + Sync {
     fn gradients(&self) -> &[Vec2];
 }
 
+/// A stencil of `N` nodes stored as arrays: the linear triangle's
+/// ([`crate::TriStencil`], `N = 3`) and the grid's
+/// ([`crate::QuadStencil`], 4 bilinear, 9 uGIMP). Entries a shape function
+/// does not reach (a grid stencil beyond the grid) have value and gradient
+/// zero and repeat the nearest node's id.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FixedStencil<const N: usize> {
+    pub nodes: [NodeId; N],
+    pub values: [f64; N],
+    pub gradients: [Vec2; N],
+}
+
+impl<const N: usize> ShapeStencil for FixedStencil<N> {
+    #[inline]
+    fn nodes(&self) -> &[NodeId] {
+        &self.nodes
+    }
+    #[inline]
+    fn values(&self) -> &[f64] {
+        &self.values
+    }
+    #[inline]
+    fn gradients(&self) -> &[Vec2] {
+        &self.gradients
+    }
+}
+
 /// A fixed (Eulerian) computational mesh.
 pub trait Mesh: Send + Sync {
     type Stencil: ShapeStencil;

@@ -24,32 +24,11 @@
 //! (no deformation of the particle box: "u" for undeformed).
 
 use crate::quad_shape::{gimp_1d, linear_1d};
-use crate::{CellId, Mesh, MeshError, NodeId, ShapeStencil, Vec2, LOCATE_TOL};
+use crate::{CellId, FixedStencil, Mesh, MeshError, NodeId, ShapeStencil, Vec2, LOCATE_TOL};
 
-/// `N` nodes of a grid stencil with their values and gradients; entries a
-/// shape function does not reach (beyond the grid) have value and
-/// gradient zero and repeat the nearest node's id.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct QuadStencil<const N: usize> {
-    pub nodes: [NodeId; N],
-    pub values: [f64; N],
-    pub gradients: [Vec2; N],
-}
-
-impl<const N: usize> ShapeStencil for QuadStencil<N> {
-    #[inline]
-    fn nodes(&self) -> &[NodeId] {
-        &self.nodes
-    }
-    #[inline]
-    fn values(&self) -> &[f64] {
-        &self.values
-    }
-    #[inline]
-    fn gradients(&self) -> &[Vec2] {
-        &self.gradients
-    }
-}
+/// `N` nodes of a grid stencil with their values and gradients
+/// ([`FixedStencil`]).
+pub type QuadStencil<const N: usize> = FixedStencil<N>;
 
 /// The shape functions of a [`QuadGrid`]: [`Bilinear`] or [`Gimp`].
 pub trait QuadShape: Copy + Send + Sync + std::fmt::Debug {

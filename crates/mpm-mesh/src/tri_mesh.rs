@@ -36,7 +36,7 @@ use std::collections::HashMap;
 use std::fmt;
 
 use crate::bucket_grid::BucketGrid;
-use crate::{CellId, Mesh, MeshError, NodeId, ShapeStencil, Vec2};
+use crate::{CellId, FixedStencil, Mesh, MeshError, NodeId, Vec2};
 
 /// Relative area below which a cell counts as degenerate:
 /// `A < DEGENERATE_TOL · (longest edge)²`.
@@ -49,27 +49,7 @@ pub(crate) fn cross(a: Vec2, b: Vec2) -> f64 {
 }
 
 /// Shape functions of one cell at one point: three nodes, `N_I(x)`, `∇N_I`.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct TriStencil {
-    pub nodes: [NodeId; 3],
-    pub values: [f64; 3],
-    pub gradients: [Vec2; 3],
-}
-
-impl ShapeStencil for TriStencil {
-    #[inline]
-    fn nodes(&self) -> &[NodeId] {
-        &self.nodes
-    }
-    #[inline]
-    fn values(&self) -> &[f64] {
-        &self.values
-    }
-    #[inline]
-    fn gradients(&self) -> &[Vec2] {
-        &self.gradients
-    }
-}
+pub type TriStencil = FixedStencil<3>;
 
 /// Quality and size figures of a mesh (see [`TriMesh::stats`]).
 #[derive(Debug, Clone, Copy, PartialEq)]
