@@ -139,6 +139,33 @@ const HUGE_FILL: &str = r#"Scenario(
     time: (t_end: 0.1, dt: Courant(0.5)),
 )"#;
 
+/// A silo filled by its sources (`plane-filling-discharge.ron`: empty at
+/// the start, 12 800 particles by 12.25 s) times its first steps with one
+/// portion in it: the timed rate, which counts the grid's fixed cost once
+/// per particle, would extrapolate to far too long a run (50 min for a run
+/// measured at 7.5 min on one thread), so the wall time is a range, from
+/// every step at the timed step's cost up to that extrapolation; its lower
+/// end is below its upper by more than twice.
+#[test]
+fn a_run_filled_by_its_sources_gets_a_wall_time_range() {
+    let file = scenario("plane-filling-discharge.ron");
+    let check = mpm(&["check", file.to_str().unwrap()]);
+    assert!(check.status.success());
+    let text = stdout(&check);
+    let wall = field(&text, "wall time");
+    let range = wall
+        .strip_prefix("between ")
+        .unwrap_or_else(|| panic!("no range: {wall}"));
+    let (least, rest) = range.split_once(" and ").unwrap();
+    let most = rest.split(';').next().unwrap();
+    let (least, most) = (parse_duration(least), parse_duration(most));
+    assert!(most > 2.0 * least, "{least} s, {most} s");
+    assert!(
+        wall.contains("particles on average, the run will hold"),
+        "{wall}"
+    );
+}
+
 /// 1e10 particles (a 20 µm spacing over 4 m²) need some 7.6 TB: refused
 /// before seeding, with the count, the need and what to change; no panic,
 /// no backtrace.

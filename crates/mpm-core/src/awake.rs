@@ -68,8 +68,9 @@ pub(crate) fn run<R: Send>(f: impl FnOnce() -> R + Send) -> R {
 fn with_pollers<R: Send>(f: impl FnOnce() -> R + Send) -> R {
     let done = AtomicBool::new(false);
     let started = AtomicUsize::new(0);
-    let others = rayon::current_num_threads() - 1;
     rayon::scope(|s| {
+        // Counted here, in the pool the scope runs in.
+        let others = rayon::current_num_threads() - 1;
         let me = rayon::current_thread_index();
         let (done, started) = (&done, &started);
         s.spawn_broadcast(move |_, ctx| {
