@@ -11,15 +11,16 @@ use mpm_core::{
     InitialState, Janssen, Kinematics, NodeConstraints, ParticleInit, PicFlip, PlaneStrain,
     QuasiStatic, ReleaseTimes, Simulation, Solver, Transfer, ZeroStress,
 };
-use mpm_mesh::{Mesh, TriMesh, Vec2};
+use mpm_mesh::{Bilinear, Gimp, Mesh, QuadGrid, TriMesh, Vec2};
 
 use crate::error::{BuildError, Location, ScenarioError};
-use crate::fill::{seeds, shape_polygon};
+use crate::fill::{seeds_on, shape_polygon};
 use crate::geometry_checks::{check_apart, check_inside, check_simple, Corners};
 use crate::key_path;
 use crate::locate::KeyPath;
 use crate::output::OwnedParticleFrame;
 use crate::registry::{Laws, MaterialRegistry};
+use crate::run_mesh::RunMesh;
 use crate::scenario::*;
 use crate::scene::scene;
 use crate::scene::Scene;
@@ -29,8 +30,11 @@ use crate::value_checks::{check_gravity, check_mean_over, check_open_at, check_o
 /// A scenario ready to run.
 pub struct Built {
     pub solver: Box<dyn Solver>,
-    /// The mesh, for `mesh.vtu` (the solver owns its own copy).
+    /// The scene's triangles, for `mesh.vtu` (the solver owns its own
+    /// mesh); on a grid of quads, its cells cut in two.
     pub mesh: TriMesh,
+    /// The grid's cells when the run is on quads (`mesh.vtu` draws them).
+    pub quads: Option<Vec<[u32; 4]>>,
     pub t_end: f64,
     /// With a fixed step, the number of steps that reach `t_end`; `None`
     /// with an adaptive step (the run ends when the time reaches `t_end`).
@@ -79,6 +83,8 @@ pub struct BuildInfo {
     pub kinematics: &'static str,
     pub nodes: usize,
     pub cells: usize,
+    /// What the cells are: `triangles`, `bilinear quads`, `uGIMP quads`.
+    pub cell_kind: &'static str,
     pub min_angle_deg: f64,
     pub particles: usize,
     pub materials: Vec<String>,
@@ -321,10 +327,30 @@ fn build_placed(scenario: &Scenario, ctx: &Ctx, registry: &dyn Laws) -> Result<B
     };
     use KinematicsKind::*;
     match (scenario.kinematics, transfer) {
-        (PlaneStrain, Ok(t)) => build_with::<self::PlaneStrain, _>(scenario, ctx, registry, t),
-        (PlaneStrain, Err(t)) => build_with::<self::PlaneStrain, _>(scenario, ctx, registry, t),
-        (Axisymmetric, Ok(t)) => build_with::<self::Axisymmetric, _>(scenario, ctx, registry, t),
-        (Axisymmetric, Err(t)) => build_with::<self::Axisymmetric, _>(scenario, ctx, registry, t),
+        (PlaneStrain, Ok(t)) => build_on::<self::PlaneStrain, _>(scenario, ctx, registry, t),
+        (PlaneStrain, Err(t)) => build_on::<self::PlaneStrain, _>(scenario, ctx, registry, t),
+        (Axisymmetric, Ok(t)) => build_on::<self::Axisymmetric, _>(scenario, ctx, registry, t),
+        (Axisymmetric, Err(t)) => build_on::<self::Axisymmetric, _>(scenario, ctx, registry, t),
+    }
+}
+
+/// [`build_with`] on the mesh the scenario's `elements` name.
+fn build_on<K: Kinematics, T: Transfer>(
+    sc: &Scenario,
+    ctx: &Ctx,
+    registry: &dyn Laws,
+    transfer: T,
+) -> Result<Built, BuildError> {
+    let elements = match &sc.mesh {
+        Some(MeshSpec::Structured { elements, .. }) => *elements,
+        _ => ElementKind::Triangles,
+    };
+    match elements {
+        ElementKind::Triangles => build_with::<K, TriMesh, T>(sc, ctx, registry, transfer),
+        ElementKind::Bilinear => {
+            build_with::<K, QuadGrid<Bilinear>, T>(sc, ctx, registry, transfer)
+        }
+        ElementKind::Gimp(_) => build_with::<K, QuadGrid<Gimp>, T>(sc, ctx, registry, transfer),
     }
 }
 
@@ -337,7 +363,7 @@ struct Ctx<'a> {
     saved: Option<SavedState<'a>>,
 }
 
-fn build_with<K: Kinematics, T: Transfer>(
+fn build_with<K: Kinematics, M: RunMesh, T: Transfer>(
     sc: &Scenario,
     ctx: &Ctx,
     registry: &dyn Laws,
@@ -387,8 +413,9 @@ fn build_with<K: Kinematics, T: Transfer>(
         solver_params.lost_particles = lost;
     }
     let constraints = constraints(&mesh, &sc.boundaries)?;
-    let mut sim = Simulation::<K, TriMesh, T>::with_transfer(
-        mesh.clone(),
+    let run_mesh = M::from_scene(&mesh, sc.mesh.as_ref())?;
+    let mut sim = Simulation::<K, M, T>::with_transfer(
+        run_mesh.clone(),
         solver_params,
         constraints,
         transfer,
@@ -451,7 +478,7 @@ fn build_with<K: Kinematics, T: Transfer>(
         }
         crate::cost::fits_in_memory(&mesh, poly, body.fill, seeded)
             .map_err(|e| refuse("fill", e.to_string()))?;
-        let seeds = seeds(&mesh, poly, &scene.voids, body.fill);
+        let seeds = seeds_on(&run_mesh, &mesh, poly, &scene.voids, body.fill);
         if seeds.is_empty() {
             return Err(refuse(
                 "shape",
@@ -699,7 +726,15 @@ fn build_with<K: Kinematics, T: Transfer>(
         let (a0, d_h) = K::outlet_section(b);
         mpm_core::beverloo::beverloo(rho, a0, d_h, g, 0.0)
     });
-    let stats = mesh.stats();
+    let quads = run_mesh.quads();
+    let stats = match &quads {
+        Some(q) => mpm_mesh::MeshStats {
+            cells: q.len(),
+            min_angle_deg: 90.0,
+            ..mesh.stats()
+        },
+        None => mesh.stats(),
+    };
     let bounding_box = {
         let (lo, hi) = mesh.bounding_box();
         ((lo.x, lo.y), (hi.x, hi.y))
@@ -711,6 +746,7 @@ fn build_with<K: Kinematics, T: Transfer>(
         kinematics: K::NAME,
         nodes: stats.nodes,
         cells: stats.cells,
+        cell_kind: M::CELLS,
         min_angle_deg: stats.min_angle_deg,
         particles,
         materials: sim
@@ -787,6 +823,7 @@ fn build_with<K: Kinematics, T: Transfer>(
         design,
         solver: Box::new(sim),
         mesh,
+        quads,
         t_end: sc.time.t_end,
         planned_steps: planned.then_some(steps),
         output: sc.output,
@@ -1004,8 +1041,8 @@ fn traction_forces<K: Kinematics>(
 
 /// The mean density of the particles at the start (`Σ M / Σ V`), or with
 /// none, that of the first source's material.
-fn bulk_density<K: Kinematics, T: Transfer>(
-    sim: &Simulation<K, TriMesh, T>,
+fn bulk_density<K: Kinematics, M: Mesh, T: Transfer>(
+    sim: &Simulation<K, M, T>,
     sources: &[SourceSpec],
     materials: &[MaterialSpec],
 ) -> f64 {
@@ -1037,8 +1074,8 @@ fn bulk_density<K: Kinematics, T: Transfer>(
 /// Add the particles of `saved` to their materials' groups, at rest and
 /// stress free (the solve loads them with gravity from zero, as it does a
 /// fill), leaving out those below a silo's mouth (the solve closes it).
-fn add_saved<K: Kinematics, T: Transfer>(
-    sim: &mut Simulation<K, TriMesh, T>,
+fn add_saved<K: Kinematics, M: Mesh, T: Transfer>(
+    sim: &mut Simulation<K, M, T>,
     saved: SavedState,
     mouth: Option<(Point, Point)>,
 ) -> Result<SavedStateUse, BuildError> {

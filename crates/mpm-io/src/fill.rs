@@ -4,6 +4,7 @@
 use mpm_mesh::polygon::point_in_loop as contains;
 use mpm_mesh::{signed_area, Mesh, TriMesh, Vec2};
 
+use crate::run_mesh::RunMesh;
 use crate::scenario::{FillSpec, ShapeSpec};
 
 /// The most particles a filling source may release: a thousand times the
@@ -15,7 +16,8 @@ pub const MAX_PARTICLES: f64 = 2.0e7;
 /// About how many particles `fill` makes in `poly` on `mesh`
 /// (`PerElement`: the cells whose centroid lies in the shape; `Spacing`:
 /// the shape's area over the lattice cell), and how many lattice points a
-/// `Spacing` fill tries (over the shape's bounding box).
+/// `Spacing` fill tries (over the shape's bounding box). A grid of quads
+/// is counted by its triangles: twice its particles, on the safe side.
 pub fn estimated_count(mesh: &TriMesh, poly: &[Vec2], fill: FillSpec) -> (f64, f64) {
     match fill {
         FillSpec::PerElement(n) => {
@@ -63,11 +65,22 @@ pub fn shape_polygon(shape: &ShapeSpec) -> Vec<Vec2> {
     }
 }
 
-/// Particle seeds for `fill` inside `poly` on `mesh`, none inside `voids`
-/// (holes the shape covers, which have no cells).
-pub fn seeds(mesh: &TriMesh, poly: &[Vec2], voids: &[Vec<Vec2>], fill: FillSpec) -> Vec<Seed> {
+/// Particle seeds for `fill` inside `poly` on the scene's triangles `tri`,
+/// none inside `voids` (holes the shape covers, which have no cells).
+pub fn seeds(tri: &TriMesh, poly: &[Vec2], voids: &[Vec<Vec2>], fill: FillSpec) -> Vec<Seed> {
+    seeds_on(tri, tri, poly, voids, fill)
+}
+
+/// [`seeds`] for a run on `mesh` (a `PerElement` fill fills its cells).
+pub(crate) fn seeds_on<M: RunMesh>(
+    mesh: &M,
+    tri: &TriMesh,
+    poly: &[Vec2],
+    voids: &[Vec<Vec2>],
+    fill: FillSpec,
+) -> Vec<Seed> {
     match fill {
-        FillSpec::PerElement(n) => per_element(mesh, poly, n as usize),
+        FillSpec::PerElement(n) => mesh.per_element(tri, poly, n as usize),
         FillSpec::Spacing(h) => {
             let mut s = lattice(poly, h);
             s.retain(|s| !voids.iter().any(|v| contains(v, s.position)));
@@ -78,7 +91,7 @@ pub fn seeds(mesh: &TriMesh, poly: &[Vec2], voids: &[Vec<Vec2>], fill: FillSpec)
 
 /// `n²` particles per triangle whose centroid is inside `poly`, at the
 /// centroids of the `n²` congruent sub-triangles, each with `A / n²`.
-fn per_element(mesh: &TriMesh, poly: &[Vec2], n: usize) -> Vec<Seed> {
+pub(crate) fn per_triangle(mesh: &TriMesh, poly: &[Vec2], n: usize) -> Vec<Seed> {
     let nodes = mesh.nodes();
     let nf = n as f64;
     let mut out = Vec::new();

@@ -25,6 +25,7 @@ pub(crate) mod parse_error;
 pub mod registry;
 pub mod report;
 pub mod run;
+pub(crate) mod run_mesh;
 pub mod scenario;
 pub(crate) mod scene;
 pub(crate) mod scene_mesh;

@@ -269,7 +269,10 @@ pub fn run_with(
             design,
         )?;
     }
-    write_mesh_vtu(&files.mesh_vtu(), built.mesh.nodes(), built.mesh.cells())?;
+    match &built.quads {
+        Some(q) => write_mesh_vtu(&files.mesh_vtu(), built.mesh.nodes(), q)?,
+        None => write_mesh_vtu(&files.mesh_vtu(), built.mesh.nodes(), built.mesh.cells())?,
+    }
 
     let solver = built.solver.as_mut();
     let info = built.info.clone();
@@ -682,11 +685,12 @@ pub fn gather(solver: &dyn Solver) -> OwnedParticleFrame {
 /// What `mpm check` shows.
 pub fn describe(info: &BuildInfo) -> String {
     format!(
-        "{name}\n  kinematics  {kin}\n  mesh        {nodes} nodes, {cells} triangles, min angle {angle:.1}°\n  particles   {p}  (mass {mass:.6e})\n  materials   {mats}\n  solver      {solver}\n  time step   {dt:.4e} s  (stable limit h_min/c = {dts:.4e} s)\n  steps       {steps}  →  {ps:.3e} particle-steps",
+        "{name}\n  kinematics  {kin}\n  mesh        {nodes} nodes, {cells} {kind}, min angle {angle:.1}°\n  particles   {p}  (mass {mass:.6e})\n  materials   {mats}\n  solver      {solver}\n  time step   {dt:.4e} s  (stable limit h_min/c = {dts:.4e} s)\n  steps       {steps}  →  {ps:.3e} particle-steps",
         name = if info.name.is_empty() { "(unnamed scenario)" } else { &info.name },
         kin = info.kinematics,
         nodes = info.nodes,
         cells = info.cells,
+        kind = info.cell_kind,
         angle = info.min_angle_deg,
         p = info.particles,
         mass = info.mass,

@@ -76,13 +76,16 @@ pub enum KinematicsKind {
 #[serde(deny_unknown_fields)]
 pub enum MeshSpec {
     /// A rectangle split into `cells.0 × cells.1` quads, two (or four)
-    /// triangles each.
+    /// triangles each, or kept as quads of a structured grid
+    /// (`elements: Bilinear` or `Gimp(n)`).
     Structured {
         x: (f64, f64),
         y: (f64, f64),
         cells: (usize, usize),
         #[serde(default)]
         diagonal: DiagonalKind,
+        #[serde(default)]
+        elements: ElementKind,
     },
     /// Constrained Delaunay triangulation of a polygon, refined to a target
     /// element size and minimum angle.
@@ -105,6 +108,28 @@ pub enum MeshSpec {
 
 fn default_min_angle() -> f64 {
     25.0
+}
+
+/// The cells of a structured mesh and their shape functions
+/// (docs/accuracy-vs-speed.md, "Structured quadrilateral grid").
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Deserialize)]
+pub enum ElementKind {
+    /// Linear triangles, each quad cut along `diagonal`.
+    #[default]
+    Triangles,
+    /// The quads themselves, bilinear shape functions (4 nodes).
+    Bilinear,
+    /// The quads with uGIMP shape functions (9 nodes): a particle stands
+    /// for a box of half the cell over `n` each way, as a `PerElement(n)`
+    /// fill makes them.
+    Gimp(u32),
+}
+
+impl ElementKind {
+    /// Whether the cells are the grid's quads rather than triangles.
+    pub fn is_grid(self) -> bool {
+        self != ElementKind::Triangles
+    }
 }
 
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Deserialize)]

@@ -79,7 +79,11 @@ fn base_mesh(scene: &Scene, base: &Path) -> Result<TriMesh, BuildError> {
             y,
             cells,
             diagonal,
+            elements,
         } => {
+            if elements.is_grid() {
+                check_grid(scene, *diagonal)?;
+            }
             for (key, (lo, hi)) in [("x", x), ("y", y)] {
                 if !(lo.is_finite() && hi.is_finite() && lo < hi) {
                     return Err(BuildError::at(
@@ -106,7 +110,10 @@ fn base_mesh(scene: &Scene, base: &Path) -> Result<TriMesh, BuildError> {
             }
             // Walls and partitions must lie on mesh edges; a structured mesh
             // cannot be told, so wall_nodes / split_along check it.
+            // A grid's triangles (its node numbering, boundary, walls and
+            // fills' outlines) are its quads cut alike.
             let d = match diagonal {
+                _ if elements.is_grid() => Diagonal::Right,
                 DiagonalKind::Right => Diagonal::Right,
                 DiagonalKind::Left => Diagonal::Left,
                 DiagonalKind::Alternating => Diagonal::Alternating,
@@ -162,6 +169,29 @@ fn base_mesh(scene: &Scene, base: &Path) -> Result<TriMesh, BuildError> {
             .map_err(|e| in_scenario_words(e, scene))
         }
     }
+}
+
+/// What a grid of quads cannot have: a `Crossed` diagonal's centre nodes
+/// and partitions, which would split its cells.
+fn check_grid(scene: &Scene, diagonal: DiagonalKind) -> Result<(), BuildError> {
+    let at = &scene.mesh_at;
+    if diagonal == DiagonalKind::Crossed {
+        return Err(BuildError::at(
+            at.join("diagonal"),
+            "mesh.diagonal: Crossed cuts each quad into four triangles round a centre node; \
+             a grid of quads (`elements` Bilinear or Gimp) has no diagonal: remove it",
+        ));
+    }
+    if let Some((_, p)) = scene.partitions.first() {
+        return Err(BuildError::at(
+            p.clone(),
+            format!(
+                "{p}: a partition splits the mesh along its line; a grid of quads (`elements` \
+                 Bilinear or Gimp) cannot be split: use `elements: Triangles`"
+            ),
+        ));
+    }
+    Ok(())
 }
 
 /// A refusal of the polygon mesher about `scene`'s mesh, at the part it is

@@ -141,3 +141,40 @@ fn overlapping_bodies_are_refused_with_the_area_they_share() {
     // Bodies that touch are fine.
     load(&two("Rectangle(x: (0.0, 1.0), y: (0.5, 1.0))")).unwrap_or_else(|e| panic!("{e}"));
 }
+
+/// A grid of quads is a box of whole cells: a `Crossed` diagonal (centre
+/// nodes), a partition (a split of the mesh) and uGIMP without particles
+/// per side are refused at their keys.
+#[test]
+fn what_a_grid_of_quads_cannot_have_is_refused_at_its_key() {
+    let grid = |elements: &str, extra: &str| {
+        GOOD.replace(
+            "cells: (4, 4))",
+            &format!("cells: (4, 4), {extra}elements: {elements})"),
+        )
+    };
+    let text = grid("Bilinear", "diagonal: Crossed, ");
+    assert_refused_at(
+        &text,
+        position_of(&text, "diagonal: Crossed"),
+        "mesh.diagonal: Crossed cuts each quad into four triangles",
+    );
+    let text = grid("Gimp(2)", "").replace(
+        "    bodies:",
+        "    partitions: [[(0.5, 0.0), (0.5, 1.0)]],\n    bodies:",
+    );
+    assert_refused_at(
+        &text,
+        position_of(&text, "[(0.5, 0.0)"),
+        "partitions[0]: a partition splits the mesh along its line",
+    );
+    let text = grid("Gimp(0)", "");
+    assert_refused_at(
+        &text,
+        position_of(&text, "elements: Gimp(0)"),
+        "mesh.elements = Gimp(0): Gimp(n) takes the particles per cell side, at least 1",
+    );
+    // The same grid with a particle per side builds, with 16 quads.
+    let b = load(&grid("Gimp(1)", "")).unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!((b.info.cells, b.quads.map(|q| q.len())), (16, Some(16)));
+}

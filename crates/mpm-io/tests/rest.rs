@@ -69,6 +69,22 @@ fn a_bin_at_rest_is_held_by_reactions_equal_to_its_weight() {
     assert!(damped < 0.97, "{damped}");
 }
 
+/// The bin of [`a_bin_at_rest_is_held_by_reactions_equal_to_its_weight`]
+/// on the grid of its quads: its walls lie on the grid's boundary, and
+/// hold it as they do on triangles (bilinear, uGIMP: within the same 1 %).
+#[test]
+fn a_bin_on_a_grid_of_quads_is_held_by_its_walls() {
+    for elements in ["Bilinear", "Gimp(2)"] {
+        let text = bin(1.5).replace("diagonal: Alternating)", &format!("elements: {elements})"));
+        let b = run_to_end(&text);
+        assert_eq!(b.info.cells, 420, "{elements}: the run is on quads");
+        let (vertical, horizontal) = reactions(&b);
+        println!("{elements}: Σ R_y / W = {vertical:.5}, Σ R_x / W = {horizontal:+.2e}");
+        assert!((vertical - 1.0).abs() < 0.01, "{elements}: {vertical}");
+        assert!(horizontal.abs() < 0.01, "{elements}: {horizontal}");
+    }
+}
+
 /// A Drucker–Prager column 0.2 m wide and 0.4 m high against a smooth
 /// symmetry wall, released onto a rough floor 1.2 m long that ends at a
 /// rough wall, with `transfer` settings,

@@ -42,7 +42,34 @@ fn initial_positions(b: &Built) -> HashMap<u32, (f64, f64)> {
 /// σ_xx = ν/(1−ν) σ_yy. Averaged over the particles whose initial height is
 /// within 0.1 m of mid-height.
 fn check_column(file: &str) {
-    let mut b = load(file);
+    check_column_built(file, load(file));
+}
+
+/// [`check_column`] on the grid of quads with `elements` (the shipped
+/// column's mesh, its cells kept as quads), run to 5 s rather than 3: on
+/// quads the kinetic energy falls less steadily, as particles cross cell
+/// edges while the column settles. Kinetic over strain energy at 1–6 s,
+/// plane strain: triangles 7e-4, 2e-6, 7e-8, 8e-9, 4e-12, 2e-11;
+/// bilinear 1e-2, 3e-5, 6e-5, 8e-7, 3e-7, 1e-8; uGIMP 6e-2, 4e-5,
+/// 4e-4 (above the 1e-4 of "at rest"), 1e-6, 2e-6, 1e-8.
+fn check_column_on_grid(file: &str, elements: &str) {
+    let path = scenario(file);
+    let text = std::fs::read_to_string(&path).unwrap();
+    let grid = text
+        .replace("diagonal: Alternating)", &format!("elements: {elements})"))
+        .replace("t_end: 3.0", "t_end: 5.0");
+    assert_ne!(grid, text);
+    let b = mpm_io::load_str(&grid, &path, &MaterialRegistry::with_builtin())
+        .unwrap_or_else(|e| panic!("{e}"));
+    let (nx, ny) = (4, 44);
+    assert_eq!(
+        (b.info.nodes, b.info.cells, b.quads.as_ref().map(Vec::len)),
+        ((nx + 1) * (ny + 1), nx * ny, Some(nx * ny))
+    );
+    check_column_built(&format!("{file} on {elements}"), b);
+}
+
+fn check_column_built(file: &str, mut b: Built) {
     let y0 = initial_positions(&b);
     run_to_end(&mut b);
     let (rho, g, h, nu) = (1500.0, 9.81, 2.0, 0.3);
@@ -93,6 +120,17 @@ fn self_weight_column_plane_strain_matches_geostatic_stress() {
 #[test]
 fn self_weight_column_axisymmetric_matches_geostatic_stress() {
     check_column("self-weight-column-axisym.ron");
+}
+
+#[test]
+fn self_weight_column_on_bilinear_quads_matches_geostatic_stress() {
+    check_column_on_grid("self-weight-column.ron", "Bilinear");
+}
+
+#[test]
+fn self_weight_column_on_gimp_quads_matches_geostatic_stress() {
+    check_column_on_grid("self-weight-column.ron", "Gimp(2)");
+    check_column_on_grid("self-weight-column-axisym.ron", "Gimp(2)");
 }
 
 /// Vibrating bar: the first period from the zero crossings of the centre

@@ -75,12 +75,15 @@ fn mesh_estimate(sc: &Scenario) -> Option<MeshEstimate> {
     let pt = |p: &(f64, f64)| Vec2::new(p.0, p.1);
     match spec {
         MeshSpec::Structured {
-            cells, diagonal, ..
+            cells,
+            diagonal,
+            elements,
+            ..
         } => {
-            let per_quad = if *diagonal == DiagonalKind::Crossed {
-                4.0
-            } else {
-                2.0
+            let per_quad = match diagonal {
+                _ if elements.is_grid() => 1.0,
+                DiagonalKind::Crossed => 4.0,
+                _ => 2.0,
             };
             let n = cells.0 as f64 * cells.1 as f64 * per_quad;
             Some(MeshEstimate {

@@ -39,6 +39,8 @@ pub(crate) const BLOCK_SIZE: usize = 1 << 15;
 /// VTK cell type ids (`vtkCellType.h`).
 pub const VTK_VERTEX: u8 = 1;
 pub const VTK_TRIANGLE: u8 = 5;
+/// VTK's cell type of a four-node quadrilateral.
+pub const VTK_QUAD: u8 = 9;
 
 /// One output frame of the particles, borrowed from the particle storage
 /// (structure of arrays: all slices have one entry per particle).
@@ -289,30 +291,36 @@ pub fn write_particles_vtu(path: &Path, frame: &ParticleFrame<'_>) -> Result<(),
         .write(path)
 }
 
-/// Write the mesh: `nodes` at `z = 0` and one `VTK_TRIANGLE` per entry of
-/// `triangles` (node indices, any orientation).
+/// Write the mesh: `nodes` at `z = 0` and one cell per entry of `cells`
+/// (node indices): a `VTK_TRIANGLE` of three, a `VTK_QUAD` of four (in
+/// order round the quad).
 ///
-/// Panics if a triangle names a node that does not exist (a caller bug).
+/// Panics if a cell names a node that does not exist (a caller bug).
 #[track_caller]
-pub fn write_mesh_vtu(
+pub fn write_mesh_vtu<const N: usize>(
     path: &Path,
     nodes: &[Vec2],
-    triangles: &[[u32; 3]],
+    cells: &[[u32; N]],
 ) -> Result<(), OutputError> {
-    if let Some(t) = triangles
+    let kind = match N {
+        3 => VTK_TRIANGLE,
+        4 => VTK_QUAD,
+        _ => panic!("write_mesh_vtu: cells of {N} nodes are neither triangles nor quads"),
+    };
+    if let Some(t) = cells
         .iter()
         .find(|t| t.iter().any(|&i| i as usize >= nodes.len()))
     {
         panic!(
-            "write_mesh_vtu: triangle {t:?} names a node beyond the {} nodes",
+            "write_mesh_vtu: cell {t:?} names a node beyond the {} nodes",
             nodes.len()
         );
     }
     let build = || -> io::Result<VtuBuilder> {
-        let mut b = VtuBuilder::new(nodes.len(), triangles.len());
+        let mut b = VtuBuilder::new(nodes.len(), cells.len());
         b.points(nodes)?;
-        let conn: Vec<i64> = triangles.iter().flatten().map(|&i| i64::from(i)).collect();
-        b.cells(&conn, 3, VTK_TRIANGLE)?;
+        let conn: Vec<i64> = cells.iter().flatten().map(|&i| i64::from(i)).collect();
+        b.cells(&conn, N, kind)?;
         Ok(b)
     };
     build()

@@ -336,7 +336,8 @@ pub fn read_particles_vtu(path: &Path) -> Result<OwnedParticleFrame, OutputError
 }
 
 /// The triangles of a mesh file [`super::write_mesh_vtu`] wrote, as the
-/// `(x, y)` of their corners.
+/// `(x, y)` of their corners; a grid's quads come cut in two (a fan from
+/// their first corner), so that a reader sees the same cover either way.
 pub fn read_mesh_vtu(path: &Path) -> Result<Vec<[(f64, f64); 3]>, OutputError> {
     let data = read_vtu(path)?;
     let bad = |m: &str| OutputError::parse(path, 0, m);
@@ -353,15 +354,28 @@ pub fn read_mesh_vtu(path: &Path) -> Result<Vec<[(f64, f64); 3]>, OutputError> {
         .ok_or_else(|| bad("no Cells connectivity"))?
         .values
         .to_f64();
-    conn.chunks_exact(3)
-        .map(|c| {
-            let corner = |v: f64| {
-                points
-                    .get(v as usize)
-                    .copied()
-                    .ok_or_else(|| bad("a cell names a point that does not exist"))
-            };
-            Ok([corner(c[0])?, corner(c[1])?, corner(c[2])?])
-        })
-        .collect()
+    let offsets = data
+        .array("Cells", "offsets")
+        .ok_or_else(|| bad("no Cells offsets"))?
+        .values
+        .to_f64();
+    let corner = |v: f64| {
+        points
+            .get(v as usize)
+            .copied()
+            .ok_or_else(|| bad("a cell names a point that does not exist"))
+    };
+    let mut out = Vec::with_capacity(offsets.len());
+    let mut start = 0usize;
+    for &end in &offsets {
+        let cell = conn
+            .get(start..end as usize)
+            .filter(|c| c.len() >= 3)
+            .ok_or_else(|| bad("a cell's offsets do not fit its connectivity"))?;
+        for k in 1..cell.len() - 1 {
+            out.push([corner(cell[0])?, corner(cell[k])?, corner(cell[k + 1])?]);
+        }
+        start = end as usize;
+    }
+    Ok(out)
 }
