@@ -4,8 +4,10 @@
 //! as on the structured triangles the shipped scenarios use, with the
 //! material, loads, constraints and solver settings of
 //! `scenarios/verification/vibrating-bar.ron` and
-//! `self-weight-column.ron`, built here instead of by mpm-io (which makes
-//! triangle meshes only).
+//! `self-weight-column.ron`, built here from the core alone (the same
+//! files run on the grid from a scenario with `mesh: Structured(…,
+//! elements: Bilinear | Gimp(2))`, and give these figures to every
+//! printed digit: crates/mpm-io/tests/verification.rs).
 //!
 //! The measured figures and what they show are in
 //! docs/accuracy-vs-speed.md §Structured quadrilateral grid; the table

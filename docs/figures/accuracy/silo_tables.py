@@ -17,7 +17,7 @@ import math
 import os
 import sys
 
-CUT = {"time.t_end", "silo.mean_over"}
+CUT = {"time.t_end", "silo.mean_over", "outlet.mean_over"}
 
 
 def table(folder):

@@ -18,3 +18,6 @@ $M study $O/self-weight-column-apic.ron --vary 'mesh.cells=(2,22),(4,44),(8,88)'
 $M study $COL --vary solver.scheme=Usl,Musl --vary solver.flip=0.0,1.0 $S --out $O/col-scheme-flip
 $M study $COL --vary 'bodies[0].fill=PerElement(1),PerElement(2),PerElement(3)' $S --out $O/col-fill
 $M study $COL --vary 'time.dt=Courant(0.5),Courant(0.25),Courant(0.125)' $S --out $O/col-dt
+# triangles against the grid of quads (docs/accuracy-vs-speed.md §Structured quadrilateral grid)
+$M study $BAR --vary 'mesh.cells=(27,1),(54,2),(108,4)' --vary solver.scheme=Usl,Musl --vary 'mesh.elements=Triangles,Bilinear,Gimp(2)' --vary time.t_end=25.0 $S --out $O/bar-elements
+$M study $COL --vary 'mesh.cells=(2,22),(4,44),(8,88)' --vary 'mesh.elements=Triangles,Bilinear,Gimp(2)' $S --out $O/col-elements
