@@ -12,14 +12,16 @@ pub fn root() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..")
 }
 
-/// Every shipped scenario: the verification problems, the paper's silos
-/// and the small runs of `tests/fingerprints/`, each folder sorted by name.
+/// Every shipped scenario: the verification problems, the paper's silos,
+/// the small runs of `tests/fingerprints/` and the studies' own scenarios
+/// in `docs/figures/accuracy/`, each folder sorted by name.
 pub fn shipped_scenarios() -> Vec<PathBuf> {
     let mut out = Vec::new();
     for dir in [
         "scenarios/verification",
         "scenarios",
         "crates/mpm-io/tests/fingerprints",
+        "docs/figures/accuracy",
     ] {
         let mut files: Vec<PathBuf> = std::fs::read_dir(root().join(dir))
             .unwrap()
