@@ -47,8 +47,18 @@ enum Command {
         /// the one the run started with (RUN_DIR/scenario.ron); the files
         /// written up to the checkpoint are kept, series.csv and
         /// wall_tractions.csv continued, later snapshots replaced.
-        #[arg(long, value_name = "RUN_DIR", conflicts_with_all = ["out", "overwrite"])]
+        #[arg(long, value_name = "RUN_DIR", conflicts_with_all = ["out", "overwrite", "from"])]
         restart: Option<PathBuf>,
+        /// Start from the last checkpoint of the run in RUN_DIR, which may
+        /// be of another scenario on the same mesh, materials, walls and
+        /// sources: the state at the checkpoint goes on under this
+        /// scenario, whose changes (a gate's times, t_end, the output) act
+        /// from then on — fill a silo once, then discharge it under
+        /// several gate schedules. Written to a folder of its own (--out),
+        /// with RUN_DIR's snapshots up to the checkpoint copied and its
+        /// series.csv and wall_tractions.csv continued.
+        #[arg(long, value_name = "RUN_DIR")]
+        from: Option<PathBuf>,
         #[command(flatten)]
         folder: Folder,
         #[command(flatten)]
@@ -223,6 +233,7 @@ fn real_main() -> Result<ExitCode> {
         Command::Run {
             scenario,
             restart,
+            from,
             folder: Folder { out, overwrite },
             resources,
         } => {
@@ -242,12 +253,19 @@ fn real_main() -> Result<ExitCode> {
                     out.join("checkpoint.bin").display()
                 );
             }
+            if let Some(dir) = &from {
+                println!(
+                    "  from        {} (its last checkpoint)",
+                    dir.join("checkpoint.bin").display()
+                );
+            }
             let mut bar = progress::Bar::new(built.info.steps);
             let options = mpm_io::RunOptions {
                 stop: Some(interrupt.flag()),
                 overwrite,
                 initial_only: false,
                 restart: restart.is_some(),
+                from: from.as_deref(),
             };
             let (summary, failure) =
                 mpm_io::run_with(&mut built, &text, &out, &mut |p| bar.update(p), options)?;

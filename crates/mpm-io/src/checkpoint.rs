@@ -4,7 +4,9 @@
 //!
 //! 1. [`MAGIC`] and the format [`VERSION`] (`u32`);
 //! 2. the scenario's text, so that a restart with another scenario is
-//!    refused;
+//!    refused, and a digest of the mesh ([`mesh_digest`]), so that a run
+//!    of another scenario that goes on from it ([`read_other`]) is on the
+//!    same mesh;
 //! 3. the run loop's place and the writer's series, tractions, snapshot
 //!    list and flow-rate history ([`crate::run`]);
 //! 4. the simulation's state ([`mpm_core::checkpoint`]);
@@ -23,7 +25,7 @@ use crate::output::write_atomic_bytes;
 /// The file's first bytes.
 pub const MAGIC: &[u8; 20] = b"silo-mpm checkpoint\n";
 /// Raised whenever what the file holds changes.
-pub const VERSION: u32 = 1;
+pub const VERSION: u32 = 2;
 
 /// A checkpoint that cannot be restarted from; each names the file.
 #[derive(Debug, thiserror::Error)]
@@ -38,6 +40,10 @@ pub enum CheckpointError {
     Corrupt { path: PathBuf, reason: String },
     #[error("{}: written by a run of another scenario (or of another version of this one): restart with the scenario the run started with (the run folder keeps a copy, scenario.ron), or start a new run", path.display())]
     OtherScenario { path: PathBuf },
+    #[error("{}: its state does not fit this scenario: {reason}; a run of another scenario can go on from it only on the same mesh, materials, walls and sources, changing what has not happened yet (a gate's times, t_end, the output)", path.display())]
+    Misfit { path: PathBuf, reason: String },
+    #[error("{}: a run goes on from another run's checkpoint into a folder of its own; to continue a run in its folder, restart it", path.display())]
+    OwnFolder { path: PathBuf },
     #[error("{}: the run reached its end time already (t = {t} s): nothing to continue", path.display())]
     Complete { path: PathBuf, t: f64 },
     #[error("{}: cannot write the checkpoint: {source}", path.display())]
@@ -55,15 +61,40 @@ fn fnv1a(bytes: &[u8]) -> u64 {
     })
 }
 
-/// A checkpoint's bytes up to the hash: [`MAGIC`], [`VERSION`] and the
-/// scenario's text written; the caller adds the run's state.
-pub fn start(scenario_text: &str) -> Writer {
+/// FNV-1a of a mesh: its node coordinates' bits, its triangles and, on a
+/// grid, its quads.
+pub fn mesh_digest(
+    nodes: &[mpm_mesh::Vec2],
+    triangles: &[[u32; 3]],
+    quads: Option<&[[u32; 4]]>,
+) -> u64 {
+    let mut bytes = Vec::with_capacity(16 * nodes.len() + 12 * triangles.len());
+    for p in nodes {
+        bytes.extend_from_slice(&p.x.to_bits().to_le_bytes());
+        bytes.extend_from_slice(&p.y.to_bits().to_le_bytes());
+    }
+    let cells = triangles
+        .iter()
+        .flatten()
+        .chain(quads.into_iter().flatten().flatten());
+    for c in cells {
+        bytes.extend_from_slice(&c.to_le_bytes());
+    }
+    bytes.push(u8::from(quads.is_some()));
+    fnv1a(&bytes)
+}
+
+/// A checkpoint's bytes up to the hash: [`MAGIC`], [`VERSION`], the
+/// scenario's text and the [`mesh_digest`] written; the caller adds the
+/// run's state.
+pub fn start(scenario_text: &str, mesh: u64) -> Writer {
     let mut w = Writer::new();
     for &b in MAGIC {
         w.u8(b);
     }
     w.u32(VERSION);
     w.str(scenario_text);
+    w.u64(mesh);
     w
 }
 
@@ -80,8 +111,33 @@ pub fn write(path: &Path, w: Writer) -> Result<usize, CheckpointError> {
 }
 
 /// The checkpoint at `path`, checked (magic, version, hash) and for
-/// `scenario_text`: its bytes after the scenario, for [`Reader::new`].
+/// `scenario_text`: its bytes after the header, for [`Reader::new`].
 pub fn read(path: &Path, scenario_text: &str) -> Result<Vec<u8>, CheckpointError> {
+    let (text, _, state) = open(path)?;
+    if text != scenario_text {
+        return Err(CheckpointError::OtherScenario {
+            path: path.to_path_buf(),
+        });
+    }
+    Ok(state)
+}
+
+/// The checkpoint at `path`, checked (magic, version, hash), for a run of
+/// any scenario on the mesh of digest `mesh`: its bytes after the header.
+pub fn read_other(path: &Path, mesh: u64) -> Result<Vec<u8>, CheckpointError> {
+    let (_, digest, state) = open(path)?;
+    if digest != mesh {
+        return Err(CheckpointError::Misfit {
+            path: path.to_path_buf(),
+            reason: "it was written on another mesh".into(),
+        });
+    }
+    Ok(state)
+}
+
+/// The scenario text, mesh digest and state bytes of the checkpoint at
+/// `path`, its magic, version and hash checked.
+fn open(path: &Path) -> Result<(String, u64, Vec<u8>), CheckpointError> {
     let bytes = std::fs::read(path).map_err(|source| CheckpointError::Missing {
         path: path.to_path_buf(),
         source,
@@ -107,13 +163,21 @@ pub fn read(path: &Path, scenario_text: &str) -> Result<Vec<u8>, CheckpointError
         )));
     }
     let text = r.str().map_err(|e| corrupt(e.to_string()))?;
-    if text != scenario_text {
-        return Err(CheckpointError::OtherScenario {
-            path: path.to_path_buf(),
-        });
-    }
+    let mesh = r.u64().map_err(|e| corrupt(e.to_string()))?;
     let at = body.len() - r.remaining();
-    Ok(body[at..].to_vec())
+    Ok((text, mesh, body[at..].to_vec()))
+}
+
+/// A decoding error of the state in the checkpoint at `path`, read for a
+/// run of another scenario: what does not match it is a misfit.
+pub fn misfit(path: &Path, e: DecodeError) -> CheckpointError {
+    match e {
+        DecodeError::Mismatch(reason) => CheckpointError::Misfit {
+            path: path.to_path_buf(),
+            reason,
+        },
+        e => corrupt(path, e),
+    }
 }
 
 /// A decoding error of the state in the checkpoint at `path`.

@@ -137,8 +137,11 @@ pub struct Summary {
     /// outlet.
     pub warnings: Vec<String>,
     /// The time of the checkpoint this run was restarted from, if it was
-    /// (`mpm run --restart`).
+    /// (`mpm run --restart`, or `--from` another run's).
     pub restarted_from: Option<f64>,
+    /// The folder of the run whose checkpoint this one started from
+    /// (`mpm run --from`).
+    pub continued_from: Option<String>,
     /// The size of the last checkpoint written (bytes), and the wall time
     /// spent writing checkpoints (s).
     pub checkpoint_bytes: u64,
@@ -176,6 +179,15 @@ pub struct RunOptions<'a> {
     /// the start: the files it wrote before that snapshot are kept, the
     /// series and tractions continued.
     pub restart: bool,
+    /// Start in the (new) folder from the last checkpoint of the run in
+    /// this one, which may be of another scenario on the same mesh,
+    /// materials, walls and sources: the state at the checkpoint goes on
+    /// under this scenario, whose changes (a gate's times, `t_end`, the
+    /// output) act from then on. The snapshots that run wrote up to the
+    /// checkpoint are copied, its series and tractions continued; a run
+    /// of this scenario from the start ends bit-identical if the two
+    /// scenarios agree up to the checkpoint.
+    pub from: Option<&'a Path>,
 }
 
 /// Where the run loop stands between two steps.
@@ -245,15 +257,42 @@ pub fn run_with(
 ) -> Result<(Summary, Option<StepError>), RunError> {
     let started = Instant::now();
     let files = RunLayout::new(out);
+    if let Some(dir) = options.from {
+        let same = |a: &Path, b: &Path| match (a.canonicalize(), b.canonicalize()) {
+            (Ok(a), Ok(b)) => a == b,
+            _ => false,
+        };
+        if same(dir, out) {
+            return Err(CheckpointError::OwnFolder {
+                path: dir.to_path_buf(),
+            }
+            .into());
+        }
+    }
     let _lock = if options.restart {
         RunLock::acquire(out)?
     } else {
         claim(out, options.overwrite)?
     };
-    let resume = if options.restart {
-        Some(checkpoint::read(&files.checkpoint_bin(), scenario_text)?)
-    } else {
-        None
+    let mesh_digest = checkpoint::mesh_digest(
+        built.mesh.nodes(),
+        built.mesh.cells(),
+        built.quads.as_deref(),
+    );
+    // The checkpoint to go on from, and the folder of its run.
+    let (resume, resume_dir) = match options.from {
+        _ if options.restart => (
+            Some(checkpoint::read(&files.checkpoint_bin(), scenario_text)?),
+            out,
+        ),
+        Some(dir) => (
+            Some(checkpoint::read_other(
+                &RunLayout::new(dir).checkpoint_bin(),
+                mesh_digest,
+            )?),
+            dir,
+        ),
+        None => (None, out),
     };
     write_atomic_bytes(&files.scenario_ron(), scenario_text.as_bytes()).map_err(|source| {
         OutputError::Write {
@@ -310,10 +349,13 @@ pub fn run_with(
         wall_before: 0.0,
         mass_initial: 0.0,
     };
-    let checkpoint_path = files.checkpoint_bin();
+    let checkpoint_path = RunLayout::new(resume_dir).checkpoint_bin();
     let mut restarted_from = None;
     if let Some(bytes) = &resume {
-        let bad = |e| checkpoint::corrupt(&checkpoint_path, e);
+        let bad = |e| match options.from {
+            Some(_) => checkpoint::misfit(&checkpoint_path, e),
+            None => checkpoint::corrupt(&checkpoint_path, e),
+        };
         let mut r = Reader::new(bytes);
         state = r.get().map_err(bad)?;
         writer.load(&mut r).map_err(bad)?;
@@ -331,6 +373,9 @@ pub fn run_with(
             .into());
         }
         restarted_from = Some(solver.time());
+        if options.from.is_some() {
+            copy_snapshots(&writer.pvd, resume_dir, out)?;
+        }
     } else {
         let first = solver.observe();
         state.mass_initial = first.mass;
@@ -406,7 +451,7 @@ pub fn run_with(
             next_snap += snap_every;
             // The state as the next step finds it.
             let t0 = Instant::now();
-            let mut w = checkpoint::start(scenario_text);
+            let mut w = checkpoint::start(scenario_text, mesh_digest);
             w.put(&LoopState {
                 k,
                 next_snap,
@@ -521,6 +566,7 @@ pub fn run_with(
         },
         warnings: removed_warning(&balance).into_iter().collect(),
         restarted_from,
+        continued_from: options.from.map(|d| d.display().to_string()),
         checkpoint_bytes,
         checkpoint_s,
     };
@@ -705,4 +751,16 @@ pub fn describe(info: &BuildInfo) -> String {
         .as_ref()
         .map(|s| format!("\n  initial     {}", s.describe()))
         .unwrap_or_default()
+}
+
+/// Copy the snapshots `pvd` lists from the run folder `from` into `to`
+/// (a run that goes on from `from`'s checkpoint: its `particles.pvd`
+/// lists them).
+fn copy_snapshots(pvd: &PvdCollection, from: &Path, to: &Path) -> Result<(), OutputError> {
+    for (_, name) in pvd.entries() {
+        let (src, dst) = (from.join(name), to.join(name));
+        let bytes = std::fs::read(&src).map_err(|e| OutputError::read(&src, e))?;
+        write_atomic_bytes(&dst, &bytes).map_err(|e| OutputError::write(&dst, e))?;
+    }
+    Ok(())
 }

@@ -40,10 +40,21 @@ fn silo() -> (PathBuf, String) {
 /// Run `text` into `out`; stop after the first step that reaches
 /// `stop_at` (s) if given; continue from the checkpoint if `restart`.
 fn run(
+    scenario: &(PathBuf, String),
+    out: &Path,
+    stop_at: Option<f64>,
+    restart: bool,
+) -> Result<(mpm_io::Summary, u64), RunError> {
+    run_from(scenario, out, stop_at, restart, None)
+}
+
+/// [`run`], going on from the checkpoint of the run in `from` if given.
+fn run_from(
     (path, text): &(PathBuf, String),
     out: &Path,
     stop_at: Option<f64>,
     restart: bool,
+    from: Option<&Path>,
 ) -> Result<(mpm_io::Summary, u64), RunError> {
     let mut built = mpm_io::load_str(text, path, &MaterialRegistry::with_builtin())
         .unwrap_or_else(|e| panic!("{e}"));
@@ -60,6 +71,7 @@ fn run(
         RunOptions {
             stop: Some(&stop),
             restart,
+            from,
             ..Default::default()
         },
     )?;
@@ -218,4 +230,94 @@ fn a_checkpoint_of_another_scenario_a_damaged_and_a_missing_one_are_refused() {
         "{}",
         named(&e)
     );
+}
+
+/// The tiny silo with the gate schedule `gate`.
+fn silo_with_gate(gate: &str) -> (PathBuf, String) {
+    let (path, text) = silo();
+    let with = text.replace("gate_open_at: 0.02,", &format!("gate: Some({gate}),"));
+    assert_ne!(with, text);
+    (path, with)
+}
+
+/// Issue 13 item 6: a silo run under one gate schedule and stopped, then
+/// gone on from its checkpoint under another (`from`), ends bit-identical
+/// to a run of the second from the start when the two agree up to the
+/// checkpoint: here the gate opens at 0.02 s in both, and only the second
+/// closes it at 0.15 s and opens it again at 0.25 s. The new folder holds
+/// the first run's snapshots up to the checkpoint and the series and
+/// tractions of both, byte for byte those of the second run alone.
+#[test]
+fn a_run_goes_on_from_another_scenarios_checkpoint_under_its_gate_schedule() {
+    let once = silo_with_gate("[Open(0.02)]");
+    let cycle = silo_with_gate("[Open(0.02), Close(0.15), Open(0.25)]");
+    let whole = tempfile::tempdir().unwrap();
+    let (full, full_digest) = run(&cycle, whole.path(), None, false).unwrap();
+    assert!(full.completed);
+    let first = tempfile::tempdir().unwrap();
+    let (stopped, _) = run(&once, first.path(), Some(0.12), false).unwrap();
+    assert!(stopped.interrupted, "{stopped:?}");
+    let second = tempfile::tempdir().unwrap();
+    let (s, digest) = run_from(&cycle, second.path(), None, false, Some(first.path())).unwrap();
+    assert!(s.completed);
+    let from = s.restarted_from.expect("went on from a checkpoint");
+    assert!(from > 0.0 && from <= 0.12, "from {from} s");
+    assert_eq!(
+        s.continued_from.as_deref(),
+        Some(&*first.path().display().to_string())
+    );
+    assert_eq!(digest, full_digest, "the particles' final state differs");
+    assert_eq!((s.steps, s.mass_balance), (full.steps, full.mass_balance));
+    let names = compared_files(whole.path());
+    assert_eq!(names, compared_files(second.path()));
+    for n in &names {
+        let a = std::fs::read(whole.path().join(n)).unwrap();
+        let b = std::fs::read(second.path().join(n)).unwrap();
+        assert!(a == b, "{n} differs");
+    }
+    // The gate schedule mattered: the run that kept it open discharged
+    // more by the end.
+    let (open, _) = run(&once, tempfile::tempdir().unwrap().path(), None, false).unwrap();
+    assert!(
+        open.mass_discharged > 1.05 * full.mass_discharged,
+        "{} against {}",
+        open.mass_discharged,
+        full.mass_discharged
+    );
+}
+
+/// A checkpoint on another mesh, and the run's own folder, are refused
+/// naming the checkpoint; so is another material.
+#[test]
+fn a_run_cannot_go_on_from_a_checkpoint_that_does_not_fit() {
+    let once = silo_with_gate("[Open(0.02)]");
+    let first = tempfile::tempdir().unwrap();
+    run(&once, first.path(), Some(0.12), false).unwrap();
+    let file = RunLayout::new(first.path())
+        .checkpoint_bin()
+        .display()
+        .to_string();
+    let other_mesh = (once.0.clone(), once.1.replace("size: 0.05", "size: 0.06"));
+    let out = tempfile::tempdir().unwrap();
+    let e = run_from(&other_mesh, out.path(), None, false, Some(first.path())).unwrap_err();
+    let m = e.to_string();
+    assert!(m.contains(&file) && m.contains("another mesh"), "{m}");
+    let other_law = (
+        once.0.clone(),
+        once.1.replace(
+            "law: DruckerPrager(young: 1.0e6, poisson: 0.3, friction_angle: 29.38)",
+            "law: LinearElastic(young: 1.0e6, poisson: 0.3)",
+        ),
+    );
+    assert_ne!(other_law.1, once.1);
+    let e = run_from(&other_law, out.path(), None, false, Some(first.path())).unwrap_err();
+    let m = e.to_string();
+    assert!(
+        m.contains(&file) && m.contains("does not fit this scenario"),
+        "{m}"
+    );
+    let e = run_from(&once, first.path(), None, false, Some(first.path())).unwrap_err();
+    assert!(e.to_string().contains("folder of its own"), "{e}");
+    // The refused runs left the first run's checkpoint in place.
+    assert!(RunLayout::new(first.path()).checkpoint_bin().is_file());
 }
