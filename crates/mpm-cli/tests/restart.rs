@@ -103,3 +103,48 @@ fn a_restart_without_a_checkpoint_or_with_out_is_refused() {
     let stderr = String::from_utf8_lossy(&out.stderr).into_owned();
     assert!(stderr.contains("cannot be used with"), "{stderr}");
 }
+
+/// `mpm run OTHER --from RUN_DIR --out NEW`: a finished run of the tiny
+/// silo goes on under the same silo with a later `t_end` into a folder of
+/// its own, which then holds the first run's snapshots and its own; naming
+/// the first run's folder as `--out` is refused and leaves it whole.
+#[test]
+fn a_run_goes_on_from_another_runs_checkpoint_into_its_own_folder() {
+    let scenario = scenario_file();
+    let first = out_dir("from-first");
+    assert!(mpm(&["run", s(&scenario), "--out", s(&first)])
+        .status
+        .success());
+    let longer = Path::new(env!("CARGO_TARGET_TMPDIR")).join("from-silo-longer.ron");
+    let text = std::fs::read_to_string(&scenario).unwrap();
+    std::fs::write(&longer, text.replace("t_end: 0.35", "t_end: 0.45")).unwrap();
+    let second = out_dir("from-second");
+    let out = mpm(&["run", s(&longer), "--from", s(&first), "--out", s(&second)]);
+    let stderr = String::from_utf8_lossy(&out.stderr).into_owned();
+    assert!(out.status.success(), "{stderr}");
+    let stdout = String::from_utf8_lossy(&out.stdout).into_owned();
+    assert!(
+        stdout.contains("from ") && stdout.contains("checkpoint.bin"),
+        "{stdout}"
+    );
+    let summary = std::fs::read_to_string(second.join("summary.json")).unwrap();
+    assert!(summary.contains("\"continued_from\""), "{summary}");
+    // The first run's snapshots (0 … 0.35 s) and the new ones (to 0.45 s).
+    let pvd = std::fs::read_to_string(second.join("particles.pvd")).unwrap();
+    let frames = pvd.matches("<DataSet").count();
+    assert!(frames >= 9, "{frames} frames: {pvd}");
+    assert!(second.join("particles_0000.vtu").is_file());
+    let out = mpm(&[
+        "run",
+        s(&longer),
+        "--from",
+        s(&first),
+        "--out",
+        s(&first),
+        "--overwrite",
+    ]);
+    assert!(!out.status.success());
+    let stderr = String::from_utf8_lossy(&out.stderr).into_owned();
+    assert!(stderr.contains("folder of its own"), "{stderr}");
+    assert!(first.join("checkpoint.bin").is_file() && first.join("series.csv").is_file());
+}

@@ -23,6 +23,8 @@ pub trait Solver: Send {
     fn steps(&self) -> u64;
     /// The last step taken (before the first: the one it will take).
     fn dt(&self) -> f64;
+    /// [`Simulation::set_dt`]: a fixed step `dt` from now on.
+    fn set_dt(&mut self, dt: f64);
     /// Steps taken, with the smallest and largest.
     fn clock(&self) -> &Clock;
     fn observe(&self) -> Observables;
@@ -63,6 +65,9 @@ impl<K: Kinematics, M: Mesh, T: Transfer> Solver for Simulation<K, M, T> {
     }
     fn dt(&self) -> f64 {
         Simulation::dt(self)
+    }
+    fn set_dt(&mut self, dt: f64) {
+        Simulation::set_dt(self, dt)
     }
     fn clock(&self) -> &Clock {
         Simulation::clock(self)

@@ -319,6 +319,8 @@ pub fn run_with(
     // The first step (the fixed one, if the step is fixed).
     let dt0 = solver.dt();
     let snap_every = built.output.every;
+    // Steps to the end with a fixed step (`None`: adaptive).
+    let mut planned = built.planned_steps;
     let window = built.output.traction_window.max(0.0);
     let series_every = built.output.series_every;
     let kinematics = solver.kinematics();
@@ -349,7 +351,10 @@ pub fn run_with(
         wall_before: 0.0,
         mass_initial: 0.0,
     };
+    // The checkpoint read (this folder's, or the other run's) and the one
+    // this run writes (always this folder's).
     let checkpoint_path = RunLayout::new(resume_dir).checkpoint_bin();
+    let checkpoint_out = files.checkpoint_bin();
     let mut restarted_from = None;
     if let Some(bytes) = &resume {
         let bad = |e| match options.from {
@@ -361,7 +366,14 @@ pub fn run_with(
         writer.load(&mut r).map_err(bad)?;
         solver.load_checkpoint(&mut r).map_err(bad)?;
         r.finish().map_err(bad)?;
-        let done = match built.planned_steps {
+        if let (Some(_), Some(_)) = (options.from, planned) {
+            // This scenario's fixed step, to its end: the other run's
+            // checkpoint holds that run's step and count.
+            solver.set_dt(dt0);
+            let left = ((t_end - solver.time()) / dt0 - 1e-9).ceil().max(0.0) as u64;
+            planned = Some(state.k + left);
+        }
+        let done = match planned {
             Some(n) => state.k >= n,
             None => solver.time() >= t_end - 1e-9 * solver.dt(),
         };
@@ -402,7 +414,7 @@ pub fn run_with(
 
     let mut failure = None;
     let mut interrupted = None;
-    let total = built.planned_steps.unwrap_or(info.steps);
+    let total = planned.unwrap_or(info.steps);
     loop {
         if options.initial_only {
             break;
@@ -420,7 +432,7 @@ pub fn run_with(
         let (t, dt) = (solver.time(), solver.dt());
         // A fixed step ends after the planned number of steps, an adaptive
         // one when the time reaches the end (its last step lands on it).
-        let last = match built.planned_steps {
+        let last = match planned {
             Some(n) => k >= n,
             None => t >= t_end - 1e-9 * dt,
         };
@@ -463,7 +475,7 @@ pub fn run_with(
             });
             writer.save(&mut w);
             solver.save_checkpoint(&mut w);
-            checkpoint_bytes = checkpoint::write(&checkpoint_path, w)? as u64;
+            checkpoint_bytes = checkpoint::write(&checkpoint_out, w)? as u64;
             checkpoint_s += t0.elapsed().as_secs_f64();
         }
         progress(Progress {

@@ -257,8 +257,15 @@ fn a_run_goes_on_from_another_scenarios_checkpoint_under_its_gate_schedule() {
     let first = tempfile::tempdir().unwrap();
     let (stopped, _) = run(&once, first.path(), Some(0.12), false).unwrap();
     assert!(stopped.interrupted, "{stopped:?}");
+    let checkpoint = RunLayout::new(first.path()).checkpoint_bin();
+    let before = std::fs::read(&checkpoint).unwrap();
     let second = tempfile::tempdir().unwrap();
     let (s, digest) = run_from(&cycle, second.path(), None, false, Some(first.path())).unwrap();
+    assert!(
+        std::fs::read(&checkpoint).unwrap() == before,
+        "the first run's checkpoint was written over"
+    );
+    assert!(RunLayout::new(second.path()).checkpoint_bin().is_file());
     assert!(s.completed);
     let from = s.restarted_from.expect("went on from a checkpoint");
     assert!(from > 0.0 && from <= 0.12, "from {from} s");
@@ -275,6 +282,23 @@ fn a_run_goes_on_from_another_scenarios_checkpoint_under_its_gate_schedule() {
         let b = std::fs::read(second.path().join(n)).unwrap();
         assert!(a == b, "{n} differs");
     }
+    // Under a later t_end the step (Courant, rounded to a whole number of
+    // steps to t_end) is this scenario's, and the run ends at its t_end.
+    let longer = (
+        cycle.0.clone(),
+        cycle.1.replace("t_end: 0.35", "t_end: 0.45"),
+    );
+    let third = tempfile::tempdir().unwrap();
+    let (l, _) = run_from(&longer, third.path(), None, false, Some(first.path())).unwrap();
+    let built = mpm_io::load_str(&longer.1, &longer.0, &MaterialRegistry::with_builtin()).unwrap();
+    assert!(l.completed, "{l:?}");
+    assert!(
+        (l.t_end - 0.45).abs() <= built.info.dt && l.dt_max == built.info.dt,
+        "ended at {} s with steps up to {} s (this scenario's {} s)",
+        l.t_end,
+        l.dt_max,
+        built.info.dt
+    );
     // The gate schedule mattered: the run that kept it open discharged
     // more by the end.
     let (open, _) = run(&once, tempfile::tempdir().unwrap().path(), None, false).unwrap();
