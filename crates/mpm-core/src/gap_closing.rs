@@ -77,19 +77,16 @@ impl GridDensity {
         let mut nodal_volume = vec![0.0; nodes];
         let mut around: Vec<Vec<CellId>> = vec![Vec::new(); nodes];
         for c in 0..mesh.cell_count() as CellId {
-            // The stencil's node list does not depend on the point.
-            let corners = mesh.stencil(c, mesh.nodes()[0]);
-            let ids = corners.nodes();
-            let centroid = ids
-                .iter()
-                .map(|&k| mesh.nodes()[k as usize])
-                .fold(Vec2::zeros(), |a, b| a + b)
-                / ids.len() as f64;
+            // At the centroid a stencil weighs the cell's own nodes only
+            // (a uGIMP stencil's other entries are zero there).
+            let centroid = mesh.centroid(c);
             let at = mesh.stencil(c, centroid);
             let volume = K::volume_of_area(mesh.cell_area(c), centroid);
             for (&k, &n) in at.nodes().iter().zip(at.values()) {
-                nodal_volume[k as usize] += n * volume;
-                around[k as usize].push(c);
+                if n > 0.0 {
+                    nodal_volume[k as usize] += n * volume;
+                    around[k as usize].push(c);
+                }
             }
         }
         let mut start = Vec::with_capacity(nodes + 1);

@@ -94,6 +94,9 @@ impl Mesh for PeriodicStrip {
     fn cell_area(&self, cell: CellId) -> f64 {
         self.inner.cell_area(cell)
     }
+    fn centroid(&self, cell: CellId) -> Vec2 {
+        self.inner.centroid(cell)
+    }
 }
 
 const G: f64 = 9.81;

@@ -87,6 +87,35 @@ fn nodal_volumes_add_up_to_the_mesh() {
     );
 }
 
+/// On a grid of quads the nodal volumes are the bilinear grid's, with
+/// uGIMP functions too: at a cell's centroid its stencil weighs the
+/// cell's four corners only (a uGIMP stencil's nine entries depend on
+/// where the point is, so the nodes of a stencil taken elsewhere are not
+/// the cell's: the volumes were wrong before, and a uGIMP filling with
+/// gap closing lost 42 % of its mass through the floor).
+#[test]
+fn nodal_volumes_on_a_grid_are_the_cells_corners_shares() {
+    use mpm_mesh::{Bilinear, Gimp, QuadGrid};
+    let bilinear = QuadGrid::new(0.1, 0.1, 1.1, 1.1, 4, 5, Bilinear).unwrap();
+    let gimp = QuadGrid::new(0.1, 0.1, 1.1, 1.1, 4, 5, Gimp::PerSide(3)).unwrap();
+    let b = GridDensity::new::<PlaneStrain, _>(&bilinear);
+    let g = GridDensity::new::<PlaneStrain, _>(&gimp);
+    let quarter = 0.25 * 0.25 * 0.2;
+    for (k, (vb, vg)) in b.nodal_volumes().iter().zip(g.nodal_volumes()).enumerate() {
+        let (i, j) = (k % 5, k / 5);
+        let cells = [i > 0, i < 4].iter().filter(|&&c| c).count()
+            * [j > 0, j < 5].iter().filter(|&&c| c).count();
+        assert!(
+            (vb - cells as f64 * quarter).abs() < 1e-14,
+            "node {k}: {vb}"
+        );
+        assert!(
+            (vg - vb).abs() < 1e-14,
+            "node {k}: uGIMP {vg}, bilinear {vb}"
+        );
+    }
+}
+
 /// A lattice filling the whole mesh: the grid's density is the particles'
 /// to within the sampling of the lumped mass (measured here: up to 0.028
 /// in ln ρ for this regular lattice; scattered points read more), so with

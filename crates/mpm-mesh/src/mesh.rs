@@ -81,4 +81,8 @@ pub trait Mesh: Send + Sync {
     fn min_height(&self) -> f64;
     /// Area of one cell.
     fn cell_area(&self, cell: CellId) -> f64;
+    /// The centroid of `cell`: a point inside it, where its stencil weighs
+    /// the cell's own nodes alone (a uGIMP stencil's node list depends on
+    /// where the point lies; a triangle's does not).
+    fn centroid(&self, cell: CellId) -> Vec2;
 }

@@ -300,6 +300,10 @@ impl<S: QuadShape> Mesh for QuadGrid<S> {
     fn cell_area(&self, _cell: CellId) -> f64 {
         self.h.x * self.h.y
     }
+    fn centroid(&self, cell: CellId) -> Vec2 {
+        let (i, j) = (cell as usize % self.nx, cell as usize / self.nx);
+        self.origin + Vec2::new((i as f64 + 0.5) * self.h.x, (j as f64 + 0.5) * self.h.y)
+    }
 }
 
 #[cfg(test)]

@@ -383,6 +383,10 @@ impl Mesh for TriMesh {
     fn cell_area(&self, cell: CellId) -> f64 {
         self.areas[cell as usize]
     }
+
+    fn centroid(&self, cell: CellId) -> Vec2 {
+        TriMesh::centroid(self, cell)
+    }
 }
 
 #[cfg(test)]
