@@ -43,7 +43,7 @@
 //!   mass over the area it occupies was 1.18 × its particles' own density
 //!   at 10 s (band 0.1: 1.05; 0.2: 0.93; without gap closing 0.68).
 
-use mpm_mesh::{CellId, Mesh, ShapeStencil, Vec2};
+use mpm_mesh::{CellId, Mesh, ShapeStencil};
 
 use crate::Kinematics;
 
