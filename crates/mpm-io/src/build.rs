@@ -413,9 +413,8 @@ fn build_with<K: Kinematics, M: RunMesh, T: Transfer>(
         solver_params.lost_particles = lost;
     }
     let constraints = constraints(&mesh, &sc.boundaries)?;
-    let run_mesh = M::from_scene(&mesh, sc.mesh.as_ref())?;
     let mut sim = Simulation::<K, M, T>::with_transfer(
-        run_mesh.clone(),
+        M::from_scene(&mesh, sc.mesh.as_ref())?,
         solver_params,
         constraints,
         transfer,
@@ -478,7 +477,7 @@ fn build_with<K: Kinematics, M: RunMesh, T: Transfer>(
         }
         crate::cost::fits_in_memory(&mesh, poly, body.fill, seeded)
             .map_err(|e| refuse("fill", e.to_string()))?;
-        let seeds = seeds_on(&run_mesh, &mesh, poly, &scene.voids, body.fill);
+        let seeds = seeds_on(sim.mesh(), poly, &scene.voids, body.fill);
         if seeds.is_empty() {
             return Err(refuse(
                 "shape",
@@ -726,14 +725,13 @@ fn build_with<K: Kinematics, M: RunMesh, T: Transfer>(
         let (a0, d_h) = K::outlet_section(b);
         mpm_core::beverloo::beverloo(rho, a0, d_h, g, 0.0)
     });
-    let quads = run_mesh.quads();
-    let stats = match &quads {
-        Some(q) => mpm_mesh::MeshStats {
-            cells: q.len(),
-            min_angle_deg: 90.0,
-            ..mesh.stats()
-        },
-        None => mesh.stats(),
+    let quads = sim.mesh().quads();
+    let stats = mesh.stats();
+    // A grid's cells are its quads, not the triangles the scene cuts them
+    // into.
+    let (cells, min_angle_deg) = match &quads {
+        Some(q) => (q.len(), 90.0),
+        None => (stats.cells, stats.min_angle_deg),
     };
     let bounding_box = {
         let (lo, hi) = mesh.bounding_box();
@@ -745,9 +743,9 @@ fn build_with<K: Kinematics, M: RunMesh, T: Transfer>(
         name: sc.name.clone(),
         kinematics: K::NAME,
         nodes: stats.nodes,
-        cells: stats.cells,
+        cells,
         cell_kind: M::CELLS,
-        min_angle_deg: stats.min_angle_deg,
+        min_angle_deg,
         particles,
         materials: sim
             .groups()

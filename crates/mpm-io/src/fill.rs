@@ -68,19 +68,18 @@ pub fn shape_polygon(shape: &ShapeSpec) -> Vec<Vec2> {
 /// Particle seeds for `fill` inside `poly` on the scene's triangles `tri`,
 /// none inside `voids` (holes the shape covers, which have no cells).
 pub fn seeds(tri: &TriMesh, poly: &[Vec2], voids: &[Vec<Vec2>], fill: FillSpec) -> Vec<Seed> {
-    seeds_on(tri, tri, poly, voids, fill)
+    seeds_on(tri, poly, voids, fill)
 }
 
 /// [`seeds`] for a run on `mesh` (a `PerElement` fill fills its cells).
 pub(crate) fn seeds_on<M: RunMesh>(
     mesh: &M,
-    tri: &TriMesh,
     poly: &[Vec2],
     voids: &[Vec<Vec2>],
     fill: FillSpec,
 ) -> Vec<Seed> {
     match fill {
-        FillSpec::PerElement(n) => mesh.per_element(tri, poly, n as usize),
+        FillSpec::PerElement(n) => mesh.per_element(poly, n as usize),
         FillSpec::Spacing(h) => {
             let mut s = lattice(poly, h);
             s.retain(|s| !voids.iter().any(|v| contains(v, s.position)));

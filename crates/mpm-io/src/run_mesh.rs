@@ -27,7 +27,7 @@ pub(crate) trait RunMesh: Mesh + Clone + 'static {
     fn from_scene(tri: &TriMesh, spec: Option<&MeshSpec>) -> Result<Self, BuildError>;
     /// The seeds of a `PerElement(n)` fill of `poly`: `n` per side of
     /// each cell whose centre lies in it.
-    fn per_element(&self, tri: &TriMesh, poly: &[Vec2], n: usize) -> Vec<Seed>;
+    fn per_element(&self, poly: &[Vec2], n: usize) -> Vec<Seed>;
     /// The cells as quads (node ids counter-clockwise), `None` for
     /// triangles (the scene's own).
     fn quads(&self) -> Option<Vec<[u32; 4]>>;
@@ -38,8 +38,8 @@ impl RunMesh for TriMesh {
     fn from_scene(tri: &TriMesh, _spec: Option<&MeshSpec>) -> Result<Self, BuildError> {
         Ok(tri.clone())
     }
-    fn per_element(&self, tri: &TriMesh, poly: &[Vec2], n: usize) -> Vec<Seed> {
-        per_triangle(tri, poly, n)
+    fn per_element(&self, poly: &[Vec2], n: usize) -> Vec<Seed> {
+        per_triangle(self, poly, n)
     }
     fn quads(&self) -> Option<Vec<[u32; 4]>> {
         None
@@ -99,7 +99,7 @@ impl<S: GridShape> RunMesh for QuadGrid<S> {
         })
     }
 
-    fn per_element(&self, _tri: &TriMesh, poly: &[Vec2], n: usize) -> Vec<Seed> {
+    fn per_element(&self, poly: &[Vec2], n: usize) -> Vec<Seed> {
         let (nx, ny) = self.divisions();
         let h = self.cell_size();
         let origin = self.nodes()[0];
@@ -186,7 +186,7 @@ mod tests {
         // cells up).
         let poly = [(0.5, -0.3), (1.7, -0.3), (1.7, 1.0), (0.5, 1.0)].map(|p| Vec2::new(p.0, p.1));
         for n in 1..4 {
-            let s = grid.per_element(&tri, &poly, n);
+            let s = grid.per_element(&poly, n);
             assert_eq!(s.len(), 3 * 4 * n * n);
             let area: f64 = s.iter().map(|s| s.area).sum();
             let cell = 0.4 * 2.5 / 7.0;

@@ -172,39 +172,14 @@ impl<S: QuadShape> QuadGrid<S> {
         ny: usize,
         shape: S,
     ) -> Result<QuadGrid<S>, MeshError> {
-        if nx == 0 || ny == 0 {
-            return Err(MeshError::ZeroDivisions { nx, ny });
-        }
-        if nx as f64 * ny as f64 > crate::polygon::MAX_ESTIMATED_CELLS {
-            return Err(MeshError::InvalidParameter {
-                name: "nx × ny",
-                value: nx as f64 * ny as f64,
-                expected: "gives more than 2e7 cells; use fewer cells",
-            });
-        }
-        for (name, value) in [
-            ("box width x1 - x0", x1 - x0),
-            ("box height y1 - y0", y1 - y0),
-        ] {
-            if !(value.is_finite() && value > 0.0) {
-                return Err(MeshError::InvalidParameter {
-                    name,
-                    value,
-                    expected: "must be finite and positive (give x1 > x0 and y1 > y0)",
-                });
-            }
-        }
+        let nodes = crate::structured::box_nodes(
+            [x0, y0, x1, y1],
+            (nx, ny),
+            1.0,
+            "gives more than 2e7 cells; use fewer cells",
+        )?;
         let h = Vec2::new((x1 - x0) / nx as f64, (y1 - y0) / ny as f64);
         let lp = shape.half_width(h)?;
-        let mut nodes = Vec::with_capacity((nx + 1) * (ny + 1));
-        for j in 0..=ny {
-            for i in 0..=nx {
-                // Last row/column exactly on x1/y1, as `rectangle` does.
-                let x = if i == nx { x1 } else { x0 + i as f64 * h.x };
-                let y = if j == ny { y1 } else { y0 + j as f64 * h.y };
-                nodes.push(Vec2::new(x, y));
-            }
-        }
         let id = |i: usize, j: usize| (j * (nx + 1) + i) as NodeId;
         let mut boundary_edges = Vec::with_capacity(2 * (nx + ny));
         boundary_edges.extend((0..nx).map(|i| [id(i, 0), id(i + 1, 0)]));

@@ -26,6 +26,50 @@ pub enum Diagonal {
     Crossed,
 }
 
+/// The `(nx + 1) × (ny + 1)` nodes of the box `[x0, x1] × [y0, y1]` cut
+/// into `nx × ny` cells, row by row from `(x0, y0)`, the last row and
+/// column exactly on `x1`, `y1` (no accumulated round-off): the nodes of
+/// [`rectangle`] and of [`crate::QuadGrid`]. Errors if `nx` or `ny` is 0,
+/// the box is not finite with `x1 > x0`, `y1 > y0`, or `cells_per_quad`
+/// cells a quad would exceed the meshing limit (`too_many` says so).
+pub(crate) fn box_nodes(
+    [x0, y0, x1, y1]: [f64; 4],
+    (nx, ny): (usize, usize),
+    cells_per_quad: f64,
+    too_many: &'static str,
+) -> Result<Vec<Vec2>, MeshError> {
+    if nx == 0 || ny == 0 {
+        return Err(MeshError::ZeroDivisions { nx, ny });
+    }
+    if nx as f64 * ny as f64 * cells_per_quad > crate::polygon::MAX_ESTIMATED_CELLS {
+        return Err(MeshError::InvalidParameter {
+            name: "nx × ny",
+            value: nx as f64 * ny as f64,
+            expected: too_many,
+        });
+    }
+    let (width, height) = (x1 - x0, y1 - y0);
+    for (name, value) in [("box width x1 - x0", width), ("box height y1 - y0", height)] {
+        if !(value.is_finite() && value > 0.0) {
+            return Err(MeshError::InvalidParameter {
+                name,
+                value,
+                expected: "must be finite and positive (give x1 > x0 and y1 > y0)",
+            });
+        }
+    }
+    let (dx, dy) = (width / nx as f64, height / ny as f64);
+    let mut nodes = Vec::with_capacity((nx + 1) * (ny + 1));
+    for j in 0..=ny {
+        for i in 0..=nx {
+            let x = if i == nx { x1 } else { x0 + i as f64 * dx };
+            let y = if j == ny { y1 } else { y0 + j as f64 * dy };
+            nodes.push(Vec2::new(x, y));
+        }
+    }
+    Ok(nodes)
+}
+
 /// A structured triangle mesh of the box `[x0, x1] × [y0, y1]` (see the
 /// module docs for the numbering). Errors if `nx` or `ny` is 0, or the box
 /// is not finite with `x1 > x0`, `y1 > y0`.
@@ -38,44 +82,18 @@ pub fn rectangle(
     ny: usize,
     pattern: Diagonal,
 ) -> Result<TriMesh, MeshError> {
-    if nx == 0 || ny == 0 {
-        return Err(MeshError::ZeroDivisions { nx, ny });
-    }
     let per_quad = if pattern == Diagonal::Crossed {
         4.0
     } else {
         2.0
     };
-    if nx as f64 * ny as f64 * per_quad > crate::polygon::MAX_ESTIMATED_CELLS {
-        return Err(MeshError::InvalidParameter {
-            name: "nx × ny",
-            value: nx as f64 * ny as f64,
-            expected: "gives more than 2e7 triangles; use fewer cells",
-        });
-    }
-    let width = x1 - x0;
-    let height = y1 - y0;
-    for (name, value) in [("box width x1 - x0", width), ("box height y1 - y0", height)] {
-        if !(value.is_finite() && value > 0.0) {
-            return Err(MeshError::InvalidParameter {
-                name,
-                value,
-                expected: "must be finite and positive (give x1 > x0 and y1 > y0)",
-            });
-        }
-    }
-    let dx = width / nx as f64;
-    let dy = height / ny as f64;
+    let mut nodes = box_nodes(
+        [x0, y0, x1, y1],
+        (nx, ny),
+        per_quad,
+        "gives more than 2e7 triangles; use fewer cells",
+    )?;
     let id = |i: usize, j: usize| (j * (nx + 1) + i) as NodeId;
-    let mut nodes = Vec::with_capacity((nx + 1) * (ny + 1));
-    for j in 0..=ny {
-        for i in 0..=nx {
-            // Last row/column exactly on x1/y1 (no accumulated round-off).
-            let x = if i == nx { x1 } else { x0 + i as f64 * dx };
-            let y = if j == ny { y1 } else { y0 + j as f64 * dy };
-            nodes.push(Vec2::new(x, y));
-        }
-    }
     let per_quad = if pattern == Diagonal::Crossed { 4 } else { 2 };
     let mut cells = Vec::with_capacity(per_quad * nx * ny);
     for j in 0..ny {
