@@ -15,14 +15,16 @@ use std::time::{Duration, Instant};
 
 use common::{mpm, out_dir};
 
-/// The tiny half silo of the fingerprints with a snapshot every 0.05 s.
-fn scenario_file() -> PathBuf {
+/// The tiny half silo of the fingerprints with a snapshot every 0.05 s,
+/// written to a file of the calling test's own (`name`): the tests run in
+/// parallel, and one writing the file while another parses it fails.
+fn scenario_file(name: &str) -> PathBuf {
     let src = Path::new(env!("CARGO_MANIFEST_DIR"))
         .join("../mpm-io/tests/fingerprints/tiny-half-silo-gate.ron");
     let text = std::fs::read_to_string(src)
         .unwrap()
         .replace("every: 0.1,", "every: 0.05,");
-    let path = Path::new(env!("CARGO_TARGET_TMPDIR")).join("restart-silo.ron");
+    let path = Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("{name}.ron"));
     std::fs::write(&path, text).unwrap();
     path
 }
@@ -33,7 +35,7 @@ fn s(p: &Path) -> &str {
 
 #[test]
 fn an_interrupted_run_restarted_ends_with_the_files_of_one_that_was_not_stopped() {
-    let scenario = scenario_file();
+    let scenario = scenario_file("restart-whole-silo");
     let whole = out_dir("restart-whole");
     let out = mpm(&["run", s(&scenario), "--out", s(&whole)]);
     assert!(out.status.success());
@@ -81,7 +83,7 @@ fn an_interrupted_run_restarted_ends_with_the_files_of_one_that_was_not_stopped(
 
 #[test]
 fn a_restart_without_a_checkpoint_or_with_out_is_refused() {
-    let scenario = scenario_file();
+    let scenario = scenario_file("restart-refused-silo");
     let empty = out_dir("restart-empty");
     std::fs::create_dir_all(&empty).unwrap();
     let out = mpm(&["run", s(&scenario), "--restart", s(&empty)]);
@@ -110,7 +112,7 @@ fn a_restart_without_a_checkpoint_or_with_out_is_refused() {
 /// the first run's folder as `--out` is refused and leaves it whole.
 #[test]
 fn a_run_goes_on_from_another_runs_checkpoint_into_its_own_folder() {
-    let scenario = scenario_file();
+    let scenario = scenario_file("from-first-silo");
     let first = out_dir("from-first");
     assert!(mpm(&["run", s(&scenario), "--out", s(&first)])
         .status
