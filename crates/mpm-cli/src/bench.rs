@@ -14,7 +14,7 @@ use std::time::Instant;
 
 use anyhow::{Context, Result};
 use clap::ValueEnum;
-use mpm_core::{Phase, PhaseTimes, Solver};
+use mpm_core::{PhaseTimes, Solver};
 use mpm_io::MaterialRegistry;
 use serde_json::{json, Value};
 
@@ -395,16 +395,6 @@ impl Row<'_> {
     }
 }
 
-/// `stencils 4.1 %, P2G 20.3 %, …`: the phases of at least 0.1 %.
-fn shares_text(t: &PhaseTimes) -> String {
-    t.shares()
-        .into_iter()
-        .filter(|(_, s)| *s >= 1e-3)
-        .map(|(p, s): (Phase, f64)| format!("{} {:.1} %", p.name(), 100.0 * s))
-        .collect::<Vec<_>>()
-        .join(", ")
-}
-
 /// `; 1.9 cores busy`, or nothing when the CPU time is not known.
 pub(crate) fn busy_text(busy: Option<f64>) -> String {
     busy.map(|b| format!("; {b:.1} cores busy"))
@@ -484,7 +474,7 @@ pub fn run(options: &Options) -> Result<()> {
                 row.rate() / baseline,
                 busy_text(row.measured.time.cores_busy()),
             );
-            println!("    phases: {}", shares_text(&row.measured.phases));
+            println!("    phases: {}", row.measured.phases.shares_text());
             json_rows.push(row.json());
         }
     }

@@ -59,6 +59,10 @@ enum Command {
         /// series.csv and wall_tractions.csv continued.
         #[arg(long, value_name = "RUN_DIR")]
         from: Option<PathBuf>,
+        /// Time each phase of the step and print their shares at the end
+        /// (also in summary.json's `phases`); costs about 1 µs per step.
+        #[arg(long)]
+        profile: bool,
         #[command(flatten)]
         folder: Folder,
         #[command(flatten)]
@@ -234,6 +238,7 @@ fn real_main() -> Result<ExitCode> {
             scenario,
             restart,
             from,
+            profile,
             folder: Folder { out, overwrite },
             resources,
         } => {
@@ -266,6 +271,7 @@ fn real_main() -> Result<ExitCode> {
                 initial_only: false,
                 restart: restart.is_some(),
                 from: from.as_deref(),
+                profile,
             };
             let (summary, failure) =
                 mpm_io::run_with(&mut built, &text, &out, &mut |p| bar.update(p), options)?;
@@ -301,6 +307,14 @@ fn real_main() -> Result<ExitCode> {
                 "done: {} steps, t = {:.4} s, {:.1} s wall, {:.3e} particle-steps/s on {} thread(s){memory}",
                 summary.steps, summary.t_end, summary.wall_s, summary.particle_steps_per_s, summary.threads
             );
+            if let Some(phases) = &summary.phases {
+                let shown: Vec<String> = phases
+                    .iter()
+                    .filter(|p| p.share >= 1e-3)
+                    .map(|p| format!("{} {:.1} %", p.phase, 100.0 * p.share))
+                    .collect();
+                println!("  phases      {}", shown.join(", "));
+            }
             Ok(ExitCode::SUCCESS)
         }
         Command::Init {

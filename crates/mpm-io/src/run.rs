@@ -146,6 +146,30 @@ pub struct Summary {
     /// spent writing checkpoints (s).
     pub checkpoint_bytes: u64,
     pub checkpoint_s: f64,
+    /// The wall time of each phase of the step and its share of their
+    /// sum, in the step's order, when the run was profiled
+    /// ([`RunOptions::profile`]; since the start or the restart).
+    pub phases: Option<Vec<PhaseShare>>,
+}
+
+/// One phase's wall time over a profiled run.
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct PhaseShare {
+    pub phase: &'static str,
+    pub seconds: f64,
+    pub share: f64,
+}
+
+fn phase_shares(times: &mpm_core::PhaseTimes) -> Vec<PhaseShare> {
+    times
+        .shares()
+        .into_iter()
+        .map(|(p, share)| PhaseShare {
+            phase: p.name(),
+            seconds: times.of(p).as_secs_f64(),
+            share,
+        })
+        .collect()
 }
 
 /// A run that could not write its files (a failed step is not an error of
@@ -188,6 +212,9 @@ pub struct RunOptions<'a> {
     /// of this scenario from the start ends bit-identical if the two
     /// scenarios agree up to the checkpoint.
     pub from: Option<&'a Path>,
+    /// Time each phase of the step (`mpm run --profile`): their wall
+    /// times go into the summary's `phases`, at about 1 µs per step.
+    pub profile: bool,
 }
 
 /// Where the run loop stands between two steps.
@@ -314,6 +341,7 @@ pub fn run_with(
     }
 
     let solver = built.solver.as_mut();
+    solver.profile_phases(options.profile);
     let info = built.info.clone();
     let t_end = built.t_end;
     // The first step (the fixed one, if the step is fixed).
@@ -581,6 +609,7 @@ pub fn run_with(
         continued_from: options.from.map(|d| d.display().to_string()),
         checkpoint_bytes,
         checkpoint_s,
+        phases: solver.phase_times().map(phase_shares),
     };
     write_json(&files.summary_json(), &summary)?;
     Ok((summary, failure))

@@ -205,3 +205,33 @@ fn a_folder_with_another_runs_files_is_refused_unless_overwritten_and_then_only_
     let summary = read_summary(&layout.summary_json()).unwrap();
     assert_eq!(summary.steps, Some(5));
 }
+
+/// `mpm run --profile`: a profiled run's summary holds every phase of the
+/// step in order, with wall times whose shares sum to one; an unprofiled
+/// one holds none, and the two runs end in the same state.
+#[test]
+fn a_profiled_run_reports_each_phase_and_ends_as_an_unprofiled_one() {
+    let (plain, timed) = (tempfile::tempdir().unwrap(), tempfile::tempdir().unwrap());
+    let a = run_tiny(plain.path(), Some(60), RunOptions::default()).unwrap();
+    let b = run_tiny(
+        timed.path(),
+        Some(60),
+        RunOptions {
+            profile: true,
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    assert!(a.phases.is_none());
+    let phases = b.phases.as_ref().expect("phases in a profiled summary");
+    let names: Vec<&str> = phases.iter().map(|p| p.phase).collect();
+    let expected: Vec<&str> = mpm_core::Phase::ALL.iter().map(|p| p.name()).collect();
+    assert_eq!(names, expected);
+    let total: f64 = phases.iter().map(|p| p.share).sum();
+    assert!((total - 1.0).abs() < 1e-9, "shares sum to {total}");
+    assert!(phases.iter().any(|p| p.seconds > 0.0));
+    let series = |d: &Path| std::fs::read_to_string(RunLayout::new(d).series_csv()).unwrap();
+    assert_eq!(series(plain.path()), series(timed.path()));
+    let json = std::fs::read_to_string(RunLayout::new(timed.path()).summary_json()).unwrap();
+    assert!(json.contains("\"phases\""), "{json}");
+}
