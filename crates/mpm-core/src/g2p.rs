@@ -20,10 +20,21 @@ pub fn increments<K: Kinematics, S: ShapeStencil>(
     x: Vec2,
     dt: f64,
 ) -> (Sym3, f64) {
+    increments_of::<K, S>(st, |node, _| nodal_velocity[node as usize], x, dt)
+}
+
+/// [`increments`] with node `I`'s velocity `velocity(I, N_I)`.
+#[inline(always)]
+fn increments_of<K: Kinematics, S: ShapeStencil>(
+    st: &S,
+    velocity: impl Fn(u32, f64) -> Vec2,
+    x: Vec2,
+    dt: f64,
+) -> (Sym3, f64) {
     // L_ij = ∂v_i/∂x_j
     let (mut lxx, mut lxy, mut lyx, mut lyy, mut hoop) = (0.0, 0.0, 0.0, 0.0, 0.0);
     for ((&node, &n), g) in st.nodes().iter().zip(st.values()).zip(st.gradients()) {
-        let v = nodal_velocity[node as usize];
+        let v = velocity(node, n);
         lxx += v.x * g.x;
         lxy += v.x * g.y;
         lyx += v.y * g.x;
@@ -41,13 +52,29 @@ pub fn increments<K: Kinematics, S: ShapeStencil>(
     )
 }
 
+/// A lone particle's least shape-function value at a node whose `v*` its
+/// strain takes ([`strain_and_move`]).
+///
+/// Why: alone on its nodes, a particle's own stress is all of each node's
+/// internal force, `f_I = −V σ ∇N_I` on the mass `N_I m`, so its strain from
+/// `v*` feeds back on its stress with a stiffness `(V/m) Σ |∇N_I|²/N_I`
+/// that grows without bound as `N_I → 0` (a particle near the edge
+/// opposite a node): no step is stable there. Measured: a loose filling
+/// particle splashed against the wall of a silo 1.2 m wide, its far node
+/// at `N = 1.5e-5`, took that node to 112 m/s in one step and to a
+/// non-finite state in three. At such nodes its strain takes the re-mapped
+/// velocity instead, which for a lone particle is its own; `N ≥ 0.1` keeps
+/// the feedback within `Σ |∇N_I|²/N_I ≤ 30 |∇N|²_max`.
+pub const LONE_MIN_SHARE: f64 = 0.1;
+
 /// Strain and spin increments from the nodal velocities `strain_field`
 /// (USL: `v*`; MUSL: the re-mapped `v**`), evaluated where the stencils were
 /// built, then the move `X ← X + Δt Σ N v*` with `v* = move_field`.
 ///
 /// `alone`, under MUSL, the nodal masses: a particle that is alone on its
 /// nodes (every node's mass is its own share, [`is_alone`]) takes its
-/// strain from `v*` as under USL. Re-mapped, a lone particle's momentum is
+/// strain from `v*` as under USL, except at nodes where its shape function
+/// is below [`LONE_MIN_SHARE`]. Re-mapped, a lone particle's momentum is
 /// uniform over its nodes, so its strain field sees only what the walls
 /// take away: it compresses on landing and can never expand again, and
 /// the locked-in stress pushes it off the floor with energy gained
@@ -70,11 +97,22 @@ pub fn strain_and_move<K: Kinematics, S: ShapeStencil>(
         .zip(stencils.par_iter().zip(p.mass.par_iter()))
         .with_min_len(crate::MIN_LEN)
         .for_each(|((xp, (de, dw)), (st, &m))| {
-            let field = match alone {
-                Some(mass) if is_alone(st, mass, m) => move_field,
-                _ => strain_field,
+            (*de, *dw) = match alone {
+                Some(mass) if is_alone(st, mass, m) => increments_of::<K, S>(
+                    st,
+                    |node, n| {
+                        let field = if n >= LONE_MIN_SHARE {
+                            move_field
+                        } else {
+                            strain_field
+                        };
+                        field[node as usize]
+                    },
+                    *xp,
+                    dt,
+                ),
+                _ => increments::<K, S>(st, strain_field, *xp, dt),
             };
-            (*de, *dw) = increments::<K, S>(st, field, *xp, dt);
             *xp += crate::transfer::interpolate(st, move_field) * dt;
         });
 }

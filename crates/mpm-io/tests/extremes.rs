@@ -270,15 +270,23 @@ fn a_50_m_s_impact_on_a_wall_stays_bounded() {
 /// dropped from 0.3 m onto a floor with `solver` settings, for 0.6 s: where
 /// it ends, its speed there, and the fastest it went.
 fn one_particle(solver: &str) -> (mpm_core::Vec2, f64, f64) {
-    let text = drop_block(
+    one_particle_in(
         "DruckerPrager(young: 1.0e6, poisson: 0.3, friction_angle: 30.0)",
-        1500.0,
+        solver,
+        "Rectangle(x: (0.3, 0.31), y: (0.3, 0.31))",
+        0.01,
     )
-    .replace(
-        "shape: Rectangle(x: (0.2, 0.4), y: (0.1, 0.3)), fill: PerElement(2)",
-        "shape: Rectangle(x: (0.3, 0.31), y: (0.3, 0.31)), fill: Spacing(0.01)",
-    )
-    .replace("t_end: 0.25", "t_end: 0.6");
+}
+
+/// [`one_particle`] of the material `law` with the particle at the centre
+/// of `shape`, a square of side `side` filled at that spacing.
+fn one_particle_in(law: &str, solver: &str, shape: &str, side: f64) -> (mpm_core::Vec2, f64, f64) {
+    let text = drop_block(law, 1500.0)
+        .replace(
+            "shape: Rectangle(x: (0.2, 0.4), y: (0.1, 0.3)), fill: PerElement(2)",
+            &format!("shape: {shape}, fill: Spacing({side})"),
+        )
+        .replace("t_end: 0.25", "t_end: 0.6");
     let mut b = load(&common::with_solver(&text, solver)).unwrap_or_else(|e| panic!("{e}"));
     assert_eq!(b.info.particles, 1);
     let mut fastest = 0.0f64;
@@ -324,6 +332,31 @@ fn a_body_of_one_particle_rests_on_a_floor_with_musl() {
     assert!(x.y > -0.05 && x.y < 0.3, "{x:?}");
     assert!(v < 0.1, "{v}");
     assert!(fastest < 1.05 * (2.0 * G * 0.3).sqrt(), "{fastest}");
+}
+
+/// One elastic particle (a square of 0.2 mm) released at rest 0.1 mm above
+/// the floor, in the cell above it: the node of that cell off the floor
+/// gets 0.2 % of its mass (`N = 0.002`). Alone on its nodes, its strain
+/// from `v*` fed its stress back through that node with a stiffness that
+/// grows as `1/N` (`mpm_core::g2p::LONE_MIN_SHARE`): with every node's
+/// `v*` in its strain it was thrown off at 2.53 m/s and ended 0.41 m from
+/// where it started. Now it stays where it was put (measured: at rest to
+/// 1e-20 m/s), and no faster than 1 m/s at any time.
+#[test]
+fn one_particle_near_the_edge_of_its_cell_rests_on_the_floor() {
+    let (x, v, fastest) = one_particle_in(
+        "LinearElastic(young: 1.0e6, poisson: 0.3)",
+        "scheme: Musl",
+        "Rectangle(x: (0.3159, 0.3161), y: (0.0, 0.0002))",
+        0.0002,
+    );
+    println!(
+        "one particle at N = 0.002: at ({:.4}, {:.4}) m, {v:.2e} m/s; fastest {fastest:.3} m/s",
+        x.x, x.y
+    );
+    assert!(x.y > -0.05 && x.y < 0.05, "{x:?}");
+    assert!(v < 0.1, "{v}");
+    assert!(fastest < 1.0, "{fastest}");
 }
 
 /// Every particle discharged: a block falls through an outlet that spans
