@@ -67,6 +67,40 @@ impl Sums for NodalSums {
     }
 }
 
+/// The momentum alone, `Σ m N v` (MUSL's re-map: the masses are the
+/// step's own, scattered from the same stencils, so only the momentum is
+/// summed again).
+#[derive(Clone, Debug, Default)]
+pub struct MomentumSums {
+    pub momentum: Vec<Vec2>,
+}
+
+impl Sums for MomentumSums {
+    fn zeros(n: usize) -> Self {
+        MomentumSums {
+            momentum: vec![Vec2::zeros(); n],
+        }
+    }
+
+    fn reset(&mut self) {
+        self.momentum.fill(Vec2::zeros());
+    }
+
+    fn sum_of(&mut self, parts: &[MomentumSums]) {
+        self.momentum
+            .par_iter_mut()
+            .enumerate()
+            .with_min_len(crate::NODE_MIN_LEN)
+            .for_each(|(i, mv)| {
+                let mut a = Vec2::zeros();
+                for p in parts {
+                    a += p.momentum[i];
+                }
+                *mv = a;
+            });
+    }
+}
+
 /// The grid state of one step.
 #[derive(Clone, Debug, Default)]
 pub struct Grid {
@@ -86,6 +120,9 @@ pub struct Grid {
     pub active: Vec<bool>,
     /// Per-chunk partial sums for the deterministic parallel scatter.
     pub(crate) partials: Vec<NodalSums>,
+    /// The re-map's momentum sums and their per-chunk partials (scratch).
+    pub(crate) remap_sums: MomentumSums,
+    pub(crate) remap_partials: Vec<MomentumSums>,
 }
 
 impl Grid {
@@ -99,6 +136,8 @@ impl Grid {
             gradient_field: Vec::new(),
             active: vec![false; nodes],
             partials: Vec::new(),
+            remap_sums: MomentumSums::zeros(nodes),
+            remap_partials: Vec::new(),
         }
     }
 

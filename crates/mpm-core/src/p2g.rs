@@ -10,7 +10,7 @@ use std::ops::Range;
 use mpm_mesh::{ShapeStencil, Vec2};
 use rayon::prelude::*;
 
-use crate::grid::{NodalSums, Sums};
+use crate::grid::{MomentumSums, NodalSums, Sums};
 use crate::particles::Particles;
 use crate::transfer::Transfer;
 use crate::Kinematics;
@@ -57,23 +57,21 @@ pub fn scatter_all<K: Kinematics, T: Transfer, S: ShapeStencil>(
     }
 }
 
-/// Scatter mass and momentum of the updated particle velocities (the
-/// MUSL re-map, at the stencils of the step's start; the mass is the same
-/// as in the first scatter). The particle velocities alone, whatever the
+/// Scatter the momentum of the updated particle velocities (the MUSL
+/// re-map, at the stencils of the step's start: the masses are the first
+/// scatter's, bit for bit). The particle velocities alone, whatever the
 /// transfer: APIC's affine part would give back `v*` itself
 /// ([`crate::transfer::Apic`]).
 pub fn scatter_momentum<S: ShapeStencil>(
-    out: &mut NodalSums,
+    out: &mut MomentumSums,
     p: &Particles,
     stencils: &[S],
     range: Range<usize>,
 ) {
     for i in range {
         let st = &stencils[i];
-        let m = p.mass[i];
-        let mv = p.velocity[i] * m;
+        let mv = p.velocity[i] * p.mass[i];
         for (&node, &n) in st.nodes().iter().zip(st.values()) {
-            out.mass[node as usize] += m * n;
             out.momentum[node as usize] += mv * n;
         }
     }

@@ -302,9 +302,17 @@ impl<K: Kinematics, M: Mesh, T: Transfer> Simulation<K, M, T> {
     /// field, and APIC's velocity gradient).
     fn remap(&mut self, mass_cutoff: f64) {
         let stencils = &self.stencils;
-        scatter(&mut self.grid, &self.groups, |out, p, s, range| {
-            p2g::scatter_momentum(out, p, &stencils[s], range)
-        });
+        let sets: Vec<_> = self.groups.iter().map(|g| g.particles()).collect();
+        let grid = &mut self.grid;
+        p2g::parallel_scatter(
+            &mut grid.remap_sums,
+            &mut grid.remap_partials,
+            grid.velocity.len(),
+            &sets,
+            rayon::current_num_threads(),
+            |out, s, range| p2g::scatter_momentum(out, sets[s], &stencils[s], range),
+        );
+        std::mem::swap(&mut grid.sums.momentum, &mut grid.remap_sums.momentum);
         let mass = self
             .params
             .mass
