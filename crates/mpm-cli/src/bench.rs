@@ -474,7 +474,10 @@ pub fn run(options: &Options) -> Result<()> {
                 row.rate() / baseline,
                 busy_text(row.measured.time.cores_busy()),
             );
-            println!("    phases: {}", row.measured.phases.shares_text());
+            println!(
+                "    phases: {}",
+                mpm_io::run::phases_text(&mpm_io::run::phase_shares(&row.measured.phases))
+            );
             json_rows.push(row.json());
         }
     }

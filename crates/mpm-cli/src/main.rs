@@ -308,12 +308,7 @@ fn real_main() -> Result<ExitCode> {
                 summary.steps, summary.t_end, summary.wall_s, summary.particle_steps_per_s, summary.threads
             );
             if let Some(phases) = &summary.phases {
-                let shown: Vec<String> = phases
-                    .iter()
-                    .filter(|p| p.share >= 1e-3)
-                    .map(|p| format!("{} {:.1} %", p.phase, 100.0 * p.share))
-                    .collect();
-                println!("  phases      {}", shown.join(", "));
+                println!("  phases      {}", mpm_io::run::phases_text(phases));
             }
             Ok(ExitCode::SUCCESS)
         }

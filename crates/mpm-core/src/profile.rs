@@ -80,16 +80,6 @@ impl PhaseTimes {
             .map(|&p| (p, self.of(p).as_secs_f64() / total))
             .collect()
     }
-
-    /// `stencils 4.1 %, P2G 20.3 %, …`: the phases of at least 0.1 %.
-    pub fn shares_text(&self) -> String {
-        self.shares()
-            .into_iter()
-            .filter(|(_, s)| *s >= 1e-3)
-            .map(|(p, s)| format!("{} {:.1} %", p.name(), 100.0 * s))
-            .collect::<Vec<_>>()
-            .join(", ")
-    }
 }
 
 /// A lap timer over the phases of one step: `None` when not profiling

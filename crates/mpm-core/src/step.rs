@@ -27,7 +27,7 @@ use crate::damping::Damping;
 use crate::error::{SetupError, StepError};
 use crate::g2p;
 use crate::gap_closing::GridDensity;
-use crate::grid::{Grid, NodalSums};
+use crate::grid::Sums;
 use crate::grid_update::{self, GridUpdate};
 use crate::group::MaterialGroup;
 use crate::p2g;
@@ -216,9 +216,17 @@ impl<K: Kinematics, M: Mesh, T: Transfer> Simulation<K, M, T> {
     /// forces.
     fn particle_to_grid(&mut self, gravity: Vec2) {
         let (stencils, states, nodes) = (&self.stencils, &self.transfer_state, self.mesh.nodes());
-        scatter(&mut self.grid, &self.groups, |out, p, s, range| {
-            p2g::scatter_all::<K, T, _>(out, p, &states[s], &stencils[s], nodes, range, gravity)
-        });
+        let grid = &mut self.grid;
+        let n = grid.len();
+        scatter(
+            &mut grid.sums,
+            &mut grid.partials,
+            n,
+            &self.groups,
+            |out, p, s, range| {
+                p2g::scatter_all::<K, T, _>(out, p, &states[s], &stencils[s], nodes, range, gravity)
+            },
+        );
         if self.params.mass.is_consistent() {
             let sets: Vec<_> = self.groups.iter().map(|g| g.particles()).collect();
             self.consistent_mass.assemble(
@@ -302,15 +310,14 @@ impl<K: Kinematics, M: Mesh, T: Transfer> Simulation<K, M, T> {
     /// field, and APIC's velocity gradient).
     fn remap(&mut self, mass_cutoff: f64) {
         let stencils = &self.stencils;
-        let sets: Vec<_> = self.groups.iter().map(|g| g.particles()).collect();
         let grid = &mut self.grid;
-        p2g::parallel_scatter(
+        let n = grid.len();
+        scatter(
             &mut grid.remap_sums,
             &mut grid.remap_partials,
-            grid.velocity.len(),
-            &sets,
-            rayon::current_num_threads(),
-            |out, s, range| p2g::scatter_momentum(out, sets[s], &stencils[s], range),
+            n,
+            &self.groups,
+            |out, p, s, range| p2g::scatter_momentum(out, p, &stencils[s], range),
         );
         std::mem::swap(&mut grid.sums.momentum, &mut grid.remap_sums.momentum);
         let mass = self
@@ -582,23 +589,20 @@ impl<K: Kinematics, M: Mesh, T: Transfer> Simulation<K, M, T> {
     }
 }
 
-/// Scatter every group's particles into the grid's nodal sums with
-/// `f(sums, particles, group, range)`, deterministically over one chunk per
-/// thread ([`p2g::parallel_scatter`]).
-fn scatter(
-    grid: &mut Grid,
+/// Scatter every group's particles into the nodal sums `total` (`partials`
+/// the per-thread scratch, `nodes` long) with `f(sums, particles, group,
+/// range)`, deterministically over one chunk per thread
+/// ([`p2g::parallel_scatter`]).
+fn scatter<S: Sums>(
+    total: &mut S,
+    partials: &mut Vec<S>,
+    nodes: usize,
     groups: &[Box<dyn MaterialGroup>],
-    f: impl Fn(&mut NodalSums, &Particles, usize, Range<usize>) + Sync,
+    f: impl Fn(&mut S, &Particles, usize, Range<usize>) + Sync,
 ) {
     let chunks = rayon::current_num_threads();
     let sets: Vec<_> = groups.iter().map(|g| g.particles()).collect();
-    let n = grid.len();
-    p2g::parallel_scatter(
-        &mut grid.sums,
-        &mut grid.partials,
-        n,
-        &sets,
-        chunks,
-        |out, s, range| f(out, sets[s], s, range),
-    );
+    p2g::parallel_scatter(total, partials, nodes, &sets, chunks, |out, s, range| {
+        f(out, sets[s], s, range)
+    });
 }

@@ -160,7 +160,19 @@ pub struct PhaseShare {
     pub share: f64,
 }
 
-fn phase_shares(times: &mpm_core::PhaseTimes) -> Vec<PhaseShare> {
+/// `stencils 4.1 %, P2G 20.3 %, …`: the phases of at least 0.1 %
+/// (`mpm run --profile`, `mpm bench`).
+pub fn phases_text(phases: &[PhaseShare]) -> String {
+    phases
+        .iter()
+        .filter(|p| p.share >= 1e-3)
+        .map(|p| format!("{} {:.1} %", p.phase, 100.0 * p.share))
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
+/// Each phase's wall time and share, in the step's order.
+pub fn phase_shares(times: &mpm_core::PhaseTimes) -> Vec<PhaseShare> {
     times
         .shares()
         .into_iter()
