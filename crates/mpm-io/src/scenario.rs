@@ -99,6 +99,13 @@ pub enum MeshSpec {
         size: f64,
         #[serde(default = "default_min_angle")]
         min_angle: f64,
+        /// Divide the outline, holes, walls and constraints evenly at
+        /// `size` and add no point on them while refining (README §Silos, walls and outlets):
+        /// every wall node has the same share of the wall, so the nodal
+        /// tractions do not alternate where refinement would have split an
+        /// edge in two.
+        #[serde(default)]
+        even_boundary: bool,
     },
     /// A mesh of linear triangles from Gmsh (`.msh` 2.2 or 4.1 ASCII),
     /// the path relative to the scenario file. Walls are then given by

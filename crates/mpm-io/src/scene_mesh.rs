@@ -137,6 +137,7 @@ fn base_mesh(scene: &Scene, base: &Path) -> Result<TriMesh, BuildError> {
             constraints,
             size,
             min_angle,
+            even_boundary,
         } => {
             let (outline_at, outline_name) = &scene.outline;
             check_finite(outline, outline_at, outline_name)?;
@@ -164,6 +165,7 @@ fn base_mesh(scene: &Scene, base: &Path) -> Result<TriMesh, BuildError> {
                 &MeshOptions {
                     target_size: *size,
                     min_angle_deg: *min_angle,
+                    even_boundary: *even_boundary,
                 },
             )
             .map_err(|e| in_scenario_words(e, scene))

@@ -433,6 +433,7 @@ fn finish<'a, K: Kinematics>(
             constraints: vec![vec![(x0, 0.0), (b, 0.0)]],
             size: s.size,
             min_angle: s.min_angle,
+            even_boundary: false,
         },
         walls,
         partitions,

@@ -361,3 +361,42 @@ fn nothing_crosses_a_partition_and_wall_forces_account_for_momentum() {
     assert!(pushed, "the block should have hit the partition");
     assert!(worst < 1e-9, "momentum residual {worst}");
 }
+
+/// `mesh: Polygon(…, even_boundary: true)` gives every interior node of a
+/// wall the same share of it: the filling silo's floor (1.2 m at 0.082 m,
+/// 15 pieces of 0.08 m), which refinement otherwise splits in places
+/// (README §Silos, walls and outlets).
+#[test]
+fn an_even_boundary_gives_the_floor_nodes_equal_lengths() {
+    let lengths = |even: bool| {
+        let b = load_text(&format!(
+            r#"Scenario(
+    kinematics: PlaneStrain,
+    mesh: Polygon(outline: [(0.0, 0.0), (1.2, 0.0), (1.2, 4.0), (0.0, 4.0)], size: 0.082, even_boundary: {even}),
+    materials: [(name: "sand", density: 1500.0, law: LinearElastic(young: 1.0e7, poisson: 0.3))],
+    bodies: [(material: "sand", shape: Rectangle(x: (0.0, 1.2), y: (0.0, 0.5)), fill: PerElement(2))],
+    walls: [(name: "floor", path: [(0.0, 0.0), (1.2, 0.0)], law: PenaltyCoulomb(friction_angle: 20.0))],
+    time: (t_end: 0.01, dt: Courant(0.5)),
+)"#
+        ));
+        let floor = &b.solver.walls()[0];
+        let mut nodes: Vec<(f64, f64)> = floor
+            .nodes()
+            .iter()
+            .map(|n| (n.arc_length, n.length))
+            .collect();
+        nodes.sort_by(|a, b| a.0.total_cmp(&b.0));
+        nodes[1..nodes.len() - 1]
+            .iter()
+            .map(|n| n.1)
+            .collect::<Vec<f64>>()
+    };
+    let split = lengths(false);
+    assert!(
+        split.iter().any(|l| (l - 0.08).abs() > 1e-9),
+        "the default mesh left the floor even: {split:?}"
+    );
+    let even = lengths(true);
+    assert_eq!(even.len(), 14, "{even:?}");
+    assert!(even.iter().all(|l| (l - 0.08).abs() < 1e-12), "{even:?}");
+}

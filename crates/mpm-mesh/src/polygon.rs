@@ -24,6 +24,10 @@
 //!    reaches reliably (Shewchuk's bound for Ruppert's algorithm is 20.7°,
 //!    in practice ≈ 30–33°; above it, refinement may not terminate).
 //!    Constraint edges split by refinement stay constraints (halves).
+//!    With [`MeshOptions::even_boundary`] no constraint edge is split: the
+//!    boundary keeps the even division of step 3, and a triangle whose
+//!    refinement would have split one stays as it is (its angle may be
+//!    below the limit; `TriMesh::stats` tells the smallest).
 //!    Triangles below `A_max · 10⁻⁴` are not refined for angle, which stops
 //!    runaway refinement at small input angles.
 //! 5. **Extraction**: a triangle is kept iff its centroid is inside the
@@ -100,6 +104,12 @@ pub struct MeshOptions {
     pub target_size: f64,
     /// Requested smallest angle (degrees), clamped to [`MAX_MIN_ANGLE_DEG`].
     pub min_angle_deg: f64,
+    /// Keep the pre-split segments (step 3) as they are: refinement adds
+    /// no point on the outline, holes and constraints, so every boundary
+    /// and wall is divided evenly (pieces of `⌈ℓ / h⌉` equal parts), at
+    /// the cost of smaller angles next to them where an interior point
+    /// would have split a segment (module docs).
+    pub even_boundary: bool,
 }
 
 impl MeshOptions {
@@ -108,6 +118,7 @@ impl MeshOptions {
         MeshOptions {
             target_size,
             min_angle_deg: 25.0,
+            even_boundary: false,
         }
     }
 }
@@ -586,6 +597,11 @@ pub fn mesh_polygon(domain: &PolygonDomain, opts: &MeshOptions) -> Result<TriMes
         .with_angle_limit(AngleLimit::from_deg(angle_deg))
         .with_max_additional_vertices(budget)
         .exclude_outer_faces(exclude_outside);
+    let params = if opts.even_boundary {
+        params.keep_constraint_edges()
+    } else {
+        params
+    };
     let result = cdt.refine(params);
     if !result.refinement_complete {
         return Err(MeshError::RefinementIncomplete {
@@ -741,6 +757,7 @@ mod tests {
             &MeshOptions {
                 target_size: 0.1,
                 min_angle_deg: 70.0,
+                even_boundary: false,
             },
         )
         .unwrap_err();

@@ -212,6 +212,7 @@ fn angle_limit_is_clamped_and_zero_disables_it() {
         &MeshOptions {
             target_size: 0.2,
             min_angle_deg: 45.0,
+            even_boundary: false,
         },
     )
     .unwrap();
@@ -221,6 +222,7 @@ fn angle_limit_is_clamped_and_zero_disables_it() {
         &MeshOptions {
             target_size: 0.2,
             min_angle_deg: 0.0,
+            even_boundary: false,
         },
     )
     .unwrap();
@@ -244,4 +246,60 @@ fn overlapping_and_touching_constraints_are_merged_into_shared_edges() {
     ];
     let m = mesh_polygon(&d, &MeshOptions::new(0.1)).unwrap();
     check_domain("overlapping walls", &d, &m, 4.0, 0.1, 20.0);
+}
+
+/// The spacing of the mesh nodes on the line `y = 0` of `m`, from `x = 0`.
+fn floor_gaps(m: &TriMesh) -> Vec<f64> {
+    let mut xs: Vec<f64> = m
+        .nodes()
+        .iter()
+        .filter(|p| p.y.abs() < 1e-12)
+        .map(|p| p.x)
+        .collect();
+    xs.sort_by(f64::total_cmp);
+    xs.windows(2).map(|w| w[1] - w[0]).collect()
+}
+
+#[test]
+fn an_even_boundary_keeps_the_pre_split_division() {
+    // The filling silo's half model (1.2 m × 4.0 m at 0.082 m, its walls as
+    // constraints on the outline, as a scenario meshes it): refinement
+    // splits some of the floor's 15 pieces of 0.08 m in two where interior
+    // points encroach on them; with `even_boundary` all 15 stay.
+    let mut d = PolygonDomain::new(vec![
+        Vec2::new(0.0, 0.0),
+        Vec2::new(1.2, 0.0),
+        Vec2::new(1.2, 4.0),
+        Vec2::new(0.0, 4.0),
+    ]);
+    d.constraints = vec![
+        vec![Vec2::new(0.0, 4.0), Vec2::new(0.0, 0.0)],
+        vec![Vec2::new(0.0, 0.0), Vec2::new(1.2, 0.0)],
+        vec![Vec2::new(1.2, 0.0), Vec2::new(1.2, 4.0)],
+    ];
+    let opts = MeshOptions::new(0.082);
+    let split = mesh_polygon(&d, &opts).unwrap();
+    let gaps = floor_gaps(&split);
+    assert!(
+        gaps.iter().any(|g| (g - 0.08).abs() > 1e-9),
+        "the default refinement left the floor even: {gaps:?}"
+    );
+    let even = mesh_polygon(
+        &d,
+        &MeshOptions {
+            even_boundary: true,
+            ..opts
+        },
+    )
+    .unwrap();
+    let gaps = floor_gaps(&even);
+    assert_eq!(gaps.len(), 15, "{gaps:?}");
+    assert!(gaps.iter().all(|g| (g - 0.08).abs() < 1e-12), "{gaps:?}");
+    let s = even.stats();
+    println!("even boundary: {s}; split: {}", split.stats());
+    assert!((mesh_area(&even) - 4.8).abs() < 1e-9 * 4.8);
+    assert!((boundary_loop_area(&even) - 4.8).abs() < 1e-9 * 4.8);
+    // Nothing guarantees the angle limit next to a kept segment; here it
+    // holds (measured: 28.2°, the default 26.5°, 25° asked).
+    assert!(s.min_angle_deg >= 25.0, "{s}");
 }
