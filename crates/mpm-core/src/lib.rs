@@ -77,6 +77,9 @@ pub use mpm_mesh::Vec2;
 pub(crate) const MIN_LEN: usize = 256;
 
 /// The fewest nodes a parallel loop over the grid hands to one task: the
-/// nodal work is a few operations a node, so a mesh of a few thousand
-/// nodes runs as one task.
-pub(crate) const NODE_MIN_LEN: usize = 4096;
+/// nodal work is a few operations a node, but the silo's 3 041 nodes as
+/// one task (4096) left the second thread idle through the grid update and
+/// the partial sums: on 2 threads the grid update took 3.0-4.0 % of the
+/// flowing silo's step with 4096 and 2.4-3.1 % with 1024, the MUSL re-map
+/// 5.1-5.4 % and 4.4-4.7 % (docs/performance.md).
+pub(crate) const NODE_MIN_LEN: usize = 1024;
