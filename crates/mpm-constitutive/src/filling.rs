@@ -216,6 +216,14 @@ impl Material for Filling {
         FillingState { eps_vol }
     }
 
+    /// `ε_vol = ln(V/V0)` moves with the volume; the elastic pressure
+    /// follows it at the next update, with no viscous part (no rate).
+    fn change_volume(&self, state: &mut FillingState, d_ln_v: f64) {
+        if d_ln_v.is_finite() {
+            state.eps_vol += d_ln_v;
+        }
+    }
+
     #[inline]
     fn update(&self, state: &mut FillingState, stress: &mut Sym3, de: &Sym3, dt: f64) -> Update {
         // tr Δε is the increment of ln V (the core updates V ← V exp(tr Δε)).
@@ -348,6 +356,35 @@ mod tests {
         // At rest (no viscous part) it is the modulus of the elastic pressure.
         assert_eq!(f.shear_modulus_at(0.0, 600.0), f.shear_modulus(0.0));
         assert_eq!(f.shear_modulus_at(0.0, -5.0), f.shear_modulus(0.0));
+    }
+
+    /// A change of volume (the gap closing both ways) moves `ε_vol` with
+    /// `ln V` and is read as no rate: compacting by 1 % that way and then
+    /// updating with no strain gives the elastic pressure of eq. 14 at
+    /// `ε_vol = −0.01` (1 544.1 Pa, as above), where the same compaction
+    /// as a strain increment over 1e-4 s adds `μ · 100 /s = 1e6 Pa`.
+    #[test]
+    fn a_change_of_volume_is_no_rate() {
+        let f = seed();
+        let dt = 1e-4;
+        let mut st = FillingState { eps_vol: 0.0 };
+        let mut s = Sym3::isotropic(-600.0);
+        f.change_volume(&mut st, -0.01);
+        assert_eq!(st.eps_vol, -0.01);
+        f.update(&mut st, &mut s, &Sym3::ZERO, dt);
+        assert!(
+            (s.pressure() / 1544.1 - 1.0).abs() < 1e-3,
+            "{}",
+            s.pressure()
+        );
+        let mut st = FillingState { eps_vol: 0.0 };
+        let mut s = Sym3::isotropic(-600.0);
+        f.update(&mut st, &mut s, &Sym3::isotropic(-0.01 / 3.0), dt);
+        assert!(
+            (s.pressure() - 1544.1 - 1e6).abs() < 1e-3 * 1e6,
+            "{}",
+            s.pressure()
+        );
     }
 
     #[test]

@@ -64,6 +64,16 @@ pub trait Material: Send + Sync + 'static {
     /// `de` (extension positive, already in the Jaumann-rotated frame).
     fn update(&self, state: &mut Self::State, stress: &mut Sym3, de: &Sym3, dt: f64) -> Update;
 
+    /// The particle's volume was changed by `d_ln_v` in `ln V` without a
+    /// deformation of the step: a correction of what one velocity field
+    /// per element cannot represent (the gap closing both ways,
+    /// docs/equations.md §Gap closing), applied before [`Material::update`]
+    /// and never read as a rate. A law whose state follows the density
+    /// (the filling model's `ε_vol`) moves it with the volume; by default
+    /// the state and stress are kept, as a law whose stress does not
+    /// depend on its density has nothing to move.
+    fn change_volume(&self, _state: &mut Self::State, _d_ln_v: f64) {}
+
     /// Dilatational wave speed `sqrt((K + 4G/3)/ρ)` at this state, for the
     /// stable time step.
     fn wave_speed(&self, state: &Self::State, stress: &Sym3, density: f64) -> f64;

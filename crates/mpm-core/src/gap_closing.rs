@@ -42,17 +42,33 @@
 //!   compressed, and the weight compacted the filling run's fill until its
 //!   mass over the area it occupies was 1.18 × its particles' own density
 //!   at 10 s (band 0.1: 1.05; 0.2: 0.93; without gap closing 0.68).
+//!
+//! **Both ways** ([`GapClosing::both_ways`]). The band slows the ratchet
+//! and does not stop it: over a whole fill the weight compacts what was
+//! dilated, and the particles stand closer than their volumes allow, most
+//! beside the walls (docs/scenarios.md §4). Both ways, a particle looser
+//! than the grid by more than the band compacts towards it too,
+//! `Δθ_gap = −r (ln(ρ_g/ρ_P) − tol)`, and the correction, either way, is
+//! not added to the strain increment: it goes to
+//! [`crate::particles::Particles::volume_change`], which changes the
+//! particle's volume and, through `Material::change_volume`, its law's
+//! state (the filling model's `ε_vol`) before the stress update. No rate
+//! is read from it, so the bulk viscosity gives no spike.
 
 use mpm_mesh::{CellId, Mesh, ShapeStencil};
 
 use crate::Kinematics;
 
 /// When particles denser than the grid around them dilate towards it
-/// (the module docs): over `time` (s), beyond `tolerance` in `ln ρ`.
+/// (the module docs): over `time` (s), beyond `tolerance` in `ln ρ`; with
+/// `both_ways`, particles looser than the grid compact towards it too, and
+/// the correction changes their volume and state rather than adding to
+/// the strain increment (the module docs, "Both ways").
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct GapClosing {
     pub time: f64,
     pub tolerance: f64,
+    pub both_ways: bool,
 }
 
 /// The mesh's lumped nodal volumes and which nodes are covered by
@@ -128,7 +144,8 @@ impl GridDensity {
 
     /// The volumetric increment `Δθ_gap` (module docs) of a particle of
     /// density `rho` (initial density `rho0`) with stencil `st`, the nodal
-    /// masses `mass`, the share `share` and the tolerance `tolerance`.
+    /// masses `mass`, the share `share` and `gap`'s tolerance and
+    /// direction.
     #[inline]
     pub fn increment<S: ShapeStencil>(
         &self,
@@ -137,7 +154,7 @@ impl GridDensity {
         rho: f64,
         rho0: f64,
         share: f64,
-        tolerance: f64,
+        gap: &GapClosing,
     ) -> f64 {
         if !st.nodes().iter().all(|&k| self.covered[k as usize]) {
             return 0.0;
@@ -148,12 +165,19 @@ impl GridDensity {
             .zip(st.values())
             .map(|(&k, &n)| n * mass[k as usize] / self.nodal_volume[k as usize])
             .sum();
+        let tolerance = gap.tolerance;
         let ratio = rho / grid.max(rho0);
         // ln r ≤ r − 1: no logarithm for the particles within the band.
-        if ratio - 1.0 <= tolerance {
-            return 0.0;
+        if ratio - 1.0 > tolerance {
+            return share * (ratio.ln() - tolerance).max(0.0);
         }
-        share * (ratio.ln() - tolerance).max(0.0)
+        if gap.both_ways {
+            let denser = grid / rho;
+            if denser - 1.0 > tolerance {
+                return -share * (denser.ln() - tolerance).max(0.0);
+            }
+        }
+        0.0
     }
 
     /// `V_I` of every node.

@@ -29,7 +29,10 @@ pub trait MaterialGroup: Send + Sync {
     fn remove(&mut self, gone: &[usize]);
     /// Rotate each stress objectively by its spin increment and advance it
     /// by its strain increment (docs/equations.md §One explicit time step, 5).
-    fn update_stress(&mut self, dt: f64, density_floor: f64) -> UpdateCounts;
+    /// With `volume_change`, each particle's
+    /// [`Particles::volume_change`] is applied first, to its volume and
+    /// through [`Material::change_volume`] to its state.
+    fn update_stress(&mut self, dt: f64, density_floor: f64, volume_change: bool) -> UpdateCounts;
     /// The largest dilatational wave speed over the group's particles.
     fn max_wave_speed(&self) -> f64;
     /// The largest `c_P + |V_P|` (wave speed plus particle speed).
@@ -113,9 +116,20 @@ impl<M: Material> MaterialGroup for Group<M> {
         remove_at(&mut self.state, gone);
     }
 
-    fn update_stress(&mut self, dt: f64, density_floor: f64) -> UpdateCounts {
+    fn update_stress(&mut self, dt: f64, density_floor: f64, volume_change: bool) -> UpdateCounts {
         let material = &self.material;
         let p = &mut self.particles;
+        if volume_change {
+            p.volume
+                .par_iter_mut()
+                .zip(self.state.par_iter_mut())
+                .zip(p.volume_change.par_iter())
+                .with_min_len(MIN_LEN)
+                .for_each(|((volume, state), &d)| {
+                    *volume *= d.exp();
+                    material.change_volume(state, d);
+                });
+        }
         p.stress
             .par_iter_mut()
             .zip(self.state.par_iter_mut())
@@ -259,5 +273,42 @@ impl<M: Material> MaterialGroup for Group<M> {
                         .stored_energy_density(&self.state[i], &p.stress[i])
             })
             .sum()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::Vec2;
+    use mpm_constitutive::filling::FillingParams;
+
+    /// The step's volume change (the gap closing both ways) reaches the
+    /// particle's volume and its law's state when asked, and nothing when
+    /// not: one filling-model particle at rest, `ln V` changed by −0.01.
+    #[test]
+    fn a_volume_change_moves_the_volume_and_the_state_only_when_asked() {
+        let law = FillingParams::seed().build().unwrap();
+        for asked in [false, true] {
+            let mut g = Group::new(law, 0);
+            let init = ParticleInit {
+                position: Vec2::new(0.5, 0.5),
+                velocity: Vec2::zeros(),
+                mass: 1.5,
+                volume: 1e-3,
+                stress: Sym3::ZERO,
+                layer: 0,
+            };
+            g.push(0, &init, 0);
+            let eps0 = g.state[0].eps_vol;
+            g.particles.volume_change[0] = -0.01;
+            g.update_stress(1e-4, 0.0, asked);
+            let (v, eps) = (g.particles.volume[0], g.state[0].eps_vol);
+            if asked {
+                assert!((v / 1e-3 - (-0.01f64).exp()).abs() < 1e-15, "{v}");
+                assert!((eps - eps0 + 0.01).abs() < 1e-15, "{eps} {eps0}");
+            } else {
+                assert_eq!((v, eps), (1e-3, eps0));
+            }
+        }
     }
 }

@@ -40,6 +40,10 @@ pub struct Particles {
     pub strain_increment: Vec<Sym3>,
     /// In-plane spin increment `Δω_xy` of the current step (scratch).
     pub spin_increment: Vec<f64>,
+    /// Change of `ln V` of the current step that is no deformation (the
+    /// gap closing both ways, `crate::gap_closing`; scratch, written by
+    /// the nodal average when it is on, not kept in a checkpoint).
+    pub volume_change: Vec<f64>,
 }
 
 impl Particles {
@@ -63,6 +67,7 @@ impl Particles {
         self.cell.push(cell);
         self.strain_increment.push(Sym3::ZERO);
         self.spin_increment.push(0.0);
+        self.volume_change.push(0.0);
     }
 
     /// Remove the particles at `gone` (descending). The last particles
@@ -80,6 +85,7 @@ impl Particles {
         remove_at(&mut self.cell, gone);
         remove_at(&mut self.strain_increment, gone);
         remove_at(&mut self.spin_increment, gone);
+        remove_at(&mut self.volume_change, gone);
     }
 }
 
@@ -111,7 +117,7 @@ impl Record for Particles {
         w.put(&self.spin_increment);
     }
     fn read(r: &mut Reader) -> Result<Particles, DecodeError> {
-        let p = Particles {
+        let mut p = Particles {
             id: r.get()?,
             position: r.get()?,
             velocity: r.get()?,
@@ -123,6 +129,7 @@ impl Record for Particles {
             cell: r.get()?,
             strain_increment: r.get()?,
             spin_increment: r.get()?,
+            volume_change: Vec::new(),
         };
         let n = p.len();
         let lens = [
@@ -142,6 +149,7 @@ impl Record for Particles {
                 "particle fields of unequal lengths ({n} ids, {lens:?})"
             )));
         }
+        p.volume_change = vec![0.0; n];
         Ok(p)
     }
 }

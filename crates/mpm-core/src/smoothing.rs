@@ -26,7 +26,7 @@ use mpm_constitutive::Sym3;
 use mpm_mesh::ShapeStencil;
 use rayon::prelude::*;
 
-use crate::gap_closing::GridDensity;
+use crate::gap_closing::{GapClosing, GridDensity};
 use crate::grid::Sums;
 use crate::p2g;
 use crate::particles::Particles;
@@ -189,9 +189,11 @@ impl Smoother {
     /// Particles dilated below their initial density take no part, in the
     /// averages or the increments ([`relaxes`]).
     ///
-    /// With `gap = Some((grid, share, tolerance))`, also add the dilation
+    /// With `gap = Some((grid, share, closing))`, also add the dilation
     /// of particles denser than the grid around them
-    /// ([`GridDensity::increment`], `crate::gap_closing`).
+    /// ([`GridDensity::increment`], `crate::gap_closing`); with
+    /// `closing.both_ways`, the correction both ways goes to
+    /// [`Particles::volume_change`] instead of the strain increment.
     pub fn apply<K: Kinematics, S: ShapeStencil>(
         &mut self,
         sets: &mut [&mut Particles],
@@ -199,7 +201,7 @@ impl Smoother {
         mass: &[f64],
         chunks: usize,
         relax: f64,
-        gap: Option<(&GridDensity, f64, f64)>,
+        gap: Option<(&GridDensity, f64, GapClosing)>,
     ) {
         {
             let shared: Vec<&Particles> = sets.iter().map(|p| &**p).collect();
@@ -243,14 +245,20 @@ impl Smoother {
             let (mass_p, volume, rho0) = (&p.mass, &p.volume, &p.initial_density);
             p.strain_increment
                 .par_iter_mut()
+                .zip(p.volume_change.par_iter_mut())
                 .zip(st.par_iter())
                 .enumerate()
                 .with_min_len(crate::MIN_LEN)
-                .for_each(|(i, (de, st))| {
+                .for_each(|(i, ((de, change), st))| {
                     let mut d = at_particle(st, nodal) - de.trace();
-                    if let Some((grid, share, tolerance)) = gap {
+                    if let Some((grid, share, closing)) = &gap {
                         let rho = mass_p[i] / volume[i];
-                        d += grid.increment(st, mass, rho, rho0[i], share, tolerance);
+                        let g = grid.increment(st, mass, rho, rho0[i], *share, closing);
+                        if closing.both_ways {
+                            *change = g;
+                        } else {
+                            d += g;
+                        }
                     }
                     if relax > 0.0 && mass_p[i] >= rho0[i] * volume[i] {
                         let own = (mass_p[i] / volume[i]).ln();

@@ -402,7 +402,7 @@ impl<K: Kinematics, M: Mesh, T: Transfer> Simulation<K, M, T> {
                     .get_or_insert_with(|| GridDensity::new::<K, M>(&self.mesh));
                 grid.cover(self.groups.iter().map(|g| &g.particles().cell[..]));
                 let share = crate::smoothing::density_relaxation(dt, g.time);
-                Some((&*grid, share, g.tolerance))
+                Some((&*grid, share, g))
             }
             None => None,
         };
@@ -420,8 +420,9 @@ impl<K: Kinematics, M: Mesh, T: Transfer> Simulation<K, M, T> {
     /// Volumes and the objective stress update of every group, in one pass.
     fn update_stress(&mut self, dt: f64) -> mpm_constitutive::UpdateCounts {
         let mut counts = mpm_constitutive::UpdateCounts::default();
+        let changes = self.params.gap_closing.is_some_and(|g| g.both_ways);
         for group in self.groups.iter_mut() {
-            counts = counts.merge(group.update_stress(dt, self.params.density_floor));
+            counts = counts.merge(group.update_stress(dt, self.params.density_floor, changes));
         }
         counts
     }

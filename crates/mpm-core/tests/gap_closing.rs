@@ -2,7 +2,7 @@
 //! them dilate towards it, only where a gap and not a free surface makes
 //! the grid's density low, and not at all in a uniform packing.
 
-use mpm_core::gap_closing::GridDensity;
+use mpm_core::gap_closing::{GapClosing, GridDensity};
 use mpm_core::{Axisymmetric, Kinematics, PlaneStrain, Vec2};
 use mpm_mesh::{rectangle, CellId, Diagonal, Mesh, ShapeStencil, TriMesh};
 
@@ -54,14 +54,36 @@ fn cloud(mesh: &TriMesh, keep: impl Fn(f64) -> bool) -> Cloud {
     c
 }
 
-/// Every particle's increment at share 1 and `tolerance`.
-fn increments(mesh: &TriMesh, c: &Cloud, tolerance: f64) -> Vec<f64> {
+/// Dilation only, beyond `tolerance`.
+fn dilate(tolerance: f64) -> GapClosing {
+    GapClosing {
+        time: 1.0,
+        tolerance,
+        both_ways: false,
+    }
+}
+
+/// Every particle's increment at share 1 and `closing`.
+fn increments_of(mesh: &TriMesh, c: &Cloud, closing: &GapClosing) -> Vec<f64> {
     let mut grid = GridDensity::new::<PlaneStrain, _>(mesh);
     grid.cover([&c.cells[..]]);
     c.stencils
         .iter()
-        .map(|st| grid.increment(st, &c.nodal_mass, RHO, RHO0, 1.0, tolerance))
+        .map(|st| grid.increment(st, &c.nodal_mass, RHO, RHO0, 1.0, closing))
         .collect()
+}
+
+/// Every particle's increment at share 1 and `tolerance`.
+fn increments(mesh: &TriMesh, c: &Cloud, tolerance: f64) -> Vec<f64> {
+    increments_of(mesh, c, &dilate(tolerance))
+}
+
+/// Both ways, beyond `tolerance`.
+fn both_ways(tolerance: f64) -> GapClosing {
+    GapClosing {
+        both_ways: true,
+        ..dilate(tolerance)
+    }
 }
 
 /// The lumped nodal volumes partition the mesh: they sum to its area
@@ -127,6 +149,8 @@ fn a_uniform_packing_is_left_alone() {
     let c = cloud(&mesh, |_| true);
     let with_band = increments(&mesh, &c, 0.2);
     assert!(with_band.iter().all(|&d| d == 0.0), "{with_band:?}");
+    let both = increments_of(&mesh, &c, &both_ways(0.2));
+    assert!(both.iter().all(|&d| d == 0.0), "{both:?}");
     let without = increments(&mesh, &c, 0.0);
     let largest = without.iter().copied().fold(0.0, f64::max);
     assert!(
@@ -167,6 +191,30 @@ fn particles_beside_a_gap_dilate() {
         .filter(|&i| (ys[i] - 0.56).abs() > 0.35 && d[i] > 0.0)
         .count();
     assert_eq!(far, 0, "{far} particles far from the gap dilate");
+    // Both ways: the same dilations (the particles beside the gap read
+    // a lighter grid, none a denser one by more than the band).
+    assert_eq!(increments_of(&mesh, &c, &both_ways(0.2)), d);
+}
+
+/// Particles standing closer than their volumes allow (the mass beside
+/// the filling silo's walls, docs/scenarios.md §4): the grid reads them
+/// 1.5 × denser than they are (ln 1.5 = 0.405). Dilation alone leaves
+/// them so; both ways every one compacts by `ln 1.5 − 0.2` at share 1,
+/// to within the lattice's sampling (0.028, `a_uniform_packing_is_left_alone`).
+#[test]
+fn crowded_particles_compact_only_both_ways() {
+    let mesh = mesh();
+    let mut c = cloud(&mesh, |_| true);
+    for m in &mut c.nodal_mass {
+        *m *= 1.5;
+    }
+    let one_way = increments(&mesh, &c, 0.2);
+    assert!(one_way.iter().all(|&d| d == 0.0), "{one_way:?}");
+    let expected = -(1.5f64.ln() - 0.2);
+    let both = increments_of(&mesh, &c, &both_ways(0.2));
+    for d in &both {
+        assert!((d - expected).abs() < 0.03, "{d} against {expected}");
+    }
 }
 
 /// A block filling the lower half: the elements cut by its surface are
@@ -187,7 +235,7 @@ fn a_free_surface_is_not_a_gap() {
     let unguarded = c
         .stencils
         .iter()
-        .filter(|st| everywhere.increment(*st, &c.nodal_mass, RHO, RHO0, 1.0, 0.2) > 0.0)
+        .filter(|st| everywhere.increment(*st, &c.nodal_mass, RHO, RHO0, 1.0, &dilate(0.2)) > 0.0)
         .count();
     assert!(unguarded > 20, "{unguarded}");
 }

@@ -784,8 +784,10 @@ fn build_with<K: Kinematics, M: RunMesh, T: Transfer>(
             };
             let relax = match p.gap_closing {
                 Some(g) => format!(
-                    "{relax}, gaps closing over {} s beyond {} in ln ρ",
-                    g.time, g.tolerance
+                    "{relax}, gaps closing{} over {} s beyond {} in ln ρ",
+                    if g.both_ways { " both ways" } else { "" },
+                    g.time,
+                    g.tolerance
                 ),
                 None => relax,
             };

@@ -487,12 +487,16 @@ pub struct SolverSpec {
     pub mass: Option<MassSpec>,
 }
 
-/// `gap_closing: Some((time: 0.05, tolerance: 0.2))`.
+/// `gap_closing: Some((time: 0.05, tolerance: 0.2))`; `both_ways: true`
+/// compacts particles looser than the grid as well, as a change of their
+/// volume and state (`mpm_core::gap_closing`, "Both ways").
 #[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct GapClosingSpec {
     pub time: f64,
     pub tolerance: f64,
+    #[serde(default)]
+    pub both_ways: bool,
 }
 
 /// `solver.mass`.

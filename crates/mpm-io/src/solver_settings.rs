@@ -222,6 +222,7 @@ pub(crate) fn solver_params(
         gap_closing: s.gap_closing.map(|g| GapClosing {
             time: g.time,
             tolerance: g.tolerance,
+            both_ways: g.both_ways,
         }),
         mass,
     })
@@ -355,7 +356,11 @@ mod tests {
         let params = |volumetric, time, tolerance| {
             let spec = SolverSpec {
                 volumetric: Some(volumetric),
-                gap_closing: Some(crate::scenario::GapClosingSpec { time, tolerance }),
+                gap_closing: Some(crate::scenario::GapClosingSpec {
+                    time,
+                    tolerance,
+                    both_ways: true,
+                }),
                 ..SolverSpec::default()
             };
             solver_params(&spec, &settings(&spec), (0.0, -9.81))
@@ -365,7 +370,8 @@ mod tests {
             p.gap_closing,
             Some(GapClosing {
                 time: 0.05,
-                tolerance: 0.2
+                tolerance: 0.2,
+                both_ways: true
             })
         );
         let off = SolverSpec::default();
