@@ -8,45 +8,58 @@ use mpm_io::Progress;
 
 pub struct Bar {
     bar: Option<ProgressBar>,
-    steps: u64,
-    next_line: u64,
+    /// The next tenth of the end time a plain line is due at (1..=10).
+    next_tenth: u32,
 }
 
+/// Ticks of the bar over the run's end time.
+const TICKS: u64 = 1000;
+
 impl Bar {
+    /// A bar over simulated time: with an adaptive step the count of steps
+    /// is known only at the end (`steps`, from the first step, is shown as
+    /// an estimate), so the fraction done is `t / t_end`.
     pub fn new(steps: u64) -> Self {
         let bar = std::io::stderr().is_terminal().then(|| {
-            let b = ProgressBar::new(steps);
+            let b = ProgressBar::new(TICKS);
             b.set_style(
-                ProgressStyle::with_template("{bar:40} {pos}/{len} steps  {msg}  ETA {eta}")
+                ProgressStyle::with_template("{bar:40} {percent:>3} %  {msg}  ETA {eta}")
                     .expect("a valid template"),
             );
+            b.set_message(format!("step 0 (about {steps})"));
             b
         });
-        Bar {
-            bar,
-            steps,
-            next_line: steps.div_ceil(10),
-        }
+        Bar { bar, next_tenth: 1 }
     }
 
     pub fn update(&mut self, p: Progress) {
+        let done = if p.t_end > 0.0 {
+            (p.time / p.t_end).clamp(0.0, 1.0)
+        } else {
+            1.0
+        };
         match &self.bar {
             Some(b) => {
-                b.set_position(p.step);
+                b.set_position((done * TICKS as f64) as u64);
                 if p.step % 50 == 0 {
-                    b.set_message(format!("t = {:.4} / {:.4} s", p.time, p.t_end));
+                    b.set_message(format!(
+                        "t = {:.4} / {:.4} s, step {}",
+                        p.time, p.t_end, p.step
+                    ));
                 }
             }
             None => {
-                if p.step >= self.next_line {
+                if self.next_tenth <= 10 && done >= self.next_tenth as f64 / 10.0 - 1e-12 {
                     eprintln!(
-                        "step {}/{} ({:.0} %), t = {:.4} s",
-                        p.step,
-                        self.steps,
-                        100.0 * p.step as f64 / self.steps.max(1) as f64,
-                        p.time
+                        "t = {:.4} / {:.4} s ({:.0} %), step {}",
+                        p.time,
+                        p.t_end,
+                        100.0 * done,
+                        p.step
                     );
-                    self.next_line += self.steps.div_ceil(10);
+                    while self.next_tenth <= 10 && done >= self.next_tenth as f64 / 10.0 - 1e-12 {
+                        self.next_tenth += 1;
+                    }
                 }
             }
         }
