@@ -258,7 +258,7 @@ fn bench_law<M: Material + Clone>(
                 particles: group.particles.clone(),
                 state: group.state.clone(),
             },
-            |g| pool.install(|| g.update_stress(DT, DENSITY_FLOOR)),
+            |g| pool.install(|| g.update_stress(DT, DENSITY_FLOOR, false)),
             BatchSize::LargeInput,
         )
     });
