@@ -145,7 +145,8 @@ fn update(grid: &mut Grid, walls: &mut [Wall<PenaltyCoulomb>], constraints: &Nod
         constraints,
     };
     let mut solved = grid_update::SolvedMomenta::default();
-    grid_update::update_grid(grid, &u, &mut walls, None, &mut solved);
+    let mut shared = mpm_contact::SharedNodes::default();
+    grid_update::update_grid(grid, &u, &mut walls, &mut shared, None, &mut solved);
 }
 
 fn gather(p: &mut Particles, stencils: &[Stencil], nodes: &[Vec2], grid: &Grid) {

@@ -80,6 +80,15 @@ pub trait ContactLaw: Send + Sync {
         dt: f64,
     ) -> ContactForce;
 
+    /// The normal condition alone, for an entry that shares its node with
+    /// others (a corner; [`mod@crate::shared_nodes`]): `Some(p*_N)` when the
+    /// wall cancels the normal momentum `p*_N = p* · n`, `None` when the
+    /// node separates. The default is the unilateral [`approach`]; a law
+    /// whose [`ContactLaw::apply`] holds the node otherwise overrides it.
+    fn hold(&self, normal: Vec2, momentum: Vec2) -> Option<f64> {
+        approach(normal, momentum)
+    }
+
     /// The law's support at rest, for the quasi-static solve.
     fn support(&self) -> Support;
 }

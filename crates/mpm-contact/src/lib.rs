@@ -18,9 +18,11 @@
 //!   [`PenaltyCoulomb`] (the seed's stick/slip penalty law),
 //!   [`MomentumCoulomb`] (Bardenhagen et al. 2000), [`Smooth`] (free slip,
 //!   optionally bilateral for symmetry lines) and [`Rough`] (no slip).
-//! - [`WallPass`] is the object-safe per-wall pass the core calls once per
-//!   step, implemented by [`Wall<L>`] with a generic inner loop; it also
-//!   recovers [`WallTraction`]s for the wall diagrams.
+//! - [`WallPass`] is the object-safe per-wall pass, implemented by
+//!   [`Wall<L>`] with a generic inner loop; it also recovers
+//!   [`WallTraction`]s for the wall diagrams. [`SharedNodes::enforce`]
+//!   runs the active walls' passes once per step, the nodes several
+//!   entries share (corners) normals first, then friction.
 //! - [`params`]: the laws' parameters as scenarios give them (degrees) and
 //!   the [`WallLawParams`] trait a registry builds laws through, in a
 //!   [`WallContext`].
@@ -33,6 +35,7 @@ pub mod pass;
 pub mod penalty_coulomb;
 pub mod rough;
 pub mod segment_nodes;
+pub mod shared_nodes;
 pub mod smooth;
 pub mod wall_nodes;
 
@@ -40,10 +43,11 @@ pub use error::WallError;
 pub use law::{approach, check_friction, tangent, ContactForce, ContactLaw, Support};
 pub use momentum_coulomb::MomentumCoulomb;
 pub use params::{friction_coefficient, WallContext, WallLawParams};
-pub use pass::{is_closed, tractions, Wall, WallPass, WallTraction};
+pub use pass::{is_closed, tractions, PassStep, Phase, Wall, WallPass, WallTraction};
 pub use penalty_coulomb::{PenaltyCoulomb, PenaltyState, SlipVelocity, DEFAULT_PENALTY_RATIO};
 pub use rough::Rough;
 pub use segment_nodes::segment_nodes;
+pub use shared_nodes::{enforce, SharedNodes};
 pub use smooth::Smooth;
 pub use wall_nodes::{wall_nodes, Corner, WallNode, CORNER_ANGLE_DEG};
 

@@ -4,12 +4,12 @@
 //! makes one virtual call per wall per step; [`Wall<L>`] implements it with
 //! a loop monomorphised over its [`ContactLaw`].
 //!
-//! The core calls [`WallPass::apply`] after the free grid update
+//! The core calls [`crate::SharedNodes::enforce`] after the free grid update
 //! (`p* = m v + Δt F`, docs/equations.md §One explicit time step, step 2) and
-//! before kinematic conditions, for the walls with
-//! [`WallPass::is_active`]. Entries are enforced in their order, so the two
-//! entries of a corner node act in turn on the same momentum (see
-//! [`mod@crate::wall_nodes`]).
+//! before kinematic conditions, for the walls with [`WallPass::is_active`].
+//! It calls [`WallPass::apply`] of each wall in [`Phase`]s: an entry alone
+//! at its node in one call, the entries several share (a corner, of one
+//! wall or of two) normals first, then friction ([`mod@crate::shared_nodes`]).
 
 use mpm_checkpoint::{DecodeError, Reader, Writer};
 use mpm_mesh::{Kinematics, TriMesh, Vec2};
@@ -34,10 +34,13 @@ pub struct WallTraction {
 pub trait WallPass: Send + Sync {
     fn name(&self) -> &str;
 
-    /// Correct the free momenta `momentum[node]` (indexed by mesh node) of
-    /// this wall's nodes. Nodes with `mass[node] ≤ mass_cutoff` are skipped:
-    /// their force is 0 and their history is reset to separated.
-    fn apply(&mut self, mass: &[f64], momentum: &mut [Vec2], mass_cutoff: f64, dt: f64);
+    /// One [`Phase`] of the correction of the free momenta
+    /// `momentum[node]` (indexed by mesh node) at this wall's entries:
+    /// [`Phase::Alone`] acts on the entries with `step.shared[node] ≤ 1`,
+    /// the others on those with `step.shared[node] > 1`. Nodes with
+    /// `mass[node] ≤ mass_cutoff` are skipped: their force is 0 and their
+    /// history is reset to separated.
+    fn apply(&mut self, phase: Phase, step: &PassStep, momentum: &mut [Vec2]);
 
     /// Whether the wall acts at time `t` (a gate acts while `t < t_open`).
     fn is_active(&self, t: f64) -> bool;
@@ -74,6 +77,35 @@ pub trait WallPass: Send + Sync {
     fn support(&self) -> Support;
 }
 
+/// Which entries a [`WallPass::apply`] acts on, and how
+/// ([`mod@crate::shared_nodes`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Phase {
+    /// Entries alone at their node: the law, normal and friction at once.
+    Alone,
+    /// Shared entries: the normal condition alone ([`ContactLaw::hold`]),
+    /// the normal momentum it cancels held for [`Phase::Friction`].
+    Hold,
+    /// Shared entries held in [`Phase::Hold`]: the law on the momentum with
+    /// that normal momentum given back, so that its friction acts on its
+    /// own wall's normal force.
+    Friction,
+    /// Shared entries: the normal condition again, for what the other
+    /// entries' friction pushed into this wall (added to the normal force).
+    Close,
+}
+
+/// What every [`WallPass::apply`] of one step reads.
+#[derive(Clone, Copy, Debug)]
+pub struct PassStep<'a> {
+    /// Nodal masses, indexed by mesh node.
+    pub mass: &'a [f64],
+    /// How many entries of the active walls each node has.
+    pub shared: &'a [u8],
+    pub mass_cutoff: f64,
+    pub dt: f64,
+}
+
 /// Tractions of each entry of `wall` from [`WallPass::forces`] (a corner
 /// node gives two rows), over each entry's [`WallNode::area`].
 pub fn tractions(wall: &dyn WallPass) -> Vec<WallTraction> {
@@ -108,6 +140,9 @@ pub struct Wall<L: ContactLaw> {
     nodes: Vec<WallNode>,
     states: Vec<L::NodeState>,
     forces: Vec<ContactForce>,
+    /// The normal momentum each shared entry cancelled in [`Phase::Hold`]
+    /// (scratch within one step; `None`: not in contact).
+    held: Vec<Option<f64>>,
     /// A gate's switch times, ascending: active (closed) before the first,
     /// then open and closed in turn at each (empty: always active).
     switches: Vec<f64>,
@@ -124,6 +159,7 @@ impl<L: ContactLaw> Wall<L> {
             nodes,
             states: vec![L::NodeState::default(); n],
             forces: vec![ContactForce::default(); n],
+            held: vec![None; n],
             switches: Vec::new(),
         }
     }
@@ -178,20 +214,50 @@ impl<L: ContactLaw> WallPass for Wall<L> {
         &self.name
     }
 
-    fn apply(&mut self, mass: &[f64], momentum: &mut [Vec2], mass_cutoff: f64, dt: f64) {
-        for ((w, st), f) in self
+    fn apply(&mut self, phase: Phase, step: &PassStep, momentum: &mut [Vec2]) {
+        let dt = step.dt;
+        let entries = self
             .nodes
             .iter()
             .zip(self.states.iter_mut())
             .zip(self.forces.iter_mut())
-        {
+            .zip(self.held.iter_mut());
+        for (((w, st), f), held) in entries {
             let i = w.node as usize;
-            let m = mass[i];
-            if m <= mass_cutoff {
+            if (step.shared[i] > 1) == (phase == Phase::Alone) {
+                continue;
+            }
+            let m = step.mass[i];
+            if m <= step.mass_cutoff {
                 *f = ContactForce::default();
                 *st = L::NodeState::default();
-            } else {
-                *f = self.law.apply(w, st, m, &mut momentum[i], dt);
+                *held = None;
+                continue;
+            }
+            let p = &mut momentum[i];
+            match phase {
+                Phase::Alone => *f = self.law.apply(w, st, m, p, dt),
+                Phase::Hold => {
+                    *held = self.law.hold(w.normal, *p);
+                    *f = ContactForce::default();
+                    match *held {
+                        Some(pn) => *p -= w.normal * pn,
+                        None => *st = L::NodeState::default(),
+                    }
+                }
+                Phase::Friction => {
+                    if let Some(pn) = held.take() {
+                        let mut q = *p + w.normal * pn;
+                        *f = self.law.apply(w, st, m, &mut q, dt);
+                        *p = q;
+                    }
+                }
+                Phase::Close => {
+                    if let Some(pn) = self.law.hold(w.normal, *p) {
+                        *p -= w.normal * pn;
+                        f.normal -= pn / dt;
+                    }
+                }
             }
         }
     }
@@ -211,6 +277,7 @@ impl<L: ContactLaw> WallPass for Wall<L> {
     fn reset(&mut self) {
         self.states.fill(L::NodeState::default());
         self.forces.fill(ContactForce::default());
+        self.held.fill(None);
     }
 
     fn save_state(&self, w: &mut Writer) {

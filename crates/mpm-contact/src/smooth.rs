@@ -29,6 +29,14 @@ impl ContactLaw for Smooth {
         }
     }
 
+    fn hold(&self, normal: Vec2, momentum: Vec2) -> Option<f64> {
+        if self.bilateral {
+            Some(momentum.dot(&normal))
+        } else {
+            approach(normal, momentum)
+        }
+    }
+
     fn apply(
         &self,
         node: &WallNode,
@@ -38,13 +46,8 @@ impl ContactLaw for Smooth {
         dt: f64,
     ) -> ContactForce {
         let normal = node.normal;
-        let pn = if self.bilateral {
-            momentum.dot(&normal)
-        } else {
-            match approach(normal, *momentum) {
-                Some(pn) => pn,
-                None => return ContactForce::default(),
-            }
+        let Some(pn) = self.hold(normal, *momentum) else {
+            return ContactForce::default();
         };
         *momentum -= normal * pn;
         ContactForce {

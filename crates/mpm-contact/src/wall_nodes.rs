@@ -26,8 +26,9 @@
 //!   one per side, each with that side's edge normal and half-length, the
 //!   incoming edge's first ([`Corner::Convex`] when the boundary turns left
 //!   there, i.e. the material's interior angle is below 180°, else
-//!   [`Corner::Reflex`]). The pass enforces the entries in turn, so the
-//!   node ends with no velocity into either wall. Two sequential
+//!   [`Corner::Reflex`]). The two entries share the node, so
+//!   [`crate::SharedNodes`] enforces their normals first, then their
+//!   friction, and the node ends with no velocity into either wall. Two sequential
 //!   half-plane projections give exactly the corner's feasible cone when
 //!   the normals are at most 90° apart (interior angle ≥ 90°); at a sharper
 //!   convex corner the second may leave a small velocity into the first
@@ -38,7 +39,8 @@
 //!
 //! A node with one wall edge (the end of an open polyline) gets one entry
 //! with that edge's normal and half-length; where two walls given as
-//! separate polylines meet, each wall enforces its own side. Nodes with
+//! separate polylines meet, each wall enforces its own side, and the node
+//! is shared: normals first, as at a corner of one wall. Nodes with
 //! more than two wall edges (pinched boundaries) get one entry per edge.
 //!
 //! Entries are sorted by their arc length `s` along the polyline (the

@@ -1,8 +1,8 @@
 //! The wall pass: corner enforcement in turn, mass cutoff, gates, tractions.
 
 use mpm_contact::{
-    wall_nodes, ContactLaw, MomentumCoulomb, PenaltyCoulomb, PenaltyState, Rough, Smooth, Vec2,
-    Wall, WallPass,
+    enforce, wall_nodes, ContactLaw, MomentumCoulomb, PenaltyCoulomb, PenaltyState, Rough, Smooth,
+    Vec2, Wall, WallPass,
 };
 use mpm_mesh::{rectangle, Diagonal, Mesh, PlaneStrain, TriMesh};
 
@@ -35,7 +35,7 @@ fn one_node<L: ContactLaw + 'static>(law: L, at: Vec2, p: Vec2) -> (Vec2, Wall<L
     let i = corner_node(&m, at);
     mass[i] = 2.0;
     mom[i] = p;
-    wall.apply(&mass, &mut mom, 1e-9, 1e-3);
+    enforce(&mut [&mut wall], &mass, &mut mom, 1e-9, 1e-3);
     (mom[i], wall)
 }
 
@@ -54,18 +54,20 @@ fn node_in_a_bin_corner_moving_down_and_out_stops_in_both_walls() {
     assert!(q.norm() < 1e-15, "momentum {q:?}");
     let (q, w) = one_node(PenaltyCoulomb::new(0.3, 1e5).unwrap(), at, p);
     assert!(q.norm() < 1e-15, "penalty {q:?}");
-    // The two entries of that node, in turn: the side (incoming edge of
-    // the CCW boundary) first: F_cN = −0.3/1e-3 = −300 N, sticking trial
-    // F_T = −c_T v_T Δt = −1e5 × 0.2 × 1e-3 = −20 N (t = (0, −1), within
-    // μ × 300 = 90 N), leaving p_y = −0.4 + 0.02; then the floor: −380 N.
+    // The two entries of that node, normals first (shared_nodes): the side
+    // takes p*_x, F_cN = −0.3/1e-3 = −300 N, the floor p*_y, −400 N; then
+    // neither friction acts, as the node can slide along neither wall.
+    // (Law by law, the side's sticking trial took the push into the floor
+    // as friction, F_T = −c_T v_T Δt = −1e5 × 0.2 × 1e-3 = −20 N, and the
+    // floor was left −380 N.)
     let i = w.nodes().iter().position(|e| e.position == at).unwrap();
     let f = &w.forces()[i..i + 2];
     assert!(
-        (f[0].normal + 300.0).abs() < 1e-9 && (f[0].tangential + 20.0).abs() < 1e-9,
+        (f[0].normal + 300.0).abs() < 1e-9 && f[0].tangential.abs() < 1e-9,
         "{f:?}"
     );
     assert!(
-        (f[1].normal + 380.0).abs() < 1e-9 && f[1].tangential.abs() < 1e-9,
+        (f[1].normal + 400.0).abs() < 1e-9 && f[1].tangential.abs() < 1e-9,
         "{f:?}"
     );
     let (_, w) = one_node(Smooth::default(), at, p);
@@ -99,13 +101,13 @@ fn light_nodes_are_skipped_and_reset_and_gates_open() {
     let n = m.node_count();
     let mut mass = vec![1.0; n];
     let mut mom = vec![v(0.01, -0.1); n];
-    wall.apply(&mass, &mut mom, 1e-9, 1e-3);
+    enforce(&mut [&mut wall], &mass, &mut mom, 1e-9, 1e-3);
     assert!(wall.forces().iter().any(|f| f.normal < 0.0));
     assert!(wall.states().iter().any(|s| *s != PenaltyState::Separated));
     // All nodes below the cutoff: forces 0, states separated, momenta untouched.
     mass.fill(1e-12);
     let mut mom = vec![v(0.01, -0.1); n];
-    wall.apply(&mass, &mut mom, 1e-9, 1e-3);
+    enforce(&mut [&mut wall], &mass, &mut mom, 1e-9, 1e-3);
     assert!(wall
         .forces()
         .iter()
@@ -132,7 +134,7 @@ fn tractions_recover_a_uniform_floor_pressure() {
         mass[e.node as usize] = 1.0;
         mom[e.node as usize] = v(10.0, -1000.0 * e.length * dt);
     }
-    wall.apply(&mass, &mut mom, 1e-9, dt);
+    enforce(&mut [&mut wall], &mass, &mut mom, 1e-9, dt);
     let tr = mpm_contact::tractions(&wall);
     assert_eq!(tr.len(), 5);
     for t in &tr {
@@ -170,10 +172,101 @@ fn walls_are_object_safe_and_boxable() {
     let n = m.node_count();
     let mass = vec![1.0; n];
     let mut mom = vec![v(-0.1, -0.1); n];
-    for w in walls.iter_mut() {
-        w.apply(&mass, &mut mom, 1e-9, 1e-3);
-    }
+    let mut active: Vec<&mut dyn WallPass> = walls.iter_mut().map(|w| &mut **w as _).collect();
+    enforce(&mut active, &mass, &mut mom, 1e-9, 1e-3);
     assert_eq!(mom[corner_node(&m, v(0.0, 0.0))], Vec2::zeros());
     assert_eq!(mom[corner_node(&m, v(0.0, 1.0))], v(0.0, -0.1));
     assert_eq!(walls[0].nodes().len(), 9);
+}
+
+/// The floor and the side wall as two walls (as scenarios give them), with
+/// the penalty law, one node at their shared corner (1, 0) and one in the
+/// floor's middle; returns the two walls after one pass.
+fn floor_and_side(
+    p_corner: Vec2,
+    side_history: PenaltyState,
+) -> (Vec2, Wall<PenaltyCoulomb>, Wall<PenaltyCoulomb>) {
+    let m = bin();
+    let law = PenaltyCoulomb::new(0.3, 1e5).unwrap();
+    let floor = [v(0.0, 0.0), v(1.0, 0.0)];
+    let side = [v(1.0, 0.0), v(1.0, 2.0)];
+    let mut floor = Wall::on_mesh::<PlaneStrain>("floor", law, &m, &floor, 1e-9).unwrap();
+    let mut side = Wall::on_mesh::<PlaneStrain>("side", law, &m, &side, 1e-9).unwrap();
+    let n = m.node_count();
+    let mut mass = vec![0.0; n];
+    let mut mom = vec![Vec2::zeros(); n];
+    let (c, mid) = (corner_node(&m, v(1.0, 0.0)), corner_node(&m, v(0.5, 0.0)));
+    mass[c] = 2.0;
+    mom[c] = p_corner;
+    mass[mid] = 2.0;
+    mom[mid] = v(0.3, -0.4);
+    // A sticking history on the side's corner entry (its first, s = 0).
+    let mut buf = mpm_checkpoint::Writer::new();
+    buf.str("side");
+    let mut states = vec![PenaltyState::Separated; side.nodes().len()];
+    states[0] = side_history;
+    buf.put(&states);
+    buf.put(&vec![
+        mpm_contact::ContactForce::default();
+        side.nodes().len()
+    ]);
+    let bytes = buf.into_bytes();
+    side.load_state(&mut mpm_checkpoint::Reader::new(&bytes))
+        .unwrap();
+    enforce(&mut [&mut floor, &mut side], &mass, &mut mom, 1e-9, 1e-3);
+    // The floor's middle node is alone: normal and friction at once, the
+    // friction against its slide (t = (1, 0)), the sticking trial
+    // −c_T v_T Δt = −1e5 × 0.15 × 1e-3 = −15 N within μ × 400 = 120 N.
+    let f_mid = floor.forces()[2];
+    assert!(
+        (f_mid.normal + 400.0).abs() < 1e-9 && (f_mid.tangential + 15.0).abs() < 1e-9,
+        "{f_mid:?}"
+    );
+    (mom[c], floor, side)
+}
+
+#[test]
+fn a_node_two_walls_share_gives_each_wall_its_own_push_and_no_friction_against_the_other() {
+    // p* = (0.3, −0.4) at (1, 0): into the floor (n = (0, −1)) and into the
+    // side (n = (1, 0)). Each wall's normal force is its own push:
+    // −400 N and −300 N, and neither friction acts. Enforced wall by wall,
+    // the floor's friction took part of the push into the side (here its
+    // sticking trial, −15 N; step after step, up to its limit μ × 400 =
+    // 120 N) and the side was left the rest.
+    let (q, floor, side) = floor_and_side(v(0.3, -0.4), PenaltyState::Separated);
+    assert!(q.norm() < 1e-15, "{q:?}");
+    let (ff, fs) = (*floor.forces().last().unwrap(), side.forces()[0]);
+    assert!(
+        (ff.normal + 400.0).abs() < 1e-9 && ff.tangential.abs() < 1e-9,
+        "floor {ff:?}"
+    );
+    assert!(
+        (fs.normal + 300.0).abs() < 1e-9 && fs.tangential.abs() < 1e-9,
+        "side {fs:?}"
+    );
+    // Moving up and into the side only: the floor lets go, the side stops
+    // p_x and its friction acts on p_y (t = (0, 1)): −c_T v_T Δt =
+    // −1e5 × 0.2 × 1e-3 = −20 N, within μ × 300 = 90 N.
+    let (q, floor, side) = floor_and_side(v(0.3, 0.4), PenaltyState::Separated);
+    let (ff, fs) = (*floor.forces().last().unwrap(), side.forces()[0]);
+    assert_eq!(ff, mpm_contact::ContactForce::default());
+    assert!(
+        (fs.normal + 300.0).abs() < 1e-9 && (fs.tangential + 20.0).abs() < 1e-9,
+        "side {fs:?}"
+    );
+    assert!((q - v(0.0, 0.4 - 0.02)).norm() < 1e-12, "{q:?}");
+}
+
+#[test]
+fn a_friction_pushing_into_the_other_wall_is_closed_by_that_wall() {
+    // The side's sticking history F_T = −50 N (t = (0, 1): downward, into
+    // the floor) at the corner: after both normals the node is at rest, the
+    // side's friction keeps its history, pushing p_y by −50 N × Δt, and the
+    // floor closes it: its normal force grows by 50 N.
+    let (q, floor, side) = floor_and_side(v(0.3, -0.4), PenaltyState::Sticking { f_t: -50.0 });
+    assert!(q.norm() < 1e-12, "{q:?}");
+    let (ff, fs) = (*floor.forces().last().unwrap(), side.forces()[0]);
+    assert!((fs.tangential + 50.0).abs() < 1e-9, "side {fs:?}");
+    assert!((fs.normal + 300.0).abs() < 1e-9, "side {fs:?}");
+    assert!((ff.normal + 450.0).abs() < 1e-9, "floor {ff:?}");
 }

@@ -9,7 +9,7 @@ use crate::consistent_mass::ConsistentMass;
 use crate::constraints::NodeConstraints;
 use crate::damping::Damping;
 use crate::grid::Grid;
-use mpm_contact::WallPass;
+use mpm_contact::{SharedNodes, WallPass};
 
 /// The nearly consistent mass of this step, when the solver uses it: the
 /// assembled matrix and `(α, sweeps)` ([`crate::consistent_mass`]).
@@ -50,6 +50,7 @@ pub fn update_grid(
     grid: &mut Grid,
     u: &GridUpdate,
     walls: &mut [&mut dyn WallPass],
+    shared: &mut SharedNodes,
     mass: MassSolve,
     solved: &mut SolvedMomenta,
 ) {
@@ -97,9 +98,7 @@ pub fn update_grid(
         }
         None => &sums.momentum,
     };
-    for w in walls.iter_mut() {
-        w.apply(&sums.mass, momentum, u.mass_cutoff, u.dt);
-    }
+    shared.enforce(walls, &sums.mass, momentum, u.mass_cutoff, u.dt);
     velocity
         .par_iter_mut()
         .zip(acceleration.par_iter_mut())

@@ -173,6 +173,8 @@ pub struct Simulation<K: Kinematics, M: Mesh, T: Transfer = PicFlip> {
     pub(crate) consistent_mass: ConsistentMass,
     /// The nearly consistent mass's solved momenta (scratch).
     pub(crate) solved: SolvedMomenta,
+    /// The walls' shared-node counts (scratch).
+    pub(crate) shared_nodes: mpm_contact::SharedNodes,
     pub(crate) counts: UpdateCounts,
     pub(crate) next_id: u32,
     pub(crate) balance: MassBalance,
@@ -242,6 +244,7 @@ impl<K: Kinematics, M: Mesh, T: Transfer> Simulation<K, M, T> {
             grid_density: None,
             consistent_mass: ConsistentMass::default(),
             solved: SolvedMomenta::default(),
+            shared_nodes: Default::default(),
             counts: UpdateCounts::default(),
             next_id: 0,
             balance: MassBalance::default(),

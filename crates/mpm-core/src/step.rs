@@ -268,6 +268,7 @@ impl<K: Kinematics, M: Mesh, T: Transfer> Simulation<K, M, T> {
                 constraints: &self.constraints,
             },
             &mut walls,
+            &mut self.shared_nodes,
             mass,
             &mut self.solved,
         );
