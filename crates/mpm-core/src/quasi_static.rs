@@ -47,7 +47,14 @@
 //! **Walls** are the penalty stick/slip law of the seed at rest: an entry
 //! pressed into its wall carries `F_N = k_N u·n` and `F_T = k_T (u·t − s)`
 //! up to `μ F_N` (then it slips, and its anchor `s` moves), and leaves the
-//! wall when `u·n < 0` unless bilateral (a symmetry line). An entry just
+//! wall when `u·n < 0` unless bilateral (a symmetry line). At a corner —
+//! a node with entries of walls that are not parallel, of one wall or of
+//! two — the entries' normals hold the node while both press, and their
+//! friction does not act: the static form of the dynamic pass's normals
+//! first (`mpm_contact::SharedNodes`). Otherwise a friction along one wall
+//! takes a share of the push into the other, as the dynamic pass did
+//! before it enforced normals first (the filling's settled state: the
+//! floor's corner node showed `τ` 1.5 × the largest elsewhere). An entry just
 //! touching its wall (the fill's start) is frictionless until it presses:
 //! stick with no normal force would glue the fill to its walls in the
 //! first iteration (measured: 88 % of the points plastic after it). `k =
@@ -212,6 +219,16 @@ struct Entry {
     k: f64,
     /// The tangential anchor `s` at the start of the increment.
     anchor: f64,
+    /// Another active entry at the same node whose wall is not parallel
+    /// to this one (a corner; its normal and whether it is bilateral):
+    /// while it presses too, the two normals hold the node and this
+    /// entry's friction does not act (module docs, **Walls**).
+    across: Option<(Vec2, bool)>,
+    /// Whether that entry pressed at the start of the increment: its
+    /// state then, not at the iterate, so that the two entries' statuses
+    /// do not chase each other (the silo-in-silo's inner hopper cycled
+    /// and did not converge when each read the other's at the iterate).
+    held: bool,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -241,6 +258,13 @@ impl Entry {
             return (ContactForce::default(), Status::Open);
         }
         let f_n = self.k * gap;
+        if self.held {
+            let held = ContactForce {
+                normal: -f_n,
+                tangential: 0.0,
+            };
+            return (held, Status::Slip { slope: 0.0 });
+        }
         let f_t = self.k * (d.dot(&tangent(self.normal)) - self.anchor);
         let limit = self.support.mu * f_n.abs();
         // Stick needs a normal force to hold it: an entry just touching its
@@ -482,11 +506,14 @@ impl Solve {
                             support,
                             k: PENALTY * stiff,
                             anchor: 0.0,
+                            across: None,
+                            held: false,
                         })
                     })
                     .collect()
             })
             .collect();
+        let walls = corners(walls, sim.walls.iter().chain(closures));
         let pattern =
             SparseColMat::<usize, f64>::try_new_from_triplets(unknowns, unknowns, &material)
                 .map_err(|e| QuasiStaticError::Singular(format!("{e:?}")))?;
@@ -793,7 +820,11 @@ impl Solve {
         }
         for e in self.walls.iter_mut().flatten().flatten() {
             let (f, status) = e.force(u);
-            let along = e.displacement(u).dot(&tangent(e.normal));
+            let d = e.displacement(u);
+            e.held = e
+                .across
+                .is_some_and(|(n, bilateral)| bilateral || d.dot(&n) >= 0.0);
+            let along = d.dot(&tangent(e.normal));
             e.anchor = match status {
                 Status::Open => along,
                 // F_T = −f.tangential = k (u·t − s)
@@ -813,6 +844,41 @@ impl Solve {
             })
             .collect()
     }
+}
+
+/// Each entry's [`Entry::across`]: the first other active entry at its
+/// node whose normal is more than the corner angle away from its own, nor
+/// opposite (a partition's two faces at its tip hold the node along one
+/// line only, so their friction stays). Every entry starts held (the
+/// fill starts against its walls).
+fn corners<'a>(
+    mut walls: Vec<Vec<Option<Entry>>>,
+    passes: impl Iterator<Item = &'a Box<dyn WallPass>>,
+) -> Vec<Vec<Option<Entry>>> {
+    let sin_corner = mpm_contact::CORNER_ANGLE_DEG.to_radians().sin();
+    let mut at_node: std::collections::BTreeMap<u32, Vec<(Vec2, bool)>> = Default::default();
+    let nodes: Vec<&[mpm_contact::WallNode]> = passes.map(|w| w.nodes()).collect();
+    for (entries, nodes) in walls.iter().zip(&nodes) {
+        for (e, w) in entries.iter().zip(nodes.iter()) {
+            if let Some(e) = e {
+                let list = at_node.entry(w.node).or_default();
+                list.push((e.normal, e.support.bilateral));
+            }
+        }
+    }
+    for (entries, nodes) in walls.iter_mut().zip(&nodes) {
+        for (e, w) in entries.iter_mut().zip(nodes.iter()) {
+            if let Some(e) = e {
+                let n = e.normal;
+                e.across = at_node[&w.node]
+                    .iter()
+                    .copied()
+                    .find(|(m, _)| (n.x * m.y - n.y * m.x).abs() > sin_corner);
+                e.held = e.across.is_some();
+            }
+        }
+    }
+    walls
 }
 
 /// The unknowns of a point's six displacement components (`NONE` where
