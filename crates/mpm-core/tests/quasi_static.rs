@@ -236,3 +236,64 @@ fn check_janssen(sim: &Simulation<PlaneStrain, TriMesh>, report: &QuasiStaticRep
     println!("K = {k:.3}, mean wall pressure {mean:.1} Pa against Janssen's {want:.1} Pa");
     assert!((mean - want).abs() < 0.1 * want, "{mean} against {want}");
 }
+
+/// The bin of `plastic_bin` standing on a friction floor instead of fixed
+/// nodes: its two bottom corners are nodes the floor and a side wall
+/// share. At rest the two normals hold such a node, so neither entry's
+/// friction acts there (the static form of the dynamic pass's normals
+/// first); before, the floor's tangential spring took a share of the push
+/// into the side wall. Elsewhere the floor's friction acts, and the walls
+/// carry the weight.
+#[test]
+fn a_bin_corner_is_held_by_the_two_normals_and_no_friction() {
+    let (w, height) = (1.0, 3.0);
+    let mesh = rectangle(0.0, 0.0, w, height + 0.3, 10, 33, Diagonal::Alternating).unwrap();
+    let c = NodeConstraints::new(mesh.node_count());
+    let mut sim = Simulation::<PlaneStrain, TriMesh>::new(mesh.clone(), params(), c).unwrap();
+    let dp = DruckerPragerParams {
+        young: 1e6,
+        poisson: 0.3,
+        friction_angle: 30.0,
+    }
+    .build()
+    .unwrap();
+    let g = sim.add_group(Box::new(Group::new(dp, 0)));
+    sim.add_particles(g, &fill::<PlaneStrain>(&mesh, height))
+        .unwrap();
+    let mu = 20f64.to_radians().tan();
+    let lines = [
+        ("floor", [Vec2::new(0.0, 0.0), Vec2::new(w, 0.0)]),
+        ("left", [Vec2::new(0.0, 0.0), Vec2::new(0.0, height + 0.3)]),
+        ("right", [Vec2::new(w, 0.0), Vec2::new(w, height + 0.3)]),
+    ];
+    for (name, line) in lines {
+        let law = PenaltyCoulomb::new(mu, 1.0).unwrap();
+        let wall = Wall::on_mesh::<PlaneStrain>(name, law, &mesh, &line, 1e-6).unwrap();
+        sim.add_wall(Box::new(wall));
+    }
+    let report = sim.settle(&QuasiStatic::default(), &[]).unwrap_or_else(|e| panic!("{e}"));
+    let weight: f64 = sim.groups()[0].particles().mass.iter().sum::<f64>() * G;
+    let mut up = 0.0;
+    let mut floor_friction = 0.0f64;
+    for (k, wall) in sim.walls().iter().enumerate() {
+        for (e, f) in wall.nodes().iter().zip(&report.wall_forces[k]) {
+            up += f.vector(e.normal).y;
+            let corner = e.position.y == 0.0 && (e.position.x == 0.0 || e.position.x == w);
+            if corner {
+                assert!(
+                    f.tangential == 0.0,
+                    "{} at ({}, {}): {f:?}",
+                    wall.name(),
+                    e.position.x,
+                    e.position.y
+                );
+                assert!(f.normal < 0.0, "{}: the corner presses: {f:?}", wall.name());
+            } else if k == 0 {
+                floor_friction = floor_friction.max(f.tangential.abs());
+            }
+        }
+    }
+    println!("weight {weight:.1} N, walls {up:.1} N, floor friction up to {floor_friction:.1} N");
+    assert!((up - weight).abs() < 1e-6 * weight, "{up} against {weight}");
+    assert!(floor_friction > 1.0, "the floor's friction acts away from the corners");
+}
