@@ -162,13 +162,13 @@ fn an_increment_that_does_not_converge_is_halved_then_reported() {
     );
 }
 
-/// The Drucker–Prager bin of `plastic_bin_with_friction_walls_follows_janssen`, and its width.
-fn plastic_bin() -> (Simulation<PlaneStrain, TriMesh>, f64) {
-    let (w, height) = (1.0, 3.0);
-    let mesh = rectangle(0.0, 0.0, w, height + 0.3, 10, 33, Diagonal::Alternating).unwrap();
+/// A Drucker–Prager fill 3 m deep in a bin 1 m wide (no walls yet), its
+/// floor's nodes fixed if `fix_floor`; the mesh.
+fn dp_bin(fix_floor: bool) -> (Simulation<PlaneStrain, TriMesh>, TriMesh) {
+    let mesh = rectangle(0.0, 0.0, 1.0, 3.3, 10, 33, Diagonal::Alternating).unwrap();
     let mut c = NodeConstraints::new(mesh.node_count());
     for (k, x) in mesh.nodes().iter().enumerate() {
-        if x.y.abs() < 1e-9 {
+        if fix_floor && x.y.abs() < 1e-9 {
             c.fix(k);
         }
     }
@@ -181,8 +181,15 @@ fn plastic_bin() -> (Simulation<PlaneStrain, TriMesh>, f64) {
     .build()
     .unwrap();
     let g = sim.add_group(Box::new(Group::new(dp, 0)));
-    sim.add_particles(g, &fill::<PlaneStrain>(&mesh, height))
+    sim.add_particles(g, &fill::<PlaneStrain>(&mesh, 3.0))
         .unwrap();
+    (sim, mesh)
+}
+
+/// The Drucker–Prager bin of `plastic_bin_with_friction_walls_follows_janssen`, and its width.
+fn plastic_bin() -> (Simulation<PlaneStrain, TriMesh>, f64) {
+    let (w, height) = (1.0, 3.0);
+    let (mut sim, mesh) = dp_bin(true);
     let mu = 20f64.to_radians().tan();
     for (name, xw) in [("left", 0.0), ("right", w)] {
         let line = [Vec2::new(xw, 0.0), Vec2::new(xw, height + 0.3)];
@@ -247,19 +254,7 @@ fn check_janssen(sim: &Simulation<PlaneStrain, TriMesh>, report: &QuasiStaticRep
 #[test]
 fn a_bin_corner_is_held_by_the_two_normals_and_no_friction() {
     let (w, height) = (1.0, 3.0);
-    let mesh = rectangle(0.0, 0.0, w, height + 0.3, 10, 33, Diagonal::Alternating).unwrap();
-    let c = NodeConstraints::new(mesh.node_count());
-    let mut sim = Simulation::<PlaneStrain, TriMesh>::new(mesh.clone(), params(), c).unwrap();
-    let dp = DruckerPragerParams {
-        young: 1e6,
-        poisson: 0.3,
-        friction_angle: 30.0,
-    }
-    .build()
-    .unwrap();
-    let g = sim.add_group(Box::new(Group::new(dp, 0)));
-    sim.add_particles(g, &fill::<PlaneStrain>(&mesh, height))
-        .unwrap();
+    let (mut sim, mesh) = dp_bin(false);
     let mu = 20f64.to_radians().tan();
     let lines = [
         ("floor", [Vec2::new(0.0, 0.0), Vec2::new(w, 0.0)]),
@@ -271,7 +266,9 @@ fn a_bin_corner_is_held_by_the_two_normals_and_no_friction() {
         let wall = Wall::on_mesh::<PlaneStrain>(name, law, &mesh, &line, 1e-6).unwrap();
         sim.add_wall(Box::new(wall));
     }
-    let report = sim.settle(&QuasiStatic::default(), &[]).unwrap_or_else(|e| panic!("{e}"));
+    let report = sim
+        .settle(&QuasiStatic::default(), &[])
+        .unwrap_or_else(|e| panic!("{e}"));
     let weight: f64 = sim.groups()[0].particles().mass.iter().sum::<f64>() * G;
     let mut up = 0.0;
     let mut floor_friction = 0.0f64;
@@ -295,5 +292,8 @@ fn a_bin_corner_is_held_by_the_two_normals_and_no_friction() {
     }
     println!("weight {weight:.1} N, walls {up:.1} N, floor friction up to {floor_friction:.1} N");
     assert!((up - weight).abs() < 1e-6 * weight, "{up} against {weight}");
-    assert!(floor_friction > 1.0, "the floor's friction acts away from the corners");
+    assert!(
+        floor_friction > 1.0,
+        "the floor's friction acts away from the corners"
+    );
 }
