@@ -61,7 +61,7 @@
 
 use std::collections::BTreeMap;
 
-use mpm_mesh::{ring_moment, Coverage, Kinematics, Mesh, NodeId, Polyline, TriMesh, Vec2};
+use mpm_mesh::{cross, ring_moment, Coverage, Kinematics, Mesh, NodeId, Polyline, TriMesh, Vec2};
 
 use crate::WallError;
 
@@ -293,9 +293,4 @@ pub fn wall_nodes<K: Kinematics>(
             .then(k.cmp(l))
     });
     Ok(out.into_iter().map(|(w, _)| w).collect())
-}
-
-#[inline]
-fn cross(a: Vec2, b: Vec2) -> f64 {
-    a.x * b.y - a.y * b.x
 }

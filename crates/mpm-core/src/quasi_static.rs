@@ -73,7 +73,7 @@ use faer::sparse::linalg::solvers::{Lu, SymbolicLu};
 use faer::sparse::{SparseColMat, Triplet};
 use mpm_constitutive::{Sym3, UpdateCounts};
 use mpm_contact::{tangent, ContactForce, Support, WallPass};
-use mpm_mesh::{Mesh, ShapeStencil, Vec2};
+use mpm_mesh::{cross, Mesh, ShapeStencil, Vec2};
 
 use crate::simulation::Simulation;
 use crate::transfer::Transfer;
@@ -849,7 +849,7 @@ impl Solve {
 /// Each entry's [`Entry::across`]: the first other active entry at its
 /// node whose normal is more than the corner angle away from its own, nor
 /// opposite (a partition's two faces at its tip hold the node along one
-/// line only, so their friction stays). Every entry starts held (the
+/// line only, so their friction stays). A corner entry starts held (the
 /// fill starts against its walls).
 fn corners<'a>(
     mut walls: Vec<Vec<Option<Entry>>>,
@@ -873,7 +873,7 @@ fn corners<'a>(
                 e.across = at_node[&w.node]
                     .iter()
                     .copied()
-                    .find(|(m, _)| (n.x * m.y - n.y * m.x).abs() > sin_corner);
+                    .find(|&(m, _)| cross(n, m).abs() > sin_corner);
                 e.held = e.across.is_some();
             }
         }

@@ -50,7 +50,7 @@ pub use polyline::{Coverage, Gap, Polyline};
 pub use quad_grid::{Bilinear, Gimp, QuadGrid, QuadShape, QuadStencil};
 pub use split::{split_along, SplitError};
 pub use structured::{rectangle, Diagonal};
-pub use tri_mesh::{MeshStats, TriMesh, TriStencil, DEGENERATE_TOL};
+pub use tri_mesh::{cross, MeshStats, TriMesh, TriStencil, DEGENERATE_TOL};
 
 /// A point or vector in the plane (`x` = radius in axisymmetry).
 pub type Vec2 = nalgebra::Vector2<f64>;

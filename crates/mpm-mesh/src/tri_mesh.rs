@@ -44,7 +44,7 @@ pub const DEGENERATE_TOL: f64 = 1e-12;
 
 /// `a × b = a_x b_y − a_y b_x` (the z component of the 3-D cross product).
 #[inline]
-pub(crate) fn cross(a: Vec2, b: Vec2) -> f64 {
+pub fn cross(a: Vec2, b: Vec2) -> f64 {
     a.x * b.y - a.y * b.x
 }
 
