@@ -95,6 +95,7 @@ fn scatter(grid: &mut Grid, partials: &mut Vec<NodalSums>, f: &Fixture) {
                 &f.particles,
                 &states,
                 &f.stencils,
+                f.mesh.gradient_table(),
                 nodes,
                 range,
                 GRAVITY,
@@ -213,6 +214,7 @@ fn fixture() -> Fixture {
     g2p::strain_and_move::<PlaneStrain, _>(
         &mut moved,
         &f.stencils,
+        f.mesh.gradient_table(),
         &grid.velocity,
         &grid.velocity,
         Some(&grid.sums.mass),
@@ -309,6 +311,7 @@ fn phases(c: &mut Criterion) {
                     g2p::strain_and_move::<PlaneStrain, _>(
                         &mut p,
                         &f.stencils,
+                        f.mesh.gradient_table(),
                         &f.grid.velocity,
                         &f.grid.velocity,
                         Some(&f.grid.sums.mass),

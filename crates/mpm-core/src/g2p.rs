@@ -12,28 +12,38 @@ use crate::Kinematics;
 
 /// Strain increment `Δε = Δt sym(Σ v_I ⊗ ∇N_I)` (plus `Δt Σ N_I v_xI / x_P`
 /// in the hoop component) and spin increment
-/// `Δω_xy = Δt ½(∂v_x/∂y − ∂v_y/∂x)` at a particle at `x`.
+/// `Δω_xy = Δt ½(∂v_x/∂y − ∂v_y/∂x)` at a particle at `x` (the stencil's
+/// gradients from `gradients`, [`mpm_mesh::Mesh::gradient_table`]).
 #[inline]
 pub fn increments<K: Kinematics, S: ShapeStencil>(
     st: &S,
+    gradients: &S::GradientTable,
     nodal_velocity: &[Vec2],
     x: Vec2,
     dt: f64,
 ) -> (Sym3, f64) {
-    increments_of::<K, S>(st, |node, _| nodal_velocity[node as usize], x, dt)
+    increments_of::<K, S>(
+        st,
+        gradients,
+        |node, _| nodal_velocity[node as usize],
+        x,
+        dt,
+    )
 }
 
 /// [`increments`] with node `I`'s velocity `velocity(I, N_I)`.
 #[inline(always)]
 fn increments_of<K: Kinematics, S: ShapeStencil>(
     st: &S,
+    gradients: &S::GradientTable,
     velocity: impl Fn(u32, f64) -> Vec2,
     x: Vec2,
     dt: f64,
 ) -> (Sym3, f64) {
     // L_ij = ∂v_i/∂x_j
     let (mut lxx, mut lxy, mut lyx, mut lyy, mut hoop) = (0.0, 0.0, 0.0, 0.0, 0.0);
-    for ((&node, &n), g) in st.nodes().iter().zip(st.values()).zip(st.gradients()) {
+    let grads = st.gradients(gradients);
+    for ((&node, &n), g) in st.nodes().iter().zip(st.values()).zip(grads) {
         let v = velocity(node, n);
         lxx += v.x * g.x;
         lxy += v.x * g.y;
@@ -82,6 +92,7 @@ pub const LONE_MIN_SHARE: f64 = 0.1;
 pub fn strain_and_move<K: Kinematics, S: ShapeStencil>(
     p: &mut Particles,
     stencils: &[S],
+    gradients: &S::GradientTable,
     strain_field: &[Vec2],
     move_field: &[Vec2],
     alone: Option<&[f64]>,
@@ -100,6 +111,7 @@ pub fn strain_and_move<K: Kinematics, S: ShapeStencil>(
             (*de, *dw) = match alone {
                 Some(mass) if is_alone(st, mass, m) => increments_of::<K, S>(
                     st,
+                    gradients,
                     |node, n| {
                         let field = if n >= LONE_MIN_SHARE {
                             move_field
@@ -111,7 +123,7 @@ pub fn strain_and_move<K: Kinematics, S: ShapeStencil>(
                     *xp,
                     dt,
                 ),
-                _ => increments::<K, S>(st, strain_field, *xp, dt),
+                _ => increments::<K, S>(st, gradients, strain_field, *xp, dt),
             };
             *xp += crate::transfer::interpolate(st, move_field) * dt;
         });

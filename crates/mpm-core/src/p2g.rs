@@ -16,7 +16,8 @@ use crate::transfer::Transfer;
 use crate::Kinematics;
 
 /// Scatter mass, momentum and force of particles `range` of `p` (with
-/// transfer states `states`; node coordinates `nodes`).
+/// transfer states `states`; node coordinates `nodes`; the stencils'
+/// gradients from `gradients`, [`mpm_mesh::Mesh::gradient_table`]).
 ///
 /// `(m v)_I += N_I M_P v_PI` with `v_PI` the velocity the transfer carries
 /// to node `I` ([`Transfer::node_velocity`]; `V_P` for PIC/FLIP), and
@@ -27,6 +28,7 @@ pub fn scatter_all<K: Kinematics, T: Transfer, S: ShapeStencil>(
     p: &Particles,
     states: &[T::State],
     stencils: &[S],
+    gradients: &S::GradientTable,
     nodes: &[Vec2],
     range: Range<usize>,
     gravity: Vec2,
@@ -42,7 +44,8 @@ pub fn scatter_all<K: Kinematics, T: Transfer, S: ShapeStencil>(
         );
         let carried = T::carried(&states[i], st, nodes, x);
         let mb = gravity * m;
-        for ((&node, &n), g) in st.nodes().iter().zip(st.values()).zip(st.gradients()) {
+        let grads = st.gradients(gradients);
+        for ((&node, &n), g) in st.nodes().iter().zip(st.values()).zip(grads) {
             let k = node as usize;
             let mv = T::node_velocity(&carried, v, offset::<T>(nodes, k, x)) * m;
             out.mass[k] += m * n;

@@ -420,7 +420,7 @@ impl Solve {
                 points.push(Point {
                     nodes,
                     values,
-                    gradients: std::array::from_fn(|a| st.gradients()[a]),
+                    gradients: std::array::from_fn(|a| st.gradients(mesh.gradient_table())[a]),
                     hoop: values.map(|n| K::hoop_row(n, x)),
                     volume: p.volume[i],
                     mass: p.mass[i],

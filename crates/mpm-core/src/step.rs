@@ -216,6 +216,7 @@ impl<K: Kinematics, M: Mesh, T: Transfer> Simulation<K, M, T> {
     /// forces.
     fn particle_to_grid(&mut self, gravity: Vec2) {
         let (stencils, states, nodes) = (&self.stencils, &self.transfer_state, self.mesh.nodes());
+        let gradients = self.mesh.gradient_table();
         let grid = &mut self.grid;
         let n = grid.len();
         scatter(
@@ -224,7 +225,10 @@ impl<K: Kinematics, M: Mesh, T: Transfer> Simulation<K, M, T> {
             n,
             &self.groups,
             |out, p, s, range| {
-                p2g::scatter_all::<K, T, _>(out, p, &states[s], &stencils[s], nodes, range, gravity)
+                let st = &stencils[s];
+                p2g::scatter_all::<K, T, _>(
+                    out, p, &states[s], st, gradients, nodes, range, gravity,
+                )
             },
         );
         if self.params.mass.is_consistent() {
@@ -349,6 +353,7 @@ impl<K: Kinematics, M: Mesh, T: Transfer> Simulation<K, M, T> {
             g2p::strain_and_move::<K, _>(
                 group.particles_mut(),
                 &self.stencils[g],
+                self.mesh.gradient_table(),
                 strain_field,
                 &self.grid.velocity,
                 alone,
@@ -381,12 +386,13 @@ impl<K: Kinematics, M: Mesh, T: Transfer> Simulation<K, M, T> {
                 };
             });
         let field = &grid.gradient_field;
+        let gradients = self.mesh.gradient_table();
         for (states, st) in self.transfer_state.iter_mut().zip(&self.stencils) {
             states
                 .par_iter_mut()
                 .zip(st.par_iter())
                 .with_min_len(crate::MIN_LEN)
-                .for_each(|(state, st)| T::velocity_gradient(state, st, field));
+                .for_each(|(state, st)| T::velocity_gradient(state, st, gradients, field));
         }
     }
 

@@ -85,6 +85,9 @@ impl Mesh for PeriodicStrip {
         }
         s
     }
+    fn gradient_table(&self) -> &[[Vec2; 3]] {
+        self.inner.gradient_table()
+    }
     fn boundary_edges(&self) -> &[[NodeId; 2]] {
         self.inner.boundary_edges()
     }

@@ -42,7 +42,7 @@ fn rigid_rotation_rotates_stress_and_creates_none() {
             let c = mesh.locate(*x, cell).unwrap();
             cell = Some(c);
             let st = mesh.stencil(c, *x);
-            let (de, dw) = increments::<PlaneStrain, _>(&st, &nodal, *x, dt);
+            let (de, dw) = increments::<PlaneStrain, _>(&st, mesh.gradient_table(), &nodal, *x, dt);
             assert!(de.norm() < 1e-14, "rigid motion strains: {de:?}");
             for stress in [&mut *s, &mut *z] {
                 *stress = jaumann_rotate(stress, dw);

@@ -31,7 +31,7 @@ fn particles<K: Kinematics>(
         };
         p.push(i as u32, &init, cell);
         let st = mesh.stencil(cell, x);
-        p.strain_increment[i] = increments::<K, _>(&st, nodal, x, 1e-3).0;
+        p.strain_increment[i] = increments::<K, _>(&st, mesh.gradient_table(), nodal, x, 1e-3).0;
         stencils.push(st);
     }
     (p, stencils)

@@ -10,14 +10,22 @@ pub type NodeId = u32;
 /// The nodes a point interacts with, their shape function values `N_I(x)`
 /// and gradients `∇N_I(x)`, as fixed-size arrays behind slices so that the
 /// core's loops are monomorphised and unrolled.
+///
+/// The gradients are read through the mesh's [`Mesh::gradient_table`]: a
+/// linear triangle's are constant over its cell, so its stencil keeps the
+/// cell and the mesh keeps the gradients, once per cell (the stencil is 40
+/// bytes, not 88: of the step's passes over the stencils only P2G and the
+/// strain read gradients). A stencil that carries its own (the grid's)
+/// has the table `()`.
 pub trait ShapeStencil: Copy + Send + Sync {
+    /// Where gradients are kept that the stencil does not carry.
+    type GradientTable: ?Sized + Sync;
     fn nodes(&self) -> &[NodeId];
     fn values(&self) -> &[f64];
-    fn gradients(&self) -> &[Vec2];
+    fn gradients<'a>(&'a self, table: &'a Self::GradientTable) -> &'a [Vec2];
 }
 
-/// A stencil of `N` nodes stored as arrays: the linear triangle's
-/// ([`crate::TriStencil`], `N = 3`) and the grid's
+/// A stencil of `N` nodes stored as arrays, gradients included: the grid's
 /// ([`crate::QuadStencil`], 4 bilinear, 9 uGIMP). Entries a shape function
 /// does not reach (a grid stencil beyond the grid) have value and gradient
 /// zero and repeat the nearest node's id.
@@ -29,6 +37,7 @@ pub struct FixedStencil<const N: usize> {
 }
 
 impl<const N: usize> ShapeStencil for FixedStencil<N> {
+    type GradientTable = ();
     #[inline]
     fn nodes(&self) -> &[NodeId] {
         &self.nodes
@@ -38,7 +47,7 @@ impl<const N: usize> ShapeStencil for FixedStencil<N> {
         &self.values
     }
     #[inline]
-    fn gradients(&self) -> &[Vec2] {
+    fn gradients<'a>(&'a self, _: &'a ()) -> &'a [Vec2] {
         &self.gradients
     }
 }
@@ -57,6 +66,8 @@ pub trait Mesh: Send + Sync {
     fn locate(&self, x: Vec2, hint: Option<CellId>) -> Option<CellId>;
     /// Shape functions of `cell` evaluated at `x` (which should lie in it).
     fn stencil(&self, cell: CellId, x: Vec2) -> Self::Stencil;
+    /// What [`ShapeStencil::gradients`] reads the stencils' gradients from.
+    fn gradient_table(&self) -> &<Self::Stencil as ShapeStencil>::GradientTable;
     /// Move a particle's `cell` and `stencil` to where `x` is now (walking
     /// from `cell`): what the relocation of a step gives the next one;
     /// `false`, both untouched, if `x` left the mesh. A mesh may reuse what

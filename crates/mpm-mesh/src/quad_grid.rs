@@ -32,7 +32,7 @@ pub type QuadStencil<const N: usize> = FixedStencil<N>;
 
 /// The shape functions of a [`QuadGrid`]: [`Bilinear`] or [`Gimp`].
 pub trait QuadShape: Copy + Send + Sync + std::fmt::Debug {
-    type Stencil: ShapeStencil + std::fmt::Debug + PartialEq;
+    type Stencil: ShapeStencil<GradientTable = ()> + std::fmt::Debug + PartialEq;
     /// The half-widths `(ℓ_x, ℓ_y)` in cell units this shape gives on a
     /// grid of `cell` size, or why it cannot.
     fn half_width(&self, cell: Vec2) -> Result<[f64; 2], MeshError>;
@@ -264,6 +264,10 @@ impl<S: QuadShape> Mesh for QuadGrid<S> {
     #[inline]
     fn stencil(&self, cell: CellId, x: Vec2) -> S::Stencil {
         S::stencil(self, cell, x)
+    }
+    /// None: a grid stencil carries its gradients.
+    fn gradient_table(&self) -> &() {
+        &()
     }
     fn boundary_edges(&self) -> &[[NodeId; 2]] {
         &self.boundary_edges

@@ -36,7 +36,7 @@ use std::collections::HashMap;
 use std::fmt;
 
 use crate::bucket_grid::BucketGrid;
-use crate::{CellId, FixedStencil, Mesh, MeshError, NodeId, Vec2};
+use crate::{CellId, Mesh, MeshError, NodeId, ShapeStencil, Vec2};
 
 /// Relative area below which a cell counts as degenerate:
 /// `A < DEGENERATE_TOL · (longest edge)²`.
@@ -48,8 +48,32 @@ pub fn cross(a: Vec2, b: Vec2) -> f64 {
     a.x * b.y - a.y * b.x
 }
 
-/// Shape functions of one cell at one point: three nodes, `N_I(x)`, `∇N_I`.
-pub type TriStencil = FixedStencil<3>;
+/// Shape functions of one cell at one point: three nodes and `N_I(x)`; the
+/// gradients `∇N_I` are the cell's, in the mesh's table
+/// ([`Mesh::gradient_table`], indexed by `cell`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TriStencil {
+    pub nodes: [NodeId; 3],
+    pub cell: CellId,
+    pub values: [f64; 3],
+}
+
+impl ShapeStencil for TriStencil {
+    /// The constant gradients of each cell.
+    type GradientTable = [[Vec2; 3]];
+    #[inline]
+    fn nodes(&self) -> &[NodeId] {
+        &self.nodes
+    }
+    #[inline]
+    fn values(&self) -> &[f64] {
+        &self.values
+    }
+    #[inline]
+    fn gradients<'a>(&'a self, table: &'a [[Vec2; 3]]) -> &'a [Vec2] {
+        &table[self.cell as usize]
+    }
+}
 
 /// Quality and size figures of a mesh (see [`TriMesh::stats`]).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -321,8 +345,8 @@ impl TriMesh {
     pub(crate) fn stencil_from(&self, cell: CellId, values: [f64; 3]) -> TriStencil {
         TriStencil {
             nodes: self.cells[cell as usize],
+            cell,
             values,
-            gradients: self.gradients[cell as usize],
         }
     }
 }
@@ -348,11 +372,11 @@ impl Mesh for TriMesh {
 
     /// The walk's last barycentric coordinates are the shape functions.
     /// Most particles stay in their cell from one step to the next: then
-    /// only the values change (24 of the stencil's 88 bytes written).
+    /// only the values change (24 of the stencil's 40 bytes written).
     #[inline]
     fn relocate(&self, x: Vec2, cell: &mut CellId, stencil: &mut TriStencil) -> bool {
         match crate::locate::locate_with_values(self, x, Some(*cell)) {
-            Some((c, l)) if c == *cell && stencil.nodes == self.cells[c as usize] => {
+            Some((c, l)) if c == *cell && c == stencil.cell => {
                 stencil.values = l;
                 true
             }
@@ -370,6 +394,10 @@ impl Mesh for TriMesh {
     #[inline]
     fn stencil(&self, cell: CellId, x: Vec2) -> TriStencil {
         self.stencil_from(cell, self.barycentric(cell, x))
+    }
+
+    fn gradient_table(&self) -> &[[Vec2; 3]] {
+        &self.gradients
     }
 
     fn boundary_edges(&self) -> &[[NodeId; 2]] {

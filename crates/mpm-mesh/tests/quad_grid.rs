@@ -30,7 +30,12 @@ fn dense<S: QuadShape>(g: &QuadGrid<S>, x: Vec2) -> (Vec<f64>, Vec<Vec2>) {
     let s = g.stencil(c, x);
     let mut v = vec![0.0; g.node_count()];
     let mut d = vec![Vec2::zeros(); g.node_count()];
-    for ((&n, &w), gr) in s.nodes().iter().zip(s.values()).zip(s.gradients()) {
+    for ((&n, &w), gr) in s
+        .nodes()
+        .iter()
+        .zip(s.values())
+        .zip(s.gradients(g.gradient_table()))
+    {
         v[n as usize] += w;
         d[n as usize] += gr;
     }
@@ -60,7 +65,12 @@ fn sums<S: QuadShape>(g: &QuadGrid<S>, x: Vec2) -> Sums {
         max: f64::NEG_INFINITY,
         scale: 0.0,
     };
-    for ((&i, &w), gr) in s.nodes().iter().zip(s.values()).zip(s.gradients()) {
+    for ((&i, &w), gr) in s
+        .nodes()
+        .iter()
+        .zip(s.values())
+        .zip(s.gradients(g.gradient_table()))
+    {
         let xi = n[i as usize];
         out.unity += w;
         out.position += xi * w;

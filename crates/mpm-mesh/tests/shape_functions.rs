@@ -51,12 +51,12 @@ proptest! {
         let xr: Vec2 = s.nodes().iter().zip(s.values()).map(|(&i, &w)| n[i as usize] * w).sum();
         prop_assert!((xr - x).norm() < 1e-12, "Σ N x = {:?}, x = {:?}", xr, x);
         // Σ ∇N = 0, relative to |∇N| ~ 1/h.
-        let g: Vec2 = s.gradients().iter().sum();
-        let scale: f64 = s.gradients().iter().map(|g| g.norm()).sum();
+        let g: Vec2 = s.gradients(m.gradient_table()).iter().sum();
+        let scale: f64 = s.gradients(m.gradient_table()).iter().map(|g| g.norm()).sum();
         prop_assert!(g.norm() < 1e-13 * scale, "Σ ∇N = {:?}", g);
         // Σ x_I ⊗ ∇N_I = I (entries |x||∇N| ≲ 3/0.05: tolerance 1e-11).
         let mut t = Matrix2::zeros();
-        for (&i, gi) in s.nodes().iter().zip(s.gradients()) {
+        for (&i, gi) in s.nodes().iter().zip(s.gradients(m.gradient_table())) {
             t += n[i as usize] * gi.transpose();
         }
         prop_assert!((t - Matrix2::identity()).abs().max() < 1e-11, "Σ x ⊗ ∇N = {}", t);
@@ -65,7 +65,7 @@ proptest! {
         let f = |p: Vec2| a + b.dot(&p);
         let fi: f64 = s.nodes().iter().zip(s.values()).map(|(&i, &w)| w * f(n[i as usize])).sum();
         prop_assert!((fi - f(x)).abs() < 1e-11);
-        let gf: Vec2 = s.nodes().iter().zip(s.gradients()).map(|(&i, &gi)| gi * f(n[i as usize])).sum();
+        let gf: Vec2 = s.nodes().iter().zip(s.gradients(m.gradient_table())).map(|(&i, &gi)| gi * f(n[i as usize])).sum();
         prop_assert!((gf - b).norm() < 1e-10, "∇f = {:?}", gf);
     }
 
@@ -91,7 +91,7 @@ proptest! {
             }
         }
         let mut t = Matrix2::zeros();
-        for (&i, gi) in s.nodes().iter().zip(s.gradients()) {
+        for (&i, gi) in s.nodes().iter().zip(s.gradients(m.gradient_table())) {
             t += nodes[i as usize] * gi.transpose();
         }
         prop_assert!((t - Matrix2::identity()).abs().max() < 1e-9, "Σ x ⊗ ∇N = {}", t);

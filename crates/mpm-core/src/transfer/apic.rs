@@ -180,9 +180,14 @@ impl Transfer for Apic {
     }
 
     #[inline]
-    fn velocity_gradient<S: ShapeStencil>(state: &mut ApicState, st: &S, field: &[Vec2]) {
+    fn velocity_gradient<S: ShapeStencil>(
+        state: &mut ApicState,
+        st: &S,
+        gradients: &S::GradientTable,
+        field: &[Vec2],
+    ) {
         let mut l = Matrix2::zeros();
-        for (&k, g) in st.nodes().iter().zip(st.gradients()) {
+        for (&k, g) in st.nodes().iter().zip(st.gradients(gradients)) {
             l += field[k as usize] * g.transpose();
         }
         state.gradient = l;

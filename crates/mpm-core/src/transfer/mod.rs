@@ -76,10 +76,16 @@ pub trait Transfer: Send + Sync + 'static {
     }
 
     /// An affine scheme's velocity gradient at the particle's stencil `st`
-    /// from the nodal velocities `field` (see
-    /// [`Transfer::low_mass_fraction`]), after G2P.
+    /// (its gradients from `gradients`) from the nodal velocities `field`
+    /// (see [`Transfer::low_mass_fraction`]), after G2P.
     #[inline(always)]
-    fn velocity_gradient<S: ShapeStencil>(_state: &mut Self::State, _st: &S, _field: &[Vec2]) {}
+    fn velocity_gradient<S: ShapeStencil>(
+        _state: &mut Self::State,
+        _st: &S,
+        _gradients: &S::GradientTable,
+        _field: &[Vec2],
+    ) {
+    }
 
     /// The particle's own angular momentum per unit mass about its centre,
     /// beyond `x_P × V_P` (APIC: `B_yx − B_xy`; PIC/FLIP: none), so that
