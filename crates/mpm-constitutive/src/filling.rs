@@ -86,16 +86,22 @@ impl FillingParams {
         if !(mu.is_finite() && mu >= 0.0) {
             return Err(ParamError::BulkViscosity(mu));
         }
+        let (kappa, e0) = (
+            positive(self.kappa, ParamError::Kappa)?,
+            positive(self.e0, ParamError::VoidRatio)?,
+        );
         Ok(Filling {
-            kappa: positive(self.kappa, ParamError::Kappa)?,
+            kappa,
             poisson: nu,
-            e0: positive(self.e0, ParamError::VoidRatio)?,
+            e0,
             p0: positive(self.p0, ParamError::ReferencePressure)?,
             m: cone_slope(self.friction_angle)?,
             bulk_viscosity: mu,
             fluidity: positive(self.fluidity, ParamError::Fluidity)?,
             exponent: positive(self.exponent, ParamError::Exponent)?,
             solid_density: positive(self.solid_density, ParamError::SolidDensity)?,
+            log_stiffness: (1.0 + e0) / kappa,
+            shear_per_bulk: 1.5 * (1.0 - 2.0 * nu) / (1.0 + nu),
         })
     }
 }
@@ -113,6 +119,12 @@ pub struct Filling {
     pub fluidity: f64,
     pub exponent: f64,
     pub solid_density: f64,
+    /// `(1+e0)/κ` (the slope of `ln p_el` against `1 − exp ε_vol`) and
+    /// `G/K = 3/2 (1 − 2ν)/(1 + ν)`: computed once by
+    /// [`FillingParams::build`] (each stress update reads both; a law
+    /// whose `e0`, `κ` or `ν` is changed after the build keeps the old).
+    log_stiffness: f64,
+    shear_per_bulk: f64,
 }
 
 /// Per-particle history: the logarithmic volume strain from the reference
@@ -138,7 +150,7 @@ impl Filling {
     /// `K = −dp/dε_vol = p_el (1+e0)/κ exp ε_vol`. Two `exp` calls; `K`
     /// cannot be `0 · ∞` because `exp ε_vol ≤ e^700` is finite.
     pub fn pressure_and_bulk(&self, eps_vol: f64) -> (f64, f64) {
-        let c = (1.0 + self.e0) / self.kappa;
+        let c = self.log_stiffness;
         let x = eps_vol.clamp(-MAX_ABS_EPS_VOL, MAX_ABS_EPS_VOL).exp();
         let p_el = self.p0 * (c * (1.0 - x)).min(MAX_LN_PRESSURE_RATIO).exp();
         (p_el, (p_el * c * x).min(f64::MAX))
@@ -156,7 +168,7 @@ impl Filling {
 
     /// `G = 3/2 (1 − 2ν)/(1 + ν) K` for the tangent bulk modulus `K`.
     fn shear_of_bulk(&self, k: f64) -> f64 {
-        1.5 * (1.0 - 2.0 * self.poisson) / (1.0 + self.poisson) * k
+        self.shear_per_bulk * k
     }
 
     /// `G = 3/2 (1 − 2ν)/(1 + ν) K` (docs/equations.md §Filling model): the

@@ -3,11 +3,15 @@
 
 use crate::{Material, Sym3, Update};
 
-/// Elastic constants, checked on construction.
+/// Elastic constants, checked on construction; `K` and `G` are computed
+/// once there (each stress update reads them: two divisions a particle
+/// when they were derived from `E` and `ν` on every call).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Elasticity {
-    pub young: f64,
-    pub poisson: f64,
+    young: f64,
+    poisson: f64,
+    bulk: f64,
+    shear: f64,
 }
 
 /// Why a set of elastic constants is refused.
@@ -29,19 +33,36 @@ impl Elasticity {
         if !(poisson.is_finite() && poisson > -1.0 && poisson < 0.5) {
             return Err(ElasticityError::Poisson(poisson));
         }
-        Ok(Elasticity { young, poisson })
+        Ok(Elasticity {
+            young,
+            poisson,
+            bulk: young / (3.0 * (1.0 - 2.0 * poisson)),
+            shear: young / (2.0 * (1.0 + poisson)),
+        })
+    }
+
+    /// Young's modulus `E`.
+    #[inline]
+    pub fn young(&self) -> f64 {
+        self.young
+    }
+
+    /// Poisson's ratio `ν`.
+    #[inline]
+    pub fn poisson(&self) -> f64 {
+        self.poisson
     }
 
     /// Bulk modulus `K = E / (3(1 − 2ν))`.
     #[inline]
     pub fn bulk(&self) -> f64 {
-        self.young / (3.0 * (1.0 - 2.0 * self.poisson))
+        self.bulk
     }
 
     /// Shear modulus `G = E / (2(1 + ν))`.
     #[inline]
     pub fn shear(&self) -> f64 {
-        self.young / (2.0 * (1.0 + self.poisson))
+        self.shear
     }
 
     /// Constrained (P-wave) modulus `K + 4G/3`.

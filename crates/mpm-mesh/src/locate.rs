@@ -72,8 +72,12 @@ pub fn walk_with_values(mesh: &TriMesh, x: Vec2, start: CellId) -> (WalkOutcome,
     let mut l = [0.0; 3];
     for _ in 0..MAX_WALK_STEPS {
         l = mesh.barycentric(c, x);
-        let (_, lmin) = argmin(l);
-        if lmin >= -LOCATE_TOL {
+        // `min λ ≥ −tol`, without the branches of an argmin: most walks
+        // end in their first cell, and which coordinate is least is a coin
+        // toss the branch predictor loses.
+        if l.iter()
+            .fold(true, |inside, &li| inside & (li >= -LOCATE_TOL))
+        {
             return (WalkOutcome::Found(c), l);
         }
         let nb = mesh.neighbours[c as usize];
