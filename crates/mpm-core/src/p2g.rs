@@ -33,6 +33,10 @@ pub fn scatter_all<K: Kinematics, T: Transfer, S: ShapeStencil>(
     range: Range<usize>,
     gravity: Vec2,
 ) {
+    // Three arrays of one length: one bounds check a node, not three.
+    let mass = &mut out.mass[..];
+    let momentum = &mut out.momentum[..mass.len()];
+    let force = &mut out.force[..mass.len()];
     for i in range {
         let st = &stencils[i];
         let (m, v, vol, s, x) = (
@@ -48,14 +52,14 @@ pub fn scatter_all<K: Kinematics, T: Transfer, S: ShapeStencil>(
         for ((&node, &n), g) in st.nodes().iter().zip(st.values()).zip(grads) {
             let k = node as usize;
             let mv = T::node_velocity(&carried, v, offset::<T>(nodes, k, x)) * m;
-            out.mass[k] += m * n;
-            out.momentum[k] += mv * n;
+            mass[k] += m * n;
+            momentum[k] += mv * n;
             let hoop = K::hoop_row(n, x);
             let fint = Vec2::new(
                 s.xx * g.x + s.xy * g.y + s.zz * hoop,
                 s.xy * g.x + s.yy * g.y,
             );
-            out.force[k] += mb * n - fint * vol;
+            force[k] += mb * n - fint * vol;
         }
     }
 }

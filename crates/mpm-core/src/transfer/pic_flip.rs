@@ -69,6 +69,8 @@ impl Transfer for PicFlip {
         acceleration: &[Vec2],
         dt: f64,
     ) {
+        // Of one length: one bounds check a node for both fields.
+        let acceleration = &acceleration[..velocity.len()];
         let vg = interpolate(st, velocity);
         let ag = interpolate(st, acceleration);
         *v = (*v + ag * dt) * self.flip + vg * (1.0 - self.flip);
