@@ -41,20 +41,16 @@ impl Sums for NodalSums {
         self.force.fill(Vec2::zeros());
     }
 
+    /// One pass over the nodes for the three sums (one parallel loop a
+    /// step, not two).
     fn sum_of(&mut self, parts: &[NodalSums]) {
         self.mass
             .par_iter_mut()
+            .zip(self.momentum.par_iter_mut().zip(self.force.par_iter_mut()))
             .enumerate()
             .with_min_len(crate::NODE_MIN_LEN)
-            .for_each(|(i, m)| {
+            .for_each(|(i, (m, (mv, f)))| {
                 *m = parts.iter().map(|p| p.mass[i]).sum();
-            });
-        self.momentum
-            .par_iter_mut()
-            .zip(self.force.par_iter_mut())
-            .enumerate()
-            .with_min_len(crate::NODE_MIN_LEN)
-            .for_each(|(i, (mv, f))| {
                 let mut a = Vec2::zeros();
                 let mut b = Vec2::zeros();
                 for p in parts {
