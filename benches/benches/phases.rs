@@ -82,7 +82,6 @@ fn stencils(mesh: &TriMesh, p: &Particles) -> Vec<Stencil> {
 fn scatter(grid: &mut Grid, partials: &mut Vec<NodalSums>, f: &Fixture) {
     let n = f.mesh.node_count();
     let states = vec![(); f.particles.len()];
-    let nodes = f.mesh.nodes();
     p2g::parallel_scatter(
         &mut grid.sums,
         partials,
@@ -95,8 +94,7 @@ fn scatter(grid: &mut Grid, partials: &mut Vec<NodalSums>, f: &Fixture) {
                 &f.particles,
                 &states,
                 &f.stencils,
-                f.mesh.gradient_table(),
-                nodes,
+                &f.mesh,
                 range,
                 GRAVITY,
             )

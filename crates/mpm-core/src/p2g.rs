@@ -7,7 +7,7 @@
 
 use std::ops::Range;
 
-use mpm_mesh::{ShapeStencil, Vec2};
+use mpm_mesh::{Mesh, ShapeStencil, Vec2};
 use rayon::prelude::*;
 
 use crate::grid::{MomentumSums, NodalSums, Sums};
@@ -16,23 +16,23 @@ use crate::transfer::Transfer;
 use crate::Kinematics;
 
 /// Scatter mass, momentum and force of particles `range` of `p` (with
-/// transfer states `states`; node coordinates `nodes`; the stencils'
-/// gradients from `gradients`, [`mpm_mesh::Mesh::gradient_table`]).
+/// transfer states `states`, at their `stencils` on `mesh`: its node
+/// coordinates and the stencils' gradients, [`Mesh::gradient_table`]).
 ///
 /// `(m v)_I += N_I M_P v_PI` with `v_PI` the velocity the transfer carries
 /// to node `I` ([`Transfer::node_velocity`]; `V_P` for PIC/FLIP), and
 /// `f_I += M_P N_I b − V_P B_Iᵀ σ_P`, where the hoop row of `B`
 /// (axisymmetry) adds `−V_P σ_θθ N_I / x_P` to the radial force.
-pub fn scatter_all<K: Kinematics, T: Transfer, S: ShapeStencil>(
+pub fn scatter_all<K: Kinematics, T: Transfer, M: Mesh>(
     out: &mut NodalSums,
     p: &Particles,
     states: &[T::State],
-    stencils: &[S],
-    gradients: &S::GradientTable,
-    nodes: &[Vec2],
+    stencils: &[M::Stencil],
+    mesh: &M,
     range: Range<usize>,
     gravity: Vec2,
 ) {
+    let (nodes, gradients) = (mesh.nodes(), mesh.gradient_table());
     // Three arrays of one length: one bounds check a node, not three.
     let mass = &mut out.mass[..];
     let momentum = &mut out.momentum[..mass.len()];

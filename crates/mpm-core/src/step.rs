@@ -215,8 +215,7 @@ impl<K: Kinematics, M: Mesh, T: Transfer> Simulation<K, M, T> {
     /// P2G: mass, momentum (as the transfer carries it), body and internal
     /// forces.
     fn particle_to_grid(&mut self, gravity: Vec2) {
-        let (stencils, states, nodes) = (&self.stencils, &self.transfer_state, self.mesh.nodes());
-        let gradients = self.mesh.gradient_table();
+        let (stencils, states, mesh) = (&self.stencils, &self.transfer_state, &self.mesh);
         let grid = &mut self.grid;
         let n = grid.len();
         scatter(
@@ -225,10 +224,7 @@ impl<K: Kinematics, M: Mesh, T: Transfer> Simulation<K, M, T> {
             n,
             &self.groups,
             |out, p, s, range| {
-                let st = &stencils[s];
-                p2g::scatter_all::<K, T, _>(
-                    out, p, &states[s], st, gradients, nodes, range, gravity,
-                )
+                p2g::scatter_all::<K, T, M>(out, p, &states[s], &stencils[s], mesh, range, gravity)
             },
         );
         if self.params.mass.is_consistent() {

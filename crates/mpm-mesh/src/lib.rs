@@ -39,7 +39,7 @@ pub use error::MeshError;
 pub use gmsh::{read_msh, read_msh_file, GmshError, GmshMesh};
 pub use kinematics::{ring_moment, Axisymmetric, Kinematics, KinematicsInfo, PlaneStrain};
 pub use locate::{cells_containing, walk, WalkOutcome, LOCATE_TOL, MAX_WALK_STEPS};
-pub use mesh::{CellId, FixedStencil, Mesh, NodeId, ShapeStencil};
+pub use mesh::{CellId, FixedStencil, Gradients, InCell, Mesh, NodeId, ShapeStencil};
 pub use outside::{reach_outside, Reach};
 pub use overlap::overlap_area;
 pub use polygon::{

@@ -25,19 +25,49 @@ pub trait ShapeStencil: Copy + Send + Sync {
     fn gradients<'a>(&'a self, table: &'a Self::GradientTable) -> &'a [Vec2];
 }
 
-/// A stencil of `N` nodes stored as arrays, gradients included: the grid's
-/// ([`crate::QuadStencil`], 4 bilinear, 9 uGIMP). Entries a shape function
-/// does not reach (a grid stencil beyond the grid) have value and gradient
-/// zero and repeat the nearest node's id.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct FixedStencil<const N: usize> {
-    pub nodes: [NodeId; N],
-    pub values: [f64; N],
-    pub gradients: [Vec2; N],
+/// Where a [`FixedStencil`] finds its gradients: in itself (`[Vec2; N]`,
+/// the grid's, whose gradients vary over a cell) or in the mesh's
+/// per-cell table ([`InCell`], the linear triangle's).
+pub trait Gradients: Copy + Send + Sync {
+    type Table: ?Sized + Sync;
+    fn read<'a>(&'a self, table: &'a Self::Table) -> &'a [Vec2];
 }
 
-impl<const N: usize> ShapeStencil for FixedStencil<N> {
-    type GradientTable = ();
+impl<const N: usize> Gradients for [Vec2; N] {
+    type Table = ();
+    #[inline]
+    fn read<'a>(&'a self, _: &'a ()) -> &'a [Vec2] {
+        self
+    }
+}
+
+/// The gradients of the cell `.0`, constant over it, in the mesh's table.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct InCell<const N: usize>(pub CellId);
+
+impl<const N: usize> Gradients for InCell<N> {
+    type Table = [[Vec2; N]];
+    #[inline]
+    fn read<'a>(&'a self, table: &'a [[Vec2; N]]) -> &'a [Vec2] {
+        &table[self.0 as usize]
+    }
+}
+
+/// A stencil of `N` nodes stored as arrays, with its gradients as `G`
+/// says: the linear triangle's ([`crate::TriStencil`], `N = 3`, the
+/// gradients in the cell) and the grid's ([`crate::QuadStencil`], 4
+/// bilinear, 9 uGIMP, the gradients in the stencil). Entries a shape
+/// function does not reach (a grid stencil beyond the grid) have value
+/// and gradient zero and repeat the nearest node's id.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FixedStencil<const N: usize, G = [Vec2; N]> {
+    pub nodes: [NodeId; N],
+    pub values: [f64; N],
+    pub gradients: G,
+}
+
+impl<const N: usize, G: Gradients> ShapeStencil for FixedStencil<N, G> {
+    type GradientTable = G::Table;
     #[inline]
     fn nodes(&self) -> &[NodeId] {
         &self.nodes
@@ -47,8 +77,8 @@ impl<const N: usize> ShapeStencil for FixedStencil<N> {
         &self.values
     }
     #[inline]
-    fn gradients<'a>(&'a self, _: &'a ()) -> &'a [Vec2] {
-        &self.gradients
+    fn gradients<'a>(&'a self, table: &'a G::Table) -> &'a [Vec2] {
+        self.gradients.read(table)
     }
 }
 

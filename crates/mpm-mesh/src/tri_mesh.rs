@@ -36,7 +36,7 @@ use std::collections::HashMap;
 use std::fmt;
 
 use crate::bucket_grid::BucketGrid;
-use crate::{CellId, Mesh, MeshError, NodeId, ShapeStencil, Vec2};
+use crate::{CellId, FixedStencil, InCell, Mesh, MeshError, NodeId, Vec2};
 
 /// Relative area below which a cell counts as degenerate:
 /// `A < DEGENERATE_TOL · (longest edge)²`.
@@ -50,30 +50,9 @@ pub fn cross(a: Vec2, b: Vec2) -> f64 {
 
 /// Shape functions of one cell at one point: three nodes and `N_I(x)`; the
 /// gradients `∇N_I` are the cell's, in the mesh's table
-/// ([`Mesh::gradient_table`], indexed by `cell`).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct TriStencil {
-    pub nodes: [NodeId; 3],
-    pub cell: CellId,
-    pub values: [f64; 3],
-}
-
-impl ShapeStencil for TriStencil {
-    /// The constant gradients of each cell.
-    type GradientTable = [[Vec2; 3]];
-    #[inline]
-    fn nodes(&self) -> &[NodeId] {
-        &self.nodes
-    }
-    #[inline]
-    fn values(&self) -> &[f64] {
-        &self.values
-    }
-    #[inline]
-    fn gradients<'a>(&'a self, table: &'a [[Vec2; 3]]) -> &'a [Vec2] {
-        &table[self.cell as usize]
-    }
-}
+/// ([`Mesh::gradient_table`]), so the stencil keeps the cell: 40 bytes (88
+/// with the gradients in it).
+pub type TriStencil = FixedStencil<3, InCell<3>>;
 
 /// Quality and size figures of a mesh (see [`TriMesh::stats`]).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -345,8 +324,8 @@ impl TriMesh {
     pub(crate) fn stencil_from(&self, cell: CellId, values: [f64; 3]) -> TriStencil {
         TriStencil {
             nodes: self.cells[cell as usize],
-            cell,
             values,
+            gradients: InCell(cell),
         }
     }
 }
@@ -376,7 +355,7 @@ impl Mesh for TriMesh {
     #[inline]
     fn relocate(&self, x: Vec2, cell: &mut CellId, stencil: &mut TriStencil) -> bool {
         match crate::locate::locate_with_values(self, x, Some(*cell)) {
-            Some((c, l)) if c == *cell && c == stencil.cell => {
+            Some((c, l)) if c == *cell && c == stencil.gradients.0 => {
                 stencil.values = l;
                 true
             }
@@ -430,6 +409,13 @@ mod tests {
             Vec2::new(0.0, 1.0),
         ];
         TriMesh::new(nodes, vec![[0, 1, 2], [0, 3, 2]]).unwrap()
+    }
+
+    /// Five passes a step read every particle's stencil: its size is
+    /// memory traffic (docs/performance.md, item 9).
+    #[test]
+    fn a_stencil_is_forty_bytes() {
+        assert_eq!(std::mem::size_of::<TriStencil>(), 40);
     }
 
     #[test]
