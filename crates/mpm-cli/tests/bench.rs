@@ -2,7 +2,7 @@
 //! finite, one row per case and thread count, the counts right). Never the
 //! throughput itself: that depends on the machine and its load.
 
-mod common;
+use crate::common;
 
 use serde_json::Value;
 

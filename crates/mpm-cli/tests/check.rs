@@ -2,7 +2,7 @@
 //! does not fit in memory, a mesh beyond `--max-cells`), `--threads`, and
 //! the help texts.
 
-mod common;
+use crate::common;
 
 use std::path::{Path, PathBuf};
 use std::process::Output;

@@ -2,7 +2,7 @@
 //! drained triaxial path at σ3 = 100 kPa (docs/scenarios.md, Drucker–Prager
 //! single point: q_f = 3 m σ3/(3 − m) = 151.84 kPa at m = 1.00816).
 
-mod common;
+use crate::common;
 
 use std::path::{Path, PathBuf};
 

@@ -1,7 +1,7 @@
 //! `mpm init`: the initial state only, and `--from` a saved snapshot
 //! settled by the quasi-static solve.
 
-mod common;
+use crate::common;
 
 use common::{mpm, out_dir, shipped};
 

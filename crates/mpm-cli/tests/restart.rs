@@ -7,7 +7,7 @@
 //! `--out` beside it are refused.
 #![cfg(unix)]
 
-mod common;
+use crate::common;
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};

@@ -4,7 +4,7 @@
 //! `--collect` writes the same table; `--emit` writes a command per run;
 //! a key the scenario cannot take and a bad value are refused by name.
 
-mod common;
+use crate::common;
 
 use std::path::Path;
 use std::time::SystemTime;

@@ -14,7 +14,7 @@
 //! there is printed by the ignored `measure_triangles_bilinear_gimp`:
 //!
 //! ```sh
-//! cargo test --release -p mpm-core --test quad_grid -- --ignored --nocapture
+//! cargo test --release -p mpm-core --test integration quad_grid:: -- --ignored --nocapture
 //! ```
 
 use std::time::Instant;

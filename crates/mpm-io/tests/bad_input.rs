@@ -2,7 +2,7 @@
 //! column for what does not parse, a sentence that says what to change for
 //! what is unphysical, and never a panic.
 
-mod common;
+use crate::common;
 
 use std::path::Path;
 

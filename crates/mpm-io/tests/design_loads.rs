@@ -3,7 +3,7 @@
 //! describe refused with a reason and the run untouched, and the report's
 //! tables.
 
-mod common;
+use crate::common;
 
 use std::path::Path;
 

@@ -4,7 +4,7 @@
 //! of one particle, a silo that empties, a heap brought to rest under
 //! FLIP, and the reactions of a bin at rest against its weight.
 
-mod common;
+use crate::common;
 
 use common::load;
 use mpm_io::Built;

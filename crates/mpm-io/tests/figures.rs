@@ -349,7 +349,7 @@ fn a_report_needs_a_summary() {
 
 /// 30 000 particles × 10 snapshots, as the seed's axisymmetric runs: the
 /// flow patterns and traction figures of a whole run in seconds.
-/// `cargo test --release -p mpm-io --test figures -- --ignored`.
+/// `cargo test --release -p mpm-io --features figures --test integration figures:: -- --ignored`.
 #[test]
 #[ignore = "timing; run in release"]
 fn thirty_thousand_particles_times_ten_snapshots_draw_quickly() {

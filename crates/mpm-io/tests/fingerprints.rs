@@ -10,10 +10,10 @@
 //! why and by how much the results moved:
 //!
 //! ```sh
-//! MPM_BLESS_FINGERPRINTS=1 cargo test --release -p mpm-io --test fingerprints
+//! MPM_BLESS_FINGERPRINTS=1 cargo test --release -p mpm-io --test integration fingerprints::
 //! ```
 
-mod common;
+use crate::common;
 
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};

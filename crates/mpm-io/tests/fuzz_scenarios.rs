@@ -21,7 +21,7 @@
 //! edits at most halve or double a value (or make it 0, ±1, NaN, ±inf,
 //! 1e±300, which the build refuses quickly).
 
-mod common;
+use crate::common;
 
 use std::path::{Path, PathBuf};
 

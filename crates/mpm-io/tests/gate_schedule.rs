@@ -6,7 +6,7 @@
 //! from `Open`, whose times do not increase, or given beside
 //! `gate_open_at`, is refused at its key.
 
-mod common;
+use crate::common;
 
 use std::path::{Path, PathBuf};
 

@@ -5,7 +5,7 @@
 //! overlap are refused with the area they share. Before, each was meshed
 //! or filled into something else without a word.
 
-mod common;
+use crate::common;
 
 use std::path::PathBuf;
 

@@ -3,7 +3,7 @@
 //! mesher's numbering ("constraint 1", "hole 0"), no "body 0" for a fill
 //! the user wrote as `silo.fill`.
 
-mod common;
+use crate::common;
 
 use common::{assert_refused_at, error, position_of, silo_with, GOOD, SILO};
 

@@ -2,7 +2,7 @@
 //! reactions of a bin at rest against its weight, and the particle
 //! velocities a collapsed heap keeps under FLIP.
 
-mod common;
+use crate::common;
 
 use common::load;
 use mpm_io::Built;

@@ -4,7 +4,7 @@
 //! element's own, no floor), fields written win over either, and `mpm
 //! check`'s solver line says which values are defaults (issue 10).
 
-mod common;
+use crate::common;
 
 use common::{load, with_solver, SILO};
 

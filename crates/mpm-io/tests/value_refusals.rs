@@ -5,7 +5,7 @@
 //! the run, a gate that opens before the start, a filling law whose grains
 //! are lighter than the bulk, and a number where an integer belongs.
 
-mod common;
+use crate::common;
 
 use common::{assert_refused_at, error, load, position_of, silo_with, FED, GOOD};
 use mpm_io::Location;

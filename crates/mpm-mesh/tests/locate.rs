@@ -2,7 +2,7 @@
 //! with far, near and absent hints; points on nodes and edges; outside,
 //! NaN and infinite points.
 
-mod common;
+use crate::common;
 
 use common::*;
 use mpm_mesh::{

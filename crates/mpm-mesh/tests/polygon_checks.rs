@@ -5,7 +5,7 @@
 //! share ([`mpm_mesh::overlap_area`]) and how far an outline reaches
 //! outside a mesh ([`mpm_mesh::reach_outside`]).
 
-mod common;
+use crate::common;
 
 use common::{l_shape, pts};
 use mpm_mesh::overlap::triangulate;

@@ -1,7 +1,7 @@
 //! Meshes of polygonal domains: area, angles, conformity to outline, holes
 //! and constraints, boundary orientation, size.
 
-mod common;
+use crate::common;
 
 use std::collections::HashSet;
 

@@ -1,7 +1,7 @@
 //! Properties of the linear shape functions: partition of unity, linear
 //! reproduction, `Σ ∇N_I = 0`, `Σ x_I ⊗ ∇N_I = I`, Kronecker delta.
 
-mod common;
+use crate::common;
 
 use std::sync::OnceLock;
 
