@@ -12,15 +12,16 @@
 //! | `p2g` | `p2g::parallel_scatter` of `p2g::scatter_all` (PIC/FLIP) |
 //! | `grid_update` | `grid_update::update_grid` with the silo's walls (penalty Coulomb) |
 //! | `g2p` | `Transfer::gather` (FLIP 1) of every particle |
-//! | `strain_and_move` | `g2p::strain_and_move` |
+//! | `strain_and_move` | `g2p::strain_and_move`: the increments, the move, and the relocation with the stability check of speed and position |
 //! | `volumetric_average` | `smoothing::Smoother::apply` |
 //! | `stress/<law>` | `Group::update_stress` (volumes and stresses) of each built-in law on the silo's particles |
 //! | `relocation` | `Mesh::relocate` from the old cell, after one step's move (the next step's cells and stencils) |
 //! | `outlet` | `sinks::taken` of the silo's `Outlet` (the indices of the particles it takes) |
 //!
-//! The MUSL re-map, the stability check (in the
-//! relocation's pass) and the time step are not benched on their own: `mpm bench` reports their share of
-//! the whole step (`Solver::profile_phases`).
+//! The MUSL re-map, the stability check (of stress and volume in the stress
+//! update, of speed and position in the move) and the time step are not
+//! benched on their own: `mpm bench` reports their share of the whole step
+//! (`Solver::profile_phases`).
 
 use std::path::Path;
 
@@ -212,11 +213,12 @@ fn fixture() -> Fixture {
     g2p::strain_and_move::<PlaneStrain, _>(
         &mut moved,
         &f.stencils,
-        f.mesh.gradient_table(),
+        &f.mesh,
         &grid.velocity,
         &grid.velocity,
         Some(&grid.sums.mass),
         DT,
+        &mut g2p::Relocated::default(),
     );
     f.grid = grid;
     f.moved = moved;
@@ -303,20 +305,27 @@ fn phases(c: &mut Criterion) {
             b.iter(|| pool.install(|| gather(&mut p, &f.stencils, nodes, &f.grid)))
         });
         g.bench_function(format!("strain_and_move/{threads}t"), |b| {
-            let mut p = f.moved.clone();
-            b.iter(|| {
-                pool.install(|| {
-                    g2p::strain_and_move::<PlaneStrain, _>(
-                        &mut p,
-                        &f.stencils,
-                        f.mesh.gradient_table(),
-                        &f.grid.velocity,
-                        &f.grid.velocity,
-                        Some(&f.grid.sums.mass),
-                        DT,
-                    )
-                })
-            })
+            let mut next = g2p::Relocated::default();
+            // A fresh copy each time, so that the walks start from where
+            // the particles are (`iter_batched_ref` leaves the copy untimed).
+            b.iter_batched_ref(
+                || f.moved.clone(),
+                |p| {
+                    pool.install(|| {
+                        g2p::strain_and_move::<PlaneStrain, _>(
+                            p,
+                            &f.stencils,
+                            &f.mesh,
+                            &f.grid.velocity,
+                            &f.grid.velocity,
+                            Some(&f.grid.sums.mass),
+                            DT,
+                            &mut next,
+                        )
+                    })
+                },
+                BatchSize::LargeInput,
+            )
         });
         g.bench_function(format!("volumetric_average/{threads}t"), |b| {
             let (mut p, mut smoother) = (f.moved.clone(), Smoother::default());

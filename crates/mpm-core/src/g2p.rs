@@ -4,7 +4,7 @@
 //! [`crate::transfer`].)
 
 use mpm_constitutive::Sym3;
-use mpm_mesh::{ShapeStencil, Vec2};
+use mpm_mesh::{CellId, Mesh, ShapeStencil, Vec2};
 use rayon::prelude::*;
 
 use crate::particles::Particles;
@@ -79,7 +79,16 @@ pub const LONE_MIN_SHARE: f64 = 0.1;
 
 /// Strain and spin increments from the nodal velocities `strain_field`
 /// (USL: `v*`; MUSL: the re-mapped `v**`), evaluated where the stencils were
-/// built, then the move `X ← X + Δt Σ N v*` with `v* = move_field`.
+/// built, then the move `X ← X + Δt Σ N v*` with `v* = move_field`, and
+/// the relocation in the same pass: each moved particle's cell and stencil
+/// on `mesh` (the next step's), written to `next` beside the step's own
+/// `stencils` and `Particles::cell`, which the phases after the move still
+/// read ([`Relocated::swap_into`] makes them current at the step's end).
+///
+/// Returns, in index order, the particles that failed the stability check
+/// (`(i, true)`: a position not finite, or a velocity that crosses the
+/// smallest cell height in `dt`; not relocated) and those that left the
+/// mesh (`(i, false)`: cell and stencil kept).
 ///
 /// `alone`, under MUSL, the nodal masses: a particle that is alone on its
 /// nodes (every node's mass is its own share, [`is_alone`]) takes its
@@ -89,44 +98,117 @@ pub const LONE_MIN_SHARE: f64 = 0.1;
 /// take away: it compresses on landing and can never expand again, and
 /// the locked-in stress pushes it off the floor with energy gained
 /// (docs/extremes.md §Mass and particles).
-pub fn strain_and_move<K: Kinematics, S: ShapeStencil>(
+#[allow(clippy::too_many_arguments)]
+pub fn strain_and_move<K: Kinematics, M: Mesh>(
     p: &mut Particles,
-    stencils: &[S],
-    gradients: &S::GradientTable,
+    stencils: &[M::Stencil],
+    mesh: &M,
     strain_field: &[Vec2],
     move_field: &[Vec2],
     alone: Option<&[f64]>,
     dt: f64,
-) {
-    p.position
+    next: &mut Relocated<M::Stencil>,
+) -> Vec<(usize, bool)> {
+    let gradients = mesh.gradient_table();
+    let reach = mesh.min_height() / dt;
+    let reach2 = reach * reach;
+    next.fit(stencils);
+    let Particles {
+        position,
+        velocity,
+        mass,
+        cell,
+        strain_increment,
+        spin_increment,
+        ..
+    } = p;
+    position
         .par_iter_mut()
         .zip(
-            p.strain_increment
+            strain_increment
                 .par_iter_mut()
-                .zip(p.spin_increment.par_iter_mut()),
+                .zip(spin_increment.par_iter_mut()),
         )
-        .zip(stencils.par_iter().zip(p.mass.par_iter()))
+        .zip(stencils.par_iter().zip(mass.par_iter()))
+        .zip(
+            next.cell
+                .par_iter_mut()
+                .zip(next.stencils.par_iter_mut())
+                .zip(cell.par_iter().zip(velocity.par_iter())),
+        )
+        .enumerate()
         .with_min_len(crate::MIN_LEN)
-        .for_each(|((xp, (de, dw)), (st, &m))| {
-            (*de, *dw) = match alone {
-                Some(mass) if is_alone(st, mass, m) => increments_of::<K, S>(
-                    st,
-                    gradients,
-                    |node, n| {
-                        let field = if n >= LONE_MIN_SHARE {
-                            move_field
-                        } else {
-                            strain_field
-                        };
-                        field[node as usize]
-                    },
-                    *xp,
-                    dt,
-                ),
-                _ => increments::<K, S>(st, gradients, strain_field, *xp, dt),
-            };
-            *xp += crate::transfer::interpolate(st, move_field) * dt;
-        });
+        .filter_map(
+            |(i, (((xp, (de, dw)), (st, &m)), ((next_cell, next_st), (&c, v))))| {
+                (*de, *dw) = match alone {
+                    Some(mass) if is_alone(st, mass, m) => increments_of::<K, M::Stencil>(
+                        st,
+                        gradients,
+                        |node, n| {
+                            let field = if n >= LONE_MIN_SHARE {
+                                move_field
+                            } else {
+                                strain_field
+                            };
+                            field[node as usize]
+                        },
+                        *xp,
+                        dt,
+                    ),
+                    _ => increments::<K, M::Stencil>(st, gradients, strain_field, *xp, dt),
+                };
+                *xp += crate::transfer::interpolate(st, move_field) * dt;
+                *next_cell = c;
+                *next_st = *st;
+                // NaN fails every comparison: a non-finite speed is caught
+                // here, and a non-finite position before it is looked for
+                // in the mesh (which would call it lost).
+                if !(v.norm_squared() < reach2 && xp.iter().all(|x| x.is_finite())) {
+                    Some((i, true))
+                } else if mesh.relocate(*xp, next_cell, next_st) {
+                    None
+                } else {
+                    Some((i, false))
+                }
+            },
+        )
+        .collect()
+}
+
+/// Every particle's cell and stencil after the move ([`strain_and_move`]),
+/// one set per material group, kept beside the step's own until its end.
+#[derive(Debug, Clone)]
+pub struct Relocated<S> {
+    pub cell: Vec<CellId>,
+    pub stencils: Vec<S>,
+}
+
+impl<S> Default for Relocated<S> {
+    fn default() -> Self {
+        Relocated {
+            cell: Vec::new(),
+            stencils: Vec::new(),
+        }
+    }
+}
+
+impl<S: Copy> Relocated<S> {
+    /// As many entries as `stencils` (their values are overwritten: only
+    /// the entries added are written here).
+    fn fit(&mut self, stencils: &[S]) {
+        let n = stencils.len();
+        self.cell.resize(n, 0);
+        self.stencils.truncate(n);
+        let have = self.stencils.len();
+        self.stencils.extend_from_slice(&stencils[have..]);
+    }
+
+    /// Make the relocated cells and stencils the particles' own (`cell`,
+    /// `stencils`), keeping the old ones here as scratch.
+    pub fn swap_into(&mut self, cell: &mut Vec<CellId>, stencils: &mut Vec<S>) {
+        std::mem::swap(&mut self.cell, cell);
+        std::mem::swap(&mut self.stencils, stencils);
+    }
 }
 
 /// Whether a particle of mass `m` is alone on the nodes of its stencil:

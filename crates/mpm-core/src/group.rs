@@ -31,8 +31,16 @@ pub trait MaterialGroup: Send + Sync {
     /// by its strain increment (docs/equations.md §One explicit time step, 5).
     /// With `volume_change`, each particle's
     /// [`Particles::volume_change`] is applied first, to its volume and
-    /// through [`Material::change_volume`] to its state.
-    fn update_stress(&mut self, dt: f64, density_floor: f64, volume_change: bool) -> UpdateCounts;
+    /// through [`Material::change_volume`] to its state. Returns the
+    /// counts of the law's updates and the first particle whose stress is
+    /// not finite or whose volume is not positive after it (the stability
+    /// check's part that reads them; `None` if there is none).
+    fn update_stress(
+        &mut self,
+        dt: f64,
+        density_floor: f64,
+        volume_change: bool,
+    ) -> (UpdateCounts, Option<usize>);
     /// The largest dilatational wave speed over the group's particles.
     fn max_wave_speed(&self) -> f64;
     /// The largest `c_P + |V_P|` (wave speed plus particle speed).
@@ -116,7 +124,12 @@ impl<M: Material> MaterialGroup for Group<M> {
         remove_at(&mut self.state, gone);
     }
 
-    fn update_stress(&mut self, dt: f64, density_floor: f64, volume_change: bool) -> UpdateCounts {
+    fn update_stress(
+        &mut self,
+        dt: f64,
+        density_floor: f64,
+        volume_change: bool,
+    ) -> (UpdateCounts, Option<usize>) {
         let material = &self.material;
         let p = &mut self.particles;
         if volume_change {
@@ -130,7 +143,8 @@ impl<M: Material> MaterialGroup for Group<M> {
                     material.change_volume(state, d);
                 });
         }
-        p.stress
+        let (counts, unsound) = p
+            .stress
             .par_iter_mut()
             .zip(self.state.par_iter_mut())
             .zip(p.volume.par_iter_mut())
@@ -140,17 +154,27 @@ impl<M: Material> MaterialGroup for Group<M> {
                     .zip(p.spin_increment.par_iter()),
             )
             .zip(p.mass.par_iter().zip(p.initial_density.par_iter()))
+            .enumerate()
             .with_min_len(MIN_LEN)
             .fold(
-                UpdateCounts::default,
-                |mut counts, ((((stress, state), volume), (de, dw)), (&m, &rho0))| {
+                || (UpdateCounts::default(), usize::MAX),
+                |(mut counts, mut unsound),
+                 (i, ((((stress, state), volume), (de, dw)), (&m, &rho0)))| {
                     *volume = new_volume(*volume, de, m, rho0, density_floor);
                     *stress = jaumann_rotate(stress, *dw);
                     counts.record(material.update(state, stress, de, dt));
-                    counts
+                    // NaN fails the comparison.
+                    if !(stress.is_finite() && *volume > 0.0) {
+                        unsound = unsound.min(i);
+                    }
+                    (counts, unsound)
                 },
             )
-            .reduce(UpdateCounts::default, UpdateCounts::merge)
+            .reduce(
+                || (UpdateCounts::default(), usize::MAX),
+                |(a, i), (b, j)| (a.merge(b), i.min(j)),
+            );
+        (counts, (unsound != usize::MAX).then_some(unsound))
     }
 
     fn max_wave_speed(&self) -> f64 {

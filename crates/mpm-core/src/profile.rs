@@ -47,10 +47,10 @@ impl Phase {
             Phase::GridUpdate => "grid update",
             Phase::GridToParticle => "G2P",
             Phase::Remap => "MUSL re-map",
-            Phase::StrainAndMove => "strain and move",
+            Phase::StrainAndMove => "strain, move and relocation",
             Phase::VolumetricAverage => "volumetric average",
             Phase::StressUpdate => "stress update",
-            Phase::Relocation => "stability and relocation",
+            Phase::Relocation => "stability and lost particles",
             Phase::Sinks => "sinks",
         }
     }

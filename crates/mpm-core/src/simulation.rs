@@ -164,6 +164,9 @@ pub struct Simulation<K: Kinematics, M: Mesh, T: Transfer = PicFlip> {
     /// is now (the relocation leaves them so; adding particles or handing
     /// out the groups mutably does not).
     pub(crate) stencils_fresh: bool,
+    /// Every particle's cell and stencil after the step's move, until the
+    /// step's end makes them its own (scratch between steps).
+    pub(crate) relocated: Vec<crate::g2p::Relocated<M::Stencil>>,
     pub(crate) smoother: Smoother,
     /// The mesh's nodal volumes for [`SolverParams::gap_closing`], built
     /// at its first use.
@@ -240,6 +243,7 @@ impl<K: Kinematics, M: Mesh, T: Transfer> Simulation<K, M, T> {
             clock: Clock::default(),
             stencils: Vec::new(),
             stencils_fresh: false,
+            relocated: Vec::new(),
             smoother: Smoother::default(),
             grid_density: None,
             consistent_mass: ConsistentMass::default(),
@@ -260,6 +264,7 @@ impl<K: Kinematics, M: Mesh, T: Transfer> Simulation<K, M, T> {
             .push(vec![T::State::default(); group.particles().len()]);
         self.groups.push(group);
         self.stencils.push(Vec::new());
+        self.relocated.push(Default::default());
         self.next_id = self.next_id.max(
             self.groups
                 .iter()

@@ -10,11 +10,11 @@
 //! | grid update | [`Simulation::update_grid`] (`grid_update.rs`) | [`ContactLaw`](mpm_contact::ContactLaw) of each wall |
 //! | G2P velocities | [`Simulation::grid_to_particle`] | [`Transfer::gather`] |
 //! | re-map (MUSL) | [`Simulation::remap`] | |
-//! | strain and move | [`Simulation::strain_and_move`] (`g2p.rs`) | [`Kinematics`], [`Transfer::strain_field`] |
+//! | strain, move and relocation (the next step's cells and stencils, kept aside) | [`Simulation::strain_and_move`] (`g2p.rs`) | [`Kinematics`], [`Transfer::strain_field`], [`Mesh::relocate`](mpm_mesh::Mesh) |
 //! | volumetric average | [`Simulation::average_volumetric`] (`smoothing.rs`) | |
-//! | volumes, stress update | [`Simulation::update_stress`] (`group.rs`) | [`Material`](mpm_constitutive::Material) |
+//! | volumes, stress update (and the stability check of stress and volume) | [`Simulation::update_stress`] (`group.rs`) | [`Material`](mpm_constitutive::Material) |
 //! | clock | [`Clock::advance`](crate::Clock) | |
-//! | stability and relocation (the next step's stencils) | [`Simulation::relocate`] | [`Mesh::relocate`](mpm_mesh::Mesh) |
+//! | stability and lost particles (the relocated cells and stencils become the particles' own) | [`Simulation::relocate`] | |
 //! | sinks | [`Simulation::discharge`] | [`Sink`](crate::Sink) |
 
 use std::ops::Range;
@@ -76,18 +76,18 @@ impl<K: Kinematics, M: Mesh, T: Transfer> Simulation<K, M, T> {
             self.remap(mass_cutoff);
         }
         laps.lap(&mut self.phase_times, Phase::Remap);
-        self.strain_and_move(dt);
+        let moved = self.strain_and_move(dt);
         laps.lap(&mut self.phase_times, Phase::StrainAndMove);
         if self.params.volumetric == VolumetricStrain::NodalAverage {
             self.average_volumetric(dt);
         }
         laps.lap(&mut self.phase_times, Phase::VolumetricAverage);
-        let counts = self.update_stress(dt);
+        let (counts, unsound) = self.update_stress(dt);
         laps.lap(&mut self.phase_times, Phase::StressUpdate);
 
         self.clock.advance(dt);
         self.counts = self.counts.merge(counts);
-        let mut removed = self.relocate()?;
+        let mut removed = self.relocate(moved, unsound)?;
         laps.lap(&mut self.phase_times, Phase::Relocation);
         if !self.sinks.is_empty() {
             removed += self.discharge();
@@ -339,26 +339,38 @@ impl<K: Kinematics, M: Mesh, T: Transfer> Simulation<K, M, T> {
     }
 
     /// Strain and spin increments from the nodal velocities (USL: `v*`;
-    /// MUSL: the re-mapped ones), then the move with `v*`.
-    fn strain_and_move(&mut self, dt: f64) {
+    /// MUSL: the re-mapped ones), then the move with `v*` and, in the same
+    /// pass, the stability check of velocity and position and each
+    /// particle's new cell and stencil (kept aside until the step's end,
+    /// [`Simulation::relocate`]). Returns, per group, the particles that
+    /// failed the check or left the mesh ([`g2p::strain_and_move`]).
+    fn strain_and_move(&mut self, dt: f64) -> Vec<Vec<(usize, bool)>> {
         let (strain_field, alone) = match self.params.scheme {
             Scheme::Usl => (&self.grid.velocity, None),
             Scheme::Musl => (&self.grid.remapped, Some(&self.grid.sums.mass[..])),
         };
-        for (g, group) in self.groups.iter_mut().enumerate() {
-            g2p::strain_and_move::<K, _>(
-                group.particles_mut(),
-                &self.stencils[g],
-                self.mesh.gradient_table(),
-                strain_field,
-                &self.grid.velocity,
-                alone,
-                dt,
-            );
-        }
+        let outcomes = self
+            .groups
+            .iter_mut()
+            .zip(&mut self.relocated)
+            .enumerate()
+            .map(|(g, (group, next))| {
+                g2p::strain_and_move::<K, M>(
+                    group.particles_mut(),
+                    &self.stencils[g],
+                    &self.mesh,
+                    strain_field,
+                    &self.grid.velocity,
+                    alone,
+                    dt,
+                    next,
+                )
+            })
+            .collect();
         if T::AFFINE {
             self.gather_gradients();
         }
+        outcomes
     }
 
     /// APIC: each particle's velocity gradient from `v*`, except at nodes
@@ -420,14 +432,23 @@ impl<K: Kinematics, M: Mesh, T: Transfer> Simulation<K, M, T> {
         );
     }
 
-    /// Volumes and the objective stress update of every group, in one pass.
-    fn update_stress(&mut self, dt: f64) -> mpm_constitutive::UpdateCounts {
+    /// Volumes and the objective stress update of every group, in one pass;
+    /// with the counts, per group, the first particle whose stress is not
+    /// finite or whose volume is not positive (the stability check's part
+    /// that reads them, [`MaterialGroup::update_stress`]).
+    fn update_stress(&mut self, dt: f64) -> (mpm_constitutive::UpdateCounts, Vec<Option<usize>>) {
         let mut counts = mpm_constitutive::UpdateCounts::default();
         let changes = self.params.gap_closing.is_some_and(|g| g.both_ways);
-        for group in self.groups.iter_mut() {
-            counts = counts.merge(group.update_stress(dt, self.params.density_floor, changes));
-        }
-        counts
+        let unsound = self
+            .groups
+            .iter_mut()
+            .map(|group| {
+                let (c, unsound) = group.update_stress(dt, self.params.density_floor, changes);
+                counts = counts.merge(c);
+                unsound
+            })
+            .collect();
+        (counts, unsound)
     }
 
     /// Remove the particles of group `g` at `gone` (descending), with their
@@ -456,58 +477,38 @@ impl<K: Kinematics, M: Mesh, T: Transfer> Simulation<K, M, T> {
         removed
     }
 
-    /// Relocation, with the stability check in the same pass: stop on the
-    /// first particle whose state is no longer finite or that moved
-    /// farther than the smallest cell height in one step; find every other
-    /// particle's new cell, walking from its old one, and its shape
-    /// functions there (the next step's stencil). Then handle the ones that
-    /// left the mesh: one that left from a sink's catch region
-    /// ([`Sink::catches`](crate::Sink::catches), the region below an
-    /// outlet) is discharged, any other is an error or removed, as the
-    /// parameters say. Returns how many were taken out.
-    fn relocate(&mut self) -> Result<usize, StepError> {
-        let reach = self.mesh.min_height() / self.dt;
-        let reach2 = reach * reach;
-        let mut lost = Vec::with_capacity(self.groups.len());
-        for g in 0..self.groups.len() {
-            let mesh = &self.mesh;
-            let p = self.groups[g].particles_mut();
-            let (stress, velocity, volume) = (&p.stress, &p.velocity, &p.volume);
-            // NaN fails every comparison: a non-finite speed or volume is
-            // caught here, and a non-finite position before it is looked
-            // for in the mesh (which would call it lost).
-            let outcomes: Vec<(usize, bool)> = p
-                .cell
-                .par_iter_mut()
-                .zip(self.stencils[g].par_iter_mut())
-                .zip(p.position.par_iter())
-                .enumerate()
-                .with_min_len(crate::MIN_LEN)
-                .filter_map(|(i, ((c, st), &x))| {
-                    if !(stress[i].is_finite()
-                        && velocity[i].norm_squared() < reach2
-                        && volume[i] > 0.0
-                        && x.iter().all(|c| c.is_finite()))
-                    {
-                        return Some((i, true));
-                    }
-                    if mesh.relocate(x, c, st) {
-                        None
-                    } else {
-                        Some((i, false))
-                    }
-                })
-                .collect();
-            lost.push(outcomes);
-        }
-        for (g, outcomes) in lost.iter().enumerate() {
-            if let Some(&(i, _)) = outcomes.iter().find(|(_, unstable)| *unstable) {
+    /// The end of the relocation: stop on the first particle that failed
+    /// the stability check, its stress or volume in the stress update
+    /// (`unsound`), its velocity or position in the move (`moved`, with
+    /// those that left the mesh: [`Simulation::strain_and_move`]); else
+    /// make every particle's new cell and stencil its own (the next step's)
+    /// and handle the ones that left the mesh: one that left from a sink's
+    /// catch region ([`Sink::catches`](crate::Sink::catches), the region
+    /// below an outlet) is discharged, any other is an error or removed, as
+    /// the parameters say. Returns how many were taken out.
+    fn relocate(
+        &mut self,
+        moved: Vec<Vec<(usize, bool)>>,
+        unsound: Vec<Option<usize>>,
+    ) -> Result<usize, StepError> {
+        for (g, (outcomes, unsound)) in moved.iter().zip(&unsound).enumerate() {
+            let unstable = outcomes
+                .iter()
+                .find(|(_, unstable)| *unstable)
+                .map(|&(i, _)| i);
+            if let Some(i) = unstable.into_iter().chain(*unsound).min() {
                 return Err(self.unstable(g, i));
             }
         }
+        for (g, next) in self.relocated.iter_mut().enumerate() {
+            next.swap_into(
+                &mut self.groups[g].particles_mut().cell,
+                &mut self.stencils[g],
+            );
+        }
         self.stencils_fresh = true;
         let mut removed = 0;
-        for (g, outcomes) in lost.into_iter().enumerate() {
+        for (g, outcomes) in moved.into_iter().enumerate() {
             if outcomes.is_empty() {
                 continue;
             }
