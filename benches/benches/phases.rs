@@ -17,6 +17,9 @@
 //! | `stress/<law>` | `Group::update_stress` (volumes and stresses) of each built-in law on the silo's particles |
 //! | `relocation` | `Mesh::relocate` from the old cell, after one step's move (the next step's cells and stencils) |
 //! | `outlet` | `sinks::taken` of the silo's `Outlet` (the indices of the particles it takes) |
+//! | `p2g_coloured` | P2G by a colouring of cells (`phases/colouring.rs`): the particles bucketed by cell, colour by colour, then scattered straight into one grid |
+//! | `p2g_coloured_scatter` | the same scatter with the buckets built beforehand, the particles read in bucket order from their own |
+//! | `p2g_coloured_sorted` | the same with the particles themselves in bucket order (what it would cost with them kept so) |
 //!
 //! The MUSL re-map, the stability check (of stress and volume in the stress
 //! update, of speed and position in the move) and the time step are not
@@ -24,6 +27,9 @@
 //! (`Solver::profile_phases`).
 
 use std::path::Path;
+
+#[path = "phases/colouring.rs"]
+mod colouring;
 
 use criterion::{criterion_group, criterion_main, BatchSize, Criterion, Throughput};
 use mpm_constitutive::{
@@ -267,6 +273,13 @@ fn bench_law<M: Material + Clone>(
     });
 }
 
+/// `f` in `pool` with its other workers kept awake, as in a step
+/// (`mpm_core::with_workers_awake`): the scatters give each thread one
+/// chunk, which a sleeping worker would leave to the other.
+fn awake<R: Send>(pool: &rayon::ThreadPool, f: impl FnOnce() -> R + Send) -> R {
+    pool.install(|| mpm_core::with_workers_awake(f))
+}
+
 fn configure(g: &mut criterion::BenchmarkGroup<criterion::measurement::WallTime>, elements: usize) {
     g.sample_size(20)
         .warm_up_time(std::time::Duration::from_millis(300))
@@ -274,11 +287,51 @@ fn configure(g: &mut criterion::BenchmarkGroup<criterion::measurement::WallTime>
         .throughput(Throughput::Elements(elements as u64));
 }
 
+/// The colouring, checked, and the buckets of the fixture's particles,
+/// whose coloured scatter gives the step's sums to rounding (the same
+/// terms in another order).
+fn coloured(f: &Fixture) -> (colouring::Colouring, colouring::Buckets) {
+    let colours = colouring::Colouring::greedy(&f.mesh);
+    assert!(colours.is_proper(&f.mesh));
+    let mut buckets = colouring::Buckets::default();
+    buckets.fill(&colours, &f.particles.cell);
+    let mut sums = Grid::new(f.mesh.node_count()).sums;
+    colouring::scatter(
+        &mut sums,
+        &f.particles,
+        &f.stencils,
+        &f.mesh,
+        &buckets,
+        GRAVITY,
+    );
+    let scale = f.grid.sums.mass.iter().fold(0.0f64, |a, &m| a.max(m));
+    for (a, b) in sums.mass.iter().zip(&f.grid.sums.mass) {
+        assert!((a - b).abs() <= 1e-12 * scale, "{a} against {b}");
+    }
+    let scale = f
+        .grid
+        .sums
+        .force
+        .iter()
+        .fold(0.0f64, |a, f| a.max(f.norm()));
+    for (a, b) in sums.force.iter().zip(&f.grid.sums.force) {
+        assert!((a - b).norm() <= 1e-12 * scale, "{a} against {b}");
+    }
+    println!(
+        "{} colours over {} cells",
+        colours.colours(),
+        f.mesh.cell_count()
+    );
+    (colours, buckets)
+}
+
 fn phases(c: &mut Criterion) {
+    mpm_core::keep_awake();
     let f = fixture();
     let n = f.particles.len();
     let nodes = f.mesh.nodes();
     let constraints = NodeConstraints::new(f.mesh.node_count());
+    let (colours, buckets) = coloured(&f);
     for threads in [1, 2] {
         let pool = pool(threads);
         let mut g = c.benchmark_group("phases");
@@ -298,7 +351,47 @@ fn phases(c: &mut Criterion) {
         });
         g.bench_function(format!("p2g/{threads}t"), |b| {
             let (mut grid, mut partials) = (Grid::new(f.mesh.node_count()), Vec::new());
-            b.iter(|| pool.install(|| scatter(&mut grid, &mut partials, &f)))
+            b.iter(|| awake(&pool, || scatter(&mut grid, &mut partials, &f)))
+        });
+        g.bench_function(format!("p2g_coloured/{threads}t"), |b| {
+            let (mut sums, mut buckets) = (Grid::new(f.mesh.node_count()).sums, Default::default());
+            b.iter(|| {
+                awake(&pool, || {
+                    colouring::Buckets::fill(&mut buckets, &colours, &f.particles.cell);
+                    colouring::scatter(
+                        &mut sums,
+                        &f.particles,
+                        &f.stencils,
+                        &f.mesh,
+                        &buckets,
+                        GRAVITY,
+                    )
+                })
+            })
+        });
+        g.bench_function(format!("p2g_coloured_scatter/{threads}t"), |b| {
+            let mut sums = Grid::new(f.mesh.node_count()).sums;
+            b.iter(|| {
+                awake(&pool, || {
+                    colouring::scatter(
+                        &mut sums,
+                        &f.particles,
+                        &f.stencils,
+                        &f.mesh,
+                        &buckets,
+                        GRAVITY,
+                    )
+                })
+            })
+        });
+        g.bench_function(format!("p2g_coloured_sorted/{threads}t"), |b| {
+            let mut sums = Grid::new(f.mesh.node_count()).sums;
+            let (buckets, p, stencils) = buckets.sorted(&f.particles, &f.stencils);
+            b.iter(|| {
+                awake(&pool, || {
+                    colouring::scatter(&mut sums, &p, &stencils, &f.mesh, &buckets, GRAVITY)
+                })
+            })
         });
         g.bench_function(format!("g2p/{threads}t"), |b| {
             let mut p = f.particles.clone();

@@ -44,8 +44,10 @@ const POLLS_PER_OS_YIELD: u32 = 256;
 
 /// Run `f` on a thread of the current rayon pool (this one, if it is
 /// already a worker), with every other thread of the pool polling for
-/// work until `f` returns.
-pub(crate) fn run<R: Send>(f: impl FnOnce() -> R + Send) -> R {
+/// work until `f` returns (after [`keep_awake`]; else a plain scope). Each
+/// step runs in it; a bench of one phase can too
+/// (`mpm_core::with_workers_awake`).
+pub fn run<R: Send>(f: impl FnOnce() -> R + Send) -> R {
     if rayon::current_num_threads() == 1 || !ENABLED.load(Ordering::Acquire) {
         return rayon::scope(|_| f());
     }

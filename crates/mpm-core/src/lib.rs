@@ -17,7 +17,7 @@
 //!   tractions, the velocity profile.
 
 mod awake;
-pub use awake::keep_awake;
+pub use awake::{keep_awake, run as with_workers_awake};
 pub mod beverloo;
 pub mod checkpoint;
 pub mod consistent_mass;
