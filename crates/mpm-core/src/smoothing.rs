@@ -58,13 +58,12 @@ impl Sums for VolumetricSums {
     }
 
     fn sum_of(&mut self, parts: &[Self]) {
+        use crate::grid::{block_sum, SUM_BLOCK, SUM_BLOCKS_PER_TASK};
         self.0
-            .par_iter_mut()
+            .par_chunks_mut(SUM_BLOCK)
             .enumerate()
-            .with_min_len(crate::NODE_MIN_LEN)
-            .for_each(|(i, a)| {
-                *a = parts.iter().map(|p| p.0[i]).sum();
-            });
+            .with_min_len(SUM_BLOCKS_PER_TASK)
+            .for_each(|(b, a)| block_sum(a, -0.0, b * SUM_BLOCK, parts.iter().map(|p| &p.0[..])));
     }
 }
 
