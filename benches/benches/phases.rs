@@ -332,6 +332,7 @@ fn phases(c: &mut Criterion) {
     let nodes = f.mesh.nodes();
     let constraints = NodeConstraints::new(f.mesh.node_count());
     let (colours, buckets) = coloured(&f);
+    let sorted = buckets.sorted(&f.particles, &f.stencils);
     for threads in [1, 2] {
         let pool = pool(threads);
         let mut g = c.benchmark_group("phases");
@@ -353,46 +354,37 @@ fn phases(c: &mut Criterion) {
             let (mut grid, mut partials) = (Grid::new(f.mesh.node_count()), Vec::new());
             b.iter(|| awake(&pool, || scatter(&mut grid, &mut partials, &f)))
         });
-        g.bench_function(format!("p2g_coloured/{threads}t"), |b| {
-            let (mut sums, mut buckets) = (Grid::new(f.mesh.node_count()).sums, Default::default());
-            b.iter(|| {
-                awake(&pool, || {
-                    colouring::Buckets::fill(&mut buckets, &colours, &f.particles.cell);
-                    colouring::scatter(
-                        &mut sums,
-                        &f.particles,
-                        &f.stencils,
-                        &f.mesh,
-                        &buckets,
-                        GRAVITY,
-                    )
+        // P2G by a colouring: bucketed every time, the buckets given, the
+        // particles themselves in bucket order.
+        for (name, p, stencils, given) in [
+            ("p2g_coloured", &f.particles, &f.stencils[..], None),
+            (
+                "p2g_coloured_scatter",
+                &f.particles,
+                &f.stencils[..],
+                Some(&buckets),
+            ),
+            (
+                "p2g_coloured_sorted",
+                &sorted.1,
+                &sorted.2[..],
+                Some(&sorted.0),
+            ),
+        ] {
+            g.bench_function(format!("{name}/{threads}t"), |b| {
+                let mut sums = Grid::new(f.mesh.node_count()).sums;
+                let mut own = colouring::Buckets::default();
+                b.iter(|| {
+                    awake(&pool, || {
+                        let buckets = given.unwrap_or_else(|| {
+                            own.fill(&colours, &p.cell);
+                            &own
+                        });
+                        colouring::scatter(&mut sums, p, stencils, &f.mesh, buckets, GRAVITY)
+                    })
                 })
-            })
-        });
-        g.bench_function(format!("p2g_coloured_scatter/{threads}t"), |b| {
-            let mut sums = Grid::new(f.mesh.node_count()).sums;
-            b.iter(|| {
-                awake(&pool, || {
-                    colouring::scatter(
-                        &mut sums,
-                        &f.particles,
-                        &f.stencils,
-                        &f.mesh,
-                        &buckets,
-                        GRAVITY,
-                    )
-                })
-            })
-        });
-        g.bench_function(format!("p2g_coloured_sorted/{threads}t"), |b| {
-            let mut sums = Grid::new(f.mesh.node_count()).sums;
-            let (buckets, p, stencils) = buckets.sorted(&f.particles, &f.stencils);
-            b.iter(|| {
-                awake(&pool, || {
-                    colouring::scatter(&mut sums, &p, &stencils, &f.mesh, &buckets, GRAVITY)
-                })
-            })
-        });
+            });
+        }
         g.bench_function(format!("g2p/{threads}t"), |b| {
             let mut p = f.particles.clone();
             b.iter(|| pool.install(|| gather(&mut p, &f.stencils, nodes, &f.grid)))
