@@ -11,9 +11,9 @@ pub trait Sums: Send + Sync {
     /// Sums for `n` nodes, all zero.
     fn zeros(n: usize) -> Self;
     fn reset(&mut self);
-    /// `self = Σ_k parts[k]`, summed in the order of `parts` at every node,
-    /// so the result does not depend on how rayon schedules the work.
-    fn sum_of(&mut self, parts: &[Self])
+    /// `self += Σ_k parts[k]`, added in the order of `parts` at every
+    /// node, so the result does not depend on how rayon schedules the work.
+    fn add(&mut self, parts: &[Self])
     where
         Self: Sized;
 }
@@ -43,7 +43,7 @@ impl Sums for NodalSums {
 
     /// One pass over the nodes for the three sums (one parallel loop a
     /// step, not two).
-    fn sum_of(&mut self, parts: &[NodalSums]) {
+    fn add(&mut self, parts: &[NodalSums]) {
         self.mass
             .par_chunks_mut(SUM_BLOCK)
             .zip(
@@ -55,33 +55,27 @@ impl Sums for NodalSums {
             .with_min_len(SUM_BLOCKS_PER_TASK)
             .for_each(|(b, (m, (mv, f)))| {
                 let at = b * SUM_BLOCK;
-                block_sum(m, -0.0, at, parts.iter().map(|p| &p.mass[..]));
-                block_sum(mv, Vec2::zeros(), at, parts.iter().map(|p| &p.momentum[..]));
-                block_sum(f, Vec2::zeros(), at, parts.iter().map(|p| &p.force[..]));
+                block_add(m, at, parts.iter().map(|p| &p.mass[..]));
+                block_add(mv, at, parts.iter().map(|p| &p.momentum[..]));
+                block_add(f, at, parts.iter().map(|p| &p.force[..]));
             });
     }
 }
 
-/// Nodes a block of [`block_sum`]: its sums and a part's slice stay in
+/// Nodes a block of [`block_add`]: its sums and a part's slice stay in
 /// the first-level cache.
 pub(crate) const SUM_BLOCK: usize = 256;
 /// Blocks a rayon task (tasks of [`crate::NODE_MIN_LEN`] nodes).
 pub(crate) const SUM_BLOCKS_PER_TASK: usize = crate::NODE_MIN_LEN / SUM_BLOCK;
 
-/// `out[j] = zero + Σ_k parts[k][at + j]`, the parts added in their order:
-/// at each node the sum a loop over the parts gives (`zero` `-0.0` is
-/// `Iterator::sum`'s start for floats), bit for bit, but one part after
-/// another over the block, in loops over slices that the compiler
-/// vectorises and that check bounds once.
-pub(crate) fn block_sum<'a, T>(
-    out: &mut [T],
-    zero: T,
-    at: usize,
-    parts: impl Iterator<Item = &'a [T]>,
-) where
+/// `out[j] += Σ_k parts[k][at + j]`, the parts added in their order: at
+/// each node the sum a loop over the parts gives, bit for bit, but one
+/// part after another over the block, in loops over slices that the
+/// compiler vectorises and that check bounds once.
+pub(crate) fn block_add<'a, T>(out: &mut [T], at: usize, parts: impl Iterator<Item = &'a [T]>)
+where
     T: Copy + std::ops::AddAssign + 'a,
 {
-    out.fill(zero);
     let len = out.len();
     for part in parts {
         for (o, &x) in out.iter_mut().zip(&part[at..at + len]) {
@@ -109,14 +103,13 @@ impl Sums for MomentumSums {
         self.momentum.fill(Vec2::zeros());
     }
 
-    fn sum_of(&mut self, parts: &[MomentumSums]) {
+    fn add(&mut self, parts: &[MomentumSums]) {
         self.momentum
             .par_chunks_mut(SUM_BLOCK)
             .enumerate()
             .with_min_len(SUM_BLOCKS_PER_TASK)
             .for_each(|(b, mv)| {
-                let at = b * SUM_BLOCK;
-                block_sum(mv, Vec2::zeros(), at, parts.iter().map(|p| &p.momentum[..]));
+                block_add(mv, b * SUM_BLOCK, parts.iter().map(|p| &p.momentum[..]));
             });
     }
 }
@@ -138,7 +131,8 @@ pub struct Grid {
     pub gradient_field: Vec<Vec2>,
     /// Nodes with mass above the cutoff this step.
     pub active: Vec<bool>,
-    /// Per-chunk partial sums for the deterministic parallel scatter.
+    /// Per-chunk partial sums for the deterministic parallel scatter (all
+    /// chunks' but the first, which scatters into `sums` itself).
     pub(crate) partials: Vec<NodalSums>,
     /// The re-map's momentum sums and their per-chunk partials (scratch).
     pub(crate) remap_sums: MomentumSums,
@@ -174,12 +168,11 @@ impl Grid {
 mod tests {
     use super::*;
 
-    /// The block sums give, bit for bit, what a loop over the parts at
-    /// each node gives (mass from `Iterator::sum`, the vectors from zero),
-    /// signed zeros included, over a length that is not a whole number of
-    /// blocks.
+    /// The block additions give, bit for bit, what a loop over the parts
+    /// at each node gives, added to what the sums held, over a length that
+    /// is not a whole number of blocks.
     #[test]
-    fn block_sums_are_the_node_by_node_sums() {
+    fn block_additions_are_the_node_by_node_sums() {
         let n = 2 * SUM_BLOCK + 37;
         let value = |k: usize, i: usize| match (i + k) % 5 {
             _ if i % 11 == 0 => -0.0,
@@ -187,34 +180,30 @@ mod tests {
             1 => 0.0,
             r => (r as f64 - 3.3) * 0.1f64.powi(((i * 7 + k) % 17) as i32),
         };
-        let parts: Vec<NodalSums> = (0..3)
-            .map(|k| NodalSums {
-                mass: (0..n).map(|i| value(k, i)).collect(),
-                momentum: (0..n)
-                    .map(|i| Vec2::new(value(k, i), value(k + 1, i)))
-                    .collect(),
-                force: (0..n)
-                    .map(|i| Vec2::new(value(k + 2, i), -value(k, i)))
-                    .collect(),
-            })
-            .collect();
-        let mut total = NodalSums::zeros(n);
-        total.sum_of(&parts);
+        let sums = |k: usize| NodalSums {
+            mass: (0..n).map(|i| value(k, i)).collect(),
+            momentum: (0..n)
+                .map(|i| Vec2::new(value(k, i), value(k + 1, i)))
+                .collect(),
+            force: (0..n)
+                .map(|i| Vec2::new(value(k + 2, i), -value(k, i)))
+                .collect(),
+        };
+        let parts: Vec<NodalSums> = (1..4).map(sums).collect();
+        let mut total = sums(0);
+        total.add(&parts);
+        let start = sums(0);
         let bits = |v: Vec2| (v.x.to_bits(), v.y.to_bits());
         for i in 0..n {
-            let mass: f64 = parts.iter().map(|p| p.mass[i]).sum();
-            let (mut mv, mut f) = (Vec2::zeros(), Vec2::zeros());
+            let (mut m, mut mv, mut f) = (start.mass[i], start.momentum[i], start.force[i]);
             for p in &parts {
+                m += p.mass[i];
                 mv += p.momentum[i];
                 f += p.force[i];
             }
-            assert_eq!(total.mass[i].to_bits(), mass.to_bits(), "mass at {i}");
+            assert_eq!(total.mass[i].to_bits(), m.to_bits(), "mass at {i}");
             assert_eq!(bits(total.momentum[i]), bits(mv), "momentum at {i}");
             assert_eq!(bits(total.force[i]), bits(f), "force at {i}");
         }
-        assert!(total
-            .mass
-            .iter()
-            .any(|m| m.to_bits() == (-0.0f64).to_bits()));
     }
 }

@@ -57,13 +57,13 @@ impl Sums for VolumetricSums {
         self.0.fill(0.0);
     }
 
-    fn sum_of(&mut self, parts: &[Self]) {
-        use crate::grid::{block_sum, SUM_BLOCK, SUM_BLOCKS_PER_TASK};
+    fn add(&mut self, parts: &[Self]) {
+        use crate::grid::{block_add, SUM_BLOCK, SUM_BLOCKS_PER_TASK};
         self.0
             .par_chunks_mut(SUM_BLOCK)
             .enumerate()
             .with_min_len(SUM_BLOCKS_PER_TASK)
-            .for_each(|(b, a)| block_sum(a, -0.0, b * SUM_BLOCK, parts.iter().map(|p| &p.0[..])));
+            .for_each(|(b, a)| block_add(a, b * SUM_BLOCK, parts.iter().map(|p| &p.0[..])));
     }
 }
 
