@@ -8,7 +8,7 @@
 //! deviator is scaled onto the cone.
 
 use crate::params::{cone_slope, ParamError};
-use crate::{Elasticity, Material, Sym3, Update};
+use crate::{Elasticity, Material, Sym3, Update, UpdateCounts};
 
 /// `DruckerPrager(young: 1e6, poisson: 0.3, friction_angle: 29.38)`.
 #[derive(Debug, Clone, serde::Deserialize)]
@@ -72,6 +72,67 @@ pub fn radial_return(trial: &Sym3, m: f64, target: impl FnOnce(f64, f64) -> f64)
     (s - Sym3::isotropic(p), Update::Plastic)
 }
 
+/// Particles a [`DruckerPrager::update_lanes`] updates together.
+const LANES: usize = 4;
+
+impl DruckerPrager {
+    /// [`Material::update`] of [`LANES`] particles at once, bit for bit:
+    /// the same operations in the same order on each, the trial stresses
+    /// in one array per component and the outcome chosen by selects, not
+    /// branches, so that the compiler keeps two particles in each wide
+    /// register (SSE2's packed division and square root included) and no
+    /// mispredicted outcome stalls the pipeline.
+    #[inline(always)]
+    fn update_lanes(&self, stress: &mut [Sym3], de: &[Sym3]) -> UpdateCounts {
+        let (k, g2, m) = (
+            self.elasticity.bulk(),
+            2.0 * self.elasticity.shear(),
+            self.m,
+        );
+        // σ_tr = σ + (K tr Δε I + 2G dev Δε), as `update` adds them.
+        let mut trial = [[0.0; LANES]; 4];
+        for j in 0..LANES {
+            let (s, d) = (&stress[j], &de[j]);
+            let te = d.xx + d.yy + d.zz;
+            let (kt, me) = (k * te, te / 3.0);
+            trial[0][j] = s.xx + (kt + (d.xx - me) * g2);
+            trial[1][j] = s.yy + (kt + (d.yy - me) * g2);
+            trial[2][j] = s.zz + (kt + (d.zz - me) * g2);
+            trial[3][j] = s.xy + (0.0 + d.xy * g2);
+        }
+        // `radial_return` with the target `m p`, every outcome computed.
+        let mut out = [[0.0; LANES]; 4];
+        let (mut elastic, mut apex) = ([false; LANES], [false; LANES]);
+        for j in 0..LANES {
+            let [xx, yy, zz, xy] = [trial[0][j], trial[1][j], trial[2][j], trial[3][j]];
+            let tr = xx + yy + zz;
+            let p = -tr / 3.0;
+            let mean = tr / 3.0;
+            let (dx, dy, dz) = (xx - mean, yy - mean, zz - mean);
+            let q = (1.5 * (dx * dx + dy * dy + dz * dz + 2.0 * xy * xy)).sqrt();
+            let mp = m * p;
+            elastic[j] = q - mp <= 0.0;
+            apex[j] = !elastic[j] && p <= 0.0;
+            let r = mp / q;
+            let plastic = [dx * r - p, dy * r - p, dz * r - p, xy * r - 0.0];
+            for c in 0..4 {
+                let v = if apex[j] { 0.0 } else { plastic[c] };
+                out[c][j] = if elastic[j] { trial[c][j] } else { v };
+            }
+        }
+        for (j, s) in stress.iter_mut().enumerate() {
+            *s = Sym3::new(out[0][j], out[1][j], out[2][j], out[3][j]);
+        }
+        let elastic = elastic.iter().filter(|&&e| e).count() as u64;
+        let apex = apex.iter().filter(|&&a| a).count() as u64;
+        UpdateCounts {
+            elastic,
+            plastic: LANES as u64 - elastic - apex,
+            apex,
+        }
+    }
+}
+
 impl Material for DruckerPrager {
     type State = ();
 
@@ -88,6 +149,31 @@ impl Material for DruckerPrager {
         let (s, u) = return_to_cone(&trial, self.m);
         *stress = s;
         u
+    }
+
+    /// [`DruckerPrager::update_lanes`] over the block, four particles at a
+    /// time, the rest one by one.
+    fn update_block(
+        &self,
+        _state: &mut [()],
+        stress: &mut [Sym3],
+        de: &[Sym3],
+        dt: f64,
+    ) -> UpdateCounts {
+        let mut counts = UpdateCounts::default();
+        let mut stresses = stress.chunks_exact_mut(LANES);
+        let mut increments = de.chunks_exact(LANES);
+        for (s, d) in (&mut stresses).zip(&mut increments) {
+            counts = counts.merge(self.update_lanes(s, d));
+        }
+        for (s, d) in stresses
+            .into_remainder()
+            .iter_mut()
+            .zip(increments.remainder())
+        {
+            counts.record(self.update(&mut (), s, d, dt));
+        }
+        counts
     }
 
     fn elastic_moduli(&self, _state: &Self::State, _stress: &Sym3, _density: f64) -> (f64, f64) {

@@ -64,6 +64,27 @@ pub trait Material: Send + Sync + 'static {
     /// `de` (extension positive, already in the Jaumann-rotated frame).
     fn update(&self, state: &mut Self::State, stress: &mut Sym3, de: &Sym3, dt: f64) -> Update;
 
+    /// [`Material::update`] of every particle of a block (the core hands
+    /// over blocks of a few dozen particles, their stresses rotated),
+    /// returning the counts of the outcomes. By default one `update` after
+    /// another; a law may override it to update several particles at once
+    /// (wide instructions, no branch on the outcome), and must then give
+    /// each particle bit for bit what `update` gives it.
+    #[inline]
+    fn update_block(
+        &self,
+        state: &mut [Self::State],
+        stress: &mut [Sym3],
+        de: &[Sym3],
+        dt: f64,
+    ) -> UpdateCounts {
+        let mut counts = UpdateCounts::default();
+        for ((state, stress), de) in state.iter_mut().zip(stress).zip(de) {
+            counts.record(self.update(state, stress, de, dt));
+        }
+        counts
+    }
+
     /// The particle's volume was changed by `d_ln_v` in `ln V` without a
     /// deformation of the step: a correction of what one velocity field
     /// per element cannot represent (the gap closing both ways,

@@ -87,8 +87,46 @@ fn check_objective<M: Material>(
     Ok(())
 }
 
+/// Stresses of every kind a block meets: any sign and size, compressive,
+/// isotropic (a deviator of zero: `q = 0`), zero.
+fn any_stress() -> impl Strategy<Value = Sym3> {
+    prop_oneof![
+        stress(-3, 7),
+        compressive(),
+        wide(-3, 7).prop_map(Sym3::isotropic),
+        Just(Sym3::ZERO),
+    ]
+}
+
+/// The bits of each component (signed zeros told apart).
+fn bits(s: &Sym3) -> [u64; 4] {
+    s.to_array().map(f64::to_bits)
+}
+
 proptest! {
     #![proptest_config(config())]
+
+    /// Drucker–Prager's block update (four particles at a time, outcomes
+    /// by selects) gives every particle, bit for bit, what its `update`
+    /// gives, and the same counts, for blocks of 0 to 13 particles (whole
+    /// groups of four and a remainder).
+    #[test]
+    fn dp_block_update_is_the_particle_update_bit_for_bit(
+        particles in prop::collection::vec((any_stress(), prop_oneof![strain(1e-3), strain(1.0)]), 0..14),
+        phi in 0.5f64..60.0,
+    ) {
+        let law = dp_law(phi);
+        let (mut block, de): (Vec<Sym3>, Vec<Sym3>) = particles.iter().copied().unzip();
+        let mut states = vec![(); block.len()];
+        let counts = law.update_block(&mut states, &mut block, &de, 1e-4);
+        let mut want = UpdateCounts::default();
+        for (i, (s, d)) in particles.iter().enumerate() {
+            let mut one = *s;
+            want.record(law.update(&mut (), &mut one, d, 1e-4));
+            prop_assert_eq!(bits(&block[i]), bits(&one), "particle {} of {}", i, particles.len());
+        }
+        prop_assert_eq!(counts, want);
+    }
 
     #[test]
     fn dp_return_is_admissible_keeps_pressure_and_deviator_direction(

@@ -143,29 +143,44 @@ impl<M: Material> MaterialGroup for Group<M> {
                     material.change_volume(state, d);
                 });
         }
+        // Blocks of particles: volumes and rotations one by one, then the
+        // law over the block (`Material::update_block`: several particles
+        // at once where the law can), then the check, while the block is
+        // in the first-level cache.
+        const B: usize = 64;
         let (counts, unsound) = p
             .stress
-            .par_iter_mut()
-            .zip(self.state.par_iter_mut())
-            .zip(p.volume.par_iter_mut())
+            .par_chunks_mut(B)
+            .zip(self.state.par_chunks_mut(B))
+            .zip(p.volume.par_chunks_mut(B))
             .zip(
                 p.strain_increment
-                    .par_iter()
-                    .zip(p.spin_increment.par_iter()),
+                    .par_chunks(B)
+                    .zip(p.spin_increment.par_chunks(B)),
             )
-            .zip(p.mass.par_iter().zip(p.initial_density.par_iter()))
+            .zip(p.mass.par_chunks(B).zip(p.initial_density.par_chunks(B)))
             .enumerate()
-            .with_min_len(MIN_LEN)
+            .with_min_len(MIN_LEN / B)
             .fold(
                 || (UpdateCounts::default(), usize::MAX),
-                |(mut counts, mut unsound),
-                 (i, ((((stress, state), volume), (de, dw)), (&m, &rho0)))| {
-                    *volume = new_volume(*volume, de, m, rho0, density_floor);
-                    *stress = jaumann_rotate(stress, *dw);
-                    counts.record(material.update(state, stress, de, dt));
+                |(counts, mut unsound), (b, ((((stress, state), volume), (de, dw)), (m, rho0)))| {
+                    let particles = stress
+                        .iter_mut()
+                        .zip(volume.iter_mut())
+                        .zip(de.iter().zip(dw))
+                        .zip(m.iter().zip(rho0));
+                    for (((stress, volume), (de, dw)), (&m, &rho0)) in particles {
+                        *volume = new_volume(*volume, de, m, rho0, density_floor);
+                        *stress = jaumann_rotate(stress, *dw);
+                    }
+                    let counts = counts.merge(material.update_block(state, stress, de, dt));
                     // NaN fails the comparison.
-                    if !(stress.is_finite() && *volume > 0.0) {
-                        unsound = unsound.min(i);
+                    if let Some(j) = stress
+                        .iter()
+                        .zip(volume.iter())
+                        .position(|(s, &v)| !(s.is_finite() && v > 0.0))
+                    {
+                        unsound = unsound.min(b * B + j);
                     }
                     (counts, unsound)
                 },
