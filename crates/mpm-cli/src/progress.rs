@@ -41,7 +41,7 @@ impl Bar {
         match &self.bar {
             Some(b) => {
                 b.set_position((done * TICKS as f64) as u64);
-                if p.step % 50 == 0 {
+                if p.step.is_multiple_of(50) {
                     b.set_message(format!(
                         "t = {:.4} / {:.4} s, step {}",
                         p.time, p.t_end, p.step

@@ -111,7 +111,7 @@ fn with_pollers<R: Send>(f: impl FnOnce() -> R + Send) -> R {
 /// One idle poll's pause: a spin, and every [`POLLS_PER_OS_YIELD`]th a
 /// yield to the operating system.
 fn pause(idle: u32) {
-    if idle % POLLS_PER_OS_YIELD == 0 {
+    if idle.is_multiple_of(POLLS_PER_OS_YIELD) {
         std::thread::yield_now();
     } else {
         std::hint::spin_loop();

@@ -175,7 +175,7 @@ mod tests {
     fn block_additions_are_the_node_by_node_sums() {
         let n = 2 * SUM_BLOCK + 37;
         let value = |k: usize, i: usize| match (i + k) % 5 {
-            _ if i % 11 == 0 => -0.0,
+            _ if i.is_multiple_of(11) => -0.0,
             0 => -0.0,
             1 => 0.0,
             r => (r as f64 - 3.3) * 0.1f64.powi(((i * 7 + k) % 17) as i32),

@@ -180,7 +180,7 @@ mod tests {
         };
         // The last node only gets −0.0.
         let node = |i: usize| {
-            if i % 12 == 0 {
+            if i.is_multiple_of(12) {
                 nodes - 1
             } else {
                 i * 5 % (nodes - 1)

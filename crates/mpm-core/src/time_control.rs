@@ -114,7 +114,7 @@ impl CourantStep {
 
 impl TimeController for CourantStep {
     fn next(&mut self, step: u64, t: f64, limit: &mut dyn FnMut() -> f64) -> f64 {
-        if step % self.every == 0 || self.last.is_nan() {
+        if step.is_multiple_of(self.every) || self.last.is_nan() {
             let dt = self.courant * limit();
             // No particle (or none moving and all stress-free laws with
             // zero stiffness): the upper bound.

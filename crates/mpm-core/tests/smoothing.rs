@@ -235,7 +235,7 @@ fn dilated_particles_take_no_part() {
     let pts = spread_points();
     let dense = |i: usize| 1000.0 + 500.0 * (i as f64 * 0.37).sin().abs();
     // Every seventh particle dilated to a quarter of its initial density.
-    let with_loose = |i: usize| if i % 7 == 0 { 250.0 } else { dense(i) };
+    let with_loose = |i: usize| if i.is_multiple_of(7) { 250.0 } else { dense(i) };
     let (b, a, _) = relaxed::<PlaneStrain>(&pts, with_loose, 0.5, 2);
     let mut moved = 0;
     for (i, (x, y)) in b.iter().zip(&a).enumerate() {

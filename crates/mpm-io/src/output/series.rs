@@ -165,7 +165,7 @@ impl mpm_checkpoint::Record for Series {
     fn read(r: &mut mpm_checkpoint::Reader) -> Result<Series, mpm_checkpoint::DecodeError> {
         let columns: Vec<String> = r.get()?;
         let values: Vec<f64> = r.get()?;
-        if columns.is_empty() || values.len() % columns.len() != 0 {
+        if columns.is_empty() || !values.len().is_multiple_of(columns.len()) {
             return Err(mpm_checkpoint::DecodeError::Mismatch(format!(
                 "a series of {} values in {} columns",
                 values.len(),
