@@ -72,65 +72,93 @@ pub fn radial_return(trial: &Sym3, m: f64, target: impl FnOnce(f64, f64) -> f64)
     (s - Sym3::isotropic(p), Update::Plastic)
 }
 
-/// Particles a [`DruckerPrager::update_lanes`] updates together.
-const LANES: usize = 4;
+/// Particles [`radial_return_lanes`] updates together.
+pub const LANES: usize = 4;
 
-impl DruckerPrager {
-    /// [`Material::update`] of [`LANES`] particles at once, bit for bit:
-    /// the same operations in the same order on each, the trial stresses
-    /// in one array per component and the outcome chosen by selects, not
-    /// branches, so that the compiler keeps two particles in each wide
-    /// register (SSE2's packed division and square root included) and no
-    /// mispredicted outcome stalls the pipeline.
-    #[inline(always)]
-    fn update_lanes(&self, stress: &mut [Sym3], de: &[Sym3]) -> UpdateCounts {
-        let (k, g2, m) = (
-            self.elasticity.bulk(),
-            2.0 * self.elasticity.shear(),
-            self.m,
-        );
-        // σ_tr = σ + (K tr Δε I + 2G dev Δε), as `update` adds them.
-        let mut trial = [[0.0; LANES]; 4];
-        for j in 0..LANES {
-            let (s, d) = (&stress[j], &de[j]);
-            let te = d.xx + d.yy + d.zz;
-            let (kt, me) = (k * te, te / 3.0);
-            trial[0][j] = s.xx + (kt + (d.xx - me) * g2);
-            trial[1][j] = s.yy + (kt + (d.yy - me) * g2);
-            trial[2][j] = s.zz + (kt + (d.zz - me) * g2);
-            trial[3][j] = s.xy + (0.0 + d.xy * g2);
-        }
-        // `radial_return` with the target `m p`, every outcome computed.
-        let mut out = [[0.0; LANES]; 4];
-        let (mut elastic, mut apex) = ([false; LANES], [false; LANES]);
-        for j in 0..LANES {
-            let [xx, yy, zz, xy] = [trial[0][j], trial[1][j], trial[2][j], trial[3][j]];
-            let tr = xx + yy + zz;
-            let p = -tr / 3.0;
-            let mean = tr / 3.0;
-            let (dx, dy, dz) = (xx - mean, yy - mean, zz - mean);
-            let q = (1.5 * (dx * dx + dy * dy + dz * dz + 2.0 * xy * xy)).sqrt();
-            let mp = m * p;
-            elastic[j] = q - mp <= 0.0;
-            apex[j] = !elastic[j] && p <= 0.0;
-            let r = mp / q;
-            let plastic = [dx * r - p, dy * r - p, dz * r - p, xy * r - 0.0];
-            for c in 0..4 {
-                let v = if apex[j] { 0.0 } else { plastic[c] };
-                out[c][j] = if elastic[j] { trial[c][j] } else { v };
-            }
-        }
-        for (j, s) in stress.iter_mut().enumerate() {
-            *s = Sym3::new(out[0][j], out[1][j], out[2][j], out[3][j]);
-        }
-        let elastic = elastic.iter().filter(|&&e| e).count() as u64;
-        let apex = apex.iter().filter(|&&a| a).count() as u64;
-        UpdateCounts {
-            elastic,
-            plastic: LANES as u64 - elastic - apex,
-            apex,
+/// [`radial_return`] of `σ + D : Δε` (with `elasticity`'s `D`) of
+/// [`LANES`] particles at once, bit for bit what `stress + elasticity.stress_increment(de)` and
+/// `radial_return` with `target` give each: the same operations in the
+/// same order, the trial stresses in one array per component and the
+/// outcome chosen by selects, not branches, so that the compiler keeps two
+/// particles in each wide register (SSE2's packed division and square root
+/// included) and no mispredicted outcome stalls the pipeline. `target` is
+/// evaluated for every particle, yielding or not, and must not branch
+/// either to keep that (docs/performance.md, item 16).
+#[inline(always)]
+pub fn radial_return_lanes(
+    elasticity: &Elasticity,
+    m: f64,
+    stress: &mut [Sym3; LANES],
+    de: &[Sym3; LANES],
+    target: impl Fn(f64, f64) -> f64,
+) -> UpdateCounts {
+    let (k, g2) = (elasticity.bulk(), 2.0 * elasticity.shear());
+    // σ_tr = σ + (K tr Δε I + 2G dev Δε), as `update` adds them.
+    let mut trial = [[0.0; LANES]; 4];
+    for j in 0..LANES {
+        let (s, d) = (&stress[j], &de[j]);
+        let te = d.xx + d.yy + d.zz;
+        let (kt, me) = (k * te, te / 3.0);
+        trial[0][j] = s.xx + (kt + (d.xx - me) * g2);
+        trial[1][j] = s.yy + (kt + (d.yy - me) * g2);
+        trial[2][j] = s.zz + (kt + (d.zz - me) * g2);
+        trial[3][j] = s.xy + (0.0 + d.xy * g2);
+    }
+    // `radial_return`, every outcome computed.
+    let mut out = [[0.0; LANES]; 4];
+    let (mut elastic, mut apex) = ([false; LANES], [false; LANES]);
+    for j in 0..LANES {
+        let [xx, yy, zz, xy] = [trial[0][j], trial[1][j], trial[2][j], trial[3][j]];
+        let tr = xx + yy + zz;
+        let p = -tr / 3.0;
+        let mean = tr / 3.0;
+        let (dx, dy, dz) = (xx - mean, yy - mean, zz - mean);
+        let q = (1.5 * (dx * dx + dy * dy + dz * dz + 2.0 * xy * xy)).sqrt();
+        let mp = m * p;
+        elastic[j] = q - mp <= 0.0;
+        apex[j] = !elastic[j] && p <= 0.0;
+        let r = target(q, mp) / q;
+        let plastic = [dx * r - p, dy * r - p, dz * r - p, xy * r - 0.0];
+        for c in 0..4 {
+            let v = if apex[j] { 0.0 } else { plastic[c] };
+            out[c][j] = if elastic[j] { trial[c][j] } else { v };
         }
     }
+    for (j, s) in stress.iter_mut().enumerate() {
+        *s = Sym3::new(out[0][j], out[1][j], out[2][j], out[3][j]);
+    }
+    let elastic = elastic.iter().filter(|&&e| e).count() as u64;
+    let apex = apex.iter().filter(|&&a| a).count() as u64;
+    UpdateCounts {
+        elastic,
+        plastic: LANES as u64 - elastic - apex,
+        apex,
+    }
+}
+
+/// A block update by [`radial_return_lanes`], [`LANES`] particles at a
+/// time, the rest by `one` one particle at a time; with the counts of
+/// the outcomes.
+#[inline(always)]
+pub fn block_by_lanes(
+    stress: &mut [Sym3],
+    de: &[Sym3],
+    mut lanes: impl FnMut(&mut [Sym3; LANES], &[Sym3; LANES]) -> UpdateCounts,
+    mut one: impl FnMut(&mut Sym3, &Sym3) -> Update,
+) -> UpdateCounts {
+    let mut counts = UpdateCounts::default();
+    // Arrays, not slices of four: the lanes check no bounds (measured:
+    // chunks of slices, converted or not, cost the silo's update 15 %
+    // more instructions).
+    let (stresses, rest) = stress.as_chunks_mut::<LANES>();
+    let (increments, rest_de) = de.as_chunks::<LANES>();
+    for (s, d) in stresses.iter_mut().zip(increments) {
+        counts = counts.merge(lanes(s, d));
+    }
+    for (s, d) in rest.iter_mut().zip(rest_de) {
+        counts.record(one(s, d));
+    }
+    counts
 }
 
 impl Material for DruckerPrager {
@@ -151,8 +179,7 @@ impl Material for DruckerPrager {
         u
     }
 
-    /// [`DruckerPrager::update_lanes`] over the block, four particles at a
-    /// time, the rest one by one.
+    /// Four particles at a time ([`radial_return_lanes`]).
     fn update_block(
         &self,
         _state: &mut [()],
@@ -160,20 +187,12 @@ impl Material for DruckerPrager {
         de: &[Sym3],
         dt: f64,
     ) -> UpdateCounts {
-        let mut counts = UpdateCounts::default();
-        let mut stresses = stress.chunks_exact_mut(LANES);
-        let mut increments = de.chunks_exact(LANES);
-        for (s, d) in (&mut stresses).zip(&mut increments) {
-            counts = counts.merge(self.update_lanes(s, d));
-        }
-        for (s, d) in stresses
-            .into_remainder()
-            .iter_mut()
-            .zip(increments.remainder())
-        {
-            counts.record(self.update(&mut (), s, d, dt));
-        }
-        counts
+        block_by_lanes(
+            stress,
+            de,
+            |s, d| radial_return_lanes(&self.elasticity, self.m, s, d, |_q_tr, mp| mp),
+            |s, d| self.update(&mut (), s, d, dt),
+        )
     }
 
     fn elastic_moduli(&self, _state: &Self::State, _stress: &Sym3, _density: f64) -> (f64, f64) {

@@ -6,8 +6,9 @@
 //! deviator radially to the `q` that solves
 //! `q_tr − q − 3GΔtγ ((q − m p)/(m p))^N = 0` on `[m p, q_tr]`.
 
+use crate::drucker_prager::{block_by_lanes, radial_return_lanes};
 use crate::params::{cone_slope, positive, ParamError};
-use crate::{Elasticity, Material, Sym3, Update};
+use crate::{Elasticity, Material, Sym3, Update, UpdateCounts};
 
 /// `Perzyna(young: 1e6, poisson: 0.3, friction_angle: 29.38, fluidity: 50.0, exponent: 1.0)`.
 #[derive(Debug, Clone, serde::Deserialize)]
@@ -67,6 +68,21 @@ pub fn overstress_q(q_tr: f64, mp: f64, a: f64, n: f64) -> f64 {
         return mp + y_tr / (1.0 + a / mp);
     }
     mp + overstress_root(y_tr, mp, a, n)
+}
+
+/// [`overstress_q`] with `n = 1`, both of its outcomes computed and one
+/// chosen without a branch (for [`radial_return_lanes`]): bit for bit
+/// what `overstress_q(q_tr, mp, a, 1.0)` gives.
+#[inline(always)]
+fn overstress_q1(q_tr: f64, mp: f64, a: f64) -> f64 {
+    let y_tr = q_tr - mp;
+    let closed = mp + y_tr / (1.0 + a / mp);
+    let rate_free = y_tr.is_nan() || a.is_nan() || y_tr <= 0.0 || a <= 0.0;
+    if rate_free {
+        q_tr.max(mp)
+    } else {
+        closed
+    }
 }
 
 fn overstress_root(y_tr: f64, mp: f64, a: f64, n: f64) -> f64 {
@@ -141,6 +157,35 @@ impl Material for Perzyna {
         let (s, u) = perzyna_return(&trial, self.m, a, self.exponent);
         *stress = s;
         u
+    }
+
+    /// With `N = 1` (the closed form), four particles at a time
+    /// ([`radial_return_lanes`]); else one after another.
+    fn update_block(
+        &self,
+        _state: &mut [()],
+        stress: &mut [Sym3],
+        de: &[Sym3],
+        dt: f64,
+    ) -> UpdateCounts {
+        if self.exponent != 1.0 {
+            let mut counts = UpdateCounts::default();
+            for (s, d) in stress.iter_mut().zip(de) {
+                counts.record(self.update(&mut (), s, d, dt));
+            }
+            return counts;
+        }
+        let a = 3.0 * self.elasticity.shear() * dt.max(0.0) * self.fluidity;
+        block_by_lanes(
+            stress,
+            de,
+            |s, d| {
+                radial_return_lanes(&self.elasticity, self.m, s, d, |q, mp| {
+                    overstress_q1(q, mp, a)
+                })
+            },
+            |s, d| self.update(&mut (), s, d, dt),
+        )
     }
 
     fn elastic_moduli(&self, _state: &Self::State, _stress: &Sym3, _density: f64) -> (f64, f64) {

@@ -98,6 +98,41 @@ fn any_stress() -> impl Strategy<Value = Sym3> {
     ]
 }
 
+/// A block of 0 to 13 particles: stresses and increments.
+fn block() -> impl Strategy<Value = Vec<(Sym3, Sym3)>> {
+    prop::collection::vec(
+        (any_stress(), prop_oneof![strain(1e-3), strain(1.0)]),
+        0..14,
+    )
+}
+
+/// `law`'s `update_block` gives every particle, bit for bit, what its
+/// `update` gives, and the counts of those updates.
+fn check_block<M: Material<State = ()>>(
+    law: &M,
+    particles: &[(Sym3, Sym3)],
+    dt: f64,
+) -> Result<(), TestCaseError> {
+    let (mut block, de): (Vec<Sym3>, Vec<Sym3>) = particles.iter().copied().unzip();
+    let mut states = vec![(); block.len()];
+    let counts = law.update_block(&mut states, &mut block, &de, dt);
+    let mut want = UpdateCounts::default();
+    for (i, (s, d)) in particles.iter().enumerate() {
+        let mut one = *s;
+        want.record(law.update(&mut (), &mut one, d, dt));
+        prop_assert_eq!(
+            bits(&block[i]),
+            bits(&one),
+            "{}: particle {} of {}",
+            law.name(),
+            i,
+            particles.len()
+        );
+    }
+    prop_assert_eq!(counts, want);
+    Ok(())
+}
+
 /// The bits of each component (signed zeros told apart).
 fn bits(s: &Sym3) -> [u64; 4] {
     s.to_array().map(f64::to_bits)
@@ -112,20 +147,19 @@ proptest! {
     /// groups of four and a remainder).
     #[test]
     fn dp_block_update_is_the_particle_update_bit_for_bit(
-        particles in prop::collection::vec((any_stress(), prop_oneof![strain(1e-3), strain(1.0)]), 0..14),
-        phi in 0.5f64..60.0,
+        particles in block(), phi in 0.5f64..60.0,
     ) {
-        let law = dp_law(phi);
-        let (mut block, de): (Vec<Sym3>, Vec<Sym3>) = particles.iter().copied().unzip();
-        let mut states = vec![(); block.len()];
-        let counts = law.update_block(&mut states, &mut block, &de, 1e-4);
-        let mut want = UpdateCounts::default();
-        for (i, (s, d)) in particles.iter().enumerate() {
-            let mut one = *s;
-            want.record(law.update(&mut (), &mut one, d, 1e-4));
-            prop_assert_eq!(bits(&block[i]), bits(&one), "particle {} of {}", i, particles.len());
-        }
-        prop_assert_eq!(counts, want);
+        check_block(&dp_law(phi), &particles, 1e-4)?;
+    }
+
+    /// Perzyna's likewise: with `N = 1` four at a time (the closed form,
+    /// its rate-free case at `Δt = 0` included), otherwise one by one.
+    #[test]
+    fn perzyna_block_update_is_the_particle_update_bit_for_bit(
+        particles in block(), n in prop_oneof![Just(1.0), Just(2.0)],
+        dt in prop_oneof![Just(0.0), 1e-6f64..1e-2],
+    ) {
+        check_block(&perzyna_law(n), &particles, dt)?;
     }
 
     #[test]
