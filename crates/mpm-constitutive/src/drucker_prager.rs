@@ -75,25 +75,24 @@ pub fn radial_return(trial: &Sym3, m: f64, target: impl FnOnce(f64, f64) -> f64)
 /// Particles [`radial_return_lanes`] updates together.
 pub const LANES: usize = 4;
 
-/// [`radial_return`] of `σ + D : Δε` (with `elasticity`'s `D`) of
-/// [`LANES`] particles at once, bit for bit what `stress + elasticity.stress_increment(de)` and
-/// `radial_return` with `target` give each: the same operations in the
-/// same order, the trial stresses in one array per component and the
-/// outcome chosen by selects, not branches, so that the compiler keeps two
-/// particles in each wide register (SSE2's packed division and square root
-/// included) and no mispredicted outcome stalls the pipeline. `target` is
-/// evaluated for every particle, yielding or not, and must not branch
-/// either to keep that (docs/performance.md, item 16).
+/// A return of [`LANES`] particles at once, bit for bit what each
+/// particle's own `update` gives: the trial stresses `σ + D : Δε` (with
+/// `elasticity`'s `D`, added as `stress + elasticity.stress_increment(de)`
+/// adds them) in one array per component, then `ret` of each particle's
+/// trial `[xx, yy, zz, xy]`, which gives the returned stress and whether
+/// it was elastic or went to the apex. With every outcome computed in
+/// `ret` and one chosen by selects, not branches, the compiler keeps two
+/// particles in each wide register (SSE2's packed division and square
+/// root included) and no mispredicted outcome stalls the pipeline
+/// (docs/performance.md, item 16).
 #[inline(always)]
-pub fn radial_return_lanes(
+pub fn return_lanes(
     elasticity: &Elasticity,
-    m: f64,
     stress: &mut [Sym3; LANES],
     de: &[Sym3; LANES],
-    target: impl Fn(f64, f64) -> f64,
+    ret: impl Fn([f64; 4]) -> ([f64; 4], bool, bool),
 ) -> UpdateCounts {
     let (k, g2) = (elasticity.bulk(), 2.0 * elasticity.shear());
-    // σ_tr = σ + (K tr Δε I + 2G dev Δε), as `update` adds them.
     let mut trial = [[0.0; LANES]; 4];
     for j in 0..LANES {
         let (s, d) = (&stress[j], &de[j]);
@@ -104,25 +103,14 @@ pub fn radial_return_lanes(
         trial[2][j] = s.zz + (kt + (d.zz - me) * g2);
         trial[3][j] = s.xy + (0.0 + d.xy * g2);
     }
-    // `radial_return`, every outcome computed.
     let mut out = [[0.0; LANES]; 4];
     let (mut elastic, mut apex) = ([false; LANES], [false; LANES]);
     for j in 0..LANES {
-        let [xx, yy, zz, xy] = [trial[0][j], trial[1][j], trial[2][j], trial[3][j]];
-        let tr = xx + yy + zz;
-        let p = -tr / 3.0;
-        let mean = tr / 3.0;
-        let (dx, dy, dz) = (xx - mean, yy - mean, zz - mean);
-        let q = (1.5 * (dx * dx + dy * dy + dz * dz + 2.0 * xy * xy)).sqrt();
-        let mp = m * p;
-        elastic[j] = q - mp <= 0.0;
-        apex[j] = !elastic[j] && p <= 0.0;
-        let r = target(q, mp) / q;
-        let plastic = [dx * r - p, dy * r - p, dz * r - p, xy * r - 0.0];
+        let (s, e, a) = ret([trial[0][j], trial[1][j], trial[2][j], trial[3][j]]);
         for c in 0..4 {
-            let v = if apex[j] { 0.0 } else { plastic[c] };
-            out[c][j] = if elastic[j] { trial[c][j] } else { v };
+            out[c][j] = s[c];
         }
+        (elastic[j], apex[j]) = (e, a);
     }
     for (j, s) in stress.iter_mut().enumerate() {
         *s = Sym3::new(out[0][j], out[1][j], out[2][j], out[3][j]);
@@ -136,7 +124,66 @@ pub fn radial_return_lanes(
     }
 }
 
-/// A block update by [`radial_return_lanes`], [`LANES`] particles at a
+/// The stress `s · r − p I` (`s` the deviator `[dx, dy, dz, xy]`, `r` its
+/// scale), the trial `t` if `elastic`, zero if `apex`: the three outcomes
+/// of a radial return, chosen without a branch.
+#[inline(always)]
+pub fn select_return(
+    t: [f64; 4],
+    s: [f64; 4],
+    r: f64,
+    p: f64,
+    elastic: bool,
+    apex: bool,
+) -> [f64; 4] {
+    let plastic = [s[0] * r - p, s[1] * r - p, s[2] * r - p, s[3] * r - 0.0];
+    let mut out = [0.0; 4];
+    for c in 0..4 {
+        let v = if apex { 0.0 } else { plastic[c] };
+        out[c] = if elastic { t[c] } else { v };
+    }
+    out
+}
+
+/// [`radial_return`] of the trial `t`, every outcome computed
+/// ([`return_lanes`]): `target` is evaluated yielding or not and must not
+/// branch either.
+#[inline(always)]
+pub fn radial_lane(
+    t: [f64; 4],
+    m: f64,
+    target: impl Fn(f64, f64) -> f64,
+) -> ([f64; 4], bool, bool) {
+    let [xx, yy, zz, xy] = t;
+    let tr = xx + yy + zz;
+    let p = -tr / 3.0;
+    let mean = tr / 3.0;
+    let (dx, dy, dz) = (xx - mean, yy - mean, zz - mean);
+    let q = (1.5 * (dx * dx + dy * dy + dz * dz + 2.0 * xy * xy)).sqrt();
+    let mp = m * p;
+    let elastic = q - mp <= 0.0;
+    let apex = !elastic && p <= 0.0;
+    let r = target(q, mp) / q;
+    (
+        select_return(t, [dx, dy, dz, xy], r, p, elastic, apex),
+        elastic,
+        apex,
+    )
+}
+
+/// [`return_lanes`] by [`radial_lane`].
+#[inline(always)]
+pub fn radial_return_lanes(
+    elasticity: &Elasticity,
+    m: f64,
+    stress: &mut [Sym3; LANES],
+    de: &[Sym3; LANES],
+    target: impl Fn(f64, f64) -> f64,
+) -> UpdateCounts {
+    return_lanes(elasticity, stress, de, |t| radial_lane(t, m, &target))
+}
+
+/// A block update by `lanes` ([`return_lanes`]), [`LANES`] particles at a
 /// time, the rest by `one` one particle at a time; with the counts of
 /// the outcomes.
 #[inline(always)]

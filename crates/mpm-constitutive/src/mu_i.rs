@@ -16,8 +16,9 @@
 //! (`p ≤ 0`) leaves the grains stress free (the apex of Drucker–Prager, the
 //! state the density floor treats as separated grains).
 
+use crate::drucker_prager::{block_by_lanes, return_lanes, select_return};
 use crate::params::{positive, ParamError};
-use crate::{Elasticity, Material, Sym3, Update};
+use crate::{Elasticity, Material, Sym3, Update, UpdateCounts};
 
 /// `MuI(young: 1e6, poisson: 0.3, mu_s: 0.382, mu_2: 0.643, i0: 0.279,
 /// grain_diameter: 0.53e-3, grain_density: 2450.0)`. The friction is given
@@ -152,6 +153,51 @@ pub fn mu_i_overstress(y_tr: f64, b: f64, c: f64) -> f64 {
     }
 }
 
+/// [`mu_i_overstress`] with both of its outcomes computed and one chosen
+/// without a branch ([`MuI::update_block`]): bit for bit what it gives.
+#[inline(always)]
+fn overstress_lane(y_tr: f64, b: f64, c: f64) -> f64 {
+    let big_b = c + y_tr + b;
+    let disc = c * c + 2.0 * c * (y_tr + b) + (y_tr - b) * (y_tr - b);
+    let y = 2.0 * b * y_tr / (big_b + disc.sqrt());
+    let hi = y_tr.min(b);
+    // `y.clamp(0.0, hi)`, which would panic for the lanes where `hi < 0`.
+    let clamped = if y < 0.0 {
+        0.0
+    } else if y > hi {
+        hi
+    } else {
+        y
+    };
+    if y_tr > 0.0 && b > 0.0 && y.is_finite() {
+        clamped
+    } else {
+        0.0
+    }
+}
+
+impl MuI {
+    /// [`MuI::return_map`] of the trial `t` with every outcome computed
+    /// ([`return_lanes`]).
+    #[inline(always)]
+    fn return_lane(&self, t: [f64; 4], dt: f64) -> ([f64; 4], bool, bool) {
+        let [xx, yy, zz, xy] = t;
+        let tr = xx + yy + zz;
+        let p = -tr / 3.0;
+        let mean = tr / 3.0;
+        let (dx, dy, dz) = (xx - mean, yy - mean, zz - mean);
+        let tau_tr = (0.5 * (dx * dx + dy * dy + dz * dz + 2.0 * xy * xy)).sqrt();
+        let elastic = tau_tr - self.mu_s * p <= 0.0;
+        let apex = !elastic && (p <= 0.0 || !tau_tr.is_finite());
+        let g = self.elasticity.shear();
+        let c = g * self.i0 * dt.max(0.0) * (p / self.grain_density).sqrt() / self.grain_diameter;
+        let y = overstress_lane(tau_tr - self.mu_s * p, (self.mu_2 - self.mu_s) * p, c);
+        let tau = self.mu_s * p + y;
+        let s = select_return(t, [dx, dy, dz, xy], tau / tau_tr, p, elastic, apex);
+        (s, elastic, apex)
+    }
+}
+
 impl Material for MuI {
     type State = ();
 
@@ -168,6 +214,22 @@ impl Material for MuI {
         let (s, u) = self.return_map(&trial, dt);
         *stress = s;
         u
+    }
+
+    /// Four particles at a time ([`return_lanes`]).
+    fn update_block(
+        &self,
+        _state: &mut [()],
+        stress: &mut [Sym3],
+        de: &[Sym3],
+        dt: f64,
+    ) -> UpdateCounts {
+        block_by_lanes(
+            stress,
+            de,
+            |s, d| return_lanes(&self.elasticity, s, d, |t| self.return_lane(t, dt)),
+            |s, d| self.update(&mut (), s, d, dt),
+        )
     }
 
     fn elastic_moduli(&self, _state: &Self::State, _stress: &Sym3, _density: f64) -> (f64, f64) {

@@ -152,6 +152,27 @@ proptest! {
         check_block(&dp_law(phi), &particles, 1e-4)?;
     }
 
+    /// μ(I)'s likewise (its own return: `τ`, the apex of a non-finite
+    /// `τ`, the overstress's clamp), glass beads at two stiffnesses.
+    #[test]
+    fn mu_i_block_update_is_the_particle_update_bit_for_bit(
+        particles in block(), young in prop_oneof![Just(1e6), Just(1e8)],
+        dt in prop_oneof![Just(0.0), 1e-6f64..1e-2],
+    ) {
+        let law = MuIParams {
+            young,
+            poisson: 0.3,
+            mu_s: 20.9f64.to_radians().tan(),
+            mu_2: 32.76f64.to_radians().tan(),
+            i0: 0.279,
+            grain_diameter: 0.53e-3,
+            grain_density: 2450.0,
+        }
+        .build()
+        .unwrap();
+        check_block(&law, &particles, dt)?;
+    }
+
     /// Perzyna's likewise: with `N = 1` four at a time (the closed form,
     /// its rate-free case at `Δt = 0` included), otherwise one by one.
     #[test]

@@ -135,7 +135,7 @@ fn nodal_sum<S: ShapeStencil>(
     sets: &[&Particles],
     stencils: &[Vec<S>],
     chunks: usize,
-    value: fn(&Particles, usize) -> f64,
+    value: impl Fn(&Particles, usize) -> f64 + Sync + Copy,
 ) {
     let nodes = sums.0.len();
     p2g::parallel_scatter(sums, partials, nodes, sets, chunks, |out, s, range| {
@@ -152,7 +152,7 @@ fn nodal_average<S: ShapeStencil>(
     stencils: &[Vec<S>],
     mass: &[f64],
     chunks: usize,
-    value: fn(&Particles, usize) -> f64,
+    value: impl Fn(&Particles, usize) -> f64 + Sync + Copy,
 ) {
     let nodes = mass.len();
     if sums.0.len() != nodes {
