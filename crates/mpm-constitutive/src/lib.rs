@@ -32,7 +32,7 @@ pub use filling::{Filling, FillingParams, FillingState};
 pub use jaumann::jaumann_rotate;
 pub use kolymbas::{Kolymbas, KolymbasParams};
 pub use linear_elastic::{Elasticity, ElasticityError, LinearElastic};
-pub use material::{moduli_from_constrained, Material, Update, UpdateCounts};
+pub use material::{moduli_from_constrained, update_each, Material, Update, UpdateCounts};
 pub use mu_i::{mu_i_overstress, MuI, MuIParams};
 pub use params::{dp_slope, LinearElasticParams, ParamError};
 pub use perzyna::{overstress_q, perzyna_return, Perzyna, PerzynaParams};

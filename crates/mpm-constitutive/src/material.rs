@@ -78,11 +78,7 @@ pub trait Material: Send + Sync + 'static {
         de: &[Sym3],
         dt: f64,
     ) -> UpdateCounts {
-        let mut counts = UpdateCounts::default();
-        for ((state, stress), de) in state.iter_mut().zip(stress).zip(de) {
-            counts.record(self.update(state, stress, de, dt));
-        }
-        counts
+        update_each(self, state, stress, de, dt)
     }
 
     /// The particle's volume was changed by `d_ln_v` in `ln V` without a
@@ -176,4 +172,22 @@ pub const TANGENT_FLOOR: f64 = 1e-6;
 pub fn moduli_from_constrained(m: f64, nu: f64) -> (f64, f64) {
     let young = m * (1.0 + nu) * (1.0 - 2.0 * nu) / (1.0 - nu);
     (young / (3.0 * (1.0 - 2.0 * nu)), young / (2.0 * (1.0 + nu)))
+}
+
+/// [`Material::update`] of each particle of a block, one after another
+/// (the default [`Material::update_block`], and a law's own for the
+/// cases it has no faster way for); the counts of the outcomes.
+#[inline]
+pub fn update_each<M: Material + ?Sized>(
+    law: &M,
+    state: &mut [M::State],
+    stress: &mut [Sym3],
+    de: &[Sym3],
+    dt: f64,
+) -> UpdateCounts {
+    let mut counts = UpdateCounts::default();
+    for ((state, stress), de) in state.iter_mut().zip(stress).zip(de) {
+        counts.record(law.update(state, stress, de, dt));
+    }
+    counts
 }

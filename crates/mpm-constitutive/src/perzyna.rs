@@ -7,6 +7,7 @@
 //! `q_tr − q − 3GΔtγ ((q − m p)/(m p))^N = 0` on `[m p, q_tr]`.
 
 use crate::drucker_prager::{block_by_lanes, radial_return_lanes};
+use crate::material::update_each;
 use crate::params::{cone_slope, positive, ParamError};
 use crate::{Elasticity, Material, Sym3, Update, UpdateCounts};
 
@@ -163,17 +164,13 @@ impl Material for Perzyna {
     /// ([`radial_return_lanes`]); else one after another.
     fn update_block(
         &self,
-        _state: &mut [()],
+        state: &mut [()],
         stress: &mut [Sym3],
         de: &[Sym3],
         dt: f64,
     ) -> UpdateCounts {
         if self.exponent != 1.0 {
-            let mut counts = UpdateCounts::default();
-            for (s, d) in stress.iter_mut().zip(de) {
-                counts.record(self.update(&mut (), s, d, dt));
-            }
-            return counts;
+            return update_each(self, state, stress, de, dt);
         }
         let a = 3.0 * self.elasticity.shear() * dt.max(0.0) * self.fluidity;
         block_by_lanes(

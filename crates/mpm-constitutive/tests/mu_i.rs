@@ -16,7 +16,7 @@ fn config() -> ProptestConfig {
 
 /// Glass beads (Jop, Forterre & Pouliquen, Nature 441, 2006): μ_s = tan
 /// 20.9°, μ_2 = tan 32.76°, I_0 = 0.279, d = 0.53 mm, ρ_s = 2450 kg/m³.
-fn beads(young: f64) -> MuI {
+pub(crate) fn beads(young: f64) -> MuI {
     MuIParams {
         young,
         poisson: 0.3,

@@ -159,17 +159,7 @@ proptest! {
         particles in block(), young in prop_oneof![Just(1e6), Just(1e8)],
         dt in prop_oneof![Just(0.0), 1e-6f64..1e-2],
     ) {
-        let law = MuIParams {
-            young,
-            poisson: 0.3,
-            mu_s: 20.9f64.to_radians().tan(),
-            mu_2: 32.76f64.to_radians().tan(),
-            i0: 0.279,
-            grain_diameter: 0.53e-3,
-            grain_density: 2450.0,
-        }
-        .build()
-        .unwrap();
+        let law = crate::mu_i::beads(young);
         check_block(&law, &particles, dt)?;
     }
 
