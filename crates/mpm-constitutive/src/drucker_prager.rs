@@ -103,10 +103,22 @@ pub fn return_lanes(
         trial[2][j] = s.zz + (kt + (d.zz - me) * g2);
         trial[3][j] = s.xy + (0.0 + d.xy * g2);
     }
+    finish_lanes(&trial, stress, |_, t| ret(t))
+}
+
+/// The second half of [`return_lanes`], for a law with trial stresses of
+/// its own (the filling model): `ret(j, t)` of each particle's trial
+/// `trial[·][j]` into `stress[j]`, with the counts of the outcomes.
+#[inline(always)]
+pub fn finish_lanes(
+    trial: &[[f64; LANES]; 4],
+    stress: &mut [Sym3; LANES],
+    ret: impl Fn(usize, [f64; 4]) -> ([f64; 4], bool, bool),
+) -> UpdateCounts {
     let mut out = [[0.0; LANES]; 4];
     let (mut elastic, mut apex) = ([false; LANES], [false; LANES]);
     for j in 0..LANES {
-        let (s, e, a) = ret([trial[0][j], trial[1][j], trial[2][j], trial[3][j]]);
+        let (s, e, a) = ret(j, [trial[0][j], trial[1][j], trial[2][j], trial[3][j]]);
         for c in 0..4 {
             out[c][j] = s[c];
         }

@@ -17,9 +17,10 @@
 //! plus the Perzyna viscoplastic flow of seed eq. 13 (`g = q`), integrated by
 //! the same backward-Euler return as [`crate::perzyna`].
 
+use crate::drucker_prager::{finish_lanes, radial_lane, LANES};
 use crate::params::{cone_slope, positive, ParamError};
-use crate::perzyna::perzyna_return;
-use crate::{Material, Sym3, Update};
+use crate::perzyna::{overstress_q1, perzyna_return};
+use crate::{update_each, Material, Sym3, Update, UpdateCounts};
 
 /// `Filling(kappa: 0.02, poisson: 0.3, e0: 0.9, p0: 600.0, friction_angle: 30.0,
 /// bulk_viscosity: 1e4, fluidity: 1e4, exponent: 1.0, solid_density: 2850.0)`.
@@ -196,6 +197,42 @@ impl Filling {
         self.shear_of_bulk(k_at_p)
     }
 
+    /// The first half of [`Material::update`]: `ε_vol` advanced by the
+    /// increment, and the trial stress with the return's `a = 3 G Δt γ`.
+    #[inline(always)]
+    fn trial(&self, state: &mut FillingState, stress: &Sym3, de: &Sym3, dt: f64) -> (Sym3, f64) {
+        // tr Δε is the increment of ln V (the core updates V ← V exp(tr Δε)).
+        let d_vol = de.trace();
+        if d_vol.is_finite() {
+            state.eps_vol += d_vol;
+        }
+        let eps = state.eps_vol;
+        // Seed eq. 14: total (not incremental) elastic pressure plus the
+        // bulk viscosity, the latter only in compaction (⟨−μ ε̇_vol⟩).
+        let p_visc = if dt > 0.0 {
+            (-self.bulk_viscosity * d_vol / dt).max(0.0)
+        } else {
+            0.0
+        };
+        let (p_el, k) = self.pressure_and_bulk(eps);
+        let p = p_el + p_visc;
+        // Seed eq. 15: s° = 2G (e − eᵛᵖ); G at the end-of-step ε_vol and
+        // this step's pressure p, viscous part included (the seed's G is
+        // "dependent on pressure, p", the mean normal stress of eq. 14). In
+        // an impact it is the viscous pressure that gives loose material
+        // its shear stiffness: with the elastic pressure alone a portion
+        // at 1000 kg/m³ (p_el ≈ 0) has none and splashes across the floor
+        // like a liquid (docs/equations.md §Filling model).
+        let g = self.shear_at(p_el, k, p);
+        let s_tr = stress.deviator() + de.deviator() * (2.0 * g);
+        // **(choice)** The static cone uses the total pressure p of the
+        // stress (the yield function is a function of σ).
+        (
+            s_tr - Sym3::isotropic(p),
+            3.0 * g * dt.max(0.0) * self.fluidity,
+        )
+    }
+
     /// `ε_vol = ln((1+e)/(1+e0))` with `e = ρ_s/ρ − 1`, i.e.
     /// `ln(ρ_s / (ρ (1+e0)))` (docs/equations.md §Filling model).
     pub fn eps_vol_of_density(&self, density: f64) -> f64 {
@@ -238,37 +275,47 @@ impl Material for Filling {
 
     #[inline]
     fn update(&self, state: &mut FillingState, stress: &mut Sym3, de: &Sym3, dt: f64) -> Update {
-        // tr Δε is the increment of ln V (the core updates V ← V exp(tr Δε)).
-        let d_vol = de.trace();
-        if d_vol.is_finite() {
-            state.eps_vol += d_vol;
-        }
-        let eps = state.eps_vol;
-        // Seed eq. 14: total (not incremental) elastic pressure plus the
-        // bulk viscosity, the latter only in compaction (⟨−μ ε̇_vol⟩).
-        let p_visc = if dt > 0.0 {
-            (-self.bulk_viscosity * d_vol / dt).max(0.0)
-        } else {
-            0.0
-        };
-        let (p_el, k) = self.pressure_and_bulk(eps);
-        let p = p_el + p_visc;
-        // Seed eq. 15: s° = 2G (e − eᵛᵖ); G at the end-of-step ε_vol and
-        // this step's pressure p, viscous part included (the seed's G is
-        // "dependent on pressure, p", the mean normal stress of eq. 14). In
-        // an impact it is the viscous pressure that gives loose material
-        // its shear stiffness: with the elastic pressure alone a portion
-        // at 1000 kg/m³ (p_el ≈ 0) has none and splashes across the floor
-        // like a liquid (docs/equations.md §Filling model).
-        let g = self.shear_at(p_el, k, p);
-        let s_tr = stress.deviator() + de.deviator() * (2.0 * g);
-        let trial = s_tr - Sym3::isotropic(p);
-        // **(choice)** The static cone uses the total pressure p of the
-        // stress (the yield function is a function of σ).
-        let a = 3.0 * g * dt.max(0.0) * self.fluidity;
+        let (trial, a) = self.trial(state, stress, de, dt);
         let (s, u) = perzyna_return(&trial, self.m, a, self.exponent);
         *stress = if s.is_finite() { s } else { Sym3::ZERO };
         u
+    }
+
+    /// With `N = 1` (the closed form of the return), four particles at a
+    /// time: `update`'s own steps for each up to the trial stress (its
+    /// two `exp` calls one particle after another), then the returns
+    /// together ([`finish_lanes`]); bit for bit `update`. Else one by one.
+    fn update_block(
+        &self,
+        state: &mut [FillingState],
+        stress: &mut [Sym3],
+        de: &[Sym3],
+        dt: f64,
+    ) -> UpdateCounts {
+        if self.exponent != 1.0 {
+            return update_each(self, state, stress, de, dt);
+        }
+        let mut counts = UpdateCounts::default();
+        let (stresses, rest) = stress.as_chunks_mut::<LANES>();
+        let (states, rest_states) = state.as_chunks_mut::<LANES>();
+        let (increments, rest_de) = de.as_chunks::<LANES>();
+        for ((s, st), d) in stresses.iter_mut().zip(states).zip(increments) {
+            let mut trial = [[0.0; LANES]; 4];
+            let mut a = [0.0; LANES];
+            for j in 0..LANES {
+                let t;
+                (t, a[j]) = self.trial(&mut st[j], &s[j], &d[j], dt);
+                for (c, &v) in t.to_array().iter().enumerate() {
+                    trial[c][j] = v;
+                }
+            }
+            counts = counts.merge(finish_lanes(&trial, s, |j, t| {
+                let (s, elastic, apex) = radial_lane(t, self.m, |q, mp| overstress_q1(q, mp, a[j]));
+                let finite = s.iter().all(|x| x.is_finite());
+                (if finite { s } else { [0.0; 4] }, elastic, apex)
+            }));
+        }
+        counts.merge(update_each(self, rest_states, rest, rest_de, dt))
     }
 
     /// `sqrt((K + 4G/3)/ρ)` with the tangent bulk modulus and `G` at the

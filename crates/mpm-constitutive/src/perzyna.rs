@@ -75,7 +75,7 @@ pub fn overstress_q(q_tr: f64, mp: f64, a: f64, n: f64) -> f64 {
 /// chosen without a branch (for [`radial_return_lanes`]): bit for bit
 /// what `overstress_q(q_tr, mp, a, 1.0)` gives.
 #[inline(always)]
-fn overstress_q1(q_tr: f64, mp: f64, a: f64) -> f64 {
+pub(crate) fn overstress_q1(q_tr: f64, mp: f64, a: f64) -> f64 {
     let y_tr = q_tr - mp;
     let closed = mp + y_tr / (1.0 + a / mp);
     let rate_free = y_tr.is_nan() || a.is_nan() || y_tr <= 0.0 || a <= 0.0;

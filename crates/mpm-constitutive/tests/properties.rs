@@ -113,20 +113,40 @@ fn check_block<M: Material<State = ()>>(
     particles: &[(Sym3, Sym3)],
     dt: f64,
 ) -> Result<(), TestCaseError> {
+    check_block_of_states(law, particles, &vec![(); particles.len()], dt, |_| 0)
+}
+
+/// [`check_block`] for a law with a state, each particle's own in
+/// `states`, whose bits `state_bits` gives.
+fn check_block_of_states<M: Material>(
+    law: &M,
+    particles: &[(Sym3, Sym3)],
+    states: &[M::State],
+    dt: f64,
+    state_bits: impl Fn(&M::State) -> u64,
+) -> Result<(), TestCaseError> {
     let (mut block, de): (Vec<Sym3>, Vec<Sym3>) = particles.iter().copied().unzip();
-    let mut states = vec![(); block.len()];
-    let counts = law.update_block(&mut states, &mut block, &de, dt);
+    let mut block_states = states.to_vec();
+    let counts = law.update_block(&mut block_states, &mut block, &de, dt);
     let mut want = UpdateCounts::default();
     for (i, (s, d)) in particles.iter().enumerate() {
-        let mut one = *s;
-        want.record(law.update(&mut (), &mut one, d, dt));
+        let (mut one, mut state) = (*s, states[i].clone());
+        want.record(law.update(&mut state, &mut one, d, dt));
+        let (n, name) = (particles.len(), law.name());
         prop_assert_eq!(
             bits(&block[i]),
             bits(&one),
             "{}: particle {} of {}",
-            law.name(),
+            name,
             i,
-            particles.len()
+            n
+        );
+        prop_assert_eq!(
+            state_bits(&block_states[i]),
+            state_bits(&state),
+            "{}: state {}",
+            name,
+            i
         );
     }
     prop_assert_eq!(counts, want);
@@ -161,6 +181,20 @@ proptest! {
     ) {
         let law = crate::mu_i::beads(young);
         check_block(&law, &particles, dt)?;
+    }
+
+    /// The filling model's likewise (`ε_vol` from loose to dense, the bulk
+    /// viscosity's `Δt = 0` case included; its `N = 1` four at a time).
+    #[test]
+    fn filling_block_update_is_the_particle_update_bit_for_bit(
+        particles in block(), dt in prop_oneof![Just(0.0), 1e-6f64..1e-2],
+        eps in prop::collection::vec(-0.3f64..0.05, 14),
+    ) {
+        let law = FillingParams::seed().build().unwrap();
+        let states: Vec<FillingState> =
+            eps[..particles.len()].iter().map(|&eps_vol| FillingState { eps_vol }).collect();
+        let scaled: Vec<(Sym3, Sym3)> = particles.iter().map(|&(s, d)| (s * 1e-2, d)).collect();
+        check_block_of_states(&law, &scaled, &states, dt, |s| s.eps_vol.to_bits())?;
     }
 
     /// Perzyna's likewise: with `N = 1` four at a time (the closed form,
