@@ -8,7 +8,7 @@
 //! deviator is scaled onto the cone.
 
 use crate::params::{cone_slope, ParamError};
-use crate::{Elasticity, Material, Sym3, Update, UpdateCounts};
+use crate::{update_each, Elasticity, Material, Sym3, Update, UpdateCounts};
 
 /// `DruckerPrager(young: 1e6, poisson: 0.3, friction_angle: 29.38)`.
 #[derive(Debug, Clone, serde::Deserialize)]
@@ -195,29 +195,29 @@ pub fn radial_return_lanes(
     return_lanes(elasticity, stress, de, |t| radial_lane(t, m, &target))
 }
 
-/// A block update by `lanes` ([`return_lanes`]), [`LANES`] particles at a
-/// time, the rest by `one` one particle at a time; with the counts of
-/// the outcomes.
+/// `law`'s block update by `lanes` (of states, stresses and increments,
+/// [`return_lanes`] or [`finish_lanes`]), [`LANES`] particles at a time,
+/// the rest one by one ([`update_each`]); with the counts of the outcomes.
 #[inline(always)]
-pub fn block_by_lanes(
+pub fn block_by_lanes<M: Material + ?Sized>(
+    law: &M,
+    state: &mut [M::State],
     stress: &mut [Sym3],
     de: &[Sym3],
-    mut lanes: impl FnMut(&mut [Sym3; LANES], &[Sym3; LANES]) -> UpdateCounts,
-    mut one: impl FnMut(&mut Sym3, &Sym3) -> Update,
+    dt: f64,
+    mut lanes: impl FnMut(&mut [M::State; LANES], &mut [Sym3; LANES], &[Sym3; LANES]) -> UpdateCounts,
 ) -> UpdateCounts {
     let mut counts = UpdateCounts::default();
     // Arrays, not slices of four: the lanes check no bounds (measured:
     // chunks of slices, converted or not, cost the silo's update 15 %
     // more instructions).
+    let (states, rest_states) = state.as_chunks_mut::<LANES>();
     let (stresses, rest) = stress.as_chunks_mut::<LANES>();
     let (increments, rest_de) = de.as_chunks::<LANES>();
-    for (s, d) in stresses.iter_mut().zip(increments) {
-        counts = counts.merge(lanes(s, d));
+    for ((st, s), d) in states.iter_mut().zip(stresses).zip(increments) {
+        counts = counts.merge(lanes(st, s, d));
     }
-    for (s, d) in rest.iter_mut().zip(rest_de) {
-        counts.record(one(s, d));
-    }
-    counts
+    counts.merge(update_each(law, rest_states, rest, rest_de, dt))
 }
 
 impl Material for DruckerPrager {
@@ -241,17 +241,14 @@ impl Material for DruckerPrager {
     /// Four particles at a time ([`radial_return_lanes`]).
     fn update_block(
         &self,
-        _state: &mut [()],
+        state: &mut [()],
         stress: &mut [Sym3],
         de: &[Sym3],
         dt: f64,
     ) -> UpdateCounts {
-        block_by_lanes(
-            stress,
-            de,
-            |s, d| radial_return_lanes(&self.elasticity, self.m, s, d, |_q_tr, mp| mp),
-            |s, d| self.update(&mut (), s, d, dt),
-        )
+        block_by_lanes(self, state, stress, de, dt, |_, s, d| {
+            radial_return_lanes(&self.elasticity, self.m, s, d, |_q_tr, mp| mp)
+        })
     }
 
     fn elastic_moduli(&self, _state: &Self::State, _stress: &Sym3, _density: f64) -> (f64, f64) {

@@ -17,7 +17,7 @@
 //! plus the Perzyna viscoplastic flow of seed eq. 13 (`g = q`), integrated by
 //! the same backward-Euler return as [`crate::perzyna`].
 
-use crate::drucker_prager::{finish_lanes, radial_lane, LANES};
+use crate::drucker_prager::{block_by_lanes, finish_lanes, radial_lane, LANES};
 use crate::params::{cone_slope, positive, ParamError};
 use crate::perzyna::{overstress_q1, perzyna_return};
 use crate::{update_each, Material, Sym3, Update, UpdateCounts};
@@ -295,11 +295,7 @@ impl Material for Filling {
         if self.exponent != 1.0 {
             return update_each(self, state, stress, de, dt);
         }
-        let mut counts = UpdateCounts::default();
-        let (stresses, rest) = stress.as_chunks_mut::<LANES>();
-        let (states, rest_states) = state.as_chunks_mut::<LANES>();
-        let (increments, rest_de) = de.as_chunks::<LANES>();
-        for ((s, st), d) in stresses.iter_mut().zip(states).zip(increments) {
+        block_by_lanes(self, state, stress, de, dt, |st, s, d| {
             let mut trial = [[0.0; LANES]; 4];
             let mut a = [0.0; LANES];
             for j in 0..LANES {
@@ -309,13 +305,12 @@ impl Material for Filling {
                     trial[c][j] = v;
                 }
             }
-            counts = counts.merge(finish_lanes(&trial, s, |j, t| {
+            finish_lanes(&trial, s, |j, t| {
                 let (s, elastic, apex) = radial_lane(t, self.m, |q, mp| overstress_q1(q, mp, a[j]));
                 let finite = s.iter().all(|x| x.is_finite());
                 (if finite { s } else { [0.0; 4] }, elastic, apex)
-            }));
-        }
-        counts.merge(update_each(self, rest_states, rest, rest_de, dt))
+            })
+        })
     }
 
     /// `sqrt((K + 4G/3)/ρ)` with the tangent bulk modulus and `G` at the

@@ -219,17 +219,14 @@ impl Material for MuI {
     /// Four particles at a time ([`return_lanes`]).
     fn update_block(
         &self,
-        _state: &mut [()],
+        state: &mut [()],
         stress: &mut [Sym3],
         de: &[Sym3],
         dt: f64,
     ) -> UpdateCounts {
-        block_by_lanes(
-            stress,
-            de,
-            |s, d| return_lanes(&self.elasticity, s, d, |t| self.return_lane(t, dt)),
-            |s, d| self.update(&mut (), s, d, dt),
-        )
+        block_by_lanes(self, state, stress, de, dt, |_, s, d| {
+            return_lanes(&self.elasticity, s, d, |t| self.return_lane(t, dt))
+        })
     }
 
     fn elastic_moduli(&self, _state: &Self::State, _stress: &Sym3, _density: f64) -> (f64, f64) {

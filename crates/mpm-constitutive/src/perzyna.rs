@@ -173,16 +173,11 @@ impl Material for Perzyna {
             return update_each(self, state, stress, de, dt);
         }
         let a = 3.0 * self.elasticity.shear() * dt.max(0.0) * self.fluidity;
-        block_by_lanes(
-            stress,
-            de,
-            |s, d| {
-                radial_return_lanes(&self.elasticity, self.m, s, d, |q, mp| {
-                    overstress_q1(q, mp, a)
-                })
-            },
-            |s, d| self.update(&mut (), s, d, dt),
-        )
+        block_by_lanes(self, state, stress, de, dt, |_, s, d| {
+            radial_return_lanes(&self.elasticity, self.m, s, d, |q, mp| {
+                overstress_q1(q, mp, a)
+            })
+        })
     }
 
     fn elastic_moduli(&self, _state: &Self::State, _stress: &Sym3, _density: f64) -> (f64, f64) {
