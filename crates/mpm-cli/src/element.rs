@@ -16,12 +16,13 @@ pub struct PathArg(pub PathKind);
 
 impl ValueEnum for PathArg {
     fn value_variants<'a>() -> &'a [Self] {
-        const ALL: [PathArg; 5] = [
+        const ALL: [PathArg; 6] = [
             PathArg(PathKind::ALL[0]),
             PathArg(PathKind::ALL[1]),
             PathArg(PathKind::ALL[2]),
             PathArg(PathKind::ALL[3]),
             PathArg(PathKind::ALL[4]),
+            PathArg(PathKind::ALL[5]),
         ];
         &ALL
     }

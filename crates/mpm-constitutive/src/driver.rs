@@ -42,6 +42,14 @@ pub enum Path {
         axial_strain: f64,
         rate: f64,
     },
+    /// Undrained (isochoric) triaxial compression: `ε_yy` imposed and
+    /// `ε_xx = ε_zz = −ε_yy/2`, so the volume is kept (a saturated sample
+    /// without drainage; the stress is the effective one).
+    Undrained {
+        confining: f64,
+        axial_strain: f64,
+        rate: f64,
+    },
     /// Constant-volume simple shear `v_x = γ̇ y` to the engineering shear
     /// strain `shear_strain`: `Δε_xy = Δγ/2` with the spin `Δω_xy = Δγ/2`
     /// applied by the Jaumann (Hughes–Winget) rotation before each update.
@@ -52,8 +60,49 @@ pub enum Path {
     },
 }
 
-/// A path in `steps` equal increments, at the mass density `density` (only
-/// the filling model reads it, through [`Material::init`]).
+impl Path {
+    /// `(confining, strain, rate)`: the confining pressure, the strain to
+    /// reach (axial; volumetric on `Isotropic`, `γ` on `SimpleShear`) and
+    /// the strain rate, compression positive.
+    pub fn parts(&self) -> (f64, f64, f64) {
+        match *self {
+            Path::Triaxial {
+                confining,
+                axial_strain,
+                rate,
+            }
+            | Path::PlaneStrain {
+                confining,
+                axial_strain,
+                rate,
+            }
+            | Path::Oedometric {
+                confining,
+                axial_strain,
+                rate,
+            }
+            | Path::Undrained {
+                confining,
+                axial_strain,
+                rate,
+            } => (confining, axial_strain, rate),
+            Path::Isotropic {
+                confining,
+                vol_strain,
+                rate,
+            } => (confining, vol_strain, rate),
+            Path::SimpleShear {
+                confining,
+                shear_strain,
+                rate,
+            } => (confining, shear_strain, rate),
+        }
+    }
+}
+
+/// A path in `steps` equal increments, at the mass density `density` (the
+/// filling model's `ε_vol` and the hypoplastic void ratio follow from it,
+/// through [`Material::init`]).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct PathSpec {
     pub path: Path,
@@ -168,33 +217,7 @@ fn solve_lateral<T: Clone>(
 /// Drive `law` along `spec` and return the initial row plus one row per
 /// increment.
 pub fn run_path<M: Material>(law: &M, spec: &PathSpec) -> Vec<ElementRow> {
-    let (confining, total, rate) = match spec.path {
-        Path::Triaxial {
-            confining,
-            axial_strain,
-            rate,
-        }
-        | Path::PlaneStrain {
-            confining,
-            axial_strain,
-            rate,
-        }
-        | Path::Oedometric {
-            confining,
-            axial_strain,
-            rate,
-        } => (confining, axial_strain, rate),
-        Path::Isotropic {
-            confining,
-            vol_strain,
-            rate,
-        } => (confining, vol_strain, rate),
-        Path::SimpleShear {
-            confining,
-            shear_strain,
-            rate,
-        } => (confining, shear_strain, rate),
-    };
+    let (confining, total, rate) = spec.path.parts();
     let n = spec.steps.max(1);
     let inc = total / n as f64;
     let dt = if rate > 0.0 { inc.abs() / rate } else { 0.0 };
@@ -228,11 +251,11 @@ pub fn run_path<M: Material>(law: &M, spec: &PathSpec) -> Vec<ElementRow> {
                 stress = s;
                 (make(d), u)
             }
-            Path::Isotropic { .. } | Path::Oedometric { .. } => {
-                let de = if matches!(spec.path, Path::Isotropic { .. }) {
-                    Sym3::isotropic(-inc / 3.0)
-                } else {
-                    Sym3::new(0.0, -inc, 0.0, 0.0)
+            Path::Isotropic { .. } | Path::Oedometric { .. } | Path::Undrained { .. } => {
+                let de = match spec.path {
+                    Path::Isotropic { .. } => Sym3::isotropic(-inc / 3.0),
+                    Path::Oedometric { .. } => Sym3::new(0.0, -inc, 0.0, 0.0),
+                    _ => Sym3::new(0.5 * inc, -inc, 0.5 * inc, 0.0),
                 };
                 let u = law.update(&mut state, &mut stress, &de, dt);
                 (de, u)

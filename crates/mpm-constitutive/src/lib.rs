@@ -9,8 +9,10 @@
 //! [`LinearElastic`] ([`LinearElasticParams`]), [`DruckerPrager`]
 //! ([`DruckerPragerParams`]), [`Perzyna`] ([`PerzynaParams`]), [`Kolymbas`]
 //! ([`KolymbasParams`]), the filling model [`Filling`]
-//! ([`FillingParams`]) and the μ(I) rheology [`MuI`] ([`MuIParams`],
-//! friction as coefficients). [`driver`] runs one material point along laboratory
+//! ([`FillingParams`]), the μ(I) rheology [`MuI`] ([`MuIParams`],
+//! friction as coefficients) and von Wolffersdorff's hypoplasticity with
+//! the void ratio [`WolffersdorffHypoplastic`] ([`WolffersdorffParams`]).
+//! [`driver`] runs one material point along laboratory
 //! paths.
 
 pub mod driver;
@@ -25,6 +27,7 @@ pub mod params;
 pub mod perzyna;
 pub mod range;
 pub mod sym3;
+pub mod wolffersdorff;
 
 pub use driver::{run_path, ElementRow, Path, PathSpec};
 pub use drucker_prager::{return_to_cone, DruckerPrager, DruckerPragerParams};
@@ -38,3 +41,6 @@ pub use params::{dp_slope, LinearElasticParams, ParamError};
 pub use perzyna::{overstress_q, perzyna_return, Perzyna, PerzynaParams};
 pub use range::{density_for_pressure, range_warnings, RangeWarning, PRESSURE_LIMIT};
 pub use sym3::Sym3;
+pub use wolffersdorff::{
+    InitialVoidRatio, WolffersdorffHypoplastic, WolffersdorffParams, WolffersdorffState,
+};

@@ -5,7 +5,7 @@
 //! sees the strain increment in the rotated frame (docs/equations.md §Objective
 //! stress rate) and never knows about meshes or kinematics.
 
-use crate::Sym3;
+use crate::{ParamError, Sym3};
 
 /// What a stress update did, for the counters a run reports.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -158,6 +158,16 @@ pub trait Material: Send + Sync + 'static {
     /// that takes any initial stress. Element tests start there.
     fn reference_pressure(&self, _density: f64) -> Option<f64> {
         None
+    }
+
+    /// Whether a particle made at `stress` and mass density `density` is a
+    /// state the law holds: yes by default; a law whose state has limits
+    /// (the void ratio of von Wolffersdorff's hypoplasticity, between the
+    /// densest and the loosest at the particle's pressure) refuses one
+    /// outside them with what to change. The scenario build and the
+    /// element test ask before the run.
+    fn check_initial(&self, _stress: &Sym3, _density: f64) -> Result<(), ParamError> {
+        Ok(())
     }
 }
 

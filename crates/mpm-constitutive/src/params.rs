@@ -91,6 +91,54 @@ pub enum ParamError {
          quartz, 2450.0 for glass) or lower the material's `density`"
     )]
     GrainNotDenserThanBulk { grain: f64, bulk: f64 },
+    #[error("`{key}` of the hypoplastic law must be {range} (got {value}): {hint}")]
+    Hypoplastic {
+        key: &'static str,
+        value: f64,
+        range: &'static str,
+        hint: &'static str,
+    },
+    #[error(
+        "the limit void ratios must satisfy 0 < e_d0 < e_c0 < e_i0 (got `e_d0` = {e_d0}, \
+         `e_c0` = {e_c0}, `e_i0` = {e_i0}): the densest, critical and loosest void ratios at \
+         zero pressure, e.g. 0.61, 0.96, 1.09 (Hostun sand)"
+    )]
+    LimitVoidRatios { e_d0: f64, e_c0: f64, e_i0: f64 },
+    #[error(
+        "the hypoplastic law's isotropic stiffness factor 3 + a² − √3 a ((e_i0 − e_d0)/(e_c0 − e_d0))^α \
+         = {0} must be positive: lower `alpha`, or bring `e_i0` closer to `e_c0`"
+    )]
+    HypoplasticIsotropic(f64),
+    #[error(
+        "the initial void ratio e = {e:.4} ({from}) lies outside e_d0 = {e_d0} ≤ e ≤ e_i0 = {e_i0}, \
+         the densest and loosest states at zero pressure: {fix}"
+    )]
+    VoidRatioOutsideLimits {
+        e: f64,
+        e_d0: f64,
+        e_i0: f64,
+        /// Where `e` came from.
+        from: String,
+        /// What to change.
+        fix: String,
+    },
+    #[error(
+        "give the hypoplastic law's initial void ratio one way, `grain_density` (e = ρ_s/ρ − 1 of \
+         each particle's density) or `void_ratio`, not both"
+    )]
+    VoidRatioTwice,
+    #[error(
+        "the hypoplastic law needs the initial void ratio: give `grain_density` (kg/m³, \
+         e = ρ_s/ρ − 1 of each particle's density, e.g. 2650.0) or `void_ratio` (e.g. 0.8)"
+    )]
+    VoidRatioMissing,
+    #[error(
+        "at p = {p:.1} Pa the void ratio e = {e:.4} lies outside e_d(p) = {e_d:.4} ≤ e ≤ e_i(p) = {e_i:.4} \
+         (e_x = e_x0 exp(−(3p/h_s)^n)): no sand is {which} than that; give a void ratio \
+         (or density) inside, or start at another pressure",
+        which = if .e > .e_i { "looser" } else { "denser" }
+    )]
+    StateOutsideLimits { e: f64, p: f64, e_d: f64, e_i: f64 },
 }
 
 /// Check a friction angle in degrees and return `m = 18 sin φ / (9 − sin² φ)`

@@ -10,3 +10,4 @@ mod mu_i;
 mod params;
 mod properties;
 mod verification;
+mod wolffersdorff;

@@ -65,6 +65,17 @@ fn perzyna_law(n: f64) -> Perzyna {
     .unwrap()
 }
 
+/// Hostun sand (scenarios/laws/hostun-sand.ron) with its void ratio from
+/// the particle's density.
+fn hostun() -> WolffersdorffHypoplastic {
+    WolffersdorffParams::hostun().build().unwrap()
+}
+
+/// A void ratio between Hostun sand's densest and loosest at zero pressure.
+fn hostun_void_ratio() -> impl Strategy<Value = f64> {
+    0.61f64..1.09
+}
+
 /// `update(RσRᵀ, R Δε Rᵀ) = R update(σ, Δε) Rᵀ` for a rigid in-plane
 /// rotation by `theta`, to `tol` relative to the larger of the stress norms.
 fn check_objective<M: Material>(
@@ -261,6 +272,82 @@ proptest! {
         check_objective(&f, FillingState { eps_vol }, s * 1e-2, de, dt, theta, tol)?;
     }
 
+    /// von Wolffersdorff's hypoplasticity likewise, over its states
+    /// (`e_d0 ≤ e ≤ e_i0`), with principal tensions (cut off, in the
+    /// principal axes, which turn with the body) and increments large
+    /// enough to be sub-stepped; relative 1e-9.
+    #[test]
+    fn the_hypoplastic_law_is_objective_under_in_plane_rotation(
+        s in prop_oneof![compressive(), stress(2, 6)], de in prop_oneof![strain(1e-4), strain(1e-2)],
+        theta in -3.2f64..3.2, e in hostun_void_ratio(),
+    ) {
+        let state = WolffersdorffState { void_ratio: e };
+        check_objective(&hostun(), state, s, de, 1e-3, theta, 1e-9)?;
+    }
+
+    /// `σ°(σ, e, λd) = λ σ°(σ, e, d)` for `λ > 0`: the law is rate
+    /// independent, homogeneous of degree one in `d` (relative 1e-12).
+    #[test]
+    fn the_hypoplastic_rate_is_homogeneous_of_degree_one_in_d(
+        s in compressive(), d in strain(1.0), lambda in prop_oneof![1e-6f64..1e-3, 0.5f64..1e3],
+        e in hostun_void_ratio(),
+    ) {
+        let law = hostun();
+        let s = mpm_constitutive::wolffersdorff::tension_cutoff(&s);
+        prop_assume!(s.pressure() > 0.0);
+        let one = law.stress_rate(&s, e, &d);
+        let scaled = law.stress_rate(&s, e, &(d * lambda));
+        prop_assert!((scaled - one * lambda).norm() <= 1e-12 * (one * lambda).norm(),
+            "{scaled:?} vs {:?}", one * lambda);
+    }
+
+    /// The void ratio follows the volume exactly: after any sequence of
+    /// volumetric increments (and changes of volume without a rate, the
+    /// gap closing), `1 + e = (1 + e0) exp(Σ tr Δε)` to 1e-12 relative,
+    /// whatever the stress does.
+    #[test]
+    fn the_hypoplastic_void_ratio_follows_the_volume_exactly(
+        e0 in hostun_void_ratio(), p in 1e2f64..1e6,
+        steps in prop::collection::vec((-1e-2f64..1e-2, any::<bool>()), 1..60),
+    ) {
+        let law = hostun();
+        let mut state = WolffersdorffState { void_ratio: e0 };
+        let mut s = Sym3::isotropic(-p);
+        let mut total = 0.0;
+        for &(v, as_rate) in &steps {
+            if as_rate {
+                law.update(&mut state, &mut s, &Sym3::isotropic(v / 3.0), 1e-3);
+            } else {
+                law.change_volume(&mut state, v);
+            }
+            total += v;
+        }
+        let want = (1.0 + e0) * f64::exp(total);
+        prop_assert!(((1.0 + state.void_ratio) / want - 1.0).abs() <= 1e-12,
+            "{} vs {}", 1.0 + state.void_ratio, want);
+    }
+
+    /// A zero increment leaves a compressed state as it is, and any
+    /// increment from any stress and state gives a compressed or
+    /// stress-free state (no principal tension).
+    #[test]
+    fn the_hypoplastic_law_keeps_no_tension(
+        s in prop_oneof![compressive(), stress(-3, 7)], de in prop_oneof![strain(1e-4), strain(1e-1)],
+        e in 0.3f64..1.5,
+    ) {
+        let law = hostun();
+        let mut state = WolffersdorffState { void_ratio: e };
+        let mut after = s;
+        law.update(&mut state, &mut after, &de, 1e-3);
+        prop_assert!(after.eigenvalues()[0] <= 1e-9 * after.norm(), "{after:?}");
+        let c = mpm_constitutive::wolffersdorff::tension_cutoff(&s);
+        if c == s && s.pressure() > law.floor_pressure {
+            let mut still = s;
+            law.update(&mut state, &mut still, &Sym3::ZERO, 1e-3);
+            prop_assert_eq!(still, s);
+        }
+    }
+
     #[test]
     fn no_law_returns_nan_for_finite_input(
         s in stress(-6, 8), de in (stress(-8, 0)), dt in 1e-9f64..1.0,
@@ -281,6 +368,8 @@ proptest! {
         go(&perzyna_law(10.0), (), s, &de, dt)?;
         go(&KolymbasParams::seed().build().unwrap(), (), s, &de, dt)?;
         go(&FillingParams::seed().build().unwrap(), FillingState { eps_vol }, s, &de, dt)?;
+        let void_ratio = 0.61 + 0.24 * (eps_vol + 2.0);
+        go(&hostun(), WolffersdorffState { void_ratio }, s, &de, dt)?;
     }
 
     #[test]

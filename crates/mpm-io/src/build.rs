@@ -517,6 +517,16 @@ fn build_with<K: Kinematics, M: RunMesh, T: Transfer>(
         if ctx.saved.is_some() {
             continue;
         }
+        let raw = sc.materials[mid].law.get_ron();
+        if let Some((i, why)) = check_initial(ctx, registry.materials(), raw, rho, &inits)? {
+            let (x, y) = (inits[i].position.x, inits[i].position.y);
+            return Err(refuse(
+                "stress",
+                format!(
+                    "the particle at ({x:.3}, {y:.3}) m starts outside its law's states: {why}"
+                ),
+            ));
+        }
         seeded += inits.len();
         sim.add_particles(mid, &inits)
             .map_err(|e| BuildError::at(at.clone(), format!("{at}: {e}")))?;
@@ -866,6 +876,21 @@ fn law_group(
 ) -> Result<Box<dyn mpm_core::MaterialGroup>, ScenarioError> {
     crate::registry::resolve(registry, ctx.text, ctx.file, raw, |n, p| {
         registry.group(n, p, id, density)
+    })
+}
+
+/// The first of `inits` (a body's particles, of a material of density
+/// `density` and law `raw`) whose initial state its law refuses, with
+/// why ([`MaterialRegistry::check_initial`]).
+fn check_initial(
+    ctx: &Ctx,
+    registry: &MaterialRegistry,
+    raw: &str,
+    density: f64,
+    inits: &[ParticleInit],
+) -> Result<Option<(usize, String)>, ScenarioError> {
+    crate::registry::resolve(registry, ctx.text, ctx.file, raw, |n, p| {
+        registry.check_initial(n, p, density, inits.iter().map(|i| i.stress))
     })
 }
 

@@ -75,15 +75,17 @@ pub enum PathKind {
     PlaneStrain,
     Isotropic,
     Oedometric,
+    Undrained,
     SimpleShear,
 }
 
 impl PathKind {
-    pub const ALL: [PathKind; 5] = [
+    pub const ALL: [PathKind; 6] = [
         PathKind::Triaxial,
         PathKind::PlaneStrain,
         PathKind::Isotropic,
         PathKind::Oedometric,
+        PathKind::Undrained,
         PathKind::SimpleShear,
     ];
 
@@ -103,6 +105,7 @@ impl PathKind {
             }
             PathKind::Isotropic => "isotropic compression; --strain is the volumetric strain",
             PathKind::Oedometric => "uniaxial-strain compression, lateral strains zero",
+            PathKind::Undrained => "undrained (isochoric) triaxial compression, ε_r = −ε_a/2",
             PathKind::SimpleShear => "constant-volume simple shear; --strain is the shear strain γ",
         }
     }
@@ -128,6 +131,11 @@ impl PathKind {
                 rate,
             },
             PathKind::Oedometric => P::Oedometric {
+                confining,
+                axial_strain: strain,
+                rate,
+            },
+            PathKind::Undrained => P::Undrained {
                 confining,
                 axial_strain: strain,
                 rate,
@@ -159,7 +167,7 @@ pub const DEFAULT_CONFINING: f64 = 100e3;
 /// by default, and why.
 fn default_strain(law: &str, kind: PathKind) -> (f64, &'static str) {
     match (kind, law) {
-        (PathKind::Triaxial | PathKind::PlaneStrain, _) => (
+        (PathKind::Triaxial | PathKind::PlaneStrain | PathKind::Undrained, _) => (
             0.3,
             "well past failure (the seed's Drucker–Prager sand fails near 15 % at 100 kPa)",
         ),
@@ -222,6 +230,7 @@ pub fn path_name(path: &LoadPath) -> &'static str {
         LoadPath::PlaneStrain { .. } => "plane-strain",
         LoadPath::Isotropic { .. } => "isotropic",
         LoadPath::Oedometric { .. } => "oedometric",
+        LoadPath::Undrained { .. } => "undrained-triaxial",
         LoadPath::SimpleShear { .. } => "simple-shear",
     }
 }
@@ -229,33 +238,7 @@ pub fn path_name(path: &LoadPath) -> &'static str {
 /// Refuse a path the driver cannot follow meaningfully, saying what to
 /// change.
 fn check_path(path: &LoadPath, steps: usize) -> Result<(), ElementError> {
-    let (confining, strain, rate) = match *path {
-        LoadPath::Triaxial {
-            confining,
-            axial_strain,
-            rate,
-        }
-        | LoadPath::PlaneStrain {
-            confining,
-            axial_strain,
-            rate,
-        }
-        | LoadPath::Oedometric {
-            confining,
-            axial_strain,
-            rate,
-        } => (confining, axial_strain, rate),
-        LoadPath::Isotropic {
-            confining,
-            vol_strain,
-            rate,
-        } => (confining, vol_strain, rate),
-        LoadPath::SimpleShear {
-            confining,
-            shear_strain,
-            rate,
-        } => (confining, shear_strain, rate),
-    };
+    let (confining, strain, rate) = path.parts();
     let bad = |m: String| Err(ElementError::Path(m));
     if steps == 0 {
         return bad("the path needs at least one step (`--steps` ≥ 1)".into());
@@ -442,7 +425,7 @@ pub fn draw_element(path: &Path, run: &ElementRun) -> Result<(), OutputError> {
         run.material,
         run.law,
         path_name(&run.spec.path),
-        confining(&run.spec.path) / 1e3
+        run.spec.path.parts().0 / 1e3
     );
     let top = LineChart {
         title,
@@ -469,15 +452,4 @@ pub fn draw_element(path: &Path, run: &ElementRun) -> Result<(), OutputError> {
         )],
     };
     draw_two_panel(path, &top, &bottom, (900, 900))
-}
-
-#[cfg(feature = "figures")]
-fn confining(path: &LoadPath) -> f64 {
-    match *path {
-        LoadPath::Triaxial { confining, .. }
-        | LoadPath::PlaneStrain { confining, .. }
-        | LoadPath::Isotropic { confining, .. }
-        | LoadPath::Oedometric { confining, .. }
-        | LoadPath::SimpleShear { confining, .. } => confining,
-    }
 }

@@ -25,7 +25,7 @@ use std::path::Path;
 
 use mpm_constitutive::{
     run_path, DruckerPragerParams, ElementRow, FillingParams, KolymbasParams, LinearElasticParams,
-    Material, MuIParams, PathSpec, PerzynaParams,
+    Material, MuIParams, PathSpec, PerzynaParams, Sym3, WolffersdorffParams,
 };
 use mpm_core::{Group, MaterialGroup};
 use serde::de::DeserializeOwned;
@@ -55,6 +55,12 @@ trait LawEntry: Send + Sync {
     ) -> Result<Box<dyn MaterialGroup>, LawError>;
     fn element(&self, params: &str, spec: &PathSpec) -> Result<Vec<ElementRow>, LawError>;
     fn reference_pressure(&self, params: &str, density: f64) -> Result<Option<f64>, LawError>;
+    fn check_initial(
+        &self,
+        params: &str,
+        density: f64,
+        stresses: &mut dyn Iterator<Item = Sym3>,
+    ) -> Result<Option<(usize, String)>, LawError>;
 }
 
 /// How a law is built from its parameters: from them alone, or checked
@@ -103,7 +109,25 @@ where
     }
 
     fn element(&self, params: &str, spec: &PathSpec) -> Result<Vec<ElementRow>, LawError> {
-        Ok(run_path(&self.material(params, spec.density)?, spec))
+        let law = self.material(params, spec.density)?;
+        let start = Sym3::isotropic(-spec.path.parts().0);
+        law.check_initial(&start, spec.density)
+            .map_err(|e| LawError::Invalid(format!("the element test's start: {e}")))?;
+        Ok(run_path(&law, spec))
+    }
+
+    fn check_initial(
+        &self,
+        params: &str,
+        density: f64,
+        stresses: &mut dyn Iterator<Item = Sym3>,
+    ) -> Result<Option<(usize, String)>, LawError> {
+        let law = self.material(params, density)?;
+        Ok(stresses.enumerate().find_map(|(i, s)| {
+            law.check_initial(&s, density)
+                .err()
+                .map(|e| (i, e.to_string()))
+        }))
     }
 
     fn reference_pressure(&self, params: &str, density: f64) -> Result<Option<f64>, LawError> {
@@ -186,7 +210,11 @@ impl MaterialRegistry {
     ///   fluidity, exponent, solid_density)`;
     /// - `MuI(young, poisson, mu_s, mu_2, i0, grain_diameter,
     ///   grain_density)` (friction as coefficients; the grain density is
-    ///   checked against the material's).
+    ///   checked against the material's);
+    /// - `Wolffersdorff(critical_friction_angle, h_s, n, e_d0, e_c0, e_i0,
+    ///   alpha, beta, grain_density | void_ratio[, tolerance,
+    ///   floor_pressure, max_substeps])` (the void ratio from the grain
+    ///   density is checked against the material's density).
     ///
     /// Units are those of [`mpm_constitutive::params`]: Pa, degrees, 1/s,
     /// Pa·s, kg/m³.
@@ -200,6 +228,9 @@ impl MaterialRegistry {
             p.build_for_density(density)
         });
         r.register_with_density("MuI", |p: MuIParams, density| p.build_for_density(density));
+        r.register_with_density("Wolffersdorff", |p: WolffersdorffParams, density| {
+            p.build_for_density(density)
+        });
         r
     }
 
@@ -291,6 +322,24 @@ impl MaterialRegistry {
         self.laws
             .get(name)
             .map(|e| e.reference_pressure(params, density))
+    }
+
+    /// Build law `name` from its parameter text for a material of density
+    /// `density` and ask it of each particle's initial stress
+    /// ([`Material::check_initial`]): the index of the first it refuses
+    /// and why, `Ok(None)` if it holds them all. `None` if `name` is
+    /// unknown.
+    pub fn check_initial(
+        &self,
+        name: &str,
+        params: &str,
+        density: f64,
+        stresses: impl Iterator<Item = Sym3>,
+    ) -> Option<Result<Option<(usize, String)>, LawError>> {
+        let mut stresses = stresses;
+        self.laws
+            .get(name)
+            .map(|e| e.check_initial(params, density, &mut stresses))
     }
 }
 

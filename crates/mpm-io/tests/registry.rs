@@ -34,6 +34,11 @@ const LAWS: &[(&str, &str)] = &[
         "(young: 1.0e6, poisson: 0.3, mu_s: 0.58206, mu_2: 0.84366, i0: 0.279, \
          grain_diameter: 0.53e-3, grain_density: 2450.0)",
     ),
+    (
+        "Wolffersdorff",
+        "(critical_friction_angle: 31.0, h_s: 1.0e9, n: 0.29, e_d0: 0.61, e_c0: 0.96, \
+         e_i0: 1.09, alpha: 0.13, beta: 2.0, grain_density: 2650.0)",
+    ),
 ];
 
 const SCENARIO: &str = r#"Scenario(
@@ -83,7 +88,8 @@ fn each_builtin_law_parses_and_builds_from_ron() {
             "Kolymbas",
             "LinearElastic",
             "MuI",
-            "Perzyna"
+            "Perzyna",
+            "Wolffersdorff"
         ]
     );
     for (name, params) in LAWS {
@@ -274,9 +280,19 @@ fn the_shipped_law_files_run_along_every_path() {
         "kolymbas.ron",
         "filling.ron",
         "mu-i.ron",
+        "hostun-sand.ron",
+        "karlsruhe-sand.ron",
+        "karlsruhe-fine-sand.ron",
+        "seed-sand-hypoplastic.ron",
     ] {
         let (text, path) = law_file(file);
-        let confining = if file == "filling.ron" { 600.0 } else { 100e3 };
+        // The seed's hypoplastic sand (e = 0.9) is looser than its loosest
+        // state at 100 kPa (e_i = 0.899): a silo's pressure.
+        let confining = match file {
+            "filling.ron" => 600.0,
+            "seed-sand-hypoplastic.ron" => 10e3,
+            _ => 100e3,
+        };
         let paths = [
             LoadPath::Triaxial {
                 confining,
@@ -296,6 +312,11 @@ fn the_shipped_law_files_run_along_every_path() {
             LoadPath::Oedometric {
                 confining,
                 axial_strain: 0.01,
+                rate: 0.01,
+            },
+            LoadPath::Undrained {
+                confining,
+                axial_strain: 0.05,
                 rate: 0.01,
             },
             LoadPath::SimpleShear {
@@ -666,4 +687,44 @@ fn a_downstream_wall_law_registration_extends_and_replaces() {
     // the symmetry line, the silo's `model: Half`.
     let text = silo_scenario("Smooth", "");
     assert_eq!(e.location, Some(position_of(&text, "model:")));
+}
+
+#[test]
+fn a_hypoplastic_start_outside_the_limit_void_ratios_is_refused() {
+    // The seed's hypoplastic sand, e = 0.9: looser than e_i(100 kPa) = 0.899
+    // (scenarios/laws/seed-sand-hypoplastic.ron), inside at 10 kPa.
+    let r = MaterialRegistry::with_builtin();
+    let (text, path) = law_file("seed-sand-hypoplastic.ron");
+    let at = |confining: f64| {
+        let p = LoadPath::Triaxial {
+            confining,
+            axial_strain: 0.01,
+            rate: 0.01,
+        };
+        run_element(&text, &path, &r, p, 10)
+    };
+    assert!(at(10e3).is_ok());
+    let e = at(100e3).unwrap_err().to_string();
+    assert!(
+        e.contains("`Wolffersdorff`: the element test's start: at p = 100000.0 Pa")
+            && e.contains("looser"),
+        "{e}"
+    );
+    // A density outside e_d0 ≤ e ≤ e_i0 (2850/1.17 − 1 = 1.436 > e_i0) at
+    // the law's name, with the densities that would do.
+    let text = text.replace("density: 1500.0", "density: 1170.0");
+    let e = run_element(
+        &text,
+        &path,
+        &r,
+        LoadPath::Isotropic {
+            confining: 1e4,
+            vol_strain: 0.01,
+            rate: 0.01,
+        },
+        10,
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(e.contains("between 1313.4 and 1722.1 kg/m³"), "{e}");
 }
