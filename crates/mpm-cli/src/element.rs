@@ -48,7 +48,8 @@ pub struct ElementArgs {
     pub confining: Option<f64>,
     /// Strain to reach (axial; volumetric on `isotropic`, γ on
     /// `simple-shear`), compression positive. Default by path and law: 0.3
-    /// on triaxial, plane-strain and simple-shear (well past failure);
+    /// on triaxial, plane-strain, undrained-triaxial and simple-shear (well
+    /// past failure);
     /// 0.05 on isotropic and oedometric (0.02 for Kolymbas, whose stiffness
     /// grows with the pressure). A state past 10 MPa is warned about.
     #[arg(long)]

@@ -207,3 +207,50 @@ fn mu_i_simple_shear_shows_mu_of_i_at_its_rate() {
         assert!((tau / p / mu - 1.0).abs() < 1e-4, "{rate}: {}", tau / p);
     }
 }
+
+/// Hostun sand (`scenarios/laws/hostun-sand.ron`, e = 0.767 at
+/// 1500 kg/m³, denser than critical at 100 kPa: e_c = 0.873) along the
+/// undrained path through the binary: the volume is kept, so the pressure
+/// rises towards the critical one of e = 0.767, p_c = h_s/3
+/// (ln(e_c0/e))^(1/n) = 1.93 MPa, and the stress ratio towards
+/// sin φ_c = sin 31°, q/p = 6 sin φ_c/(3 − sin φ_c) = 1.2436 (measured at
+/// ε_a = 0.3: p = 661 kPa, q/p = 1.2734, still on the way). A start at
+/// 10 kPa with a density looser than e_i there (1280 kg/m³: e = 1.070
+/// against e_i = 1.038) is refused, naming it.
+#[test]
+fn hostun_sand_undrained_rises_towards_its_critical_pressure() {
+    let out = out_dir("element-hostun-undrained");
+    let (rows, err) = element(
+        "hostun-sand.ron",
+        &["--path", "undrained-triaxial", "--strain", "0.3"],
+        &out,
+    );
+    assert!(err.is_empty(), "{err}");
+    let last = rows.last().unwrap();
+    let (strain_vol, p, q) = (last[1], last[4], last[5]);
+    println!("ε_v = {strain_vol:e}, p = {p:.0} Pa, q/p = {:.4}", q / p);
+    assert!(strain_vol.abs() < 1e-12);
+    assert!(p > 5e5 && p < 1.93e6, "{p}");
+    let m = 6.0 * 31f64.to_radians().sin() / (3.0 - 31f64.to_radians().sin());
+    assert!((q / p / m - 1.0).abs() < 0.05, "{}", q / p);
+    let dir = out_dir("element-hostun-loose");
+    std::fs::create_dir_all(&dir).unwrap();
+    let text = std::fs::read_to_string(law_file("hostun-sand.ron"))
+        .unwrap()
+        .replace("density: 1500.0", "density: 1280.0");
+    let file = dir.join("loose.ron");
+    std::fs::write(&file, &text).unwrap();
+    let run = mpm(&[
+        "element",
+        file.to_str().unwrap(),
+        "--path",
+        "triaxial",
+        "--confining",
+        "10e3",
+        "--out",
+        dir.join("out").to_str().unwrap(),
+    ]);
+    assert!(!run.status.success());
+    let err = String::from_utf8_lossy(&run.stderr);
+    assert!(err.contains("looser") && err.contains("e_i(p)"), "{err}");
+}

@@ -28,16 +28,8 @@
 //! the default 1 Pa this is negligible against silo stresses (kPa) but lets a
 //! particle that has been through the apex pick up stress again.
 
-use crate::params::ParamError;
+use crate::params::{default_floor_pressure, default_max_substeps, ParamError};
 use crate::{Material, Sym3, Update};
-
-fn default_floor_pressure() -> f64 {
-    1.0
-}
-
-fn default_max_substeps() -> usize {
-    1000
-}
 
 /// `Kolymbas(c1: -208.2, c2: 7.450, c3: 233.1, c4: -671.8)`; the optional
 /// `floor_pressure` (Pa, default 1.0) and `max_substeps` (default 1000).

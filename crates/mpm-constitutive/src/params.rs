@@ -157,6 +157,18 @@ pub fn dp_slope(friction_angle_deg: f64) -> f64 {
     18.0 * s / (9.0 - s * s)
 }
 
+/// The pressure (Pa) a nearly stress-free point of a hypoplastic law
+/// (Kolymbas, von Wolffersdorff) is lifted to when compacted: 1 Pa by
+/// default, negligible against a silo's kPa.
+pub(crate) fn default_floor_pressure() -> f64 {
+    1.0
+}
+
+/// The cap on a hypoplastic law's sub-steps per update: 1000 by default.
+pub(crate) fn default_max_substeps() -> usize {
+    1000
+}
+
 pub(crate) fn positive(v: f64, err: fn(f64) -> ParamError) -> Result<f64, ParamError> {
     if v.is_finite() && v > 0.0 {
         Ok(v)

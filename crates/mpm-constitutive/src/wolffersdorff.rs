@@ -35,19 +35,11 @@
 //! with the pressure, so a stress-free point would stay stress-free); a
 //! state with no pressure left is stress-free (counted as apex).
 
-use crate::params::{cone_slope, ParamError};
+use crate::params::{cone_slope, default_floor_pressure, default_max_substeps, ParamError};
 use crate::{Material, Sym3, Update};
 
 fn default_tolerance() -> f64 {
     1e-4
-}
-
-fn default_floor_pressure() -> f64 {
-    1.0
-}
-
-fn default_max_substeps() -> usize {
-    1000
 }
 
 /// `Wolffersdorff(critical_friction_angle: 31.0, h_s: 1.0e9, n: 0.29,
@@ -786,6 +778,22 @@ mod tests {
             .unwrap_err();
         assert!(matches!(e, ParamError::StateOutsideLimits { .. }), "{e}");
         assert!(e.to_string().contains("looser"), "{e}");
+    }
+
+    #[test]
+    fn the_void_ratio_is_checkpointed_bit_for_bit() {
+        use mpm_checkpoint::{Reader, Record, Writer};
+        let states = vec![
+            WolffersdorffState { void_ratio: 0.7671 },
+            WolffersdorffState {
+                void_ratio: 1.0 / 3.0,
+            },
+        ];
+        let mut w = Writer::new();
+        w.put(&states);
+        let bytes = w.into_bytes();
+        let back: Vec<WolffersdorffState> = Record::read(&mut Reader::new(&bytes)).unwrap();
+        assert_eq!(back, states);
     }
 
     #[test]

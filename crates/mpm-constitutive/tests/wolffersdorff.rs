@@ -127,7 +127,9 @@ fn undrained_triaxial_compression_tends_to_the_critical_state() {
     // Isochoric: e stays e0, so the pressure goes to the critical one of
     // e0, p_c = h_s/3 (ln(e_c0/e0))^(1/n), up for a dilative (dense)
     // sample and down for a contractive (loose) one, and sin φ to sin φ_c.
-    // Tolerance 1 % on e_c(p)/e and sin φ/sin φ_c.
+    // Tolerance 1 % on e_c(p)/e and sin φ/sin φ_c; measured +0.22 % and
+    // +0.07 % (e0 = 0.80: p = 904 kPa against p_c = 942 kPa), −0.02 % and
+    // −0.01 % (e0 = 0.90: 26.5 against 26.2 kPa).
     for (e0, rises) in [(0.80, true), (0.90, false)] {
         let law = at(WolffersdorffParams::hostun(), e0);
         let rows = run(
@@ -161,7 +163,9 @@ fn isochoric_simple_shear_tends_to_the_critical_state() {
     // rotation): e = e_c(p) at the end, and the stress on the critical
     // surface F = a ‖T̂*‖ (docs/equations.md §von Wolffersdorff), with the
     // out-of-plane stress the mean one (plane strain at a critical state
-    // whose flow is along −T̂*). Tolerances 1 %.
+    // whose flow is along −T̂*). Tolerances 1 %; measured F/(a‖T̂*‖) =
+    // 0.99915 and 1.00010, e_c(p)/e = 1.0044 and 0.9999, σ_zz/p = 1 to 1e-4
+    // (e0 = 0.75 and 0.90; τ/p = 0.570 at both).
     for e0 in [0.75, 0.90] {
         let law = at(WolffersdorffParams::hostun(), e0);
         let rows = run(
@@ -296,4 +300,56 @@ fn oedometric_compression_reaches_k0() {
         assert!((k0 - jaky).abs() < 0.05);
         assert!((k0 - own).abs() < 0.01);
     }
+}
+
+/// Drained cyclic simple shear at a constant mean stress: `n` cycles of
+/// the shear increments `+a, −a` (the isotropic strain that keeps `p`
+/// solved each increment by secant iteration); the final void ratio.
+fn drained_shear_cycles(law: &WolffersdorffHypoplastic, e0: f64, p0: f64, a: f64, n: usize) -> f64 {
+    let mut s = Sym3::isotropic(-p0);
+    let mut state = WolffersdorffState { void_ratio: e0 };
+    for k in 0..2 * n {
+        let g = if k % 2 == 0 { a } else { -a };
+        let step = |v: f64| {
+            let (mut st, mut s2) = (state, s);
+            law.update(&mut st, &mut s2, &Sym3::new(v, v, v, 0.5 * g), 1e-4);
+            (s2.pressure() - p0, st, s2)
+        };
+        let (mut v0, mut v1) = (0.0, -1e-7);
+        let mut r0 = step(v0).0;
+        let mut best = step(v1);
+        for _ in 0..50 {
+            let r1 = best.0;
+            if r1.abs() < 1e-9 * p0 || r1 == r0 {
+                break;
+            }
+            let v2 = v1 - r1 * (v1 - v0) / (r1 - r0);
+            (v0, r0, v1) = (v1, r1, v2);
+            best = step(v1);
+        }
+        (state, s) = (best.1, best.2);
+    }
+    state.void_ratio
+}
+
+#[test]
+fn small_strain_cycles_compact_a_loose_sample_by_their_path_length() {
+    // A limit of the law, pinned (docs/equations.md §von Wolffersdorff,
+    // Limits; docs/flow-laws.md §Hypoplastic silos): without intergranular
+    // strain every increment adds f_d N ‖d‖, whatever its direction, so
+    // back-and-forth shearing compacts a loose sample by an amount set by
+    // the length of the strain path alone, not by the amplitude. Loose
+    // Hostun sand (e = 0.98) at 10 kPa, drained, 0.04 of accumulated shear
+    // strain as 200 cycles of ±1e-4 or 2000 of ±1e-5: e = 0.933 both
+    // (measured 0.9326; the two within 1e-3), and 0.2 of path takes it to
+    // 0.764, 0.6 to e_d = 0.581 (by hand runs). The plane silo's loose fill
+    // compacts that way under the step-to-step oscillation of its strain
+    // increments (median e 0.98 → 0.74 by 0.5 s), which intergranular
+    // strain (Niemunis & Herle 1997) would stop.
+    let law = at(WolffersdorffParams::hostun(), 0.98);
+    let coarse = drained_shear_cycles(&law, 0.98, 1e4, 1e-4, 200);
+    let fine = drained_shear_cycles(&law, 0.98, 1e4, 1e-5, 2000);
+    println!("e after 0.04 of shear path: {coarse:.4} (±1e-4), {fine:.4} (±1e-5)");
+    assert!((coarse - fine).abs() < 1e-3, "{coarse} {fine}");
+    assert!((fine - 0.9326).abs() < 0.005, "{fine}");
 }

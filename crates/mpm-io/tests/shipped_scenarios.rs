@@ -52,6 +52,14 @@ fn plane_silos_have_the_seed_discretisation() {
     ] {
         check(f, Some((3011, 5768, 20736)), 1.25e-4);
     }
+    // The hypoplastic silos: the seed's mesh and fill, a step below the
+    // law's stable limit (docs/flow-laws.md §Hypoplastic silos).
+    for f in [
+        "plane-discharge-hypoplastic-loose.ron",
+        "plane-discharge-hypoplastic-dense.ron",
+    ] {
+        check(f, Some((3011, 5768, 20736)), 7.5e-5);
+    }
     // The tube's geometry is invented: no seed counts to match.
     check("silo-in-silo.ron", None, 1.25e-4);
     check("silo-in-silo-open-tube.ron", None, 1.25e-4);
