@@ -192,6 +192,27 @@ fn a_silo_with_the_nearly_consistent_mass_restarts_bit_identical() {
     assert!(s.mass_balance.discharged_count > 0, "{:?}", s.mass_balance);
 }
 
+/// With von Wolffersdorff's hypoplasticity: its void ratio is part of the
+/// checkpoint, so the restarted run is the one never stopped (a void ratio
+/// not saved would start again from the density, 1500 kg/m³, e = 0.767).
+#[test]
+fn a_hypoplastic_silo_restarts_bit_identical_with_its_void_ratio() {
+    let (path, text) = silo();
+    let text = text
+        .replace(
+            "law: DruckerPrager(young: 1.0e6, poisson: 0.3, friction_angle: 29.38)",
+            "law: Wolffersdorff(critical_friction_angle: 31.0, h_s: 1.0e9, n: 0.29, \
+             e_d0: 0.61, e_c0: 0.96, e_i0: 1.09, alpha: 0.13, beta: 2.0, grain_density: 2650.0)",
+        )
+        .replace(
+            "Janssen(friction_angle: 29.38)",
+            "Janssen(friction_angle: 31.0)",
+        );
+    assert!(text.contains("Wolffersdorff") && text.contains("Janssen(friction_angle: 31.0)"));
+    let s = stopped_and_restarted_matches_one_run(&(path, text), 0.17);
+    assert!(s.mass_balance.discharged_count > 0, "{:?}", s.mass_balance);
+}
+
 #[test]
 fn a_checkpoint_of_another_scenario_a_damaged_and_a_missing_one_are_refused() {
     let scenario = silo();
