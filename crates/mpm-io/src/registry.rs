@@ -474,14 +474,53 @@ pub fn resolve<R: LawNames, T>(
             ))
         }
         Some(Err(LawError::Invalid(m))) => {
-            Err(ScenarioError::new(file, at_name, format!("`{name}`: {m}")))
+            let at_key = refused_key(params, &m).and_then(at);
+            Err(ScenarioError::new(
+                file,
+                at_key.or(at_name),
+                format!("`{name}`: {m}"),
+            ))
         }
     }
+}
+
+/// Where in `params` a refusal whose sentence opens with a key in
+/// backticks (`` `h_s` of the hypoplastic law must be …``) is: that key as
+/// written there, `h_s:` (not inside another name), so the error points
+/// at the value refused; `None` if the sentence names no key or the key
+/// is not written.
+fn refused_key<'a>(params: &'a str, message: &str) -> Option<&'a str> {
+    let key = message.strip_prefix('`')?.split('`').next()?;
+    let word = |c: char| c.is_alphanumeric() || c == '_';
+    if key.is_empty() || !key.chars().all(word) {
+        return None;
+    }
+    params.match_indices(key).find_map(|(i, k)| {
+        let before = params[..i].chars().next_back();
+        let after = params[i + k.len()..].trim_start();
+        (!before.is_some_and(word) && after.starts_with(':')).then(|| &params[i..i + k.len()])
+    })
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_refusal_is_placed_at_the_key_it_opens_with() {
+        let params = "(n_h: 1.0, h_s : -1.0, n: 0.3)";
+        let at = |m: &str| {
+            refused_key(params, m).map(|k| k.as_ptr() as usize - params.as_ptr() as usize)
+        };
+        assert_eq!(
+            at("`h_s` of the hypoplastic law must be positive"),
+            Some(11)
+        );
+        assert_eq!(at("`n` must be in (0, 1]"), Some(23));
+        assert_eq!(at("`beta` must be"), None);
+        assert_eq!(at("the limit void ratios must satisfy `e_d0`"), None);
+        assert_eq!(at("`a b` is"), None);
+    }
 
     #[test]
     fn split_law_skips_blanks_and_comments() {

@@ -728,3 +728,30 @@ fn a_hypoplastic_start_outside_the_limit_void_ratios_is_refused() {
     .to_string();
     assert!(e.contains("between 1313.4 and 1722.1 kg/m³"), "{e}");
 }
+
+#[test]
+fn a_refused_hypoplastic_parameter_is_placed_at_its_key() {
+    // The law's sentence opens with the key (`h_s` …): the error points at
+    // `h_s:` in the file, not at the law's name.
+    let r = MaterialRegistry::with_builtin();
+    let params = LAWS.iter().find(|(n, _)| *n == "Wolffersdorff").unwrap().1;
+    let text = scenario(&format!(
+        "Wolffersdorff{}",
+        params.replace("h_s: 1.0e9", "h_s: -1.0e9")
+    ));
+    let e = error(&text, &r);
+    assert!(
+        e.message
+            .starts_with("`Wolffersdorff`: `h_s` of the hypoplastic law"),
+        "{e}"
+    );
+    assert_eq!(e.location, Some(position_of(&text, "h_s:")));
+    // A refusal that names no key first stays at the law's name.
+    let text = scenario(&format!(
+        "Wolffersdorff{}",
+        params.replace("e_c0: 0.96", "e_c0: 1.5")
+    ));
+    let e = error(&text, &r);
+    assert!(e.message.contains("0 < e_d0 < e_c0 < e_i0"), "{e}");
+    assert_eq!(e.location, Some(position_of(&text, "Wolffersdorff")));
+}
