@@ -19,8 +19,8 @@
 //! **Sign convention.** The law is written for tension-positive Cauchy
 //! stress and extension-positive `d`, this crate's convention: `T̂` is
 //! positive definite for a compressed state whatever the sign, and
-//! isotropic compression `d = −aI` gives `σ° = −f_b f_e (3 + a² − √3 a f_d) a I`,
-//! compression from compression.
+//! isotropic compression `d = −εI` gives
+//! `σ° = −f_b f_e (3 + a² − √3 a f_d) ε I`, compression from compression.
 //!
 //! **Integration (choice).** Modified Euler (Heun) in sub-steps with a
 //! relative error control ([`WolffersdorffHypoplastic::tolerance`]); the
