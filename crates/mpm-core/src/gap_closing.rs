@@ -55,7 +55,7 @@
 //! state (the filling model's `ε_vol`) before the stress update. No rate
 //! is read from it, so the bulk viscosity gives no spike.
 
-use mpm_mesh::{CellId, Mesh, ShapeStencil};
+use mpm_mesh::{CellId, Mesh, NodeId, ShapeStencil};
 
 use crate::Kinematics;
 
@@ -94,14 +94,24 @@ impl GridDensity {
         let mut around: Vec<Vec<CellId>> = vec![Vec::new(); nodes];
         for c in 0..mesh.cell_count() as CellId {
             // At the centroid a stencil weighs the cell's own nodes only
-            // (a uGIMP stencil's other entries are zero there).
+            // (a uGIMP stencil's other entries are zero there); a
+            // triangle's own functions are a third each there, whatever
+            // the particles' stencils smooth.
             let centroid = mesh.centroid(c);
-            let at = mesh.stencil(c, centroid);
             let volume = K::volume_of_area(mesh.cell_area(c), centroid);
-            for (&k, &n) in at.nodes().iter().zip(at.values()) {
+            let mut add = |k: NodeId, n: f64| {
                 if n > 0.0 {
                     nodal_volume[k as usize] += n * volume;
                     around[k as usize].push(c);
+                }
+            };
+            match mesh.linear(c, centroid) {
+                Some(lin) => (0..3).for_each(|i| add(lin.nodes[i], lin.values[i])),
+                None => {
+                    let at = mesh.stencil(c, centroid);
+                    for (&k, &n) in at.nodes().iter().zip(at.values()) {
+                        add(k, n);
+                    }
                 }
             }
         }

@@ -73,7 +73,7 @@ use faer::sparse::linalg::solvers::{Lu, SymbolicLu};
 use faer::sparse::{SparseColMat, Triplet};
 use mpm_constitutive::{Sym3, UpdateCounts};
 use mpm_contact::{tangent, ContactForce, Support, WallPass};
-use mpm_mesh::{cross, Mesh, ShapeStencil, Vec2};
+use mpm_mesh::{cross, Mesh, Vec2};
 
 use crate::simulation::Simulation;
 use crate::transfer::Transfer;
@@ -163,6 +163,11 @@ pub struct QuasiStaticReport {
 pub enum QuasiStaticError {
     #[error("the quasi-static solve has nothing to solve: no particle lies in the mesh")]
     Empty,
+    #[error(
+        "the quasi-static solve works on linear triangles, and this mesh's cells are not: use \
+         a mesh of triangles, or start the body from Janssen or Geostatic"
+    )]
+    NotTriangles,
     #[error(
         "the quasi-static solve does not take the law `{law}` (Material::supports_quasi_static): \
          start this body from Janssen or Geostatic instead"
@@ -411,16 +416,18 @@ impl Solve {
             let p = g.particles();
             for i in 0..p.len() {
                 let x = p.position[i];
-                let st = mesh.stencil(p.cell[i], x);
-                let nodes: [u32; 3] = std::array::from_fn(|a| st.nodes()[a]);
-                let values: [f64; 3] = std::array::from_fn(|a| st.values()[a]);
+                let Some(lin) = mesh.linear(p.cell[i], x) else {
+                    return Err(QuasiStaticError::NotTriangles);
+                };
+                // A body at rest: the nodes split at wall ends joined again.
+                let (nodes, values) = (lin.nodes.map(|n| mesh.unsplit(n)), lin.values);
                 for &n in &nodes {
                     used[n as usize] = true;
                 }
                 points.push(Point {
                     nodes,
                     values,
-                    gradients: std::array::from_fn(|a| st.gradients(mesh.gradient_table())[a]),
+                    gradients: lin.gradients,
                     hoop: values.map(|n| K::hoop_row(n, x)),
                     volume: p.volume[i],
                     mass: p.mass[i],

@@ -11,7 +11,7 @@ use mpm_core::{
     InitialState, Janssen, Kinematics, NodeConstraints, ParticleInit, PicFlip, PlaneStrain,
     QuasiStatic, ReleaseTimes, Simulation, Solver, Transfer, ZeroStress,
 };
-use mpm_mesh::{Bilinear, Gimp, Mesh, QuadGrid, TriMesh, Vec2};
+use mpm_mesh::{Bilinear, Gimp, Mesh, QuadGrid, SmoothTri, TriMesh, Vec2};
 
 use crate::error::{BuildError, Location, ScenarioError};
 use crate::fill::{seeds_on, shape_polygon};
@@ -345,7 +345,20 @@ fn build_on<K: Kinematics, T: Transfer>(
         Some(MeshSpec::Structured { elements, .. }) => *elements,
         _ => ElementKind::Triangles,
     };
+    let shape = ctx.settings.shape.value;
+    if elements.is_grid() && shape != ShapeKind::Linear {
+        return Err(BuildError::at(
+            key_path!["solver", "shape"],
+            format!(
+                "solver.shape = {shape:?} smooths the functions of a mesh of triangles; a grid of \
+                 quads has its own in mesh.elements (Gimp(n)): leave solver.shape out"
+            ),
+        ));
+    }
     match elements {
+        ElementKind::Triangles if shape != ShapeKind::Linear => {
+            build_with::<K, SmoothTri, T>(sc, ctx, registry, transfer)
+        }
         ElementKind::Triangles => build_with::<K, TriMesh, T>(sc, ctx, registry, transfer),
         ElementKind::Bilinear => {
             build_with::<K, QuadGrid<Bilinear>, T>(sc, ctx, registry, transfer)
@@ -407,14 +420,15 @@ fn build_with<K: Kinematics, M: RunMesh, T: Transfer>(
         )?;
     }
     let base = file.parent().unwrap_or(Path::new("."));
-    let mesh = crate::scene_mesh::build_mesh(&scene, base)?;
+    let mesh =
+        crate::scene_mesh::build_mesh(&scene, base, ctx.settings.wall_ends.value, K::on_axis)?;
     let mut solver_params = solver_params(&sc.solver, &ctx.settings, sc.gravity)?;
     if let Some(lost) = scene.lost_particles {
         solver_params.lost_particles = lost;
     }
     let constraints = constraints(&mesh, &sc.boundaries)?;
     let mut sim = Simulation::<K, M, T>::with_transfer(
-        M::from_scene(&mesh, sc.mesh.as_ref())?,
+        M::from_scene(&mesh, sc.mesh.as_ref(), ctx.settings.shape.value)?,
         solver_params,
         constraints,
         transfer,
@@ -807,7 +821,7 @@ fn build_with<K: Kinematics, M: RunMesh, T: Transfer>(
                 " (default)"
             };
             format!(
-                "{:?}{}, {}{flip_origin}, volumetric strain {:?}{}{relax}, density floor {floor}{}, damping {:?}, {}{mass_origin}",
+                "{:?}{}, {}{flip_origin}, volumetric strain {:?}{}{relax}, density floor {floor}{}, damping {:?}, {}{mass_origin}, shape functions {:?}{}, wall ends {:?}{}",
                 p.scheme,
                 s.origin(&s.scheme),
                 sim.transfer().describe(),
@@ -816,6 +830,10 @@ fn build_with<K: Kinematics, M: RunMesh, T: Transfer>(
                 s.origin(&s.density_floor),
                 p.damping,
                 crate::solver_settings::describe_mass(p.mass),
+                s.shape.value,
+                s.origin(&s.shape),
+                s.wall_ends.value,
+                s.origin(&s.wall_ends),
             )
         },
         initial_state: initial_solve.as_ref().map(|r| InitialSolve {

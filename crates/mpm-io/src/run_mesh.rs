@@ -11,20 +11,25 @@
 //! fills and the picture of the mesh see the quads.
 
 use mpm_mesh::polygon::point_in_loop as contains;
-use mpm_mesh::{Bilinear, Gimp, Mesh, QuadGrid, QuadShape, TriMesh, Vec2};
+use mpm_mesh::{Bilinear, Gimp, Mesh, QuadGrid, QuadShape, SmoothTri, TriMesh, Vec2};
 
 use crate::error::BuildError;
 use crate::fill::{per_triangle, Seed};
 use crate::key_path;
-use crate::scenario::{ElementKind, MeshSpec};
+use crate::scenario::{ElementKind, MeshSpec, ShapeKind};
 
 /// A mesh a scenario can run on.
 pub(crate) trait RunMesh: Mesh + Clone + 'static {
     /// What its cells are, for `mpm check`.
     const CELLS: &'static str;
     /// The mesh of the scene whose triangles are `tri` and whose mesh the
-    /// scenario gives as `spec` (`None`: a silo's).
-    fn from_scene(tri: &TriMesh, spec: Option<&MeshSpec>) -> Result<Self, BuildError>;
+    /// scenario gives as `spec` (`None`: a silo's), with the shape
+    /// functions `shape` asks for on triangles.
+    fn from_scene(
+        tri: &TriMesh,
+        spec: Option<&MeshSpec>,
+        shape: ShapeKind,
+    ) -> Result<Self, BuildError>;
     /// The seeds of a `PerElement(n)` fill of `poly`: `n` per side of
     /// each cell whose centre lies in it.
     fn per_element(&self, poly: &[Vec2], n: usize) -> Vec<Seed>;
@@ -35,11 +40,43 @@ pub(crate) trait RunMesh: Mesh + Clone + 'static {
 
 impl RunMesh for TriMesh {
     const CELLS: &'static str = "triangles";
-    fn from_scene(tri: &TriMesh, _spec: Option<&MeshSpec>) -> Result<Self, BuildError> {
+    fn from_scene(
+        tri: &TriMesh,
+        _spec: Option<&MeshSpec>,
+        _shape: ShapeKind,
+    ) -> Result<Self, BuildError> {
         Ok(tri.clone())
     }
     fn per_element(&self, poly: &[Vec2], n: usize) -> Vec<Seed> {
         per_triangle(self, poly, n)
+    }
+    fn quads(&self) -> Option<Vec<[u32; 4]>> {
+        None
+    }
+}
+
+impl RunMesh for SmoothTri {
+    const CELLS: &'static str = "triangles, smooth shape functions";
+    fn from_scene(
+        tri: &TriMesh,
+        _spec: Option<&MeshSpec>,
+        shape: ShapeKind,
+    ) -> Result<Self, BuildError> {
+        let n = match shape {
+            ShapeKind::Smooth(n) => n,
+            ShapeKind::Linear => unreachable!("build dispatches on the shape"),
+        };
+        SmoothTri::new(tri.clone(), n).map_err(|_| {
+            BuildError::at(
+                key_path!["solver", "shape"],
+                format!(
+                    "solver.shape = Smooth({n}): give the particles per cell side of the fill,                      at least 1 (PerElement(n)'s n)"
+                ),
+            )
+        })
+    }
+    fn per_element(&self, poly: &[Vec2], n: usize) -> Vec<Seed> {
+        per_triangle(self.triangles(), poly, n)
     }
     fn quads(&self) -> Option<Vec<[u32; 4]>> {
         None
@@ -71,7 +108,11 @@ impl GridShape for Gimp {
 
 impl<S: GridShape> RunMesh for QuadGrid<S> {
     const CELLS: &'static str = S::CELLS;
-    fn from_scene(_tri: &TriMesh, spec: Option<&MeshSpec>) -> Result<Self, BuildError> {
+    fn from_scene(
+        _tri: &TriMesh,
+        spec: Option<&MeshSpec>,
+        _shape: ShapeKind,
+    ) -> Result<Self, BuildError> {
         let at = || key_path!["mesh", "elements"];
         let Some(MeshSpec::Structured {
             x,
@@ -161,7 +202,12 @@ mod tests {
     #[test]
     fn a_grid_shares_its_triangles_nodes_and_boundary() {
         let tri = rectangle(0.5, -0.3, 1.7, 2.2, 3, 7, Diagonal::Right).unwrap();
-        let grid = QuadGrid::<Gimp>::from_scene(&tri, Some(&spec(ElementKind::Gimp(2)))).unwrap();
+        let grid = QuadGrid::<Gimp>::from_scene(
+            &tri,
+            Some(&spec(ElementKind::Gimp(2))),
+            ShapeKind::Linear,
+        )
+        .unwrap();
         assert_eq!(grid.nodes(), tri.nodes());
         let sorted = |e: &[[u32; 2]]| {
             let mut e = e.to_vec();
@@ -180,8 +226,12 @@ mod tests {
     #[test]
     fn a_grid_fill_puts_n_by_n_particles_in_each_cell() {
         let tri = rectangle(0.5, -0.3, 1.7, 2.2, 3, 7, Diagonal::Right).unwrap();
-        let grid =
-            QuadGrid::<Bilinear>::from_scene(&tri, Some(&spec(ElementKind::Bilinear))).unwrap();
+        let grid = QuadGrid::<Bilinear>::from_scene(
+            &tri,
+            Some(&spec(ElementKind::Bilinear)),
+            ShapeKind::Linear,
+        )
+        .unwrap();
         // The cells of rows 0..=3, whose centres lie below y = 1.0 (3.64
         // cells up).
         let poly = [(0.5, -0.3), (1.7, -0.3), (1.7, 1.0), (0.5, 1.0)].map(|p| Vec2::new(p.0, p.1));
@@ -203,7 +253,12 @@ mod tests {
     #[test]
     fn gimp_of_zero_particles_per_side_is_refused_at_the_elements() {
         let tri = rectangle(0.5, -0.3, 1.7, 2.2, 3, 7, Diagonal::Right).unwrap();
-        let e = QuadGrid::<Gimp>::from_scene(&tri, Some(&spec(ElementKind::Gimp(0)))).unwrap_err();
+        let e = QuadGrid::<Gimp>::from_scene(
+            &tri,
+            Some(&spec(ElementKind::Gimp(0))),
+            ShapeKind::Linear,
+        )
+        .unwrap_err();
         let text = e.to_string();
         assert!(
             text.contains("mesh.elements") && text.contains("at least 1"),

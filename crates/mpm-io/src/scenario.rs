@@ -485,6 +485,39 @@ pub struct SolverSpec {
     /// Jacobi sweeps (docs/equations.md §Nearly consistent mass).
     #[serde(default)]
     pub mass: Option<MassSpec>,
+    /// The shape functions on a mesh of triangles: `Linear` (the element's
+    /// own, the seed's) or `Smooth(n)`, a particle standing for the box a
+    /// `PerElement(n)` fill gives it and weighing the nodes by the box's
+    /// means over the triangles it covers (docs/equations.md §Smooth shape
+    /// functions on triangles). Default: the preset's.
+    #[serde(default)]
+    pub shape: Option<ShapeKind>,
+    /// A wall's end where the material goes on past it (the outlet's edge,
+    /// a partition's tip): `Split`, the cells beyond get a node of their
+    /// own, or `Held`, the seed's, the wall holds the node and with it the
+    /// material beyond (docs/equations.md §Wall ends). Default: the
+    /// preset's.
+    #[serde(default)]
+    pub wall_ends: Option<WallEndsKind>,
+}
+
+/// `solver.shape`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+pub enum ShapeKind {
+    /// The element's own linear functions.
+    Linear,
+    /// Box means for particles of an `n × n` fill (`mpm_mesh::SmoothTri`).
+    Smooth(u32),
+}
+
+/// `solver.wall_ends`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+pub enum WallEndsKind {
+    /// The wall holds the node at its end.
+    Held,
+    /// The cells beyond the end get a node of their own
+    /// (`mpm_mesh::split_wall_end`).
+    Split,
 }
 
 /// `gap_closing: Some((time: 0.05, tolerance: 0.2))`; `both_ways: true`
@@ -528,6 +561,8 @@ impl Default for SolverSpec {
             density_relaxation: 0.0,
             gap_closing: None,
             mass: None,
+            shape: None,
+            wall_ends: None,
         }
     }
 }

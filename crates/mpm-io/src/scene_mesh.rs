@@ -12,17 +12,25 @@ use std::path::Path;
 
 use mpm_mesh::polygon::{mesh_polygon, MeshOptions, PolygonDomain, MAX_ESTIMATED_CELLS};
 use mpm_mesh::structured::{rectangle, Diagonal};
-use mpm_mesh::{DomainPart, MeshError, TriMesh};
+use mpm_mesh::{DomainPart, MeshError, Polyline, TriMesh, Vec2};
 
 use crate::build::{points, tolerance};
 use crate::error::BuildError;
 use crate::geometry_checks::{check_simple, short, Corners};
 use crate::locate::KeyPath;
-use crate::scenario::{DiagonalKind, MeshSpec, Point};
+use crate::scenario::{DiagonalKind, MeshSpec, Point, WallEndsKind};
 use crate::scene::{wall_name, Scene};
 
-/// The scene's mesh, split along its partitions.
-pub(crate) fn build_mesh(scene: &Scene, base: &Path) -> Result<TriMesh, BuildError> {
+/// The scene's mesh, split along its partitions, and at its walls' ends
+/// with `wall_ends: Split` (on triangles; a grid's nodes are its own).
+/// `on_axis` tells a point on the axis of symmetry, which holds a wall's
+/// end there as a wall would.
+pub(crate) fn build_mesh(
+    scene: &Scene,
+    base: &Path,
+    wall_ends: WallEndsKind,
+    on_axis: fn(Vec2, f64) -> bool,
+) -> Result<TriMesh, BuildError> {
     // Before meshing, where a wall or partition would be an anonymous
     // constraint of the mesher.
     for (p, at) in &scene.partitions {
@@ -37,7 +45,35 @@ pub(crate) fn build_mesh(scene: &Scene, base: &Path) -> Result<TriMesh, BuildErr
         mesh = mpm_mesh::split_along(&mesh, &points(p), tol)
             .map_err(|e| BuildError::at(at.clone(), format!("{at}: {e}")))?;
     }
+    let grid = matches!(&scene.mesh, MeshSpec::Structured { elements, .. } if elements.is_grid());
+    if wall_ends == WallEndsKind::Split && !grid {
+        split_wall_ends(&mut mesh, scene, on_axis, tol);
+    }
     Ok(mesh)
+}
+
+/// Both ends of every open wall, where the material goes on past them
+/// ([`mpm_mesh::split_wall_end`]): not where another wall passes (two
+/// walls meeting at a corner) or the axis of symmetry holds the end.
+fn split_wall_ends(mesh: &mut TriMesh, scene: &Scene, on_axis: fn(Vec2, f64) -> bool, tol: f64) {
+    let paths: Vec<Vec<Vec2>> = scene.walls.iter().map(|(w, _)| points(&w.path)).collect();
+    for (k, path) in paths.iter().enumerate() {
+        let n = path.len();
+        if n < 2 || (path[0] - path[n - 1]).norm() <= tol {
+            continue;
+        }
+        for (end, next) in [(path[0], path[1]), (path[n - 1], path[n - 2])] {
+            let held = on_axis(end, tol)
+                || paths
+                    .iter()
+                    .enumerate()
+                    .any(|(j, other)| j != k && Polyline::new(other).project(end).0 <= tol);
+            let along = next - end;
+            if !held && along.norm() > 0.0 {
+                mpm_mesh::split_wall_end(mesh, end, along / along.norm(), tol);
+            }
+        }
+    }
 }
 
 /// A polyline `name` (`what`, written at `at`): two or more finite points.

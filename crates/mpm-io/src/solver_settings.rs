@@ -13,7 +13,8 @@ use mpm_mesh::Vec2;
 use crate::error::BuildError;
 use crate::key_path;
 use crate::scenario::{
-    DampingSpec, LostKind, MassSpec, Point, SchemeKind, SolverPreset, SolverSpec, VolumetricKind,
+    DampingSpec, LostKind, MassSpec, Point, SchemeKind, ShapeKind, SolverPreset, SolverSpec,
+    VolumetricKind, WallEndsKind,
 };
 
 impl SolverPreset {
@@ -46,6 +47,16 @@ impl SolverPreset {
             SolverPreset::Seed => 0.0,
         }
     }
+
+    /// The shape functions on triangles.
+    pub fn shape(self) -> ShapeKind {
+        ShapeKind::Linear
+    }
+
+    /// What a wall's end does to the material beyond it.
+    pub fn wall_ends(self) -> WallEndsKind {
+        WallEndsKind::Held
+    }
 }
 
 /// A setting's value and whether the scenario wrote it (or the preset
@@ -65,6 +76,8 @@ pub struct Settings {
     pub flip: Setting<f64>,
     pub volumetric: Setting<VolumetricKind>,
     pub density_floor: Setting<f64>,
+    pub shape: Setting<ShapeKind>,
+    pub wall_ends: Setting<WallEndsKind>,
 }
 
 fn setting<T: Copy>(written: Option<T>, default: T) -> Setting<T> {
@@ -83,6 +96,8 @@ pub fn settings(s: &SolverSpec) -> Settings {
         flip: setting(s.flip, p.flip()),
         volumetric: setting(s.volumetric, p.volumetric()),
         density_floor: setting(s.density_floor, p.density_floor()),
+        shape: setting(s.shape, p.shape()),
+        wall_ends: setting(s.wall_ends, p.wall_ends()),
     }
 }
 

@@ -39,4 +39,5 @@ mod sources;
 mod transfer;
 mod value_refusals;
 mod verification;
+mod wall_ends;
 mod walls;

@@ -17,7 +17,8 @@ fn a_silo_without_solver_settings_gets_the_shipped_silos_settings() {
     assert_eq!(
         b.info.solver,
         "Musl (default), PIC/FLIP, flip 1 (default), volumetric strain NodalAverage (default), \
-         density floor 0.5 (default), damping None, lumped mass (default)"
+         density floor 0.5 (default), damping None, lumped mass (default), shape functions Linear \
+         (default), wall ends Held (default)"
     );
     let b = load(&with_solver(
         SILO,
@@ -27,7 +28,7 @@ fn a_silo_without_solver_settings_gets_the_shipped_silos_settings() {
     assert!(
         b.info
             .solver
-            .ends_with("damping None, nearly consistent mass (α = 0.5, 3 Jacobi sweeps)"),
+            .contains("damping None, nearly consistent mass (α = 0.5, 3 Jacobi sweeps),"),
         "{}",
         b.info.solver
     );
@@ -39,7 +40,8 @@ fn the_seed_preset_gives_the_papers_settings_and_written_fields_win() {
     assert_eq!(
         b.info.solver,
         "Usl (preset Seed), PIC/FLIP, flip 0 (preset Seed), volumetric strain Element (preset Seed), \
-         density floor none (preset Seed), damping None, lumped mass (default)"
+         density floor none (preset Seed), damping None, lumped mass (default), shape functions \
+         Linear (preset Seed), wall ends Held (preset Seed)"
     );
     let b = load(&with_solver(
         SILO,
@@ -49,7 +51,8 @@ fn the_seed_preset_gives_the_papers_settings_and_written_fields_win() {
     assert_eq!(
         b.info.solver,
         "Musl, PIC/FLIP, flip 0.5, volumetric strain Element (preset Seed), density floor 0.4, \
-         damping None, lumped mass (default)"
+         damping None, lumped mass (default), shape functions Linear (preset Seed), wall ends \
+         Held (preset Seed)"
     );
     // APIC takes no flip from the preset.
     let b = load(&with_solver(SILO, "transfer: Apic")).unwrap_or_else(|e| panic!("{e}"));

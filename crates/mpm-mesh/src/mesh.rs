@@ -82,6 +82,15 @@ impl<const N: usize, G: Gradients> ShapeStencil for FixedStencil<N, G> {
     }
 }
 
+/// The three linear functions of a triangle at a point: its nodes, their
+/// values `N_i(x)` and constant gradients `∇N_i`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Linear {
+    pub nodes: [NodeId; 3],
+    pub values: [f64; 3],
+    pub gradients: [Vec2; 3],
+}
+
 /// A fixed (Eulerian) computational mesh.
 pub trait Mesh: Send + Sync {
     type Stencil: ShapeStencil;
@@ -126,4 +135,18 @@ pub trait Mesh: Send + Sync {
     /// the cell's own nodes alone (a uGIMP stencil's node list depends on
     /// where the point lies; a triangle's does not).
     fn centroid(&self, cell: CellId) -> Vec2;
+    /// The linear functions of the triangle `cell` at `x`, for work done
+    /// on the cells themselves rather than through the particles' stencils
+    /// (the quasi-static finite element solve, lumped nodal volumes);
+    /// `None` for a mesh whose cells are not linear triangles.
+    fn linear(&self, _cell: CellId, _x: Vec2) -> Option<Linear> {
+        None
+    }
+    /// The node a node was split from at a wall's end
+    /// ([`crate::split_wall_end`]), or the node itself: a computation at
+    /// rest (the quasi-static solve) joins the two again, since a body at
+    /// rest does not flow past the end.
+    fn unsplit(&self, node: NodeId) -> NodeId {
+        node
+    }
 }

@@ -91,6 +91,9 @@ pub struct TriMesh {
     pub(crate) boundary_edges: Vec<[NodeId; 2]>,
     pub(crate) grid: BucketGrid,
     min_height: f64,
+    /// The nodes [`TriMesh::split_node`] made, each with the node it was
+    /// split from.
+    split_from: Vec<(NodeId, NodeId)>,
 }
 
 impl TriMesh {
@@ -206,7 +209,36 @@ impl TriMesh {
             boundary_edges,
             grid,
             min_height,
+            split_from: Vec::new(),
         })
+    }
+
+    /// Give `cells` (which hold `node`) a new node at `node`'s position in
+    /// its place, appended after the others; returns its id. Neighbours
+    /// and boundary edges stay those of the mesh before: the cells on the
+    /// two sides are still neighbours for point location (a particle walks
+    /// across), while their shape functions no longer share the node
+    /// ([`crate::split_wall_end`]).
+    pub fn split_node(&mut self, node: NodeId, cells: &[CellId]) -> NodeId {
+        let copy = self.nodes.len() as NodeId;
+        self.nodes.push(self.nodes[node as usize]);
+        self.split_from.push((copy, self.unsplit(node)));
+        for &c in cells {
+            for n in self.cells[c as usize].iter_mut() {
+                if *n == node {
+                    *n = copy;
+                }
+            }
+        }
+        copy
+    }
+
+    /// The node `node` was split from ([`TriMesh::split_node`]), or `node`.
+    pub fn unsplit(&self, node: NodeId) -> NodeId {
+        self.split_from
+            .iter()
+            .find(|&&(copy, _)| copy == node)
+            .map_or(node, |&(_, from)| from)
     }
 
     /// Node triples of all cells, counter-clockwise.
@@ -393,6 +425,18 @@ impl Mesh for TriMesh {
 
     fn centroid(&self, cell: CellId) -> Vec2 {
         TriMesh::centroid(self, cell)
+    }
+
+    fn linear(&self, cell: CellId, x: Vec2) -> Option<crate::Linear> {
+        Some(crate::Linear {
+            nodes: self.cells[cell as usize],
+            values: self.barycentric(cell, x),
+            gradients: self.gradients[cell as usize],
+        })
+    }
+
+    fn unsplit(&self, node: NodeId) -> NodeId {
+        TriMesh::unsplit(self, node)
     }
 }
 

@@ -12,4 +12,5 @@ mod polygon_checks;
 mod polygon_meshing;
 mod quad_grid;
 mod shape_functions;
+mod smooth_tri;
 mod split;

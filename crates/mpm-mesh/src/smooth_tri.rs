@@ -1,0 +1,404 @@
+//! `SmoothTri`: linear triangles with smoothed shape functions, a
+//! particle standing for a box rather than a point (docs/equations.md
+//! §Smooth shape functions on triangles).
+//!
+//! On a mesh of linear triangles a particle's weight of node `I` is the
+//! element's `N_I(x_p)` and its gradient the element's constant `∇N_I`:
+//! both jump where the particle crosses an edge (cell crossing). Here a
+//! particle is the square box of half-width `ℓ` about it, and its weights
+//! are box means, taken from the box's four corners as the convected
+//! particle domain interpolation does (CPDI, Sadeghirad, Brannon & Burghardt,
+//! IJNME 86, 2011), with the box kept square ("undeformed", as uGIMP keeps
+//! its box):
+//!
+//! ```text
+//! S_I  = Σ_α λ_α N_I(x_α)               (the mean of N_I over the quadrilateral of the corners)
+//! ∇S_I = (1/V) ∮ N_I n ds ≈ Σ_α g_α N_I(x_α),   g_α = (x_{α+1} − x_{α−1})^⊥ / (2V)
+//! ```
+//!
+//! `N_I(x_α)` is the linear function of the triangle holding corner `α`
+//! (the split nodes of a wall's end included), `V` the area of the corner
+//! quadrilateral, `v^⊥ = (v_y, −v_x)`, corners counter-clockwise; `λ_α` are
+//! the vertex weights of the two diagonal splits of the quadrilateral
+//! averaged (each split integrates a linear function exactly), `¼` each
+//! for a square. Both are continuous in `x_p`: no jump at an edge. `Σ S_I
+//! = 1`, `Σ ∇S_I = 0`, and a linear field is reproduced with its exact
+//! gradient (`Σ_I x_I ⊗ ∇S_I = 1`) wherever the corners are in the mesh.
+//!
+//! **At the boundary** a corner outside the mesh is brought in along the
+//! ray from the particle to it, to where the ray leaves the mesh: the box
+//! is cut by the boundary (the walls, a partition's faces), the corner
+//! quadrilateral stays star-shaped about the particle, and what is lost is
+//! the reproduction of positions within `ℓ` of the boundary (as uGIMP's
+//! clipped box loses it). The gradient there is the boundary mean of the
+//! cut quadrilateral's, which keeps `Σ ∇S_I = 0` and a linear field's
+//! gradient.
+//!
+//! **The half-width** follows the mesh: `ℓ(x) = Σ N_I(x) ℓ_I`, `ℓ_I =
+//! sqrt(Ā_I)/(2n)` with `Ā_I` the mean area of the cells at node `I` and
+//! `n` the particles per cell side a `PerElement(n)` fill seeds (a
+//! triangle of area `A` holds `n²` particles of area `A/n²`), so it is
+//! continuous as a particle moves from cell to cell.
+//!
+//! The stencil has three entries per distinct cell the corners lie in
+//! (three to twelve; a node two cells share appears twice, the sums are
+//! the same).
+
+use crate::locate::LOCATE_TOL;
+use crate::{CellId, Mesh, MeshError, NodeId, ShapeStencil, TriMesh, Vec2};
+
+/// A [`SmoothTri`] stencil: three entries per distinct cell its box's
+/// corners lie in (at most four), gradients carried.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SmoothStencil {
+    len: u8,
+    nodes: [NodeId; 12],
+    values: [f64; 12],
+    gradients: [Vec2; 12],
+}
+
+impl ShapeStencil for SmoothStencil {
+    type GradientTable = ();
+    #[inline]
+    fn nodes(&self) -> &[NodeId] {
+        &self.nodes[..self.len as usize]
+    }
+    #[inline]
+    fn values(&self) -> &[f64] {
+        &self.values[..self.len as usize]
+    }
+    #[inline]
+    fn gradients<'a>(&'a self, _: &'a ()) -> &'a [Vec2] {
+        &self.gradients[..self.len as usize]
+    }
+}
+
+/// Linear triangles with box-mean shape functions (module docs).
+#[derive(Debug, Clone)]
+pub struct SmoothTri {
+    tri: TriMesh,
+    /// `ℓ_I` of every node (m).
+    half: Vec<f64>,
+    /// Per cell, the barycentric coordinates as affine functions,
+    /// `λ_i(x) = g_i · x + c_i`: `[g0x, g0y, c0, g1x, g1y, c1, g2x, g2y, c2]`.
+    affine: Vec<[f64; 9]>,
+}
+
+/// `v^⊥ = (v_y, −v_x)`: the outward normal times the length of an edge
+/// `v` of a counter-clockwise polygon.
+#[inline(always)]
+fn perp(v: Vec2) -> Vec2 {
+    Vec2::new(v.y, -v.x)
+}
+
+#[inline(always)]
+fn inside(l: &[f64; 3]) -> bool {
+    l[0] >= -LOCATE_TOL && l[1] >= -LOCATE_TOL && l[2] >= -LOCATE_TOL
+}
+
+impl SmoothTri {
+    /// The smoothed functions on `tri` for particles of a fill with `n`
+    /// per cell side.
+    pub fn new(tri: TriMesh, n: u32) -> Result<SmoothTri, MeshError> {
+        if n == 0 {
+            return Err(MeshError::InvalidParameter {
+                name: "smooth shape functions' particles per cell side",
+                value: 0.0,
+                expected: "must be at least 1",
+            });
+        }
+        let mut area = vec![0.0; tri.nodes.len()];
+        let mut count = vec![0u32; tri.nodes.len()];
+        for (c, cell) in tri.cells.iter().enumerate() {
+            for &k in cell {
+                area[k as usize] += tri.areas[c];
+                count[k as usize] += 1;
+            }
+        }
+        let half = area
+            .iter()
+            .zip(&count)
+            .map(|(&a, &k)| {
+                if k > 0 {
+                    (a / k as f64).sqrt() / (2.0 * n as f64)
+                } else {
+                    0.0
+                }
+            })
+            .collect();
+        let affine = (0..tri.cells.len())
+            .map(|c| {
+                let nodes = tri.cells[c];
+                let g = tri.gradients[c];
+                let mut a = [0.0; 9];
+                for i in 0..3 {
+                    // λ_i vanishes on the edge opposite i, through node i+1.
+                    let on = tri.nodes[nodes[(i + 1) % 3] as usize];
+                    a[3 * i] = g[i].x;
+                    a[3 * i + 1] = g[i].y;
+                    a[3 * i + 2] = -g[i].dot(&on);
+                }
+                a
+            })
+            .collect();
+        Ok(SmoothTri { tri, half, affine })
+    }
+
+    /// The triangles underneath.
+    pub fn triangles(&self) -> &TriMesh {
+        &self.tri
+    }
+
+    /// Barycentric coordinates of `x` in `cell`.
+    #[inline(always)]
+    fn bary(&self, cell: CellId, x: Vec2) -> [f64; 3] {
+        let a = &self.affine[cell as usize];
+        [
+            a[0] * x.x + a[1] * x.y + a[2],
+            a[3] * x.x + a[4] * x.y + a[5],
+            a[6] * x.x + a[7] * x.y + a[8],
+        ]
+    }
+
+    /// From `p` in `cell` (coordinates `lp`) towards `q` (coordinates `lq`
+    /// in `cell`, outside it): the cell holding `q`, `q` and its coordinates there, or,
+    /// if the segment leaves the mesh first, the last cell, the point where
+    /// it leaves and its coordinates.
+    fn ray(
+        &self,
+        mut c: CellId,
+        mut p: Vec2,
+        mut lp: [f64; 3],
+        q: Vec2,
+        mut lq: [f64; 3],
+    ) -> (CellId, Vec2, [f64; 3]) {
+        for _ in 0..crate::MAX_WALK_STEPS {
+            // The edge the segment leaves c through: the first crossing
+            // among the coordinates that are negative at q.
+            let mut exit = 0;
+            let mut t_exit = f64::INFINITY;
+            for i in 0..3 {
+                if lq[i] < -LOCATE_TOL {
+                    let a = lp[i].max(0.0);
+                    let t = a / (a - lq[i]);
+                    if t < t_exit {
+                        t_exit = t;
+                        exit = i;
+                    }
+                }
+            }
+            let at = p + (q - p) * t_exit;
+            match self.tri.neighbours[c as usize][exit] {
+                Some(n) => {
+                    c = n;
+                    lq = self.bary(c, q);
+                    if inside(&lq) {
+                        return (c, q, lq);
+                    }
+                    p = at;
+                    lp = self.bary(c, p);
+                }
+                None => {
+                    let mut l = [0.0; 3];
+                    for i in 0..3 {
+                        l[i] = lp[i] + t_exit * (lq[i] - lp[i]);
+                    }
+                    return (c, at, l);
+                }
+            }
+        }
+        (c, p, lp)
+    }
+
+    /// The linear functions of `cell`, coordinates `lx`, into `st`.
+    #[inline]
+    fn linear_into(&self, cell: CellId, lx: [f64; 3], st: &mut SmoothStencil) {
+        st.len = 3;
+        st.nodes[..3].copy_from_slice(&self.tri.cells[cell as usize]);
+        st.values[..3].copy_from_slice(&lx);
+        st.gradients[..3].copy_from_slice(&self.tri.gradients[cell as usize]);
+    }
+
+    /// The stencil of `x` in `cell` into `st` (module docs).
+    #[inline]
+    fn fill(&self, cell: CellId, x: Vec2, st: &mut SmoothStencil) {
+        let lx = self.bary(cell, x);
+        let own = self.tri.cells[cell as usize];
+        let l = lx[0] * self.half[own[0] as usize]
+            + lx[1] * self.half[own[1] as usize]
+            + lx[2] * self.half[own[2] as usize];
+        const SIGNS: [(f64, f64); 4] = [(-1.0, -1.0), (1.0, -1.0), (1.0, 1.0), (-1.0, 1.0)];
+        let a = &self.affine[cell as usize];
+        let mut at_cell = [cell; 4];
+        let mut q = [x; 4];
+        let mut lq = [lx; 4];
+        let mut cut = false;
+        for k in 0..4 {
+            let d = Vec2::new(SIGNS[k].0 * l, SIGNS[k].1 * l);
+            let t = [
+                lx[0] + a[0] * d.x + a[1] * d.y,
+                lx[1] + a[3] * d.x + a[4] * d.y,
+                lx[2] + a[6] * d.x + a[7] * d.y,
+            ];
+            q[k] = x + d;
+            if inside(&t) {
+                lq[k] = t;
+            } else {
+                let (c, p, lp) = self.ray(cell, x, lx, q[k], t);
+                cut |= p != q[k];
+                at_cell[k] = c;
+                q[k] = p;
+                lq[k] = lp;
+            }
+        }
+        if at_cell == [cell; 4] && !cut {
+            // The whole box in the particle's cell: a linear function's
+            // mean over it is its value at the centre, its gradient the
+            // cell's.
+            return self.linear_into(cell, lx, st);
+        }
+        let mut lambda = [0.25; 4];
+        let mut g = [Vec2::zeros(); 4];
+        if !cut {
+            // The square: a quarter each, g_α = (x_{α+1} − x_{α−1})^⊥/(2V).
+            let k = 0.25 / l;
+            for c in 0..4 {
+                g[c] = Vec2::new(SIGNS[c].0 * k, SIGNS[c].1 * k);
+            }
+        } else {
+            // Twice the areas of the triangles of the two diagonal
+            // splits: (0,1,2) + (0,2,3) and (1,2,3) + (1,3,0).
+            let tri2 = |a: usize, b: usize, c: usize| crate::cross(q[b] - q[a], q[c] - q[a]);
+            let (t012, t023, t123, t130) =
+                (tri2(0, 1, 2), tri2(0, 2, 3), tri2(1, 2, 3), tri2(1, 3, 0));
+            let v2 = 0.5 * (t012 + t023 + t123 + t130);
+            if v2.is_nan() || v2 <= 0.0 {
+                // A particle on the boundary with its box cut to nothing:
+                // the linear functions of its cell.
+                return self.linear_into(cell, lx, st);
+            }
+            // λ: each split gives its shared diagonal's ends a third of
+            // the whole and the other two corners a third of their
+            // triangle.
+            let third = 1.0 / (3.0 * v2);
+            lambda = [
+                0.5 * (1.0 / 3.0 + t130 * third),
+                0.5 * (t012 * third + 1.0 / 3.0),
+                0.5 * (1.0 / 3.0 + t123 * third),
+                0.5 * (t023 * third + 1.0 / 3.0),
+            ];
+            let inv = 1.0 / v2;
+            for c in 0..4 {
+                g[c] = perp(q[(c + 1) % 4] - q[(c + 3) % 4]) * inv;
+            }
+        }
+        // Corners in one cell share its three entries.
+        let mut values = [0.0; 12];
+        let mut gradients = [Vec2::zeros(); 12];
+        let mut cells = [CellId::MAX; 4];
+        let mut used = 0;
+        for k in 0..4 {
+            let c = at_cell[k];
+            let mut slot = used;
+            for (j, &cj) in cells[..used].iter().enumerate() {
+                if cj == c {
+                    slot = j;
+                }
+            }
+            if slot == used {
+                cells[used] = c;
+                let nodes = self.tri.cells[c as usize];
+                st.nodes[3 * used] = nodes[0];
+                st.nodes[3 * used + 1] = nodes[1];
+                st.nodes[3 * used + 2] = nodes[2];
+                used += 1;
+            }
+            let lp = lq[k];
+            let (l0, l1, l2) = (lp[0].max(0.0), lp[1].max(0.0), lp[2].max(0.0));
+            let norm = 1.0 / (l0 + l1 + l2);
+            for (i, li) in [l0, l1, l2].into_iter().enumerate() {
+                let n = li * norm;
+                values[3 * slot + i] += lambda[k] * n;
+                gradients[3 * slot + i] += g[k] * n;
+            }
+        }
+        let len = 3 * used;
+        st.len = len as u8;
+        st.values[..len].copy_from_slice(&values[..len]);
+        st.gradients[..len].copy_from_slice(&gradients[..len]);
+    }
+}
+
+impl Mesh for SmoothTri {
+    type Stencil = SmoothStencil;
+
+    fn node_count(&self) -> usize {
+        self.tri.node_count()
+    }
+
+    fn cell_count(&self) -> usize {
+        self.tri.cell_count()
+    }
+
+    fn nodes(&self) -> &[Vec2] {
+        self.tri.nodes()
+    }
+
+    fn locate(&self, x: Vec2, hint: Option<CellId>) -> Option<CellId> {
+        self.tri.locate(x, hint)
+    }
+
+    /// The corner quadrilateral's weights (module docs).
+    #[inline]
+    fn stencil(&self, cell: CellId, x: Vec2) -> SmoothStencil {
+        let mut st = SmoothStencil {
+            len: 0,
+            nodes: [0; 12],
+            values: [0.0; 12],
+            gradients: [Vec2::zeros(); 12],
+        };
+        self.fill(cell, x, &mut st);
+        st
+    }
+
+    /// Walk to `x` from `cell`, then its stencil there, written in place.
+    #[inline]
+    fn relocate(&self, x: Vec2, cell: &mut CellId, stencil: &mut SmoothStencil) -> bool {
+        match self.tri.locate(x, Some(*cell)) {
+            Some(c) => {
+                *cell = c;
+                self.fill(c, x, stencil);
+                true
+            }
+            None => false,
+        }
+    }
+
+    fn gradient_table(&self) -> &() {
+        &()
+    }
+
+    fn boundary_edges(&self) -> &[[NodeId; 2]] {
+        self.tri.boundary_edges()
+    }
+
+    fn min_height(&self) -> f64 {
+        self.tri.min_height()
+    }
+
+    fn cell_area(&self, cell: CellId) -> f64 {
+        self.tri.cell_area(cell)
+    }
+
+    fn centroid(&self, cell: CellId) -> Vec2 {
+        self.tri.centroid(cell)
+    }
+
+    fn linear(&self, cell: CellId, x: Vec2) -> Option<crate::Linear> {
+        self.tri.linear(cell, x)
+    }
+
+    fn unsplit(&self, node: NodeId) -> NodeId {
+        self.tri.unsplit(node)
+    }
+}

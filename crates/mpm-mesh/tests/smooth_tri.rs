@@ -1,0 +1,148 @@
+//! The smooth shape functions on triangles (`SmoothTri`,
+//! docs/equations.md §Smooth shape functions on triangles): a partition
+//! of unity, linear fields reproduced with their exact gradient, weights
+//! and gradients continuous where the linear functions jump, on a
+//! constrained-Delaunay mesh with a boundary and a hole.
+
+use mpm_mesh::{
+    mesh_polygon, Mesh, MeshOptions, PolygonDomain, ShapeStencil, SmoothTri, TriMesh, Vec2,
+};
+use proptest::prelude::*;
+
+/// A 1 × 1 square with a 0.3 × 0.3 hole, meshed at 0.1.
+fn holed_square() -> TriMesh {
+    let v = |x: f64, y: f64| Vec2::new(x, y);
+    let domain = PolygonDomain {
+        outline: vec![v(0.0, 0.0), v(1.0, 0.0), v(1.0, 1.0), v(0.0, 1.0)],
+        holes: vec![vec![v(0.4, 0.4), v(0.4, 0.7), v(0.7, 0.7), v(0.7, 0.4)]],
+        constraints: vec![],
+    };
+    mesh_polygon(&domain, &MeshOptions::new(0.1)).unwrap()
+}
+
+fn in_domain(x: Vec2) -> bool {
+    (0.0..=1.0).contains(&x.x)
+        && (0.0..=1.0).contains(&x.y)
+        && !((0.4..=0.7).contains(&x.x) && (0.4..=0.7).contains(&x.y))
+}
+
+/// `(Σ S_I, Σ S_I x_I, Σ ∇S_I, Σ x_I ⊗ ∇S_I)` of the stencil at `x`.
+fn moments(mesh: &SmoothTri, x: Vec2) -> (f64, Vec2, Vec2, [[f64; 2]; 2]) {
+    let cell = mesh.locate(x, None).expect("the point lies in the mesh");
+    let st = mesh.stencil(cell, x);
+    let (mut s, mut sx, mut g, mut xg) = (0.0, Vec2::zeros(), Vec2::zeros(), [[0.0; 2]; 2]);
+    for ((&k, &n), d) in st.nodes().iter().zip(st.values()).zip(st.gradients(&())) {
+        let xi = mesh.nodes()[k as usize];
+        s += n;
+        sx += xi * n;
+        g += d;
+        for a in 0..2 {
+            for b in 0..2 {
+                xg[a][b] += xi[a] * d[b];
+            }
+        }
+    }
+    (s, sx, g, xg)
+}
+
+proptest! {
+    /// Anywhere in the mesh, boundary and hole included: `Σ S_I = 1`,
+    /// `Σ ∇S_I = 0` and the gradient of `x` exact (`Σ x_I ⊗ ∇S_I = 1`);
+    /// at least a box's half-width from the boundary the position too
+    /// (`Σ S_I x_I = x`). Weights lie in [0, 1].
+    #[test]
+    fn partition_of_unity_and_linear_reproduction(x in 0.0f64..1.0, y in 0.0f64..1.0, n in 1u32..4) {
+        let p = Vec2::new(x, y);
+        prop_assume!(in_domain(p));
+        let mesh = SmoothTri::new(holed_square(), n).unwrap();
+        let (s, sx, g, xg) = moments(&mesh, p);
+        prop_assert!((s - 1.0).abs() < 1e-12, "Σ S = {s}");
+        prop_assert!(g.norm() < 1e-9, "Σ ∇S = {g:?}");
+        for a in 0..2 {
+            for b in 0..2 {
+                let want = if a == b { 1.0 } else { 0.0 };
+                prop_assert!((xg[a][b] - want).abs() < 1e-9, "Σ x ⊗ ∇S = {xg:?}");
+            }
+        }
+        // The box's half-width is at most about 0.1/(2n) here; 0.1 keeps
+        // every corner inside.
+        let clear = [p.x, 1.0 - p.x, p.y, 1.0 - p.y].iter().all(|&d| d > 0.1)
+            && !((0.3..=0.8).contains(&p.x) && (0.3..=0.8).contains(&p.y));
+        if clear {
+            prop_assert!((sx - p).norm() < 1e-12, "Σ S x = {sx:?} at {p:?}");
+        }
+        let cell = mesh.locate(p, None).unwrap();
+        let st = mesh.stencil(cell, p);
+        prop_assert!(st.values().iter().all(|&v| (-1e-15..=1.0 + 1e-12).contains(&v)));
+    }
+}
+
+/// Along a line across the mesh, in steps of 1e-4 (a thousandth of an
+/// element), the smooth weights and gradients of every node change by at
+/// most a few times the step over the box's size: no jump where the point
+/// crosses an edge, where the linear functions' gradients jump by about
+/// 1/h (checked on the same line, so the test cannot pass on a line that
+/// crosses nothing).
+#[test]
+fn weights_and_gradients_are_continuous_across_edges() {
+    let tri = holed_square();
+    let smooth = SmoothTri::new(tri.clone(), 2).unwrap();
+    let dense = |st: &dyn Fn(Vec2) -> Vec<(u32, f64, Vec2)>, x: Vec2| {
+        let mut by_node = std::collections::BTreeMap::new();
+        for (k, n, g) in st(x) {
+            let e = by_node.entry(k).or_insert((0.0, Vec2::zeros()));
+            e.0 += n;
+            e.1 += g;
+        }
+        by_node
+    };
+    let smooth_at = |x: Vec2| -> Vec<(u32, f64, Vec2)> {
+        let c = smooth.locate(x, None).unwrap();
+        let st = smooth.stencil(c, x);
+        st.nodes()
+            .iter()
+            .zip(st.values())
+            .zip(st.gradients(&()))
+            .map(|((&k, &n), &g)| (k, n, g))
+            .collect()
+    };
+    let linear_at = |x: Vec2| -> Vec<(u32, f64, Vec2)> {
+        let c = tri.locate(x, None).unwrap();
+        let st = tri.stencil(c, x);
+        st.nodes()
+            .iter()
+            .zip(st.values())
+            .zip(st.gradients(tri.gradient_table()))
+            .map(|((&k, &n), &g)| (k, n, g))
+            .collect()
+    };
+    let jump = |f: &dyn Fn(Vec2) -> Vec<(u32, f64, Vec2)>, a: Vec2, b: Vec2| {
+        let (da, db) = (dense(f, a), dense(f, b));
+        let keys: std::collections::BTreeSet<_> = da.keys().chain(db.keys()).collect();
+        let mut worst: (f64, f64) = (0.0, 0.0);
+        for k in keys {
+            let (na, ga) = da.get(k).copied().unwrap_or((0.0, Vec2::zeros()));
+            let (nb, gb) = db.get(k).copied().unwrap_or((0.0, Vec2::zeros()));
+            worst = (worst.0.max((na - nb).abs()), worst.1.max((ga - gb).norm()));
+        }
+        worst
+    };
+    let step = 1e-4;
+    let (mut smooth_worst, mut linear_worst) = ((0.0f64, 0.0f64), 0.0f64);
+    let mut x = Vec2::new(0.05, 0.13);
+    while x.x < 0.95 {
+        let next = x + Vec2::new(step, 0.3 * step);
+        let s = jump(&smooth_at, x, next);
+        smooth_worst = (smooth_worst.0.max(s.0), smooth_worst.1.max(s.1));
+        linear_worst = linear_worst.max(jump(&linear_at, x, next).1);
+        x = next;
+    }
+    // Box half-width ℓ ≈ 0.1·0.66/4 ≈ 0.016: a weight moves by about
+    // step/ℓ, a gradient by about step/ℓ² across the box's edges.
+    assert!(smooth_worst.0 < 0.05, "weight jump {}", smooth_worst.0);
+    assert!(smooth_worst.1 < 2.0, "gradient jump {}", smooth_worst.1);
+    assert!(
+        linear_worst > 5.0,
+        "the line crossed no edge: {linear_worst}"
+    );
+}
