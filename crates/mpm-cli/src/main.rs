@@ -250,21 +250,6 @@ fn real_main() -> Result<ExitCode> {
                 .clone()
                 .or(out)
                 .unwrap_or_else(|| default_out(&file));
-            println!("{}", mpm_io::run::describe(&built.info));
-            println!("  output      {}", out.display());
-            if restart.is_some() {
-                println!(
-                    "  restart     from {}",
-                    out.join("checkpoint.bin").display()
-                );
-            }
-            if let Some(dir) = &from {
-                println!(
-                    "  from        {} (its last checkpoint)",
-                    dir.join("checkpoint.bin").display()
-                );
-            }
-            let mut bar = progress::Bar::new(built.info.steps);
             let options = mpm_io::RunOptions {
                 stop: Some(interrupt.flag()),
                 overwrite,
@@ -273,6 +258,21 @@ fn real_main() -> Result<ExitCode> {
                 from: from.as_deref(),
                 profile,
             };
+            let resume = mpm_io::resume_point(&built, &text, &out, &options)?;
+            println!("{}", mpm_io::run::describe(&built.info));
+            println!("  output      {}", out.display());
+            if let Some(p) = &resume {
+                let (word, dir) = match &from {
+                    Some(dir) => ("from       ", dir),
+                    None => ("restart     from", &out),
+                };
+                println!(
+                    "  {word} {}",
+                    resume_text(&dir.join("checkpoint.bin"), p, built.t_end)
+                );
+            }
+            let steps = resume.map_or(built.info.steps, |p| p.step + p.steps_left);
+            let mut bar = progress::Bar::new(steps);
             let (summary, failure) =
                 mpm_io::run_with(&mut built, &text, &out, &mut |p| bar.update(p), options)?;
             bar.finish();
@@ -448,6 +448,23 @@ fn load_saved(
     let scenario = scenario_or_exit(mpm_io::parse(text, file))?;
     scenario_or_exit(mpm_io::cost::preflight(&scenario, file, limits))?;
     scenario_or_exit(mpm_io::build_from(&scenario, text, file, registry, saved))
+}
+
+/// Where a run goes on from its checkpoint at `path`, and what is left.
+fn resume_text(path: &Path, p: &mpm_io::ResumePoint, t_end: f64) -> String {
+    let mass = p
+        .mass
+        .map(|m| format!(", mass {m:.6e}"))
+        .unwrap_or_default();
+    format!(
+        "{}: its last snapshot, t = {:.4} s (step {}{mass}); the run goes on from there, not \
+         from where it stopped: {} step(s) to t_end = {} s",
+        path.display(),
+        p.time,
+        p.step,
+        p.steps_left,
+        t_end
+    )
 }
 
 /// `runs/<file stem>`: a folder name without the spaces and brackets that

@@ -68,7 +68,15 @@ fn an_interrupted_run_restarted_ends_with_the_files_of_one_that_was_not_stopped(
     }
     assert!(restart.status.success(), "{stderr}");
     let stdout = String::from_utf8_lossy(&restart.stdout).into_owned();
-    assert!(stdout.contains("restart     from"), "{stdout}");
+    // Issue 34: the console says the run goes back to the last snapshot,
+    // not to the interrupt, and how many steps are left.
+    assert!(
+        stdout.contains("restart     from")
+            && stdout.contains("checkpoint.bin: its last snapshot, t = 0.")
+            && stdout.contains("the run goes on from there, not from where it stopped: ")
+            && stdout.contains(" step(s) to t_end = 0.35 s"),
+        "{stdout}"
+    );
     for f in ["series.csv", "wall_tractions.csv", "particles.pvd"] {
         let a = std::fs::read(whole.join(f)).unwrap();
         let b = std::fs::read(parts.join(f)).unwrap();
@@ -125,8 +133,12 @@ fn a_run_goes_on_from_another_runs_checkpoint_into_its_own_folder() {
     let stderr = String::from_utf8_lossy(&out.stderr).into_owned();
     assert!(out.status.success(), "{stderr}");
     let stdout = String::from_utf8_lossy(&out.stdout).into_owned();
+    // The banner's step count is from t = 0 at the new step: the line of
+    // the checkpoint says where the run goes on from and what is left.
     assert!(
-        stdout.contains("from ") && stdout.contains("checkpoint.bin"),
+        stdout.contains("from ")
+            && stdout.contains("checkpoint.bin: its last snapshot, t = 0.3500 s (step ")
+            && stdout.contains(" step(s) to t_end = 0.45 s"),
         "{stdout}"
     );
     let summary = std::fs::read_to_string(second.join("summary.json")).unwrap();

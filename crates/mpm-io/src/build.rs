@@ -870,7 +870,7 @@ fn build_with<K: Kinematics, M: RunMesh, T: Transfer>(
                 })
                 // The outlet's gate (the wall `walls.gate` builds).
                 .chain(scene.gate.as_ref().map(|(a, b, times)| WallGeometry {
-                    name: "gate".into(),
+                    name: crate::walls::GATE.into(),
                     path: vec![*a, *b],
                     open_at: times.first().copied(),
                 }))

@@ -123,14 +123,20 @@ pub fn read(path: &Path, scenario_text: &str) -> Result<Vec<u8>, CheckpointError
 }
 
 /// The checkpoint at `path`, checked (magic, version, hash), for a run of
-/// any scenario on the mesh of digest `mesh`: its bytes after the header.
-pub fn read_other(path: &Path, mesh: u64) -> Result<Vec<u8>, CheckpointError> {
-    let (_, digest, state) = open(path)?;
+/// another scenario, `scenario_text`, on the mesh of digest `mesh` and with
+/// the materials and walls of the scenario the checkpoint was written
+/// with ([`crate::same_setup`]): its bytes after the header.
+pub fn read_other(path: &Path, mesh: u64, scenario_text: &str) -> Result<Vec<u8>, CheckpointError> {
+    let (text, digest, state) = open(path)?;
+    let misfit = |reason: String| CheckpointError::Misfit {
+        path: path.to_path_buf(),
+        reason,
+    };
     if digest != mesh {
-        return Err(CheckpointError::Misfit {
-            path: path.to_path_buf(),
-            reason: "it was written on another mesh".into(),
-        });
+        return Err(misfit("it was written on another mesh".into()));
+    }
+    if let Some(reason) = crate::same_setup::difference(scenario_text, &text) {
+        return Err(misfit(reason));
     }
     Ok(state)
 }

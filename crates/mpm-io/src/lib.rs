@@ -26,6 +26,7 @@ pub mod registry;
 pub mod report;
 pub mod run;
 pub(crate) mod run_mesh;
+pub(crate) mod same_setup;
 pub mod scenario;
 pub(crate) mod scene;
 pub(crate) mod scene_mesh;
@@ -39,7 +40,7 @@ pub(crate) mod walls;
 pub use build::{build, build_from, parse, BuildInfo, Built, SavedState};
 pub use error::{Location, ScenarioError};
 pub use registry::{LawError, Laws, MaterialRegistry, Registries};
-pub use run::{run, run_with, Progress, RunError, RunOptions, Summary};
+pub use run::{resume_point, run, run_with, Progress, ResumePoint, RunError, RunOptions, Summary};
 pub use wall_laws::WallLawRegistry;
 
 use std::path::Path;

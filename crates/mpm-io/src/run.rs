@@ -313,25 +313,12 @@ pub fn run_with(
     } else {
         claim(out, options.overwrite)?
     };
-    let mesh_digest = checkpoint::mesh_digest(
-        built.mesh.nodes(),
-        built.mesh.cells(),
-        built.quads.as_deref(),
-    );
+    let mesh_digest = mesh_digest(built);
     // The checkpoint to go on from, and the folder of its run.
-    let (resume, resume_dir) = match options.from {
-        _ if options.restart => (
-            Some(checkpoint::read(&files.checkpoint_bin(), scenario_text)?),
-            out,
-        ),
-        Some(dir) => (
-            Some(checkpoint::read_other(
-                &RunLayout::new(dir).checkpoint_bin(),
-                mesh_digest,
-            )?),
-            dir,
-        ),
-        None => (None, out),
+    let resume = resume_bytes(built, scenario_text, out, &options)?;
+    let resume_dir = match options.from {
+        Some(dir) if !options.restart => dir,
+        _ => out,
     };
     write_atomic_bytes(&files.scenario_ron(), scenario_text.as_bytes()).map_err(|source| {
         OutputError::Write {
@@ -352,6 +339,7 @@ pub fn run_with(
         None => write_mesh_vtu(&files.mesh_vtu(), built.mesh.nodes(), built.mesh.cells())?,
     }
 
+    let mut writer = Writer::new(built, &files);
     let solver = built.solver.as_mut();
     solver.profile_phases(options.profile);
     let info = built.info.clone();
@@ -366,22 +354,6 @@ pub fn run_with(
     let kinematics = solver.kinematics();
 
     let factor = built.outlet.map_or(1.0, |o| o.symmetry_factor);
-    let mut writer = Writer {
-        pvd: PvdCollection::new(files.particles_pvd()),
-        files: files.clone(),
-        series: Series::new(&[SERIES_COLUMNS, SERIES_CONVENTION_COLUMNS].concat()),
-        particles: built.output.particles,
-        flow: FlowRate::new(built.outlet.map_or(0.1, |o| o.flow_window), factor),
-        tractions: String::from("t,wall,s,x,y,sigma_n,tau\n"),
-        traction_max: Vec::new(),
-        window: TractionWindow::default(),
-        profiles: Vec::new(),
-        x_range: {
-            let ((x0, _), (x1, _)) = built.geometry.bounding_box;
-            (x0, x1)
-        },
-        profile_above: built.output.profile_above,
-    };
     let mut state = LoopState {
         k: 0,
         next_snap: snap_every,
@@ -410,8 +382,7 @@ pub fn run_with(
             // This scenario's fixed step, to its end: the other run's
             // checkpoint holds that run's step and count.
             solver.set_dt(dt0);
-            let left = ((t_end - solver.time()) / dt0 - 1e-9).ceil().max(0.0) as u64;
-            planned = Some(state.k + left);
+            planned = Some(state.k + steps_to(t_end - solver.time(), dt0));
         }
         let done = match planned {
             Some(n) => state.k >= n,
@@ -627,6 +598,104 @@ pub fn run_with(
     Ok((summary, failure))
 }
 
+/// Steps of `dt` that cover `left` seconds (none if nothing is left).
+fn steps_to(left: f64, dt: f64) -> u64 {
+    (left / dt - 1e-9).ceil().max(0.0) as u64
+}
+
+/// The digest of `built`'s mesh a checkpoint holds.
+fn mesh_digest(built: &Built) -> u64 {
+    checkpoint::mesh_digest(
+        built.mesh.nodes(),
+        built.mesh.cells(),
+        built.quads.as_deref(),
+    )
+}
+
+/// The checkpoint a run of `built` (of `scenario_text`, into `out`) goes
+/// on from under `options`, read and checked: its state's bytes; `None`
+/// for a run from the start.
+fn resume_bytes(
+    built: &Built,
+    scenario_text: &str,
+    out: &Path,
+    options: &RunOptions,
+) -> Result<Option<Vec<u8>>, CheckpointError> {
+    match options.from {
+        _ if options.restart => Some(checkpoint::read(
+            &RunLayout::new(out).checkpoint_bin(),
+            scenario_text,
+        ))
+        .transpose(),
+        Some(dir) => Some(checkpoint::read_other(
+            &RunLayout::new(dir).checkpoint_bin(),
+            mesh_digest(built),
+            scenario_text,
+        ))
+        .transpose(),
+        None => Ok(None),
+    }
+}
+
+/// Where a run that goes on from a checkpoint (`--restart`, `--from`)
+/// starts: the last scheduled snapshot of the run that wrote it (not the
+/// step it was interrupted at, if it was: the steps after the snapshot
+/// are taken again).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ResumePoint {
+    /// The snapshot's time (s) and the steps taken to it.
+    pub time: f64,
+    pub step: u64,
+    /// The mass in the domain then (the last row of the series), kg (per
+    /// metre in plane strain).
+    pub mass: Option<f64>,
+    /// The steps left to `t_end`: exact with a fixed step, from the step
+    /// at the checkpoint with an adaptive one.
+    pub steps_left: u64,
+}
+
+/// The point a run of `built` (of `scenario_text`, into `out`) under
+/// `options` would go on from, read from its checkpoint with the checks
+/// the run makes ([`run_with`] refuses the same checkpoints); `None` for
+/// a run from the start. `mpm run` prints it before it steps.
+pub fn resume_point(
+    built: &Built,
+    scenario_text: &str,
+    out: &Path,
+    options: &RunOptions,
+) -> Result<Option<ResumePoint>, RunError> {
+    let Some(bytes) = resume_bytes(built, scenario_text, out, options)? else {
+        return Ok(None);
+    };
+    let path = match options.from {
+        Some(dir) if !options.restart => RunLayout::new(dir).checkpoint_bin(),
+        _ => RunLayout::new(out).checkpoint_bin(),
+    };
+    let bad = |e| checkpoint::corrupt(&path, e);
+    let mut r = Reader::new(&bytes);
+    let state: LoopState = r.get().map_err(bad)?;
+    let mut writer = Writer::new(built, &RunLayout::new(out));
+    writer.load(&mut r).map_err(bad)?;
+    let time = writer.profiles.last().map_or(0.0, |p| p.t);
+    let row = writer.series.rows().last();
+    let column = |name: &str| SERIES_COLUMNS.iter().position(|c| *c == name);
+    let mass = row
+        .zip(column("t").zip(column("mass")))
+        .filter(|(r, (t, _))| (r[*t] - time).abs() <= 1e-9 * time.abs().max(1.0))
+        .map(|(r, (_, m))| r[m]);
+    let dt = built.info.dt;
+    let steps_left = match (options.from, built.planned_steps) {
+        (None, Some(n)) => n.saturating_sub(state.k),
+        _ => steps_to(built.t_end - time, dt),
+    };
+    Ok(Some(ResumePoint {
+        time,
+        step: state.k,
+        mass,
+        steps_left,
+    }))
+}
+
 /// Accumulates the series and the snapshot collection of a run.
 struct Writer {
     files: RunLayout,
@@ -647,6 +716,27 @@ struct Writer {
 }
 
 impl Writer {
+    /// What a run of `built` writes into `files`, nothing yet.
+    fn new(built: &Built, files: &RunLayout) -> Writer {
+        let factor = built.outlet.map_or(1.0, |o| o.symmetry_factor);
+        Writer {
+            pvd: PvdCollection::new(files.particles_pvd()),
+            files: files.clone(),
+            series: Series::new(&[SERIES_COLUMNS, SERIES_CONVENTION_COLUMNS].concat()),
+            particles: built.output.particles,
+            flow: FlowRate::new(built.outlet.map_or(0.1, |o| o.flow_window), factor),
+            tractions: String::from("t,wall,s,x,y,sigma_n,tau\n"),
+            traction_max: Vec::new(),
+            window: TractionWindow::default(),
+            profiles: Vec::new(),
+            x_range: {
+                let ((x0, _), (x1, _)) = built.geometry.bounding_box;
+                (x0, x1)
+            },
+            profile_above: built.output.profile_above,
+        }
+    }
+
     /// The series, tractions, snapshot list and observers so far (a
     /// checkpoint).
     fn save(&self, w: &mut codec::Writer) {

@@ -136,7 +136,7 @@ pub(crate) fn scene<'a, K: Kinematics>(
             mouth: None,
         }
     };
-    match (&sc.silo, &sc.mesh) {
+    let scene = match (&sc.silo, &sc.mesh) {
         (Some(_), Some(_)) => Err(BuildError::at(
             key_path!["mesh"],
             "give either `silo` or `mesh`: a silo makes its own mesh",
@@ -177,5 +177,36 @@ pub(crate) fn scene<'a, K: Kinematics>(
             scene.mouth = Some(e.mouth);
             Ok(scene)
         }
+    }?;
+    check_wall_names(&scene)?;
+    Ok(scene)
+}
+
+/// The walls' names tell them apart in `wall_tractions.csv` and
+/// `geometry.json`: a wall the scenario writes may not take the name of
+/// an earlier one, of a wall the silo makes or of the outlet's gate
+/// (issue 34 item 2).
+fn check_wall_names(scene: &Scene) -> Result<(), BuildError> {
+    let gate = scene.gate.as_ref().map(|_| crate::walls::GATE);
+    for (i, (w, at)) in scene.walls.iter().enumerate() {
+        let [Key::Field("walls"), Key::Index(k), ..] = at.keys() else {
+            continue;
+        };
+        let taken = match scene.walls[..i].iter().find(|(o, _)| o.name == w.name) {
+            Some((o, o_at)) => Some(wall_name(o, o_at)),
+            None if gate == Some(w.name.as_str()) => Some("the silo's outlet gate".into()),
+            None => None,
+        };
+        if let Some(other) = taken {
+            return Err(BuildError::at(
+                key_path!["walls", *k, "name"],
+                format!(
+                    "{}: {other} has that name already; give each wall a name of its own \
+                     (wall_tractions.csv and geometry.json tell the walls apart by it)",
+                    wall_name(w, at)
+                ),
+            ));
+        }
     }
+    Ok(())
 }

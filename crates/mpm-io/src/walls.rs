@@ -26,6 +26,9 @@ use crate::scene::wall_name;
 use crate::silo::SiloSpec;
 use crate::wall_laws::WallLawRegistry;
 
+/// The name of a silo's outlet gate among the walls.
+pub(crate) const GATE: &str = "gate";
+
 /// What every wall of one scenario is built with, for kinematics `K`.
 pub(crate) struct Walls<'a, K> {
     mesh: &'a TriMesh,
@@ -114,7 +117,7 @@ impl<'a, K: Kinematics> Walls<'a, K> {
                 )
             })?;
         Ok(gated(
-            Wall::new("gate", Smooth { bilateral: false }, nodes),
+            Wall::new(GATE, Smooth { bilateral: false }, nodes),
             Some(switches),
         ))
     }

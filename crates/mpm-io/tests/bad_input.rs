@@ -426,3 +426,42 @@ fn a_wall_off_the_mesh_boundary_is_reported_at_its_path() {
     );
     assert_refused_at(&text, (9, 28), "walls[0] `side`: ");
 }
+
+/// Issue 34 item 2: two walls of one name would write their rows under
+/// that name in `wall_tractions.csv` and `geometry.json`; refused at the
+/// second's name, as is a wall named as one the silo makes or its gate.
+#[test]
+fn a_wall_name_used_twice_is_refused_at_the_second() {
+    let two = FED.replace(
+        r#"walls: [(name: "left", path: [(0.0, 1.2), (0.0, 0.0)], law: Smooth)],"#,
+        r#"walls: [(name: "left", path: [(0.0, 1.2), (0.0, 0.0)], law: Smooth),
+            (name: "left", path: [(0.4, 0.0), (0.4, 1.2)], law: Smooth)],"#,
+    );
+    assert_ne!(two, FED);
+    let at = common::position_of(&two, r#"name: "left", path: [(0.4"#);
+    assert_refused_at(
+        &two,
+        at,
+        "walls[1] `left`: walls[0] `left` has that name already; give each wall a name of its own",
+    );
+    let silo = SILO.replace(
+        "    time:",
+        "    walls: [(name: \"bin\", path: [(0.4, 0.2), (0.4, 0.6)], law: Smooth)],\n    time:",
+    );
+    let at = common::position_of(&silo, "name: \"bin\"");
+    assert_refused_at(
+        &silo,
+        at,
+        "walls[0] `bin`: the silo's wall `bin` has that name already",
+    );
+    let gated = silo_with("gate_open_at: 0.01").replace(
+        "    time:",
+        "    walls: [(name: \"gate\", path: [(0.4, 0.2), (0.4, 0.6)], law: Smooth)],\n    time:",
+    );
+    let at = common::position_of(&gated, "name: \"gate\"");
+    assert_refused_at(
+        &gated,
+        at,
+        "walls[0] `gate`: the silo's outlet gate has that name already",
+    );
+}

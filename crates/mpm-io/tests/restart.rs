@@ -358,11 +358,114 @@ fn a_run_cannot_go_on_from_a_checkpoint_that_does_not_fit() {
     let e = run_from(&other_law, out.path(), None, false, Some(first.path())).unwrap_err();
     let m = e.to_string();
     assert!(
-        m.contains(&file) && m.contains("does not fit this scenario"),
+        m.contains(&file)
+            && m.contains("does not fit this scenario: material `sand`: its law is DruckerPrager in the checkpoint's scenario and LinearElastic in this one"),
         "{m}"
     );
+    // Issue 34 item 1: other materials' densities or parameters, and other
+    // walls' laws, were taken (the particles carried the checkpoint's
+    // masses under a banner of the new ones); refused now, naming the
+    // material or wall and both values.
+    for (from, to, expected) in [
+        (
+            "density: 1500.0",
+            "density: 3000.0",
+            "material `sand`: its density is 1500 kg/m³ in the checkpoint's scenario and 3000 \
+             in this one",
+        ),
+        (
+            "young: 1.0e6",
+            "young: 1.0e9",
+            "material `sand`: DruckerPrager's young is 1.0e6 in the checkpoint's scenario and \
+             1.0e9 in this one",
+        ),
+        (
+            "wall: PenaltyCoulomb(friction_angle: 20.0)",
+            "wall: PenaltyCoulomb(friction_angle: 25.0)",
+            "wall `bin`: PenaltyCoulomb's friction_angle is 20.0 in the checkpoint's scenario \
+             and 25.0 in this one",
+        ),
+        (
+            "gate: Some([Open(0.02)]),",
+            "",
+            "its walls are `bin`, `symmetry`, `gate` and this scenario's `bin`, `symmetry`",
+        ),
+    ] {
+        let changed = (once.0.clone(), once.1.replace(from, to));
+        assert_ne!(changed.1, once.1, "{from}");
+        let e = run_from(&changed, out.path(), None, false, Some(first.path())).unwrap_err();
+        let m = e.to_string();
+        assert!(
+            matches!(e, RunError::Checkpoint(CheckpointError::Misfit { .. }))
+                && m.contains(&file)
+                && m.contains(expected),
+            "{m}"
+        );
+    }
     let e = run_from(&once, first.path(), None, false, Some(first.path())).unwrap_err();
     assert!(e.to_string().contains("folder of its own"), "{e}");
     // The refused runs left the first run's checkpoint in place.
     assert!(RunLayout::new(first.path()).checkpoint_bin().is_file());
+}
+
+/// Issue 34 item 1: a wall's law changed from `Smooth` to `Rough` was
+/// taken without a word (the docs say other wall laws are refused), and
+/// `Smooth` to `PenaltyCoulomb` refused as "a penalty contact state of
+/// 11"; both are refused naming the wall and the two laws, and the same
+/// walls and materials under a later `t_end` go on. [`ResumePoint`] says
+/// where: the checkpoint's time and step, the mass then, the steps left.
+#[test]
+fn a_wall_law_changed_under_a_run_from_a_checkpoint_is_refused_by_name() {
+    let fed = |t_end: &str, law: &str| {
+        let fed = crate::common::FED
+            .replace("t_end: 0.01", &format!("t_end: {t_end}"))
+            .replace("law: Smooth)", &format!("law: {law})"))
+            .replace(
+                "dt: Fixed(1e-4)),",
+                "dt: Fixed(1e-4)),\n    output: (every: 0.005),",
+            );
+        (PathBuf::from("fed.ron"), fed)
+    };
+    let first = tempfile::tempdir().unwrap();
+    let (done, _) = run(&fed("0.01", "Smooth"), first.path(), None, false).unwrap();
+    assert!(done.completed);
+    let out = tempfile::tempdir().unwrap();
+    for (law, named) in [
+        ("Rough", "Rough"),
+        ("PenaltyCoulomb(friction_angle: 20.0)", "PenaltyCoulomb"),
+    ] {
+        let e = run_from(
+            &fed("0.02", law),
+            out.path(),
+            None,
+            false,
+            Some(first.path()),
+        )
+        .unwrap_err();
+        let m = e.to_string();
+        assert!(
+            m.contains(&format!(
+                "wall `left`: its law is Smooth in the checkpoint's scenario and {named} in this one"
+            )),
+            "{m}"
+        );
+    }
+    let longer = fed("0.02", "Smooth");
+    let built = mpm_io::load_str(&longer.1, &longer.0, &MaterialRegistry::with_builtin()).unwrap();
+    let options = RunOptions {
+        from: Some(first.path()),
+        ..Default::default()
+    };
+    let p = mpm_io::resume_point(&built, &longer.1, out.path(), &options)
+        .unwrap()
+        .expect("a run from a checkpoint");
+    assert_eq!(p.step, 100);
+    assert!((p.time - 0.01).abs() < 1e-12, "{p:?}");
+    assert_eq!(p.steps_left, 100);
+    assert!(
+        (p.mass.unwrap() - done.mass_final).abs() <= 1e-12 * done.mass_final,
+        "{p:?}"
+    );
+    let (s, _) = run_from(&longer, out.path(), None, false, Some(first.path())).unwrap();
+    assert!(s.completed && s.steps == 200, "{s:?}");
 }
