@@ -12,12 +12,77 @@
 //! than inside the signal handler, where taking a lock and removing files
 //! would not be allowed, and it says which signal came (ctrlc's handler
 //! does not), for the exit status.
+//!
+//! `mpm study` passes every signal on to its runs in flight
+//! ([`forward_to`], issue 34 item 4), each started in a process group of
+//! its own so that a Ctrl-C at the terminal reaches it once, through the
+//! study: the first lets each finish its step and write its last
+//! snapshot while the study waits for them, the second ends them at once.
 
 use std::process::ExitCode;
 use std::sync::atomic::{AtomicBool, AtomicI32, Ordering};
-use std::sync::Arc;
+use std::sync::{Arc, Mutex, MutexGuard};
 
 use anyhow::Result;
+
+/// The processes the signals are passed on to, and the last signal that
+/// came (passed on to a process registered after it, too).
+struct Forward {
+    pids: Vec<u32>,
+    signal: Option<i32>,
+}
+
+static FORWARD: Mutex<Forward> = Mutex::new(Forward {
+    pids: Vec::new(),
+    signal: None,
+});
+
+fn forward() -> MutexGuard<'static, Forward> {
+    FORWARD.lock().unwrap_or_else(|e| e.into_inner())
+}
+
+/// Send signal `sig` to process `pid`.
+#[cfg(unix)]
+fn send(pid: u32, sig: i32) {
+    if let Ok(pid) = libc::pid_t::try_from(pid) {
+        // SAFETY: kill(2) takes two integers and touches no memory of ours;
+        // a process that has ended already is an error it returns.
+        unsafe {
+            libc::kill(pid, sig);
+        }
+    }
+}
+
+/// While held, the signals this process catches are passed on to a child.
+pub struct Forwarding(u32);
+
+/// Pass the signals this process catches on to process `pid` (a child
+/// `mpm run`) until the returned guard is dropped; a signal that came
+/// before is passed on at once.
+pub fn forward_to(pid: u32) -> Forwarding {
+    let mut f = forward();
+    f.pids.push(pid);
+    #[cfg(unix)]
+    if let Some(sig) = f.signal {
+        send(pid, sig);
+    }
+    Forwarding(pid)
+}
+
+impl Drop for Forwarding {
+    fn drop(&mut self) {
+        forward().pids.retain(|&p| p != self.0);
+    }
+}
+
+/// What the first signal does, for its message.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Role {
+    /// `mpm run`: finish the step and write what is left.
+    Run,
+    /// `mpm study`: pass it on to the runs in flight and wait for them.
+    Study,
+}
 
 /// The stop flag the signals set, and the signal that set it.
 pub struct Interrupt {
@@ -27,8 +92,9 @@ pub struct Interrupt {
 
 impl Interrupt {
     /// Catch SIGINT and SIGTERM from now on (on Unix; elsewhere the flag
-    /// is never set and the system's default stands).
-    pub fn install() -> Result<Interrupt> {
+    /// is never set and the system's default stands), for a process of
+    /// `role`.
+    pub fn install(role: Role) -> Result<Interrupt> {
         let stop = Arc::new(AtomicBool::new(false));
         let signal = Arc::new(AtomicI32::new(0));
         #[cfg(unix)]
@@ -40,6 +106,13 @@ impl Interrupt {
             let (stop, signal) = (stop.clone(), signal.clone());
             std::thread::spawn(move || {
                 for sig in signals.forever() {
+                    {
+                        let mut f = forward();
+                        f.signal = Some(sig);
+                        for &pid in &f.pids {
+                            send(pid, sig);
+                        }
+                    }
                     if stop.swap(true, Ordering::SeqCst) {
                         eprintln!("\ninterrupted again: stopping at once");
                         mpm_io::output::atomic::abandon_temporaries();
@@ -47,10 +120,17 @@ impl Interrupt {
                         std::process::exit(128 + sig);
                     }
                     signal.store(sig, Ordering::SeqCst);
-                    eprintln!(
-                        "\ninterrupted: finishing the step, then writing a last snapshot, \
-                         summary.json and the figures (interrupt again to stop at once)"
-                    );
+                    match role {
+                        Role::Run => eprintln!(
+                            "\ninterrupted: finishing the step, then writing a last snapshot, \
+                             summary.json and the figures (interrupt again to stop at once)"
+                        ),
+                        Role::Study => eprintln!(
+                            "\ninterrupted: passed on to the runs in flight, which finish their \
+                             step and write a last snapshot; no other run starts (interrupt \
+                             again to stop them at once)"
+                        ),
+                    }
                 }
             });
         }

@@ -243,7 +243,7 @@ fn real_main() -> Result<ExitCode> {
             resources,
         } => {
             threads::setup(resources.threads)?;
-            let interrupt = interrupt::Interrupt::install()?;
+            let interrupt = interrupt::Interrupt::install(interrupt::Role::Run)?;
             let (text, file) = read_scenario(scenario.as_deref())?;
             let mut built = load(&text, &file, &registry, &resources.limits())?;
             let out = restart

@@ -145,7 +145,9 @@ fn emit_writes_a_command_per_run_and_the_variants() {
     assert!(study(&out, &["--emit", "parallel"]).status.success());
     let lines = std::fs::read_to_string(out.join("study.parallel")).unwrap();
     assert_eq!(lines.lines().count(), 4, "{lines}");
-    assert!(lines.lines().all(|l| l.starts_with("mpm run ")), "{lines}");
+    let exe = std::fs::canonicalize(env!("CARGO_BIN_EXE_mpm")).unwrap();
+    let run = format!("'{}' run ", exe.display());
+    assert!(lines.lines().all(|l| l.starts_with(&run)), "{lines}");
     let variants = std::fs::read_dir(out.join("variants")).unwrap().count();
     assert_eq!(variants, 4);
     assert_eq!(std::fs::read_dir(out.join("runs")).unwrap().count(), 0);
@@ -198,8 +200,241 @@ fn a_bad_value_is_refused_naming_the_variant() {
     assert!(!e.status.success());
     let err = String::from_utf8_lossy(&e.stderr);
     assert!(err.contains("variant time.dt=Courant_-1.0"), "{err}");
-    assert!(std::fs::read_dir(out.join("runs"))
+    // Nothing is written for a sweep that is refused.
+    assert!(!out.join("runs").exists() && !out.join("study.json").exists());
+}
+
+/// A quick sweep on the bar (two steps, 0.2 s): `vary` are `--vary`'s
+/// values, `extra` more arguments; the output and whether it succeeded.
+fn quick(out: &Path, vary: &str, extra: &[&str]) -> std::process::Output {
+    let bar = shipped("verification/vibrating-bar.ron");
+    let mut args = vec![
+        "study",
+        s(&bar),
+        "--vary",
+        vary,
+        "--vary",
+        "time.t_end=0.2",
+        "--out",
+        s(out),
+    ];
+    args.extend(extra);
+    mpm(&args)
+}
+
+fn stderr(o: &std::process::Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+/// Issue 34 item 3: a sweep into a folder that holds another sweep
+/// replaced its study files and orphaned or overwrote its runs; refused
+/// now, leaving it whole, and replaced with `--overwrite` (its runs'
+/// folders removed); the same sweep again resumes, and a run folder is
+/// no study's.
+#[test]
+fn a_study_into_another_studys_folder_is_refused_unless_overwrite() {
+    let out = out_dir("study-other-sweep");
+    let first = quick(&out, "time.dt=Courant(0.2),Courant(0.1)", &[]);
+    assert!(first.status.success(), "{}", stderr(&first));
+    let manifest = std::fs::read_to_string(out.join("study.json")).unwrap();
+    let runs = summaries(&out);
+    assert_eq!(runs.len(), 2);
+    let other = quick(&out, "bodies[0].fill=PerElement(1),PerElement(2)", &[]);
+    assert!(!other.status.success());
+    let e = stderr(&other);
+    assert!(
+        e.contains("holds another study (the study of ")
+            && e.contains("2 × time.dt")
+            && e.contains("--overwrite"),
+        "{e}"
+    );
+    assert_eq!(
+        std::fs::read_to_string(out.join("study.json")).unwrap(),
+        manifest
+    );
+    assert_eq!(summaries(&out), runs);
+    // The same sweep again: resumed, nothing run.
+    let again = quick(&out, "time.dt=Courant(0.2),Courant(0.1)", &[]);
+    assert!(again.status.success(), "{}", stderr(&again));
+    assert_eq!(summaries(&out), runs);
+    let replaced = quick(
+        &out,
+        "bodies[0].fill=PerElement(1),PerElement(2)",
+        &["--overwrite"],
+    );
+    assert!(replaced.status.success(), "{}", stderr(&replaced));
+    let now: Vec<String> = summaries(&out).into_iter().map(|(n, _)| n).collect();
+    assert!(
+        now.len() == 2 && now.iter().all(|n| n.starts_with("bodies_0_.fill=")),
+        "{now:?}"
+    );
+    let variants = std::fs::read_dir(out.join("variants")).unwrap().count();
+    assert_eq!(variants, 2);
+    // A run's folder is not a study's.
+    let run = out.join("runs").join(&now[0]);
+    let into_run = quick(&run, "time.dt=Courant(0.2)", &[]);
+    assert!(!into_run.status.success());
+    assert!(
+        stderr(&into_run).contains("holds a run's files"),
+        "{}",
+        stderr(&into_run)
+    );
+}
+
+/// Issue 34 item 13: `--jobs 0`, a `--reference` folder that is not there
+/// and a value listed twice are refused before the first run.
+#[test]
+fn bad_study_options_are_refused_before_any_run() {
+    let out = out_dir("study-bad-options");
+    let jobs = quick(&out, "time.dt=Courant(0.2),Courant(0.1)", &["--jobs", "0"]);
+    assert!(!jobs.status.success());
+    assert!(stderr(&jobs).contains("--jobs 0: give the number of runs at once, at least 1"));
+    let missing = out.join("no-such-run");
+    let reference = quick(
+        &out,
+        "time.dt=Courant(0.2),Courant(0.1)",
+        &["--reference", s(&missing)],
+    );
+    assert!(!reference.status.success());
+    assert!(
+        stderr(&reference).contains("no summary.json there"),
+        "{}",
+        stderr(&reference)
+    );
+    let twice = quick(&out, "time.dt=Courant(0.2),Courant(0.1),Courant(0.2)", &[]);
+    assert!(!twice.status.success());
+    assert!(
+        stderr(&twice).contains("the value Courant(0.2) is listed twice"),
+        "{}",
+        stderr(&twice)
+    );
+    assert!(!out.join("runs").exists(), "a run started");
+}
+
+/// Issue 34 item 14: `--emit` wrote a bare `mpm` (not found on a node
+/// without it on the PATH), dropped `--max-cells`, and left the
+/// `--collect` hint and `#SBATCH --output` unquoted. Into a folder with a
+/// space: each line of study.parallel and the Slurm script's run line,
+/// run by a shell with an empty PATH, run their variant, and the printed
+/// `--collect` command gathers them.
+#[cfg(unix)]
+#[test]
+fn emitted_commands_run_from_a_folder_with_a_space_without_mpm_on_the_path() {
+    let out = out_dir("study emit spaced");
+    let emit = quick(
+        &out,
+        "time.dt=Courant(0.2),Courant(0.1)",
+        &["--emit", "parallel", "--max-cells", "12345"],
+    );
+    assert!(emit.status.success(), "{}", stderr(&emit));
+    let exe = std::fs::canonicalize(env!("CARGO_BIN_EXE_mpm")).unwrap();
+    let lines = std::fs::read_to_string(out.join("study.parallel")).unwrap();
+    let first = lines.lines().next().unwrap();
+    assert!(
+        first.starts_with(&format!("'{}' run '", exe.display()))
+            && first.contains("--max-cells 12345"),
+        "{first}"
+    );
+    let sh = |script: &str| {
+        std::process::Command::new("/bin/sh")
+            .args(["-c", script])
+            .env("PATH", "")
+            .status()
+            .unwrap()
+    };
+    assert!(sh(first).success(), "{first}");
+    assert!(quick(
+        &out,
+        "time.dt=Courant(0.2),Courant(0.1)",
+        &["--emit", "slurm"]
+    )
+    .status
+    .success());
+    let script = std::fs::read_to_string(out.join("study.slurm")).unwrap();
+    let logs = std::fs::canonicalize(&out).unwrap().join("logs");
+    assert!(
+        script.contains(&format!("#SBATCH --output=\"{}/%a.log\"", logs.display())),
+        "{script}"
+    );
+    let run = script.lines().last().unwrap();
+    let slug = "time.dt=Courant_0.1__time.t_end=0.2";
+    assert!(sh(&format!("SLUG='{slug}'\n{run}")).success(), "{run}");
+    let printed = String::from_utf8_lossy(&emit.stdout).into_owned();
+    let collect = printed
+        .split('`')
+        .find(|p| p.contains("study --collect"))
+        .unwrap_or_else(|| panic!("{printed}"));
+    assert!(sh(collect).success(), "{collect}");
+    let csv = std::fs::read_to_string(out.join("study.csv")).unwrap();
+    assert_eq!(column(&csv, "status"), ["completed", "completed"], "{csv}");
+}
+
+/// Issue 34 item 4: a signal to the study process alone (`kill PID`) let
+/// the run in flight go on to its end while the study said it was
+/// finishing the step. Now the study passes it on and waits: the run
+/// writes its last snapshot and an interrupted summary, its lock is gone,
+/// and the study exits with 128 + SIGTERM.
+#[cfg(unix)]
+#[test]
+fn a_signal_to_the_study_alone_is_passed_on_to_its_run_and_waited_for() {
+    use std::time::{Duration, Instant};
+    let src = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../mpm-io/tests/fingerprints/tiny-half-silo-gate.ron");
+    let text = std::fs::read_to_string(src)
         .unwrap()
-        .next()
-        .is_none());
+        .replace("t_end: 0.35", "t_end: 1000.0")
+        .replace("mean_over: (0.2, 0.35)", "mean_over: (0.2, 1000.0)")
+        .replace("every: 0.1,", "every: 0.02,");
+    let scenario = Path::new(env!("CARGO_TARGET_TMPDIR")).join("study-signal-silo.ron");
+    std::fs::write(&scenario, text).unwrap();
+    let out = out_dir("study-signal");
+    let mut study = std::process::Command::new(env!("CARGO_BIN_EXE_mpm"))
+        .args([
+            "study",
+            s(&scenario),
+            "--vary",
+            "solver.flip=1.0",
+            "--out",
+            s(&out),
+        ])
+        .args(["--jobs", "1", "--threads-per-run", "1"])
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::null())
+        .spawn()
+        .unwrap();
+    let run = out.join("runs").join("solver.flip=1.0");
+    let lock = mpm_io::output::RunLayout::new(&run).lock_file();
+    let kill = |sig: &str, pid: u32| {
+        let _ = std::process::Command::new("kill")
+            .args([sig, &pid.to_string()])
+            .status();
+    };
+    let t0 = Instant::now();
+    while !run.join("checkpoint.bin").exists() && t0.elapsed() < Duration::from_secs(60) {
+        std::thread::sleep(Duration::from_millis(10));
+    }
+    let run_pid: Option<u32> = std::fs::read_to_string(&lock)
+        .ok()
+        .and_then(|t| t.trim().parse().ok());
+    kill("-TERM", study.id());
+    let t0 = Instant::now();
+    let status = loop {
+        if let Some(status) = study.try_wait().unwrap() {
+            break status;
+        }
+        if t0.elapsed() > Duration::from_secs(60) {
+            kill("-KILL", study.id());
+            if let Some(pid) = run_pid {
+                kill("-KILL", pid);
+            }
+            panic!("the study did not end within a minute of SIGTERM");
+        }
+        std::thread::sleep(Duration::from_millis(20));
+    };
+    assert!(run_pid.is_some(), "no run in flight");
+    assert_eq!(status.code(), Some(143));
+    let summary =
+        mpm_io::output::read_summary(&mpm_io::output::RunLayout::new(&run).summary_json()).unwrap();
+    assert_eq!(summary.interrupted, Some(true), "{summary:?}");
+    assert!(!lock.exists(), "the run is still going");
 }

@@ -81,14 +81,22 @@ fn run_one(dir: &StudyDir, v: &Variant, text: &str, plan: Plan) -> Result<bool> 
         } else {
             cmd.arg("--out").arg(&run_dir).arg("--overwrite");
         }
-        let status = cmd
-            .args(["--threads", &plan.threads.to_string()])
+        cmd.args(["--threads", &plan.threads.to_string()])
             .args(["--max-cells", &plan.max_cells.to_string()])
             .stdin(Stdio::null())
             .stdout(log.try_clone()?)
-            .stderr(log)
-            .status()
+            .stderr(log);
+        // A group of its own: a Ctrl-C at the terminal reaches the run
+        // once, passed on by the study (crate::interrupt).
+        #[cfg(unix)]
+        std::os::unix::process::CommandExt::process_group(&mut cmd, 0);
+        let mut child = cmd
+            .spawn()
             .with_context(|| format!("cannot start {}", exe.display()))?;
+        let _passed_on = crate::interrupt::forward_to(child.id());
+        let status = child
+            .wait()
+            .with_context(|| format!("waiting for {}", exe.display()))?;
         Ok(status.success())
     };
     if state(&run_dir, text) == State::Checkpointed && attempt(true)? {
@@ -99,7 +107,8 @@ fn run_one(dir: &StudyDir, v: &Variant, text: &str, plan: Plan) -> Result<bool> 
 
 /// Run `todo` (variant and its text), `plan.jobs` at a time, until all have
 /// run or `stop` is set (no run is started after that; the running ones
-/// stop themselves on the same Ctrl-C). Prints a line per run.
+/// are passed the signal that set it and waited for). Prints a line per
+/// run.
 pub fn run_all(
     dir: &StudyDir,
     todo: &[(&Variant, String)],

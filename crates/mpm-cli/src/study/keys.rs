@@ -88,6 +88,12 @@ pub fn parse_vary(arg: &str) -> Result<Vary> {
     if values.iter().any(String::is_empty) {
         bail!("--vary {key}: an empty value in {list:?}");
     }
+    let blank_free = |v: &str| v.split_whitespace().collect::<String>();
+    for (i, v) in values.iter().enumerate() {
+        if values[..i].iter().any(|w| blank_free(w) == blank_free(v)) {
+            bail!("--vary {key}: the value {v} is listed twice (it would run twice)");
+        }
+    }
     Ok(Vary {
         key: key.to_string(),
         path,
@@ -177,6 +183,12 @@ mod tests {
         assert_eq!((v.key.as_str(), v.values.len()), ("time.dt", 2));
         assert!(parse_vary("time.dt").is_err());
         assert!(parse_vary("time.dt=0.1,,0.2").is_err());
+        // Issue 34 item 13: a value listed twice would run twice.
+        let e = parse_vary("time.dt=Courant(0.1),Courant(0.2), Courant( 0.1)").unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            "--vary time.dt: the value Courant( 0.1) is listed twice (it would run twice)"
+        );
     }
 
     #[test]

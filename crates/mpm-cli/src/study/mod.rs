@@ -15,10 +15,10 @@ mod measure;
 mod plot;
 mod sweep;
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
-use anyhow::{Context, Result};
+use anyhow::{bail, Context, Result};
 use clap::Args;
 use mpm_io::cost::Limits;
 use mpm_io::MaterialRegistry;
@@ -82,6 +82,11 @@ pub struct StudyArgs {
     /// As `mpm run --max-cells`, for every run.
     #[arg(long, value_name = "CELLS", default_value_t = Limits::DEFAULT_MAX_CELLS)]
     max_cells: f64,
+    /// Replace another study in DIR (its study files, variants, logs and
+    /// its runs' files; nothing else). Without it, a folder holding
+    /// another sweep is refused; the same sweep again is resumed.
+    #[arg(long, conflicts_with = "collect")]
+    overwrite: bool,
 }
 
 pub fn run(args: StudyArgs, registry: &MaterialRegistry) -> Result<ExitCode> {
@@ -103,56 +108,69 @@ pub fn run(args: StudyArgs, registry: &MaterialRegistry) -> Result<ExitCode> {
         .iter()
         .map(|v| keys::parse_vary(v))
         .collect::<Result<Vec<_>>>()?;
+    if args.jobs == Some(0) {
+        bail!("--jobs 0: give the number of runs at once, at least 1 (default: the cores)");
+    }
     let reference = args.reference.clone().unwrap_or_else(|| "finest".into());
+    if !matches!(reference.as_str(), "finest" | "last") {
+        // A separate run must be there before the sweep runs, not after.
+        measure::reference_dir(Path::new(&reference))?;
+    }
     let sweep = Sweep::new(scenario, vary, reference)?;
     let (text, _) = crate::read_scenario(Some(scenario))?;
-    let dir = StudyDir(std::fs::canonicalize(out).unwrap_or_else(|_| out.clone()));
+    std::fs::create_dir_all(out).with_context(|| format!("cannot create {}", out.display()))?;
+    let dir = StudyDir(std::fs::canonicalize(out)?);
+    // Held to the end: a second study into the folder is refused.
+    let _lock = mpm_io::output::RunLock::acquire(&dir.0)?;
+    dir.claim(&sweep, args.overwrite)?;
+
+    // Every variant checked (parsed and built as `mpm run` would) before
+    // anything is written: a bad value stops the study at once and leaves
+    // the folder as it was.
+    let limits = Limits {
+        max_cells: args.max_cells,
+    };
+    let mut variants = Vec::new();
+    for v in &sweep.variants {
+        let named = || format!("variant {} of the study", v.slug);
+        let variant = sweep.text(&text, v).with_context(named)?;
+        let finished =
+            args.emit.is_none() && execute::state(&dir.run(&v.slug), &variant) == State::Finished;
+        if !finished {
+            crate::load(&variant, &dir.variant(&v.slug), registry, &limits).with_context(named)?;
+        }
+        variants.push((v, variant, finished));
+    }
     for sub in ["variants", "runs", "logs"] {
         let d = dir.0.join(sub);
         std::fs::create_dir_all(&d).with_context(|| format!("cannot create {}", d.display()))?;
     }
-    let dir = StudyDir(std::fs::canonicalize(&dir.0)?);
     sweep.save(&dir)?;
-
-    // Every variant written and checked (parsed and built as `mpm run`
-    // would) before any runs: a bad value stops the study at once.
-    let limits = Limits {
-        max_cells: args.max_cells,
-    };
     let mut todo = Vec::new();
     let mut finished = 0;
-    for v in &sweep.variants {
-        let named = || format!("variant {} of the study", v.slug);
-        let variant = sweep.text(&text, v).with_context(named)?;
+    for (v, variant, done) in variants {
         let path = dir.variant(&v.slug);
         mpm_io::output::write_atomic_bytes(&path, variant.as_bytes())
             .with_context(|| format!("cannot write {}", path.display()))?;
-        if args.emit.is_none() && execute::state(&dir.run(&v.slug), &variant) == State::Finished {
+        if done {
             finished += 1;
-            continue;
+        } else {
+            todo.push((v, variant));
         }
-        crate::load(&variant, &path, registry, &limits).with_context(named)?;
-        todo.push((v, variant));
     }
     println!(
-        "study of {}: {} run(s) ({}), into {}",
-        scenario.display(),
+        "study {}: {} run(s), into {}",
+        sweep.describe(),
         sweep.variants.len(),
-        sweep
-            .vary
-            .iter()
-            .map(|v| format!("{} × {}", v.values.len(), v.key))
-            .collect::<Vec<_>>()
-            .join(", "),
         dir.0.display()
     );
     if let Some(emit) = args.emit {
-        let file = emit::write(emit, &sweep, &dir)?;
+        let file = emit::write(emit, &sweep, &dir, args.max_cells)?;
         println!(
-            "  wrote {} and {} variant scenario(s); gather the runs with `mpm study --collect {}`",
+            "  wrote {} and {} variant scenario(s); gather the runs with `{}`",
             file.display(),
             sweep.variants.len(),
-            dir.0.display()
+            emit::collect_command(&dir)?
         );
         return Ok(ExitCode::SUCCESS);
     }
@@ -166,7 +184,7 @@ pub fn run(args: StudyArgs, registry: &MaterialRegistry) -> Result<ExitCode> {
         threads: args.threads_per_run.unwrap_or((cores / jobs).max(1)),
         max_cells: args.max_cells,
     };
-    let interrupt = crate::interrupt::Interrupt::install()?;
+    let interrupt = crate::interrupt::Interrupt::install(crate::interrupt::Role::Study)?;
     let outcomes = execute::run_all(&dir, &todo, plan, interrupt.flag())?;
     let table = collect::write_all(&dir)?;
     report(&table, &dir);

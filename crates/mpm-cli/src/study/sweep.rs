@@ -5,6 +5,7 @@
 use std::path::{Path, PathBuf};
 
 use anyhow::{bail, Context, Result};
+use mpm_io::output::RunLayout;
 use serde_json::{json, Value};
 
 use super::keys::{parse_key, substitute, Vary};
@@ -41,6 +42,75 @@ impl StudyDir {
     }
     pub fn log(&self, slug: &str) -> PathBuf {
         self.0.join("logs").join(format!("{slug}.log"))
+    }
+
+    /// Make the folder ready for `sweep` (issue 34 item 3): refuse a
+    /// folder that holds another sweep (other keys, values or scenario) or
+    /// a run's files, unless `overwrite`, which removes that sweep's files
+    /// (its study files, variants and logs, and its runs' files, as `mpm
+    /// run --overwrite` would) and nothing else. The same sweep again is
+    /// resumed.
+    pub fn claim(&self, sweep: &Sweep, overwrite: bool) -> Result<()> {
+        let run_files = RunLayout::new(&self.0).run_files()?;
+        if !run_files.is_empty() {
+            bail!(
+                "{} holds a run's files ({} files), not a study: give the study a folder of \
+                 its own (--out)",
+                self.0.display(),
+                run_files.len()
+            );
+        }
+        if !self.manifest().exists() {
+            return Ok(());
+        }
+        let earlier = Sweep::load(self);
+        if earlier.as_ref().is_ok_and(|e| e.same_as(sweep)) {
+            return Ok(());
+        }
+        let what = earlier.as_ref().map_or_else(
+            |_| "a study.json this mpm cannot read".to_string(),
+            |e| format!("the study {}", e.describe()),
+        );
+        if !overwrite {
+            bail!(
+                "{} holds another study ({what}): rerun with --overwrite to replace it (its \
+                 study files, variants, logs and runs' files are removed), or write elsewhere \
+                 (--out)",
+                self.0.display()
+            );
+        }
+        if let Ok(e) = &earlier {
+            for v in &e.variants {
+                let run = self.run(&v.slug);
+                if run.is_dir() {
+                    drop(mpm_io::output::claim(&run, true)?);
+                    let _ = std::fs::remove_dir(&run);
+                }
+                for f in [self.variant(&v.slug), self.log(&v.slug)] {
+                    remove_if_there(&f)?;
+                }
+            }
+        }
+        for entry in std::fs::read_dir(&self.0)? {
+            let name = entry?.file_name();
+            let name = name.to_string_lossy();
+            let study_file = name.starts_with("study.")
+                || (name.starts_with("error_") && name.ends_with(".png"));
+            if study_file {
+                remove_if_there(&self.0.join(&*name))?;
+            }
+        }
+        Ok(())
+    }
+}
+
+/// Remove the file `path` if it is there.
+fn remove_if_there(path: &Path) -> Result<()> {
+    match std::fs::remove_file(path) {
+        Err(e) if e.kind() != std::io::ErrorKind::NotFound => {
+            Err(e).with_context(|| format!("cannot remove {}", path.display()))
+        }
+        _ => Ok(()),
     }
 }
 
@@ -118,6 +188,31 @@ impl Sweep {
             variants,
             reference,
         })
+    }
+
+    /// Whether `other` is this sweep: the same keys with the same values,
+    /// of a scenario of the same file name (the variants' texts name it).
+    pub fn same_as(&self, other: &Sweep) -> bool {
+        let pairs = |s: &Sweep| -> Vec<(String, Vec<String>)> {
+            s.vary
+                .iter()
+                .map(|v| (v.key.clone(), v.values.clone()))
+                .collect()
+        };
+        self.scenario.file_name() == other.scenario.file_name() && pairs(self) == pairs(other)
+    }
+
+    /// `of bar.ron: 2 × time.dt, 2 × silo.size`.
+    pub fn describe(&self) -> String {
+        format!(
+            "of {}: {}",
+            self.scenario.display(),
+            self.vary
+                .iter()
+                .map(|v| format!("{} × {}", v.values.len(), v.key))
+                .collect::<Vec<_>>()
+                .join(", ")
+        )
     }
 
     /// The scenario text of `variant`: `text` with each key's value
