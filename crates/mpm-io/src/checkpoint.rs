@@ -42,6 +42,11 @@ pub enum CheckpointError {
     OtherScenario { path: PathBuf },
     #[error("{}: its state does not fit this scenario: {reason}; a run of another scenario can go on from it only on the same mesh, materials, walls and sources, changing what has not happened yet (a gate's times, t_end, the output)", path.display())]
     Misfit { path: PathBuf, reason: String },
+    /// Read whole, but holding a state no run reaches (a number that is
+    /// not finite, a particle outside the mesh, a mass balance that does
+    /// not add up: `plausible.rs`).
+    #[error("{}: its state is not one a run reaches ({reason}): the file was changed or damaged; run the scenario again from the start", path.display())]
+    Implausible { path: PathBuf, reason: String },
     #[error("{}: a run goes on from another run's checkpoint into a folder of its own; to continue a run in its folder, restart it", path.display())]
     OwnFolder { path: PathBuf },
     #[error("{}: the run reached its end time already (t = {t} s): nothing to continue", path.display())]
@@ -125,7 +130,7 @@ pub fn read(path: &Path, scenario_text: &str) -> Result<Vec<u8>, CheckpointError
 /// The checkpoint at `path`, checked (magic, version, hash), for a run of
 /// another scenario, `scenario_text`, on the mesh of digest `mesh` and with
 /// the materials and walls of the scenario the checkpoint was written
-/// with ([`crate::same_setup`]): its bytes after the header.
+/// with (`same_setup.rs`): its bytes after the header.
 pub fn read_other(path: &Path, mesh: u64, scenario_text: &str) -> Result<Vec<u8>, CheckpointError> {
     let (text, digest, state) = open(path)?;
     let misfit = |reason: String| CheckpointError::Misfit {

@@ -22,6 +22,7 @@ pub(crate) mod geometry_checks;
 pub mod locate;
 pub mod output;
 pub(crate) mod parse_error;
+pub(crate) mod plausible;
 pub mod registry;
 pub mod report;
 pub mod run;

@@ -25,6 +25,7 @@ use crate::output::{
     claim, write_atomic_bytes, write_design, write_json, write_mesh_vtu, write_particles_vtu,
     FolderError, OutputError, OwnedParticleFrame, PvdCollection, RunLayout, RunLock, Series,
 };
+use crate::plausible;
 use crate::scenario::ReferenceSpec;
 
 /// The first columns of `series.csv` (the older ones; then
@@ -378,6 +379,30 @@ pub fn run_with(
         writer.load(&mut r).map_err(bad)?;
         solver.load_checkpoint(&mut r).map_err(bad)?;
         r.finish().map_err(bad)?;
+        let expected = plausible::Expected {
+            mesh: &built.mesh,
+            cells: built
+                .quads
+                .as_ref()
+                .map_or(built.mesh.cell_count(), Vec::len),
+            initial: options.from.is_none().then_some(info.particles),
+            steps: state.k,
+        };
+        plausible::check_solver(&*solver, &expected)
+            .and_then(|()| plausible::check_last_row(&*solver, &writer.series))
+            .and_then(|()| {
+                plausible::check_outputs(
+                    solver.time(),
+                    writer.flow.factor(),
+                    writer.pvd.entries(),
+                    &writer.series,
+                    &writer.tractions,
+                )
+            })
+            .map_err(|reason| CheckpointError::Implausible {
+                path: checkpoint_path.clone(),
+                reason,
+            })?;
         if let (Some(_), Some(_)) = (options.from, planned) {
             // This scenario's fixed step, to its end: the other run's
             // checkpoint holds that run's step and count.

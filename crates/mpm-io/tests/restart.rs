@@ -469,3 +469,158 @@ fn a_wall_law_changed_under_a_run_from_a_checkpoint_is_refused_by_name() {
     let (s, _) = run_from(&longer, out.path(), None, false, Some(first.path())).unwrap();
     assert!(s.completed && s.steps == 200, "{s:?}");
 }
+
+/// FNV-1a, as `checkpoint.bin`'s hash.
+fn fnv1a(bytes: &[u8]) -> u64 {
+    bytes.iter().fold(0xcbf2_9ce4_8422_2325, |h, &b| {
+        (h ^ b as u64).wrapping_mul(0x0100_0000_01b3)
+    })
+}
+
+/// `bytes` (a checkpoint) with its hash written anew.
+fn rehashed(mut bytes: Vec<u8>) -> Vec<u8> {
+    let n = bytes.len() - 8;
+    let hash = fnv1a(&bytes[..n]);
+    bytes[n..].copy_from_slice(&hash.to_le_bytes());
+    bytes
+}
+
+/// The fed box of `common::FED` with a snapshot every 5 ms, to `t_end`.
+fn fed_to(t_end: &str) -> (PathBuf, String) {
+    let text = crate::common::FED
+        .replace("t_end: 0.01", &format!("t_end: {t_end}"))
+        .replace(
+            "dt: Fixed(1e-4)),",
+            "dt: Fixed(1e-4)),\n    output: (every: 0.005),",
+        );
+    (PathBuf::from("fed.ron"), text)
+}
+
+/// The fed box run to 0.01 s in a folder of its own, its final state (the
+/// checkpoint's) kept: `(folder, built, checkpoint bytes)`.
+fn fed_checkpoint() -> (tempfile::TempDir, mpm_io::Built, Vec<u8>) {
+    let (path, text) = fed_to("0.01");
+    let dir = tempfile::tempdir().unwrap();
+    let mut built = mpm_io::load_str(&text, &path, &MaterialRegistry::with_builtin()).unwrap();
+    let (s, failure) = mpm_io::run_with(
+        &mut built,
+        &text,
+        dir.path(),
+        &mut |_| {},
+        RunOptions::default(),
+    )
+    .unwrap();
+    assert!(s.completed && failure.is_none());
+    let bytes = std::fs::read(RunLayout::new(dir.path()).checkpoint_bin()).unwrap();
+    (dir, built, bytes)
+}
+
+/// Go on from the run in `first` (its checkpoint replaced by `bytes`)
+/// under the fed box to 0.02 s.
+fn go_on_with(first: &Path, bytes: &[u8]) -> Result<mpm_io::Summary, RunError> {
+    std::fs::write(RunLayout::new(first).checkpoint_bin(), bytes).unwrap();
+    let out = tempfile::tempdir().unwrap();
+    run_from(&fed_to("0.02"), out.path(), None, false, Some(first)).map(|(s, _)| s)
+}
+
+/// Issue 34 item 5: a checkpoint whose bytes were changed and its hash
+/// written anew was trusted. A particle's mass made negative, its x moved
+/// out of the mesh, its stress made NaN, and the count of particles
+/// supplied raised are each refused, naming what is wrong; the file as it
+/// was still goes on.
+#[test]
+fn a_checkpoint_changed_and_rehashed_is_refused_when_its_state_is_implausible() {
+    let (first, built, bytes) = fed_checkpoint();
+    let p = built.solver.groups()[0].particles();
+    let last = p.len() - 1;
+    let replaced = |old: f64, new: f64| {
+        let (old, new) = (old.to_bits().to_le_bytes(), new.to_bits().to_le_bytes());
+        let at = bytes
+            .windows(8)
+            .rposition(|w| w == old)
+            .expect("the value is in the checkpoint");
+        let mut b = bytes.clone();
+        b[at..at + 8].copy_from_slice(&new);
+        rehashed(b)
+    };
+    for (changed, expected) in [
+        (
+            replaced(p.mass[last], -p.mass[last]),
+            "the mass of particle ",
+        ),
+        (
+            replaced(p.position[last].x, 1.0e3),
+            "lies outside the mesh, at (1000, ",
+        ),
+        (
+            replaced(p.stress[last].xx, f64::NAN),
+            "the stress xx of particle ",
+        ),
+    ] {
+        let e = go_on_with(first.path(), &changed).unwrap_err();
+        let m = e.to_string();
+        assert!(
+            matches!(e, RunError::Checkpoint(CheckpointError::Implausible { .. }))
+                && m.contains("its state is not one a run reaches (")
+                && m.contains(expected),
+            "{m}"
+        );
+    }
+    // The mass balance's counts: 27 supplied (one portion), the u64
+    // right after the four masses; 28 does not add up.
+    let m = built.solver.mass_balance();
+    let masses: Vec<u8> = [m.supplied, m.released, m.discharged, m.removed]
+        .iter()
+        .flat_map(|x| x.to_bits().to_le_bytes())
+        .collect();
+    let at = bytes.windows(32).rposition(|w| w == masses).unwrap() + 32;
+    assert_eq!(bytes[at..at + 8], m.supplied_count.to_le_bytes());
+    let mut b = bytes.clone();
+    b[at..at + 8].copy_from_slice(&(m.supplied_count + 1).to_le_bytes());
+    let e = go_on_with(first.path(), &rehashed(b)).unwrap_err();
+    assert!(
+        e.to_string()
+            .contains("where the mass balance counts 28 supplied"),
+        "{e}"
+    );
+    let s = go_on_with(first.path(), &bytes).unwrap();
+    assert!(s.completed, "{s:?}");
+}
+
+/// Issue 34 item 5, at random: 60 checkpoints of the fed box with one
+/// byte of the state changed (a fixed seed) and their hash written anew.
+/// None may panic; each is refused, or goes on to a run that ends (a
+/// change the checks cannot tell from a state a run reaches, such as a
+/// bit of an earlier row's centre of mass). At least half are refused.
+#[test]
+fn randomly_changed_checkpoints_are_refused_or_run_and_never_panic() {
+    let (first, _, bytes) = fed_checkpoint();
+    // The state starts after the magic, version, scenario text and digest.
+    let header = mpm_io::checkpoint::MAGIC.len() + 4 + 8 + fed_to("0.01").1.len() + 8;
+    let mut seed: u64 = 34;
+    let mut next = || {
+        seed = seed
+            .wrapping_mul(6_364_136_223_846_793_005)
+            .wrapping_add(1_442_695_040_888_963_407);
+        seed >> 33
+    };
+    let (mut refused, mut ran) = (0, 0);
+    for _ in 0..60 {
+        let at = header + next() as usize % (bytes.len() - 8 - header);
+        let mut b = bytes.clone();
+        b[at] ^= 1 + (next() % 255) as u8;
+        let b = rehashed(b);
+        let outcome = std::panic::catch_unwind(|| go_on_with(first.path(), &b));
+        match outcome {
+            Err(_) => panic!("byte {at} changed: a panic"),
+            Ok(Err(_)) => refused += 1,
+            Ok(Ok(_)) => ran += 1,
+        }
+    }
+    println!("of 60 changed checkpoints, {refused} refused and {ran} went on");
+    // Measured: 43 refused (2 before the series' rows and the last row
+    // were checked); those that went on had a byte changed in an earlier
+    // row's centre of mass, the flow-rate history, a velocity profile or
+    // a wall's contact state.
+    assert!(refused >= 30, "{refused} of 60 refused");
+}
