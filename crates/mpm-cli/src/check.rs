@@ -13,6 +13,7 @@ use mpm_io::Built;
 /// estimate its run; warnings go to stderr.
 pub fn run(built: Built, text: &str, file: &Path, timed: bool) -> Result<ExitCode> {
     println!("{}", mpm_io::run::describe(&built.info));
+    crate::print_warnings(&built.info.warnings);
     if timed {
         let e = mpm_io::cost::estimate(built, text, file)?;
         print!("{}", describe(&e));

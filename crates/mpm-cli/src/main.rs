@@ -271,14 +271,14 @@ fn real_main() -> Result<ExitCode> {
                     resume_text(&dir.join("checkpoint.bin"), p, built.t_end)
                 );
             }
+            print_warnings(&built.info.warnings);
             let steps = resume.map_or(built.info.steps, |p| p.step + p.steps_left);
             let mut bar = progress::Bar::new(steps);
             let (summary, failure) =
                 mpm_io::run_with(&mut built, &text, &out, &mut |p| bar.update(p), options)?;
             bar.finish();
-            for w in &summary.warnings {
-                eprintln!("warning: {w}");
-            }
+            // The build's warnings were printed before the run.
+            print_warnings(&summary.warnings[built.info.warnings.len()..]);
             match mpm_io::figures::draw_all(&out) {
                 Ok(files) => println!(
                     "  figures     {} PNG files (redraw with `mpm plot {}`)",
@@ -344,6 +344,7 @@ fn real_main() -> Result<ExitCode> {
                 ))
             });
             println!("{}", mpm_io::run::describe(&built.info));
+            print_warnings(&built.info.warnings);
             let options = mpm_io::RunOptions {
                 overwrite,
                 initial_only: true,
@@ -448,6 +449,13 @@ fn load_saved(
     let scenario = scenario_or_exit(mpm_io::parse(text, file))?;
     scenario_or_exit(mpm_io::cost::preflight(&scenario, file, limits))?;
     scenario_or_exit(mpm_io::build_from(&scenario, text, file, registry, saved))
+}
+
+/// `warning: …` on stderr, one a line.
+fn print_warnings(warnings: &[String]) {
+    for w in warnings {
+        eprintln!("warning: {w}");
+    }
 }
 
 /// Where a run goes on from its checkpoint at `path`, and what is left.

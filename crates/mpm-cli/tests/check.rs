@@ -331,3 +331,91 @@ fn the_help_texts_describe_every_argument() {
     assert!(run.contains("runs/<the scenario file's stem>"), "{run}");
     assert!(!run.contains("<scenario name>"), "{run}");
 }
+
+/// Issue 34 item 11: `dt: Fixed(1e-12)` made `mpm run` start a run of
+/// 1e11 steps without a word (`mpm check` said it would take thousands of
+/// hours). Now, after its first seconds of steps, the run warns as `check`
+/// does; stopped with SIGTERM once the warning is out.
+#[cfg(unix)]
+#[test]
+fn a_run_of_a_tiny_fixed_step_warns_after_its_first_steps() {
+    use std::io::BufRead;
+    use std::process::{Command, Stdio};
+    use std::time::Duration;
+    let text = std::fs::read_to_string(scenario("verification/vibrating-bar.ron"))
+        .unwrap()
+        .replace("dt: Courant(0.2)", "dt: Fixed(1e-12)")
+        .replace("t_end: 50.0", "t_end: 0.1");
+    assert!(text.contains("Fixed(1e-12)") && text.contains("t_end: 0.1"));
+    let dir = tmp("check-tiny-step");
+    let file = dir.join("tiny-step.ron");
+    std::fs::write(&file, text).unwrap();
+    let mut child = Command::new(env!("CARGO_BIN_EXE_mpm"))
+        .arg("run")
+        .arg(&file)
+        .args(["--out", dir.join("run").to_str().unwrap(), "--threads", "1"])
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let stderr = child.stderr.take().unwrap();
+    let (tx, rx) = std::sync::mpsc::channel();
+    std::thread::spawn(move || {
+        for line in std::io::BufReader::new(stderr)
+            .lines()
+            .map_while(Result::ok)
+        {
+            let _ = tx.send(line);
+        }
+    });
+    let t0 = Instant::now();
+    let mut warning = None;
+    while warning.is_none() && t0.elapsed() < Duration::from_secs(60) {
+        if let Ok(line) = rx.recv_timeout(Duration::from_millis(100)) {
+            if line.starts_with("warning: the run would take about ") {
+                warning = Some(line);
+            }
+        }
+    }
+    let _ = Command::new("kill")
+        .args(["-TERM", &child.id().to_string()])
+        .status();
+    let t1 = Instant::now();
+    while child.try_wait().unwrap().is_none() {
+        if t1.elapsed() > Duration::from_secs(60) {
+            let _ = child.kill();
+            break;
+        }
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    let warning = warning.expect("no warning within a minute");
+    assert!(
+        warning.contains(" h (more than an hour) on 1 thread(s)")
+            && warning.contains("a larger fixed time.dt"),
+        "{warning}"
+    );
+}
+
+/// Issue 34 items 6 and 8: the build's warnings (here a gate that opens
+/// after the end, and the design view off) are printed by `mpm check`.
+#[test]
+fn check_prints_the_builds_warnings() {
+    let text = std::fs::read_to_string(
+        Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("../mpm-io/tests/fingerprints/tiny-half-silo-gate.ron"),
+    )
+    .unwrap()
+    .replace("gate_open_at: 0.02,", "gate_open_at: 0.5,")
+    .replace("wall: PenaltyCoulomb(friction_angle: 20.0)", "wall: Smooth");
+    let dir = tmp("check-warnings");
+    let file = dir.join("late-gate.ron");
+    std::fs::write(&file, text).unwrap();
+    let out = mpm(&["check", "--no-estimate", file.to_str().unwrap()]);
+    assert!(out.status.success());
+    let e = stderr(&out);
+    assert!(
+        e.contains("warning: the outlet's gate opens at 0.5 s")
+            && e.contains("warning: the design view (design_loads.json, its figures) is not given: silo.wall `Smooth` has no wall friction"),
+        "{e}"
+    );
+}

@@ -104,6 +104,11 @@ pub struct BuildInfo {
     /// The quasi-static solve of the initial state, if the bodies asked
     /// for it.
     pub initial_state: Option<InitialSolve>,
+    /// What the build wants the user to know before the run (`mpm check`
+    /// and `mpm run` print them; the run's summary holds them): a body
+    /// whose particles hold a mass off its shape's, a gate that opens
+    /// after the end, the design view off.
+    pub warnings: Vec<String>,
 }
 
 /// What the quasi-static solve of the initial state did
@@ -386,17 +391,24 @@ fn build_with<K: Kinematics, M: RunMesh, T: Transfer>(
     let silo_wall_friction =
         crate::walls::silo_wall_friction(sc.silo.as_ref(), registry.wall_laws(), text, file)?;
     let scene = scene::<K>(sc, silo_wall_friction)?;
+    let mut warnings = Vec::new();
     let design = sc
         .silo
         .as_ref()
-        .map(|s| crate::silo_design::design_file(sc, s, silo_wall_friction));
+        .map(|s| crate::silo_design::design_file(sc, s, silo_wall_friction))
+        .transpose()?;
+    if let Some(why) = design.as_ref().and_then(|d| d.refused.as_ref()) {
+        warnings.push(format!(
+            "the design view (design_loads.json, its figures) is not given: {why}"
+        ));
+    }
     if !(sc.time.t_end.is_finite() && sc.time.t_end > 0.0) {
         return Err(BuildError::at(
             key_path!["time", "t_end"],
             format!("time.t_end must be positive (got {} s)", sc.time.t_end),
         ));
     }
-    check_gravity(sc.gravity)?;
+    check_gravity(sc.gravity, sc.allow_strong_gravity)?;
     check_output(&sc.output)?;
     if let Some(o) = &scene.outlet {
         check_mean_over(
@@ -419,9 +431,22 @@ fn build_with<K: Kinematics, M: RunMesh, T: Transfer>(
             &format!("walls[{k}] `{}`: open_at", w.name),
         )?;
     }
+    if let Some((_, _, times)) = &scene.gate {
+        if let Some(&open) = times.first().filter(|&&t| t >= sc.time.t_end) {
+            warnings.push(format!(
+                "the outlet's gate opens at {open} s, not before the run's end (time.t_end = {} s): \
+                 nothing is discharged, and the mean flow rate is 0; open it earlier or run \
+                 longer (or go on from this run's checkpoint with `mpm run --from`)",
+                sc.time.t_end
+            ));
+        }
+    }
     let base = file.parent().unwrap_or(Path::new("."));
     let mesh =
         crate::scene_mesh::build_mesh(&scene, base, ctx.settings.wall_ends.value, K::on_axis)?;
+    if sc.kinematics == KinematicsKind::Axisymmetric {
+        check_radius(&mesh, &scene)?;
+    }
     let mut solver_params = solver_params(&sc.solver, &ctx.settings, sc.gravity)?;
     if let Some(lost) = scene.lost_particles {
         solver_params.lost_particles = lost;
@@ -540,6 +565,9 @@ fn build_with<K: Kinematics, M: RunMesh, T: Transfer>(
                     "the particle at ({x:.3}, {y:.3}) m starts outside its law's states: {why}"
                 ),
             ));
+        }
+        if let Some(w) = seeded_mass_warning::<K>(&mesh, poly, &inits, rho, at) {
+            warnings.push(w);
         }
         seeded += inits.len();
         sim.add_particles(mid, &inits)
@@ -695,16 +723,27 @@ fn build_with<K: Kinematics, M: RunMesh, T: Transfer>(
         sim.add_wall(walls.gate(*a, *b, switches.clone())?);
     }
     if let Some(o) = &scene.outlet {
-        if !(o.flow_window > 0.0 && o.symmetry_factor > 0.0) {
-            let key = if o.flow_window > 0.0 {
-                "symmetry_factor"
-            } else {
-                "flow_window"
-            };
-            return Err(BuildError::at(
-                scene.outlet_at.join(key),
-                "outlet: flow_window and symmetry_factor must be positive",
-            ));
+        for (key, value, what) in [
+            (
+                "flow_window",
+                o.flow_window,
+                "s: the flow rate is the mass discharged over this moving window, e.g. 0.1",
+            ),
+            (
+                "symmetry_factor",
+                o.symmetry_factor,
+                "(the factor from the model to the whole silo: 2 for a half model, 1 \
+                 otherwise)",
+            ),
+        ] {
+            if !(value.is_finite() && value > 0.0) {
+                // A silo writes only its flow window (its factor is its own).
+                let at = scene.outlet_at.join(key);
+                return Err(BuildError::at(
+                    at.clone(),
+                    format!("{at} must be positive (got {value} {what})"),
+                ));
+            }
         }
         sim.add_sink(Box::new(mpm_core::Outlet {
             min: Vec2::new(o.min.0, o.min.1),
@@ -840,6 +879,7 @@ fn build_with<K: Kinematics, M: RunMesh, T: Transfer>(
             from,
             ..InitialSolve::from(r)
         }),
+        warnings,
     };
     let initial_forces = initial_solve.as_ref().map(|r| {
         let mut forces = r.wall_forces.clone();
@@ -880,6 +920,65 @@ fn build_with<K: Kinematics, M: RunMesh, T: Transfer>(
         },
         beverloo,
         info,
+    })
+}
+
+/// In axisymmetry `x` is the radius: the mesh must lie in `x ≥ 0` (a
+/// mesh across the axis gave particles of negative mass and volume).
+fn check_radius(mesh: &TriMesh, scene: &Scene) -> Result<(), BuildError> {
+    let (lo, hi) = mesh.bounding_box();
+    if lo.x >= -1e-9 * (hi - lo).norm() {
+        return Ok(());
+    }
+    let at = match scene.mesh {
+        MeshSpec::Structured { .. } => scene.mesh_at.join("x"),
+        MeshSpec::Polygon { .. } => scene.mesh_at.join("outline"),
+        MeshSpec::Gmsh(_) => scene.mesh_at.clone(),
+    };
+    Err(BuildError::at(
+        at.clone(),
+        format!(
+            "{at}: the mesh reaches x = {} m, but in Axisymmetric kinematics x is the radius and \
+             must be ≥ 0 (the axis is x = 0): draw the section from the axis outwards, or use \
+             PlaneStrain",
+            lo.x
+        ),
+    ))
+}
+
+/// How far the particles of a body (its entry `at`) may hold a mass off
+/// the mass of its shape, ρ V, before the build warns: 5 %. (The shipped
+/// scenarios' bodies are within 1.5 %, the spinning disc's the most: their
+/// meshes follow the shapes.)
+pub const SEEDED_MASS_TOLERANCE: f64 = 0.05;
+
+/// A warning when the particles `inits` of the body of outline `poly`
+/// and density `rho` (its entry `at`) hold a mass more than
+/// [`SEEDED_MASS_TOLERANCE`] off ρ V, `V` the part of the shape the mesh
+/// covers (a ring's volume in axisymmetry): a `PerElement` fill fills each
+/// element whose centre lies in the shape whole (issue 34 item 9).
+fn seeded_mass_warning<K: Kinematics>(
+    mesh: &TriMesh,
+    poly: &[Vec2],
+    inits: &[ParticleInit],
+    rho: f64,
+    at: &KeyPath,
+) -> Option<String> {
+    let expected: f64 = crate::fill::covered(mesh, poly)
+        .into_iter()
+        .map(|(a, c)| rho * K::volume_of_area(a, c))
+        .sum();
+    let seeded: f64 = inits.iter().map(|p| p.mass).sum();
+    let off = (seeded - expected) / expected;
+    (expected > 0.0 && off.abs() > SEEDED_MASS_TOLERANCE).then(|| {
+        format!(
+            "{at}: its particles hold a mass of {seeded:.4e} kg, {:+.1} % off its shape's ρ V = \
+             {expected:.4e} kg ({} kg/m³): the fill fills each element whose centre lies in the \
+             shape whole, and the mesh is coarse for the shape; refine the mesh (or give \
+             `Spacing(h)` with h below the element size) for a body of its shape's mass",
+            100.0 * off,
+            rho
+        )
     })
 }
 

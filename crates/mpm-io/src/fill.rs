@@ -144,6 +144,73 @@ fn lattice(poly: &[Vec2], h: f64) -> Vec<Seed> {
     out
 }
 
+/// The part of `poly` the mesh covers, cut into pieces: each `(area,
+/// centroid)` of `poly` clipped to one triangle of `mesh` (holes are not
+/// meshed, so they are left out). What a fill of `poly` would hold if the
+/// mesh followed its outline: [`crate::build`] compares a body's seeded
+/// volume with it (issue 34 item 9).
+pub(crate) fn covered(mesh: &TriMesh, poly: &[Vec2]) -> Vec<(f64, Vec2)> {
+    let (mut lo, mut hi) = (poly[0], poly[0]);
+    for p in poly {
+        lo = lo.inf(p);
+        hi = hi.sup(p);
+    }
+    let nodes = mesh.nodes();
+    let mut out = Vec::new();
+    for tri in mesh.cells() {
+        let mut t = tri.map(|k| nodes[k as usize]);
+        let (tlo, thi) = (t[0].inf(&t[1]).inf(&t[2]), t[0].sup(&t[1]).sup(&t[2]));
+        if thi.x < lo.x || thi.y < lo.y || tlo.x > hi.x || tlo.y > hi.y {
+            continue;
+        }
+        if signed_area(&t) < 0.0 {
+            t.swap(1, 2);
+        }
+        let piece = clip_to_triangle(poly, &t);
+        if piece.len() < 3 {
+            continue;
+        }
+        let a = signed_area(&piece);
+        if a.abs() <= 0.0 {
+            continue;
+        }
+        // The centroid of a simple polygon from its signed area.
+        let n = piece.len();
+        let mut c = Vec2::zeros();
+        for i in 0..n {
+            let (p, q) = (piece[i], piece[(i + 1) % n]);
+            c += (p + q) * (p.x * q.y - q.x * p.y);
+        }
+        out.push((a.abs(), c / (6.0 * a)));
+    }
+    out
+}
+
+/// `subject` clipped to the counter-clockwise triangle `t`
+/// (Sutherland–Hodgman: exact for a convex clip, whatever the subject).
+fn clip_to_triangle(subject: &[Vec2], t: &[Vec2; 3]) -> Vec<Vec2> {
+    let mut out = subject.to_vec();
+    for k in 0..3 {
+        let (a, b) = (t[k], t[(k + 1) % 3]);
+        let side = |p: Vec2| (b.x - a.x) * (p.y - a.y) - (b.y - a.y) * (p.x - a.x);
+        let input = std::mem::take(&mut out);
+        for i in 0..input.len() {
+            let (p, q) = (input[i], input[(i + 1) % input.len()]);
+            let (sp, sq) = (side(p), side(q));
+            if sp >= 0.0 {
+                out.push(p);
+            }
+            if (sp >= 0.0) != (sq >= 0.0) {
+                out.push(p + (q - p) * (sp / (sp - sq)));
+            }
+        }
+        if out.is_empty() {
+            break;
+        }
+    }
+    out
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -201,5 +268,34 @@ mod tests {
             FillSpec::Spacing(0.1),
         );
         assert_eq!((all.len(), holed.len()), (100, 100 - 16));
+    }
+
+    #[test]
+    fn the_covered_part_of_a_shape_is_its_area_and_centroid_within_the_mesh() {
+        let mesh = rectangle(0.0, 0.0, 1.0, 1.0, 3, 3, Diagonal::Alternating).unwrap();
+        // A triangle (clockwise) across many cells, half of it off the mesh.
+        let poly = [
+            Vec2::new(0.1, 0.1),
+            Vec2::new(0.4, 1.5),
+            Vec2::new(0.9, 0.1),
+        ];
+        let pieces = covered(&mesh, &poly);
+        let area: f64 = pieces.iter().map(|p| p.0).sum();
+        let moment: f64 = pieces.iter().map(|p| p.0 * p.1.x).sum();
+        // Cut at y = 1: the part above is similar, scaled by 0.5/1.4.
+        let whole = 0.5 * 0.8 * 1.4;
+        let top = whole * (0.5f64 / 1.4).powi(2);
+        assert!((area - (whole - top)).abs() < 1e-12, "{area}");
+        // x̄ by parts: the whole triangle's less the top's, whose corners
+        // are the apex and where its sides cross y = 1 (9/14 of the way).
+        let f = 0.9 / 1.4;
+        let x_apex_top = (0.4 + (0.1 + 0.3 * f) + (0.9 - 0.5 * f)) / 3.0;
+        let x_whole = (0.1 + 0.4 + 0.9) / 3.0;
+        let expected = (whole * x_whole - top * x_apex_top) / (whole - top);
+        assert!(
+            (moment / area - expected).abs() < 1e-12,
+            "{}",
+            moment / area
+        );
     }
 }

@@ -42,6 +42,7 @@ pub use build::{build, build_from, parse, BuildInfo, Built, SavedState};
 pub use error::{Location, ScenarioError};
 pub use registry::{LawError, Laws, MaterialRegistry, Registries};
 pub use run::{resume_point, run, run_with, Progress, ResumePoint, RunError, RunOptions, Summary};
+pub use value_checks::MAX_GRAVITY;
 pub use wall_laws::WallLawRegistry;
 
 use std::path::Path;

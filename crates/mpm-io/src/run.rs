@@ -134,8 +134,8 @@ pub struct Summary {
     pub model: MassFigures,
     pub whole: MassFigures,
     /// What the run wants its user to know (also printed by `mpm run`):
-    /// more than 0.1 % of the mass left the mesh elsewhere than through the
-    /// outlet.
+    /// the build's warnings ([`BuildInfo::warnings`]), then more than 0.1 %
+    /// of the mass left the mesh elsewhere than through the outlet.
     pub warnings: Vec<String>,
     /// The time of the checkpoint this run was restarted from, if it was
     /// (`mpm run --restart`, or `--from` another run's).
@@ -612,7 +612,12 @@ pub fn run_with(
             flow_rate_mean,
             ..model.scaled(factor)
         },
-        warnings: removed_warning(&balance).into_iter().collect(),
+        warnings: info
+            .warnings
+            .iter()
+            .cloned()
+            .chain(removed_warning(&balance))
+            .collect(),
         restarted_from,
         continued_from: options.from.map(|d| d.display().to_string()),
         checkpoint_bytes,

@@ -20,9 +20,15 @@ pub struct Scenario<'a> {
     #[serde(default)]
     pub name: String,
     pub kinematics: KinematicsKind,
-    /// Body force per unit mass (m/s²).
+    /// Body force per unit mass (m/s²), at most
+    /// [`crate::MAX_GRAVITY`] in magnitude.
     #[serde(default = "default_gravity")]
     pub gravity: Point,
+    /// Accept a gravity above [`crate::MAX_GRAVITY`] (at
+    /// your own risk: the step the wave speed gives may not follow the
+    /// motion it drives).
+    #[serde(default)]
+    pub allow_strong_gravity: bool,
     /// The computational mesh; a `silo` makes its own.
     #[serde(default)]
     pub mesh: Option<MeshSpec>,

@@ -6,14 +6,18 @@
 //! `γ = ρ |g|` of the fill's material, `μ = tan φ_w` of the wall law, and
 //! from the optional `silo.design` block `K`, `φ_i`, `φ_r` and the factors
 //! `a_K`, `a_μ`, `a_φ`. `φ_i` defaults to the fill's initial stress's
-//! `friction_angle`, `φ_r` to `φ_i`. A silo the code cannot describe (no
-//! wall friction, a `Rough` wall, no `φ_i`) gets a refusal that says what
-//! to add, and the run is untouched: the design view is only written
+//! `friction_angle`, `φ_r` to `φ_i`. A value of the block out of its range
+//! is refused before the run, at its key; a silo the code cannot describe
+//! (no wall friction, a `Rough` wall, no `φ_i`) gets a refusal of the view
+//! that says what to add — in `design_loads.json` and as a warning of the
+//! build — and the run is untouched: the design view is only written
 //! beside it.
 
 use mpm_core::design_loads::{DesignLoads, Factors, Hopper, Section, SiloData};
 use serde::Deserialize;
 
+use crate::error::BuildError;
+use crate::key_path;
 use crate::output::{DesignFile, DesignSilo};
 use crate::scenario::{InitialStress, Scenario};
 use crate::silo::{SiloModel, SiloSpec};
@@ -65,10 +69,22 @@ fn bin_walls(model: SiloModel) -> Vec<String> {
 }
 
 /// The design view's input for `silo` of `sc`, `wall_friction` the angle
-/// (°) its wall law reports; a refusal (in the file) when the code cannot
-/// describe it.
-pub fn design_file(sc: &Scenario, silo: &SiloSpec, wall_friction: Option<f64>) -> DesignFile {
-    match design_silo(sc, silo, wall_friction) {
+/// (°) its wall law reports. A value of `silo.design` out of its range,
+/// and a `design` block the code cannot use (no fill, no `φ_i`), are
+/// refused at their keys (issue 34 item 6); a silo the code cannot
+/// describe for what the scenario is otherwise (a wall without friction, a
+/// `Rough` one; without a `design` block, no `φ_i` or no fill; a hopper or
+/// a surface the code has no pressures for) gets the view's refusal, in
+/// the file and as a warning of the build.
+pub fn design_file(
+    sc: &Scenario,
+    silo: &SiloSpec,
+    wall_friction: Option<f64>,
+) -> Result<DesignFile, BuildError> {
+    if let Some(spec) = &silo.design {
+        check_design(spec)?;
+    }
+    Ok(match design_silo(sc, silo, wall_friction)? {
         Ok((silo, loads)) => DesignFile {
             refused: None,
             silo: Some(silo),
@@ -79,54 +95,34 @@ pub fn design_file(sc: &Scenario, silo: &SiloSpec, wall_friction: Option<f64>) -
             silo: None,
             loads: None,
         },
-    }
+    })
 }
 
-fn design_silo(
-    sc: &Scenario,
-    silo: &SiloSpec,
-    wall_friction: Option<f64>,
-) -> Result<(DesignSilo, DesignLoads), String> {
-    let law = law_name(silo.wall.get_ron());
-    if law == "Rough" {
-        return Err(
-            "silo.wall is Rough (no slip at all): the code's pressures need a wall \
-                    friction coefficient; describe the wall with a Coulomb law, e.g. \
-                    PenaltyCoulomb(friction_angle: 20.0)"
-                .into(),
-        );
-    }
-    let phi_w = wall_friction.unwrap_or(0.0);
-    if !(phi_w > 0.0 && phi_w < 90.0) {
-        return Err(format!(
-            "silo.wall `{law}` has no wall friction (friction angle {phi_w}°): the code's \
-             pressures need a wall friction coefficient μ = tan φ_w > 0"
-        ));
-    }
-    let spec = silo.design.unwrap_or(DesignSpec {
-        k: None,
-        friction_angle: None,
-        repose_angle: None,
-        a_k: 1.0,
-        a_mu: 1.0,
-        a_phi: 1.0,
-    });
+/// The values of a `silo.design` block, each in its range.
+fn check_design(spec: &DesignSpec) -> Result<(), BuildError> {
+    let refuse =
+        |key: &'static str, m: String| Err(BuildError::at(key_path!["silo", "design", key], m));
     for (key, a) in [
         ("a_k", spec.a_k),
         ("a_mu", spec.a_mu),
         ("a_phi", spec.a_phi),
     ] {
         if !(a.is_finite() && a >= 1.0) {
-            return Err(format!(
-                "silo.design.{key} is a conversion factor, at least 1 (got {a}): 1 gives the mean values"
-            ));
+            return refuse(
+                key,
+                format!(
+                    "silo.design.{key} is a conversion factor, at least 1 (got {a}): 1 gives the \
+                     mean values"
+                ),
+            );
         }
     }
     if let Some(k) = spec.k {
         if !(k > 0.0 && k < 1.0) {
-            return Err(format!(
-                "silo.design.k is the lateral pressure ratio K, in (0, 1) (got {k})"
-            ));
+            return refuse(
+                "k",
+                format!("silo.design.k is the lateral pressure ratio K, in (0, 1) (got {k})"),
+            );
         }
     }
     for (key, v) in [
@@ -135,34 +131,86 @@ fn design_silo(
     ] {
         if let Some(v) = v {
             if !(v > 0.0 && v < 90.0) {
-                return Err(format!(
-                    "silo.design.{key} is an angle in (0°, 90°) (got {v}°)"
-                ));
+                return refuse(
+                    key,
+                    format!("silo.design.{key} is an angle in (0°, 90°) (got {v}°)"),
+                );
             }
         }
     }
-    let fill = silo.fill.as_ref().ok_or_else(|| {
-        "the code's pressures are those of the silo's fill: silo.design needs silo.fill \
-         (a silo filled by sources has no fill height to compute them for)"
-            .to_string()
-    })?;
+    Ok(())
+}
+
+/// The silo as the code reads it and its pressures; `Err` inside: why the
+/// code cannot describe it (a view off, not an error of the scenario).
+fn design_silo(
+    sc: &Scenario,
+    silo: &SiloSpec,
+    wall_friction: Option<f64>,
+) -> Result<Result<(DesignSilo, DesignLoads), String>, BuildError> {
+    let law = law_name(silo.wall.get_ron());
+    if law == "Rough" {
+        return Ok(Err(
+            "silo.wall is Rough (no slip at all): the code's pressures need a wall \
+                    friction coefficient; describe the wall with a Coulomb law, e.g. \
+                    PenaltyCoulomb(friction_angle: 20.0)"
+                .into(),
+        ));
+    }
+    let phi_w = wall_friction.unwrap_or(0.0);
+    if !(phi_w > 0.0 && phi_w < 90.0) {
+        return Ok(Err(format!(
+            "silo.wall `{law}` has no wall friction (friction angle {phi_w}°): the code's \
+             pressures need a wall friction coefficient μ = tan φ_w > 0"
+        )));
+    }
+    // What the scenario asks the view for, but does not give it: refused
+    // at the design block when there is one.
+    let asked = |m: String| -> Result<Result<_, String>, BuildError> {
+        match silo.design {
+            Some(_) => Err(BuildError::at(key_path!["silo", "design"], m)),
+            None => Ok(Err(m)),
+        }
+    };
+    let spec = silo.design.unwrap_or(DesignSpec {
+        k: None,
+        friction_angle: None,
+        repose_angle: None,
+        a_k: 1.0,
+        a_mu: 1.0,
+        a_phi: 1.0,
+    });
+    let Some(fill) = silo.fill.as_ref() else {
+        return asked(
+            "the code's pressures are those of the silo's fill: silo.design needs silo.fill \
+             (a silo filled by sources has no fill height to compute them for)"
+                .to_string(),
+        );
+    };
     let stress_phi = match fill.stress {
         InitialStress::Janssen { friction_angle, .. }
         | InitialStress::Geostatic { friction_angle, .. } => friction_angle,
         _ => None,
     };
-    let phi_i = spec.friction_angle.or(stress_phi).ok_or_else(|| {
-        "the code's pressures need the angle of internal friction φ_i: give \
-         silo.design: (friction_angle: …) (°), or a Janssen or Geostatic fill stress with \
-         friction_angle"
-            .to_string()
-    })?;
-    let density = sc
+    let Some(phi_i) = spec.friction_angle.or(stress_phi) else {
+        return asked(
+            "the code's pressures need the angle of internal friction φ_i: give \
+             silo.design: (friction_angle: …) (°), or a Janssen or Geostatic fill stress with \
+             friction_angle"
+                .to_string(),
+        );
+    };
+    let Some(density) = sc
         .materials
         .iter()
         .find(|m| m.name == fill.material)
         .map(|m| m.density)
-        .ok_or_else(|| format!("the fill's material `{}` is not defined", fill.material))?;
+    else {
+        return Ok(Err(format!(
+            "the fill's material `{}` is not defined",
+            fill.material
+        )));
+    };
     let g = sc.gravity.0.hypot(sc.gravity.1);
     let transition = silo.hopper.map_or(0.0, |h| h.height);
     let (w, b) = (silo.half_width, silo.outlet);
@@ -193,8 +241,11 @@ fn design_silo(
         },
         hopper,
     };
-    let loads = DesignLoads::new(data).map_err(|e| format!("silo.design: {e}"))?;
-    Ok((
+    let loads = match DesignLoads::new(data) {
+        Ok(l) => l,
+        Err(e) => return Ok(Err(format!("silo.design: {e}"))),
+    };
+    Ok(Ok((
         DesignSilo {
             model: format!("{:?}", silo.model),
             half_width: w,
@@ -206,7 +257,7 @@ fn design_silo(
             data,
         },
         loads,
-    ))
+    )))
 }
 
 #[cfg(test)]

@@ -1,5 +1,5 @@
 //! Checks of values the build passes on without using them itself: the
-//! gravity vector, the output intervals, the flow rate's averaging
+//! gravity vector (finite, and of a physical magnitude), the output intervals, the flow rate's averaging
 //! interval and the times gates open. Each refusal names the key and what
 //! to write instead (docs/architecture.md, "Errors").
 
@@ -8,19 +8,41 @@ use crate::key_path;
 use crate::locate::KeyPath;
 use crate::scenario::{OutputSpec, Point};
 
-/// `gravity` must be a finite vector.
-pub(crate) fn check_gravity(g: Point) -> Result<(), BuildError> {
-    if g.0.is_finite() && g.1.is_finite() {
-        return Ok(());
+/// The largest gravity a scenario may give without
+/// `allow_strong_gravity: true`: 1000 m/s², about 100 g, a geotechnical
+/// centrifuge's. A hundred times the Earth's and more, the explicit step
+/// from the wave speed no longer follows the motion (`-9810` failed at
+/// step 13 asking for a smaller step, `-1e300` at step 1).
+pub const MAX_GRAVITY: f64 = 1000.0;
+
+/// `gravity` must be a finite vector, of at most [`MAX_GRAVITY`] unless
+/// `allow_strong`.
+pub(crate) fn check_gravity(g: Point, allow_strong: bool) -> Result<(), BuildError> {
+    if !(g.0.is_finite() && g.1.is_finite()) {
+        return Err(BuildError::at(
+            key_path!["gravity"],
+            format!(
+                "gravity must be a finite vector (got ({}, {}) m/s²): give it in m/s², e.g. (0.0, -9.81), \
+                 or leave it out for that default",
+                g.0, g.1
+            ),
+        ));
     }
-    Err(BuildError::at(
-        key_path!["gravity"],
-        format!(
-            "gravity must be a finite vector (got ({}, {}) m/s²): give it in m/s², e.g. (0.0, -9.81), \
-             or leave it out for that default",
-            g.0, g.1
-        ),
-    ))
+    let magnitude = g.0.hypot(g.1);
+    if magnitude > MAX_GRAVITY && !allow_strong {
+        return Err(BuildError::at(
+            key_path!["gravity"],
+            format!(
+                "gravity ({}, {}) m/s² is {:.3e} times the Earth's, above {MAX_GRAVITY} m/s² (about \
+                 100 g, a centrifuge's): give it in m/s², e.g. (0.0, -9.81), or set \
+                 `allow_strong_gravity: true` to run anyway",
+                g.0,
+                g.1,
+                magnitude / 9.81
+            ),
+        ));
+    }
+    Ok(())
 }
 
 /// The output intervals must be times `≥ 0`.

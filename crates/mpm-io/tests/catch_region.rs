@@ -72,8 +72,12 @@ fn mass_that_leaves_elsewhere_is_removed_and_warned_about() {
     assert!(failure.is_none(), "{failure:?}");
     check_counts(&b);
     assert!(s.mass_balance.removed_count > 0 && s.mass_discharged == 0.0);
-    assert_eq!(s.warnings.len(), 1, "{:?}", s.warnings);
-    assert!(s.warnings[0].contains("left the mesh elsewhere than through the outlet"));
+    // The build's warning first: the block, 0.08 m high on cells of 0.05
+    // m, is filled with 22.5 kg/m of its 24 (issue 34 item 9); then the
+    // run's.
+    assert_eq!(s.warnings.len(), 2, "{:?}", s.warnings);
+    assert!(s.warnings[0].contains("-6.2 % off its shape's ρ V = 2.4000e1 kg"));
+    assert!(s.warnings[1].contains("left the mesh elsewhere than through the outlet"));
     let file =
         mpm_io::output::read_summary(&mpm_io::output::RunLayout::new(out.path()).summary_json())
             .unwrap();

@@ -85,11 +85,75 @@ fn a_silo_the_code_cannot_describe_gets_a_reason_not_an_error() {
     // Given it, the view is there.
     let given = load(&silo_with("design: (friction_angle: 30.0)")).unwrap();
     assert_eq!(given.design.unwrap().refused, None);
-    // A bad factor is the design view's refusal too, not the run's.
-    let bad = refused(&silo_with("design: (friction_angle: 30.0, a_k: 0.5)"));
+    // Issue 34 item 6: the view off is a warning of the build (printed by
+    // `mpm check` and `mpm run`, in summary.json), not only a sentence in
+    // design_loads.json.
+    let rough = load(&with_wall("Rough")).unwrap();
     assert!(
-        bad.starts_with("silo.design.a_k is a conversion factor, at least 1"),
-        "{bad}"
+        rough.info.warnings.iter().any(|w| w.starts_with(
+            "the design view (design_loads.json, its figures) is not given: silo.wall is Rough"
+        )),
+        "{:?}",
+        rough.info.warnings
+    );
+}
+
+/// Issue 34 item 6: K −0.5, φ_i 95°, NaN or a factor below 1 in
+/// `silo.design` exited 0 with `warnings: []` and six figures silently not
+/// drawn; each is refused before the run at its key. So is a design block
+/// the code cannot use (no φ_i to be had).
+#[test]
+fn out_of_range_design_values_are_refused_at_their_keys() {
+    for (entry, key, message) in [
+        (
+            "k: -0.5",
+            "k",
+            "silo.design.k is the lateral pressure ratio K, in (0, 1) (got -0.5)",
+        ),
+        (
+            "k: NaN",
+            "k",
+            "silo.design.k is the lateral pressure ratio K",
+        ),
+        (
+            "friction_angle: 95.0",
+            "friction_angle",
+            "silo.design.friction_angle is an angle in (0°, 90°) (got 95°)",
+        ),
+        (
+            "repose_angle: NaN",
+            "repose_angle",
+            "silo.design.repose_angle is an angle",
+        ),
+        (
+            "a_k: 0.5",
+            "a_k",
+            "silo.design.a_k is a conversion factor, at least 1",
+        ),
+        (
+            "a_phi: 0.9",
+            "a_phi",
+            "silo.design.a_phi is a conversion factor",
+        ),
+    ] {
+        let text = silo_with(&format!("design: (friction_angle: 30.0, {entry})")).replace(
+            "friction_angle: 30.0, friction_angle: 95.0",
+            "friction_angle: 95.0",
+        );
+        let at = common::position_of(&text, &format!("{key}: "));
+        let at = if key == "friction_angle" {
+            common::position_of(&text, "friction_angle: 95.0")
+        } else {
+            at
+        };
+        common::assert_refused_at(&text, at, message);
+    }
+    let no_phi = silo_with("design: (k: 0.5)");
+    let at = common::position_of(&no_phi, "design: (");
+    common::assert_refused_at(
+        &no_phi,
+        at,
+        "the code's pressures need the angle of internal friction φ_i",
     );
 }
 

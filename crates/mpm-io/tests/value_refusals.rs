@@ -152,3 +152,150 @@ fn a_source_of_too_many_particles_is_refused() {
         "sources[0]: source `feed`: all the portions released would hold about",
     );
 }
+
+/// Issue 34 item 7: a gravity of −1e300 or −9810 m/s² was accepted and
+/// failed at step 1 or 13 asking for a smaller step; refused above
+/// 1000 m/s² (about 100 g) unless `allow_strong_gravity: true`.
+#[test]
+fn a_gravity_beyond_a_centrifuges_is_refused_unless_allowed() {
+    let with = |g: &str, extra: &str| {
+        GOOD.replace(
+            "kinematics: PlaneStrain,",
+            &format!("kinematics: PlaneStrain,\n    gravity: {g},{extra}"),
+        )
+    };
+    for g in ["(0.0, -1e300)", "(0.0, -9810.0)", "(800.0, -800.0)"] {
+        assert_refused_at(&with(g, ""), (3, 5), "gravity (");
+        assert!(
+            error(&with(g, ""))
+                .message
+                .contains("allow_strong_gravity: true"),
+            "{g}"
+        );
+    }
+    load(&with("(0.0, -981.0)", "")).unwrap_or_else(|e| panic!("100 g: {e}"));
+    load(&with("(0.0, -9810.0)", " allow_strong_gravity: true,"))
+        .unwrap_or_else(|e| panic!("allowed: {e}"));
+}
+
+/// Issue 34 item 8: a gate that opens at or after `t_end` built a run that
+/// discharges nothing and reports a mean flow of 0 without a word; now a
+/// warning of the build (printed by `mpm check` and `mpm run`, kept in
+/// the summary).
+#[test]
+fn a_gate_that_opens_after_the_end_is_warned_about() {
+    let late = load(&silo_with("gate_open_at: 0.5")).unwrap();
+    let gate: Vec<&String> = late
+        .info
+        .warnings
+        .iter()
+        .filter(|w| w.contains("gate"))
+        .collect();
+    assert_eq!(gate.len(), 1, "{:?}", late.info.warnings);
+    assert!(
+        gate[0].starts_with(
+            "the outlet's gate opens at 0.5 s, not before the run's end (time.t_end = 0.1 s): \
+             nothing is discharged"
+        ),
+        "{:?}",
+        late.info.warnings
+    );
+    let early = load(&silo_with("gate_open_at: 0.05")).unwrap();
+    assert!(
+        !early.info.warnings.iter().any(|w| w.contains("gate")),
+        "{:?}",
+        early.info.warnings
+    );
+}
+
+/// Issue 34 item 9: a coarse polygon mesh filled a 225 kg body with
+/// 159–450 kg (each element whose centre lies in the shape filled whole);
+/// now the build warns when the particles' mass is more than 5 % off the
+/// shape's ρ A (ρ V of the ring in axisymmetry), saying by how much.
+/// Expected here: a 0.3 × 0.5 m block of 1500 kg/m³ is 225 kg/m.
+#[test]
+fn a_body_whose_particles_are_off_its_shapes_mass_is_warned_about() {
+    let body = |size: &str, kin: &str| {
+        format!(
+            r#"Scenario(
+    kinematics: {kin},
+    mesh: Polygon(outline: [(0.0, 0.0), (1.0, 0.0), (1.0, 1.0), (0.0, 1.0)], size: {size}),
+    materials: [(name: "sand", density: 1500.0, law: LinearElastic(young: 1.0e6, poisson: 0.3))],
+    bodies: [(material: "sand", shape: Rectangle(x: (0.33, 0.63), y: (0.0, 0.5)), fill: PerElement(2))],
+    boundaries: [(at: Y(0.0), condition: Fixed)],
+    time: (t_end: 0.01, dt: Courant(0.5)),
+)"#
+        )
+    };
+    let coarse = load(&body("0.4", "PlaneStrain")).unwrap();
+    let mass = coarse.info.mass;
+    assert!((mass - 225.0).abs() > 0.05 * 225.0, "{mass}");
+    let w = &coarse.info.warnings;
+    assert_eq!(w.len(), 1, "{w:?}");
+    assert!(
+        w[0].starts_with("bodies[0]: its particles hold a mass of ")
+            && w[0].contains("off its shape's ρ V = 2.2500e2 kg"),
+        "{w:?}"
+    );
+    let fine = load(&body("0.02", "PlaneStrain")).unwrap();
+    assert!(
+        (fine.info.mass - 225.0).abs() < 0.05 * 225.0,
+        "{}",
+        fine.info.mass
+    );
+    assert!(fine.info.warnings.is_empty(), "{:?}", fine.info.warnings);
+    // A ring: V = 2π x̄ A = 2π · 0.48 · 0.15 m³, ρ V = 678.6 kg.
+    let ring = load(&body("0.4", "Axisymmetric")).unwrap();
+    assert!(
+        ring.info.warnings[0].contains("off its shape's ρ V = 6.7858e2 kg"),
+        "{:?}",
+        ring.info.warnings
+    );
+}
+
+/// Issue 34 item 10: an axisymmetric mesh from x = −0.2 failed with "mass
+/// −0.54 and volume … both must be positive"; now refused at the mesh,
+/// saying that x is the radius.
+#[test]
+fn an_axisymmetric_mesh_across_the_axis_is_refused_at_the_mesh() {
+    let text = GOOD
+        .replace("PlaneStrain", "Axisymmetric")
+        .replace("Structured(x: (0.0, 1.0)", "Structured(x: (-0.2, 1.0)")
+        .replace("Rectangle(x: (0.0, 1.0)", "Rectangle(x: (-0.2, 1.0)");
+    let at = position_of(&text, "x: (-0.2, 1.0), y");
+    assert_refused_at(
+        &text,
+        at,
+        "mesh.x: the mesh reaches x = -0.2 m, but in Axisymmetric kinematics x is the radius and \
+         must be ≥ 0",
+    );
+}
+
+/// Issue 34 item 19: `silo.flow_window: 0` was refused naming `outlet` and
+/// `symmetry_factor`, which the user never wrote.
+#[test]
+fn a_silo_flow_window_of_zero_is_refused_in_the_silos_words() {
+    let text = silo_with("flow_window: 0.0");
+    let e = error(&text);
+    assert_eq!(e.location, Some(Location { line: 9, col: 9 }), "{e}");
+    assert!(
+        e.message
+            .starts_with("silo.flow_window must be positive (got 0 s: the flow rate is"),
+        "{e}"
+    );
+    assert!(
+        !e.message.contains("symmetry_factor") && !e.message.contains("outlet"),
+        "{e}"
+    );
+    let own = GOOD.replace(
+        "    time:",
+        "    outlet: (min: (0.0, 0.0), max: (1.0, 0.1), symmetry_factor: -2.0),\n    time:",
+    );
+    assert!(
+        error(&own)
+            .message
+            .starts_with("outlet.symmetry_factor must be positive (got -2"),
+        "{}",
+        error(&own)
+    );
+}

@@ -102,14 +102,7 @@ impl Estimate {
                 super::bytes(WARN_DISK_BYTES)
             ));
         }
-        if self.wall_s_least > WARN_WALL_S {
-            w.push(format!(
-                "the run would take about {} (more than an hour) on {} thread(s): \
-                 coarsen the mesh or the fill, or shorten time.t_end",
-                duration(self.wall_s_least),
-                self.threads
-            ));
-        }
+        w.extend(long_run_warning(self.wall_s_least, self.threads));
         if let Some(f) = &self.failure {
             w.push(format!(
                 "the first {} steps already fail: {f}",
@@ -118,6 +111,19 @@ impl Estimate {
         }
         w
     }
+}
+
+/// What `mpm check` says of a run estimated at `wall_s` seconds on
+/// `threads` threads, and `mpm run` once its first steps are timed: a
+/// warning above [`WARN_WALL_S`].
+pub fn long_run_warning(wall_s: f64, threads: usize) -> Option<String> {
+    (wall_s > WARN_WALL_S).then(|| {
+        format!(
+            "the run would take about {} (more than an hour) on {threads} thread(s): \
+             coarsen the mesh or the fill, take a larger fixed time.dt, or shorten time.t_end",
+            duration(wall_s)
+        )
+    })
 }
 
 /// `s` seconds for people: `2.4 s`, `3.2 min`, `1.5 h`.
