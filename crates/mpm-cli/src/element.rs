@@ -44,7 +44,7 @@ pub struct ElementArgs {
     /// Default: the law's own pressure at the law file's density where its
     /// pressure follows from the density (the filling law: 600 Pa at
     /// 1500 kg/m³), else 100 kPa.
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     pub confining: Option<f64>,
     /// Strain to reach (axial; volumetric on `isotropic`, γ on
     /// `simple-shear`), compression positive. Default by path and law: 0.3
@@ -52,13 +52,15 @@ pub struct ElementArgs {
     /// past failure);
     /// 0.05 on isotropic and oedometric (0.02 for Kolymbas, whose stiffness
     /// grows with the pressure). A state past 10 MPa is warned about.
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     pub strain: Option<f64>,
     /// Strain rate in 1/s (matters for the rate-dependent laws only).
-    #[arg(long, default_value_t = 0.01)]
+    #[arg(long, default_value_t = 0.01, allow_negative_numbers = true,
+          value_parser = crate::values::positive)]
     pub rate: f64,
     /// Number of equal increments.
-    #[arg(long, default_value_t = 1000)]
+    #[arg(long, default_value_t = 1000, allow_negative_numbers = true,
+          value_parser = crate::values::at_least_one_usize)]
     pub steps: usize,
     /// Output folder for `element.csv` and `element.png`.
     #[arg(long)]
@@ -67,8 +69,7 @@ pub struct ElementArgs {
 
 /// Run the element test and print the final state.
 pub fn run(args: &ElementArgs, registry: &MaterialRegistry) -> Result<()> {
-    let text = std::fs::read_to_string(&args.law_file)
-        .with_context(|| format!("cannot read the law file {}", args.law_file.display()))?;
+    let text = mpm_io::read_text(&args.law_file).map_err(|e| anyhow::anyhow!("{e}"))?;
     let kind = args.path.0;
     let (confining, strain) = match (args.confining, args.strain) {
         (Some(c), Some(e)) => (c, e),

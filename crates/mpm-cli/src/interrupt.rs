@@ -82,6 +82,8 @@ pub enum Role {
     Run,
     /// `mpm study`: pass it on to the runs in flight and wait for them.
     Study,
+    /// `mpm check`: end at once, removing the estimate's scratch folder.
+    Check,
 }
 
 /// The stop flag the signals set, and the signal that set it.
@@ -113,6 +115,12 @@ impl Interrupt {
                             send(pid, sig);
                         }
                     }
+                    if role == Role::Check {
+                        eprintln!("\ninterrupted: removing the estimate's scratch folder");
+                        mpm_io::cost::estimate::abandon_scratch();
+                        mpm_io::output::atomic::abandon_temporaries();
+                        std::process::exit(128 + sig);
+                    }
                     if stop.swap(true, Ordering::SeqCst) {
                         eprintln!("\ninterrupted again: stopping at once");
                         mpm_io::output::atomic::abandon_temporaries();
@@ -125,6 +133,7 @@ impl Interrupt {
                             "\ninterrupted: finishing the step, then writing a last snapshot, \
                              summary.json and the figures (interrupt again to stop at once)"
                         ),
+                        Role::Check => {}
                         Role::Study => eprintln!(
                             "\ninterrupted: passed on to the runs in flight, which finish their \
                              step and write a last snapshot; no other run starts (interrupt \

@@ -10,6 +10,7 @@ mod report;
 mod stream;
 mod study;
 mod threads;
+mod values;
 
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -83,12 +84,14 @@ enum Command {
         #[arg(long, value_name = "PARTICLES_VTU")]
         from: Option<PathBuf>,
         /// With --from: gravity in this many increments.
-        #[arg(long, requires = "from")]
+        #[arg(long, requires = "from", allow_negative_numbers = true,
+              value_parser = values::at_least_one_u32)]
         increments: Option<u32>,
         /// With --from: converged when the out-of-balance force is below
         /// this share of the weight (a saved flowing state's loose surface
         /// particles can hold it near 1e-4; 1e-3 settles those).
-        #[arg(long, requires = "from")]
+        #[arg(long, requires = "from", allow_negative_numbers = true,
+              value_parser = values::positive)]
         tolerance: Option<f64>,
         #[command(flatten)]
         folder: Folder,
@@ -122,12 +125,14 @@ enum Command {
         /// Timed steps per round and thread count, for every row (default:
         /// 200 for the column, 500 for the silo, 120, 30 and 8 for the
         /// silo at h/2, h/4 and h/8).
-        #[arg(long, value_name = "N")]
+        #[arg(long, value_name = "N", allow_negative_numbers = true,
+              value_parser = values::at_least_one)]
         steps: Option<u64>,
         /// Untimed steps before the timed ones, for every row (default:
         /// 10 for the column, 4000 (0.5 s) for the silo, 100 for the
         /// refined silos).
-        #[arg(long, value_name = "N")]
+        #[arg(long, value_name = "N", allow_negative_numbers = true,
+              value_parser = values::at_least_zero)]
         warmup: Option<u64>,
         /// The rows to run, comma-separated (below). The 1.3 M-particle
         /// silo runs only when asked for (silo-1300k or all): it adds
@@ -144,7 +149,8 @@ enum Command {
         /// The size of each of the three STREAM arrays, MiB; make it
         /// several times the last-level cache (`lscpu`) for a figure of
         /// the memory itself.
-        #[arg(long, value_name = "MIB", default_value_t = stream::DEFAULT_MIB)]
+        #[arg(long, value_name = "MIB", default_value_t = stream::DEFAULT_MIB,
+              allow_negative_numbers = true, value_parser = values::at_least_one_usize)]
         stream_mib: usize,
     },
     /// Drive one material point of a law file's law along a laboratory
@@ -196,13 +202,14 @@ struct Folder {
 struct Resources {
     /// Worker threads; 0 means all cores (the default without the flag).
     /// More than the cores are capped at their number, with a warning.
-    #[arg(long, value_name = "N")]
+    #[arg(long, value_name = "N", allow_negative_numbers = true, value_parser = values::threads)]
     threads: Option<usize>,
     /// Refuse a mesh estimated at more than this many triangles before
     /// meshing it (polygon meshes: area / (√3/4 size²); structured: the
     /// cells). Raise it for a finer mesh, up to the mesher's own limit of
     /// 2e7.
-    #[arg(long, value_name = "CELLS", default_value_t = Limits::DEFAULT_MAX_CELLS)]
+    #[arg(long, value_name = "CELLS", default_value_t = Limits::DEFAULT_MAX_CELLS,
+          allow_negative_numbers = true, value_parser = values::positive)]
     max_cells: f64,
 }
 
@@ -218,10 +225,28 @@ fn main() -> ExitCode {
     match real_main() {
         Ok(code) => code,
         Err(e) => {
-            eprintln!("error: {e:#}");
+            eprintln!("error: {}", chain_text(&e));
             ExitCode::FAILURE
         }
     }
+}
+
+/// An error and its causes, `: `-separated, each cause left out whose text
+/// the message before it holds already (an error that names its source
+/// in its own sentence printed the OS error twice; issue 34 item 16).
+fn chain_text(e: &anyhow::Error) -> String {
+    let mut out = String::new();
+    for cause in e.chain() {
+        let text = cause.to_string();
+        if out.contains(&text) {
+            continue;
+        }
+        if !out.is_empty() {
+            out.push_str(": ");
+        }
+        out.push_str(&text);
+    }
+    out
 }
 
 fn real_main() -> Result<ExitCode> {
@@ -325,6 +350,7 @@ fn real_main() -> Result<ExitCode> {
             let mut built = match &from {
                 None => load(&text, &file, &registry, &resources.limits())?,
                 Some(path) => {
+                    check_snapshot(path)?;
                     let frame = mpm_io::output::read_particles_vtu(path)
                         .with_context(|| format!("reading the saved state {}", path.display()))?;
                     let saved = mpm_io::SavedState {
@@ -377,6 +403,7 @@ fn real_main() -> Result<ExitCode> {
             resources,
         } => {
             threads::setup(resources.threads)?;
+            let _interrupt = interrupt::Interrupt::install(interrupt::Role::Check)?;
             let (text, file) = read_scenario(Some(&scenario))?;
             let built = load(&text, &file, &registry, &resources.limits())?;
             check::run(built, &text, &file, !no_estimate)
@@ -417,11 +444,7 @@ fn real_main() -> Result<ExitCode> {
 fn read_scenario(path: Option<&Path>) -> Result<(String, PathBuf)> {
     match path {
         None => Ok((DEFAULT_SCENARIO.to_string(), PathBuf::from(DEFAULT_NAME))),
-        Some(p) => {
-            let text = std::fs::read_to_string(p)
-                .with_context(|| format!("cannot read the scenario {}", p.display()))?;
-            Ok((text, p.to_path_buf()))
-        }
+        Some(p) => Ok((scenario_or_exit(mpm_io::read_text(p))?, p.to_path_buf())),
     }
 }
 
@@ -449,6 +472,31 @@ fn load_saved(
     let scenario = scenario_or_exit(mpm_io::parse(text, file))?;
     scenario_or_exit(mpm_io::cost::preflight(&scenario, file, limits))?;
     scenario_or_exit(mpm_io::build_from(&scenario, text, file, registry, saved))
+}
+
+/// `mpm init --from` takes one snapshot, `particles_NNNN.vtu`: a run
+/// folder or its `particles.pvd` is refused naming the one to give (its
+/// last), not read as a broken VTU (issue 34 item 15).
+fn check_snapshot(path: &Path) -> Result<()> {
+    let (pvd, what) = if path.is_dir() {
+        (path.join("particles.pvd"), "is a folder")
+    } else if path.extension().is_some_and(|e| e == "pvd") {
+        (path.to_path_buf(), "lists a run's snapshots")
+    } else {
+        return Ok(());
+    };
+    let last = mpm_io::output::read_pvd(&pvd)
+        .ok()
+        .and_then(|entries| entries.last().map(|e| e.file.clone()))
+        .map(|file| {
+            let dir = pvd.parent().unwrap_or(Path::new("."));
+            format!(", e.g. its last, {}", dir.join(file).display())
+        })
+        .unwrap_or_default();
+    anyhow::bail!(
+        "--from {}: it {what}; give one snapshot, a particles_NNNN.vtu file{last}",
+        path.display()
+    )
 }
 
 /// `warning: …` on stderr, one a line.

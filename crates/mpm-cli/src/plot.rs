@@ -21,9 +21,13 @@ pub fn run(dir: &Path, compare: Option<&Path>) -> Result<()> {
             })?,
         );
     }
-    if files.is_empty() {
-        println!("nothing to draw in {}", dir.display());
-    }
+    // As `mpm report` on a folder without a run (issue 34 item 20).
+    anyhow::ensure!(
+        !files.is_empty(),
+        "nothing to draw in {}: no series.csv, wall_tractions.csv or particle snapshots there; \
+         is it a run folder?",
+        dir.display()
+    );
     for f in files {
         println!("{}", f.display());
     }

@@ -147,3 +147,21 @@ fn bench_refuses_an_unknown_row() {
         "the error lists the rows: {err}"
     );
 }
+
+/// Issue 34 item 12: `mpm bench --steps 0` printed "0 particle-steps/s,
+/// NaN×" and wrote zeros; refused now, saying what to give, and nothing
+/// is written.
+#[test]
+fn a_benchmark_of_no_step_is_refused() {
+    let out = out_dir("bench-no-step");
+    std::fs::create_dir_all(&out).unwrap();
+    let json = out.join("bench.json");
+    let run = mpm(&["bench", "--steps", "0", "--json", json.to_str().unwrap()]);
+    assert!(!run.status.success());
+    let e = String::from_utf8_lossy(&run.stderr);
+    assert!(
+        e.contains("invalid value '0' for '--steps <N>': give a whole number of at least 1"),
+        "{e}"
+    );
+    assert!(!json.exists());
+}

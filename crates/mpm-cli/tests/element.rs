@@ -254,3 +254,59 @@ fn hostun_sand_undrained_rises_towards_its_critical_pressure() {
     let err = String::from_utf8_lossy(&run.stderr);
     assert!(err.contains("looser") && err.contains("e_i(p)"), "{err}");
 }
+
+/// Issue 34 item 17: negative numbers as option values were taken for
+/// flags ("unexpected argument '-0'"); now they are values, and a value
+/// out of its range gets the range: a negative confining pressure the
+/// law's sentence, `--threads -1` and `--steps -5` theirs, while a
+/// negative strain (triaxial extension) runs.
+#[test]
+fn negative_option_values_are_values_with_their_range_messages() {
+    let out = out_dir("element-negative");
+    let law = law_file("drucker-prager.ron");
+    let element = |extra: &[&str]| {
+        let mut args = vec![
+            "element",
+            law.to_str().unwrap(),
+            "--path",
+            "triaxial",
+            "--out",
+            out.to_str().unwrap(),
+        ];
+        args.extend(extra);
+        mpm(&args)
+    };
+    let stderr = |o: &std::process::Output| String::from_utf8_lossy(&o.stderr).into_owned();
+    let extension = element(&[
+        "--strain",
+        "-0.01",
+        "--confining",
+        "100e3",
+        "--steps",
+        "200",
+    ]);
+    assert!(extension.status.success(), "{}", stderr(&extension));
+    let confining = element(&["--confining", "-100e3", "--strain", "0.1"]);
+    assert!(!confining.status.success());
+    assert!(
+        stderr(&confining)
+            .contains("the confining pressure must be non-negative and finite (got -100000 Pa"),
+        "{}",
+        stderr(&confining)
+    );
+    let steps = element(&["--steps", "-5"]);
+    assert!(
+        stderr(&steps).contains(
+            "invalid value '-5' for '--steps <STEPS>': give a whole number of at least 1"
+        ),
+        "{}",
+        stderr(&steps)
+    );
+    let threads = mpm(&["check", "--threads", "-1", law.to_str().unwrap()]);
+    assert!(
+        stderr(&threads)
+            .contains("invalid value '-1' for '--threads <N>': give a number of threads, or 0 for all the cores"),
+        "{}",
+        stderr(&threads)
+    );
+}

@@ -60,4 +60,16 @@ fn init_settles_a_saved_snapshot() {
     assert!(!o.status.success());
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(err.contains("particles_0099.vtu"), "{err}");
+    // Issue 34 item 15: the run's folder, or its particles.pvd, is not a
+    // snapshot: refused naming one to give.
+    for given in [first.clone(), first.join("particles.pvd")] {
+        let o = mpm(&["init", scenario, "--from", given.to_str().unwrap()]);
+        assert!(!o.status.success());
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(
+            err.contains("give one snapshot, a particles_NNNN.vtu file, e.g. its last, ")
+                && err.contains("particles_0000.vtu"),
+            "{err}"
+        );
+    }
 }

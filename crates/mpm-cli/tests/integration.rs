@@ -9,6 +9,7 @@ mod bench;
 mod check;
 mod common;
 mod element;
+mod folders;
 mod init;
 mod interrupt;
 mod readme;

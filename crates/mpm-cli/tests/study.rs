@@ -288,7 +288,12 @@ fn bad_study_options_are_refused_before_any_run() {
     let out = out_dir("study-bad-options");
     let jobs = quick(&out, "time.dt=Courant(0.2),Courant(0.1)", &["--jobs", "0"]);
     assert!(!jobs.status.success());
-    assert!(stderr(&jobs).contains("--jobs 0: give the number of runs at once, at least 1"));
+    assert!(
+        stderr(&jobs)
+            .contains("invalid value '0' for '--jobs <N>': give a whole number of at least 1"),
+        "{}",
+        stderr(&jobs)
+    );
     let missing = out.join("no-such-run");
     let reference = quick(
         &out,

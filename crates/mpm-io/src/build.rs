@@ -191,6 +191,14 @@ impl InitialSolve {
 
 /// Parse a scenario's text. Errors carry the line and column.
 pub fn parse<'a>(text: &'a str, file: &Path) -> Result<Scenario<'a>, ScenarioError> {
+    if text.starts_with('\u{feff}') {
+        return Err(ScenarioError::new(
+            file,
+            Some(Location { line: 1, col: 1 }),
+            "the text begins with a byte-order mark (U+FEFF): remove it (a file read with \
+             mpm_io::read_text has it skipped)",
+        ));
+    }
     ron::Options::default()
         .with_default_extension(ron::extensions::Extensions::IMPLICIT_SOME)
         .from_str::<Scenario>(text)
@@ -287,6 +295,26 @@ fn check_saved(saved: SavedState, materials: usize) -> Result<(), ScenarioError>
              they were saved): rerun to write its snapshots again"
                 .into(),
         ));
+    }
+    // A run's last snapshot after a failed step can hold NaNs: they read
+    // as a particle outside the mesh further on (issue 34 item 15).
+    let arrays: [(&str, &dyn Fn(usize) -> f64); 4] = [
+        ("x", &|i| f.positions[i].x),
+        ("y", &|i| f.positions[i].y),
+        ("mass", &|i| f.mass[i]),
+        ("volume", &|i| f.volume[i]),
+    ];
+    for (name, value) in arrays {
+        if let Some(i) = (0..f.len()).find(|&i| !value(i).is_finite()) {
+            let id =
+                f.id.get(i)
+                    .map_or_else(String::new, |id| format!(" (id {id})"));
+            return Err(refuse(format!(
+                "the saved state holds a value that is not finite: the {name} of point {i}{id} \
+                 is {}; the last snapshot of a run whose step failed can, settle an earlier one",
+                value(i)
+            )));
+        }
     }
     if let Some(m) = f.material_id.iter().find(|&&m| m as usize >= materials) {
         return Err(refuse(format!(

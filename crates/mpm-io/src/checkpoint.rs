@@ -36,6 +36,9 @@ pub enum CheckpointError {
         #[source]
         source: std::io::Error,
     },
+    /// The run folder named is not there (or is no folder).
+    #[error("{}: no such run folder: give the folder of the run to go on from (the one that holds its checkpoint.bin)", dir.display())]
+    NoRunFolder { dir: PathBuf },
     #[error("{}: not a readable silo-mpm checkpoint: {reason}", path.display())]
     Corrupt { path: PathBuf, reason: String },
     #[error("{}: written by a run of another scenario (or of another version of this one): restart with the scenario the run started with (the run folder keeps a copy, scenario.ron), or start a new run", path.display())]
@@ -149,9 +152,14 @@ pub fn read_other(path: &Path, mesh: u64, scenario_text: &str) -> Result<Vec<u8>
 /// The scenario text, mesh digest and state bytes of the checkpoint at
 /// `path`, its magic, version and hash checked.
 fn open(path: &Path) -> Result<(String, u64, Vec<u8>), CheckpointError> {
-    let bytes = std::fs::read(path).map_err(|source| CheckpointError::Missing {
-        path: path.to_path_buf(),
-        source,
+    let bytes = std::fs::read(path).map_err(|source| match path.parent() {
+        Some(dir) if !dir.is_dir() => CheckpointError::NoRunFolder {
+            dir: dir.to_path_buf(),
+        },
+        _ => CheckpointError::Missing {
+            path: path.to_path_buf(),
+            source,
+        },
     })?;
     let corrupt = |reason: String| CheckpointError::Corrupt {
         path: path.to_path_buf(),

@@ -49,12 +49,44 @@ use std::path::Path;
 
 /// Read, parse and build the scenario in `path` with `registry`'s laws (a
 /// [`MaterialRegistry`] brings the shipped wall laws; [`Registries`] holds
-/// both kinds). Returns the built scenario and the file's text.
+/// both kinds). Returns the built scenario and the file's text (as
+/// [`read_text`] gives it).
 pub fn load(path: &Path, registry: &dyn Laws) -> Result<(Built, String), ScenarioError> {
-    let text = std::fs::read_to_string(path)
-        .map_err(|e| ScenarioError::new(path, None, format!("cannot read the scenario: {e}")))?;
+    let text = read_text(path)?;
     let built = load_str(&text, path, registry)?;
     Ok((built, text))
+}
+
+/// The text of the RON file `path` (a scenario, a law file): a leading
+/// byte-order mark skipped (a file saved "with BOM" failed at 1:1 with
+/// "Expected opening `(`"), and a file that is not UTF-8 refused at the
+/// line and column of its first byte that is not, with its byte offset
+/// (issue 34 item 18).
+pub fn read_text(path: &Path) -> Result<String, ScenarioError> {
+    let bytes = std::fs::read(path)
+        .map_err(|e| ScenarioError::new(path, None, format!("cannot read the file: {e}")))?;
+    let bytes = bytes.strip_prefix(b"\xEF\xBB\xBF").unwrap_or(&bytes);
+    match std::str::from_utf8(bytes) {
+        Ok(text) => Ok(text.to_string()),
+        Err(e) => {
+            let at = e.valid_up_to();
+            let good = std::str::from_utf8(&bytes[..at]).expect("valid up to there");
+            let line = good.matches('\n').count() + 1;
+            let col = good[good.rfind('\n').map_or(0, |i| i + 1)..]
+                .chars()
+                .count()
+                + 1;
+            Err(ScenarioError::new(
+                path,
+                Some(Location { line, col }),
+                format!(
+                    "the file is not UTF-8 text: byte {at} (0x{:02X}) is not UTF-8 (saved in \
+                     another encoding, such as Latin-1?); save it as UTF-8",
+                    bytes[at]
+                ),
+            ))
+        }
+    }
 }
 
 /// Parse and build scenario `text` (named `file` in errors).

@@ -465,3 +465,38 @@ fn a_wall_name_used_twice_is_refused_at_the_second() {
         "walls[0] `gate`: the silo's outlet gate has that name already",
     );
 }
+
+/// Issue 34 item 18: a file saved with a byte-order mark failed at 1:1
+/// "Expected opening `(`"; invalid UTF-8 gave no position. The mark is
+/// skipped; a byte that is not UTF-8 is refused at its line and column,
+/// with its offset; a text handed over with the mark is refused naming it.
+#[test]
+fn a_byte_order_mark_is_skipped_and_bad_utf8_is_placed() {
+    let dir = tempfile::tempdir().unwrap();
+    let registry = mpm_io::MaterialRegistry::with_builtin();
+    let bom = dir.path().join("bom.ron");
+    std::fs::write(&bom, [b"\xEF\xBB\xBF".as_slice(), GOOD.as_bytes()].concat()).unwrap();
+    let (_, text) = mpm_io::load(&bom, &registry).unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(text, GOOD);
+    let latin1 = dir.path().join("latin1.ron");
+    let mut bytes = GOOD.replacen("\"sand\"", "\"sand#\"", 1).into_bytes();
+    let at = bytes.iter().position(|&b| b == b'#').unwrap();
+    bytes[at] = 0xE9; // é in Latin-1
+    std::fs::write(&latin1, &bytes).unwrap();
+    let e = mpm_io::load(&latin1, &registry).err().expect("refused");
+    let (line, col) = common::position_of(GOOD, "\", density");
+    assert_eq!(e.location, Some(Location { line, col }), "{e}");
+    assert!(
+        e.message.starts_with(&format!(
+            "the file is not UTF-8 text: byte {at} (0xE9) is not UTF-8"
+        )),
+        "{e}"
+    );
+    let e = error(&format!("\u{feff}{GOOD}"));
+    assert_eq!(e.location, Some(Location { line: 1, col: 1 }));
+    assert!(
+        e.message
+            .starts_with("the text begins with a byte-order mark"),
+        "{e}"
+    );
+}

@@ -163,4 +163,15 @@ fn saved_states_the_scenario_cannot_take_are_refused_naming_the_file() {
         saved(&frame, &path),
         &["no particle"],
     );
+    // Issue 34 item 15: a NaN coordinate read as "lies outside the mesh".
+    let mut nan = frame.clone();
+    nan.positions[5].y = f64::NAN;
+    refused(
+        &nan,
+        saved(&frame, &path),
+        &[&format!(
+            "the saved state holds a value that is not finite: the y of point 5 (id {}) is NaN",
+            frame.id[5]
+        )],
+    );
 }

@@ -18,7 +18,7 @@ mod sweep;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
-use anyhow::{bail, Context, Result};
+use anyhow::{Context, Result};
 use clap::Args;
 use mpm_io::cost::Limits;
 use mpm_io::MaterialRegistry;
@@ -62,12 +62,14 @@ pub struct StudyArgs {
     /// Runs at once (default: as many as cores). On the 2-core machine of
     /// docs/study.md two single-threaded runs at once finished a sweep
     /// sooner than one two-threaded run at a time.
-    #[arg(long, value_name = "N")]
+    #[arg(long, value_name = "N", allow_negative_numbers = true,
+          value_parser = crate::values::at_least_one_usize)]
     jobs: Option<usize>,
     /// Threads of each run (default: the cores shared out among the runs
     /// at once, at least 1). `--jobs 1` alone runs one at a time on all
     /// cores.
-    #[arg(long, value_name = "N")]
+    #[arg(long, value_name = "N", allow_negative_numbers = true,
+          value_parser = crate::values::threads)]
     threads_per_run: Option<usize>,
     /// Do not run: write DIR/study.slurm (a Slurm job array, one task per
     /// run) or DIR/study.parallel (a GNU parallel command file, one line
@@ -80,7 +82,8 @@ pub struct StudyArgs {
     #[arg(long, value_name = "DIR", conflicts_with_all = ["scenario", "vary", "out", "emit"])]
     collect: Option<PathBuf>,
     /// As `mpm run --max-cells`, for every run.
-    #[arg(long, value_name = "CELLS", default_value_t = Limits::DEFAULT_MAX_CELLS)]
+    #[arg(long, value_name = "CELLS", default_value_t = Limits::DEFAULT_MAX_CELLS,
+          allow_negative_numbers = true, value_parser = crate::values::positive)]
     max_cells: f64,
     /// Replace another study in DIR (its study files, variants, logs and
     /// its runs' files; nothing else). Without it, a folder holding
@@ -108,9 +111,6 @@ pub fn run(args: StudyArgs, registry: &MaterialRegistry) -> Result<ExitCode> {
         .iter()
         .map(|v| keys::parse_vary(v))
         .collect::<Result<Vec<_>>>()?;
-    if args.jobs == Some(0) {
-        bail!("--jobs 0: give the number of runs at once, at least 1 (default: the cores)");
-    }
     let reference = args.reference.clone().unwrap_or_else(|| "finest".into());
     if !matches!(reference.as_str(), "finest" | "last") {
         // A separate run must be there before the sweep runs, not after.

@@ -254,12 +254,33 @@ fn temp_dir() -> PathBuf {
     std::env::temp_dir().join(format!("mpm-check-{}-{nanos}", std::process::id()))
 }
 
+/// The scratch folders of the estimates in flight (see
+/// [`abandon_scratch`]).
+static SCRATCH: std::sync::Mutex<Vec<PathBuf>> = std::sync::Mutex::new(Vec::new());
+
+fn scratch() -> std::sync::MutexGuard<'static, Vec<PathBuf>> {
+    SCRATCH.lock().unwrap_or_else(|e| e.into_inner())
+}
+
+/// Remove the scratch folders of the estimates in flight, for a process
+/// about to exit at once (Ctrl-C during `mpm check`: its timed steps
+/// write 30–60 MB there; issue 34 item 21).
+pub fn abandon_scratch() {
+    for dir in scratch().drain(..) {
+        let _ = std::fs::remove_dir_all(dir);
+    }
+}
+
 /// Estimate what running `built` (scenario `text` of `file`) costs, by
-/// running a few of its steps; `built` is used up (it has stepped).
+/// running a few of its steps in a scratch folder of the system's
+/// temporary folder, removed at the end (and by [`abandon_scratch`]);
+/// `built` is used up (it has stepped).
 pub fn estimate(mut built: Built, text: &str, file: &Path) -> Result<Estimate, CostError> {
     let dir = temp_dir();
+    scratch().push(dir.clone());
     let result = timed(&mut built, text, file, &dir);
     let _ = std::fs::remove_dir_all(&dir);
+    scratch().retain(|d| d != &dir);
     result
 }
 

@@ -44,12 +44,53 @@ pub enum FolderError {
     /// The folder holds the files of an earlier run.
     #[error("{} holds the files of another run ({}): rerun with --overwrite to replace them (only a run's own files are removed), or write elsewhere (--out)", dir.display(), file_list(files))]
     EarlierRun { dir: PathBuf, files: Vec<String> },
+    /// The folder to go on in (`--restart`) is not there.
+    #[error("{}: no such folder: give the folder of the run to go on with (the one that holds its checkpoint.bin)", dir.display())]
+    NoFolder { dir: PathBuf },
+    /// The path is a file.
+    #[error("{} is a file, not a folder: give the run a folder of its own (--out; it is created if missing)", dir.display())]
+    NotAFolder { dir: PathBuf },
+    /// The folder cannot be made or written to (permissions, a read-only
+    /// file system).
+    #[error("the run folder {} cannot be {doing} ({reason}): choose a folder you can write to (--out)", dir.display())]
+    NotWritable {
+        dir: PathBuf,
+        doing: &'static str,
+        reason: String,
+    },
     #[error("cannot prepare the run folder {}: {source}", path.display())]
     Io {
         path: PathBuf,
         #[source]
         source: io::Error,
     },
+}
+
+/// What [`folder_error`] says of a folder it could not create.
+const CREATED: &str = "created";
+
+/// What went wrong making or opening a file in the folder `dir` (`doing`:
+/// [`CREATED`], "written to"), in the folder's words where the cause is the
+/// folder's; `path` the file (or the folder) the error came from.
+fn folder_error(dir: &Path, path: &Path, doing: &'static str, e: io::Error) -> FolderError {
+    use io::ErrorKind::*;
+    match e.kind() {
+        NotFound if !dir.exists() && doing != CREATED => FolderError::NoFolder {
+            dir: dir.to_path_buf(),
+        },
+        NotADirectory | AlreadyExists if dir.is_file() => FolderError::NotAFolder {
+            dir: dir.to_path_buf(),
+        },
+        PermissionDenied | ReadOnlyFilesystem | NotFound => FolderError::NotWritable {
+            dir: dir.to_path_buf(),
+            doing,
+            reason: e.to_string(),
+        },
+        _ => FolderError::Io {
+            path: path.to_path_buf(),
+            source: e,
+        },
+    }
 }
 
 fn holder_text(pid: Option<u32>) -> String {
@@ -103,7 +144,7 @@ impl RunLock {
                 .create(true)
                 .truncate(false)
                 .open(&path)
-                .map_err(io_error(&path))?;
+                .map_err(|e| folder_error(dir, &path, "written to", e))?;
             // fs4's lock: std's `File::try_lock` is newer than the
             // workspace's rust-version.
             match fs4::FileExt::try_lock(&file) {
@@ -166,7 +207,12 @@ fn is_at(file: &File, path: &Path) -> bool {
 /// earlier run's files: refuse them, or with `overwrite` remove them (the
 /// files [`RunLayout::is_run_file`] names, nothing else).
 pub fn claim(dir: &Path, overwrite: bool) -> Result<RunLock, FolderError> {
-    fs::create_dir_all(dir).map_err(io_error(dir))?;
+    if dir.is_file() {
+        return Err(FolderError::NotAFolder {
+            dir: dir.to_path_buf(),
+        });
+    }
+    fs::create_dir_all(dir).map_err(|e| folder_error(dir, dir, CREATED, e))?;
     let lock = RunLock::acquire(dir)?;
     let files = RunLayout::new(dir).run_files().map_err(io_error(dir))?;
     if files.is_empty() {
