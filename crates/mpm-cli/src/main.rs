@@ -325,7 +325,11 @@ fn real_main() -> Result<ExitCode> {
                 );
                 return Ok(interrupt.exit_code());
             }
-            let memory = mpm_io::cost::peak_memory()
+            // The run's peak, as summary.json has it (the process's peak
+            // after the figures were drawn was printed before: 15.5 MB
+            // against the summary's 9.8 MB for one run).
+            let memory = summary
+                .peak_memory_bytes
                 .map(|b| format!(", peak memory {}", mpm_io::cost::bytes(b as f64)))
                 .unwrap_or_default();
             println!(

@@ -39,6 +39,17 @@ fn an_interrupted_run_restarted_ends_with_the_files_of_one_that_was_not_stopped(
     let whole = out_dir("restart-whole");
     let out = mpm(&["run", s(&scenario), "--out", s(&whole)]);
     assert!(out.status.success());
+    // Issue 34: the console's peak memory is summary.json's (it was the
+    // process's after the figures, 15.5 MB against 9.8 MB).
+    let summary = mpm_io::output::read_summary(&whole.join("summary.json")).unwrap();
+    let console = String::from_utf8_lossy(&out.stdout).into_owned();
+    if let Some(b) = summary.peak_memory_bytes {
+        let peak = mpm_io::cost::bytes(b as f64);
+        assert!(
+            console.contains(&format!(", peak memory {peak}\n")),
+            "{peak}: {console}"
+        );
+    }
 
     let parts = out_dir("restart-parts");
     let mut child = Command::new(env!("CARGO_BIN_EXE_mpm"))

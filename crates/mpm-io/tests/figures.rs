@@ -485,3 +485,39 @@ fn two_runs_tractions_are_compared() {
         .to_string();
     assert!(e.contains("wall_tractions.csv"), "{e}");
 }
+
+/// Issue 34 item 22: the flow-rate figure's legend listed Beverloo's line
+/// while the reference's, drawn over it with the same dashes, hid it when
+/// the two were equal. With the reference at Beverloo's rate, the row of
+/// the two lines shows both colours: the reference's vermillion and
+/// Beverloo's black (away from the frame, the axes and the legend).
+#[test]
+fn beverloos_line_stays_visible_under_a_reference_of_the_same_rate() {
+    let copy = copy_of_run();
+    let layout = RunLayout::new(copy.path());
+    let summary_path = layout.summary_json();
+    let mut summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&summary_path).unwrap()).unwrap();
+    summary["beverloo"] = serde_json::json!(300.0);
+    std::fs::write(&summary_path, summary.to_string()).unwrap();
+    draw_all(copy.path()).unwrap_or_else(|e| panic!("{e}"));
+    let (w, h, px) = read_png(&layout.flow_rate_png());
+    let (w, h) = (w as usize, h as usize);
+    let vermillion = [213, 94, 0];
+    let row = |y: usize| &px[y * w..(y + 1) * w];
+    // The lines' row: where the reference's colour is most.
+    let y = (0..h)
+        .max_by_key(|&y| count_colour(row(y), vermillion))
+        .unwrap();
+    let span = |y: usize| &row(y)[w / 5..w * 4 / 5];
+    let (red, black): (usize, usize) = (y.saturating_sub(1)..=(y + 1).min(h - 1))
+        .map(|y| {
+            (
+                count_colour(span(y), vermillion),
+                count_colour(span(y), [0, 0, 0]),
+            )
+        })
+        .fold((0, 0), |a, b| (a.0 + b.0, a.1 + b.1));
+    println!("row {y}: {red} vermillion and {black} black pixels");
+    assert!(red > 50 && black > 50, "{red} vermillion, {black} black");
+}

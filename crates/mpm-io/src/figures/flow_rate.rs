@@ -1,7 +1,8 @@
 //! `flow_rate.png`: the discharge rate (the moving-window rate of
-//! `series.csv`) against time, with Beverloo's rate, the reference's rate
-//! and the run's mean as dashed horizontal lines, each labelled with its
-//! value.
+//! `series.csv`) against time, with Beverloo's rate and the run's mean as
+//! dashed horizontal lines and the reference's rate as a dotted one, each
+//! labelled with its value: a reference at Beverloo's rate, drawn over it,
+//! leaves it showing between its dots (it hid it, dashed alike).
 
 use std::path::Path;
 
@@ -60,7 +61,7 @@ pub fn draw_flow_rate(
             series.push(Series2::new(
                 format!("{source}: {}", with_unit(w, unit)),
                 level(rate, w),
-                LineStyle::Dashed,
+                LineStyle::Dotted,
                 1,
             ));
         }
