@@ -1,6 +1,7 @@
 //! A fuzz test of what `mpm check` does (issue 10): every shipped scenario
 //! (the verification problems, the paper's silos and the fingerprints'
-//! small runs), mutated — characters deleted, inserted or replaced,
+//! small runs, and the inputs of issue 34: sources, a `silo.design`
+//! block, a gate after the end), mutated — characters deleted, inserted or replaced,
 //! numbers replaced by awkward ones, lines dropped, duplicated or swapped —
 //! is parsed and built with [`mpm_io::load_str`], which must never panic
 //! and must end in a scenario that builds or in an error placed at a line
@@ -30,15 +31,36 @@ use mpm_io::MaterialRegistry;
 use proptest::prelude::*;
 use proptest::test_runner::{Config, RngSeed, TestRunner};
 
-/// `(path, text)` of every shipped scenario.
+/// `(path, text)` of every shipped scenario, and of the texts issue 34
+/// added inputs for: a box fed by a source (`common::FED`, and by a source
+/// of a given mass), a silo with a `design` block, a silo whose gate opens
+/// after the end.
 fn shipped() -> Vec<(PathBuf, String)> {
-    shipped_scenarios()
+    let mut all: Vec<(PathBuf, String)> = shipped_scenarios()
         .into_iter()
         .map(|f| {
             let text = std::fs::read_to_string(&f).unwrap();
             (f, text)
         })
-        .collect()
+        .collect();
+    for (name, text) in [
+        ("fed.ron", common::FED.to_string()),
+        (
+            "fed-by-mass.ron",
+            common::FED.replace(
+                "amount: Density(1500.0)",
+                "amount: Mass(2.5), period: 0.004",
+            ),
+        ),
+        (
+            "designed-silo.ron",
+            common::silo_with("design: (friction_angle: 30.0, k: 0.5, a_k: 1.1, a_mu: 1.2)"),
+        ),
+        ("late-gate-silo.ron", common::silo_with("gate_open_at: 0.5")),
+    ] {
+        all.push((root().join(name), text));
+    }
+    all
 }
 
 /// Characters a mutation inserts or writes over one: RON's punctuation,
@@ -89,9 +111,8 @@ enum Mutation {
     SwapLines(Index, Index),
 }
 
-fn mutation() -> impl Strategy<Value = Mutation> {
-    let ch = proptest::sample::select(CHARS);
-    let edit = prop_oneof![
+fn number_edit() -> impl Strategy<Value = NumberEdit> {
+    prop_oneof![
         Just(NumberEdit::Zero),
         Just(NumberEdit::MinusOne),
         Just(NumberEdit::Negated),
@@ -103,7 +124,12 @@ fn mutation() -> impl Strategy<Value = Mutation> {
         Just(NumberEdit::MinusInfinity),
         Just(NumberEdit::Huge),
         Just(NumberEdit::Tiny),
-    ];
+    ]
+}
+
+fn mutation() -> impl Strategy<Value = Mutation> {
+    let ch = proptest::sample::select(CHARS);
+    let edit = number_edit();
     prop_oneof![
         1 => index().prop_map(Mutation::DeleteChar),
         1 => (index(), ch.clone()).prop_map(|(i, c)| Mutation::InsertChar(i, c)),
@@ -370,5 +396,77 @@ fn what_the_fuzzing_found_is_refused_or_built() {
         e.message
             .starts_with("time.dt: the step comes out as 0e0 s"),
         "{e}"
+    );
+}
+
+/// Issue 34: a mutated scenario going on from a run's checkpoint (`mpm
+/// run OTHER --from RUN_DIR`): the fed box run to its end once, then 512
+/// times with its numbers changed (one or two; a fixed seed), built and, those that build, read
+/// against its checkpoint as `mpm run --from` does before it steps
+/// ([`mpm_io::resume_point`]: the mesh digest, the materials and walls
+/// compared with the checkpoint's scenario, the state decoded). None may
+/// panic; each goes on or is refused with an error that names the
+/// checkpoint; some of each.
+#[test]
+fn mutated_scenarios_going_on_from_a_checkpoint_go_on_or_are_refused() {
+    use mpm_io::output::RunLayout;
+    use mpm_io::{RunError, RunOptions};
+    let registry = MaterialRegistry::with_builtin();
+    let path = root().join("fed.ron");
+    let original = common::FED.replace(
+        "dt: Fixed(1e-4)),",
+        "dt: Fixed(1e-4)),\n    output: (every: 0.005),",
+    );
+    let first = tempfile::tempdir().unwrap();
+    let mut built = mpm_io::load_str(&original, &path, &registry).unwrap();
+    mpm_io::run(&mut built, &original, first.path(), &mut |_| {}).unwrap();
+    let checkpoint = RunLayout::new(first.path()).checkpoint_bin();
+    let out = tempfile::tempdir().unwrap();
+    let mut runner = TestRunner::new(Config {
+        cases: 512,
+        rng_seed: RngSeed::Fixed(34),
+        failure_persistence: None,
+        max_shrink_iters: 500,
+        ..Config::default()
+    });
+    let counts = std::cell::Cell::new((0, 0, 0));
+    // Numbers only (a line or a character edited away rarely parses): a
+    // density, a modulus, a friction angle, a time, a source's block.
+    let numbers = (index(), number_edit()).prop_map(|(i, e)| Mutation::Number(i, e));
+    let result = runner.run(&proptest::collection::vec(numbers, 1..=2), |mutations| {
+        let text = mutations.iter().fold(original.clone(), |t, m| apply(&t, m));
+        let Ok(built) = mpm_io::load_str(&text, &path, &registry) else {
+            let (a, b, c) = counts.get();
+            counts.set((a + 1, b, c));
+            return Ok(());
+        };
+        let options = RunOptions {
+            from: Some(first.path()),
+            ..Default::default()
+        };
+        match mpm_io::resume_point(&built, &text, out.path(), &options) {
+            Ok(p) => {
+                prop_assert!(p.is_some());
+                let (a, b, c) = counts.get();
+                counts.set((a, b + 1, c));
+            }
+            Err(e) => {
+                prop_assert!(matches!(e, RunError::Checkpoint(_)), "{e}");
+                let m = e.to_string();
+                prop_assert!(m.contains(&checkpoint.display().to_string()), "{m}");
+                let (a, b, c) = counts.get();
+                counts.set((a, b, c + 1));
+            }
+        }
+        Ok(())
+    });
+    if let Err(e) = result {
+        panic!("{e}");
+    }
+    let (unbuilt, went_on, refused) = counts.get();
+    println!("{unbuilt} did not build, {went_on} would go on, {refused} were refused");
+    assert!(
+        went_on > 0 && refused > 0,
+        "{went_on} went on, {refused} refused"
     );
 }

@@ -323,4 +323,127 @@ mod tests {
         let v = variants(&same);
         assert_eq!((v[0].slug.as_str(), v[1].slug.as_str()), ("a=1", "a=1-2"));
     }
+
+    /// Issue 34: the fuzz test of `mpm study`'s value lists. Random
+    /// `--vary KEY=…` arguments (real keys and a few that are not; value
+    /// lists of RON's punctuation, numbers and names) on the vibrating bar
+    /// (512 cases, a fixed seed): none may panic; a list that parses makes
+    /// variants whose folder names are unique, non-empty and of safe
+    /// characters only, and each variant's text is refused by name or
+    /// loads, built or refused at a line and column.
+    #[test]
+    fn random_value_lists_are_refused_or_make_safe_variants_that_load_or_are_placed() {
+        use proptest::prelude::*;
+        use proptest::test_runner::{Config, RngSeed, TestRunner};
+        let bar = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+            .join("../../scenarios/verification/vibrating-bar.ron");
+        let text = std::fs::read_to_string(&bar).unwrap();
+        let registry = mpm_io::MaterialRegistry::with_builtin();
+        let keys = proptest::sample::select(vec![
+            "time.dt",
+            "time.t_end",
+            "bodies[0].fill",
+            "bodies[0].velocity",
+            "materials[0].density",
+            "materials[0].law",
+            "solver.flip",
+            "solver.scheme",
+            "output.every",
+            "mesh",
+            "nosuch.x",
+            "bodies[3].fill",
+            "time.dt.x",
+            "a..b",
+            "[0]",
+        ]);
+        let value = prop_oneof![
+            proptest::sample::select(vec![
+                "Courant(0.2)",
+                "Courant(-1.0)",
+                "Fixed(1e-4)",
+                "PerElement(2)",
+                "PerElement(0)",
+                "Spacing(0.01)",
+                "Usl",
+                "Musl",
+                "1.0",
+                "0.95",
+                "NaN",
+                "-inf",
+                "1e300",
+                "0",
+                "\"a,b\"",
+                "(1.0, 2.0)",
+                "Rigid(translation: (1.0, 0.0))",
+                "LinearElastic(young: 1e6, poisson: 0.3)",
+                "(",
+                ")",
+                "[",
+                "Some(",
+            ])
+            .prop_map(String::from),
+            "[(),\\[\\]\"a-z0-9.:_ =+-]{1,12}",
+        ];
+        let lists = proptest::collection::vec(value, 1..4).prop_map(|v| v.join(","));
+        let mut runner = TestRunner::new(Config {
+            cases: 512,
+            rng_seed: RngSeed::Fixed(34),
+            failure_persistence: None,
+            ..Config::default()
+        });
+        // (refused lists, variants built, variants refused)
+        let counts = std::cell::Cell::new((0, 0, 0));
+        let add = |k: usize| {
+            let mut c = counts.get();
+            match k {
+                0 => c.0 += 1,
+                1 => c.1 += 1,
+                _ => c.2 += 1,
+            }
+            counts.set(c);
+        };
+        let result = runner.run(&(keys, lists), |(key, list)| {
+            let Ok(vary) = parse_vary(&format!("{key}={list}")) else {
+                add(0);
+                return Ok(());
+            };
+            let Ok(sweep) = Sweep::new(&bar, vec![vary], "finest".into()) else {
+                return Ok(());
+            };
+            let mut slugs: Vec<&str> = sweep.variants.iter().map(|v| v.slug.as_str()).collect();
+            for s in &slugs {
+                prop_assert!(
+                    !s.is_empty()
+                        && *s != "."
+                        && *s != ".."
+                        && s.chars()
+                            .all(|c| c.is_ascii_alphanumeric() || "._=-".contains(c)),
+                    "slug {s:?}"
+                );
+            }
+            slugs.sort_unstable();
+            slugs.dedup();
+            prop_assert_eq!(slugs.len(), sweep.variants.len());
+            for v in &sweep.variants {
+                let Ok(variant) = sweep.text(&text, v) else {
+                    add(2);
+                    continue;
+                };
+                match mpm_io::load_str(&variant, &bar, &registry) {
+                    Ok(_) => add(1),
+                    Err(e) => {
+                        add(2);
+                        prop_assert!(e.location.is_some(), "no position: {e}\n{variant}");
+                    }
+                }
+            }
+            Ok(())
+        });
+        if let Err(e) = result {
+            panic!("{e}");
+        }
+        let (lists, built, refused) = counts.get();
+        println!("{lists} lists refused; variants: {built} built, {refused} refused");
+        assert!(built > 0 && refused > 0, "{built} built, {refused} refused");
+    }
 }
