@@ -116,9 +116,14 @@ impl Interrupt {
                         }
                     }
                     if role == Role::Check {
+                        // The main thread, whose writes now fail, exits
+                        // with the signal's status too (main.rs).
+                        signal.store(sig, Ordering::SeqCst);
+                        stop.store(true, Ordering::SeqCst);
                         eprintln!("\ninterrupted: removing the estimate's scratch folder");
-                        mpm_io::cost::estimate::abandon_scratch();
+                        // No file written from now on, then the folder.
                         mpm_io::output::atomic::abandon_temporaries();
+                        mpm_io::cost::estimate::abandon_scratch();
                         std::process::exit(128 + sig);
                     }
                     if stop.swap(true, Ordering::SeqCst) {

@@ -407,10 +407,16 @@ fn real_main() -> Result<ExitCode> {
             resources,
         } => {
             threads::setup(resources.threads)?;
-            let _interrupt = interrupt::Interrupt::install(interrupt::Role::Check)?;
+            let interrupt = interrupt::Interrupt::install(interrupt::Role::Check)?;
             let (text, file) = read_scenario(Some(&scenario))?;
             let built = load(&text, &file, &registry, &resources.limits())?;
-            check::run(built, &text, &file, !no_estimate)
+            let result = check::run(built, &text, &file, !no_estimate);
+            if interrupt.flag().load(std::sync::atomic::Ordering::SeqCst) {
+                // Interrupted: the estimate's writes failed, its folder is
+                // gone (removed by the estimate or the signal's thread).
+                return Ok(interrupt.exit_code());
+            }
+            result
         }
         Command::Bench {
             steps,

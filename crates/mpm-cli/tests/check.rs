@@ -377,17 +377,7 @@ fn a_run_of_a_tiny_fixed_step_warns_after_its_first_steps() {
             }
         }
     }
-    let _ = Command::new("kill")
-        .args(["-TERM", &child.id().to_string()])
-        .status();
-    let t1 = Instant::now();
-    while child.try_wait().unwrap().is_none() {
-        if t1.elapsed() > Duration::from_secs(60) {
-            let _ = child.kill();
-            break;
-        }
-        std::thread::sleep(Duration::from_millis(20));
-    }
+    common::signal_and_wait(&mut child, "TERM", &[]);
     let warning = warning.expect("no warning within a minute");
     assert!(
         warning.contains(" h (more than an hour) on 1 thread(s)")

@@ -139,20 +139,8 @@ fn ctrl_c_during_check_removes_its_scratch_folder() {
     }
     assert!(!scratch().is_empty(), "no scratch folder appeared");
     std::thread::sleep(Duration::from_millis(300));
-    let _ = Command::new("kill")
-        .args(["-INT", &child.id().to_string()])
-        .status();
-    let t1 = Instant::now();
-    let status = loop {
-        if let Some(status) = child.try_wait().unwrap() {
-            break status;
-        }
-        if t1.elapsed() > Duration::from_secs(60) {
-            let _ = child.kill();
-            panic!("mpm check did not end within a minute of SIGINT");
-        }
-        std::thread::sleep(Duration::from_millis(10));
-    };
+    let status = common::signal_and_wait(&mut child, "INT", &[])
+        .expect("mpm check ends within a minute of SIGINT");
     // The check may have ended by itself just before the signal.
     if status.success() {
         println!("the check ended before the signal");

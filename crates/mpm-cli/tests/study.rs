@@ -409,11 +409,6 @@ fn a_signal_to_the_study_alone_is_passed_on_to_its_run_and_waited_for() {
         .unwrap();
     let run = out.join("runs").join("solver.flip=1.0");
     let lock = mpm_io::output::RunLayout::new(&run).lock_file();
-    let kill = |sig: &str, pid: u32| {
-        let _ = std::process::Command::new("kill")
-            .args([sig, &pid.to_string()])
-            .status();
-    };
     let t0 = Instant::now();
     while !run.join("checkpoint.bin").exists() && t0.elapsed() < Duration::from_secs(60) {
         std::thread::sleep(Duration::from_millis(10));
@@ -421,21 +416,9 @@ fn a_signal_to_the_study_alone_is_passed_on_to_its_run_and_waited_for() {
     let run_pid: Option<u32> = std::fs::read_to_string(&lock)
         .ok()
         .and_then(|t| t.trim().parse().ok());
-    kill("-TERM", study.id());
-    let t0 = Instant::now();
-    let status = loop {
-        if let Some(status) = study.try_wait().unwrap() {
-            break status;
-        }
-        if t0.elapsed() > Duration::from_secs(60) {
-            kill("-KILL", study.id());
-            if let Some(pid) = run_pid {
-                kill("-KILL", pid);
-            }
-            panic!("the study did not end within a minute of SIGTERM");
-        }
-        std::thread::sleep(Duration::from_millis(20));
-    };
+    let also: Vec<u32> = run_pid.into_iter().collect();
+    let status = common::signal_and_wait(&mut study, "TERM", &also)
+        .expect("the study ends within a minute of SIGTERM");
     assert!(run_pid.is_some(), "no run in flight");
     assert_eq!(status.code(), Some(143));
     let summary =

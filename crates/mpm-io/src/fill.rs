@@ -166,7 +166,7 @@ pub(crate) fn covered(mesh: &TriMesh, poly: &[Vec2]) -> Vec<(f64, Vec2)> {
         if signed_area(&t) < 0.0 {
             t.swap(1, 2);
         }
-        let piece = clip_to_triangle(poly, &t);
+        let piece = mpm_mesh::overlap::clip_to_convex(poly, &t);
         if piece.len() < 3 {
             continue;
         }
@@ -182,31 +182,6 @@ pub(crate) fn covered(mesh: &TriMesh, poly: &[Vec2]) -> Vec<(f64, Vec2)> {
             c += (p + q) * (p.x * q.y - q.x * p.y);
         }
         out.push((a.abs(), c / (6.0 * a)));
-    }
-    out
-}
-
-/// `subject` clipped to the counter-clockwise triangle `t`
-/// (Sutherland–Hodgman: exact for a convex clip, whatever the subject).
-fn clip_to_triangle(subject: &[Vec2], t: &[Vec2; 3]) -> Vec<Vec2> {
-    let mut out = subject.to_vec();
-    for k in 0..3 {
-        let (a, b) = (t[k], t[(k + 1) % 3]);
-        let side = |p: Vec2| (b.x - a.x) * (p.y - a.y) - (b.y - a.y) * (p.x - a.x);
-        let input = std::mem::take(&mut out);
-        for i in 0..input.len() {
-            let (p, q) = (input[i], input[(i + 1) % input.len()]);
-            let (sp, sq) = (side(p), side(q));
-            if sp >= 0.0 {
-                out.push(p);
-            }
-            if (sp >= 0.0) != (sq >= 0.0) {
-                out.push(p + (q - p) * (sp / (sp - sq)));
-            }
-        }
-        if out.is_empty() {
-            break;
-        }
     }
     out
 }

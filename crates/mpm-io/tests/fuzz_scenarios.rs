@@ -14,8 +14,9 @@
 //! read the scenario" has none, and it is not reached from text.)
 //!
 //! A fixed number of cases from a fixed seed, so that CI runs the same
-//! inputs every time (1024, about 3 s in release; 256 in a debug build,
-//! about 17 s); `MPM_FUZZ_CASES`, `MPM_FUZZ_SEED` and `MPM_FUZZ_DEPTH`
+//! inputs every time (1024, 20–60 s in release on the shared 2-core
+//! machine, most of it the silo-in-silo's quasi-static solves of the
+//! mutations that build; 256 in a debug build); `MPM_FUZZ_CASES`, `MPM_FUZZ_SEED` and `MPM_FUZZ_DEPTH`
 //! (mutations per case, 3) run more and others, `MPM_FUZZ_TRACE` prints
 //! each case and its outcome. Mutations never insert a `0`, so a mesh size
 //! or a spacing is not cut tenfold (a silo of a million cells), and number

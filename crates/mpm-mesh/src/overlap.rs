@@ -61,9 +61,10 @@ fn in_triangle(x: Vec2, a: Vec2, b: Vec2, c: Vec2) -> bool {
     cross(b - a, x - a) >= 0.0 && cross(c - b, x - b) >= 0.0 && cross(a - c, x - c) >= 0.0
 }
 
-/// The counter-clockwise `subject` clipped to the counter-clockwise convex
-/// `clip` (Sutherland–Hodgman); its signed area is that of the overlap.
-fn clip_to_convex(subject: &[Vec2], clip: &[Vec2]) -> Vec<Vec2> {
+/// The simple `subject` clipped to the counter-clockwise convex `clip`
+/// (Sutherland–Hodgman); its signed area is that of the overlap, of the
+/// subject's orientation (positive for a counter-clockwise subject).
+pub fn clip_to_convex(subject: &[Vec2], clip: &[Vec2]) -> Vec<Vec2> {
     let mut out = subject.to_vec();
     for k in 0..clip.len() {
         if out.is_empty() {

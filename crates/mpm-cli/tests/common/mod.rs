@@ -35,3 +35,33 @@ pub fn mpm(args: &[&str]) -> Output {
     eprintln!("{}", String::from_utf8_lossy(&out.stderr));
     out
 }
+
+/// Send `child` the signal `name` (`INT`, `TERM`) and wait for it to end,
+/// a minute at most: its exit status, or `None` after killing it (and
+/// the processes `also`, its children the test knows of).
+#[cfg(unix)]
+pub fn signal_and_wait(
+    child: &mut std::process::Child,
+    name: &str,
+    also: &[u32],
+) -> Option<std::process::ExitStatus> {
+    use std::time::{Duration, Instant};
+    let kill = |sig: &str, pid: u32| {
+        let _ = Command::new("kill")
+            .args([format!("-{sig}"), pid.to_string()])
+            .status();
+    };
+    kill(name, child.id());
+    let t0 = Instant::now();
+    while t0.elapsed() < Duration::from_secs(60) {
+        if let Some(status) = child.try_wait().unwrap() {
+            return Some(status);
+        }
+        std::thread::sleep(Duration::from_millis(10));
+    }
+    for &pid in also.iter().chain([child.id()].iter()) {
+        kill("KILL", pid);
+    }
+    let _ = child.wait();
+    None
+}

@@ -264,10 +264,18 @@ fn scratch() -> std::sync::MutexGuard<'static, Vec<PathBuf>> {
 
 /// Remove the scratch folders of the estimates in flight, for a process
 /// about to exit at once (Ctrl-C during `mpm check`: its timed steps
-/// write 30–60 MB there; issue 34 item 21).
+/// write 30–60 MB there; issue 34 item 21). Call
+/// [`crate::output::atomic::abandon_temporaries`] first, so that the
+/// estimate writes no file into a folder being removed; a file it was
+/// writing then is waited for (up to a second).
 pub fn abandon_scratch() {
     for dir in scratch().drain(..) {
-        let _ = std::fs::remove_dir_all(dir);
+        for _ in 0..100 {
+            if std::fs::remove_dir_all(&dir).is_ok() || !dir.exists() {
+                break;
+            }
+            std::thread::sleep(std::time::Duration::from_millis(10));
+        }
     }
 }
 
