@@ -41,6 +41,11 @@ const SILO_SIZE: &str = "size: 0.047,";
 const SILO_DT: &str = "dt: Fixed(1.25e-4)";
 const SILO_H: f64 = 0.047;
 const SILO_STEP: f64 = 1.25e-4;
+/// The shipped silo's solver options, and the same with smooth shape
+/// functions and split wall ends (docs/accuracy-vs-speed.md §Why the rate
+/// drifted).
+const SILO_SOLVER: &str = "density_floor: 0.5)";
+const SILO_SMOOTH: &str = "density_floor: 0.5, shape: Smooth(2), wall_ends: Split)";
 
 /// `(label, solver options)` of the column's rows; the first is the
 /// baseline of the column's "× the first row".
@@ -83,6 +88,10 @@ pub enum RowSet {
     /// The silo refined to ~1 300 000 particles (long: not in the default).
     #[value(name = "silo-1300k")]
     Silo1300k,
+    /// The shipped silo with smooth shape functions and split wall ends
+    /// (`shape: Smooth(2), wall_ends: Split`), flowing after 0.5 s.
+    #[value(name = "silo-smooth")]
+    SiloSmooth,
     /// Memory bandwidth: copy and triad over 3 × 64 MiB of f64.
     Stream,
     /// Everything, the 1.3 M-particle silo included.
@@ -91,7 +100,7 @@ pub enum RowSet {
 
 impl RowSet {
     /// What `--rows` means when not given.
-    pub const DEFAULT: &'static str = "column,silo,refined,stream";
+    pub const DEFAULT: &'static str = "column,silo,silo-smooth,refined,stream";
 
     fn includes(self, other: RowSet) -> bool {
         self == other
@@ -132,15 +141,19 @@ struct Case {
 }
 
 /// The silo's text with the mesh size divided by `refine` and the step
-/// with it.
-fn silo_text(refine: f64) -> String {
+/// with it, and with smooth shape functions when asked.
+fn silo_text(refine: f64, smooth: bool) -> String {
+    assert!(SILO.contains(SILO_SIZE) && SILO.contains(SILO_DT) && SILO.contains(SILO_SOLVER));
+    let mut text = SILO.to_string();
+    if smooth {
+        text = text.replace(SILO_SOLVER, SILO_SMOOTH);
+    }
     if refine == 1.0 {
-        return SILO.to_string();
+        return text;
     }
     let h = SILO_H / refine;
     let dt = SILO_STEP / refine;
-    assert!(SILO.contains(SILO_SIZE) && SILO.contains(SILO_DT));
-    SILO.replace(SILO_SIZE, &format!("size: {h},"))
+    text.replace(SILO_SIZE, &format!("size: {h},"))
         .replace(SILO_DT, &format!("dt: Fixed({dt:e})"))
 }
 
@@ -169,6 +182,7 @@ fn cases(options: &Options) -> Vec<Case> {
     // (set, refinement, default warm-up, default timed steps per round).
     let silos = [
         (RowSet::Silo, 1.0, 4000, 500),
+        (RowSet::SiloSmooth, 1.0, 4000, 200),
         (RowSet::Silo80k, 2.0, 100, 120),
         (RowSet::Silo330k, 4.0, 100, 30),
         (RowSet::Silo1300k, 8.0, 100, 8),
@@ -180,25 +194,34 @@ fn cases(options: &Options) -> Vec<Case> {
         let warmup = options.warmup.unwrap_or(warmup);
         let steps = options.steps.unwrap_or(steps);
         let (h, dt) = (SILO_H / refine, SILO_STEP / refine);
-        let state = if set == RowSet::Silo && options.warmup.is_none() {
+        let smooth = set == RowSet::SiloSmooth;
+        let flowing = matches!(set, RowSet::Silo | RowSet::SiloSmooth);
+        let state = if flowing && options.warmup.is_none() {
             "in its flowing state".to_string()
         } else {
             "early in the discharge, not yet the flowing state".to_string()
         };
         out.push(Case {
             set,
-            label: if refine == 1.0 {
+            label: if smooth {
+                "plane DP silo, smooth".to_string()
+            } else if refine == 1.0 {
                 "plane DP silo".to_string()
             } else {
                 format!("plane DP silo, h/{refine}")
             },
             scenario: format!(
-                "scenarios/plane-discharge-dp.ron with size {h} m, dt {dt:e} s: {warmup} \
+                "scenarios/plane-discharge-dp.ron{} with size {h} m, dt {dt:e} s: {warmup} \
                  untimed steps (t = {:.4} s, {state}), then {steps} timed steps per round \
                  and thread count, the thread counts alternating",
+                if smooth {
+                    " with shape: Smooth(2), wall_ends: Split"
+                } else {
+                    ""
+                },
                 warmup as f64 * dt
             ),
-            text: silo_text(refine),
+            text: silo_text(refine, smooth),
             warmup,
             steps,
             fresh: false,
@@ -453,6 +476,12 @@ pub fn run(options: &Options) -> Result<()> {
 
     let mut json_rows = Vec::new();
     let first = measured.first().map(|m| m[0].median());
+    // The shipped silo's rate at each thread count, for the smooth row's ratio.
+    let shipped: Option<Vec<f64>> = cases
+        .iter()
+        .zip(&measured)
+        .find(|(c, _)| c.set == RowSet::Silo)
+        .map(|(_, m)| m.iter().map(Measured::median).collect());
     for (case, m) in cases.iter().zip(&measured) {
         let baseline = m[0].median();
         for (t, &threads) in THREADS.iter().enumerate() {
@@ -464,6 +493,10 @@ pub fn run(options: &Options) -> Result<()> {
             };
             let vs_first = match (case.set, first) {
                 (RowSet::Column, Some(f)) => format!(", {:.2}× the first row", row.rate() / f),
+                (RowSet::SiloSmooth, _) => match &shipped {
+                    Some(s) => format!(", {:.2}× the shipped silo's", row.rate() / s[t]),
+                    None => String::new(),
+                },
                 _ => String::new(),
             };
             println!(

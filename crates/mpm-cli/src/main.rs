@@ -115,16 +115,17 @@ enum Command {
     /// memory bandwidth (docs/performance.md). Rows: the 20 160-particle
     /// elastic column (USL, MUSL, nodal-average volumetric strain, APIC);
     /// the plane Drucker–Prager silo as shipped, timed in its flowing state
-    /// after 0.5 s (4000 untimed steps); the silo refined to ~80 000 and
-    /// ~330 000 particles (h/2, h/4, Δt with h), timed early in the
-    /// discharge after 100 untimed steps; STREAM copy and triad in GB/s.
-    /// Each figure is the median of three rounds; the speedup is over the
-    /// 1-thread row of the same run. The default rows take about a minute
-    /// on 2 cores.
+    /// after 0.5 s (4000 untimed steps), and the same with smooth shape
+    /// functions and split wall ends (its cost against the shipped silo's
+    /// in the same command); the silo refined to ~80 000 and ~330 000
+    /// particles (h/2, h/4, Δt with h), timed early in the discharge after
+    /// 100 untimed steps; STREAM copy and triad in GB/s. Each figure is the
+    /// median of three rounds; the speedup is over the 1-thread row of the
+    /// same run. The default rows take about two minutes on 2 cores.
     Bench {
         /// Timed steps per round and thread count, for every row (default:
-        /// 200 for the column, 500 for the silo, 120, 30 and 8 for the
-        /// silo at h/2, h/4 and h/8).
+        /// 200 for the column, 500 for the silo, 200 for the smooth silo, 120, 30
+        /// and 8 for the silo at h/2, h/4 and h/8).
         #[arg(long, value_name = "N", allow_negative_numbers = true,
               value_parser = values::at_least_one)]
         steps: Option<u64>,

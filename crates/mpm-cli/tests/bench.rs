@@ -45,7 +45,7 @@ fn bench_json_has_every_field_of_every_row() {
     let out = mpm(&[
         "bench",
         "--rows",
-        "column,silo,silo-80k,stream",
+        "column,silo,silo-smooth,silo-80k,stream",
         "--steps",
         "2",
         "--warmup",
@@ -60,9 +60,9 @@ fn bench_json_has_every_field_of_every_row() {
     assert!(rounds >= 1);
 
     let rows = doc["rows"].as_array().expect("rows");
-    // The column's 4 solver options, the silo, the silo at h/2; each at
-    // 1 and 2 threads.
-    assert_eq!(rows.len(), 12, "{rows:#?}");
+    // The column's 4 solver options, the silo, the smooth silo, the silo
+    // at h/2; each at 1 and 2 threads.
+    assert_eq!(rows.len(), 14, "{rows:#?}");
     for pair in rows.chunks(2) {
         let (one, two) = (&pair[0], &pair[1]);
         assert_eq!(one["threads"], 1);
@@ -110,6 +110,13 @@ fn bench_json_has_every_field_of_every_row() {
     assert_eq!(particles("elastic column, USL"), [20160, 20160]);
     // One step into the discharge nothing has left the silo yet.
     assert_eq!(particles("plane DP silo"), [20900, 20900]);
+    // The smooth row is the same silo with smooth functions and split ends.
+    assert_eq!(particles("plane DP silo, smooth"), [20900, 20900]);
+    let smooth = rows
+        .iter()
+        .find(|r| r["label"] == "plane DP silo, smooth")
+        .unwrap();
+    assert!(text(smooth, "scenario").contains("Smooth(2), wall_ends: Split"));
     let refined = particles("plane DP silo, h/2");
     assert_eq!(refined[0], refined[1]);
     let ratio = refined[0] as f64 / 20900.0;

@@ -40,15 +40,14 @@
 //! triangle of area `A` holds `n²` particles of area `A/n²`), so it is
 //! continuous as a particle moves from cell to cell.
 //!
-//! The stencil has three entries per distinct cell the corners lie in
-//! (three to twelve; a node two cells share appears twice, the sums are
-//! the same).
+//! The stencil has one entry per distinct node of the cells the corners
+//! lie in (three to twelve; typically four to six).
 
 use crate::locate::LOCATE_TOL;
 use crate::{CellId, Mesh, MeshError, NodeId, ShapeStencil, TriMesh, Vec2};
 
-/// A [`SmoothTri`] stencil: three entries per distinct cell its box's
-/// corners lie in (at most four), gradients carried.
+/// A [`SmoothTri`] stencil: one entry per distinct node of the cells its
+/// box's corners lie in (at most twelve), gradients carried.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SmoothStencil {
     len: u8,
@@ -292,40 +291,30 @@ impl SmoothTri {
                 g[c] = perp(q[(c + 1) % 4] - q[(c + 3) % 4]) * inv;
             }
         }
-        // Corners in one cell share its three entries.
-        let mut values = [0.0; 12];
-        let mut gradients = [Vec2::zeros(); 12];
-        let mut cells = [CellId::MAX; 4];
-        let mut used = 0;
+        // One entry per distinct node: the corners' cells share nodes.
+        let mut len = 0;
         for k in 0..4 {
-            let c = at_cell[k];
-            let mut slot = used;
-            for (j, &cj) in cells[..used].iter().enumerate() {
-                if cj == c {
-                    slot = j;
-                }
-            }
-            if slot == used {
-                cells[used] = c;
-                let nodes = self.tri.cells[c as usize];
-                st.nodes[3 * used] = nodes[0];
-                st.nodes[3 * used + 1] = nodes[1];
-                st.nodes[3 * used + 2] = nodes[2];
-                used += 1;
-            }
+            let nodes = self.tri.cells[at_cell[k] as usize];
             let lp = lq[k];
             let (l0, l1, l2) = (lp[0].max(0.0), lp[1].max(0.0), lp[2].max(0.0));
             let norm = 1.0 / (l0 + l1 + l2);
-            for (i, li) in [l0, l1, l2].into_iter().enumerate() {
+            for (node, li) in nodes.into_iter().zip([l0, l1, l2]) {
                 let n = li * norm;
-                values[3 * slot + i] += lambda[k] * n;
-                gradients[3 * slot + i] += g[k] * n;
+                let slot = match st.nodes[..len].iter().position(|&m| m == node) {
+                    Some(j) => j,
+                    None => {
+                        st.nodes[len] = node;
+                        st.values[len] = 0.0;
+                        st.gradients[len] = Vec2::zeros();
+                        len += 1;
+                        len - 1
+                    }
+                };
+                st.values[slot] += lambda[k] * n;
+                st.gradients[slot] += g[k] * n;
             }
         }
-        let len = 3 * used;
         st.len = len as u8;
-        st.values[..len].copy_from_slice(&values[..len]);
-        st.gradients[..len].copy_from_slice(&gradients[..len]);
     }
 }
 
