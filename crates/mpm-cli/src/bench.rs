@@ -35,17 +35,17 @@ Scenario(
 "#;
 
 /// The plane Drucker–Prager silo as shipped (mesh size 0.047 m,
-/// Δt = 1.25e-4 s).
+/// Δt = 1.25e-4 s, smooth shape functions, split wall ends).
 const SILO: &str = include_str!("../../../scenarios/plane-discharge-dp.ron");
 const SILO_SIZE: &str = "size: 0.047,";
 const SILO_DT: &str = "dt: Fixed(1.25e-4)";
 const SILO_H: f64 = 0.047;
 const SILO_STEP: f64 = 1.25e-4;
-/// The shipped silo's solver options, and the same with smooth shape
-/// functions and split wall ends (docs/accuracy-vs-speed.md §Why the rate
-/// drifted).
-const SILO_SOLVER: &str = "density_floor: 0.5)";
-const SILO_SMOOTH: &str = "density_floor: 0.5, shape: Smooth(2), wall_ends: Split)";
+/// The shipped silo's shape functions and wall ends (docs/accuracy-vs-speed.md
+/// §Why the rate drifted), and the linear triangles' the other silo rows
+/// keep (the rows of docs/performance.md).
+const SILO_SMOOTH: &str = "shape: Smooth(2), wall_ends: Split)";
+const SILO_LINEAR: &str = "shape: Linear, wall_ends: Held)";
 
 /// `(label, solver options)` of the column's rows; the first is the
 /// baseline of the column's "× the first row".
@@ -75,7 +75,9 @@ const THREADS: [usize; 2] = [1, 2];
 pub enum RowSet {
     /// The 20 160-particle elastic column: USL, MUSL, nodal average, APIC.
     Column,
-    /// The shipped plane DP silo (20 900 particles), flowing after 0.5 s.
+    /// The shipped plane DP silo (20 900 particles) on linear triangles
+    /// (`shape: Linear, wall_ends: Held`, as shipped before the smooth
+    /// functions), flowing after 0.5 s.
     Silo,
     /// The silo refined to ~80 000 and ~330 000 particles.
     Refined,
@@ -88,8 +90,8 @@ pub enum RowSet {
     /// The silo refined to ~1 300 000 particles (long: not in the default).
     #[value(name = "silo-1300k")]
     Silo1300k,
-    /// The shipped silo with smooth shape functions and split wall ends
-    /// (`shape: Smooth(2), wall_ends: Split`), flowing after 0.5 s.
+    /// The shipped silo as it is, with smooth shape functions and split
+    /// wall ends (`shape: Smooth(2), wall_ends: Split`), flowing after 0.5 s.
     #[value(name = "silo-smooth")]
     SiloSmooth,
     /// Memory bandwidth: copy and triad over 3 × 64 MiB of f64.
@@ -141,12 +143,12 @@ struct Case {
 }
 
 /// The silo's text with the mesh size divided by `refine` and the step
-/// with it, and with smooth shape functions when asked.
+/// with it, on linear triangles unless `smooth`.
 fn silo_text(refine: f64, smooth: bool) -> String {
-    assert!(SILO.contains(SILO_SIZE) && SILO.contains(SILO_DT) && SILO.contains(SILO_SOLVER));
+    assert!(SILO.contains(SILO_SIZE) && SILO.contains(SILO_DT) && SILO.contains(SILO_SMOOTH));
     let mut text = SILO.to_string();
-    if smooth {
-        text = text.replace(SILO_SOLVER, SILO_SMOOTH);
+    if !smooth {
+        text = text.replace(SILO_SMOOTH, SILO_LINEAR);
     }
     if refine == 1.0 {
         return text;
@@ -215,9 +217,9 @@ fn cases(options: &Options) -> Vec<Case> {
                  untimed steps (t = {:.4} s, {state}), then {steps} timed steps per round \
                  and thread count, the thread counts alternating",
                 if smooth {
-                    " with shape: Smooth(2), wall_ends: Split"
+                    " (shape: Smooth(2), wall_ends: Split)"
                 } else {
-                    ""
+                    " on linear triangles (shape: Linear, wall_ends: Held)"
                 },
                 warmup as f64 * dt
             ),
@@ -476,7 +478,7 @@ pub fn run(options: &Options) -> Result<()> {
 
     let mut json_rows = Vec::new();
     let first = measured.first().map(|m| m[0].median());
-    // The shipped silo's rate at each thread count, for the smooth row's ratio.
+    // The linear silo's rate at each thread count, for the smooth row's ratio.
     let shipped: Option<Vec<f64>> = cases
         .iter()
         .zip(&measured)
@@ -494,7 +496,7 @@ pub fn run(options: &Options) -> Result<()> {
             let vs_first = match (case.set, first) {
                 (RowSet::Column, Some(f)) => format!(", {:.2}× the first row", row.rate() / f),
                 (RowSet::SiloSmooth, _) => match &shipped {
-                    Some(s) => format!(", {:.2}× the shipped silo's", row.rate() / s[t]),
+                    Some(s) => format!(", {:.2}× the linear silo's", row.rate() / s[t]),
                     None => String::new(),
                 },
                 _ => String::new(),

@@ -114,10 +114,10 @@ enum Command {
     /// and 2 threads, with the wall-time share of each phase, and the
     /// memory bandwidth (docs/performance.md). Rows: the 20 160-particle
     /// elastic column (USL, MUSL, nodal-average volumetric strain, APIC);
-    /// the plane Drucker–Prager silo as shipped, timed in its flowing state
-    /// after 0.5 s (4000 untimed steps), and the same with smooth shape
-    /// functions and split wall ends (its cost against the shipped silo's
-    /// in the same command); the silo refined to ~80 000 and ~330 000
+    /// the plane Drucker–Prager silo on linear triangles, timed in its
+    /// flowing state after 0.5 s (4000 untimed steps), and as shipped, with
+    /// smooth shape functions and split wall ends (its cost against the
+    /// linear one's in the same command); the linear silo refined to ~80 000 and ~330 000
     /// particles (h/2, h/4, Δt with h), timed early in the discharge after
     /// 100 untimed steps; STREAM copy and triad in GB/s. Each figure is the
     /// median of three rounds; the speedup is over the 1-thread row of the

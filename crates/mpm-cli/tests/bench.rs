@@ -116,7 +116,7 @@ fn bench_json_has_every_field_of_every_row() {
         .iter()
         .find(|r| r["label"] == "plane DP silo, smooth")
         .unwrap();
-    assert!(text(smooth, "scenario").contains("Smooth(2), wall_ends: Split"));
+    assert!(text(smooth, "scenario").contains("shape: Smooth(2), wall_ends: Split"));
     let refined = particles("plane DP silo, h/2");
     assert_eq!(refined[0], refined[1]);
     let ratio = refined[0] as f64 / 20900.0;

@@ -20,7 +20,7 @@
 use std::ops::Range;
 
 use mpm_contact::WallPass;
-use mpm_mesh::{Mesh, ShapeStencil, Vec2};
+use mpm_mesh::{Mesh, Vec2};
 use rayon::prelude::*;
 
 use crate::damping::Damping;
@@ -515,13 +515,10 @@ impl<K: Kinematics, M: Mesh, T: Transfer> Simulation<K, M, T> {
             let lost: Vec<usize> = outcomes.into_iter().map(|(i, _)| i).collect();
             let mesh = &self.mesh;
             let p = self.groups[g].particles();
-            // The centre of the cell each lost particle left from (its
-            // stencil is still the one of the step's start).
-            let nodes = mesh.nodes();
-            let left_from = |i: usize| {
-                let cell = self.stencils[g][i].nodes();
-                cell.iter().map(|&n| nodes[n as usize]).sum::<Vec2>() / cell.len() as f64
-            };
+            // The centre of the cell each lost particle left from (its cell
+            // is still the one of the step's start: a failed relocation
+            // leaves it; a smooth stencil's nodes reach into other cells).
+            let left_from = |i: usize| mesh.centroid(p.cell[i]);
             let caught: Vec<bool> = lost
                 .iter()
                 .map(|&i| {

@@ -7,6 +7,10 @@ use std::path::PathBuf;
 
 use mpm_io::{Built, MaterialRegistry};
 
+/// The shipped silo's shape functions and wall ends, and the linear ones.
+const SHIPPED_SHAPE: &str = "shape: Smooth(2), wall_ends: Split";
+const LINEAR: &str = "shape: Linear, wall_ends: Held";
+
 fn silo_text() -> String {
     let path =
         PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../scenarios/plane-discharge-dp.ron");
@@ -55,9 +59,12 @@ fn plane_silo_solves_to_the_tolerance_in_every_increment() {
 }
 
 /// Peak kinetic energy over the first `steps` of the silo with its gate
-/// shut (nothing leaves), from the initial state `stress`.
-fn peak_kinetic_energy(stress: &str, steps: u32) -> f64 {
-    let text = with_stress(&silo_text(), stress).replace(
+/// shut (nothing leaves), from the initial state `stress`, on the linear
+/// triangles the quasi-static state is solved on (`shape` as given).
+fn peak_kinetic_energy(stress: &str, shape: &str, steps: u32) -> f64 {
+    let shipped = silo_text();
+    assert!(shipped.contains(SHIPPED_SHAPE));
+    let text = with_stress(&shipped.replace(SHIPPED_SHAPE, shape), stress).replace(
         "flow_window: 0.1,",
         "flow_window: 0.1, gate_open_at: 100.0,",
     );
@@ -81,12 +88,18 @@ fn peak_kinetic_energy(stress: &str, steps: u32) -> f64 {
 /// 1e-28 J/m. What moves the quasi-static start is its wall shear: the
 /// dynamic friction law starts with no tangential force and the fill
 /// slides a little to build it again.)
+///
+/// The state is an equilibrium of the linear triangles it is solved on,
+/// not of the smooth functions the shipped silo steps with: there it moves
+/// as much as Janssen's (measured with `shape: Smooth(2), wall_ends:
+/// Split`: 4.41, 3.36 and 319 J/m), which is why the shipped silos keep
+/// Janssen's start (docs/initial-state.md).
 #[test]
 fn a_run_from_the_quasi_static_state_stays_near_rest() {
     let steps = 800;
-    let fem = peak_kinetic_energy("QuasiStaticFem()", steps);
-    let janssen = peak_kinetic_energy("Janssen(friction_angle: 29.38)", steps);
-    let zero = peak_kinetic_energy("Zero", steps);
+    let fem = peak_kinetic_energy("QuasiStaticFem()", LINEAR, steps);
+    let janssen = peak_kinetic_energy("Janssen(friction_angle: 29.38)", LINEAR, steps);
+    let zero = peak_kinetic_energy("Zero", LINEAR, steps);
     println!("peak kinetic energy over 0.1 s: quasi-static {fem:.3e}, Janssen {janssen:.3e}, stress-free {zero:.3e} J/m");
     assert!(
         fem < 0.01 * zero,

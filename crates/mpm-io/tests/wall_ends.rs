@@ -22,11 +22,14 @@ fn shipped(name: &str) -> String {
 /// insert's ends on it).
 #[test]
 fn the_outlets_edges_are_split_and_nothing_else() {
-    let whole = shipped("plane-discharge-dp.ron");
-    let split = whole.replacen("solver: (", "solver: (wall_ends: Split, ", 1);
-    assert_eq!(nodes(&split), nodes(&whole) + 2);
-    let held = whole.replacen("solver: (", "solver: (wall_ends: Held, ", 1);
-    assert_eq!(nodes(&held), nodes(&whole));
+    // The plane silo ships split; held, and with the key left out, it
+    // has the two nodes less.
+    let split = shipped("plane-discharge-dp.ron");
+    assert!(split.contains(", wall_ends: Split"));
+    let held = split.replace("wall_ends: Split", "wall_ends: Held");
+    assert_eq!(nodes(&split), nodes(&held) + 2);
+    let default = split.replace(", wall_ends: Split", "");
+    assert_eq!(nodes(&default), nodes(&held));
     assert_eq!(
         nodes(&with_solver(SILO, "wall_ends: Split")),
         nodes(SILO) + 1
