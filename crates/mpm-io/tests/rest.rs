@@ -110,7 +110,7 @@ fn heap(transfer: &str) -> String {
 }
 
 /// The heap's particle kinetic energy over its potential-energy drop, and
-/// its fastest particle (m/s).
+/// its fastest particle (m/s); the run fails if a particle leaves the mesh.
 fn settled(transfer: &str) -> (f64, f64) {
     let mut b = load(&heap(transfer)).unwrap_or_else(|e| panic!("{e}"));
     let pe0 = b.solver.observe().potential_energy;
@@ -136,8 +136,7 @@ fn settled(transfer: &str) -> (f64, f64) {
 /// of that field away each step: 1.1e-7 and 4 mm/s (`flip: 0.95`: 3.0e-7,
 /// 1.2 cm/s). The test asks for the issue's bound, below 1e-6, with the
 /// cure, and for the uncured figure above 1e-3 (what is cured).
-/// (APIC, the other remedy, throws a particle out of the top of this box
-/// at 0.62 s: docs/extremes.md.)
+/// (APIC, the other remedy: [`a_settled_heap_comes_to_rest_under_apic`].)
 #[test]
 fn a_settled_heap_keeps_no_particle_velocity_with_a_pic_share() {
     let (flip, fastest) = settled("flip: 1.0");
@@ -146,4 +145,25 @@ fn a_settled_heap_keeps_no_particle_velocity_with_a_pic_share() {
     println!("flip 0.99: KE/ΔPE = {cured:.3e}, fastest particle {fastest:.3e} m/s");
     assert!(cured < 1e-6, "{cured}");
     assert!(flip > 1e-3, "{flip}");
+}
+
+/// The heap under APIC (its default low-mass fraction, 0.3 of the largest
+/// nodal mass) settles with every particle in the box: measured at 1.5 s
+/// KE/ΔPE = 7.5e-5 and the fastest particle at 0.115 m/s on 2 threads
+/// (5.4e-6 and 0.037 m/s on 1; between 1.0 and 1.5 s it wanders from
+/// 8e-6 to 2e-4: single particles at the heap's toe are still kicked
+/// now and then, where `flip: 0.99` gives 1.1e-7). With the fraction at
+/// 0.01 (the default until issue 33) the nodes at the free surface kept
+/// the velocity their small mass took from the forces, particles were
+/// flung off the surface (the first left the top of the box at 0.85 s;
+/// 28 of 1024 had left by 1.5 s when removed) and the heap kept 6.8e-2 of
+/// the released energy as kinetic energy, its fastest particle at 4.1 m/s
+/// (crates/mpm-core/src/transfer/apic.rs, docs/extremes.md §Bodies at
+/// rest). Bounds: 1e-3 and 0.5 m/s (0.01 fails them 68 and 8 times over).
+#[test]
+fn a_settled_heap_comes_to_rest_under_apic() {
+    let (ratio, fastest) = settled("scheme: Musl, transfer: Apic");
+    println!("APIC: KE/ΔPE = {ratio:.3e}, fastest particle {fastest:.3e} m/s");
+    assert!(ratio < 1e-3, "{ratio}");
+    assert!(fastest < 0.5, "{fastest}");
 }

@@ -54,14 +54,52 @@
 //! velocity re-mapped from the particles (`v**`, which MUSL computes for
 //! the strain). Measured:
 //!
-//! | `low_mass_fraction` | spinning disc (`5e-4`, `1e-4` s) | plane DP silo, W / Beverloo |
-//! |---|---|---|
-//! | 0 (`v*` everywhere) | unstable at steps 35, 202 | — |
-//! | 1e-4 | unstable at steps 328, 1768 | — |
-//! | 0.002 | stable | — |
-//! | 0.01 (the default) | stable | 1.027 (FLIP: 1.048) |
-//! | 0.05 | stable | 1.054 |
-//! | ∞ (`v**` everywhere) | stable | 0.631 |
+//! | `low_mass_fraction` | spinning disc (`5e-4`, `1e-4` s) | plane DP silo, W / Beverloo (0.5–1.0 s) | plane DP silo to 0.5 s: W (0.25–0.5 s), σ_max | collapsed heap at 1.5 s: KE / ΔPE, fastest, particles lost |
+//! |---|---|---|---|---|
+//! | 0 (`v*` everywhere) | unstable at steps 35, 202 | — | — | — |
+//! | 1e-4 | unstable at steps 328, 1768 | — | — | — |
+//! | 0.002 | stable | — | — | unstable at 1.31 s |
+//! | 0.01 (the default until issue 33) | stable | 1.027 (FLIP: 1.048) | 1149, 105 kPa | 6.8e-2, 4.1 m/s, 28 of 1024 |
+//! | 0.05 | stable | 1.054 | — | 2.0e-2, 3.2 m/s, 1 |
+//! | 0.1 | — | — | — | 4.4e-3, 2.1 m/s, 0 |
+//! | 0.2 | — | — | 1168, 53 kPa | 3.6e-5, 0.23 m/s, 0 |
+//! | 0.25 | — | — | 1158, 53 kPa | 5.6e-5, 0.13 m/s, 0 |
+//! | **0.3 (the default)** | stable (`5e-4` s, 1000 steps) | — | **1149, 43 kPa** | **5.4e-6, 0.04 m/s, 0** |
+//! | 0.35 | — | — | 1105, 47 kPa | 1.1e-5, 0.03 m/s, 0 |
+//! | 0.4 | — | — | 1065, 43 kPa | — |
+//! | 0.5 | — | — | 1015, 45 kPa | 3.9e-6, 0.02 m/s, 0 |
+//! | ∞ (`v**` everywhere) | stable | 0.631 | — | 1.1e-7, 3 mm/s, 0 |
+//!
+//! (FLIP on the same silo to 0.5 s: 1154 kg/(m s), 39.7 kPa; the heap of
+//! `mpm-io/tests/rest.rs` with `flip: 0.99`: 1.1e-7.)
+//!
+//! # Why the fraction is 0.3: nodes at a free surface
+//!
+//! Issue 33: at 0.01 a collapsing column (the heap of `mpm-io/tests/rest.rs`)
+//! flung particles off its free surface and its heap never came to rest.
+//! The nodes there carry a few per cent of a full node's mass (the
+//! material's edge crosses their elements, and single particles thrown
+//! off the front carry a node alone). Their `v*` is the force over that
+//! small mass, and under MUSL the stress is taken from `v**`, so nothing
+//! in the next step's stress answers it: kept through `L_P`, such a
+//! node's velocity grows step after step, and the work the grid's forces
+//! do on it is not the stress power the particles store. Measured on the
+//! heap with energy gains counted per step (steps whose kinetic, strain
+//! and potential energy together rose by more than 1e-4 J, to 1.5 s):
+//! 1482 steps, 607 J in all (the collapse releases about 170 J), up to
+//! 16.5 J in one step, at 0.01; 1389 steps, 57 J at 0.1; 680 steps,
+//! 0.58 J at 0.3; 317 steps, 0.08 J at 0.5; pure FLIP 138 steps. A
+//! smooth blend of `v*` and `v**` by mass instead of the cut-off does not
+//! cure it (blend up to 0.3 of the largest mass: 8.8e-3 at 1.5 s): any
+//! share of `v*` kept at such a node grows. Above 0.3 the cut-off reaches
+//! the dilated material at a silo's outlet, whose `v**` dissipates like
+//! PIC: the flow rate falls (−4 % at 0.35, −12 % at 0.5). 0.3 keeps the
+//! silo's flow rate (1149 against FLIP's 1154 kg/(m s)) and brings its
+//! peak wall pressure to FLIP's (43 against 105 kPa at 0.01; FLIP 40 kPa).
+//! The window is narrow (0.25 to 0.35) and the fraction is of the largest
+//! nodal mass, so on a graded mesh the small elements' nodes count as
+//! light: APIC is an option, not the converged setting (docs/extremes.md
+//! §Bodies at rest).
 //!
 //! The last row is a dissipation like PIC's: `v**` is the particle
 //! velocities averaged at the nodes. The re-map itself maps the particle
@@ -84,9 +122,9 @@ pub struct Apic {
 }
 
 /// [`Apic::low_mass_fraction`] by default (module docs: the spinning disc
-/// is stable from `0.002` up, the plane silo's flow rate is within 3 % of
-/// FLIP's at `0.01`).
-pub const LOW_MASS_FRACTION: f64 = 0.01;
+/// is stable from `0.002` up; from 0.3 a collapsed heap comes to rest,
+/// up to 0.3 the plane silo's flow rate stays FLIP's).
+pub const LOW_MASS_FRACTION: f64 = 0.3;
 
 impl Default for Apic {
     fn default() -> Self {
