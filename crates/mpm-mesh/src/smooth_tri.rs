@@ -51,6 +51,9 @@ use crate::{CellId, Mesh, MeshError, NodeId, ShapeStencil, TriMesh, Vec2};
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SmoothStencil {
     len: u8,
+    /// The cells the box's corners lay in when the stencil was filled
+    /// (`CellId::MAX`: none yet): where the next step looks first.
+    corners: [CellId; 4],
     nodes: [NodeId; 12],
     values: [f64; 12],
     gradients: [Vec2; 12],
@@ -242,14 +245,26 @@ impl SmoothTri {
             q[k] = x + d;
             if inside(&t) {
                 lq[k] = t;
-            } else {
-                let (c, p, lp) = self.ray(cell, x, lx, q[k], t);
-                cut |= p != q[k];
-                at_cell[k] = c;
-                q[k] = p;
-                lq[k] = lp;
+                continue;
             }
+            // The cell this corner lay in a step ago, most often still
+            // its cell (a particle moves a fraction of a cell a step).
+            let before = st.corners[k];
+            if before != cell && (before as usize) < self.affine.len() {
+                let lb = self.bary(before, q[k]);
+                if inside(&lb) {
+                    at_cell[k] = before;
+                    lq[k] = lb;
+                    continue;
+                }
+            }
+            let (c, p, lp) = self.ray(cell, x, lx, q[k], t);
+            cut |= p != q[k];
+            at_cell[k] = c;
+            q[k] = p;
+            lq[k] = lp;
         }
+        st.corners = at_cell;
         if at_cell == [cell; 4] && !cut {
             // The whole box in the particle's cell: a linear function's
             // mean over it is its value at the centre, its gradient the
@@ -342,6 +357,7 @@ impl Mesh for SmoothTri {
     fn stencil(&self, cell: CellId, x: Vec2) -> SmoothStencil {
         let mut st = SmoothStencil {
             len: 0,
+            corners: [CellId::MAX; 4],
             nodes: [0; 12],
             values: [0.0; 12],
             gradients: [Vec2::zeros(); 12],
