@@ -217,9 +217,9 @@ fn cases(options: &Options) -> Vec<Case> {
                  untimed steps (t = {:.4} s, {state}), then {steps} timed steps per round \
                  and thread count, the thread counts alternating",
                 if smooth {
-                    " (shape: Smooth(2), wall_ends: Split)"
+                    format!(" ({}", SILO_SMOOTH)
                 } else {
-                    " on linear triangles (shape: Linear, wall_ends: Held)"
+                    format!(" on linear triangles ({}", SILO_LINEAR)
                 },
                 warmup as f64 * dt
             ),
@@ -479,7 +479,7 @@ pub fn run(options: &Options) -> Result<()> {
     let mut json_rows = Vec::new();
     let first = measured.first().map(|m| m[0].median());
     // The linear silo's rate at each thread count, for the smooth row's ratio.
-    let shipped: Option<Vec<f64>> = cases
+    let linear: Option<Vec<f64>> = cases
         .iter()
         .zip(&measured)
         .find(|(c, _)| c.set == RowSet::Silo)
@@ -495,7 +495,7 @@ pub fn run(options: &Options) -> Result<()> {
             };
             let vs_first = match (case.set, first) {
                 (RowSet::Column, Some(f)) => format!(", {:.2}× the first row", row.rate() / f),
-                (RowSet::SiloSmooth, _) => match &shipped {
+                (RowSet::SiloSmooth, _) => match &linear {
                     Some(s) => format!(", {:.2}× the linear silo's", row.rate() / s[t]),
                     None => String::new(),
                 },

@@ -60,11 +60,11 @@ fn plane_silo_solves_to_the_tolerance_in_every_increment() {
 
 /// Peak kinetic energy over the first `steps` of the silo with its gate
 /// shut (nothing leaves), from the initial state `stress`, on the linear
-/// triangles the quasi-static state is solved on (`shape` as given).
-fn peak_kinetic_energy(stress: &str, shape: &str, steps: u32) -> f64 {
+/// triangles the quasi-static state is solved on.
+fn peak_kinetic_energy(stress: &str, steps: u32) -> f64 {
     let shipped = silo_text();
     assert!(shipped.contains(SHIPPED_SHAPE));
-    let text = with_stress(&shipped.replace(SHIPPED_SHAPE, shape), stress).replace(
+    let text = with_stress(&shipped.replace(SHIPPED_SHAPE, LINEAR), stress).replace(
         "flow_window: 0.1,",
         "flow_window: 0.1, gate_open_at: 100.0,",
     );
@@ -97,9 +97,9 @@ fn peak_kinetic_energy(stress: &str, shape: &str, steps: u32) -> f64 {
 #[test]
 fn a_run_from_the_quasi_static_state_stays_near_rest() {
     let steps = 800;
-    let fem = peak_kinetic_energy("QuasiStaticFem()", LINEAR, steps);
-    let janssen = peak_kinetic_energy("Janssen(friction_angle: 29.38)", LINEAR, steps);
-    let zero = peak_kinetic_energy("Zero", LINEAR, steps);
+    let fem = peak_kinetic_energy("QuasiStaticFem()", steps);
+    let janssen = peak_kinetic_energy("Janssen(friction_angle: 29.38)", steps);
+    let zero = peak_kinetic_energy("Zero", steps);
     println!("peak kinetic energy over 0.1 s: quasi-static {fem:.3e}, Janssen {janssen:.3e}, stress-free {zero:.3e} J/m");
     assert!(
         fem < 0.01 * zero,

@@ -41,7 +41,7 @@
 //! continuous as a particle moves from cell to cell.
 //!
 //! The stencil has one entry per distinct node of the cells the corners
-//! lie in (three to twelve; typically four to six).
+//! lie in (three to twelve).
 
 use crate::locate::LOCATE_TOL;
 use crate::{CellId, Mesh, MeshError, NodeId, ShapeStencil, TriMesh, Vec2};

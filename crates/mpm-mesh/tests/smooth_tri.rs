@@ -77,6 +77,46 @@ proptest! {
     }
 }
 
+proptest! {
+    /// A stencil moved to `x` from another point's (`relocate`, which
+    /// tries the corners' cells of the last stencil first) holds the same
+    /// weights and gradients as one filled at `x` afresh, to rounding
+    /// (a corner on an edge may be taken from either cell): the hint
+    /// only saves the walk. Points up to a cell apart and farther.
+    #[test]
+    fn a_relocated_stencil_is_the_fresh_one(
+        x in 0.0f64..1.0, y in 0.0f64..1.0, dx in -0.15f64..0.15, dy in -0.15f64..0.15,
+    ) {
+        let (p, q) = (Vec2::new(x, y), Vec2::new(x + dx, y + dy));
+        prop_assume!(in_domain(p) && in_domain(q));
+        let mesh = SmoothTri::new(holed_square(), 2).unwrap();
+        let mut cell = mesh.locate(p, None).unwrap();
+        let mut moved = mesh.stencil(cell, p);
+        prop_assert!(mesh.relocate(q, &mut cell, &mut moved));
+        let fresh = mesh.stencil(mesh.locate(q, None).unwrap(), q);
+        let weights = |st: &<SmoothTri as Mesh>::Stencil| {
+            let mut w: Vec<(u32, f64, Vec2)> = st
+                .nodes()
+                .iter()
+                .zip(st.values())
+                .zip(st.gradients(&()))
+                .map(|((&k, &v), &g)| (k, v, g))
+                .collect();
+            w.sort_by_key(|e| e.0);
+            w
+        };
+        let (a, b) = (weights(&moved), weights(&fresh));
+        // Nodes of weight zero may differ (a corner on an edge).
+        let total = |w: &[(u32, f64, Vec2)], k: u32| {
+            w.iter().filter(|e| e.0 == k).fold((0.0, Vec2::zeros()), |(v, g), e| (v + e.1, g + e.2))
+        };
+        for &(k, _, _) in a.iter().chain(&b) {
+            let ((va, ga), (vb, gb)) = (total(&a, k), total(&b, k));
+            prop_assert!((va - vb).abs() < 1e-9 && (ga - gb).norm() < 1e-6, "node {k}: {va} {ga:?} against {vb} {gb:?}");
+        }
+    }
+}
+
 /// Along a line across the mesh, in steps of 1e-4 (a thousandth of an
 /// element), the smooth weights and gradients of every node change by at
 /// most a few times the step over the box's size: no jump where the point
