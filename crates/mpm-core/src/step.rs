@@ -20,7 +20,7 @@
 use std::ops::Range;
 
 use mpm_contact::WallPass;
-use mpm_mesh::{Mesh, Vec2};
+use mpm_mesh::{Mesh, ShapeStencil, Vec2};
 use rayon::prelude::*;
 
 use crate::damping::Damping;
@@ -459,6 +459,78 @@ impl<K: Kinematics, M: Mesh, T: Transfer> Simulation<K, M, T> {
         remove_at(&mut self.stencils[g], gone);
     }
 
+    /// Particles that left the mesh through an active wall go back onto
+    /// it: a particle beyond a wall edge at one of its stencil's nodes,
+    /// within the edge's length (the deepest such edge), is put back
+    /// on the edge's line, a millionth of the mesh's smallest height inside, and
+    /// its velocity into the wall dropped. With smooth shape functions a
+    /// particle beside a wall takes a share of the velocity of nodes off
+    /// the wall, which move towards it as the material compacts (and of
+    /// the free copy beside a split end), and steps a hair through it
+    /// (docs/equations.md §Walls that return a particle); on linear
+    /// triangles a particle's velocity at a held edge has no normal part.
+    /// Returns the particles still lost.
+    fn return_to_walls(&mut self, g: usize, lost: Vec<usize>) -> Vec<usize> {
+        let t = self.clock.time();
+        let inside = 1e-6 * self.mesh.min_height();
+        let mut still = Vec::new();
+        for i in lost {
+            let p = self.groups[g].particles();
+            let x = p.position[i];
+            let nodes = self.stencils[g][i].nodes();
+            // The wall edges at the stencil's nodes the particle lies
+            // beyond, within the edge's length: the deepest. (It may
+            // have left through the next edge of a wall node its box
+            // reaches, whose far node its stencil does not hold.)
+            let mut deepest: Option<(f64, Vec2)> = None;
+            for wall in self.walls.iter().filter(|w| w.is_active(t)) {
+                for e in wall.nodes().windows(2) {
+                    let (a, b) = (&e[0], &e[1]);
+                    if a.node == b.node || !(nodes.contains(&a.node) || nodes.contains(&b.node)) {
+                        continue;
+                    }
+                    let ab = b.position - a.position;
+                    let len2 = ab.norm_squared();
+                    let n = Vec2::new(ab.y, -ab.x) / len2.sqrt();
+                    // The edge's outward normal, the side its nodes' normals face.
+                    let n = if n.dot(&(a.normal + b.normal)) < 0.0 {
+                        -n
+                    } else {
+                        n
+                    };
+                    let along = (x - a.position).dot(&ab) / len2;
+                    let depth = (x - a.position).dot(&n);
+                    if (0.0..=1.0).contains(&along)
+                        && depth > 0.0
+                        && deepest.is_none_or(|(d, _)| depth > d)
+                    {
+                        deepest = Some((depth, n));
+                    }
+                }
+            }
+            let Some((depth, n)) = deepest else {
+                still.push(i);
+                continue;
+            };
+            let back = x - n * (depth + inside);
+            let mut cell = p.cell[i];
+            let mut stencil = self.stencils[g][i];
+            if self.mesh.relocate(back, &mut cell, &mut stencil) {
+                let p = self.groups[g].particles_mut();
+                p.position[i] = back;
+                p.cell[i] = cell;
+                let vn = p.velocity[i].dot(&n);
+                if vn > 0.0 {
+                    p.velocity[i] -= n * vn;
+                }
+                self.stencils[g][i] = stencil;
+            } else {
+                still.push(i);
+            }
+        }
+        still
+    }
+
     /// Sinks: remove the particles they take; returns how many.
     fn discharge(&mut self) -> usize {
         let mut removed = 0;
@@ -513,6 +585,10 @@ impl<K: Kinematics, M: Mesh, T: Transfer> Simulation<K, M, T> {
                 continue;
             }
             let lost: Vec<usize> = outcomes.into_iter().map(|(i, _)| i).collect();
+            let lost = self.return_to_walls(g, lost);
+            if lost.is_empty() {
+                continue;
+            }
             let mesh = &self.mesh;
             let p = self.groups[g].particles();
             // The centre of the cell each lost particle left from (its cell

@@ -421,16 +421,8 @@ fn finish<'a, K: Kinematics>(
         } else {
             2.0 * b
         }),
-        // The whole catch region, from the outlet level down, and the
-        // outlet's lips: the cells within an element of its edges, above
-        // the floor, from which a particle at the floor's end may step
-        // through it into the outlet (with smooth shape functions its
-        // velocity there takes a share of the free nodes' beyond the edge;
-        // docs/equations.md §Wall ends).
-        catch: Some((
-            (if half { x0 - 1e-9 } else { x0 - s.size }, -d - 1e-9),
-            (b + s.size, s.size),
-        )),
+        // The whole catch region, from the outlet level down.
+        catch: Some(((x0 - 1e-9, -d - 1e-9), (b + 1e-9, 0.0))),
     };
     Ok(Expanded {
         holes_at: Vec::new(),

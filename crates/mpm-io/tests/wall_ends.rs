@@ -105,3 +105,29 @@ fn smooth_shape_functions_run_a_silo_and_are_refused_on_a_grid() {
     let e = error(&with_solver(&grid, "shape: Smooth(2)"));
     assert!(e.to_string().contains("solver.shape"), "{e}");
 }
+
+/// The seed's filling (`scenarios/filling.ron`) on smooth shape functions
+/// to 2.5 s: portions land on the floor and compact the fill there, the
+/// nodes above the floor move towards it, and a particle whose box reaches
+/// them steps a hair through the floor; the wall puts it back
+/// (docs/equations.md §Walls that return a particle). Without that the run
+/// stops at 2.31 s with a particle that left the mesh through the floor
+/// (`lost_particles` is an error in the file); with it, none leaves.
+#[test]
+fn a_smooth_filling_keeps_its_particles_on_the_floor() {
+    let text = shipped("filling.ron")
+        .replace("time: (t_end: 45.0,", "time: (t_end: 2.5,")
+        .replace(
+            "gap_closing: Some((time: 0.05, tolerance: 0.3))),",
+            "gap_closing: Some((time: 0.05, tolerance: 0.3)), shape: Smooth(2)),",
+        );
+    assert!(text.contains("t_end: 2.5,") && text.contains("Smooth(2)"));
+    let mut b = load(&text).unwrap_or_else(|e| panic!("{e}"));
+    let t_end = b.t_end;
+    while b.solver.time() < t_end - 1e-9 {
+        b.solver.step().unwrap_or_else(|e| panic!("{e}"));
+    }
+    let m = b.solver.mass_balance();
+    assert!(m.released_count > 1000, "{m:?}");
+    assert_eq!((m.removed_count, m.discharged_count), (0, 0), "{m:?}");
+}
