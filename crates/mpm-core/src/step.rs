@@ -387,11 +387,7 @@ impl<K: Kinematics, M: Mesh, T: Transfer> Simulation<K, M, T> {
             .enumerate()
             .with_min_len(crate::NODE_MIN_LEN)
             .for_each(|(i, f)| {
-                *f = if mass[i] >= cutoff {
-                    velocity[i]
-                } else {
-                    remapped[i]
-                };
+                *f = crate::transfer::gradient_velocity(mass[i], cutoff, velocity[i], remapped[i]);
             });
         let field = &grid.gradient_field;
         let gradients = self.mesh.gradient_table();

@@ -147,6 +147,19 @@ pub struct ApicState {
 pub struct AffineVelocity(pub Matrix2<f64>);
 
 /// `ε(M) = M_yx − M_xy`.
+/// The nodal velocity a particle's APIC gradient is taken from at a node
+/// of `mass`: `v*` from `cutoff` (the low-mass fraction of the largest
+/// nodal mass) up, the re-mapped `v**` below it (module docs, §Nodes with
+/// little mass).
+#[inline(always)]
+pub(crate) fn gradient_velocity(mass: f64, cutoff: f64, v_star: Vec2, remapped: Vec2) -> Vec2 {
+    if mass >= cutoff {
+        v_star
+    } else {
+        remapped
+    }
+}
+
 #[inline(always)]
 fn skew(m: &Matrix2<f64>) -> f64 {
     m[(1, 0)] - m[(0, 1)]
@@ -247,5 +260,25 @@ impl mpm_checkpoint::Record for ApicState {
             gradient: r.get()?,
             spin: r.f64()?,
         })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The cut-off at the default fraction: a node of a heap's free
+    /// surface, below 0.3 of the largest nodal mass, gives its gradient
+    /// the re-mapped velocity; a node at or above it keeps `v*`.
+    #[test]
+    fn a_light_node_gives_the_gradient_its_remapped_velocity() {
+        let (v_star, remapped) = (Vec2::new(3.0, -1.0), Vec2::new(0.5, 0.25));
+        let largest = 2.0;
+        let cutoff = Apic::default().low_mass_fraction * largest;
+        assert_eq!(gradient_velocity(0.59, cutoff, v_star, remapped), remapped);
+        assert_eq!(gradient_velocity(0.6, cutoff, v_star, remapped), v_star);
+        assert_eq!(gradient_velocity(largest, cutoff, v_star, remapped), v_star);
+        // An empty node (no mass) never keeps a `v*`.
+        assert_eq!(gradient_velocity(0.0, cutoff, v_star, remapped), remapped);
     }
 }

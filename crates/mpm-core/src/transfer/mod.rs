@@ -16,6 +16,7 @@
 mod apic;
 mod pic_flip;
 
+pub(crate) use apic::gradient_velocity;
 pub use apic::{AffineVelocity, Apic};
 pub use pic_flip::PicFlip;
 
