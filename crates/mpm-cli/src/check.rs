@@ -1,6 +1,6 @@
 //! `mpm check SCENARIO`: validate a scenario, say what would run, and
 //! estimate what the run will cost from a few of its steps timed here
-//! ([`mpm_io::cost::estimate`]).
+//! ([`mpm_io::cost::estimate()`]).
 
 use std::path::Path;
 use std::process::ExitCode;

@@ -186,7 +186,7 @@ impl Smoother {
     /// densities around it, as an added volumetric increment
     /// `relax (ln ρ_P − Σ N_I ⟨ln ρ⟩_I)`: see [`density_relaxation`].
     /// Particles dilated below their initial density take no part, in the
-    /// averages or the increments ([`relaxes`]).
+    /// averages or the increments (`relaxes`).
     ///
     /// With `gap = Some((grid, share, closing))`, also add the dilation
     /// of particles denser than the grid around them

@@ -3,19 +3,19 @@
 //!
 //! | phase | method | extension point |
 //! |---|---|---|
-//! | sources | [`Simulation::release`] | [`Source`](crate::Source) |
-//! | time step | [`Simulation::choose_dt`] | [`TimeController`](crate::TimeController) |
-//! | stencils (after particles were added) | [`Simulation::build_stencils`] | [`Mesh`](mpm_mesh::Mesh) |
-//! | P2G | [`Simulation::particle_to_grid`] (`p2g.rs`) | [`Transfer::carried`] |
-//! | grid update | [`Simulation::update_grid`] (`grid_update.rs`) | [`ContactLaw`](mpm_contact::ContactLaw) of each wall |
-//! | G2P velocities | [`Simulation::grid_to_particle`] | [`Transfer::gather`] |
-//! | re-map (MUSL) | [`Simulation::remap`] | |
-//! | strain, move and relocation (the next step's cells and stencils, kept aside) | [`Simulation::strain_and_move`] (`g2p.rs`) | [`Kinematics`], [`Transfer::strain_field`], [`Mesh::relocate`](mpm_mesh::Mesh) |
-//! | volumetric average | [`Simulation::average_volumetric`] (`smoothing.rs`) | |
-//! | volumes, stress update (and the stability check of stress and volume) | [`Simulation::update_stress`] (`group.rs`) | [`Material`](mpm_constitutive::Material) |
-//! | clock | [`Clock::advance`](crate::Clock) | |
-//! | stability and lost particles (the relocated cells and stencils become the particles' own) | [`Simulation::relocate`] | |
-//! | sinks | [`Simulation::discharge`] | [`Sink`](crate::Sink) |
+//! | sources | `Simulation::release` | [`Source`](crate::Source) |
+//! | time step | `Simulation::choose_dt` | [`TimeController`](crate::TimeController) |
+//! | stencils (after particles were added) | `Simulation::build_stencils` | [`Mesh`] |
+//! | P2G | `Simulation::particle_to_grid` (`p2g.rs`) | [`Transfer::carried`] |
+//! | grid update | `Simulation::update_grid` (`grid_update.rs`) | [`ContactLaw`](mpm_contact::ContactLaw) of each wall |
+//! | G2P velocities | `Simulation::grid_to_particle` | [`Transfer::gather`] |
+//! | re-map (MUSL) | `Simulation::remap` | |
+//! | strain, move and relocation (the next step's cells and stencils, kept aside) | `Simulation::strain_and_move` (`g2p.rs`) | [`Kinematics`], [`Mesh::relocate`](mpm_mesh::Mesh) |
+//! | volumetric average | `Simulation::average_volumetric` (`smoothing.rs`) | |
+//! | volumes, stress update (and the stability check of stress and volume) | `Simulation::update_stress` (`group.rs`) | [`Material`](mpm_constitutive::Material) |
+//! | clock | [`Clock::advance`](crate::Clock::advance) | |
+//! | stability and lost particles (the relocated cells and stencils become the particles' own) | `Simulation::relocate` | |
+//! | sinks | `Simulation::discharge` | [`Sink`](crate::Sink) |
 
 use std::ops::Range;
 

@@ -8,7 +8,7 @@
 //!    of another scenario that goes on from it ([`read_other`]) is on the
 //!    same mesh;
 //! 3. the run loop's place and the writer's series, tractions, snapshot
-//!    list and flow-rate history ([`crate::run`]);
+//!    list and flow-rate history ([`crate::run()`]);
 //! 4. the simulation's state ([`mpm_core::checkpoint`]);
 //! 5. an FNV-1a hash (`u64`) of all the bytes before it, so that a damaged
 //!    file is refused rather than read as another state.

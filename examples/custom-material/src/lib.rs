@@ -6,7 +6,7 @@
 //! RON name `VonMises` next to the shipped laws ([`registry`]); scenarios
 //! then write `law: VonMises(young: 1.0e6, poisson: 0.3, yield_stress:
 //! 2.0e3)` and run through the stock [`mpm_io::load_str`] and
-//! [`mpm_io::run`], unchanged.
+//! [`mpm_io::run()`], unchanged.
 //!
 //! The law is isotropic, so it is objective by construction: the core
 //! rotates the old stress with the Jaumann (Hughes–Winget) rotation before

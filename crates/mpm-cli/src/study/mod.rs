@@ -55,8 +55,8 @@ pub struct StudyArgs {
     /// run of the same problem. Default: finest.
     #[arg(long, value_name = "finest|last|RUN")]
     reference: Option<String>,
-    /// The study folder: study.json, variants/<run>.ron, runs/<run>/,
-    /// logs/<run>.log, study.csv, study.md and error_*.png.
+    /// The study folder: `study.json`, `variants/<run>.ron`, `runs/<run>/`,
+    /// `logs/<run>.log`, `study.csv`, `study.md` and `error_*.png`.
     #[arg(long, required_unless_present = "collect")]
     out: Option<PathBuf>,
     /// Runs at once (default: as many as cores). On the 2-core machine of

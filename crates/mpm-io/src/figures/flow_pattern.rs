@@ -81,7 +81,7 @@ pub(crate) fn draw_flow_pattern(
     )
 }
 
-/// The most panels [`draw_flow_pattern_panels`] draws.
+/// The most panels `draw_flow_pattern_panels` draws.
 pub const MOST_PANELS: usize = 6;
 
 /// Height of the figure title's strip above the panels (pixels).

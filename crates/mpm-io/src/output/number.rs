@@ -1,6 +1,6 @@
 //! Text forms of `f64` values: exact in the CSV, PVD and VTK headers
 //! ([`format_f64`]), short on figures and in the report ([`tick_label`],
-//! [`pa_text`]).
+//! `pa_text`).
 
 /// Shortest text that parses back to exactly `v` (Rust's round-trip
 /// formatting), in plain notation for moderate magnitudes and scientific
