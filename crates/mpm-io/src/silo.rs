@@ -56,6 +56,14 @@ pub struct SiloSpec<'a> {
     pub size: f64,
     #[serde(default = "default_min_angle")]
     pub min_angle: f64,
+    /// Every wall and boundary piece divided evenly (`⌈ℓ / h⌉` equal
+    /// edges), none split by the mesh's refinement
+    /// ([`mpm_mesh::MeshOptions::even_boundary`]): the wall nodes stand at
+    /// equal spacing, and the wall pressures in flow scatter less from node
+    /// to node (docs/accuracy-vs-speed.md §Wall pressures node to node).
+    /// Default `false`.
+    #[serde(default)]
+    pub even_boundary: bool,
     /// The contact law of every wall (bin, hopper, bottom, inserts,
     /// partitions), from the wall-law registry as a wall's `law:`.
     #[serde(borrow)]
@@ -433,7 +441,7 @@ fn finish<'a, K: Kinematics>(
             constraints: vec![vec![(x0, 0.0), (b, 0.0)]],
             size: s.size,
             min_angle: s.min_angle,
-            even_boundary: false,
+            even_boundary: s.even_boundary,
         },
         walls,
         partitions,

@@ -33,6 +33,7 @@ mod restart;
 mod run_lifecycle;
 mod saved_state;
 mod shipped_scenarios;
+mod silo_mesh;
 mod silo_options;
 mod solver_defaults;
 mod sources;
