@@ -391,8 +391,15 @@ fn real_main() -> Result<ExitCode> {
                     .traction_max
                     .first()
                     .map(|m| format!(
-                        "sigma {:.0} Pa, tau {:.0} Pa (interior nodes: {:.0}, {:.0})",
-                        m.sigma_max, m.tau_max, m.sigma_max_interior, m.tau_max_interior
+                        "sigma {:.0} Pa, tau {:.0} Pa (interior nodes: {:.0}, {:.0}; over bands of \
+                         {} m: {:.0}, {:.0})",
+                        m.sigma_max,
+                        m.tau_max,
+                        m.sigma_max_interior,
+                        m.tau_max_interior,
+                        summary.traction_band,
+                        m.sigma_max_band,
+                        m.tau_max_band
                     ))
                     .unwrap_or_else(|| {
                         "none at t = 0 (only a quasi-static solve gives them there; a run \

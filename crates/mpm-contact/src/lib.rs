@@ -20,13 +20,15 @@
 //!   optionally bilateral for symmetry lines) and [`Rough`] (no slip).
 //! - [`WallPass`] is the object-safe per-wall pass, implemented by
 //!   [`Wall<L>`] with a generic inner loop; it also recovers
-//!   [`WallTraction`]s for the wall diagrams. [`SharedNodes::enforce`]
+//!   [`WallTraction`]s for the wall diagrams; [`banded_tractions`] averages
+//!   them over a band of the wall, as a wall panel feels them. [`SharedNodes::enforce`]
 //!   runs the active walls' passes once per step, the nodes several
 //!   entries share (corners) normals first, then friction.
 //! - [`params`]: the laws' parameters as scenarios give them (degrees) and
 //!   the [`WallLawParams`] trait a registry builds laws through, in a
 //!   [`WallContext`].
 
+pub mod band;
 pub mod error;
 pub mod law;
 pub mod momentum_coulomb;
@@ -39,6 +41,7 @@ pub mod shared_nodes;
 pub mod smooth;
 pub mod wall_nodes;
 
+pub use band::{banded_tractions, faces};
 pub use error::WallError;
 pub use law::{approach, check_friction, tangent, ContactForce, ContactLaw, Support};
 pub use momentum_coulomb::MomentumCoulomb;

@@ -5,6 +5,7 @@
 //! dependencies built). Run one file's tests with, for example,
 //! `cargo test --release -p mpm-contact --test integration incline::`.
 
+mod band;
 mod incline;
 mod laws;
 mod pass;

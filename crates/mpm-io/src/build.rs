@@ -17,7 +17,7 @@ use crate::error::{BuildError, Location, ScenarioError};
 use crate::fill::{seeds_on, shape_polygon};
 use crate::geometry_checks::{check_apart, check_inside, check_simple, Corners};
 use crate::key_path;
-use crate::locate::KeyPath;
+use crate::locate::{Key, KeyPath};
 use crate::output::OwnedParticleFrame;
 use crate::registry::{Laws, MaterialRegistry};
 use crate::run_mesh::RunMesh;
@@ -40,6 +40,12 @@ pub struct Built {
     /// with an adaptive step (the run ends when the time reaches `t_end`).
     pub planned_steps: Option<u64>,
     pub output: OutputSpec,
+    /// The length of the bands the wall tractions are averaged over (m;
+    /// `output.traction_band` or its default, [`crate::scenario::band_length`]).
+    pub traction_band: f64,
+    /// The walls whose loads `series.csv` gives (indices into the
+    /// solver's walls): a silo's inserts and partitions.
+    pub load_walls: Vec<usize>,
     pub outlet: Option<OutletSpec>,
     pub reference: Option<ReferenceSpec>,
     /// Wall polylines and the outlet box, for pictures.
@@ -923,6 +929,24 @@ fn build_with<K: Kinematics, M: RunMesh, T: Transfer>(
         t_end: sc.time.t_end,
         planned_steps: planned.then_some(steps),
         output: sc.output,
+        traction_band: crate::scenario::band_length(
+            &sc.output,
+            sc.silo.as_ref().map(|s| s.half_width),
+            (bounding_box.0 .0, bounding_box.1 .0),
+            sc.kinematics == KinematicsKind::Axisymmetric,
+        ),
+        load_walls: scene
+            .walls
+            .iter()
+            .enumerate()
+            .filter(|(_, (_, at))| {
+                matches!(
+                    at.keys(),
+                    [Key::Field("silo"), Key::Field("inserts" | "partitions"), ..]
+                )
+            })
+            .map(|(k, _)| k)
+            .collect(),
         outlet: scene.outlet,
         reference: sc.reference.clone(),
         geometry: Geometry {

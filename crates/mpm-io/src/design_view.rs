@@ -376,6 +376,8 @@ mod tests {
             y,
             sigma_n,
             tau,
+            sigma_n_band: None,
+            tau_band: None,
         }
     }
 

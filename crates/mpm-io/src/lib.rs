@@ -36,6 +36,7 @@ pub mod silo_design;
 pub mod solver_settings;
 pub(crate) mod value_checks;
 pub mod wall_laws;
+pub mod wall_loads;
 pub(crate) mod walls;
 
 pub use build::{build, build_from, parse, BuildInfo, Built, SavedState};

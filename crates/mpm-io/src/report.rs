@@ -307,12 +307,22 @@ pub fn render_with(s: &SummaryFile, design: &str, figures: &[String]) -> String 
     if s.traction_max.is_empty() {
         let _ = writeln!(md, "No walls: no wall tractions.\n");
     } else {
+        let banded = s.traction_max.iter().any(|r| r.sigma_max_band.is_some());
+        let band = match s.traction_band {
+            Some(b) if banded => format!(
+                "; banded: averaged over {} m of wall, as a wall panel feels them",
+                tick_label(b)
+            ),
+            _ => String::new(),
+        };
         let _ = writeln!(
             md,
-            "Largest wall tractions of the run at each output (Pa; interior: away from corners and wall ends):\n\n| t (s) | σ_max | τ_max | σ_max interior | τ_max interior |\n|---|---|---|---|---|"
+            "Largest wall tractions of the run at each output (Pa; interior: away from corners and wall ends{band}):\n\n| t (s) | σ_max | τ_max | σ_max interior | τ_max interior |{}\n|---|---|---|---|---|{}",
+            if banded { " σ_max banded | τ_max banded |" } else { "" },
+            if banded { "---|---|" } else { "" },
         );
         for r in &s.traction_max {
-            let _ = writeln!(
+            let _ = write!(
                 md,
                 "| {} | {} | {} | {} | {} |",
                 num(Some(r.t)),
@@ -321,6 +331,10 @@ pub fn render_with(s: &SummaryFile, design: &str, figures: &[String]) -> String 
                 pa(r.sigma_max_interior),
                 pa(r.tau_max_interior)
             );
+            if banded {
+                let _ = write!(md, " {} | {} |", pa(r.sigma_max_band), pa(r.tau_max_band));
+            }
+            md.push('\n');
         }
         md.push('\n');
     }
@@ -380,6 +394,8 @@ mod tests {
                     tau_max: 10.0,
                     sigma_max_interior: None,
                     tau_max_interior: None,
+                    sigma_max_band: None,
+                    tau_max_band: None,
                 },
                 TractionMaxRow {
                     t: 0.49,
@@ -387,8 +403,11 @@ mod tests {
                     tau_max: 30.0,
                     sigma_max_interior: Some(150.0),
                     tau_max_interior: Some(15.0),
+                    sigma_max_band: Some(120.0),
+                    tau_max_band: Some(12.0),
                 },
             ],
+            traction_band: Some(0.04),
             reference: Some(ReferenceFile {
                 source: Some("seed".into()),
                 flow_rate: Some(1000.0),
@@ -405,7 +424,9 @@ mod tests {
             md.contains("| 0.5 | 0.49 | 150 | 400 | 0.375 | 15 | 60 | 0.250 |"),
             "{md}"
         );
-        assert!(md.contains("| 0 | 100 | 10 | — | — |"), "{md}");
+        assert!(md.contains("| 0 | 100 | 10 | — | — | — | — |"), "{md}");
+        assert!(md.contains("| 0.49 | 200 | 30 | 150 | 15 | 120 | 12 |"), "{md}");
+        assert!(md.contains("banded: averaged over 0.04 m of wall"), "{md}");
         assert!(md.contains("| run (mean) | — | |"), "{md}");
         assert!(md.contains("| seed | 1000 | — |"), "{md}");
         assert!(md.contains("| particles | — (at the end: —) |"), "{md}");
@@ -419,6 +440,8 @@ mod tests {
             tau_max: 0.1 * sigma_max,
             sigma_max_interior: None,
             tau_max_interior: None,
+            sigma_max_band: None,
+            tau_max_band: None,
         };
         let s = SummaryFile {
             completed: Some(false),

@@ -11,7 +11,7 @@ use std::time::Instant;
 
 use mpm_constitutive::UpdateCounts;
 use mpm_core::observers::{
-    velocity_profile, FlowRate, TractionMax, TractionWindow, VelocityProfile,
+    velocity_profile, FlowRate, TractionMax, TractionWindow, VelocityProfile, WallLoads,
 };
 use mpm_core::{MassBalance, Observables, Solver, StepError};
 use mpm_mesh::Mesh;
@@ -44,6 +44,20 @@ pub const SERIES_COLUMNS: &[&str] = &[
     "mass_removed",
     "mass_discharged",
     "flow_rate",
+];
+
+/// The columns of `wall_tractions.csv`: the nodal tractions (the first
+/// seven, as they were first written), then the banded ones.
+pub const TRACTION_COLUMNS: &[&str] = &[
+    "t",
+    "wall",
+    "s",
+    "x",
+    "y",
+    "sigma_n",
+    "tau",
+    "sigma_n_band",
+    "tau_band",
 ];
 
 /// Where the run stands, for a progress display.
@@ -118,6 +132,11 @@ pub struct Summary {
     pub symmetry_factor: f64,
     /// Largest wall tractions (Pa, compression positive) at each output.
     pub traction_max: Vec<TractionMax>,
+    /// The length of the bands the banded tractions are averaged over (m).
+    pub traction_band: f64,
+    /// The loads on the silo's inserts and partitions, filled and in
+    /// discharge ([`crate::wall_loads`]; `series.csv` has them over time).
+    pub wall_loads: Vec<crate::wall_loads::WallLoad>,
     /// Beverloo's rate for the outlet (same unit as the flow rate).
     pub beverloo: Option<f64>,
     /// The flow pattern in numbers: at each output time, the mean vertical
@@ -428,6 +447,9 @@ pub fn run_with(
         let first = solver.observe();
         state.mass_initial = first.mass;
         writer.flow.sample(0.0, 0.0);
+        if let Some(forces) = &built.initial_forces {
+            writer.loads.set(solver.walls(), forces);
+        }
         writer.record(&first, solver);
         // A quasi-static initial state has its walls' forces at t = 0;
         // otherwise they are averaged over the first window of the run.
@@ -473,6 +495,9 @@ pub fn run_with(
             None => t >= t_end - 1e-9 * dt,
         };
         writer.flow.sample(t, solver.mass_discharged());
+        if !writer.load_names.is_empty() {
+            writer.loads.accumulate(solver.walls());
+        }
         let next_output = if snap_every > 0.0 {
             next_snap.min(t_end)
         } else {
@@ -604,6 +629,19 @@ pub fn run_with(
         flow_rate_unit: kinematics.flow_rate_unit,
         symmetry_factor: factor,
         traction_max: writer.traction_max.clone(),
+        traction_band: built.traction_band,
+        wall_loads: crate::wall_loads::wall_loads(
+            &writer.load_names,
+            writer.axisymmetric,
+            built
+                .geometry
+                .walls
+                .iter()
+                .find(|w| w.name == crate::walls::GATE)
+                .and_then(|w| w.open_at)
+                .unwrap_or(0.0),
+            |name| writer.series.column(name),
+        ),
         beverloo: built.beverloo,
         velocity_profile: writer.profiles.clone(),
         reference: built.reference.clone(),
@@ -738,6 +776,14 @@ struct Writer {
     traction_max: Vec<TractionMax>,
     /// Wall forces summed over the averaging window before the next output.
     window: TractionWindow,
+    /// The length of the bands along the walls (m).
+    band: f64,
+    /// The loads on inserts and partitions since the last row, their
+    /// walls' names and whether the run is axisymmetric (no horizontal
+    /// load).
+    loads: WallLoads,
+    load_names: Vec<String>,
+    axisymmetric: bool,
     profiles: Vec<VelocityProfile>,
     /// The x range of the velocity profile's strips.
     x_range: (f64, f64),
@@ -749,15 +795,35 @@ impl Writer {
     /// What a run of `built` writes into `files`, nothing yet.
     fn new(built: &Built, files: &RunLayout) -> Writer {
         let factor = built.outlet.map_or(1.0, |o| o.symmetry_factor);
+        let walls = built.solver.walls();
+        let load_names: Vec<String> = built
+            .load_walls
+            .iter()
+            .map(|&k| walls[k].name().to_string())
+            .collect();
+        let axisymmetric = built.geometry.kinematics == <mpm_core::Axisymmetric as mpm_core::Kinematics>::NAME;
+        let load_columns: Vec<String> = load_names
+            .iter()
+            .flat_map(|n| crate::wall_loads::load_columns(n, axisymmetric))
+            .collect();
+        let columns: Vec<&str> = [SERIES_COLUMNS, SERIES_CONVENTION_COLUMNS]
+            .concat()
+            .into_iter()
+            .chain(load_columns.iter().map(String::as_str))
+            .collect();
         Writer {
             pvd: PvdCollection::new(files.particles_pvd()),
             files: files.clone(),
-            series: Series::new(&[SERIES_COLUMNS, SERIES_CONVENTION_COLUMNS].concat()),
+            series: Series::new(&columns),
+            loads: WallLoads::new(built.load_walls.clone()),
+            load_names,
+            axisymmetric,
             particles: built.output.particles,
             flow: FlowRate::new(built.outlet.map_or(0.1, |o| o.flow_window), factor),
-            tractions: String::from("t,wall,s,x,y,sigma_n,tau\n"),
+            tractions: format!("{}\n", TRACTION_COLUMNS.join(",")),
             traction_max: Vec::new(),
             window: TractionWindow::default(),
+            band: built.traction_band,
             profiles: Vec::new(),
             x_range: {
                 let ((x0, _), (x1, _)) = built.geometry.bounding_box;
@@ -777,6 +843,7 @@ impl Writer {
         w.put(&self.traction_max);
         w.put(&self.window);
         w.put(&self.profiles);
+        w.put(&self.loads);
     }
 
     /// Take back what [`Writer::save`] wrote.
@@ -794,6 +861,13 @@ impl Writer {
         self.traction_max = r.get()?;
         self.window = r.get()?;
         self.profiles = r.get()?;
+        let loads: WallLoads = r.get()?;
+        if loads.walls() != self.loads.walls() {
+            return Err(DecodeError::Mismatch(
+                "loads on other walls (another scenario's inserts and partitions)".into(),
+            ));
+        }
+        self.loads = loads;
         Ok(())
     }
 
@@ -824,7 +898,14 @@ impl Writer {
             discharged,
             rate,
         ];
-        self.series.push_row(&[&older[..], &conventions].concat());
+        let loads: Vec<f64> = self
+            .loads
+            .take(solver.walls())
+            .into_iter()
+            .flat_map(|f| if self.axisymmetric { vec![f.y] } else { vec![f.x, f.y] })
+            .collect();
+        self.series
+            .push_row(&[&older[..], &conventions, &loads].concat());
     }
 
     /// Append the wall tractions at this instant (averaged over the window
@@ -846,16 +927,18 @@ impl Writer {
         }
         let t = solver.time();
         let walls = solver.walls();
-        let (rows, max) = self.window.take(walls, t);
+        let (rows, max) = self.window.take(walls, t, self.band);
         for r in rows {
             self.tractions.push_str(&format!(
-                "{t},{},{},{},{},{},{}\n",
+                "{t},{},{},{},{},{},{},{},{}\n",
                 walls[r.wall].name(),
                 r.s,
                 r.x,
                 r.y,
                 r.sigma_n,
                 r.tau,
+                r.sigma_n_band,
+                r.tau_band,
             ));
         }
         self.traction_max.push(max);

@@ -679,6 +679,14 @@ pub struct OutputSpec {
     /// step's.
     #[serde(default = "default_traction_window")]
     pub traction_window: f64,
+    /// Wall tractions are also averaged over bands of this length along
+    /// the walls (m), as a wall panel feels them (`wall_tractions.csv`'s
+    /// `sigma_n_band`, `tau_band`). Default: a tenth of the bin's width
+    /// (`2 silo.half_width`) for a silo, else a tenth of the mesh's width
+    /// (twice its largest radius in axisymmetry); `0`: the nodal
+    /// tractions ([`band_length`]).
+    #[serde(default)]
+    pub traction_band: Option<f64>,
     /// The summary's velocity profile counts the particles above this
     /// height (m; default `0`, the outlet's level): e.g. the top of an
     /// insert, to see whether the whole section above it moves.
@@ -690,6 +698,24 @@ fn default_traction_window() -> f64 {
     0.01
 }
 
+/// The length of the bands `output.traction_band` asks for, or its
+/// default: a tenth of the bin's width, `2 half_width`, for a silo
+/// (`silo_half_width`), else a tenth of the mesh's width `x_max − x_min`
+/// (its diameter `2 x_max` in axisymmetry).
+pub fn band_length(
+    output: &OutputSpec,
+    silo_half_width: Option<f64>,
+    (x_min, x_max): (f64, f64),
+    axisymmetric: bool,
+) -> f64 {
+    let width = match silo_half_width {
+        Some(w) => 2.0 * w,
+        None if axisymmetric => 2.0 * x_max,
+        None => x_max - x_min,
+    };
+    output.traction_band.unwrap_or(0.1 * width)
+}
+
 impl Default for OutputSpec {
     fn default() -> Self {
         OutputSpec {
@@ -697,6 +723,7 @@ impl Default for OutputSpec {
             series_every: 0.0,
             particles: true,
             traction_window: default_traction_window(),
+            traction_band: None,
             profile_above: 0.0,
         }
     }

@@ -45,7 +45,8 @@ pub(crate) fn check_gravity(g: Point, allow_strong: bool) -> Result<(), BuildErr
     Ok(())
 }
 
-/// The output intervals must be times `≥ 0`.
+/// The output intervals must be times `≥ 0`, the traction band a length
+/// `≥ 0`.
 pub(crate) fn check_output(o: &OutputSpec) -> Result<(), BuildError> {
     for (key, value, zero) in [
         ("every", o.every, "0 for the first and last snapshots only"),
@@ -62,6 +63,15 @@ pub(crate) fn check_output(o: &OutputSpec) -> Result<(), BuildError> {
                 format!("output.{key} must be a time ≥ 0 s (got {value}); {zero}"),
             ));
         }
+    }
+    if let Some(band) = o.traction_band.filter(|b| !(b.is_finite() && *b >= 0.0)) {
+        return Err(BuildError::at(
+            key_path!["output", "traction_band"],
+            format!(
+                "output.traction_band must be a length ≥ 0 m (got {band}); 0 for the nodal \
+                 tractions alone, or leave it out for a tenth of the bin's width"
+            ),
+        ));
     }
     if !o.profile_above.is_finite() {
         return Err(BuildError::at(

@@ -3,8 +3,8 @@
 //! [`STEPS`] steps, and the small whole runs of `tests/fingerprints/`, on
 //! two threads, must reproduce the figures recorded in
 //! `tests/fingerprints.txt` **bit for bit** — the summary's figures, the
-//! last row of `series.csv`, a digest of `wall_tractions.csv` and a digest
-//! of every particle's final state.
+//! last row of `series.csv`, a digest of `wall_tractions.csv` (its nodal
+//! columns) and a digest of every particle's final state.
 //!
 //! The fingerprints are regenerated only on purpose, by a commit that says
 //! why and by how much the results moved:
@@ -47,6 +47,20 @@ fn recorded_columns(series: &str) -> String {
         .take(SERIES_COLUMNS.len())
         .collect::<Vec<_>>()
         .join(",")
+}
+
+/// `wall_tractions.csv` in the columns it had when the fingerprints were
+/// recorded, the nodal tractions (the first seven of
+/// [`mpm_io::run::TRACTION_COLUMNS`]); the banded ones after them are
+/// drawn from these and are not fingerprinted. A wall's name holds no
+/// comma in the shipped scenarios.
+fn recorded_traction_columns(tractions: &str) -> String {
+    let mut header = tractions.lines().next().unwrap_or_default().split(',');
+    assert!(header.by_ref().take(7).eq(mpm_io::run::TRACTION_COLUMNS[..7].iter().copied()));
+    tractions
+        .lines()
+        .map(|l| l.split(',').take(7).collect::<Vec<_>>().join(",") + "\n")
+        .collect()
 }
 
 /// FNV-1a over 64-bit words.
@@ -104,8 +118,10 @@ fn fingerprint(file: &Path, registry: &MaterialRegistry) -> String {
     let series = std::fs::read_to_string(files.series_csv()).unwrap();
     line("series_last", recorded_columns(&series));
     let mut d = Digest::new();
-    if let Ok(t) = std::fs::read(files.wall_tractions_csv()) {
-        t.iter().for_each(|&b| d.word(b as u64));
+    if let Ok(t) = std::fs::read_to_string(files.wall_tractions_csv()) {
+        recorded_traction_columns(&t)
+            .bytes()
+            .for_each(|b| d.word(b as u64));
     }
     line("wall_tractions_digest", format!("{:016x}", d.0));
     let mut d = Digest::new();

@@ -28,8 +28,9 @@ fn a_gravity_that_is_not_a_number_is_refused_at_gravity() {
     }
 }
 
-/// `output.every` and `output.series_every` negative or NaN, at their
-/// keys (before: a negative `every` wrote one snapshot per step).
+/// `output.every`, `output.series_every`, `output.traction_window` and
+/// `output.traction_band` negative or NaN, at their keys (before: a
+/// negative `every` wrote one snapshot per step).
 #[test]
 fn negative_or_nan_output_intervals_are_refused_at_their_keys() {
     for (key, bad) in [
@@ -38,6 +39,8 @@ fn negative_or_nan_output_intervals_are_refused_at_their_keys() {
         ("series_every", "-0.01"),
         ("series_every", "NaN"),
         ("traction_window", "-1.0"),
+        ("traction_band", "-0.05"),
+        ("traction_band", "NaN"),
     ] {
         let text = GOOD.replace(
             "    time:",

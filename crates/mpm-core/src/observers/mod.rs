@@ -5,17 +5,21 @@
 //! - [`Observables`]: mass, momentum, angular momentum, energies and the
 //!   centre of mass of all particles ([`observe`]).
 //! - [`FlowRate`]: the discharge rate over a moving window.
-//! - [`TractionWindow`]: wall tractions averaged before each output, and
-//!   their maxima.
+//! - [`TractionWindow`]: wall tractions averaged before each output, over
+//!   bands of the walls beside the nodes, and their maxima.
+//! - [`WallLoads`]: the resultant forces on inserts and partitions,
+//!   averaged between the rows of the series.
 //! - [`velocity_profile()`]: the mean vertical velocity in strips across
 //!   the bin.
 
 mod flow_rate;
 mod velocity_profile;
+mod wall_loads;
 mod wall_tractions;
 
 pub use flow_rate::FlowRate;
 pub use velocity_profile::{velocity_profile, VelocityProfile, STRIPS};
+pub use wall_loads::WallLoads;
 pub use wall_tractions::{TractionMax, TractionRow, TractionWindow};
 
 use mpm_mesh::Vec2;

@@ -1,9 +1,11 @@
 //! Wall tractions for the diagrams: nodal contact forces averaged over a
 //! window of steps before each output (they fluctuate from step to step),
 //! turned into `σ_n` and `τ` by the node's tributary area
-//! (docs/equations.md §Frictional wall contact), and their maxima.
+//! (docs/equations.md §Frictional wall contact), beside them their means
+//! over a band of the wall ([`mpm_contact::banded_tractions`]), and their
+//! maxima.
 
-use mpm_contact::{ContactForce, Corner, WallPass, WallTraction};
+use mpm_contact::{banded_tractions, ContactForce, Corner, WallPass, WallTraction};
 
 /// One wall entry's traction at an output, compression positive as in
 /// the seed's diagrams.
@@ -16,12 +18,17 @@ pub struct TractionRow {
     pub y: f64,
     pub sigma_n: f64,
     pub tau: f64,
+    /// `σ_n` and `τ` averaged over the band of the wall centred here
+    /// ([`mpm_contact::banded_tractions`]).
+    pub sigma_n_band: f64,
+    pub tau_band: f64,
 }
 
 /// `σ_max` and `τ_max` over all walls at one output: over every wall
 /// node, and over the interior ones (not at a corner, nor at a wall's end
 /// such as the orifice edge), where a nodal reaction is not that of a
-/// stress singularity shared out over half an edge.
+/// stress singularity shared out over half an edge; and of the banded
+/// tractions over every wall node.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub struct TractionMax {
     pub t: f64,
@@ -29,6 +36,8 @@ pub struct TractionMax {
     pub tau_max: f64,
     pub sigma_max_interior: f64,
     pub tau_max_interior: f64,
+    pub sigma_max_band: f64,
+    pub tau_max_band: f64,
 }
 
 /// Sums of each wall entry's `(F_cN, F_T)` over the steps of the window.
@@ -63,26 +72,41 @@ impl TractionWindow {
     }
 
     /// The tractions at `t`, averaged over the window (the last step's
-    /// forces where the window is empty), and their maxima; the window
-    /// starts afresh.
-    pub fn take(&mut self, walls: &[Box<dyn WallPass>], t: f64) -> (Vec<TractionRow>, TractionMax) {
+    /// forces where the window is empty) and over bands of length `band`
+    /// along the walls, and their maxima; the window starts afresh.
+    pub fn take(
+        &mut self,
+        walls: &[Box<dyn WallPass>],
+        t: f64,
+        band: f64,
+    ) -> (Vec<TractionRow>, TractionMax) {
         let mut rows = Vec::new();
         let (mut smax, mut tmax, mut smax_in, mut tmax_in) = (0.0f64, 0.0f64, 0.0f64, 0.0f64);
+        let (mut smax_band, mut tmax_band) = (0.0f64, 0.0f64);
         for (k, w) in walls.iter().enumerate() {
             let length = w.nodes().iter().map(|n| n.arc_length).fold(0.0, f64::max);
-            for (i, (node, f)) in w.nodes().iter().zip(w.forces()).enumerate() {
-                let mean = match self.sums.get(k).and_then(|s| s.get(i)) {
+            let means: Vec<ContactForce> = w
+                .forces()
+                .iter()
+                .enumerate()
+                .map(|(i, f)| match self.sums.get(k).and_then(|s| s.get(i)) {
                     Some(&(n, t)) if self.steps > 0 => ContactForce {
                         normal: n / self.steps as f64,
                         tangential: t / self.steps as f64,
                     },
                     _ => *f,
-                };
-                let traction = WallTraction::at(node, &mean);
+                })
+                .collect();
+            let banded = banded_tractions(w.nodes(), &means, band);
+            for (node, (mean, banded)) in w.nodes().iter().zip(means.iter().zip(banded)) {
+                let traction = WallTraction::at(node, mean);
                 // Reported compression positive, as the seed's diagrams.
                 let (sigma, tau) = (-traction.sigma_n, traction.tau);
+                let (sigma_band, tau_band) = (-banded.sigma_n, banded.tau);
                 smax = smax.max(sigma);
                 tmax = tmax.max(tau.abs());
+                smax_band = smax_band.max(sigma_band);
+                tmax_band = tmax_band.max(tau_band.abs());
                 let end = 1e-9 * length.max(1.0);
                 if node.corner == Corner::None
                     && node.arc_length > end
@@ -98,6 +122,8 @@ impl TractionWindow {
                     y: node.position.y,
                     sigma_n: sigma,
                     tau,
+                    sigma_n_band: sigma_band,
+                    tau_band,
                 });
             }
         }
@@ -109,6 +135,8 @@ impl TractionWindow {
             tau_max: tmax,
             sigma_max_interior: smax_in,
             tau_max_interior: tmax_in,
+            sigma_max_band: smax_band,
+            tau_max_band: tmax_band,
         };
         (rows, max)
     }
@@ -136,16 +164,21 @@ impl mpm_checkpoint::Record for TractionMax {
             self.tau_max,
             self.sigma_max_interior,
             self.tau_max_interior,
+            self.sigma_max_band,
+            self.tau_max_band,
         ]);
     }
     fn read(r: &mut mpm_checkpoint::Reader) -> Result<TractionMax, mpm_checkpoint::DecodeError> {
-        let [t, sigma_max, tau_max, sigma_max_interior, tau_max_interior] = r.get::<[f64; 5]>()?;
+        let [t, sigma_max, tau_max, sigma_max_interior, tau_max_interior, sigma_max_band, tau_max_band] =
+            r.get::<[f64; 7]>()?;
         Ok(TractionMax {
             t,
             sigma_max,
             tau_max,
             sigma_max_interior,
             tau_max_interior,
+            sigma_max_band,
+            tau_max_band,
         })
     }
 }

@@ -4,8 +4,10 @@
 //! `design_loads_NNNN.png`: against the depth `z` below the fill's initial
 //! level top, the computed `σ_n` (top panel) and `|τ|` (bottom) at the
 //! nodes of the bin's vertical walls and hopper, as points, one colour per
-//! wall, over the code's filling (solid), discharge (dotted) and Janssen's
-//! (dashed, same `K` and `μ`) pressures. The floor is in the report's
+//! wall, with their means over bands of the wall as a line in the wall's
+//! colour (where `wall_tractions.csv` has them), over the code's filling
+//! (solid), discharge (dotted) and Janssen's (dashed, same `K` and `μ`)
+//! pressures. The floor is in the report's
 //! table only (all its nodes are at `z = h_c`).
 //!
 //! `mobilised_NNNN.png`: against depth, `σ_h/σ_v` of the particles near
@@ -55,12 +57,34 @@ pub(crate) fn draw_design_loads(
     let mut top = Vec::new();
     let mut bottom = Vec::new();
     for (i, wall) in silo.walls.iter().enumerate() {
-        let nodes: Vec<(f64, f64, f64)> = snap
+        let rows: Vec<&crate::output::TractionRow> = snap
             .rows_of(wall)
             .into_iter()
             .filter(|r| code_at(silo, loads, (r.x, r.y)).is_some_and(|c| c.part != Part::Floor))
+            .collect();
+        let nodes: Vec<(f64, f64, f64)> = rows
+            .iter()
             .map(|r| (depth(r.y), r.sigma_n, r.tau.abs()))
             .collect();
+        let mut banded: Vec<(f64, f64, f64)> = rows
+            .iter()
+            .filter_map(|r| Some((depth(r.y), r.sigma_n_band?, r.tau_band?.abs())))
+            .collect();
+        banded.sort_by(|a, b| a.0.total_cmp(&b.0));
+        if !banded.is_empty() {
+            top.push(Series2::new(
+                format!("{wall}: σ_n banded"),
+                banded.iter().map(|n| (n.0, n.1)).collect(),
+                LineStyle::Solid,
+                i,
+            ));
+            bottom.push(Series2::new(
+                format!("{wall}: |τ| banded"),
+                banded.iter().map(|n| (n.0, n.2)).collect(),
+                LineStyle::Solid,
+                i,
+            ));
+        }
         top.push(Series2::new(
             format!("{wall}: σ_n computed"),
             nodes.iter().map(|n| (n.0, n.1)).collect(),

@@ -269,7 +269,7 @@ pub fn draw_all(run_dir: &Path) -> Result<Vec<PathBuf>, FigureError> {
         diagram_points(s, &sided, k)
             .into_iter()
             .flatten()
-            .flat_map(|(_, a, b)| [a, b])
+            .flat_map(|(_, a, b, _)| [a, b])
     });
     let traction_view = match extent(tips.chain([(vx.0, vy.0), (vx.1, vy.1)])) {
         Some((tx, ty)) => {

@@ -1,12 +1,13 @@
 //! `wall_tractions_profile_NNNN.png`: `σ_n` (solid) and `τ` (dashed)
 //! against the arc length `s` along each wall's path at one output time,
-//! one colour per wall.
+//! one colour per wall, and both averaged over bands of the wall (dotted,
+//! where the file has them).
 
 use std::path::Path;
 
 use super::canvas::time_text;
 use crate::output::{
-    draw_line_chart, LineChart, LineStyle, OutputError, Series2, TractionSnapshot,
+    draw_line_chart, LineChart, LineStyle, OutputError, Series2, TractionRow, TractionSnapshot,
 };
 
 /// The size of `wall_tractions_profile_NNNN.png`.
@@ -32,6 +33,23 @@ pub(crate) fn draw_traction_profile(
             LineStyle::Dashed,
             i,
         ));
+        for (what, pick) in [
+            ("σ_n banded", (|r| r.sigma_n_band) as fn(&TractionRow) -> Option<f64>),
+            ("τ banded", |r| r.tau_band),
+        ] {
+            let points: Vec<(f64, f64)> = rows
+                .iter()
+                .filter_map(|r| pick(r).map(|v| (r.s, v)))
+                .collect();
+            if !points.is_empty() {
+                series.push(Series2::new(
+                    format!("{wall}: {what}"),
+                    points,
+                    LineStyle::Dotted,
+                    i,
+                ));
+            }
+        }
     }
     let chart = LineChart {
         title: super::title(

@@ -7,7 +7,9 @@
 //! pointing from the material into the wall), and the segments' tips are
 //! joined (σ_n: thick dark blue; τ: thin vermillion, drawn last so that it
 //! shows inside the larger σ_n diagram), so each quantity reads as a
-//! diagram standing on its wall. A negative value
+//! diagram standing on its wall. The tractions averaged over bands of the
+//! wall (`sigma_n_band`, where the file has them) are the thin black
+//! outline beside the `σ_n` diagram. A negative value
 //! (tension, or `τ` against the wall's tangent `t = (−n_y, n_x)`) points
 //! out of the material instead, so the seed's change of direction of the
 //! tangential traction near a corner shows as the thin diagram crossing the
@@ -40,7 +42,7 @@ use super::flow_pattern::draw_walls;
 use super::View;
 use crate::output::number::pa_text;
 use crate::output::plot::FAMILY;
-use crate::output::{OutputError, Point, TractionSnapshot, WallPath};
+use crate::output::{OutputError, Point, TractionRow, TractionSnapshot, WallPath};
 
 /// Thick segments and diagram: `σ_n`.
 pub const SIGMA_COLOUR: RGBColor = RGBColor(0, 114, 178);
@@ -231,12 +233,13 @@ fn particle_side(a: Point, u: Point, len: f64, particles: &[Point]) -> Option<bo
 }
 
 /// The tips of the `σ_n` and `τ` segments of every row of `snap`, with
-/// their bases: `(base, σ tip, τ tip)` per node, per wall in `s` order.
+/// their bases: `(base, σ tip, τ tip, banded σ tip)` per node, per wall
+/// in `s` order.
 pub(crate) fn diagram_points(
     snap: &TractionSnapshot,
     walls: &[SidedWall],
     k: f64,
-) -> Vec<Vec<(Point, Point, Point)>> {
+) -> Vec<Vec<(Point, Point, Point, Option<Point>)>> {
     let mut out = Vec::new();
     for name in snap.walls() {
         let Some(wall) = walls.iter().find(|w| w.name == name) else {
@@ -253,14 +256,17 @@ pub(crate) fn diagram_points(
                 .get(i + 1)
                 .filter(|next| (next.x, next.y) == base)
                 .and_then(|_| wall.corner_normals(base));
+            let point = |r: &TractionRow, m: Point| {
+                let band = r.sigma_n_band.map(|v| tip(v, m));
+                (base, tip(r.sigma_n, m), tip(r.tau, m), band)
+            };
             if let Some((first, second)) = pair {
                 for (r, m) in [(rows[i], first), (rows[i + 1], second)] {
-                    nodes.push((base, tip(r.sigma_n, m), tip(r.tau, m)));
+                    nodes.push(point(r, m));
                 }
                 i += 2;
             } else {
-                let m = wall.normal_at(base);
-                nodes.push((base, tip(rows[i].sigma_n, m), tip(rows[i].tau, m)));
+                nodes.push(point(rows[i], wall.normal_at(base)));
                 i += 1;
             }
         }
@@ -299,6 +305,11 @@ pub(crate) fn draw_wall_tractions(
     let (smax, tmax) = snap.rows.iter().fold((0.0f64, 0.0f64), |(s, t), r| {
         (s.max(r.sigma_n), t.max(r.tau.abs()))
     });
+    let smax_band = snap
+        .rows
+        .iter()
+        .filter_map(|r| r.sigma_n_band)
+        .reduce(f64::max);
     draw_world(
         path,
         view.size(TRACTION_FOOTER),
@@ -314,22 +325,26 @@ pub(crate) fn draw_wall_tractions(
                 )?;
             }
             for nodes in &diagrams {
-                let (sigma, tau): (Vec<_>, Vec<_>) = nodes.iter().map(|&(_, s, t)| (s, t)).unzip();
+                let (sigma, tau): (Vec<_>, Vec<_>) =
+                    nodes.iter().map(|&(_, s, t, _)| (s, t)).unzip();
+                let band: Vec<Point> = nodes.iter().filter_map(|n| n.3).collect();
                 // σ beneath: thick segments in a light tint (dense nodes
                 // make them a band), its outline thick; then τ thin on top,
                 // so the smaller diagram stays visible inside the larger.
                 ctx.draw_series(
                     nodes
                         .iter()
-                        .map(|&(b, s, _)| PathElement::new(vec![b, s], SIGMA_TINT.stroke_width(3))),
+                        .map(|&(b, s, ..)| PathElement::new(vec![b, s], SIGMA_TINT.stroke_width(3))),
                 )
                 .map_err(err)?;
                 ctx.draw_series(LineSeries::new(sigma, SIGMA_COLOUR.stroke_width(3)))
                     .map_err(err)?;
+                ctx.draw_series(LineSeries::new(band, BLACK.stroke_width(1)))
+                    .map_err(err)?;
                 ctx.draw_series(
                     nodes
                         .iter()
-                        .map(|&(b, _, t)| PathElement::new(vec![b, t], TAU_COLOUR.stroke_width(1))),
+                        .map(|&(b, _, t, _)| PathElement::new(vec![b, t], TAU_COLOUR.stroke_width(1))),
                 )
                 .map_err(err)?;
                 ctx.draw_series(LineSeries::new(tau, TAU_COLOUR.stroke_width(2)))
@@ -337,7 +352,7 @@ pub(crate) fn draw_wall_tractions(
             }
             draw_walls(ctx, &view.geometry, snap.t)?;
             if let Some(footer) = footer {
-                draw_footer(footer, smax, tmax, k * frame.px_per_m, run_max)?;
+                draw_footer(footer, (smax, tmax, smax_band), k * frame.px_per_m, run_max)?;
             }
             Ok(())
         },
@@ -348,8 +363,7 @@ pub(crate) fn draw_wall_tractions(
 /// pascals (`px_per_pa` pixels per pascal).
 fn draw_footer(
     footer: &super::canvas::Root<'_>,
-    smax: f64,
-    tmax: f64,
+    (smax, tmax, smax_band): (f64, f64, Option<f64>),
     px_per_pa: f64,
     run_max: f64,
 ) -> Result<(), String> {
@@ -359,9 +373,13 @@ fn draw_footer(
     footer
         .draw_text(
             &format!(
-                "σ_max = {} Pa,  τ_max = {} Pa",
+                "σ_max = {} Pa,  τ_max = {} Pa{}",
                 pa_text(smax),
-                pa_text(tmax)
+                pa_text(tmax),
+                smax_band.map_or(String::new(), |b| format!(
+                    ",  σ_max banded = {} Pa (thin black outline)",
+                    pa_text(b)
+                ))
             ),
             &style,
             (x0, 6),

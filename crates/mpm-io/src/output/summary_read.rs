@@ -44,6 +44,9 @@ pub struct SummaryFile {
     pub axis_labels: Option<(String, String)>,
     pub symmetry_factor: Option<f64>,
     pub traction_max: Vec<TractionMaxRow>,
+    /// The length of the traction bands (m; absent in older summaries).
+    #[serde(default)]
+    pub traction_band: Option<f64>,
     pub beverloo: Option<f64>,
     pub reference: Option<ReferenceFile>,
     /// The mass figures of the model and of the whole silo (absent in
@@ -126,6 +129,12 @@ pub struct TractionMaxRow {
     pub sigma_max_interior: Option<f64>,
     #[serde(default)]
     pub tau_max_interior: Option<f64>,
+    /// Of the tractions averaged over bands of the walls (absent in older
+    /// summaries).
+    #[serde(default)]
+    pub sigma_max_band: Option<f64>,
+    #[serde(default)]
+    pub tau_max_band: Option<f64>,
 }
 
 /// The scenario's reference figures, as the summary repeats them.

@@ -1,5 +1,6 @@
-//! Reading `wall_tractions.csv` (`t,wall,s,x,y,sigma_n,tau`) back for the
-//! figures, grouped by output time.
+//! Reading `wall_tractions.csv` (`t,wall,s,x,y,sigma_n,tau`, then
+//! `sigma_n_band,tau_band` in files written since the bands were) back for
+//! the figures, grouped by output time.
 
 use std::path::Path;
 
@@ -18,6 +19,10 @@ pub struct TractionRow {
     pub sigma_n: f64,
     /// Tangential traction along `t = (−n_y, n_x)` (Pa).
     pub tau: f64,
+    /// `σ_n` and `τ` averaged over the band of the wall centred here (Pa;
+    /// `None` in files written before the bands were).
+    pub sigma_n_band: Option<f64>,
+    pub tau_band: Option<f64>,
 }
 
 /// `wall_tractions.csv` grouped by output time, in file order.
@@ -64,27 +69,35 @@ impl TractionTable {
     }
 }
 
-/// Read `wall_tractions.csv`. The wall name is everything between the
-/// first and the last five fields, so a name with a comma still reads.
+/// Read `wall_tractions.csv`, with or without the banded columns. The
+/// wall name is everything between the first field and the last five (or
+/// seven), so a name with a comma still reads.
 pub fn read_tractions(path: &Path) -> Result<TractionTable, OutputError> {
     let text = std::fs::read_to_string(path).map_err(|e| OutputError::read(path, e))?;
     let (header, lines) = header_and_lines(path, &text)?;
     let columns: Vec<&str> = header.split(',').map(str::trim).collect();
-    if columns != ["t", "wall", "s", "x", "y", "sigma_n", "tau"] {
+    let all = crate::run::TRACTION_COLUMNS;
+    let nodal = &all[..7];
+    if columns != all && columns != nodal {
         return Err(OutputError::parse(
             path,
             1,
-            format!("header {header:?}, expected \"t,wall,s,x,y,sigma_n,tau\""),
+            format!(
+                "header {header:?}, expected \"{}\" (or its first seven columns)",
+                all.join(",")
+            ),
         ));
     }
+    // Fields after the wall's name.
+    let after = columns.len() - 2;
     let mut table = TractionTable::default();
     for (line_no, line) in lines {
         let fields: Vec<&str> = line.split(',').collect();
-        if fields.len() < 7 {
+        if fields.len() < columns.len() {
             return Err(OutputError::parse(
                 path,
                 line_no,
-                format!("{} fields, expected 7", fields.len()),
+                format!("{} fields, expected {}", fields.len(), columns.len()),
             ));
         }
         let num = |f: &str| {
@@ -94,13 +107,17 @@ pub fn read_tractions(path: &Path) -> Result<TractionTable, OutputError> {
         };
         let n = fields.len();
         let t = num(fields[0])?;
+        let value = |k: usize| num(fields[n - after + k]);
+        let banded = |k: usize| (after > 5).then(|| value(k)).transpose();
         let row = TractionRow {
-            wall: fields[1..n - 5].join(","),
-            s: num(fields[n - 5])?,
-            x: num(fields[n - 4])?,
-            y: num(fields[n - 3])?,
-            sigma_n: num(fields[n - 2])?,
-            tau: num(fields[n - 1])?,
+            wall: fields[1..n - after].join(","),
+            s: value(0)?,
+            x: value(1)?,
+            y: value(2)?,
+            sigma_n: value(3)?,
+            tau: value(4)?,
+            sigma_n_band: banded(5)?,
+            tau_band: banded(6)?,
         };
         match table.snapshots.last_mut() {
             Some(snap) if snap.t == t => snap.rows.push(row),
@@ -131,5 +148,20 @@ mod tests {
         assert_eq!(t.snapshots[1].rows[0].wall, "a,b");
         assert_eq!(t.snapshots[1].rows[0].tau, 6.0);
         assert_eq!(t.max_abs(), (5.0, 6.0));
+        assert_eq!(t.snapshots[0].rows[0].sigma_n_band, None);
+    }
+
+    #[test]
+    fn the_banded_columns_read_beside_the_nodal_ones() {
+        let dir = tempfile::tempdir().unwrap();
+        let p = crate::output::RunLayout::new(dir.path()).wall_tractions_csv();
+        std::fs::write(
+            &p,
+            "t,wall,s,x,y,sigma_n,tau,sigma_n_band,tau_band\n0,a,b,0,0,0,5,6,7,8\n",
+        )
+        .unwrap();
+        let r = &read_tractions(&p).unwrap().snapshots[0].rows[0];
+        assert_eq!((r.wall.as_str(), r.sigma_n, r.tau), ("a,b", 5.0, 6.0));
+        assert_eq!((r.sigma_n_band, r.tau_band), (Some(7.0), Some(8.0)));
     }
 }
