@@ -139,6 +139,41 @@ fn mass_balance(md: &mut String, s: &SummaryFile) {
     }
 }
 
+/// The loads on inserts and partitions: each component's largest in the
+/// filled silo and in discharge ([`crate::wall_loads`]).
+fn wall_loads(md: &mut String, s: &SummaryFile) {
+    if s.wall_loads.is_empty() {
+        return;
+    }
+    let _ = writeln!(
+        md,
+        "## Loads on inserts and partitions\n\nThe material's force on each (y up, x to the right). Filled: the last row up to the gate's opening, or without a gate the mean over the rows before mass is discharged (dated at the last); discharge: the largest magnitude, with its sign, from the first mass discharged on:\n\n| wall | component | filled | at t (s) | discharge | at t (s) | discharge / filled |\n|---|---|---|---|---|---|---|"
+    );
+    for w in &s.wall_loads {
+        let parts = [("vertical", Some(w.vertical)), ("horizontal", w.horizontal)];
+        for (what, peaks) in parts {
+            let Some(p) = peaks else {
+                let _ = writeln!(md, "| {} | {what} | 0 by symmetry (a ring) | | | | |", w.wall);
+                continue;
+            };
+            let force = |x: Option<crate::wall_loads::Peak>| {
+                x.map_or("—".into(), |x| format!("{} {}", num(Some(x.force)), w.unit))
+            };
+            let _ = writeln!(
+                md,
+                "| {} | {what} | {} | {} | {} | {} | {} |",
+                w.wall,
+                force(p.filling),
+                num(p.filling.map(|x| x.t)),
+                force(p.discharge),
+                num(p.discharge.map(|x| x.t)),
+                p.ratio().map_or("—".into(), |r| format!("{r:.3}")),
+            );
+        }
+    }
+    md.push('\n');
+}
+
 /// The Markdown report of the run whose `summary.json` is `s`.
 pub fn render(s: &SummaryFile, figures: &[String]) -> String {
     render_with(s, "", figures)
@@ -339,6 +374,7 @@ pub fn render_with(s: &SummaryFile, design: &str, figures: &[String]) -> String 
         md.push('\n');
     }
 
+    wall_loads(&mut md, s);
     md.push_str(design);
     if !figures.is_empty() {
         let _ = writeln!(md, "## Figures\n");
@@ -535,5 +571,36 @@ mod tests {
             md.contains("| initial + released − final − discharged − removed | 0 |"),
             "{md}"
         );
+    }
+
+    #[test]
+    fn the_loads_on_inserts_are_tabled_filled_against_discharge() {
+        use crate::wall_loads::{Peak, Peaks, WallLoad};
+        let s = SummaryFile {
+            wall_loads: vec![WallLoad {
+                wall: "insert0".into(),
+                unit: "N".into(),
+                vertical: Peaks {
+                    filling: Some(Peak {
+                        t: 0.005,
+                        force: -100.0,
+                    }),
+                    discharge: Some(Peak {
+                        t: 1.6,
+                        force: -150.0,
+                    }),
+                },
+                horizontal: None,
+            }],
+            ..Default::default()
+        };
+        let md = render(&s, &[]);
+        assert!(md.contains("## Loads on inserts and partitions"), "{md}");
+        assert!(
+            md.contains("| insert0 | vertical | -100 N | 0.005 | -150 N | 1.6 | 1.500 |"),
+            "{md}"
+        );
+        assert!(md.contains("| insert0 | horizontal | 0 by symmetry"), "{md}");
+        assert!(!render(&SummaryFile::default(), &[]).contains("Loads on inserts"));
     }
 }

@@ -4,10 +4,11 @@
 //! and their largest values in the filled silo and in discharge for the
 //! summary and the report.
 //!
-//! The filled state is the series up to the outlet's gate opening, or,
-//! with no gate, its first row with forces (the initial state: the
-//! quasi-static solve's at `t = 0`, else the mean over the first steps);
-//! discharge is every row after.
+//! Discharge is every row from the first with mass discharged. The filled
+//! silo's load is, with a gate, that of the last row up to its opening
+//! (the fill at rest behind it); without one, the mean over the rows with
+//! a force before the discharge (the fill's initial state, its start-up
+//! oscillation averaged out; dated at the last of them).
 
 use serde::{Deserialize, Serialize};
 
@@ -22,14 +23,15 @@ pub fn load_columns(name: &str, axisymmetric: bool) -> Vec<String> {
     }
 }
 
-/// The largest magnitude of one component, with its sign, and when.
+/// One component's load and when (the largest magnitude, with its sign;
+/// a mean for a filled silo without a gate, module docs).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Peak {
     pub t: f64,
     pub force: f64,
 }
 
-/// One component's largest load filled and in discharge.
+/// One component's load filled and its largest in discharge.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Peaks {
     pub filling: Option<Peak>,
@@ -64,49 +66,59 @@ fn largest(rows: impl Iterator<Item = (f64, f64)>) -> Option<Peak> {
         .reduce(|a, b| if b.force.abs() > a.force.abs() { b } else { a })
 }
 
-/// The peaks of a series `(t, value)` for a discharge from `t_open` (the
-/// gate's opening; `0` with none; module docs).
-fn peaks(column: &[(f64, f64)], t_open: f64) -> Peaks {
-    // The rows of the filled silo: up to the opening, and at least the
-    // first with a force.
-    let first = column.iter().position(|r| r.1 != 0.0);
-    let filled = column
+/// The filled and discharge loads of one component (module docs): `t`
+/// the series' times, `force` the component, `discharged` the mass
+/// discharged so far, `t_open` the gate's opening (`0` with none).
+fn peaks(t: &[f64], force: &[f64], discharged: &[f64], t_open: f64) -> Peaks {
+    let started = discharged
         .iter()
-        .rposition(|r| r.0 <= t_open)
-        .max(first)
-        .map_or(0, |k| k + 1);
+        .position(|&m| m > 0.0)
+        .unwrap_or(t.len());
+    let filling = if t_open > 0.0 {
+        (0..started)
+            .rev()
+            .find(|&k| t[k] <= t_open)
+            .map(|k| Peak {
+                t: t[k],
+                force: force[k],
+            })
+    } else {
+        let rows: Vec<usize> = (0..started).filter(|&k| force[k] != 0.0).collect();
+        rows.last().map(|&last| Peak {
+            t: t[last],
+            force: rows.iter().map(|&k| force[k]).sum::<f64>() / rows.len() as f64,
+        })
+    };
     Peaks {
-        filling: largest(column[..filled].iter().copied()),
-        discharge: largest(column[filled..].iter().copied()),
+        filling,
+        discharge: largest((started..t.len()).map(|k| (t[k], force[k]))),
     }
 }
 
-/// The loads of `walls` (their names) from the series' `t` and their
-/// columns ([`load_columns`]), `column(name)` giving a column's values.
+/// The loads of `walls` (their names) from the series' `t`,
+/// `mass_discharged` and the walls' columns ([`load_columns`]),
+/// `column(name)` giving a column's values; `t_open` the gate's opening
+/// (`0` with none).
 pub fn wall_loads(
     walls: &[String],
     axisymmetric: bool,
     t_open: f64,
     column: impl Fn(&str) -> Option<Vec<f64>>,
 ) -> Vec<WallLoad> {
-    let Some(t) = column("t") else {
+    let (Some(t), Some(discharged)) = (column("t"), column("mass_discharged")) else {
         return Vec::new();
     };
-    let series = |name: &str| -> Option<Vec<(f64, f64)>> {
-        column(name).map(|v| t.iter().copied().zip(v).collect())
-    };
+    let component = |name: String| column(&name).map(|f| peaks(&t, &f, &discharged, t_open));
     walls
         .iter()
         .filter_map(|wall| {
-            let fy = series(&format!("{wall}_fy"))?;
-            let fx = (!axisymmetric)
-                .then(|| series(&format!("{wall}_fx")))
-                .flatten();
             Some(WallLoad {
                 wall: wall.clone(),
                 unit: if axisymmetric { "N" } else { "N/m" }.into(),
-                vertical: peaks(&fy, t_open),
-                horizontal: fx.map(|fx| peaks(&fx, t_open)),
+                vertical: component(format!("{wall}_fy"))?,
+                horizontal: (!axisymmetric)
+                    .then(|| component(format!("{wall}_fx")))
+                    .flatten(),
             })
         })
         .collect()
@@ -116,24 +128,36 @@ pub fn wall_loads(
 mod tests {
     use super::*;
 
+    const T: [f64; 6] = [0.0, 0.1, 0.2, 0.3, 0.4, 0.5];
+    const F: [f64; 6] = [0.0, -5.0, -7.0, -12.0, -3.0, -4.0];
+
     #[test]
-    fn the_filled_state_ends_at_the_gate_or_at_the_first_force() {
-        let column = [(0.0, 0.0), (0.1, -5.0), (0.2, -7.0), (0.3, -12.0), (0.4, -3.0)];
-        // No gate: the first row with a force is the filled state.
-        let p = peaks(&column, 0.0);
-        assert_eq!(p.filling, Some(Peak { t: 0.1, force: -5.0 }));
+    fn without_a_gate_the_filled_load_is_the_mean_before_the_discharge() {
+        // Mass leaves from t = 0.3 s: filled is the mean over 0.1–0.2 s.
+        let discharged = [0.0, 0.0, 0.0, 0.5, 1.0, 2.0];
+        let p = peaks(&T, &F, &discharged, 0.0);
+        assert_eq!(p.filling, Some(Peak { t: 0.2, force: -6.0 }));
         assert_eq!(p.discharge, Some(Peak { t: 0.3, force: -12.0 }));
-        assert_eq!(p.ratio(), Some(2.4));
-        // A gate opening at 0.2 s.
-        let p = peaks(&column, 0.2);
+        assert_eq!(p.ratio(), Some(2.0));
+    }
+
+    #[test]
+    fn with_a_gate_the_filled_load_is_the_last_before_it_opens() {
+        let discharged = [0.0, 0.0, 0.0, 0.0, 1.0, 2.0];
+        let p = peaks(&T, &F, &discharged, 0.25);
         assert_eq!(p.filling, Some(Peak { t: 0.2, force: -7.0 }));
-        assert_eq!(p.discharge, Some(Peak { t: 0.3, force: -12.0 }));
+        assert_eq!(p.discharge, Some(Peak { t: 0.5, force: -4.0 }));
+        // A gate that never opens: the last row, no discharge.
+        let p = peaks(&T, &F, &[0.0; 6], 100.0);
+        assert_eq!(p.filling, Some(Peak { t: 0.5, force: -4.0 }));
+        assert_eq!(p.discharge, None);
     }
 
     #[test]
     fn axisymmetric_loads_have_no_horizontal_part() {
         let col = |name: &str| match name {
             "t" => Some(vec![0.0, 0.1]),
+            "mass_discharged" => Some(vec![0.0, 0.0]),
             "insert0_fy" => Some(vec![0.0, -4.0]),
             "insert0_fx" => Some(vec![0.0, 9.0]),
             _ => None,

@@ -36,8 +36,8 @@ const BIN: &str = r#"Scenario(
 /// of it, and the last row of `series.csv` gives the insert's load as the
 /// insert wall's resultant (the row's mean is over its one step): the
 /// same to rounding, opposite in sign (the material's force on the
-/// insert, down). The gate never opens: the summary has the run's
-/// largest load as the filled silo's, none in discharge.
+/// insert, down). The gate never opens: the summary's filled load is the
+/// last row's, and there is none in discharge.
 #[test]
 fn floor_walls_and_insert_carry_the_weight_and_the_insert_reports_its_share() {
     let mut built = load(BIN).unwrap_or_else(|e| panic!("{e}"));
@@ -74,7 +74,7 @@ fn floor_walls_and_insert_carry_the_weight_and_the_insert_reports_its_share() {
     assert_eq!(loads.len(), 1);
     assert_eq!((loads[0].wall.as_str(), loads[0].unit.as_str()), ("insert0", "N/m"));
     let filling = loads[0].vertical.filling.unwrap();
-    assert!(filling.force <= -share * (1.0 - 1e-9), "{filling:?}");
+    assert_eq!((filling.t, filling.force), (last[at("t")], fy));
     assert_eq!(loads[0].vertical.discharge, None);
 }
 

@@ -7,6 +7,7 @@
 //! | `flow_rate.png` | the discharge rate against time, with Beverloo's rate, the reference's and the run's mean as labelled dashed lines ([`flow_rate`]) | `series.csv` with `flow_rate`, and an outlet (`geometry.json`) or a mean flow rate (`summary.json`) |
 //! | `flow_pattern_panels.png` | up to six snapshots side by side, as `flow_pattern_NNNN.png` draws each: those nearest the reference's traction times when it has them (the seed's filling figure), else spread over the run ([`flow_pattern::panel_frames`]) | `particles.pvd` and at least two of its `.vtu` files |
 //! | `compare_tractions.png` | only with `mpm plot RUN_DIR --compare OTHER_DIR`: the two runs' last tractions over each other against the arc length, σ_n thick, τ thin, this run solid, the other dashed ([`compare_tractions`]) | both folders' `wall_tractions.csv` |
+//! | `wall_loads.png` | a silo with inserts or partitions: the material's vertical (solid) and horizontal (dashed) force on each against time, the filled and discharge peaks in the legend ([`wall_loads`]) | `series.csv` with the `{wall}_fy` columns, `summary.json`'s `wall_loads` |
 //! | `mass_balance.png` | a run with sources: the mass released against time, and where it is (in the mesh, discharged, removed) ([`mass_balance`]) | `series.csv` with the `_model` mass columns |
 //! | `flow_pattern_NNNN.png` | snapshot `NNNN`: particles as dots coloured by layer, walls thick black, open gates and the outlet dashed grey, equal scale ([`flow_pattern`]) | `particles.pvd` and its `.vtu` files |
 //! | `wall_tractions_NNNN.png` | the `NNNN`-th output time's `σ_n` (thick) and `τ` (thin) drawn along the walls, into the material, with a scale bar in Pa ([`wall_tractions`]) | `wall_tractions.csv` (walls from `geometry.json`, else from the nodes; sides from `mesh.vtu`) |
@@ -31,6 +32,7 @@ pub mod flow_pattern;
 pub mod flow_rate;
 pub mod mass_balance;
 pub mod traction_profile;
+pub mod wall_loads;
 pub mod wall_tractions;
 
 use std::path::{Path, PathBuf};
@@ -158,6 +160,16 @@ pub fn draw_all(run_dir: &Path) -> Result<Vec<PathBuf>, FigureError> {
                 flow_rate::draw_flow_rate(&path, &rate, &summary, &name)?;
                 written.push(path);
             }
+        }
+    }
+
+    // The loads on inserts and partitions.
+    if let Some(series) = input(layout.series_csv()) {
+        let path = layout.wall_loads_png();
+        if !summary.wall_loads.is_empty()
+            && wall_loads::draw_wall_loads(&path, &series, &summary.wall_loads, &name)?
+        {
+            written.push(path);
         }
     }
 

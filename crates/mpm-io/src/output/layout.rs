@@ -124,6 +124,11 @@ impl RunLayout {
         self.file("report.md")
     }
 
+    /// `wall_loads.png`: the loads on inserts and partitions against time.
+    pub fn wall_loads_png(&self) -> PathBuf {
+        self.file("wall_loads.png")
+    }
+
     /// `flow_rate.png`: the discharge rate against time.
     pub fn flow_rate_png(&self) -> PathBuf {
         self.file("flow_rate.png")
@@ -175,7 +180,7 @@ impl RunLayout {
     /// methods above, numbered ones with any number, not `mpm element`'s
     /// two nor the lock.
     pub fn is_run_file(name: &str) -> bool {
-        const FIXED: [&str; 15] = [
+        const FIXED: [&str; 16] = [
             "scenario.ron",
             "checkpoint.bin",
             "summary.json",
@@ -186,6 +191,7 @@ impl RunLayout {
             "particles.pvd",
             "report.md",
             "flow_rate.png",
+            "wall_loads.png",
             "flow_pattern_panels.png",
             "mass_balance.png",
             "compare_tractions.png",

@@ -47,6 +47,9 @@ pub struct SummaryFile {
     /// The length of the traction bands (m; absent in older summaries).
     #[serde(default)]
     pub traction_band: Option<f64>,
+    /// The loads on inserts and partitions (none in older summaries).
+    #[serde(default)]
+    pub wall_loads: Vec<crate::wall_loads::WallLoad>,
     pub beverloo: Option<f64>,
     pub reference: Option<ReferenceFile>,
     /// The mass figures of the model and of the whole silo (absent in
