@@ -49,7 +49,7 @@ pub fn banded_tractions(
         .zip(forces)
         .map(|(n, f)| WallTraction::at(n, f))
         .collect();
-    if !(band > 0.0) {
+    if band.is_nan() || band <= 0.0 {
         return out;
     }
     for face in faces(nodes) {
@@ -97,13 +97,10 @@ pub fn faces(nodes: &[WallNode]) -> Vec<Vec<(usize, (f64, f64))>> {
             gap > 0.0 && gap <= reach && last.normal.dot(&n.normal) >= cos_corner
         };
         // The face whose last entry is nearest behind this one.
-        let face = faces
-            .iter_mut()
-            .filter(|f| follows(f))
-            .max_by(|f, g| {
-                let s = |f: &Vec<usize>| nodes[*f.last().unwrap()].arc_length;
-                s(f).total_cmp(&s(g))
-            });
+        let face = faces.iter_mut().filter(|f| follows(f)).max_by(|f, g| {
+            let s = |f: &Vec<usize>| nodes[*f.last().unwrap()].arc_length;
+            s(f).total_cmp(&s(g))
+        });
         match face {
             Some(f) => f.push(i),
             None => faces.push(vec![i]),

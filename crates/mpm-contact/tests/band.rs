@@ -53,7 +53,11 @@ fn nodal_integral(
     let last = face.len() - 1;
     let (mut int_n, mut int_t) = (0.0, 0.0);
     for k in 0..face.len() {
-        let lo = if k == 0 { s(0) } else { 0.5 * (s(k - 1) + s(k)) };
+        let lo = if k == 0 {
+            s(0)
+        } else {
+            0.5 * (s(k - 1) + s(k))
+        };
         let hi = if k == last {
             s(last)
         } else {
@@ -72,7 +76,10 @@ fn nodal_integral(
 fn faces_by_normal(nodes: &[WallNode]) -> Vec<Vec<usize>> {
     let mut faces: Vec<(Vec2, Vec<usize>)> = Vec::new();
     for (i, n) in nodes.iter().enumerate() {
-        match faces.iter_mut().find(|(m, _)| (m - n.normal).norm() < 1e-12) {
+        match faces
+            .iter_mut()
+            .find(|(m, _)| (m - n.normal).norm() < 1e-12)
+        {
             Some((_, f)) => f.push(i),
             None => faces.push((n.normal, vec![i])),
         }
@@ -94,8 +101,14 @@ fn a_band_times_its_length_is_the_integral_of_the_nodal_tractions() {
                 let ((int_n, int_t), length) =
                     nodal_integral(&nodes, &forces, face, (s - 0.5 * band, s + 0.5 * band));
                 let (bn, bt) = (banded[i].sigma_n * length, banded[i].tau * length);
-                assert!((bn - int_n).abs() <= 1e-12 * int_n.abs().max(1.0), "{bn} {int_n}");
-                assert!((bt - int_t).abs() <= 1e-12 * int_t.abs().max(1.0), "{bt} {int_t}");
+                assert!(
+                    (bn - int_n).abs() <= 1e-12 * int_n.abs().max(1.0),
+                    "{bn} {int_n}"
+                );
+                assert!(
+                    (bt - int_t).abs() <= 1e-12 * int_t.abs().max(1.0),
+                    "{bt} {int_t}"
+                );
             }
         }
     }

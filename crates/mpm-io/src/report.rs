@@ -153,11 +153,17 @@ fn wall_loads(md: &mut String, s: &SummaryFile) {
         let parts = [("vertical", Some(w.vertical)), ("horizontal", w.horizontal)];
         for (what, peaks) in parts {
             let Some(p) = peaks else {
-                let _ = writeln!(md, "| {} | {what} | 0 by symmetry (a ring) | | | | |", w.wall);
+                let _ = writeln!(
+                    md,
+                    "| {} | {what} | 0 by symmetry (a ring) | | | | |",
+                    w.wall
+                );
                 continue;
             };
             let force = |x: Option<crate::wall_loads::Peak>| {
-                x.map_or("—".into(), |x| format!("{} {}", num(Some(x.force)), w.unit))
+                x.map_or("—".into(), |x| {
+                    format!("{} {}", num(Some(x.force)), w.unit)
+                })
             };
             let _ = writeln!(
                 md,
@@ -461,7 +467,10 @@ mod tests {
             "{md}"
         );
         assert!(md.contains("| 0 | 100 | 10 | — | — | — | — |"), "{md}");
-        assert!(md.contains("| 0.49 | 200 | 30 | 150 | 15 | 120 | 12 |"), "{md}");
+        assert!(
+            md.contains("| 0.49 | 200 | 30 | 150 | 15 | 120 | 12 |"),
+            "{md}"
+        );
         assert!(md.contains("banded: averaged over 0.04 m of wall"), "{md}");
         assert!(md.contains("| run (mean) | — | |"), "{md}");
         assert!(md.contains("| seed | 1000 | — |"), "{md}");
@@ -600,7 +609,10 @@ mod tests {
             md.contains("| insert0 | vertical | -100 N | 0.005 | -150 N | 1.6 | 1.500 |"),
             "{md}"
         );
-        assert!(md.contains("| insert0 | horizontal | 0 by symmetry"), "{md}");
+        assert!(
+            md.contains("| insert0 | horizontal | 0 by symmetry"),
+            "{md}"
+        );
         assert!(!render(&SummaryFile::default(), &[]).contains("Loads on inserts"));
     }
 }

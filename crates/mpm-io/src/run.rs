@@ -801,7 +801,8 @@ impl Writer {
             .iter()
             .map(|&k| walls[k].name().to_string())
             .collect();
-        let axisymmetric = built.geometry.kinematics == <mpm_core::Axisymmetric as mpm_core::Kinematics>::NAME;
+        let axisymmetric =
+            built.geometry.kinematics == <mpm_core::Axisymmetric as mpm_core::Kinematics>::NAME;
         let load_columns: Vec<String> = load_names
             .iter()
             .flat_map(|n| crate::wall_loads::load_columns(n, axisymmetric))
@@ -902,7 +903,13 @@ impl Writer {
             .loads
             .take(solver.walls())
             .into_iter()
-            .flat_map(|f| if self.axisymmetric { vec![f.y] } else { vec![f.x, f.y] })
+            .flat_map(|f| {
+                if self.axisymmetric {
+                    vec![f.y]
+                } else {
+                    vec![f.x, f.y]
+                }
+            })
             .collect();
         self.series
             .push_row(&[&older[..], &conventions, &loads].concat());

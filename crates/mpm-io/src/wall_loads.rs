@@ -62,26 +62,25 @@ pub struct WallLoad {
 
 /// The largest `|value|` of `rows` `(t, value)`, with its sign.
 fn largest(rows: impl Iterator<Item = (f64, f64)>) -> Option<Peak> {
-    rows.map(|(t, force)| Peak { t, force })
-        .reduce(|a, b| if b.force.abs() > a.force.abs() { b } else { a })
+    rows.map(|(t, force)| Peak { t, force }).reduce(|a, b| {
+        if b.force.abs() > a.force.abs() {
+            b
+        } else {
+            a
+        }
+    })
 }
 
 /// The filled and discharge loads of one component (module docs): `t`
 /// the series' times, `force` the component, `discharged` the mass
 /// discharged so far, `t_open` the gate's opening (`0` with none).
 fn peaks(t: &[f64], force: &[f64], discharged: &[f64], t_open: f64) -> Peaks {
-    let started = discharged
-        .iter()
-        .position(|&m| m > 0.0)
-        .unwrap_or(t.len());
+    let started = discharged.iter().position(|&m| m > 0.0).unwrap_or(t.len());
     let filling = if t_open > 0.0 {
-        (0..started)
-            .rev()
-            .find(|&k| t[k] <= t_open)
-            .map(|k| Peak {
-                t: t[k],
-                force: force[k],
-            })
+        (0..started).rev().find(|&k| t[k] <= t_open).map(|k| Peak {
+            t: t[k],
+            force: force[k],
+        })
     } else {
         let rows: Vec<usize> = (0..started).filter(|&k| force[k] != 0.0).collect();
         rows.last().map(|&last| Peak {
@@ -136,8 +135,20 @@ mod tests {
         // Mass leaves from t = 0.3 s: filled is the mean over 0.1–0.2 s.
         let discharged = [0.0, 0.0, 0.0, 0.5, 1.0, 2.0];
         let p = peaks(&T, &F, &discharged, 0.0);
-        assert_eq!(p.filling, Some(Peak { t: 0.2, force: -6.0 }));
-        assert_eq!(p.discharge, Some(Peak { t: 0.3, force: -12.0 }));
+        assert_eq!(
+            p.filling,
+            Some(Peak {
+                t: 0.2,
+                force: -6.0
+            })
+        );
+        assert_eq!(
+            p.discharge,
+            Some(Peak {
+                t: 0.3,
+                force: -12.0
+            })
+        );
         assert_eq!(p.ratio(), Some(2.0));
     }
 
@@ -145,11 +156,29 @@ mod tests {
     fn with_a_gate_the_filled_load_is_the_last_before_it_opens() {
         let discharged = [0.0, 0.0, 0.0, 0.0, 1.0, 2.0];
         let p = peaks(&T, &F, &discharged, 0.25);
-        assert_eq!(p.filling, Some(Peak { t: 0.2, force: -7.0 }));
-        assert_eq!(p.discharge, Some(Peak { t: 0.5, force: -4.0 }));
+        assert_eq!(
+            p.filling,
+            Some(Peak {
+                t: 0.2,
+                force: -7.0
+            })
+        );
+        assert_eq!(
+            p.discharge,
+            Some(Peak {
+                t: 0.5,
+                force: -4.0
+            })
+        );
         // A gate that never opens: the last row, no discharge.
         let p = peaks(&T, &F, &[0.0; 6], 100.0);
-        assert_eq!(p.filling, Some(Peak { t: 0.5, force: -4.0 }));
+        assert_eq!(
+            p.filling,
+            Some(Peak {
+                t: 0.5,
+                force: -4.0
+            })
+        );
         assert_eq!(p.discharge, None);
     }
 

@@ -56,7 +56,10 @@ fn recorded_columns(series: &str) -> String {
 /// comma in the shipped scenarios.
 fn recorded_traction_columns(tractions: &str) -> String {
     let mut header = tractions.lines().next().unwrap_or_default().split(',');
-    assert!(header.by_ref().take(7).eq(mpm_io::run::TRACTION_COLUMNS[..7].iter().copied()));
+    assert!(header
+        .by_ref()
+        .take(7)
+        .eq(mpm_io::run::TRACTION_COLUMNS[..7].iter().copied()));
     tractions
         .lines()
         .map(|l| l.split(',').take(7).collect::<Vec<_>>().join(",") + "\n")

@@ -16,10 +16,7 @@ use mpm_io::output::{read_tractions, RunLayout};
 fn the_band_is_a_tenth_of_the_bin_s_width_unless_the_scenario_says() {
     assert!((load(SILO).unwrap().traction_band - 0.08).abs() < 1e-15);
     assert!((load(GOOD).unwrap().traction_band - 0.1).abs() < 1e-15);
-    let given = SILO.replace(
-        "    time:",
-        "    output: (traction_band: 0.25),\n    time:",
-    );
+    let given = SILO.replace("    time:", "    output: (traction_band: 0.25),\n    time:");
     assert_eq!(load(&given).unwrap().traction_band, 0.25);
 }
 

@@ -66,13 +66,19 @@ fn floor_walls_and_insert_carry_the_weight_and_the_insert_reports_its_share() {
     let last = rows.last().unwrap();
     let (fx, fy) = (last[at("insert0_fx")], last[at("insert0_fy")]);
     assert!((fy + share).abs() <= 1e-12 * share.abs(), "{fy} {share}");
-    assert!((fx + insert.resultant().x).abs() <= 1e-9 * share.abs(), "{fx}");
+    assert!(
+        (fx + insert.resultant().x).abs() <= 1e-9 * share.abs(),
+        "{fx}"
+    );
     // A symmetric insert in a symmetric bin: no net horizontal load.
     assert!(fx.abs() < 0.01 * share.abs(), "{fx}");
 
     let loads = &summary.wall_loads;
     assert_eq!(loads.len(), 1);
-    assert_eq!((loads[0].wall.as_str(), loads[0].unit.as_str()), ("insert0", "N/m"));
+    assert_eq!(
+        (loads[0].wall.as_str(), loads[0].unit.as_str()),
+        ("insert0", "N/m")
+    );
     let filling = loads[0].vertical.filling.unwrap();
     assert_eq!((filling.t, filling.force), (last[at("t")], fy));
     assert_eq!(loads[0].vertical.discharge, None);
@@ -83,7 +89,10 @@ fn floor_walls_and_insert_carry_the_weight_and_the_insert_reports_its_share() {
 /// partitions adds no column.
 #[test]
 fn axisymmetric_inserts_have_a_vertical_column_and_plain_silos_none() {
-    let text = std::fs::read_to_string(common::root().join("crates/mpm-io/tests/fingerprints/tiny-axisym-silo.ron")).unwrap();
+    let text = std::fs::read_to_string(
+        common::root().join("crates/mpm-io/tests/fingerprints/tiny-axisym-silo.ron"),
+    )
+    .unwrap();
     let mut built = load(&text).unwrap_or_else(|e| panic!("{e}"));
     built.planned_steps = Some(20);
     let out = tempfile::tempdir().unwrap();

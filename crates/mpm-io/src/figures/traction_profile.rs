@@ -34,7 +34,10 @@ pub(crate) fn draw_traction_profile(
             i,
         ));
         for (what, pick) in [
-            ("σ_n banded", (|r| r.sigma_n_band) as fn(&TractionRow) -> Option<f64>),
+            (
+                "σ_n banded",
+                (|r| r.sigma_n_band) as fn(&TractionRow) -> Option<f64>,
+            ),
             ("τ banded", |r| r.tau_band),
         ] {
             let points: Vec<(f64, f64)> = rows

@@ -25,7 +25,9 @@ pub fn draw_wall_loads(
     let mut lines = Vec::new();
     for (i, w) in walls.iter().enumerate() {
         let peak = |p: Option<crate::wall_loads::Peak>| {
-            p.map_or("—".into(), |p| format!("{} at {} s", tick_label(p.force), tick_label(p.t)))
+            p.map_or("—".into(), |p| {
+                format!("{} at {} s", tick_label(p.force), tick_label(p.t))
+            })
         };
         if let Some(fy) = read_series_column(series, &format!("{}_fy", w.wall))? {
             lines.push(Series2::new(

@@ -232,14 +232,16 @@ fn particle_side(a: Point, u: Point, len: f64, particles: &[Point]) -> Option<bo
     (near_left != near_right).then_some(near_left < near_right)
 }
 
-/// The tips of the `σ_n` and `τ` segments of every row of `snap`, with
-/// their bases: `(base, σ tip, τ tip, banded σ tip)` per node, per wall
-/// in `s` order.
+/// A node's diagram points: its base, the tips of its `σ_n` and `τ`
+/// segments, and of its banded `σ_n` where the file has it.
+pub(crate) type DiagramNode = (Point, Point, Point, Option<Point>);
+
+/// The [`DiagramNode`]s of every row of `snap`, per wall in `s` order.
 pub(crate) fn diagram_points(
     snap: &TractionSnapshot,
     walls: &[SidedWall],
     k: f64,
-) -> Vec<Vec<(Point, Point, Point, Option<Point>)>> {
+) -> Vec<Vec<DiagramNode>> {
     let mut out = Vec::new();
     for name in snap.walls() {
         let Some(wall) = walls.iter().find(|w| w.name == name) else {
@@ -332,9 +334,9 @@ pub(crate) fn draw_wall_tractions(
                 // make them a band), its outline thick; then τ thin on top,
                 // so the smaller diagram stays visible inside the larger.
                 ctx.draw_series(
-                    nodes
-                        .iter()
-                        .map(|&(b, s, ..)| PathElement::new(vec![b, s], SIGMA_TINT.stroke_width(3))),
+                    nodes.iter().map(|&(b, s, ..)| {
+                        PathElement::new(vec![b, s], SIGMA_TINT.stroke_width(3))
+                    }),
                 )
                 .map_err(err)?;
                 ctx.draw_series(LineSeries::new(sigma, SIGMA_COLOUR.stroke_width(3)))
@@ -342,9 +344,9 @@ pub(crate) fn draw_wall_tractions(
                 ctx.draw_series(LineSeries::new(band, BLACK.stroke_width(1)))
                     .map_err(err)?;
                 ctx.draw_series(
-                    nodes
-                        .iter()
-                        .map(|&(b, _, t, _)| PathElement::new(vec![b, t], TAU_COLOUR.stroke_width(1))),
+                    nodes.iter().map(|&(b, _, t, _)| {
+                        PathElement::new(vec![b, t], TAU_COLOUR.stroke_width(1))
+                    }),
                 )
                 .map_err(err)?;
                 ctx.draw_series(LineSeries::new(tau, TAU_COLOUR.stroke_width(2)))
