@@ -139,6 +139,47 @@ fn mass_balance(md: &mut String, s: &SummaryFile) {
     }
 }
 
+/// The loads on inserts and partitions: each component's largest in the
+/// filled silo and in discharge ([`crate::wall_loads`]).
+fn wall_loads(md: &mut String, s: &SummaryFile) {
+    if s.wall_loads.is_empty() {
+        return;
+    }
+    let _ = writeln!(
+        md,
+        "## Loads on inserts and partitions\n\nThe material's force on each (y up, x to the right). Filled: the last row up to the gate's opening, or without a gate the mean over the rows before mass is discharged (dated at the last); discharge: the largest magnitude, with its sign, from the first mass discharged on:\n\n| wall | component | filled | at t (s) | discharge | at t (s) | discharge / filled |\n|---|---|---|---|---|---|---|"
+    );
+    for w in &s.wall_loads {
+        let parts = [("vertical", Some(w.vertical)), ("horizontal", w.horizontal)];
+        for (what, peaks) in parts {
+            let Some(p) = peaks else {
+                let _ = writeln!(
+                    md,
+                    "| {} | {what} | 0 by symmetry (a ring) | | | | |",
+                    w.wall
+                );
+                continue;
+            };
+            let force = |x: Option<crate::wall_loads::Peak>| {
+                x.map_or("—".into(), |x| {
+                    format!("{} {}", num(Some(x.force)), w.unit)
+                })
+            };
+            let _ = writeln!(
+                md,
+                "| {} | {what} | {} | {} | {} | {} | {} |",
+                w.wall,
+                force(p.filling),
+                num(p.filling.map(|x| x.t)),
+                force(p.discharge),
+                num(p.discharge.map(|x| x.t)),
+                p.ratio().map_or("—".into(), |r| format!("{r:.3}")),
+            );
+        }
+    }
+    md.push('\n');
+}
+
 /// The Markdown report of the run whose `summary.json` is `s`.
 pub fn render(s: &SummaryFile, figures: &[String]) -> String {
     render_with(s, "", figures)
@@ -307,12 +348,22 @@ pub fn render_with(s: &SummaryFile, design: &str, figures: &[String]) -> String 
     if s.traction_max.is_empty() {
         let _ = writeln!(md, "No walls: no wall tractions.\n");
     } else {
+        let banded = s.traction_max.iter().any(|r| r.sigma_max_band.is_some());
+        let band = match s.traction_band {
+            Some(b) if banded => format!(
+                "; banded: averaged over {} m of wall, as a wall panel feels them",
+                tick_label(b)
+            ),
+            _ => String::new(),
+        };
         let _ = writeln!(
             md,
-            "Largest wall tractions of the run at each output (Pa; interior: away from corners and wall ends):\n\n| t (s) | σ_max | τ_max | σ_max interior | τ_max interior |\n|---|---|---|---|---|"
+            "Largest wall tractions of the run at each output (Pa; interior: away from corners and wall ends{band}):\n\n| t (s) | σ_max | τ_max | σ_max interior | τ_max interior |{}\n|---|---|---|---|---|{}",
+            if banded { " σ_max banded | τ_max banded |" } else { "" },
+            if banded { "---|---|" } else { "" },
         );
         for r in &s.traction_max {
-            let _ = writeln!(
+            let _ = write!(
                 md,
                 "| {} | {} | {} | {} | {} |",
                 num(Some(r.t)),
@@ -321,10 +372,15 @@ pub fn render_with(s: &SummaryFile, design: &str, figures: &[String]) -> String 
                 pa(r.sigma_max_interior),
                 pa(r.tau_max_interior)
             );
+            if banded {
+                let _ = write!(md, " {} | {} |", pa(r.sigma_max_band), pa(r.tau_max_band));
+            }
+            md.push('\n');
         }
         md.push('\n');
     }
 
+    wall_loads(&mut md, s);
     md.push_str(design);
     if !figures.is_empty() {
         let _ = writeln!(md, "## Figures\n");
@@ -380,6 +436,8 @@ mod tests {
                     tau_max: 10.0,
                     sigma_max_interior: None,
                     tau_max_interior: None,
+                    sigma_max_band: None,
+                    tau_max_band: None,
                 },
                 TractionMaxRow {
                     t: 0.49,
@@ -387,8 +445,11 @@ mod tests {
                     tau_max: 30.0,
                     sigma_max_interior: Some(150.0),
                     tau_max_interior: Some(15.0),
+                    sigma_max_band: Some(120.0),
+                    tau_max_band: Some(12.0),
                 },
             ],
+            traction_band: Some(0.04),
             reference: Some(ReferenceFile {
                 source: Some("seed".into()),
                 flow_rate: Some(1000.0),
@@ -405,7 +466,12 @@ mod tests {
             md.contains("| 0.5 | 0.49 | 150 | 400 | 0.375 | 15 | 60 | 0.250 |"),
             "{md}"
         );
-        assert!(md.contains("| 0 | 100 | 10 | — | — |"), "{md}");
+        assert!(md.contains("| 0 | 100 | 10 | — | — | — | — |"), "{md}");
+        assert!(
+            md.contains("| 0.49 | 200 | 30 | 150 | 15 | 120 | 12 |"),
+            "{md}"
+        );
+        assert!(md.contains("banded: averaged over 0.04 m of wall"), "{md}");
         assert!(md.contains("| run (mean) | — | |"), "{md}");
         assert!(md.contains("| seed | 1000 | — |"), "{md}");
         assert!(md.contains("| particles | — (at the end: —) |"), "{md}");
@@ -419,6 +485,8 @@ mod tests {
             tau_max: 0.1 * sigma_max,
             sigma_max_interior: None,
             tau_max_interior: None,
+            sigma_max_band: None,
+            tau_max_band: None,
         };
         let s = SummaryFile {
             completed: Some(false),
@@ -512,5 +580,39 @@ mod tests {
             md.contains("| initial + released − final − discharged − removed | 0 |"),
             "{md}"
         );
+    }
+
+    #[test]
+    fn the_loads_on_inserts_are_tabled_filled_against_discharge() {
+        use crate::wall_loads::{Peak, Peaks, WallLoad};
+        let s = SummaryFile {
+            wall_loads: vec![WallLoad {
+                wall: "insert0".into(),
+                unit: "N".into(),
+                vertical: Peaks {
+                    filling: Some(Peak {
+                        t: 0.005,
+                        force: -100.0,
+                    }),
+                    discharge: Some(Peak {
+                        t: 1.6,
+                        force: -150.0,
+                    }),
+                },
+                horizontal: None,
+            }],
+            ..Default::default()
+        };
+        let md = render(&s, &[]);
+        assert!(md.contains("## Loads on inserts and partitions"), "{md}");
+        assert!(
+            md.contains("| insert0 | vertical | -100 N | 0.005 | -150 N | 1.6 | 1.500 |"),
+            "{md}"
+        );
+        assert!(
+            md.contains("| insert0 | horizontal | 0 by symmetry"),
+            "{md}"
+        );
+        assert!(!render(&SummaryFile::default(), &[]).contains("Loads on inserts"));
     }
 }
