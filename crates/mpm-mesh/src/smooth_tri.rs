@@ -51,6 +51,12 @@ use crate::{CellId, Mesh, MeshError, NodeId, ShapeStencil, TriMesh, Vec2};
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SmoothStencil {
     len: u8,
+    /// The entry of corner `k`'s cell's node `i`, in the nibble `3k + i`
+    /// (low nibble first), when `nodes` were gathered from the cells in
+    /// `corners`; [`NOT_GATHERED`] otherwise. A stencil whose corners stay
+    /// in their cells keeps its nodes and these, and only its weights are
+    /// summed again.
+    slots: [u8; 6],
     /// The cells the box's corners lay in when the stencil was filled
     /// (`CellId::MAX`: none yet): where the next step looks first.
     corners: [CellId; 4],
@@ -79,11 +85,25 @@ impl ShapeStencil for SmoothStencil {
 #[derive(Debug, Clone)]
 pub struct SmoothTri {
     tri: TriMesh,
-    /// `ℓ_I` of every node (m).
-    half: Vec<f64>,
-    /// Per cell, the barycentric coordinates as affine functions,
-    /// `λ_i(x) = g_i · x + c_i`: `[g0x, g0y, c0, g1x, g1y, c1, g2x, g2y, c2]`.
-    affine: Vec<[f64; 9]>,
+    /// Per cell, what a stencil reads of it.
+    cells: Vec<CellData>,
+    /// A point whose coordinates in a cell ([`SmoothTri::bary`]) are all at
+    /// least this lies in it by the walk's coordinates too
+    /// ([`TriMesh::barycentric`], within [`LOCATE_TOL`]): `−LOCATE_TOL`
+    /// plus a bound on the two roundings' difference.
+    sure: f64,
+}
+
+/// What the stencil of a particle in a cell reads of the cell, side by
+/// side (two cache lines).
+#[derive(Debug, Clone, Copy)]
+#[repr(align(32))]
+struct CellData {
+    /// The barycentric coordinates as affine functions, `λ_i(x) = g_i · x
+    /// + c_i`: `[g0x, g0y, c0, g1x, g1y, c1, g2x, g2y, c2]`.
+    affine: [f64; 9],
+    /// `ℓ_I` of the cell's nodes (m).
+    half: [f64; 3],
 }
 
 /// `v^⊥ = (v_y, −v_x)`: the outward normal times the length of an edge
@@ -93,9 +113,18 @@ fn perp(v: Vec2) -> Vec2 {
     Vec2::new(v.y, -v.x)
 }
 
+/// `min λ_i ≥ −LOCATE_TOL`, without a branch per coordinate.
 #[inline(always)]
 fn inside(l: &[f64; 3]) -> bool {
-    l[0] >= -LOCATE_TOL && l[1] >= -LOCATE_TOL && l[2] >= -LOCATE_TOL
+    (l[0] >= -LOCATE_TOL) & (l[1] >= -LOCATE_TOL) & (l[2] >= -LOCATE_TOL)
+}
+
+/// `a` if `first`, else `b`, bit for bit and without a branch.
+#[inline(always)]
+fn pick(first: bool, a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
+    let m = (first as u64).wrapping_neg();
+    let one = |a: f64, b: f64| f64::from_bits((a.to_bits() & m) | (b.to_bits() & !m));
+    [one(a[0], b[0]), one(a[1], b[1]), one(a[2], b[2])]
 }
 
 impl SmoothTri {
@@ -117,7 +146,7 @@ impl SmoothTri {
                 count[k as usize] += 1;
             }
         }
-        let half = area
+        let half: Vec<f64> = area
             .iter()
             .zip(&count)
             .map(|(&a, &k)| {
@@ -128,7 +157,7 @@ impl SmoothTri {
                 }
             })
             .collect();
-        let affine = (0..tri.cells.len())
+        let cells = (0..tri.cells.len())
             .map(|c| {
                 let nodes = tri.cells[c];
                 let g = tri.gradients[c];
@@ -140,10 +169,28 @@ impl SmoothTri {
                     a[3 * i + 1] = g[i].y;
                     a[3 * i + 2] = -g[i].dot(&on);
                 }
-                a
+                CellData {
+                    affine: a,
+                    half: nodes.map(|k| half[k as usize]),
+                }
             })
             .collect();
-        Ok(SmoothTri { tri, half, affine })
+        // Both coordinates are sums of a few products of a gradient (at
+        // most `g` in 1-norm) and coordinates (at most `r`), and the
+        // affine constant is one more such sum: each is within a few
+        // roundings of `g r ε` of the exact value; 64 of them bound the
+        // difference with room to spare.
+        let r = tri
+            .nodes
+            .iter()
+            .fold(0.0f64, |r, p| r.max(p.x.abs()).max(p.y.abs()));
+        let g = tri
+            .gradients
+            .iter()
+            .flatten()
+            .fold(0.0f64, |m, g| m.max(g.x.abs() + g.y.abs()));
+        let sure = -LOCATE_TOL + 64.0 * f64::EPSILON * g * r;
+        Ok(SmoothTri { tri, cells, sure })
     }
 
     /// The triangles underneath.
@@ -154,7 +201,7 @@ impl SmoothTri {
     /// Barycentric coordinates of `x` in `cell`.
     #[inline(always)]
     fn bary(&self, cell: CellId, x: Vec2) -> [f64; 3] {
-        let a = &self.affine[cell as usize];
+        let a = &self.cells[cell as usize].affine;
         [
             a[0] * x.x + a[1] * x.y + a[2],
             a[3] * x.x + a[4] * x.y + a[5],
@@ -221,54 +268,66 @@ impl SmoothTri {
         st.gradients[..3].copy_from_slice(&self.tri.gradients[cell as usize]);
     }
 
-    /// The stencil of `x` in `cell` into `st` (module docs).
+    /// The stencil of `x` in `cell`, coordinates `lx` ([`SmoothTri::bary`]),
+    /// into `st` (module docs).
     #[inline]
-    fn fill(&self, cell: CellId, x: Vec2, st: &mut SmoothStencil) {
-        let lx = self.bary(cell, x);
-        let own = self.tri.cells[cell as usize];
-        let l = lx[0] * self.half[own[0] as usize]
-            + lx[1] * self.half[own[1] as usize]
-            + lx[2] * self.half[own[2] as usize];
+    fn fill(&self, cell: CellId, x: Vec2, lx: [f64; 3], st: &mut SmoothStencil) {
+        let own = &self.cells[cell as usize];
+        let l = lx[0] * own.half[0] + lx[1] * own.half[1] + lx[2] * own.half[2];
         const SIGNS: [(f64, f64); 4] = [(-1.0, -1.0), (1.0, -1.0), (1.0, 1.0), (-1.0, 1.0)];
-        let a = &self.affine[cell as usize];
+        let a = &own.affine;
         let mut at_cell = [cell; 4];
         let mut q = [x; 4];
         let mut lq = [lx; 4];
-        let mut cut = false;
+        let mut t = [lx; 4];
+        // Each corner in the particle's cell or else in the cell it lay in
+        // a step ago, most often still its cell (a particle moves a
+        // fraction of a cell a step), both asked without a branch: which
+        // holds is a coin toss from one particle to the next.
+        let mut missed = [false; 4];
         for k in 0..4 {
             let d = Vec2::new(SIGNS[k].0 * l, SIGNS[k].1 * l);
-            let t = [
+            t[k] = [
                 lx[0] + a[0] * d.x + a[1] * d.y,
                 lx[1] + a[3] * d.x + a[4] * d.y,
                 lx[2] + a[6] * d.x + a[7] * d.y,
             ];
             q[k] = x + d;
-            if inside(&t) {
-                lq[k] = t;
-                continue;
-            }
-            // The cell this corner lay in a step ago, most often still
-            // its cell (a particle moves a fraction of a cell a step).
             let before = st.corners[k];
-            if before != cell && (before as usize) < self.affine.len() {
-                let lb = self.bary(before, q[k]);
-                if inside(&lb) {
-                    at_cell[k] = before;
-                    lq[k] = lb;
-                    continue;
+            let before = if (before as usize) < self.cells.len() {
+                before
+            } else {
+                cell
+            };
+            let lb = self.bary(before, q[k]);
+            let in_own = inside(&t[k]);
+            at_cell[k] = if in_own { cell } else { before };
+            lq[k] = pick(in_own, t[k], lb);
+            missed[k] = !in_own & ((before == cell) | !inside(&lb));
+        }
+        let mut cut = false;
+        if missed != [false; 4] {
+            // The rest walk from the particle's cell.
+            for k in 0..4 {
+                if missed[k] {
+                    let (c, p, lp) = self.ray(cell, x, lx, q[k], t[k]);
+                    cut |= p != q[k];
+                    at_cell[k] = c;
+                    q[k] = p;
+                    lq[k] = lp;
                 }
             }
-            let (c, p, lp) = self.ray(cell, x, lx, q[k], t);
-            cut |= p != q[k];
-            at_cell[k] = c;
-            q[k] = p;
-            lq[k] = lp;
         }
+        // The nodes and their entries stand when the corners are in the
+        // cells they were gathered from (most steps: a corner leaves its
+        // cell every hundred steps or so).
+        let gathered = st.corners == at_cell && st.slots != NOT_GATHERED;
         st.corners = at_cell;
         if at_cell == [cell; 4] && !cut {
             // The whole box in the particle's cell: a linear function's
             // mean over it is its value at the centre, its gradient the
             // cell's.
+            st.slots = ONE_CELL;
             return self.linear_into(cell, lx, st);
         }
         let mut lambda = [0.25; 4];
@@ -289,6 +348,7 @@ impl SmoothTri {
             if v2.is_nan() || v2 <= 0.0 {
                 // A particle on the boundary with its box cut to nothing:
                 // the linear functions of its cell.
+                st.slots = NOT_GATHERED;
                 return self.linear_into(cell, lx, st);
             }
             // λ: each split gives its shared diagonal's ends a third of
@@ -306,30 +366,85 @@ impl SmoothTri {
                 g[c] = perp(q[(c + 1) % 4] - q[(c + 3) % 4]) * inv;
             }
         }
-        // One entry per distinct node: the corners' cells share nodes.
-        let mut len = 0;
+        if !gathered {
+            self.gather(at_cell, st);
+        }
+        // Each entry sums its corners' shares in the corners' order.
+        let len = st.len as usize;
+        st.values[..len].fill(0.0);
+        st.gradients[..len].fill(Vec2::zeros());
         for k in 0..4 {
-            let nodes = self.tri.cells[at_cell[k] as usize];
             let lp = lq[k];
             let (l0, l1, l2) = (lp[0].max(0.0), lp[1].max(0.0), lp[2].max(0.0));
             let norm = 1.0 / (l0 + l1 + l2);
-            for (node, li) in nodes.into_iter().zip([l0, l1, l2]) {
+            for (i, li) in [l0, l1, l2].into_iter().enumerate() {
                 let n = li * norm;
-                let slot = match st.nodes[..len].iter().position(|&m| m == node) {
-                    Some(j) => j,
-                    None => {
-                        st.nodes[len] = node;
-                        st.values[len] = 0.0;
-                        st.gradients[len] = Vec2::zeros();
-                        len += 1;
-                        len - 1
-                    }
-                };
+                let slot = st.slot(k, i);
                 st.values[slot] += lambda[k] * n;
                 st.gradients[slot] += g[k] * n;
             }
         }
+    }
+
+    /// One entry per distinct node of the corners' cells (they share
+    /// nodes), in the order the corners and their cells' nodes meet them,
+    /// and each corner's entries ([`SmoothStencil::slots`]).
+    fn gather(&self, at_cell: [CellId; 4], st: &mut SmoothStencil) {
+        let mut len = 0;
+        let mut slots = [0u8; 6];
+        for k in 0..4 {
+            // A corner in an earlier corner's cell: that corner's entries.
+            if let Some(e) = (0..k).find(|&e| at_cell[e] == at_cell[k]) {
+                for i in 0..3 {
+                    let slot = slot_in(&slots, e, i);
+                    put_slot(&mut slots, k, i, slot);
+                }
+                continue;
+            }
+            for (i, node) in self.tri.cells[at_cell[k] as usize].into_iter().enumerate() {
+                let slot = match st.nodes[..len].iter().position(|&m| m == node) {
+                    Some(s) => s,
+                    None => {
+                        st.nodes[len] = node;
+                        len += 1;
+                        len - 1
+                    }
+                };
+                put_slot(&mut slots, k, i, slot);
+            }
+        }
         st.len = len as u8;
+        st.slots = slots;
+    }
+}
+
+/// [`SmoothStencil::slots`] of a stencil whose nodes were not gathered
+/// from its corners' cells (a fresh one, or a box cut to nothing).
+const NOT_GATHERED: [u8; 6] = [0xff; 6];
+
+/// [`SmoothStencil::slots`] of a box in one cell: its three nodes for
+/// every corner.
+const ONE_CELL: [u8; 6] = [0x10, 0x02, 0x21, 0x10, 0x02, 0x21];
+
+/// The entry of corner `k`'s node `i` in packed `slots`.
+#[inline(always)]
+fn slot_in(slots: &[u8; 6], k: usize, i: usize) -> usize {
+    let j = 3 * k + i;
+    ((slots[j / 2] >> (4 * (j % 2))) & 15) as usize
+}
+
+/// Sets the entry of corner `k`'s node `i` in packed `slots` (clear).
+#[inline(always)]
+fn put_slot(slots: &mut [u8; 6], k: usize, i: usize, slot: usize) {
+    let j = 3 * k + i;
+    slots[j / 2] |= (slot as u8) << (4 * (j % 2));
+}
+
+impl SmoothStencil {
+    /// The entry of corner `k`'s cell's node `i` ([`SmoothStencil::slots`]).
+    #[inline(always)]
+    fn slot(&self, k: usize, i: usize) -> usize {
+        slot_in(&self.slots, k, i)
     }
 }
 
@@ -357,22 +472,33 @@ impl Mesh for SmoothTri {
     fn stencil(&self, cell: CellId, x: Vec2) -> SmoothStencil {
         let mut st = SmoothStencil {
             len: 0,
+            slots: NOT_GATHERED,
             corners: [CellId::MAX; 4],
             nodes: [0; 12],
             values: [0.0; 12],
             gradients: [Vec2::zeros(); 12],
         };
-        self.fill(cell, x, &mut st);
+        self.fill(cell, x, self.bary(cell, x), &mut st);
         st
     }
 
     /// Walk to `x` from `cell`, then its stencil there, written in place.
+    /// Most particles stay in their cell: one clearly in it by its own
+    /// coordinates there ([`SmoothTri::sure`]) is where the walk would
+    /// have stopped at once, and the walk is left out.
     #[inline]
     fn relocate(&self, x: Vec2, cell: &mut CellId, stencil: &mut SmoothStencil) -> bool {
+        if (*cell as usize) < self.cells.len() {
+            let lx = self.bary(*cell, x);
+            if (lx[0] >= self.sure) & (lx[1] >= self.sure) & (lx[2] >= self.sure) {
+                self.fill(*cell, x, lx, stencil);
+                return true;
+            }
+        }
         match self.tri.locate(x, Some(*cell)) {
             Some(c) => {
                 *cell = c;
-                self.fill(c, x, stencil);
+                self.fill(c, x, self.bary(c, x), stencil);
                 true
             }
             None => false,

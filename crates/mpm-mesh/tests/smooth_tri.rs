@@ -186,3 +186,60 @@ fn weights_and_gradients_are_continuous_across_edges() {
         "the line crossed no edge: {linear_worst}"
     );
 }
+
+/// A stencil's nodes, weights and gradients as bits.
+fn bits(st: &<SmoothTri as Mesh>::Stencil) -> Vec<(u32, u64, u64, u64)> {
+    st.nodes()
+        .iter()
+        .zip(st.values())
+        .zip(st.gradients(&()))
+        .map(|((&k, &v), g)| (k, v.to_bits(), g.x.to_bits(), g.y.to_bits()))
+        .collect()
+}
+
+/// A stencil carried along a path in steps of 1e-3 (a twentieth of a
+/// box), relocated each step as a run does, is bit for bit the stencil
+/// filled afresh at each point: the same nodes in the same order, the same
+/// weights and gradients. Most steps take the short ways (the particle
+/// clearly in its cell, no walk; every corner in the cell it lay in, the
+/// nodes and their entries kept, only the weights summed again); the
+/// others, a corner crossing an edge (counted, so that the test cannot
+/// pass on paths that cross none) or cut by the boundary, the long ones.
+/// Sixty paths from points across the holed square, in many directions.
+#[test]
+fn a_stencil_carried_in_small_steps_is_the_fresh_one_bit_for_bit() {
+    let mesh = SmoothTri::new(holed_square(), 2).unwrap();
+    let (mut steps, mut crossings, mut cut) = (0, 0, 0);
+    for k in 0..60 {
+        let mut p = Vec2::new(
+            0.013 + 0.0161 * k as f64,
+            0.021 + 0.0157 * ((7 * k) % 60) as f64,
+        );
+        if !in_domain(p) {
+            continue;
+        }
+        let angle = 0.37 + 1.13 * k as f64;
+        let step = Vec2::new(angle.cos(), angle.sin()) * 1e-3;
+        let mut cell = mesh.locate(p, None).unwrap();
+        let mut carried = mesh.stencil(cell, p);
+        for _ in 0..300 {
+            let q = p + step;
+            if !in_domain(q) {
+                break;
+            }
+            let before = carried.nodes().to_vec();
+            assert!(mesh.relocate(q, &mut cell, &mut carried));
+            let fresh = mesh.stencil(mesh.locate(q, None).unwrap(), q);
+            assert_eq!(bits(&carried), bits(&fresh), "at {q:?}");
+            steps += 1;
+            crossings += (carried.nodes() != &before[..]) as u32;
+            let (_, sx, _, _) = moments(&mesh, q);
+            cut += ((sx - q).norm() > 1e-9) as u32;
+            p = q;
+        }
+    }
+    assert!(
+        steps > 10000 && crossings > 500 && cut > 250,
+        "{steps} steps, {crossings} with other nodes, {cut} cut"
+    );
+}
