@@ -159,13 +159,13 @@ pub fn strain_and_move<K: Kinematics, M: Mesh>(
                 };
                 *xp += crate::transfer::interpolate(st, move_field) * dt;
                 *next_cell = c;
-                *next_st = *st;
                 // NaN fails every comparison: a non-finite speed is caught
                 // here, and a non-finite position before it is looked for
                 // in the mesh (which would call it lost).
                 if !(v.norm_squared() < reach2 && xp.iter().all(|x| x.is_finite())) {
+                    *next_st = *st;
                     Some((i, true))
-                } else if mesh.relocate(*xp, next_cell, next_st) {
+                } else if mesh.relocate_from(*xp, next_cell, st, next_st) {
                     None
                 } else {
                     Some((i, false))

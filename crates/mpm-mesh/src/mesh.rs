@@ -122,6 +122,21 @@ pub trait Mesh: Send + Sync {
             None => false,
         }
     }
+    /// [`Mesh::relocate`] of a copy of `from` into `to`, which holds an
+    /// older stencil of this mesh: `to` then reads as that copy relocated
+    /// (as `from` itself if `x` left the mesh). A mesh may copy only what
+    /// relocating reads of `from`.
+    #[inline]
+    fn relocate_from(
+        &self,
+        x: Vec2,
+        cell: &mut CellId,
+        from: &Self::Stencil,
+        to: &mut Self::Stencil,
+    ) -> bool {
+        *to = *from;
+        self.relocate(x, cell, to)
+    }
     /// Boundary edges `[a, b]` oriented so that the domain lies to their
     /// left (counter-clockwise around the domain): the outward normal of
     /// `a → b` is `(dy, −dx)/len`.

@@ -48,7 +48,17 @@ use crate::{CellId, Mesh, MeshError, NodeId, ShapeStencil, TriMesh, Vec2};
 
 /// A [`SmoothTri`] stencil: one entry per distinct node of the cells its
 /// box's corners lie in (at most twelve), gradients carried.
-#[derive(Debug, Clone, Copy, PartialEq)]
+///
+/// Laid out in the order the steps read it: the length, the nodes and the
+/// weights first, side by side (most passes over the particles read only
+/// these, and the first entries of each), then the gradients, then what
+/// only the relocation reads.
+///
+/// Entries past the length hold what an older stencil left there (a
+/// relocation copies only what it reads, [`Mesh::relocate_from`]) and are
+/// never read; equality is of the entries.
+#[derive(Debug, Clone, Copy)]
+#[repr(C)]
 pub struct SmoothStencil {
     len: u8,
     /// The entry of corner `k`'s cell's node `i`, in the nibble `3k + i`
@@ -57,12 +67,23 @@ pub struct SmoothStencil {
     /// in their cells keeps its nodes and these, and only its weights are
     /// summed again.
     slots: [u8; 6],
-    /// The cells the box's corners lay in when the stencil was filled
-    /// (`CellId::MAX`: none yet): where the next step looks first.
-    corners: [CellId; 4],
     nodes: [NodeId; 12],
     values: [f64; 12],
     gradients: [Vec2; 12],
+    /// The cells the box's corners lay in when the stencil was filled
+    /// (`CellId::MAX`: none yet): where the next step looks first.
+    corners: [CellId; 4],
+}
+
+impl PartialEq for SmoothStencil {
+    fn eq(&self, other: &SmoothStencil) -> bool {
+        self.len == other.len
+            && self.slots == other.slots
+            && self.corners == other.corners
+            && self.nodes() == other.nodes()
+            && self.values() == other.values()
+            && self.gradients(&()) == other.gradients(&())
+    }
 }
 
 impl ShapeStencil for SmoothStencil {
@@ -502,6 +523,28 @@ impl Mesh for SmoothTri {
                 true
             }
             None => false,
+        }
+    }
+
+    /// Copies the hints and the nodes (what filling reads), not the
+    /// weights and gradients it writes.
+    #[inline]
+    fn relocate_from(
+        &self,
+        x: Vec2,
+        cell: &mut CellId,
+        from: &SmoothStencil,
+        to: &mut SmoothStencil,
+    ) -> bool {
+        to.len = from.len;
+        to.slots = from.slots;
+        to.corners = from.corners;
+        to.nodes = from.nodes;
+        if self.relocate(x, cell, to) {
+            true
+        } else {
+            *to = *from;
+            false
         }
     }
 

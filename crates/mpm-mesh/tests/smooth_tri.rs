@@ -243,3 +243,10 @@ fn a_stencil_carried_in_small_steps_is_the_fresh_one_bit_for_bit() {
         "{steps} steps, {crossings} with other nodes, {cut} cut"
     );
 }
+
+/// A stencil is 360 bytes (twelve entries, the corners' cells and their
+/// entries): every pass over the particles streams it.
+#[test]
+fn a_stencil_is_360_bytes() {
+    assert_eq!(std::mem::size_of::<mpm_mesh::SmoothStencil>(), 360);
+}
