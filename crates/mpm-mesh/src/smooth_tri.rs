@@ -505,8 +505,8 @@ impl Mesh for SmoothTri {
 
     /// Walk to `x` from `cell`, then its stencil there, written in place.
     /// Most particles stay in their cell: one clearly in it by its own
-    /// coordinates there ([`SmoothTri::sure`]) is where the walk would
-    /// have stopped at once, and the walk is left out.
+    /// coordinates there (by more than the two roundings' difference) is
+    /// where the walk would have stopped at once, and the walk is left out.
     #[inline]
     fn relocate(&self, x: Vec2, cell: &mut CellId, stencil: &mut SmoothStencil) -> bool {
         if (*cell as usize) < self.cells.len() {
