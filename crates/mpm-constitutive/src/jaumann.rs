@@ -7,7 +7,7 @@
 //! and `Q` is an exact rotation by `θ` with `tan(θ/2) = Δω_xy / 2`; the
 //! out-of-plane component is not rotated.
 
-use crate::Sym3;
+use crate::{Material, Sym3, UpdateCounts};
 
 /// The Hughes–Winget rotation for the in-plane spin increment
 /// `Δω_xy = Δt · ½(∂v_x/∂y − ∂v_y/∂x)`, as `(cos θ, sin θ)` of
@@ -37,6 +37,27 @@ pub fn rotate(stress: &Sym3, (c, s): (f64, f64)) -> Sym3 {
 #[inline]
 pub fn jaumann_rotate(stress: &Sym3, dw_xy: f64) -> Sym3 {
     rotate(stress, hughes_winget(dw_xy))
+}
+
+/// The stress update of a block of particles as the step makes it: each
+/// old stress rotated by its in-plane spin increment (`dw[i]`,
+/// [`jaumann_rotate`]), then the law's [`Material::update_block`] by the
+/// strain increments `de` in the rotated frame; the counts of the
+/// outcomes. mpm-core calls this, so the property tests of the objective
+/// update (`tests/jaumann.rs`) test what a run does.
+#[inline]
+pub fn objective_update<M: Material + ?Sized>(
+    law: &M,
+    state: &mut [M::State],
+    stress: &mut [Sym3],
+    de: &[Sym3],
+    dw: &[f64],
+    dt: f64,
+) -> UpdateCounts {
+    for (s, &w) in stress.iter_mut().zip(dw) {
+        *s = jaumann_rotate(s, w);
+    }
+    law.update_block(state, stress, de, dt)
 }
 
 #[cfg(test)]

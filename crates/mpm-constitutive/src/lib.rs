@@ -32,7 +32,7 @@ pub mod wolffersdorff;
 pub use driver::{run_path, ElementRow, Path, PathSpec};
 pub use drucker_prager::{return_to_cone, DruckerPrager, DruckerPragerParams};
 pub use filling::{Filling, FillingParams, FillingState};
-pub use jaumann::jaumann_rotate;
+pub use jaumann::{jaumann_rotate, objective_update};
 pub use kolymbas::{Kolymbas, KolymbasParams};
 pub use linear_elastic::{Elasticity, ElasticityError, LinearElastic};
 pub use material::{moduli_from_constrained, update_each, Material, Update, UpdateCounts};

@@ -6,6 +6,7 @@
 //! `cargo test --release -p mpm-constitutive --test integration extremes::`.
 
 mod extremes;
+mod jaumann;
 mod mu_i;
 mod params;
 mod properties;

@@ -5,7 +5,7 @@
 //! §Traits).
 
 use mpm_checkpoint::{DecodeError, Reader, Writer};
-use mpm_constitutive::{jaumann_rotate, Material, Sym3, UpdateCounts};
+use mpm_constitutive::{objective_update, Material, Sym3, UpdateCounts};
 use rayon::prelude::*;
 
 use crate::g2p::new_volume;
@@ -164,16 +164,12 @@ impl<M: Material> MaterialGroup for Group<M> {
             .fold(
                 || (UpdateCounts::default(), usize::MAX),
                 |(counts, mut unsound), (b, ((((stress, state), volume), (de, dw)), (m, rho0)))| {
-                    let particles = stress
-                        .iter_mut()
-                        .zip(volume.iter_mut())
-                        .zip(de.iter().zip(dw))
-                        .zip(m.iter().zip(rho0));
-                    for (((stress, volume), (de, dw)), (&m, &rho0)) in particles {
+                    let particles = volume.iter_mut().zip(de).zip(m.iter().zip(rho0));
+                    for ((volume, de), (&m, &rho0)) in particles {
                         *volume = new_volume(*volume, de, m, rho0, density_floor);
-                        *stress = jaumann_rotate(stress, *dw);
                     }
-                    let counts = counts.merge(material.update_block(state, stress, de, dt));
+                    let counts =
+                        counts.merge(objective_update(material, state, stress, de, dw, dt));
                     // NaN fails the comparison.
                     if let Some(j) = stress
                         .iter()
