@@ -50,8 +50,10 @@ impl UpdateCounts {
 /// Implementations must be deterministic and free of interior mutability:
 /// the core calls `update` in parallel over particles.
 pub trait Material: Send + Sync + 'static {
-    /// Per-particle history (e.g. `ε_vol` for the filling model).
-    type State: Clone + Send + Sync + mpm_checkpoint::Record + 'static;
+    /// Per-particle history (e.g. `ε_vol` for the filling model), written
+    /// to and read from checkpoints as a [`Record`](crate::Record) (the
+    /// crate docs show one; `()` for a law without history).
+    type State: Clone + Send + Sync + crate::Record + 'static;
 
     /// A short name for reports (`"linear_elastic"`, `"drucker_prager"`, …).
     fn name(&self) -> &'static str;

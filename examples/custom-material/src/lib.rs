@@ -12,6 +12,13 @@
 //! rotates the old stress with the Jaumann (Hughes–Winget) rotation before
 //! each update (docs/equations.md §Objective stress rate) and the update sees the
 //! strain increment in the rotated frame.
+//!
+//! `VonMises` keeps no history (`State = ()`). A law that does implements
+//! [`mpm_constitutive::Record`] for its state, with the
+//! [`Writer`](mpm_constitutive::Writer), [`Reader`](mpm_constitutive::Reader)
+//! and [`DecodeError`](mpm_constitutive::DecodeError) mpm-constitutive
+//! re-exports, so checkpoints carry it and no other dependency is needed
+//! (mpm_constitutive's crate docs, § A law with state, show one).
 
 use mpm_constitutive::{Elasticity, ElasticityError, Material, Sym3, Update};
 use mpm_io::MaterialRegistry;
