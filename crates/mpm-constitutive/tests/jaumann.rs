@@ -28,6 +28,8 @@ use mpm_constitutive::*;
 use nalgebra::Matrix3;
 use proptest::prelude::*;
 
+use crate::properties::{compressive, dp_law, hostun, hostun_void_ratio, perzyna_law};
+
 fn config() -> ProptestConfig {
     ProptestConfig {
         cases: 256,
@@ -49,19 +51,6 @@ const LAW: f64 = 1e-9;
 fn stress() -> impl Strategy<Value = Sym3> {
     let c = || (-1.0f64..1.0, -3i32..7).prop_map(|(a, k)| a * 10f64.powi(k));
     (c(), c(), c(), c()).prop_map(|(a, b, zz, d)| Sym3::new(a, b, zz, d))
-}
-
-/// A compressive stress: pressure in `[1 kPa, 1 MPa]` plus a deviator up to
-/// `2 p` in each component.
-fn compressive() -> impl Strategy<Value = Sym3> {
-    (
-        1e3f64..1e6,
-        -2.0f64..2.0,
-        -2.0f64..2.0,
-        -2.0f64..2.0,
-        -2.0f64..2.0,
-    )
-        .prop_map(|(p, a, b, c, d)| Sym3::new(a, b, c, d).deviator() * p - Sym3::isotropic(p))
 }
 
 /// A spin increment `Δω_xy = Δt · ½(∂v_x/∂y − ∂v_y/∂x)`: from the tiny to
@@ -201,42 +190,19 @@ fn check_superposed<M: Material>(
     Ok(())
 }
 
-fn dp_law() -> DruckerPrager {
-    DruckerPragerParams {
-        young: 1e7,
-        poisson: 0.3,
-        friction_angle: 30.0,
-    }
-    .build()
-    .unwrap()
-}
-
-fn perzyna_law(n: f64) -> Perzyna {
-    PerzynaParams {
-        young: 1e7,
-        poisson: 0.3,
-        friction_angle: 30.0,
-        fluidity: 50.0,
-        exponent: n,
-    }
-    .build()
-    .unwrap()
-}
-
 /// Every shipped law through `check`, with its state where it has one.
 macro_rules! every_law {
     ($check:ident, $s:expr, $eps_vol:expr, $e:expr $(, $arg:expr)*) => {{
         let s: Sym3 = $s;
         $check(&LinearElastic::new(1e7, 0.3).unwrap(), (), s $(, $arg)*)?;
-        $check(&dp_law(), (), s $(, $arg)*)?;
+        $check(&dp_law(30.0), (), s $(, $arg)*)?;
         $check(&perzyna_law(1.0), (), s $(, $arg)*)?;
         $check(&perzyna_law(2.5), (), s $(, $arg)*)?;
         $check(&KolymbasParams::seed().build().unwrap(), (), s $(, $arg)*)?;
         $check(&crate::mu_i::beads(1e6), (), s $(, $arg)*)?;
         let filling = FillingParams::seed().build().unwrap();
         $check(&filling, FillingState { eps_vol: $eps_vol }, s * 1e-2 $(, $arg)*)?;
-        let hostun = WolffersdorffParams::hostun().build().unwrap();
-        $check(&hostun, WolffersdorffState { void_ratio: $e }, s $(, $arg)*)?;
+        $check(&hostun(), WolffersdorffState { void_ratio: $e }, s $(, $arg)*)?;
     }};
 }
 
@@ -333,7 +299,7 @@ proptest! {
     #[test]
     fn every_law_keeps_the_invariants_under_pure_spin(
         s in compressive(), x in spin(), dt in 1e-5f64..1e-2,
-        eps_vol in -0.05f64..0.05, e in 0.61f64..1.09,
+        eps_vol in -0.05f64..0.05, e in hostun_void_ratio(),
     ) {
         every_law!(check_pure_spin, s, eps_vol, e, x, dt);
     }
@@ -344,7 +310,7 @@ proptest! {
     #[test]
     fn every_law_leaves_an_isotropic_stress_to_the_spin(
         p in 1e3f64..1e6, x in spin(), dt in 1e-5f64..1e-2,
-        eps_vol in -0.05f64..0.05, e in 0.61f64..1.09,
+        eps_vol in -0.05f64..0.05, e in hostun_void_ratio(),
     ) {
         every_law!(check_pure_spin, Sym3::isotropic(-p), eps_vol, e, x, dt);
     }
@@ -356,7 +322,7 @@ proptest! {
     fn every_law_step_is_objective_under_a_superposed_rotation(
         s in compressive(), de in (-1e-3f64..1e-3, -1e-3f64..1e-3, -1e-3f64..1e-3, -1e-3f64..1e-3),
         x in spin(), theta in -3.2f64..3.2, dt in 1e-5f64..1e-2,
-        eps_vol in -0.05f64..0.05, e in 0.61f64..1.09,
+        eps_vol in -0.05f64..0.05, e in hostun_void_ratio(),
     ) {
         let de = Sym3::new(de.0, de.1, de.2, de.3);
         every_law!(check_superposed, s, eps_vol, e, de, x, theta, dt);

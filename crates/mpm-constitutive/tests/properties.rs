@@ -24,7 +24,7 @@ fn stress(lo: i32, hi: i32) -> impl Strategy<Value = Sym3> {
 
 /// A compressive stress: pressure in `[1 kPa, 1 MPa]` plus a deviator up to
 /// `2 p` in each component.
-fn compressive() -> impl Strategy<Value = Sym3> {
+pub(crate) fn compressive() -> impl Strategy<Value = Sym3> {
     (
         1e3f64..1e6,
         -2.0f64..2.0,
@@ -43,7 +43,7 @@ fn strain(scale: f64) -> impl Strategy<Value = Sym3> {
         .prop_map(move |(a, b, c, d)| Sym3::new(a, b, c, d) * scale)
 }
 
-fn dp_law(phi: f64) -> DruckerPrager {
+pub(crate) fn dp_law(phi: f64) -> DruckerPrager {
     DruckerPragerParams {
         young: 1e7,
         poisson: 0.3,
@@ -53,7 +53,7 @@ fn dp_law(phi: f64) -> DruckerPrager {
     .unwrap()
 }
 
-fn perzyna_law(n: f64) -> Perzyna {
+pub(crate) fn perzyna_law(n: f64) -> Perzyna {
     PerzynaParams {
         young: 1e7,
         poisson: 0.3,
@@ -67,12 +67,12 @@ fn perzyna_law(n: f64) -> Perzyna {
 
 /// Hostun sand (scenarios/laws/hostun-sand.ron) with its void ratio from
 /// the particle's density.
-fn hostun() -> WolffersdorffHypoplastic {
+pub(crate) fn hostun() -> WolffersdorffHypoplastic {
     WolffersdorffParams::hostun().build().unwrap()
 }
 
 /// A void ratio between Hostun sand's densest and loosest at zero pressure.
-fn hostun_void_ratio() -> impl Strategy<Value = f64> {
+pub(crate) fn hostun_void_ratio() -> impl Strategy<Value = f64> {
     0.61f64..1.09
 }
 
