@@ -54,7 +54,8 @@ fn stress() -> impl Strategy<Value = Sym3> {
 }
 
 /// A spin increment `Δω_xy = Δt · ½(∂v_x/∂y − ∂v_y/∂x)`: from the tiny to
-/// half a radian (a step's is below 1e-2 at the Courant limit).
+/// half a radian (at the Courant limit a step's is of the order of the
+/// velocity jump across a cell over the wave speed, far below).
 fn spin() -> impl Strategy<Value = f64> {
     prop_oneof![-1e-6f64..1e-6, -1e-2f64..1e-2, -0.5f64..0.5]
 }
