@@ -283,16 +283,11 @@ pub fn render_with(s: &SummaryFile, design: &str, figures: &[String]) -> String 
             .traction_max
             .iter()
             .any(|r| r.sigma_max_interior.is_some());
-        // A reference time after the time the run reached is not compared
-        // (the nearest output would be the run's last, at another time).
-        let reached = |t: f64| {
-            s.t_end
-                .is_none_or(|end| t <= end + 1e-9 * end.abs().max(1.0))
-        };
+        // A reference time after the time the run reached is not compared.
         let missed: Vec<String> = reference
             .tractions
             .iter()
-            .filter(|r| !reached(r.0))
+            .filter(|r| !s.reached(r.0))
             .map(|r| num(Some(r.0)))
             .collect();
         if !missed.is_empty() {
@@ -317,7 +312,7 @@ pub fn render_with(s: &SummaryFile, design: &str, figures: &[String]) -> String 
                 "Over {title}:\n\n| t ref (s) | t run (s) | σ_max run | σ_max ref | σ ratio | τ_max run | τ_max ref | τ ratio |\n|---|---|---|---|---|---|---|---|"
             );
             for &(t, sig, tau) in &reference.tractions {
-                if !reached(t) {
+                if !s.reached(t) {
                     let _ = writeln!(
                         md,
                         "| {} | not reached | — | {} | — | — | {} | — |",

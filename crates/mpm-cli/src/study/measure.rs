@@ -168,11 +168,7 @@ pub fn measure(dir: &Path, times: &[f64]) -> Result<Measured> {
         }
     };
     push("flow_rate".into(), s.flow_rate_mean, false);
-    let reached = |t: f64| {
-        s.t_end
-            .is_none_or(|end| t <= end + 1e-9 * end.abs().max(1.0))
-    };
-    for &t in times.iter().filter(|&&t| reached(t)) {
+    for &t in times.iter().filter(|&&t| s.reached(t)) {
         let row = mpm_io::report::nearest(&s.traction_max, t);
         let label = mpm_io::output::number::tick_label(t);
         push(

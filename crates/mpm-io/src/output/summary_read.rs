@@ -82,6 +82,15 @@ pub struct MassFiguresFile {
 }
 
 impl SummaryFile {
+    /// Whether the run reached time `t` (to rounding); a summary without
+    /// its end time reached every time. `mpm report` and `mpm study`
+    /// compare nothing at a time the run did not reach (the nearest output
+    /// would be the run's last, at another time).
+    pub fn reached(&self, t: f64) -> bool {
+        self.t_end
+            .is_none_or(|end| t <= end + 1e-9 * end.abs().max(1.0))
+    }
+
     /// The flow-rate unit the run wrote, if it wrote one.
     pub fn unit(&self) -> Option<&str> {
         self.flow_rate_unit.as_deref()
