@@ -287,7 +287,7 @@ impl DesignLoads {
         }
         let k_m = data
             .k
-            .unwrap_or_else(|| 1.1 * (1.0 - data.phi_i_deg.to_radians().sin()));
+            .unwrap_or_else(|| 1.1 * crate::initial_state::jaky(data.phi_i_deg));
         let extreme = |k_up: bool, mu_up: bool, phi_up: bool| -> Result<Extreme, DesignError> {
             let k = if k_up { k_m * f.a_k } else { k_m / f.a_k };
             let mu = if mu_up {
