@@ -27,14 +27,20 @@ pub fn load_columns(name: &str, axisymmetric: bool) -> Vec<String> {
 /// a mean for a filled silo without a gate, module docs).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Peak {
+    /// The row's time (s; for a mean, the last row's).
     pub t: f64,
+    /// The force, in the [`WallLoad::unit`].
     pub force: f64,
 }
 
 /// One component's load filled and its largest in discharge.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Peaks {
+    /// The filled silo's load (module docs); `None` when no row precedes
+    /// the discharge.
     pub filling: Option<Peak>,
+    /// The largest magnitude from the first discharge on; `None` without
+    /// a discharge.
     pub discharge: Option<Peak>,
 }
 
@@ -51,6 +57,7 @@ impl Peaks {
 /// The loads on one insert or partition, as the summary gives them.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct WallLoad {
+    /// The wall's name (`insert{k}`, `partition{k}`).
     pub wall: String,
     /// `N/m` (per metre of depth, plane strain) or `N` (the whole ring).
     pub unit: String,

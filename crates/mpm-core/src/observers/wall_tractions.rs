@@ -36,6 +36,9 @@ pub struct TractionMax {
     pub tau_max: f64,
     pub sigma_max_interior: f64,
     pub tau_max_interior: f64,
+    /// `σ_max` and `τ_max` of the banded tractions
+    /// ([`TractionRow::sigma_n_band`], [`TractionRow::tau_band`]) over
+    /// every wall node.
     pub sigma_max_band: f64,
     pub tau_max_band: f64,
 }
