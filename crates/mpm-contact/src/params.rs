@@ -82,6 +82,19 @@ pub struct PenaltyCoulombParams {
     pub slip_velocity: SlipVelocity,
 }
 
+impl PenaltyCoulombParams {
+    /// The law of wall friction angle `friction_angle` (°) with the
+    /// default penalty and slip velocity, as
+    /// `PenaltyCoulomb(friction_angle: …)` reads.
+    pub fn new(friction_angle: f64) -> Self {
+        PenaltyCoulombParams {
+            friction_angle,
+            c_t: None,
+            slip_velocity: final_slip(),
+        }
+    }
+}
+
 fn final_slip() -> SlipVelocity {
     SlipVelocity::Final
 }

@@ -515,7 +515,6 @@ fn build_with<K: Kinematics, M: RunMesh, T: Transfer>(
     // Materials, each a group.
     let mut densities = Vec::new();
     for (id, m) in sc.materials.iter().enumerate() {
-        let raw = m.law.get_ron();
         if !(m.density.is_finite() && m.density > 0.0) {
             return Err(BuildError::at(
                 key_path!["materials", id, "density"],
@@ -531,7 +530,7 @@ fn build_with<K: Kinematics, M: RunMesh, T: Transfer>(
                 format!("material `{}` is defined twice", m.name),
             ));
         }
-        let group = law_group(ctx, registry.materials(), raw, id as u32, m.density)?;
+        let group = law_group(ctx, registry.materials(), &m.law, id as u32, m.density)?;
         sim.add_group(group);
         densities.push(m.density);
     }
@@ -602,8 +601,8 @@ fn build_with<K: Kinematics, M: RunMesh, T: Transfer>(
         if ctx.saved.is_some() {
             continue;
         }
-        let raw = sc.materials[mid].law.get_ron();
-        if let Some((i, why)) = check_initial(ctx, registry.materials(), raw, rho, &inits)? {
+        let law = &sc.materials[mid].law;
+        if let Some((i, why)) = check_initial(ctx, registry.materials(), law, rho, &inits)? {
             let (x, y) = (inits[i].position.x, inits[i].position.y);
             return Err(refuse(
                 "stress",
@@ -1066,33 +1065,45 @@ fn seeded_mass_warning<K: Kinematics>(
     })
 }
 
-/// Build the group of law `raw` (`Name(params…)`) from the registry,
-/// with errors placed in the file ([`crate::registry::resolve`]).
+/// Build the group of law `law` from the registry (a law written in RON,
+/// `Name(params…)`, with errors placed in the file: [`crate::registry::resolve`])
+/// or from the law given.
 fn law_group(
     ctx: &Ctx,
     registry: &MaterialRegistry,
-    raw: &str,
+    law: &MaterialLaw,
     id: u32,
     density: f64,
 ) -> Result<Box<dyn mpm_core::MaterialGroup>, ScenarioError> {
-    crate::registry::resolve(registry, ctx.text, ctx.file, raw, |n, p| {
-        registry.group(n, p, id, density)
-    })
+    match law {
+        MaterialLaw::Ron(raw) => {
+            crate::registry::resolve(registry, ctx.text, ctx.file, raw.get_ron(), |n, p| {
+                registry.group(n, p, id, density)
+            })
+        }
+        MaterialLaw::Given(law) => Ok(law.group(id)),
+    }
 }
 
 /// The first of `inits` (a body's particles, of a material of density
-/// `density` and law `raw`) whose initial state its law refuses, with
-/// why ([`MaterialRegistry::check_initial`]).
+/// `density` and law `law`) whose initial state its law refuses, with
+/// why ([`MaterialRegistry::check_initial`], [`crate::law::GivenMaterial::check_initial`]).
 fn check_initial(
     ctx: &Ctx,
     registry: &MaterialRegistry,
-    raw: &str,
+    law: &MaterialLaw,
     density: f64,
     inits: &[ParticleInit],
 ) -> Result<Option<(usize, String)>, ScenarioError> {
-    crate::registry::resolve(registry, ctx.text, ctx.file, raw, |n, p| {
-        registry.check_initial(n, p, density, inits.iter().map(|i| i.stress))
-    })
+    let mut stresses = inits.iter().map(|i| i.stress);
+    match law {
+        MaterialLaw::Ron(raw) => {
+            crate::registry::resolve(registry, ctx.text, ctx.file, raw.get_ron(), |n, p| {
+                registry.check_initial(n, p, density, stresses)
+            })
+        }
+        MaterialLaw::Given(law) => Ok(law.check_initial(density, &mut stresses)),
+    }
 }
 
 pub(crate) fn points(p: &[Point]) -> Vec<Vec2> {

@@ -196,7 +196,7 @@ pub fn element_defaults(
     kind: PathKind,
 ) -> Result<ElementDefaults, ElementError> {
     let entry = read_entry(text, file)?;
-    let (law, reference) = resolve(registry, text, file, entry.law.get_ron(), |name, params| {
+    let (law, reference) = resolve(registry, text, file, law_text(&entry), |name, params| {
         registry
             .reference_pressure(name, params, entry.density)
             .map(|r| r.map(|p| (name.to_string(), p)))
@@ -273,7 +273,7 @@ pub fn run_element(
 ) -> Result<ElementRun, ElementError> {
     check_path(&path, steps)?;
     let entry = read_entry(text, file)?;
-    let raw = entry.law.get_ron();
+    let raw = law_text(&entry);
     let spec = PathSpec {
         path,
         steps,
@@ -330,6 +330,11 @@ fn explain(w: &RangeWarning, reference: &dyn Fn(f64) -> Option<f64>, density: f6
 
 /// The one material entry of law file `text` (named `file` in errors),
 /// its density checked.
+/// The RON text of a law file's law (a file's laws are RON).
+fn law_text<'a>(entry: &MaterialSpec<'a>) -> &'a str {
+    entry.law.ron().unwrap_or_default()
+}
+
 fn read_entry<'a>(text: &'a str, file: &Path) -> Result<MaterialSpec<'a>, ElementError> {
     let entry: MaterialSpec = ron::Options::default().from_str(text).map_err(|e| {
         ScenarioError::new(
@@ -341,7 +346,7 @@ fn read_entry<'a>(text: &'a str, file: &Path) -> Result<MaterialSpec<'a>, Elemen
             format!("{}", e.code),
         )
     })?;
-    let raw = entry.law.get_ron();
+    let raw = law_text(&entry);
     if !(entry.density.is_finite() && entry.density > 0.0) {
         let offset = (raw.as_ptr() as usize).saturating_sub(text.as_ptr() as usize);
         return Err(ScenarioError::new(

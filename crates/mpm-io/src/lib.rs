@@ -6,6 +6,7 @@
 //! this crate; here we only wire, read and write (docs/architecture.md).
 
 pub mod build;
+pub mod builder;
 pub mod checkpoint;
 pub mod conventions;
 pub mod cost;
@@ -20,10 +21,12 @@ pub mod fill;
 pub mod flow_mode;
 pub mod gate;
 pub(crate) mod geometry_checks;
+pub mod law;
 pub mod locate;
 pub mod outlet_flow;
 pub mod outlets_report;
 pub mod output;
+pub mod prelude;
 pub(crate) mod parse_error;
 pub(crate) mod plausible;
 pub mod registry;
@@ -44,6 +47,7 @@ pub mod wall_loads;
 pub(crate) mod walls;
 
 pub use build::{build, build_from, parse, BuildInfo, Built, SavedState};
+pub use builder::{run_in_memory, SceneBuilder};
 pub use error::{Location, ScenarioError};
 pub use registry::{LawError, Laws, MaterialRegistry, Registries};
 pub use run::{resume_point, run, run_with, Progress, ResumePoint, RunError, RunOptions, Summary};

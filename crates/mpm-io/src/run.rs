@@ -303,7 +303,8 @@ impl Record for LoopState {
 /// Step `built` to its end time, writing into `out` (created if needed),
 /// with the default [`RunOptions`]: never asked to stop, refusing a folder
 /// that holds another run's files. `scenario_text` is copied to
-/// `out/scenario.ron`.
+/// `out/scenario.ron` (a scene built in Rust, [`crate::SceneBuilder`],
+/// gives `""` and has none).
 pub fn run(
     built: &mut Built,
     scenario_text: &str,
@@ -349,12 +350,15 @@ pub fn run_with(
         Some(dir) if !options.restart => dir,
         _ => out,
     };
-    write_atomic_bytes(&files.scenario_ron(), scenario_text.as_bytes()).map_err(|source| {
-        OutputError::Write {
-            path: files.scenario_ron(),
-            source,
-        }
-    })?;
+    // A scene built in Rust has no text to copy.
+    if !scenario_text.is_empty() {
+        write_atomic_bytes(&files.scenario_ron(), scenario_text.as_bytes()).map_err(|source| {
+            OutputError::Write {
+                path: files.scenario_ron(),
+                source,
+            }
+        })?;
+    }
     write_json(&files.geometry_json(), &built.geometry)?;
     if let Some(design) = &built.design {
         write_design(
@@ -437,11 +441,7 @@ pub fn run_with(
             solver.set_dt(dt0);
             planned = Some(state.k + steps_to(t_end - solver.time(), dt0));
         }
-        let done = match planned {
-            Some(n) => state.k >= n,
-            None => solver.time() >= t_end - 1e-9 * solver.dt(),
-        };
-        if done {
+        if ends_here(planned, state.k, solver.time(), t_end, solver.dt()) {
             return Err(CheckpointError::Complete {
                 path: checkpoint_path,
                 t: solver.time(),
@@ -498,12 +498,7 @@ pub fn run_with(
             break;
         }
         let (t, dt) = (solver.time(), solver.dt());
-        // A fixed step ends after the planned number of steps, an adaptive
-        // one when the time reaches the end (its last step lands on it).
-        let last = match planned {
-            Some(n) => k >= n,
-            None => t >= t_end - 1e-9 * dt,
-        };
+        let last = ends_here(planned, k, t, t_end, dt);
         writer.flow.sample(t, solver.mass_discharged());
         writer.outlets.sample(t, solver);
         if !writer.load_names.is_empty() {
@@ -689,6 +684,17 @@ pub fn run_with(
 }
 
 /// Steps of `dt` that cover `left` seconds (none if nothing is left).
+/// Whether step `k`, which reached time `t` with step `dt`, is a run's
+/// last: a fixed step ends after the `planned` number of steps, an
+/// adaptive one (`None`) when the time reaches `t_end` (its last step
+/// lands on it).
+pub(crate) fn ends_here(planned: Option<u64>, k: u64, t: f64, t_end: f64, dt: f64) -> bool {
+    match planned {
+        Some(n) => k >= n,
+        None => t >= t_end - 1e-9 * dt,
+    }
+}
+
 fn steps_to(left: f64, dt: f64) -> u64 {
     (left / dt - 1e-9).ceil().max(0.0) as u64
 }

@@ -9,7 +9,8 @@
 //! scenario's. What acts from the checkpoint on (a gate's times, `t_end`,
 //! the output) may differ (docs/architecture.md §Checkpoint and restart).
 //!
-//! A law is compared by its tokens, numbers by value: `1e6` and
+//! A law is compared by its tokens (the texts are scenario files, whose
+//! laws are all RON), numbers by value: `1e6` and
 //! `1000000.0` are the same modulus, blanks and comments are nothing.
 
 use std::ops::Range;
@@ -62,7 +63,7 @@ fn materials(this: &Scenario, other: &Scenario) -> Option<String> {
                 m.name, o.density, m.density
             ));
         }
-        if let Some(d) = law_difference(o.law.get_ron(), m.law.get_ron()) {
+        if let Some(d) = law_difference(o.law.ron().unwrap_or_default(), m.law.ron().unwrap_or_default()) {
             return Some(format!("material `{}`: {d}", m.name));
         }
     }
@@ -82,10 +83,10 @@ fn wall_laws<'a>(sc: &Scenario<'a>) -> Vec<(String, &'a str)> {
         };
         if let Ok(e) = expanded {
             gates = crate::silo::gates(&e.mouths).map(|(n, ..)| n).collect();
-            out.extend(e.walls.into_iter().map(|(w, _)| (w.name, w.law.get_ron())));
+            out.extend(e.walls.into_iter().map(|(w, _)| (w.name, w.law.ron().unwrap_or_default())));
         }
     }
-    out.extend(sc.walls.iter().map(|w| (w.name.clone(), w.law.get_ron())));
+    out.extend(sc.walls.iter().map(|w| (w.name.clone(), w.law.ron().unwrap_or_default())));
     for name in gates {
         out.push((name, "Smooth"));
     }

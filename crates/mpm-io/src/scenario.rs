@@ -7,7 +7,7 @@
 //! [`crate::wall_laws`]), so a downstream crate can add laws without
 //! touching this file.
 
-use ron::value::RawValue;
+pub use crate::law::{MaterialLaw, WallLaw};
 use serde::Deserialize;
 
 /// `(x, y)` in metres.
@@ -163,7 +163,7 @@ pub struct MaterialSpec<'a> {
     pub density: f64,
     /// `LawName(parameters…)`, e.g. `LinearElastic(young: 1e6, poisson: 0.3)`.
     #[serde(borrow)]
-    pub law: &'a RawValue,
+    pub law: MaterialLaw<'a>,
 }
 
 #[derive(Debug, Clone, Deserialize)]
@@ -326,7 +326,7 @@ pub struct WallSpec<'a> {
     /// `PenaltyCoulomb(friction_angle: 20.0)`, `MomentumCoulomb(…)`,
     /// `Smooth`, `Symmetry`, `Rough` ([`mpm_contact::params`]).
     #[serde(borrow)]
-    pub law: &'a RawValue,
+    pub law: WallLaw<'a>,
     /// A gate: the wall acts while `t <` this, then opens (s).
     #[serde(default)]
     pub open_at: Option<f64>,

@@ -27,6 +27,7 @@ use crate::gate::GateSwitch;
 use crate::geometry_checks::{check_simple, Corners};
 use crate::key_path;
 use crate::locate::{Key, KeyPath};
+use crate::law::WallLaw;
 use crate::scenario::{
     BodySpec, FillSpec, InitialStress, MeshSpec, OutletSpec, Point, ShapeSpec, VelocitySpec,
     WallSpec,
@@ -80,7 +81,7 @@ pub struct SiloSpec<'a> {
     /// The contact law of every wall (bin, hopper, bottom, inserts,
     /// partitions), from the wall-law registry as a wall's `law:`.
     #[serde(borrow)]
-    pub wall: &'a RawValue,
+    pub wall: WallLaw<'a>,
     /// A gate closes the outlet until this time (s).
     #[serde(default)]
     pub gate_open_at: Option<f64>,
@@ -582,7 +583,7 @@ fn finish<'a, K: Kinematics>(
     // at the axis, which the kinematics hold.
     let cut_at_symmetry_line = s.model == SiloModel::Half;
     let (d, h) = (s.catch_depth, s.height);
-    let wall = |name: String, path: Vec<Point>, law: &'a RawValue| WallSpec {
+    let wall = |name: String, path: Vec<Point>, law: WallLaw<'a>| WallSpec {
         name,
         path,
         law,
@@ -599,14 +600,14 @@ fn finish<'a, K: Kinematics>(
             } else {
                 "right"
             };
-            (wall(name.into(), path, s.wall), key_path!["silo", "wall"])
+            (wall(name.into(), path, s.wall.clone()), key_path!["silo", "wall"])
         })
         .collect();
     // The floor between two outlets.
     for (k, pair) in slots.windows(2).enumerate() {
         let path = vec![(pair[0].edges().1, 0.0), (pair[1].edges().0, 0.0)];
         walls.push((
-            wall(format!("floor{k}"), path, s.wall),
+            wall(format!("floor{k}"), path, s.wall.clone()),
             key_path!["silo", "outlets", k + 1],
         ));
     }
@@ -624,7 +625,7 @@ fn finish<'a, K: Kinematics>(
             closed.push(ins[0]);
             closed
         };
-        walls.push((wall(format!("insert{k}"), path, s.wall), at));
+        walls.push((wall(format!("insert{k}"), path, s.wall.clone()), at));
     }
     let partitions: Vec<(Vec<Point>, KeyPath)> = s
         .partitions
@@ -634,7 +635,7 @@ fn finish<'a, K: Kinematics>(
         .collect();
     for (k, (part, at)) in partitions.iter().enumerate() {
         walls.push((
-            wall(format!("partition{k}"), part.clone(), s.wall),
+            wall(format!("partition{k}"), part.clone(), s.wall.clone()),
             at.clone(),
         ));
     }
@@ -648,7 +649,7 @@ fn finish<'a, K: Kinematics>(
                 format!("symmetry{i}")
             };
             walls.push((
-                wall(name, vec![(0.0, top), (0.0, bottom)], symmetry_law()),
+                wall(name, vec![(0.0, top), (0.0, bottom)], WallLaw::Ron(symmetry_law())),
                 key_path!["silo", "model"],
             ));
         }

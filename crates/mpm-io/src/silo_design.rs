@@ -51,15 +51,6 @@ fn one() -> f64 {
     1.0
 }
 
-/// The law's name: the identifier that starts `Name(…)`.
-fn law_name(raw: &str) -> &str {
-    let raw = raw.trim_start();
-    let end = raw
-        .find(|c: char| !(c.is_alphanumeric() || c == '_'))
-        .unwrap_or(raw.len());
-    &raw[..end]
-}
-
 /// The names the silo builder gives the bin's walls.
 fn bin_walls(model: SiloModel) -> Vec<String> {
     match model {
@@ -148,7 +139,7 @@ fn design_silo(
     silo: &SiloSpec,
     wall_friction: Option<f64>,
 ) -> Result<Result<(DesignSilo, DesignLoads), String>, BuildError> {
-    let law = law_name(silo.wall.get_ron());
+    let law = silo.wall.name();
     if law == "Rough" {
         return Ok(Err(
             "silo.wall is Rough (no slip at all): the code's pressures need a wall \
@@ -270,18 +261,4 @@ fn design_silo(
         },
         loads,
     )))
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn the_law_name_is_the_leading_identifier() {
-        assert_eq!(law_name("  Rough"), "Rough");
-        assert_eq!(
-            law_name("PenaltyCoulomb(friction_angle: 20.0)"),
-            "PenaltyCoulomb"
-        );
-    }
 }

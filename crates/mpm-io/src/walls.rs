@@ -19,6 +19,7 @@ use crate::build::{points, tolerance};
 use crate::error::{BuildError, ScenarioError};
 use crate::geometry_checks::short;
 use crate::key_path;
+use crate::law::WallLaw;
 use crate::locate::KeyPath;
 use crate::registry::resolve;
 use crate::scenario::{Point, WallSpec};
@@ -94,16 +95,18 @@ impl<'a, K: Kinematics> Walls<'a, K> {
         }
         let nodes = mpm_contact::wall_nodes::<K>(self.mesh, &points(&w.path), tolerance(self.mesh))
             .map_err(|e| geometry(in_scenario_words(e)))?;
-        resolve(
-            self.laws,
-            self.text,
-            self.file,
-            w.law.get_ron(),
-            |law, params| {
-                self.laws
-                    .wall(law, params, &self.context, &w.name, nodes, w.open_at)
-            },
-        )
+        let raw = match &w.law {
+            WallLaw::Ron(raw) => raw.get_ron(),
+            WallLaw::Given(law) => {
+                return law
+                    .wall(&self.context, &w.name, nodes, w.open_at)
+                    .map_err(|m| BuildError::at(at.clone(), format!("`{}`: {m}", law.law_name())).about(&name))
+            }
+        };
+        resolve(self.laws, self.text, self.file, raw, |law, params| {
+            self.laws
+                .wall(law, params, &self.context, &w.name, nodes, w.open_at)
+        })
         .map_err(|e| {
             match e.location {
                 Some(_) => BuildError::Placed(e),
@@ -190,7 +193,15 @@ pub(crate) fn silo_wall_friction(
     let Some(silo) = silo else {
         return Ok(None);
     };
-    resolve(laws, text, file, silo.wall.get_ron(), |law, params| {
+    let raw = match &silo.wall {
+        WallLaw::Ron(raw) => raw.get_ron(),
+        WallLaw::Given(law) => {
+            return law.friction_angle().map(Some).map_err(|m| {
+                ScenarioError::new(file, None, format!("silo.wall: `{}`: {m}", law.law_name()))
+            })
+        }
+    };
+    resolve(laws, text, file, raw, |law, params| {
         laws.friction_angle(law, params)
     })
     .map(Some)
