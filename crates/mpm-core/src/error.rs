@@ -84,6 +84,16 @@ pub enum SetupError {
     /// [`SolverParams::dt`](crate::SolverParams::dt) not positive and finite (s).
     #[error("the time step must be positive and finite (got {0})")]
     BadTimeStep(f64),
+    /// A solver parameter outside its range ([`SolverParams::validate`](crate::SolverParams::validate)).
+    #[error("the solver's {name} must be {range} (got {value})")]
+    BadParameter {
+        /// Which parameter (a field of `SolverParams`).
+        name: &'static str,
+        /// Its value.
+        value: f64,
+        /// What it must be.
+        range: &'static str,
+    },
     /// A FLIP fraction outside `[0, 1]`.
     #[error("the FLIP fraction must lie in [0, 1] (got {0}): 0 is PIC, 1 is pure FLIP")]
     BadFlip(f64),

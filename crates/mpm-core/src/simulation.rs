@@ -91,6 +91,114 @@ pub struct SolverParams {
     pub mass: MassMatrix,
 }
 
+impl SolverParams {
+    /// The settings the shipped silos run with (a scenario's `preset:
+    /// Silo`, its default): MUSL, the volumetric strain averaged at the
+    /// nodes (against locking), the density floor at half the initial
+    /// density; the rest as [`SolverParams::default`]. Pair it with FLIP,
+    /// `PicFlip::new(1.0)` (docs/equations.md §Transfer schemes).
+    pub fn silo() -> Self {
+        SolverParams {
+            scheme: Scheme::Musl,
+            volumetric: VolumetricStrain::NodalAverage,
+            density_floor: 0.5,
+            ..SolverParams::default()
+        }
+    }
+
+    /// The seed's settings (a scenario's `preset: Seed`): USL, the
+    /// element's own volumetric strain, no density floor (the default);
+    /// the seed maps velocities by PIC, `PicFlip::new(0.0)`.
+    pub fn seed() -> Self {
+        SolverParams::default()
+    }
+
+    /// Check every value against its range: the time step positive,
+    /// gravity finite, the cut-off, the density floor and the damping's
+    /// `α` in `[0, 1)`, times non-negative, the density relaxation and the
+    /// gap closing only with the nodal average, the nearly consistent
+    /// mass's `α` in `[0, 1)` with at least one sweep.
+    /// [`Simulation::new`] refuses what this refuses.
+    pub fn validate(&self) -> Result<(), SetupError> {
+        let refuse = |name: &'static str, value: f64, range: &'static str| {
+            Err(SetupError::BadParameter { name, value, range })
+        };
+        let unit = |x: f64| (0.0..1.0).contains(&x);
+        let time = |x: f64| x >= 0.0 && x.is_finite();
+        let nodal = self.volumetric == VolumetricStrain::NodalAverage;
+        if !(self.dt.is_finite() && self.dt > 0.0) {
+            return Err(SetupError::BadTimeStep(self.dt));
+        }
+        if !(self.gravity.x.is_finite() && self.gravity.y.is_finite()) {
+            let g = if self.gravity.x.is_finite() {
+                self.gravity.y
+            } else {
+                self.gravity.x
+            };
+            return refuse("gravity", g, "finite (m/s²)");
+        }
+        if !unit(self.relative_mass_cutoff) {
+            return refuse("relative_mass_cutoff", self.relative_mass_cutoff, "[0, 1)");
+        }
+        if !unit(self.density_floor) {
+            return refuse(
+                "density_floor",
+                self.density_floor,
+                "[0, 1), a fraction of the initial density",
+            );
+        }
+        if !time(self.gravity_ramp) {
+            return refuse("gravity_ramp", self.gravity_ramp, "≥ 0 s");
+        }
+        if self.damping_until.is_nan() {
+            return refuse("damping_until", self.damping_until, "a time (s)");
+        }
+        match self.damping {
+            Damping::Local { alpha } if !unit(alpha) => {
+                return refuse("damping (local α)", alpha, "[0, 1)")
+            }
+            Damping::Viscous { coefficient } if !time(coefficient) => {
+                return refuse("damping (viscous coefficient)", coefficient, "≥ 0 1/s")
+            }
+            _ => {}
+        }
+        if !time(self.density_relaxation) {
+            return refuse("density_relaxation", self.density_relaxation, "≥ 0 s");
+        }
+        if self.density_relaxation > 0.0 && !nodal {
+            return refuse(
+                "density_relaxation",
+                self.density_relaxation,
+                "0 without the nodal average of the volumetric strain",
+            );
+        }
+        if let Some(g) = self.gap_closing {
+            if !(g.time > 0.0 && g.time.is_finite()) {
+                return refuse("gap_closing.time", g.time, "> 0 s");
+            }
+            if !time(g.tolerance) {
+                return refuse("gap_closing.tolerance", g.tolerance, "≥ 0 (in ln ρ)");
+            }
+            if !nodal {
+                return refuse(
+                    "gap_closing.time",
+                    g.time,
+                    "off without the nodal average of the volumetric strain",
+                );
+            }
+        }
+        if let MassMatrix::NearlyConsistent { alpha, iterations } = self.mass {
+            if !unit(alpha) {
+                return refuse("mass (nearly consistent α)", alpha, "[0, 1)");
+            }
+            if iterations == 0 {
+                return refuse("mass (nearly consistent iterations)", 0.0, "≥ 1");
+            }
+        }
+        Ok(())
+    }
+}
+
 impl Default for SolverParams {
     fn default() -> Self {
         SolverParams {
@@ -255,9 +363,7 @@ impl<K: Kinematics, M: Mesh, T: Transfer> Simulation<K, M, T> {
         mut constraints: NodeConstraints,
         transfer: T,
     ) -> Result<Self, SetupError> {
-        if !(params.dt.is_finite() && params.dt > 0.0) {
-            return Err(SetupError::BadTimeStep(params.dt));
-        }
+        params.validate()?;
         if T::NEEDS_MUSL && params.scheme != Scheme::Musl {
             return Err(SetupError::NeedsMusl(transfer.describe()));
         }
@@ -571,4 +677,69 @@ pub(crate) fn signal_limit<M: Mesh>(mesh: &M, groups: &[Box<dyn MaterialGroup>])
         .map(|g| g.max_signal_speed())
         .fold(0.0, f64::max);
     mesh.min_height() / speed
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_presets_are_valid_and_each_value_out_of_range_is_refused_by_name() {
+        assert!(SolverParams::silo().validate().is_ok());
+        assert!(SolverParams::seed().validate().is_ok());
+        assert_eq!(SolverParams::silo().scheme, Scheme::Musl);
+        assert_eq!(SolverParams::seed().volumetric, VolumetricStrain::Element);
+        let refused = |change: &dyn Fn(&mut SolverParams)| {
+            let mut p = SolverParams::silo();
+            change(&mut p);
+            match p.validate() {
+                Err(SetupError::BadParameter { name, .. }) => name,
+                other => panic!("{other:?}"),
+            }
+        };
+        assert_eq!(refused(&|p| p.density_floor = 1.0), "density_floor");
+        assert_eq!(
+            refused(&|p| p.relative_mass_cutoff = -1e-9),
+            "relative_mass_cutoff"
+        );
+        assert_eq!(refused(&|p| p.gravity_ramp = f64::NAN), "gravity_ramp");
+        assert_eq!(refused(&|p| p.gravity.y = f64::INFINITY), "gravity");
+        assert_eq!(refused(&|p| p.damping_until = f64::NAN), "damping_until");
+        assert_eq!(
+            refused(&|p| p.damping = Damping::Local { alpha: 1.0 }),
+            "damping (local α)"
+        );
+        assert_eq!(
+            refused(&|p| p.damping = Damping::Viscous { coefficient: -1.0 }),
+            "damping (viscous coefficient)"
+        );
+        let relax = |p: &mut SolverParams| {
+            p.density_relaxation = 0.1;
+            p.volumetric = VolumetricStrain::Element;
+        };
+        assert_eq!(refused(&relax), "density_relaxation");
+        assert_eq!(
+            refused(&|p| p.mass = MassMatrix::NearlyConsistent {
+                alpha: 1.0,
+                iterations: 3
+            }),
+            "mass (nearly consistent α)"
+        );
+        assert!(matches!(
+            SolverParams {
+                dt: 0.0,
+                ..SolverParams::silo()
+            }
+            .validate(),
+            Err(SetupError::BadTimeStep(_))
+        ));
+        // What the presets allow passes.
+        let mut p = SolverParams::silo();
+        p.density_relaxation = 0.1;
+        p.mass = MassMatrix::NearlyConsistent {
+            alpha: 0.5,
+            iterations: 3,
+        };
+        assert!(p.validate().is_ok());
+    }
 }

@@ -58,11 +58,11 @@ pub const BUILT_IN_RUST: &str = "scene built in Rust";
 /// part and returns the builder; [`SceneBuilder::build`] checks and builds
 /// it as a scenario file is (errors name the part by its place in the
 /// scenario, `bodies[0]`, `walls[1] \`left\``).
-pub struct SceneBuilder {
-    scenario: Scenario<'static>,
+pub struct SceneBuilder<'a> {
+    scenario: Scenario<'a>,
 }
 
-impl SceneBuilder {
+impl<'a> SceneBuilder<'a> {
     /// An empty scene of `kinematics`, named `name`: gravity −9.81 m/s²
     /// along `y`, the solver's `Silo` preset, `t_end` 1 s with the step
     /// `Courant(0.5)`, the default output.
@@ -93,6 +93,12 @@ impl SceneBuilder {
                 output: OutputSpec::default(),
             },
         }
+    }
+
+    /// A builder that starts from `scenario` (a scenario file's, parsed
+    /// with [`crate::parse`], to change in code).
+    pub fn from_scenario(scenario: Scenario<'a>) -> Self {
+        SceneBuilder { scenario }
     }
 
     /// [`SceneBuilder::new`] in plane strain.
@@ -175,7 +181,7 @@ impl SceneBuilder {
 
     /// A silo built from a few numbers ([`SiloSpec`]): its mesh, walls,
     /// outlets and fill; its `wall` law given with [`WallLaw::given`].
-    pub fn silo(mut self, silo: SiloSpec<'static>) -> Self {
+    pub fn silo(mut self, silo: SiloSpec<'a>) -> Self {
         self.scenario.silo = Some(silo);
         self
     }
@@ -209,17 +215,17 @@ impl SceneBuilder {
     /// The scenario so far, to change what no method sets (boundary
     /// conditions, tractions, sources, a fixed step above the stable
     /// limit, …).
-    pub fn scenario_mut(&mut self) -> &mut Scenario<'static> {
+    pub fn scenario_mut(&mut self) -> &mut Scenario<'a> {
         &mut self.scenario
     }
 
     /// The scenario so far.
-    pub fn scenario(&self) -> &Scenario<'static> {
+    pub fn scenario(&self) -> &Scenario<'a> {
         &self.scenario
     }
 
-    /// Check and build the scene, with the shipped laws for any law given
-    /// by name (a silo's symmetry line).
+    /// Check and build the scene, with the shipped laws for any law
+    /// written in RON (a silo's symmetry line, a scenario file's laws).
     pub fn build(&self) -> Result<Built, ScenarioError> {
         self.build_with(&Registries::with_builtin())
     }

@@ -192,3 +192,22 @@ impl fmt::Debug for WallLaw<'_> {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use mpm_contact::params::{PenaltyCoulombParams, SmoothParams};
+
+    #[test]
+    fn a_given_wall_law_is_named_as_a_scenario_names_it() {
+        assert_eq!(
+            WallLaw::given(PenaltyCoulombParams::new(20.0)).name(),
+            "PenaltyCoulomb"
+        );
+        assert_eq!(WallLaw::given(SmoothParams).name(), "Smooth");
+        let raw = RawValue::from_ron(" MomentumCoulomb(friction_angle: 3.0)").unwrap();
+        assert_eq!(WallLaw::Ron(raw).name(), "MomentumCoulomb");
+        assert_eq!(WallLaw::Ron(raw).ron(), Some(raw.get_ron()));
+        assert_eq!(WallLaw::given(SmoothParams).ron(), None);
+    }
+}

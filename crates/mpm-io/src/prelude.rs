@@ -8,8 +8,8 @@ pub use crate::builder::{run_in_memory, SceneBuilder};
 pub use crate::law::{MaterialLaw, WallLaw};
 pub use crate::run::{run, run_with, Progress, RunOptions, Summary};
 pub use crate::scenario::{
-    BodySpec, DtSpec, ElementKind, FillSpec, InitialStress, KinematicsKind, LostKind, MeshSpec, OutletSpec,
-    OutputSpec, Scenario, ShapeKind, ShapeSpec, SolverPreset, SolverSpec, VelocitySpec,
+    BodySpec, DtSpec, ElementKind, FillSpec, InitialStress, KinematicsKind, LostKind, MeshSpec,
+    OutletSpec, OutputSpec, Scenario, ShapeKind, ShapeSpec, SolverPreset, SolverSpec, VelocitySpec,
     WallEndsKind,
 };
 pub use crate::silo::{SiloModel, SiloSpec};

@@ -63,7 +63,10 @@ fn materials(this: &Scenario, other: &Scenario) -> Option<String> {
                 m.name, o.density, m.density
             ));
         }
-        if let Some(d) = law_difference(o.law.ron().unwrap_or_default(), m.law.ron().unwrap_or_default()) {
+        if let Some(d) = law_difference(
+            o.law.ron().unwrap_or_default(),
+            m.law.ron().unwrap_or_default(),
+        ) {
             return Some(format!("material `{}`: {d}", m.name));
         }
     }
@@ -83,10 +86,18 @@ fn wall_laws<'a>(sc: &Scenario<'a>) -> Vec<(String, &'a str)> {
         };
         if let Ok(e) = expanded {
             gates = crate::silo::gates(&e.mouths).map(|(n, ..)| n).collect();
-            out.extend(e.walls.into_iter().map(|(w, _)| (w.name, w.law.ron().unwrap_or_default())));
+            out.extend(
+                e.walls
+                    .into_iter()
+                    .map(|(w, _)| (w.name, w.law.ron().unwrap_or_default())),
+            );
         }
     }
-    out.extend(sc.walls.iter().map(|w| (w.name.clone(), w.law.ron().unwrap_or_default())));
+    out.extend(
+        sc.walls
+            .iter()
+            .map(|w| (w.name.clone(), w.law.ron().unwrap_or_default())),
+    );
     for name in gates {
         out.push((name, "Smooth"));
     }

@@ -26,8 +26,8 @@ use crate::error::BuildError;
 use crate::gate::GateSwitch;
 use crate::geometry_checks::{check_simple, Corners};
 use crate::key_path;
-use crate::locate::{Key, KeyPath};
 use crate::law::WallLaw;
+use crate::locate::{Key, KeyPath};
 use crate::scenario::{
     BodySpec, FillSpec, InitialStress, MeshSpec, OutletSpec, Point, ShapeSpec, VelocitySpec,
     WallSpec,
@@ -600,7 +600,10 @@ fn finish<'a, K: Kinematics>(
             } else {
                 "right"
             };
-            (wall(name.into(), path, s.wall.clone()), key_path!["silo", "wall"])
+            (
+                wall(name.into(), path, s.wall.clone()),
+                key_path!["silo", "wall"],
+            )
         })
         .collect();
     // The floor between two outlets.
@@ -649,7 +652,11 @@ fn finish<'a, K: Kinematics>(
                 format!("symmetry{i}")
             };
             walls.push((
-                wall(name, vec![(0.0, top), (0.0, bottom)], WallLaw::Ron(symmetry_law())),
+                wall(
+                    name,
+                    vec![(0.0, top), (0.0, bottom)],
+                    WallLaw::Ron(symmetry_law()),
+                ),
                 key_path!["silo", "model"],
             ));
         }

@@ -7,7 +7,9 @@
 //! average, the density floor).
 
 use mpm_core::gap_closing::GapClosing;
-use mpm_core::{Damping, LostParticles, MassMatrix, Scheme, SolverParams, VolumetricStrain};
+use mpm_core::{
+    Damping, LostParticles, MassMatrix, Scheme, SetupError, SolverParams, VolumetricStrain,
+};
 use mpm_mesh::Vec2;
 
 use crate::error::BuildError;
@@ -114,106 +116,15 @@ impl Settings {
 }
 
 /// The solver parameters of `s` (with `settings`, its preset-governed
-/// values) under `gravity`; the time step is set later.
+/// values) under `gravity`; the time step is set later. The ranges are
+/// [`SolverParams::validate`]'s; a refusal is put in the scenario's words
+/// at the key it is written under ([`refusal`]).
 pub(crate) fn solver_params(
     s: &SolverSpec,
     settings: &Settings,
     gravity: Point,
 ) -> Result<SolverParams, BuildError> {
-    let refuse = |key: &'static str, m: String| BuildError::at(key_path!["solver", key], m);
-    if !(s.gravity_ramp >= 0.0 && s.gravity_ramp.is_finite()) {
-        return Err(refuse(
-            "gravity_ramp",
-            format!("solver.gravity_ramp must be ≥ 0 s (got {})", s.gravity_ramp),
-        ));
-    }
-    let floor = settings.density_floor.value;
-    if !(0.0..1.0).contains(&floor) {
-        return Err(refuse(
-            "density_floor",
-            format!(
-                "solver.density_floor must lie in [0, 1): a fraction of the initial density (got {floor})"
-            ),
-        ));
-    }
-    let relaxation = s.density_relaxation;
-    if !(relaxation >= 0.0 && relaxation.is_finite()) {
-        return Err(refuse(
-            "density_relaxation",
-            format!("solver.density_relaxation must be a time ≥ 0 in s (0: off; got {relaxation})"),
-        ));
-    }
-    if relaxation > 0.0 && settings.volumetric.value != VolumetricKind::NodalAverage {
-        return Err(refuse(
-            "density_relaxation",
-            "solver.density_relaxation relaxes densities towards their nodal average: it needs \
-             volumetric: NodalAverage"
-                .to_string(),
-        ));
-    }
-    if let Some(g) = s.gap_closing {
-        if !(g.time > 0.0 && g.time.is_finite()) {
-            return Err(refuse(
-                "gap_closing",
-                format!(
-                    "solver.gap_closing.time must be a time > 0 in s (got {})",
-                    g.time
-                ),
-            ));
-        }
-        if !(g.tolerance >= 0.0 && g.tolerance.is_finite()) {
-            return Err(refuse(
-                "gap_closing",
-                format!(
-                    "solver.gap_closing.tolerance must be ≥ 0, a difference of ln ρ (got {})",
-                    g.tolerance
-                ),
-            ));
-        }
-        if settings.volumetric.value != VolumetricKind::NodalAverage {
-            return Err(refuse(
-                "gap_closing",
-                "solver.gap_closing adds to the nodal average of the volumetric strain: it \
-                 needs volumetric: NodalAverage"
-                    .to_string(),
-            ));
-        }
-    }
-    if !(s.mass_cutoff >= 0.0 && s.mass_cutoff < 1.0) {
-        return Err(refuse(
-            "mass_cutoff",
-            format!(
-                "solver.mass_cutoff must lie in [0, 1) (got {})",
-                s.mass_cutoff
-            ),
-        ));
-    }
-    if s.damping_until.is_some_and(f64::is_nan) {
-        return Err(refuse(
-            "damping_until",
-            "solver.damping_until must be a time in s (got NaN); leave it out to damp the whole run"
-                .into(),
-        ));
-    }
-    let damping = match s.damping {
-        DampingSpec::None => Damping::None,
-        DampingSpec::Local(a) if (0.0..1.0).contains(&a) => Damping::Local { alpha: a },
-        DampingSpec::Local(a) => {
-            return Err(refuse(
-                "damping",
-                format!("solver.damping: Local(α) needs 0 ≤ α < 1 (got {a})"),
-            ))
-        }
-        DampingSpec::Viscous(c) if c >= 0.0 && c.is_finite() => Damping::Viscous { coefficient: c },
-        DampingSpec::Viscous(c) => {
-            return Err(refuse(
-                "damping",
-                format!("solver.damping: Viscous(c) needs c ≥ 0 in 1/s (got {c})"),
-            ))
-        }
-    };
-    let mass = mass_matrix(s.mass.unwrap_or_default()).map_err(|m| refuse("mass", m))?;
-    Ok(SolverParams {
+    let params = SolverParams {
         dt: 1.0, // set once the wave speed is known
         gravity: Vec2::new(gravity.0, gravity.1),
         scheme: match settings.scheme.value {
@@ -221,7 +132,11 @@ pub(crate) fn solver_params(
             SchemeKind::Musl => Scheme::Musl,
         },
         relative_mass_cutoff: s.mass_cutoff,
-        damping,
+        damping: match s.damping {
+            DampingSpec::None => Damping::None,
+            DampingSpec::Local(alpha) => Damping::Local { alpha },
+            DampingSpec::Viscous(coefficient) => Damping::Viscous { coefficient },
+        },
         damping_until: s.damping_until.unwrap_or(f64::INFINITY),
         gravity_ramp: s.gravity_ramp,
         lost_particles: match s.lost_particles {
@@ -232,36 +147,95 @@ pub(crate) fn solver_params(
             VolumetricKind::Element => VolumetricStrain::Element,
             VolumetricKind::NodalAverage => VolumetricStrain::NodalAverage,
         },
-        density_floor: floor,
-        density_relaxation: relaxation,
+        density_floor: settings.density_floor.value,
+        density_relaxation: s.density_relaxation,
         gap_closing: s.gap_closing.map(|g| GapClosing {
             time: g.time,
             tolerance: g.tolerance,
             both_ways: g.both_ways,
         }),
-        mass,
-    })
+        mass: match s.mass.unwrap_or_default() {
+            MassSpec::Lumped => MassMatrix::Lumped,
+            MassSpec::NearlyConsistent { alpha, iterations } => {
+                MassMatrix::NearlyConsistent { alpha, iterations }
+            }
+        },
+    };
+    match params.validate() {
+        Ok(()) => Ok(params),
+        Err(SetupError::BadParameter { name, value, .. }) => {
+            let (key, message) = refusal(name, value, &params);
+            let at = match key {
+                "" => key_path!["solver"],
+                key => key_path!["solver", key],
+            };
+            Err(BuildError::at(at, message))
+        }
+        Err(e) => Err(BuildError::at(key_path!["solver"], e.to_string())),
+    }
 }
 
-/// `solver.mass` checked: `0 ≤ α < 1` (the seed's range: with particles
-/// as the only integration points the consistent mass alone, `α = 1`, is
-/// singular, and the sweeps need not converge), at least one sweep.
-fn mass_matrix(m: MassSpec) -> Result<MassMatrix, String> {
-    match m {
-        MassSpec::Lumped => Ok(MassMatrix::Lumped),
-        MassSpec::NearlyConsistent { alpha, .. } if !(0.0..1.0).contains(&alpha) => Err(format!(
-            "solver.mass: NearlyConsistent needs 0 ≤ alpha < 1 (got {alpha}): alpha = 1, the \
-             consistent mass alone, is singular with particles as its only integration points \
-             (seed §3.1); 0.5 is usual"
-        )),
-        MassSpec::NearlyConsistent { iterations: 0, .. } => Err(
+/// The key of `solver:` that [`SolverParams::validate`]'s parameter `name`
+/// (of `value`, in `params`) is written under, and the refusal in the
+/// scenario's words: what it must be and what to write instead.
+fn refusal(name: &str, value: f64, params: &SolverParams) -> (&'static str, String) {
+    let v = value;
+    match name {
+        "gravity_ramp" => ("gravity_ramp", format!("solver.gravity_ramp must be ≥ 0 s (got {v})")),
+        "density_floor" => (
+            "density_floor",
+            format!("solver.density_floor must lie in [0, 1): a fraction of the initial density (got {v})"),
+        ),
+        "density_relaxation" if v >= 0.0 && v.is_finite() => (
+            "density_relaxation",
+            "solver.density_relaxation relaxes densities towards their nodal average: it needs \
+             volumetric: NodalAverage"
+                .into(),
+        ),
+        "density_relaxation" => (
+            "density_relaxation",
+            format!("solver.density_relaxation must be a time ≥ 0 in s (0: off; got {v})"),
+        ),
+        "gap_closing.time" if params.gap_closing.is_some_and(|g| g.time > 0.0 && g.time.is_finite()) => (
+            "gap_closing",
+            "solver.gap_closing adds to the nodal average of the volumetric strain: it needs \
+             volumetric: NodalAverage"
+                .into(),
+        ),
+        "gap_closing.time" => (
+            "gap_closing",
+            format!("solver.gap_closing.time must be a time > 0 in s (got {v})"),
+        ),
+        "gap_closing.tolerance" => (
+            "gap_closing",
+            format!("solver.gap_closing.tolerance must be ≥ 0, a difference of ln ρ (got {v})"),
+        ),
+        "relative_mass_cutoff" => ("mass_cutoff", format!("solver.mass_cutoff must lie in [0, 1) (got {v})")),
+        "damping_until" => (
+            "damping_until",
+            "solver.damping_until must be a time in s (got NaN); leave it out to damp the whole run"
+                .into(),
+        ),
+        "damping (local α)" => ("damping", format!("solver.damping: Local(α) needs 0 ≤ α < 1 (got {v})")),
+        "damping (viscous coefficient)" => (
+            "damping",
+            format!("solver.damping: Viscous(c) needs c ≥ 0 in 1/s (got {v})"),
+        ),
+        "mass (nearly consistent α)" => (
+            "mass",
+            format!(
+                "solver.mass: NearlyConsistent needs 0 ≤ alpha < 1 (got {v}): alpha = 1, the \
+                 consistent mass alone, is singular with particles as its only integration points \
+                 (seed §3.1); 0.5 is usual"
+            ),
+        ),
+        "mass (nearly consistent iterations)" => (
+            "mass",
             "solver.mass: NearlyConsistent needs iterations ≥ 1 (got 0: that is the lumped \
              mass; write mass: Lumped)"
                 .into(),
         ),
-        MassSpec::NearlyConsistent { alpha, iterations } => {
-            Ok(MassMatrix::NearlyConsistent { alpha, iterations })
-        }
+        other => ("", format!("solver: the {other} must be in range (got {v})")),
     }
 }
 

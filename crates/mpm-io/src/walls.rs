@@ -100,7 +100,10 @@ impl<'a, K: Kinematics> Walls<'a, K> {
             WallLaw::Given(law) => {
                 return law
                     .wall(&self.context, &w.name, nodes, w.open_at)
-                    .map_err(|m| BuildError::at(at.clone(), format!("`{}`: {m}", law.law_name())).about(&name))
+                    .map_err(|m| {
+                        BuildError::at(at.clone(), format!("`{}`: {m}", law.law_name()))
+                            .about(&name)
+                    })
             }
         };
         resolve(self.laws, self.text, self.file, raw, |law, params| {

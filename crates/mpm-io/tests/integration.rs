@@ -6,6 +6,7 @@
 //! `cargo test --release -p mpm-io --test integration bad_input::`.
 
 mod bad_input;
+mod builder;
 mod catch_region;
 mod common;
 mod consistent_mass;

@@ -15,7 +15,7 @@ const SLOT: f64 = 0.2;
 
 /// The silo on triangles of size `size` (m), run to `t_end` (s) with the
 /// seed's step, 1.25e-4 s.
-pub fn plane_silo(size: f64, t_end: f64) -> SceneBuilder {
+pub fn plane_silo(size: f64, t_end: f64) -> SceneBuilder<'static> {
     let (w, h, b) = (HALF_WIDTH, HEIGHT, SLOT);
     let sand = DruckerPragerParams {
         young: 1.0e6,

@@ -9,8 +9,9 @@ use std::process::ExitCode;
 fn main() -> ExitCode {
     let mut args = std::env::args().skip(1);
     let mut number = |default: f64| {
-        args.next()
-            .map_or(Ok(default), |a| a.parse::<f64>().map_err(|e| format!("{a}: {e}")))
+        args.next().map_or(Ok(default), |a| {
+            a.parse::<f64>().map_err(|e| format!("{a}: {e}"))
+        })
     };
     let (size, t_end) = match (number(0.047), number(1.0)) {
         (Ok(s), Ok(t)) => (s, t),

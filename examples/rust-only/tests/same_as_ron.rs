@@ -11,8 +11,12 @@ use mpm_io::MaterialRegistry;
 const RON: &str = include_str!("../plane-silo.ron");
 
 fn from_ron() -> Built {
-    mpm_io::load_str(RON, Path::new("plane-silo.ron"), &MaterialRegistry::with_builtin())
-        .unwrap_or_else(|e| panic!("{e}"))
+    mpm_io::load_str(
+        RON,
+        Path::new("plane-silo.ron"),
+        &MaterialRegistry::with_builtin(),
+    )
+    .unwrap_or_else(|e| panic!("{e}"))
 }
 
 fn from_rust() -> Built {
@@ -48,7 +52,10 @@ fn the_rust_silo_runs_as_its_ron_file_bit_for_bit() {
     let (ta, tb) = (trace(&mut a), trace(&mut b));
     assert_eq!(ta.0.len(), 2400, "0.3 s in steps of 1.25e-4 s");
     let gone = f64::from_bits(*ta.0.last().unwrap());
-    println!("{} particles, {gone:.3} kg/m discharged in 0.3 s", a.info.particles);
+    println!(
+        "{} particles, {gone:.3} kg/m discharged in 0.3 s",
+        a.info.particles
+    );
     assert!(gone > 10.0, "the silo discharges: {gone} kg/m");
     assert!(ta == tb, "the two runs differ");
 }
