@@ -2,10 +2,10 @@
 //! file describes — the mesh, materials with laws given by value (a user's
 //! own [`Material`]), bodies, walls with their laws, outlets, a silo, the
 //! solver and the time — with no RON text, and builds it through the same
-//! [`crate::build`] a scenario file goes through, so a scene built here and
+//! [`crate::build()`] a scenario file goes through, so a scene built here and
 //! the same scene written in RON run bit for bit alike (the test
 //! `examples/rust-only/tests`). [`run_in_memory`] steps a built scene with
-//! an observer and writes no file; [`crate::run`] writes the usual files.
+//! an observer and writes no file; [`crate::run()`] writes the usual files.
 //!
 //! ```no_run
 //! use mpm_io::prelude::*;
@@ -200,7 +200,7 @@ impl<'a> SceneBuilder<'a> {
         self
     }
 
-    /// What a run writes, and how often ([`crate::run`]).
+    /// What a run writes, and how often ([`crate::run()`]).
     pub fn output(mut self, output: OutputSpec) -> Self {
         self.scenario.output = output;
         self

@@ -1,6 +1,6 @@
 //! What a scene assembled in Rust needs, in one `use mpm_io::prelude::*`:
 //! the [`SceneBuilder`] and its parts, the two ways to run a built scene
-//! ([`run_in_memory`], [`run`]), the shipped laws' parameters, and the
+//! ([`run_in_memory`], [`run()`]), the shipped laws' parameters, and the
 //! traits a law of one's own implements ([`Material`], [`WallLawParams`]).
 
 pub use crate::build::Built;
