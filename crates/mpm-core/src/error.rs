@@ -43,8 +43,8 @@ pub enum StepError {
         particle: u32,
         /// Its position at the step's end (m; not finite if that is what failed).
         position: Vec2,
-        /// Which check it failed, in words (e.g. "its stress is not finite").
-        reason: String,
+        /// Which check it failed.
+        reason: Instability,
     },
     /// A source's release could not be added: its block still holds
     /// material at rest, or a released particle was refused (a
@@ -58,6 +58,61 @@ pub enum StepError {
         /// Which source and what went wrong, in words.
         reason: String,
     },
+}
+
+/// Which stability check a particle failed ([`StepError::Unstable`]);
+/// its `Display` says it in words (`its stress is not finite`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Instability {
+    /// Some of its stress, velocity and position are not finite (each
+    /// flag: that one is not).
+    NotFinite {
+        /// The stress is not finite.
+        stress: bool,
+        /// The velocity is not finite.
+        velocity: bool,
+        /// The position is not finite.
+        position: bool,
+    },
+    /// Its volume collapsed to this (m³ per metre, or per ring): not
+    /// positive, or NaN.
+    VolumeCollapsed(f64),
+    /// Its speed (m/s) carries it across a whole cell in one step.
+    CellCrossed(f64),
+}
+
+impl std::fmt::Display for Instability {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match *self {
+            Instability::NotFinite {
+                stress,
+                velocity,
+                position,
+            } => {
+                let spoiled: Vec<&str> = [
+                    ("stress", stress),
+                    ("velocity", velocity),
+                    ("position", position),
+                ]
+                .into_iter()
+                .filter(|(_, bad)| *bad)
+                .map(|(what, _)| what)
+                .collect();
+                match spoiled.split_last() {
+                    Some((last, [])) => write!(f, "its {last} is not finite"),
+                    Some((last, rest)) => {
+                        write!(f, "its {} and {last} are not finite", rest.join(", "))
+                    }
+                    None => write!(f, "it is not finite"),
+                }
+            }
+            Instability::VolumeCollapsed(v) => write!(f, "its volume collapsed to {v:e}"),
+            Instability::CellCrossed(speed) => write!(
+                f,
+                "its speed {speed:.4e} m/s carries it across a whole cell in one step"
+            ),
+        }
+    }
 }
 
 /// Why a simulation cannot be built as asked.

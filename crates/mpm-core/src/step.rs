@@ -24,7 +24,7 @@ use mpm_mesh::{Mesh, ShapeStencil, Vec2};
 use rayon::prelude::*;
 
 use crate::damping::Damping;
-use crate::error::{SetupError, StepError};
+use crate::error::{Instability, SetupError, StepError};
 use crate::g2p;
 use crate::gap_closing::GridDensity;
 use crate::grid::Sums;
@@ -641,28 +641,21 @@ impl<K: Kinematics, M: Mesh, T: Transfer> Simulation<K, M, T> {
     fn unstable(&self, g: usize, i: usize) -> StepError {
         let p = self.groups[g].particles();
         let finite = |v: &Vec2| v.iter().all(|c| c.is_finite());
-        let spoiled: Vec<&str> = [
-            ("stress", p.stress[i].is_finite()),
-            ("velocity", finite(&p.velocity[i])),
-            ("position", finite(&p.position[i])),
-        ]
-        .into_iter()
-        .filter(|(_, ok)| !ok)
-        .map(|(what, _)| what)
-        .collect();
-        let reason = if let Some((last, rest)) = spoiled.split_last() {
-            if rest.is_empty() {
-                format!("its {last} is not finite")
-            } else {
-                format!("its {} and {last} are not finite", rest.join(", "))
+        let (stress, velocity, position) = (
+            !p.stress[i].is_finite(),
+            !finite(&p.velocity[i]),
+            !finite(&p.position[i]),
+        );
+        let reason = if stress || velocity || position {
+            Instability::NotFinite {
+                stress,
+                velocity,
+                position,
             }
         } else if p.volume[i].is_nan() || p.volume[i] <= 0.0 {
-            format!("its volume collapsed to {:e}", p.volume[i])
+            Instability::VolumeCollapsed(p.volume[i])
         } else {
-            format!(
-                "its speed {:.4e} m/s carries it across a whole cell in one step",
-                p.velocity[i].norm()
-            )
+            Instability::CellCrossed(p.velocity[i].norm())
         };
         StepError::Unstable {
             step: self.steps(),

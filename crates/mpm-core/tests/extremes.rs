@@ -16,8 +16,8 @@
 
 use mpm_constitutive::{LinearElastic, Sym3};
 use mpm_core::{
-    Group, NodeConstraints, ParticleInit, PlaneStrain, Scheme, Simulation, SolverParams, StepError,
-    Vec2,
+    Group, Instability, NodeConstraints, ParticleInit, PlaneStrain, Scheme, Simulation,
+    SolverParams, StepError, Vec2,
 };
 use mpm_mesh::{rectangle, Diagonal, Mesh, TriMesh};
 
@@ -167,7 +167,17 @@ fn a_value_that_is_not_finite_stops_the_step_it_appears_in() {
                 ..
             }) => {
                 println!("{what}: particle {particle}: {reason}");
-                assert!(reason.contains("not finite"), "{what}: {reason}");
+                // The value spreads to the whole body within the step, so
+                // the particle named (the first) may have another field
+                // spoiled than the one set.
+                assert!(
+                    matches!(reason, Instability::NotFinite { .. }),
+                    "{what}: {reason:?}"
+                );
+                assert!(
+                    reason.to_string().contains("not finite"),
+                    "{what}: {reason}"
+                );
             }
             other => panic!("{what}: {other:?}"),
         }
