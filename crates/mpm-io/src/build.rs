@@ -13,7 +13,7 @@ use mpm_core::{
 };
 use mpm_mesh::{Bilinear, Gimp, Mesh, QuadGrid, SmoothTri, TriMesh, Vec2};
 
-use crate::error::{BuildError, Location, ScenarioError};
+use crate::error::{BuildError, ErrorKind, Location, Part, ScenarioError};
 use crate::fill::{seeds_on, shape_polygon};
 use crate::geometry_checks::{check_apart, check_inside, check_simple, Corners};
 use crate::key_path;
@@ -211,7 +211,8 @@ pub fn parse<'a>(text: &'a str, file: &Path) -> Result<Scenario<'a>, ScenarioErr
             Some(Location { line: 1, col: 1 }),
             "the text begins with a byte-order mark (U+FEFF): remove it (a file read with \
              mpm_io::read_text has it skipped)",
-        ));
+        )
+        .of_kind(ErrorKind::Read));
     }
     ron::Options::default()
         .with_default_extension(ron::extensions::Extensions::IMPLICIT_SOME)
@@ -226,6 +227,8 @@ pub fn parse<'a>(text: &'a str, file: &Path) -> Result<Scenario<'a>, ScenarioErr
                 }),
                 message,
             )
+            .of_kind(ErrorKind::Syntax)
+            .from_source(e)
         })
 }
 
@@ -296,7 +299,9 @@ pub fn build_from(
 /// material the scenario does not have.
 fn check_saved(saved: SavedState, materials: usize) -> Result<(), ScenarioError> {
     let f = saved.frame;
-    let refuse = |m: String| ScenarioError::new(saved.file, None, m);
+    let refuse = |m: String| {
+        ScenarioError::new(saved.file, None, m).of_kind(ErrorKind::Invalid(Part::SavedState))
+    };
     if f.is_empty() {
         return Err(refuse("the saved state holds no particle".into()));
     }

@@ -345,6 +345,7 @@ fn read_entry<'a>(text: &'a str, file: &Path) -> Result<MaterialSpec<'a>, Elemen
             }),
             format!("{}", e.code),
         )
+        .of_kind(crate::ErrorKind::Syntax)
     })?;
     let raw = law_text(&entry);
     if !(entry.density.is_finite() && entry.density > 0.0) {
@@ -357,6 +358,7 @@ fn read_entry<'a>(text: &'a str, file: &Path) -> Result<MaterialSpec<'a>, Elemen
                 entry.name, entry.density
             ),
         )
+        .of_kind(crate::ErrorKind::Invalid(crate::Part::Materials))
         .into());
     }
     Ok(entry)

@@ -3,8 +3,9 @@
 
 use std::fmt;
 use std::path::{Path, PathBuf};
+use std::sync::Arc;
 
-use crate::locate::{locate, KeyPath};
+use crate::locate::{locate, Key, KeyPath};
 
 /// A position in a scenario file (1-based).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -13,15 +14,109 @@ pub struct Location {
     pub col: usize,
 }
 
-/// A scenario that cannot run, and why.
-#[derive(Debug, Clone, PartialEq)]
+/// A scenario that cannot run, and why: where (`file`, `location`), what
+/// kind of error ([`ErrorKind`], for a caller to match on), the sentence
+/// (`message`, for a person), and the error it comes from if any (a law's
+/// refusal: [`std::error::Error::source`]).
+#[derive(Debug, Clone)]
 pub struct ScenarioError {
     pub file: PathBuf,
     pub location: Option<Location>,
     pub message: String,
+    /// What kind of error it is.
+    pub kind: ErrorKind,
+    /// The error it comes from (a law's [`LawError`](crate::LawError)).
+    pub source: Option<Arc<dyn std::error::Error + Send + Sync>>,
+}
+
+/// What kind of error a [`ScenarioError`] is.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[non_exhaustive]
+pub enum ErrorKind {
+    /// The file cannot be read, or is not UTF-8 text.
+    Read,
+    /// The text is not a scenario: RON syntax, a field unknown or missing,
+    /// a value of the wrong type.
+    Syntax,
+    /// A law name the registries do not know.
+    UnknownLaw,
+    /// A law's parameters do not parse or are refused (the law's error is
+    /// the [`ScenarioError::source`]).
+    LawParameters,
+    /// A value of this part of the scenario refused: unphysical, out of
+    /// range, inconsistent with another, or geometry that does not fit.
+    Invalid(Part),
+    /// The run would not fit: a mesh or fill over the limits a run is
+    /// refused beyond (`--max-cells`, memory).
+    TooLarge,
+}
+
+/// The part of a scenario an [`ErrorKind::Invalid`] is about: the
+/// top-level field it is written under.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[non_exhaustive]
+pub enum Part {
+    /// `kinematics`, `gravity`, or the scenario as a whole.
+    Scenario,
+    /// `mesh`.
+    Mesh,
+    /// `silo`.
+    Silo,
+    /// `materials`.
+    Materials,
+    /// `bodies`.
+    Bodies,
+    /// `boundaries`.
+    Boundaries,
+    /// `tractions`.
+    Tractions,
+    /// `walls`.
+    Walls,
+    /// `partitions`.
+    Partitions,
+    /// `outlet`.
+    Outlet,
+    /// `sources`.
+    Sources,
+    /// `solver`.
+    Solver,
+    /// `time`.
+    Time,
+    /// `output`, `reference`.
+    Output,
+    /// A saved particle state solved in place of the fills (`mpm init
+    /// --from`).
+    SavedState,
+}
+
+impl Part {
+    /// The part a key path is under: its first field.
+    pub fn of(path: &KeyPath) -> Part {
+        match path.keys().first() {
+            Some(Key::Field(name)) => match *name {
+                "mesh" => Part::Mesh,
+                "silo" => Part::Silo,
+                "materials" => Part::Materials,
+                "bodies" => Part::Bodies,
+                "boundaries" => Part::Boundaries,
+                "tractions" => Part::Tractions,
+                "walls" => Part::Walls,
+                "partitions" => Part::Partitions,
+                "outlet" => Part::Outlet,
+                "sources" => Part::Sources,
+                "solver" => Part::Solver,
+                "time" => Part::Time,
+                "output" | "reference" => Part::Output,
+                _ => Part::Scenario,
+            },
+            _ => Part::Scenario,
+        }
+    }
 }
 
 impl ScenarioError {
+    /// An error of kind `Invalid(Part::Scenario)` (set another with
+    /// [`ScenarioError::of_kind`]).
     pub fn new(
         file: impl Into<PathBuf>,
         location: Option<Location>,
@@ -31,7 +126,31 @@ impl ScenarioError {
             file: file.into(),
             location,
             message: message.into(),
+            kind: ErrorKind::Invalid(Part::Scenario),
+            source: None,
         }
+    }
+
+    /// The same error of kind `kind`.
+    pub fn of_kind(self, kind: ErrorKind) -> Self {
+        ScenarioError { kind, ..self }
+    }
+
+    /// The same error, coming from `source`.
+    pub fn from_source(self, source: impl std::error::Error + Send + Sync + 'static) -> Self {
+        ScenarioError {
+            source: Some(Arc::new(source)),
+            ..self
+        }
+    }
+}
+
+/// Two errors are the same if they say the same of the same place and
+/// are of the same kind (their sources are not compared).
+impl PartialEq for ScenarioError {
+    fn eq(&self, other: &Self) -> bool {
+        (&self.file, self.location, &self.message, self.kind)
+            == (&other.file, other.location, &other.message, other.kind)
     }
 }
 
@@ -51,7 +170,13 @@ impl fmt::Display for ScenarioError {
     }
 }
 
-impl std::error::Error for ScenarioError {}
+impl std::error::Error for ScenarioError {
+    fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
+        self.source
+            .as_deref()
+            .map(|e| e as &(dyn std::error::Error + 'static))
+    }
+}
 
 /// A refusal made while building a scenario, before it has a place in the
 /// file: the key path of what is wrong and the sentence, or an error that
@@ -96,7 +221,8 @@ impl BuildError {
                 file,
                 locate(text, path.keys()).map(|f| location_of(text, f.offset)),
                 tidy_numbers(&message),
-            ),
+            )
+            .of_kind(ErrorKind::Invalid(Part::of(&path))),
             BuildError::Placed(mut e) => {
                 e.message = tidy_numbers(&e.message);
                 e

@@ -48,13 +48,15 @@ pub(crate) mod walls;
 
 pub use build::{build, build_from, parse, BuildInfo, Built, SavedState};
 pub use builder::{run_in_memory, SceneBuilder};
-pub use error::{Location, ScenarioError};
+pub use error::{ErrorKind, Location, Part, ScenarioError};
 pub use registry::{LawError, Laws, MaterialRegistry, Registries};
 pub use run::{resume_point, run, run_with, Progress, ResumePoint, RunError, RunOptions, Summary};
 pub use value_checks::MAX_GRAVITY;
 pub use wall_laws::WallLawRegistry;
 
 use std::path::Path;
+
+use error::ErrorKind as Kind;
 
 /// Read, parse and build the scenario in `path` with `registry`'s laws (a
 /// [`MaterialRegistry`] brings the shipped wall laws; [`Registries`] holds
@@ -72,8 +74,11 @@ pub fn load(path: &Path, registry: &dyn Laws) -> Result<(Built, String), Scenari
 /// line and column of its first byte that is not, with its byte offset
 /// (issue 34 item 18).
 pub fn read_text(path: &Path) -> Result<String, ScenarioError> {
-    let bytes = std::fs::read(path)
-        .map_err(|e| ScenarioError::new(path, None, format!("cannot read the file: {e}")))?;
+    let bytes = std::fs::read(path).map_err(|e| {
+        ScenarioError::new(path, None, format!("cannot read the file: {e}"))
+            .of_kind(Kind::Read)
+            .from_source(e)
+    })?;
     let bytes = bytes.strip_prefix(b"\xEF\xBB\xBF").unwrap_or(&bytes);
     match std::str::from_utf8(bytes) {
         Ok(text) => Ok(text.to_string()),
@@ -93,7 +98,8 @@ pub fn read_text(path: &Path) -> Result<String, ScenarioError> {
                      another encoding, such as Latin-1?); save it as UTF-8",
                     bytes[at]
                 ),
-            ))
+            )
+            .of_kind(Kind::Read))
         }
     }
 }

@@ -30,7 +30,7 @@ use mpm_constitutive::{
 use mpm_core::{Group, MaterialGroup};
 use serde::de::DeserializeOwned;
 
-use crate::error::{location_of, shift, ScenarioError};
+use crate::error::{location_of, shift, ErrorKind, ScenarioError};
 use crate::wall_laws::WallLawRegistry;
 
 /// Why a law could not be built from its RON text.
@@ -456,30 +456,38 @@ pub fn resolve<R: LawNames, T>(
                 R::EXAMPLE,
                 known()
             ),
-        ));
+        )
+        .of_kind(ErrorKind::UnknownLaw));
     }
     match op(name, params) {
         None => Err(ScenarioError::new(
             file,
             at_name,
             format!("unknown {kind} `{name}`; known {kind}s: {}", known()),
-        )),
+        )
+        .of_kind(ErrorKind::UnknownLaw)),
         Some(Ok(v)) => Ok(v),
-        Some(Err(LawError::Parse(e))) => {
-            let (inner, message) = crate::parse_error::reword(params, &e);
+        Some(Err(e @ LawError::Parse(_))) => {
+            let LawError::Parse(spanned) = &e else {
+                unreachable!()
+            };
+            let (inner, message) = crate::parse_error::reword(params, spanned);
             Err(ScenarioError::new(
                 file,
                 at(params).map(|start| shift(start, inner)),
                 format!("in `{name}`: {message}"),
-            ))
+            )
+            .of_kind(ErrorKind::LawParameters)
+            .from_source(e))
         }
-        Some(Err(LawError::Invalid(m))) => {
+        Some(Err(e @ LawError::Invalid(_))) => {
+            let m = e.to_string();
             let at_key = refused_key(params, &m).and_then(at);
-            Err(ScenarioError::new(
-                file,
-                at_key.or(at_name),
-                format!("`{name}`: {m}"),
-            ))
+            Err(
+                ScenarioError::new(file, at_key.or(at_name), format!("`{name}`: {m}"))
+                    .of_kind(ErrorKind::LawParameters)
+                    .from_source(e),
+            )
         }
     }
 }

@@ -16,7 +16,7 @@ use mpm_core::Kinematics;
 use mpm_mesh::{TriMesh, Vec2};
 
 use crate::build::{points, tolerance};
-use crate::error::{BuildError, ScenarioError};
+use crate::error::{BuildError, ErrorKind, ScenarioError};
 use crate::geometry_checks::short;
 use crate::key_path;
 use crate::law::WallLaw;
@@ -101,8 +101,12 @@ impl<'a, K: Kinematics> Walls<'a, K> {
                 return law
                     .wall(&self.context, &w.name, nodes, w.open_at)
                     .map_err(|m| {
-                        BuildError::at(at.clone(), format!("`{}`: {m}", law.law_name()))
-                            .about(&name)
+                        let e = ScenarioError::new(
+                            self.file,
+                            None,
+                            format!("`{}`: {m}", law.law_name()),
+                        );
+                        BuildError::Placed(e.of_kind(ErrorKind::LawParameters)).about(&name)
                     })
             }
         };
@@ -201,6 +205,7 @@ pub(crate) fn silo_wall_friction(
         WallLaw::Given(law) => {
             return law.friction_angle().map(Some).map_err(|m| {
                 ScenarioError::new(file, None, format!("silo.wall: `{}`: {m}", law.law_name()))
+                    .of_kind(ErrorKind::LawParameters)
             })
         }
     };

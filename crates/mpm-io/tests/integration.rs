@@ -13,6 +13,7 @@ mod consistent_mass;
 mod conventions;
 mod design_loads;
 mod empty_silo;
+mod error_kinds;
 mod extremes;
 #[cfg(feature = "figures")]
 mod figures;

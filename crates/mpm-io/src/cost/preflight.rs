@@ -156,7 +156,7 @@ pub fn preflight(sc: &Scenario, file: &Path, limits: &Limits) -> Result<(), Scen
             n.ceil()
         )
     };
-    Err(ScenarioError::new(file, None, message))
+    Err(ScenarioError::new(file, None, message).of_kind(crate::ErrorKind::TooLarge))
 }
 
 /// A fill whose particles would not fit (the sentence says by how much).
