@@ -9,7 +9,7 @@
 //! `axial_strain > 0` shortens the sample, `confining > 0` is a pressure.
 //! Strains are logarithmic (sums of the increments).
 
-use crate::jaumann::jaumann_rotate;
+use crate::jaumann::objective_update_one;
 use crate::{Material, Sym3, Update};
 
 /// A loading path, compression positive.
@@ -287,9 +287,9 @@ pub fn run_path<M: Material>(law: &M, spec: &PathSpec) -> Vec<ElementRow> {
             Path::SimpleShear { .. } => {
                 // v_x = γ̇ y: d_xy = γ̇/2 and w_xy = ½(∂v_x/∂y − ∂v_y/∂x) = γ̇/2
                 // (docs/equations.md §Objective stress rate).
-                stress = jaumann_rotate(&stress, 0.5 * inc);
+                // The step's own update: rotated by the spin, then the law.
                 let de = Sym3::new(0.0, 0.0, 0.0, 0.5 * inc);
-                let u = law.update(&mut state, &mut stress, &de, dt);
+                let u = objective_update_one(law, &mut state, &mut stress, &de, 0.5 * inc, dt);
                 t.shear += inc;
                 (de, u)
             }

@@ -7,7 +7,7 @@
 //! and `Q` is an exact rotation by `θ` with `tan(θ/2) = Δω_xy / 2`; the
 //! out-of-plane component is not rotated.
 
-use crate::{Material, Sym3, UpdateCounts};
+use crate::{Material, Sym3, Update, UpdateCounts};
 
 /// The Hughes–Winget rotation for the in-plane spin increment
 /// `Δω_xy = Δt · ½(∂v_x/∂y − ∂v_y/∂x)`, as `(cos θ, sin θ)` of
@@ -58,6 +58,36 @@ pub fn objective_update<M: Material + ?Sized>(
         *s = jaumann_rotate(s, w);
     }
     law.update_block(state, stress, de, dt)
+}
+
+/// [`objective_update`] of one particle (a block of one): the outcome of
+/// its update. The element driver's simple shear and the plugin kit's
+/// checks (`testing`) step a particle with it, so they step it as a run
+/// does.
+#[inline]
+pub fn objective_update_one<M: Material + ?Sized>(
+    law: &M,
+    state: &mut M::State,
+    stress: &mut Sym3,
+    de: &Sym3,
+    dw: f64,
+    dt: f64,
+) -> Update {
+    let counts = objective_update(
+        law,
+        std::slice::from_mut(state),
+        std::slice::from_mut(stress),
+        std::slice::from_ref(de),
+        &[dw],
+        dt,
+    );
+    if counts.apex > 0 {
+        Update::Apex
+    } else if counts.plastic > 0 {
+        Update::Plastic
+    } else {
+        Update::Elastic
+    }
 }
 
 #[cfg(test)]

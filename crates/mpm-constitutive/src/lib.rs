@@ -24,6 +24,15 @@
 //! it is objective if it is isotropic (tests/jaumann.rs checks the whole
 //! update for every shipped law).
 //!
+//! # Checking a law
+//!
+//! With the feature `testing`, the module `testing` (the plugin kit) checks
+//! in one call each the properties a law should have: objectivity through
+//! the step's own update, the block update bit for bit, finite results, and
+//! where they apply the zero increment, admissibility to a yield surface and
+//! the tangent against finite differences. The shipped laws pass it
+//! (tests/properties.rs), as do the laws of examples/custom-material.
+//!
 //! # A law with state
 //!
 //! A law keeps per-particle history in [`Material::State`], which a
@@ -109,12 +118,14 @@ pub mod params;
 pub mod perzyna;
 pub mod range;
 pub mod sym3;
+#[cfg(feature = "testing")]
+pub mod testing;
 pub mod wolffersdorff;
 
 pub use driver::{run_path, ElementRow, Path, PathSpec};
 pub use drucker_prager::{return_to_cone, DruckerPrager, DruckerPragerParams};
 pub use filling::{Filling, FillingParams, FillingState};
-pub use jaumann::{jaumann_rotate, objective_update};
+pub use jaumann::{jaumann_rotate, objective_update, objective_update_one};
 pub use kolymbas::{Kolymbas, KolymbasParams};
 pub use linear_elastic::{Elasticity, ElasticityError, LinearElastic};
 pub use material::{moduli_from_constrained, update_each, Material, Update, UpdateCounts};

@@ -22,11 +22,19 @@
 //! its in-plane Mohr circle, `σ_xx(θ) = m + d cos 2θ + σ_xy sin 2θ`), so
 //! one step is off the exact rotation by at most `2r |x|³/12 = r |x|³/6`:
 //! third order in `|W| Δt` per step, second order over a fixed time.
+//!
+//! Any stress here is `stress(-3, 7)` of the kit's inputs: each component
+//! of either sign, up to `10^k` Pa for `k` in `-3..7`, the out-of-plane one
+//! included. That a superposed rigid rotation of the problem turns the
+//! step's result and changes nothing else is the kit's objectivity check,
+//! which tests/properties.rs runs for every shipped law.
 
 use mpm_constitutive::jaumann::hughes_winget;
 use mpm_constitutive::*;
 use nalgebra::Matrix3;
 use proptest::prelude::*;
+
+use mpm_constitutive::testing::inputs::{spin, stress};
 
 use crate::properties::{compressive, dp_law, hostun, hostun_void_ratio, perzyna_law};
 
@@ -45,20 +53,6 @@ const ROUND: f64 = 128.0 * f64::EPSILON;
 /// 1e-9, the isotropy tolerance of tests/properties.rs (Kolymbas chains up
 /// to a few hundred sub-steps, each of which may amplify the difference).
 const LAW: f64 = 1e-9;
-
-/// Any stress: each component of either sign, up to `10^k` Pa for
-/// `k` in `-3..7`, the out-of-plane one included.
-fn stress() -> impl Strategy<Value = Sym3> {
-    let c = || (-1.0f64..1.0, -3i32..7).prop_map(|(a, k)| a * 10f64.powi(k));
-    (c(), c(), c(), c()).prop_map(|(a, b, zz, d)| Sym3::new(a, b, zz, d))
-}
-
-/// A spin increment `Δω_xy = Δt · ½(∂v_x/∂y − ∂v_y/∂x)`: from the tiny to
-/// half a radian (at the Courant limit a step's is of the order of the
-/// velocity jump across a cell over the wave speed, far below).
-fn spin() -> impl Strategy<Value = f64> {
-    prop_oneof![-1e-6f64..1e-6, -1e-2f64..1e-2, -0.5f64..0.5]
-}
 
 /// `(I₁, J₂, J₃)`: the trace, and the second and third invariants of the
 /// deviator (`½ s:s`, `det s`).
@@ -128,17 +122,9 @@ fn max_diff(a: &Sym3, b: &Sym3) -> f64 {
         .fold(0.0f64, |m, v| m.max(v.abs()))
 }
 
-/// The step's update of one particle: [`objective_update`] on a block of
-/// one.
+/// The step's update of one particle ([`objective_update_one`]).
 fn step<M: Material>(law: &M, state: &mut M::State, s: &mut Sym3, de: &Sym3, dw: f64, dt: f64) {
-    objective_update(
-        law,
-        std::slice::from_mut(state),
-        std::slice::from_mut(s),
-        std::slice::from_ref(de),
-        &[dw],
-        dt,
-    );
+    objective_update_one(law, state, s, de, dw, dt);
 }
 
 /// Pure spin, no strain, through the law's whole update: the result has
@@ -167,30 +153,6 @@ fn check_pure_spin<M: Material>(
     Ok(())
 }
 
-/// A superposed rigid rotation `R` of the whole problem (old stress and
-/// strain increment) turns the step's result by `R` and changes nothing
-/// else: `step(RσRᵀ, RΔεRᵀ, x) = R step(σ, Δε, x) Rᵀ` (in-plane rotations
-/// commute, so the spin's rotation and `R` commute; the law is isotropic),
-/// to the law's rounding.
-fn check_superposed<M: Material>(
-    law: &M,
-    state: M::State,
-    s: Sym3,
-    de: Sym3,
-    x: f64,
-    theta: f64,
-    dt: f64,
-) -> Result<(), TestCaseError> {
-    let (mut st_a, mut a) = (state.clone(), s);
-    step(law, &mut st_a, &mut a, &de, x, dt);
-    let (mut st_b, mut b) = (state, exact(&s, theta));
-    step(law, &mut st_b, &mut b, &exact(&de, theta), x, dt);
-    let scale = a.norm().max(s.norm()).max(1.0);
-    let err = (exact(&a, theta) - b).norm() / scale;
-    prop_assert!(err <= LAW, "{}: {err:e}", law.name());
-    Ok(())
-}
-
 /// Every shipped law through `check`, with its state where it has one.
 macro_rules! every_law {
     ($check:ident, $s:expr, $eps_vol:expr, $e:expr $(, $arg:expr)*) => {{
@@ -214,7 +176,7 @@ proptest! {
     /// eigenvalues of any stress, for any spin, to rounding ([`ROUND`]:
     /// the rotation is exactly orthogonal, module docs).
     #[test]
-    fn the_rotation_keeps_the_invariants_to_rounding(s in stress(), x in spin()) {
+    fn the_rotation_keeps_the_invariants_to_rounding(s in stress(-3, 7), x in spin()) {
         let mut r = s;
         step(&LinearElastic::new(1e7, 0.3).unwrap(), &mut (), &mut r, &Sym3::ZERO, x, 1e-3);
         same_invariants(&r, &s, ROUND, s.norm())?;
@@ -225,7 +187,7 @@ proptest! {
     /// the step (constant `W`, `w Δt = x`) within `r |x|³/6` (module
     /// docs) plus rounding: consistent, with the rate's sign.
     #[test]
-    fn the_rotation_is_the_jaumann_rate_to_third_order_per_step(s in stress(), x in spin()) {
+    fn the_rotation_is_the_jaumann_rate_to_third_order_per_step(s in stress(-3, 7), x in spin()) {
         let r = jaumann_rotate(&s, x);
         let bound = mohr_radius(&s) * x.abs().powi(3) / 6.0 + ROUND * s.norm();
         let err = max_diff(&r, &exact(&s, x));
@@ -238,7 +200,7 @@ proptest! {
     /// ratio is `4 (1 + O(X²/n²))`, within 2 % for `|X| ≤ 1`, `n ≥ 8`.
     #[test]
     fn the_rotation_converges_at_second_order(
-        s in stress(), big_x in prop_oneof![-1.0f64..-0.1, 0.1f64..1.0], n in 8usize..40,
+        s in stress(-3, 7), big_x in prop_oneof![-1.0f64..-0.1, 0.1f64..1.0], n in 8usize..40,
     ) {
         // The error (`≥ r·2.6e-8` at `X = 0.1`, `2n = 80`) well above the
         // rounding of 80 rotations (`80 ROUND ‖σ‖ ≈ 2e-12 ‖σ‖`).
@@ -276,7 +238,7 @@ proptest! {
     /// inverse's: 8 ε more on each entry of `Q`).
     #[test]
     fn the_rotation_is_the_symmetric_product_with_the_cayley_rotation(
-        s in stress(), x in spin(),
+        s in stress(-3, 7), x in spin(),
     ) {
         let half = Matrix3::new(0.0, 0.5 * x, 0.0, -0.5 * x, 0.0, 0.0, 0.0, 0.0, 0.0);
         let id = Matrix3::identity();
@@ -314,18 +276,5 @@ proptest! {
         eps_vol in -0.05f64..0.05, e in hostun_void_ratio(),
     ) {
         every_law!(check_pure_spin, Sym3::isotropic(-p), eps_vol, e, x, dt);
-    }
-
-    /// (a, d) Every shipped law, through the step's whole update with spin
-    /// and strain: a superposed rigid rotation of the problem turns the
-    /// result and changes nothing else (`check_superposed`).
-    #[test]
-    fn every_law_step_is_objective_under_a_superposed_rotation(
-        s in compressive(), de in (-1e-3f64..1e-3, -1e-3f64..1e-3, -1e-3f64..1e-3, -1e-3f64..1e-3),
-        x in spin(), theta in -3.2f64..3.2, dt in 1e-5f64..1e-2,
-        eps_vol in -0.05f64..0.05, e in hostun_void_ratio(),
-    ) {
-        let de = Sym3::new(de.0, de.1, de.2, de.3);
-        every_law!(check_superposed, s, eps_vol, e, de, x, theta, dt);
     }
 }

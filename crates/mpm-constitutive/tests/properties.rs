@@ -1,46 +1,25 @@
 //! Property tests of the constitutive laws (docs/equations.md §Drucker–Prager
-//! invariants, §Objective stress rate). 256 cases each.
+//! invariants, §Objective stress rate): every shipped law through the
+//! plugin kit (`mpm_constitutive::testing`: objectivity through the step's
+//! own update, the block update bit for bit, finite results, and where
+//! they apply the zero increment and admissibility), then the properties
+//! of the laws' own functions. 256 cases each. No shipped law gives a
+//! tangent of its own (all take `Material::tangent`'s forward differences),
+//! so none is checked for one: examples/custom-material's hardening law
+//! is.
 
-use mpm_constitutive::jaumann::rotate;
+use mpm_constitutive::testing::inputs::{strain, stress};
+use mpm_constitutive::testing::Kit;
 use mpm_constitutive::*;
 use proptest::prelude::*;
+
+pub(crate) use mpm_constitutive::testing::inputs::compressive;
 
 fn config() -> ProptestConfig {
     ProptestConfig {
         cases: 256,
         ..ProptestConfig::default()
     }
-}
-
-/// A number of either sign with a magnitude spread over `10^lo..10^hi`.
-fn wide(lo: i32, hi: i32) -> impl Strategy<Value = f64> {
-    (-1.0f64..1.0, lo..hi).prop_map(|(a, k)| a * 10f64.powi(k))
-}
-
-fn stress(lo: i32, hi: i32) -> impl Strategy<Value = Sym3> {
-    (wide(lo, hi), wide(lo, hi), wide(lo, hi), wide(lo, hi))
-        .prop_map(|(a, b, c, d)| Sym3::new(a, b, c, d))
-}
-
-/// A compressive stress: pressure in `[1 kPa, 1 MPa]` plus a deviator up to
-/// `2 p` in each component.
-pub(crate) fn compressive() -> impl Strategy<Value = Sym3> {
-    (
-        1e3f64..1e6,
-        -2.0f64..2.0,
-        -2.0f64..2.0,
-        -2.0f64..2.0,
-        -2.0f64..2.0,
-    )
-        .prop_map(|(p, a, b, c, d)| {
-            let dev = Sym3::new(a, b, c, d).deviator() * p;
-            dev - Sym3::isotropic(p)
-        })
-}
-
-fn strain(scale: f64) -> impl Strategy<Value = Sym3> {
-    (-1.0f64..1.0, -1.0f64..1.0, -1.0f64..1.0, -1.0f64..1.0)
-        .prop_map(move |(a, b, c, d)| Sym3::new(a, b, c, d) * scale)
 }
 
 pub(crate) fn dp_law(phi: f64) -> DruckerPrager {
@@ -76,147 +55,108 @@ pub(crate) fn hostun_void_ratio() -> impl Strategy<Value = f64> {
     0.61f64..1.09
 }
 
-/// `update(RσRᵀ, R Δε Rᵀ) = R update(σ, Δε) Rᵀ` for a rigid in-plane
-/// rotation by `theta`, to `tol` relative to the larger of the stress norms.
-fn check_objective<M: Material>(
-    law: &M,
-    state: M::State,
-    s: Sym3,
-    de: Sym3,
-    dt: f64,
-    theta: f64,
-    tol: f64,
-) -> Result<(), TestCaseError> {
-    let r = (theta.cos(), theta.sin());
-    let (mut st_a, mut a) = (state.clone(), s);
-    let ua = law.update(&mut st_a, &mut a, &de, dt);
-    let (mut st_b, mut b) = (state, rotate(&s, r));
-    let ub = law.update(&mut st_b, &mut b, &rotate(&de, r), dt);
-    let scale = a.norm().max(s.norm()).max(1.0);
-    let err = (rotate(&a, r) - b).norm() / scale;
-    prop_assert!(err <= tol, "{}: err {err:e}, {ua:?} vs {ub:?}", law.name());
-    Ok(())
+/// Linear elasticity: every check; a zero increment bit for bit.
+#[test]
+fn linear_elasticity_passes_the_kit() {
+    let law = LinearElastic::new(1e7, 0.3).unwrap();
+    Kit::new(&law).rate_independent(0.0).check_all().unwrap();
 }
 
-/// Stresses of every kind a block meets: any sign and size, compressive,
-/// isotropic (a deviator of zero: `q = 0`), zero.
-fn any_stress() -> impl Strategy<Value = Sym3> {
-    prop_oneof![
-        stress(-3, 7),
-        compressive(),
-        wide(-3, 7).prop_map(Sym3::isotropic),
-        Just(Sym3::ZERO),
-    ]
-}
-
-/// A block of 0 to 13 particles: stresses and increments.
-fn block() -> impl Strategy<Value = Vec<(Sym3, Sym3)>> {
-    prop::collection::vec(
-        (any_stress(), prop_oneof![strain(1e-3), strain(1.0)]),
-        0..14,
-    )
-}
-
-/// `law`'s `update_block` gives every particle, bit for bit, what its
-/// `update` gives, and the counts of those updates.
-fn check_block<M: Material<State = ()>>(
-    law: &M,
-    particles: &[(Sym3, Sym3)],
-    dt: f64,
-) -> Result<(), TestCaseError> {
-    check_block_of_states(law, particles, &vec![(); particles.len()], dt, |_| 0)
-}
-
-/// [`check_block`] for a law with a state, each particle's own in
-/// `states`, whose bits `state_bits` gives.
-fn check_block_of_states<M: Material>(
-    law: &M,
-    particles: &[(Sym3, Sym3)],
-    states: &[M::State],
-    dt: f64,
-    state_bits: impl Fn(&M::State) -> u64,
-) -> Result<(), TestCaseError> {
-    let (mut block, de): (Vec<Sym3>, Vec<Sym3>) = particles.iter().copied().unzip();
-    let mut block_states = states.to_vec();
-    let counts = law.update_block(&mut block_states, &mut block, &de, dt);
-    let mut want = UpdateCounts::default();
-    for (i, (s, d)) in particles.iter().enumerate() {
-        let (mut one, mut state) = (*s, states[i].clone());
-        want.record(law.update(&mut state, &mut one, d, dt));
-        let (n, name) = (particles.len(), law.name());
-        prop_assert_eq!(
-            bits(&block[i]),
-            bits(&one),
-            "{}: particle {} of {}",
-            name,
-            i,
-            n
-        );
-        prop_assert_eq!(
-            state_bits(&block_states[i]),
-            state_bits(&state),
-            "{}: state {}",
-            name,
-            i
-        );
+/// Drucker–Prager across the friction angles it takes: on or inside the
+/// cone after any step (docs/equations.md §Drucker–Prager: `f ≤ tol (m p
+/// + 1 Pa)`, `tol = 1e-10`, here of `‖σ‖ + 1 Pa`), a zero increment
+/// keeps an admissible stress to `1e-12` (a stress on the cone may be
+/// returned again by rounding), its four-at-a-time block update bit for
+/// bit.
+#[test]
+fn drucker_prager_passes_the_kit() {
+    for phi in [0.5, 29.38, 60.0] {
+        let law = dp_law(phi);
+        let m = law.m;
+        Kit::new(&law)
+            .yield_function(move |_, s| s.q() - m * s.pressure(), 1e-10)
+            .rate_independent(1e-12)
+            .check_all()
+            .unwrap();
     }
-    prop_assert_eq!(counts, want);
-    Ok(())
 }
 
-/// The bits of each component (signed zeros told apart).
-fn bits(s: &Sym3) -> [u64; 4] {
-    s.to_array().map(f64::to_bits)
+/// Perzyna's overstress law at exponents `N` from 0.3 to 10: its `N = 1`
+/// block update four at a time (the closed form, its rate-free case at
+/// `Δt = 0` included), the others one by one.
+#[test]
+fn perzyna_passes_the_kit() {
+    for n in [1.0, 2.0, 2.5, 0.3, 10.0] {
+        Kit::new(&perzyna_law(n)).check_all().unwrap();
+    }
+}
+
+/// Kolymbas's hypoplasticity: `‖d‖ = 0` makes every term of seed eq. 16
+/// vanish, so a zero increment keeps the stress bit for bit.
+#[test]
+fn kolymbas_passes_the_kit() {
+    let law = KolymbasParams::seed().build().unwrap();
+    Kit::new(&law).rate_independent(0.0).check_all().unwrap();
+}
+
+/// μ(I) with glass beads at two stiffnesses (its own block return: `τ`,
+/// the apex of a non-finite `τ`, the overstress's clamp).
+#[test]
+fn mu_i_passes_the_kit() {
+    for young in [1e6, 1e8] {
+        Kit::new(&crate::mu_i::beads(young)).check_all().unwrap();
+    }
+}
+
+/// The filling model at its stresses (a hundredth of the kit's: `p0 =
+/// 600 Pa`): objective for `ε_vol` near the reference, the block update
+/// from loose to dense (its `N = 1` four at a time, the bulk viscosity's
+/// `Δt = 0` case included), finite over any `ε_vol`.
+#[test]
+fn the_filling_model_passes_the_kit() {
+    let law = FillingParams::seed().build().unwrap();
+    let states = |lo: f64, hi: f64| (lo..hi).prop_map(|eps_vol| FillingState { eps_vol });
+    let kit = Kit::new(&law).stress_scale(1e-2);
+    kit.clone()
+        .states(states(-0.05, 0.05))
+        .check_objectivity()
+        .unwrap();
+    kit.clone()
+        .states(states(-0.3, 0.05))
+        .check_block_update()
+        .unwrap();
+    kit.states(states(-2.0, 2.0)).check_finite().unwrap();
+}
+
+/// von Wolffersdorff's hypoplasticity over its states (`e_d0 ≤ e ≤
+/// e_i0`), with increments large enough to be sub-stepped: objective to
+/// `1e-9` from compressive stresses; its block update (one by one) bit for
+/// bit; a zero increment keeps the stress to `1e-12` (a stress cut off once
+/// may move by a rounding when cut off again); finite for void ratios past
+/// the loosest too. From principal tensions (cut off, in the principal
+/// axes, which turn with the body) objective to `1e-6`: the cut leaves a
+/// stress near zero whose rounding (`1e-16` of the tension cut) the law's
+/// stiffness, which rises from zero with the pressure, multiplies over the
+/// increment (at most `8.4e-8` in 40 000 cases).
+#[test]
+fn the_hypoplastic_law_passes_the_kit() {
+    let law = hostun();
+    let states =
+        |lo: f64, hi: f64| (lo..hi).prop_map(|void_ratio| WolffersdorffState { void_ratio });
+    let kit = Kit::new(&law)
+        .states(hostun_void_ratio().prop_map(|void_ratio| WolffersdorffState { void_ratio }))
+        .increments(prop_oneof![strain(1e-4), strain(1e-3), strain(1e-2)]);
+    kit.clone().rate_independent(1e-12).check_all().unwrap();
+    kit.clone()
+        .stresses(stress(2, 6))
+        .tolerance(1e-6)
+        .check_objectivity()
+        .unwrap();
+    kit.states(states(0.61, 1.57)).check_finite().unwrap();
 }
 
 proptest! {
     #![proptest_config(config())]
-
-    /// Drucker–Prager's block update (four particles at a time, outcomes
-    /// by selects) gives every particle, bit for bit, what its `update`
-    /// gives, and the same counts, for blocks of 0 to 13 particles (whole
-    /// groups of four and a remainder).
-    #[test]
-    fn dp_block_update_is_the_particle_update_bit_for_bit(
-        particles in block(), phi in 0.5f64..60.0,
-    ) {
-        check_block(&dp_law(phi), &particles, 1e-4)?;
-    }
-
-    /// μ(I)'s likewise (its own return: `τ`, the apex of a non-finite
-    /// `τ`, the overstress's clamp), glass beads at two stiffnesses.
-    #[test]
-    fn mu_i_block_update_is_the_particle_update_bit_for_bit(
-        particles in block(), young in prop_oneof![Just(1e6), Just(1e8)],
-        dt in prop_oneof![Just(0.0), 1e-6f64..1e-2],
-    ) {
-        let law = crate::mu_i::beads(young);
-        check_block(&law, &particles, dt)?;
-    }
-
-    /// The filling model's likewise (`ε_vol` from loose to dense, the bulk
-    /// viscosity's `Δt = 0` case included; its `N = 1` four at a time).
-    #[test]
-    fn filling_block_update_is_the_particle_update_bit_for_bit(
-        particles in block(), dt in prop_oneof![Just(0.0), 1e-6f64..1e-2],
-        eps in prop::collection::vec(-0.3f64..0.05, 14),
-    ) {
-        let law = FillingParams::seed().build().unwrap();
-        let states: Vec<FillingState> =
-            eps[..particles.len()].iter().map(|&eps_vol| FillingState { eps_vol }).collect();
-        let scaled: Vec<(Sym3, Sym3)> = particles.iter().map(|&(s, d)| (s * 1e-2, d)).collect();
-        check_block_of_states(&law, &scaled, &states, dt, |s| s.eps_vol.to_bits())?;
-    }
-
-    /// Perzyna's likewise: with `N = 1` four at a time (the closed form,
-    /// its rate-free case at `Δt = 0` included), otherwise one by one.
-    #[test]
-    fn perzyna_block_update_is_the_particle_update_bit_for_bit(
-        particles in block(), n in prop_oneof![Just(1.0), Just(2.0)],
-        dt in prop_oneof![Just(0.0), 1e-6f64..1e-2],
-    ) {
-        check_block(&perzyna_law(n), &particles, dt)?;
-    }
 
     #[test]
     fn dp_return_is_admissible_keeps_pressure_and_deviator_direction(
@@ -253,36 +193,6 @@ proptest! {
         let on_cone = d * (m * p / d.q()) - Sym3::isotropic(p);
         let (s, _) = return_to_cone(&on_cone, m);
         prop_assert!((s - on_cone).norm() <= 1e-12 * on_cone.norm());
-    }
-
-    #[test]
-    fn every_law_is_objective_under_in_plane_rotation(
-        s in compressive(), de in strain(1e-3), theta in -3.2f64..3.2,
-        dt in 1e-5f64..1e-2, eps_vol in -0.05f64..0.05,
-    ) {
-        // Isotropic laws commute with rigid rotations; only rounding differs
-        // (relative 1e-9: Kolymbas chains up to a few hundred sub-steps).
-        let tol = 1e-9;
-        check_objective(&LinearElastic::new(1e7, 0.3).unwrap(), (), s, de, dt, theta, tol)?;
-        check_objective(&dp_law(30.0), (), s, de, dt, theta, tol)?;
-        check_objective(&perzyna_law(1.0), (), s, de, dt, theta, tol)?;
-        check_objective(&perzyna_law(2.5), (), s, de, dt, theta, tol)?;
-        check_objective(&KolymbasParams::seed().build().unwrap(), (), s, de, dt, theta, tol)?;
-        let f = FillingParams::seed().build().unwrap();
-        check_objective(&f, FillingState { eps_vol }, s * 1e-2, de, dt, theta, tol)?;
-    }
-
-    /// von Wolffersdorff's hypoplasticity likewise, over its states
-    /// (`e_d0 ≤ e ≤ e_i0`), with principal tensions (cut off, in the
-    /// principal axes, which turn with the body) and increments large
-    /// enough to be sub-stepped; relative 1e-9.
-    #[test]
-    fn the_hypoplastic_law_is_objective_under_in_plane_rotation(
-        s in prop_oneof![compressive(), stress(2, 6)], de in prop_oneof![strain(1e-4), strain(1e-2)],
-        theta in -3.2f64..3.2, e in hostun_void_ratio(),
-    ) {
-        let state = WolffersdorffState { void_ratio: e };
-        check_objective(&hostun(), state, s, de, 1e-3, theta, 1e-9)?;
     }
 
     /// `σ°(σ, e, λd) = λ σ°(σ, e, d)` for `λ > 0`: the law is rate
@@ -346,49 +256,5 @@ proptest! {
             law.update(&mut state, &mut still, &Sym3::ZERO, 1e-3);
             prop_assert_eq!(still, s);
         }
-    }
-
-    #[test]
-    fn no_law_returns_nan_for_finite_input(
-        s in stress(-6, 8), de in (stress(-8, 0)), dt in 1e-9f64..1.0,
-        eps_vol in -2.0f64..2.0,
-    ) {
-        fn go<M: Material>(law: &M, mut st: M::State, mut s: Sym3, de: &Sym3, dt: f64)
-            -> Result<(), TestCaseError> {
-            law.update(&mut st, &mut s, de, dt);
-            prop_assert!(s.is_finite(), "{}: {s:?}", law.name());
-            let c = law.wave_speed(&st, &s, 1500.0);
-            prop_assert!(c.is_finite() && c >= 0.0, "{}: c = {c}", law.name());
-            prop_assert!(law.stored_energy_density(&st, &s).is_finite());
-            Ok(())
-        }
-        go(&dp_law(30.0), (), s, &de, dt)?;
-        go(&perzyna_law(1.0), (), s, &de, dt)?;
-        go(&perzyna_law(0.3), (), s, &de, dt)?;
-        go(&perzyna_law(10.0), (), s, &de, dt)?;
-        go(&KolymbasParams::seed().build().unwrap(), (), s, &de, dt)?;
-        go(&FillingParams::seed().build().unwrap(), FillingState { eps_vol }, s, &de, dt)?;
-        let void_ratio = 0.61 + 0.24 * (eps_vol + 2.0);
-        go(&hostun(), WolffersdorffState { void_ratio }, s, &de, dt)?;
-    }
-
-    #[test]
-    fn zero_increment_leaves_rate_independent_stress_unchanged(
-        s in compressive(), phi in 0.5f64..60.0,
-    ) {
-        let zero = Sym3::ZERO;
-        let mut a = s;
-        LinearElastic::new(1e7, 0.3).unwrap().update(&mut (), &mut a, &zero, 1e-3);
-        prop_assert_eq!(a, s);
-        // Drucker–Prager: for an admissible stress (returned first).
-        let law = dp_law(phi);
-        let (adm, _) = return_to_cone(&s, law.m);
-        let mut b = adm;
-        law.update(&mut (), &mut b, &zero, 1e-3);
-        prop_assert!((b - adm).norm() <= 1e-12 * adm.norm());
-        // Kolymbas: ‖d‖ = 0 makes every term of seed eq. 16 vanish.
-        let mut c = s;
-        KolymbasParams::seed().build().unwrap().update(&mut (), &mut c, &zero, 1e-3);
-        prop_assert_eq!(c, s);
     }
 }
