@@ -128,7 +128,9 @@ pub use filling::{Filling, FillingParams, FillingState};
 pub use jaumann::{jaumann_rotate, objective_update, objective_update_one};
 pub use kolymbas::{Kolymbas, KolymbasParams};
 pub use linear_elastic::{Elasticity, ElasticityError, LinearElastic};
-pub use material::{moduli_from_constrained, update_each, Material, Update, UpdateCounts};
+pub use material::{
+    moduli_from_constrained, tangent_of, unit_strain, update_each, Material, Update, UpdateCounts,
+};
 /// The checkpoint codec a law's [`Material::State`] implements (from
 /// mpm-checkpoint; see the crate docs, § A law with state).
 pub use mpm_checkpoint::{DecodeError, Reader, Record, Writer};

@@ -187,6 +187,25 @@ pub const TANGENT_STEP: f64 = 1e-7;
 /// component).
 pub const TANGENT_FLOOR: f64 = 1e-6;
 
+/// The unit strain of component `j` of [`Material::tangent`]'s basis
+/// `(ε_xx, ε_yy, ε_zz, γ_xy)`: `γ_xy = 1` is `ε_xy = ½`.
+pub fn unit_strain(j: usize) -> Sym3 {
+    match j {
+        0 => Sym3::new(1.0, 0.0, 0.0, 0.0),
+        1 => Sym3::new(0.0, 1.0, 0.0, 0.0),
+        2 => Sym3::new(0.0, 0.0, 1.0, 0.0),
+        _ => Sym3::new(0.0, 0.0, 0.0, 0.5),
+    }
+}
+
+/// A linear response `dσ = f(dε)` as [`Material::tangent`] gives it
+/// (`out[i][j] = ∂σ_i/∂ε_j`, column `j` the response to
+/// [`unit_strain`]`(j)`): how a law with a closed-form tangent writes it.
+pub fn tangent_of(f: impl Fn(&Sym3) -> Sym3) -> [[f64; 4]; 4] {
+    let columns: [[f64; 4]; 4] = std::array::from_fn(|j| f(&unit_strain(j)).to_array());
+    std::array::from_fn(|i| std::array::from_fn(|j| columns[j][i]))
+}
+
 /// `(K, G)` of constrained modulus `m = K + 4G/3` at Poisson's ratio `nu`.
 pub fn moduli_from_constrained(m: f64, nu: f64) -> (f64, f64) {
     let young = m * (1.0 + nu) * (1.0 - 2.0 * nu) / (1.0 - nu);

@@ -7,6 +7,7 @@
 
 mod extremes;
 mod jaumann;
+mod kit;
 mod mu_i;
 mod params;
 mod properties;

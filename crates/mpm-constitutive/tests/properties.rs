@@ -70,7 +70,7 @@ fn linear_elasticity_passes_the_kit() {
 /// bit.
 #[test]
 fn drucker_prager_passes_the_kit() {
-    for phi in [0.5, 29.38, 60.0] {
+    for phi in [0.5, 10.0, 29.38, 45.0, 60.0] {
         let law = dp_law(phi);
         let m = law.m;
         Kit::new(&law)

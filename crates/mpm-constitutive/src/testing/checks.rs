@@ -2,7 +2,7 @@
 //! the law, the property and the input).
 
 use crate::jaumann::{objective_update_one, rotate};
-use crate::{Material, Record, Sym3, Update, UpdateCounts, Writer};
+use crate::{unit_strain, Material, Record, Sym3, Update, UpdateCounts, Writer};
 
 /// One particle's step as a run makes it: from `state` and `stress`, the
 /// strain increment `de` and the in-plane spin increment `dw` over `dt`
@@ -223,16 +223,7 @@ pub(crate) fn tangent<M: Material + ?Sized>(
     let mut fd = [[0.0; 4]; 4];
     let mut gap = 0.0f64;
     for j in 0..4 {
-        let moved = |sign: f64| {
-            let mut d = step.de;
-            match j {
-                0 => d.xx += sign * h,
-                1 => d.yy += sign * h,
-                2 => d.zz += sign * h,
-                _ => d.xy += sign * 0.5 * h,
-            }
-            at(&d).to_array()
-        };
+        let moved = |sign: f64| at(&(step.de + unit_strain(j) * (sign * h))).to_array();
         let (up, down) = (moved(1.0), moved(-1.0));
         for i in 0..4 {
             let (fwd, bwd) = ((up[i] - base[i]) / h, (base[i] - down[i]) / h);

@@ -5,7 +5,8 @@ use proptest::prelude::*;
 
 use crate::Sym3;
 
-/// A number of either sign with a magnitude spread over `10^lo..10^hi`.
+/// A number of either sign, `a · 10^k` with `a ∈ (−1, 1)` and `k ∈ lo..hi`:
+/// magnitudes spread over decades, below `10^(hi − 1)`.
 pub fn wide(lo: i32, hi: i32) -> impl Strategy<Value = f64> + Clone {
     (-1.0f64..1.0, lo..hi).prop_map(|(a, k)| a * 10f64.powi(k))
 }
@@ -34,7 +35,7 @@ pub fn compressive() -> impl Strategy<Value = Sym3> + Clone {
 }
 
 /// Stresses of every kind a block of particles meets: any sign and size
-/// ([`stress`] over `1e-3..1e7` Pa), compressive, isotropic (a deviator of
+/// ([`stress`]`(-3, 7)`, up to `1e6` Pa), compressive, isotropic (a deviator of
 /// zero: `q = 0`) and zero.
 pub fn any_stress() -> impl Strategy<Value = Sym3> + Clone {
     prop_oneof![

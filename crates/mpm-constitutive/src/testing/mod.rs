@@ -192,8 +192,8 @@ where
     }
 
     /// The factor on the stresses the kit makes (the default stresses and
-    /// the block's and admissibility's stresses of any sign, `1e-3` to
-    /// `1e7` Pa): `1e-2` for a law of a low pressure range, such as the
+    /// the block's and admissibility's stresses of any sign, up to `1e6`
+    /// Pa): `1e-2` for a law of a low pressure range, such as the
     /// filling model's.
     pub fn stress_scale(mut self, scale: f64) -> Self {
         self.scale = scale;
@@ -301,8 +301,9 @@ where
         })
     }
 
-    /// From any finite input (stress components up to `1e8` Pa, strain
-    /// increments up to 1, steps from `1e-9` to 1 s) a finite stress, and
+    /// From any finite input (stress components of either sign up to
+    /// `1e7` Pa, strain increments up to `0.1`, steps from `1e-9` to 1 s)
+    /// a finite stress, and
     /// a finite non-negative wave speed and a finite stored energy at
     /// [`DENSITY`].
     pub fn check_finite(&self) -> Result<(), Failure> {
