@@ -63,12 +63,10 @@ trait LawEntry: Send + Sync {
     ) -> Result<Option<(usize, String)>, LawError>;
 }
 
-/// How a law is built from its parameters: from them alone, or checked
-/// against the bulk density of the material it is for.
-enum Build<P, M, E> {
-    Params(fn(P) -> Result<M, E>),
-    WithDensity(fn(P, f64) -> Result<M, E>),
-}
+/// How a law is built from its parameters and the bulk density of the
+/// material it is for (which a law registered with
+/// [`MaterialRegistry::register`] does not read).
+type Build<P, M, E> = Box<dyn Fn(P, f64) -> Result<M, E> + Send + Sync>;
 
 struct Entry<P, M, E> {
     build: Build<P, M, E>,
@@ -82,11 +80,7 @@ where
 {
     fn material(&self, params: &str, density: f64) -> Result<M, LawError> {
         let p = parse_params(params)?;
-        match self.build {
-            Build::Params(build) => build(p),
-            Build::WithDensity(build) => build(p, density),
-        }
-        .map_err(|e| LawError::Invalid(e.to_string()))
+        (self.build)(p, density).map_err(|e| LawError::Invalid(e.to_string()))
     }
 }
 
@@ -235,28 +229,36 @@ impl MaterialRegistry {
     }
 
     /// Register `name` (as written in RON: `name(…)`) with its parameter
-    /// type `P` and a checked constructor. A later registration of the same
-    /// name replaces the earlier one.
-    pub fn register<P, M, E>(&mut self, name: &str, build: fn(P) -> Result<M, E>)
-    where
+    /// type `P` and a checked constructor: a function or a closure, which
+    /// may capture what it needs (a table, a project's limits); it is kept
+    /// with the registry and called for each material of that law. A
+    /// later registration of the same name replaces the earlier one.
+    pub fn register<P, M, E>(
+        &mut self,
+        name: &str,
+        build: impl Fn(P) -> Result<M, E> + Send + Sync + 'static,
+    ) where
         P: DeserializeOwned + 'static,
         M: Material,
         E: Display + 'static,
     {
-        self.insert(name, Build::Params(build));
+        self.insert(name, Box::new(move |p, _density| build(p)));
     }
 
     /// [`MaterialRegistry::register`] for a law whose parameters are
     /// checked against the bulk density of the material it is built for
     /// (the `density:` beside its `law:`, kg/m³), as the filling law's
     /// grain density is.
-    pub fn register_with_density<P, M, E>(&mut self, name: &str, build: fn(P, f64) -> Result<M, E>)
-    where
+    pub fn register_with_density<P, M, E>(
+        &mut self,
+        name: &str,
+        build: impl Fn(P, f64) -> Result<M, E> + Send + Sync + 'static,
+    ) where
         P: DeserializeOwned + 'static,
         M: Material,
         E: Display + 'static,
     {
-        self.insert(name, Build::WithDensity(build));
+        self.insert(name, Box::new(build));
     }
 
     fn insert<P, M, E>(&mut self, name: &str, build: Build<P, M, E>)

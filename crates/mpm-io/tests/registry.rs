@@ -236,6 +236,91 @@ fn a_downstream_registration_extends_and_replaces() {
     assert_eq!(r.names().filter(|n| *n == "LinearElastic").count(), 1);
 }
 
+/// `register` and `register_with_density` take closures that capture what
+/// they need: here a project's limit on the friction angle (with its own
+/// sentence, a `String` moved in) and a table of stiffness by bulk
+/// density, each called once per material built.
+#[test]
+fn a_capturing_closure_registers_a_law() {
+    use std::sync::atomic::{AtomicUsize, Ordering};
+    use std::sync::Arc;
+
+    let limit = 40.0;
+    let why = String::from("this project's sands take friction angles up to");
+    let built = Arc::new(AtomicUsize::new(0));
+    let counter = Arc::clone(&built);
+    let mut r = MaterialRegistry::with_builtin();
+    r.register(
+        "ProjectSand",
+        move |p: mpm_constitutive::DruckerPragerParams| {
+            counter.fetch_add(1, Ordering::SeqCst);
+            if p.friction_angle > limit {
+                return Err(format!("{why} {limit}° (got {}°)", p.friction_angle));
+            }
+            p.build().map_err(|e| e.to_string())
+        },
+    );
+    let stiffness: Vec<(f64, f64)> = vec![(1400.0, 5e5), (1600.0, 2e6)];
+    r.register_with_density("ByDensity", move |p: BulkShear, density: f64| {
+        let young = stiffness
+            .iter()
+            .find(|(rho, _)| density <= *rho)
+            .map_or(stiffness[stiffness.len() - 1].1, |(_, e)| *e);
+        let poisson = (3.0 * p.bulk - 2.0 * p.shear) / (2.0 * (3.0 * p.bulk + p.shear));
+        LinearElastic::new(young, poisson)
+    });
+
+    let b = load(
+        &scenario("ProjectSand(young: 1.0e6, poisson: 0.3, friction_angle: 30.0)"),
+        &r,
+    )
+    .unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(b.info.particles, 64);
+    assert!(
+        b.info.materials[0].contains("drucker_prager"),
+        "{:?}",
+        b.info.materials
+    );
+    let calls = built.load(Ordering::SeqCst);
+    assert!(calls >= 1, "the closure was not called");
+    let e = error(
+        &scenario("ProjectSand(young: 1.0e6, poisson: 0.3, friction_angle: 45.0)"),
+        &r,
+    );
+    assert!(
+        e.message.contains(
+            "`ProjectSand`: this project's sands take friction angles up to 40° (got 45°)"
+        ),
+        "{e}"
+    );
+    assert!(built.load(Ordering::SeqCst) > calls);
+    // The bulk density (1500 kg/m³) picks the table's second row: E = 2 MPa.
+    let g = r
+        .group("ByDensity", "(bulk: 833333.3, shear: 384615.4)", 0, 1500.0)
+        .expect("registered")
+        .unwrap();
+    assert_eq!(g.law_name(), "linear_elastic");
+    let rows = r
+        .element(
+            "ByDensity",
+            "(bulk: 833333.3, shear: 384615.4)",
+            &PathSpec::new(
+                LoadPath::Oedometric {
+                    confining: 1e4,
+                    axial_strain: 1e-4,
+                    rate: 1.0,
+                },
+                1,
+            ),
+        )
+        .unwrap()
+        .unwrap();
+    // Oedometric: Δσ_a = M ε_a with M = E(1 − ν)/((1 + ν)(1 − 2ν)), ν = 0.3.
+    let m = 2e6 * 0.7 / (1.3 * 0.4);
+    let d_sigma = rows[1].sigma_axial - rows[0].sigma_axial;
+    assert!((d_sigma / (m * 1e-4) - 1.0).abs() < 1e-6, "{d_sigma}");
+}
+
 #[test]
 fn drucker_prager_through_the_registry_fails_at_151_84_kpa() {
     // docs/scenarios.md, Drucker–Prager single point: q_f = 3 m σ3/(3 − m) with
