@@ -63,8 +63,8 @@ fn linear_elasticity_passes_the_kit() {
 }
 
 /// Drucker–Prager across the friction angles it takes: on or inside the
-/// cone after any step (docs/equations.md §Drucker–Prager: `f ≤ tol (m p
-/// + 1 Pa)`, `tol = 1e-10`, here of `‖σ‖ + 1 Pa`), a zero increment
+/// cone after any step (docs/equations.md §Drucker–Prager: `f ≤ tol
+/// (m p + 1 Pa)`, `tol = 1e-10`, here of `‖σ‖ + 1 Pa`), a zero increment
 /// keeps an admissible stress to `1e-12` (a stress on the cone may be
 /// returned again by rounding), its four-at-a-time block update bit for
 /// bit.

@@ -43,12 +43,13 @@ pub(crate) fn state_bytes<S: Record>(state: &S) -> Vec<u8> {
     w.into_bytes()
 }
 
-macro_rules! ensure {
-    ($cond:expr, $($why:tt)+) => {
-        if !$cond {
-            return Err(format!($($why)+));
-        }
-    };
+/// `Ok` if `holds` (a comparison that NaN fails), else why.
+fn ensure(holds: bool, why: impl FnOnce() -> String) -> Result<(), String> {
+    if holds {
+        Ok(())
+    } else {
+        Err(why())
+    }
 }
 
 /// A superposed rigid in-plane rotation `R` by `theta` of the step's old
@@ -72,12 +73,13 @@ pub(crate) fn objectivity<M: Material + ?Sized>(
     let (_, b, ub) = turned.run(law);
     let scale = a.norm().max(step.stress.norm()).max(1.0);
     let err = (rotate(&a, r) - b).norm() / scale;
-    ensure!(
-        err <= tol,
-        "the rotated problem's stress is off the rotated stress by {err:e} of it (tolerance \
-         {tol:e}): {b:?} against {:?} ({ua:?}, {ub:?})",
-        rotate(&a, r)
-    );
+    ensure(err <= tol, || {
+        format!(
+            "the rotated problem's stress is off the rotated stress by {err:e} of it \
+             (tolerance {tol:e}): {b:?} against {:?} ({ua:?}, {ub:?})",
+            rotate(&a, r)
+        )
+    })?;
     Ok(())
 }
 
@@ -99,20 +101,19 @@ pub(crate) fn block_update<M: Material + ?Sized>(
     for (i, (state, stress, de)) in particles.iter().enumerate() {
         let (mut state, mut one) = (state.clone(), *stress);
         want.record(law.update(&mut state, &mut one, de, dt));
-        ensure!(
-            bits(&stresses[i]) == bits(&one),
-            "particle {i} of {n}: the block gives {:?}, `update` {one:?}",
-            stresses[i]
-        );
-        ensure!(
-            state_bytes(&states[i]) == state_bytes(&state),
-            "particle {i} of {n}: the block's state is not the one `update` gives"
-        );
+        ensure(bits(&stresses[i]) == bits(&one), || {
+            format!(
+                "particle {i} of {n}: the block gives {:?}, `update` {one:?}",
+                stresses[i]
+            )
+        })?;
+        ensure(state_bytes(&states[i]) == state_bytes(&state), || {
+            format!("particle {i} of {n}: the block's state is not the one `update` gives")
+        })?;
     }
-    ensure!(
-        counts == want,
-        "the block counts {counts:?}, the particles' updates {want:?}"
-    );
+    ensure(counts == want, || {
+        format!("the block counts {counts:?}, the particles' updates {want:?}")
+    })?;
     Ok(())
 }
 
@@ -125,11 +126,17 @@ pub(crate) fn finite<M: Material + ?Sized>(
     density: f64,
 ) -> Result<(), String> {
     let (state, s, _) = step.run(law);
-    ensure!(s.is_finite(), "the stress after the step is {s:?}");
+    ensure(s.is_finite(), || {
+        format!("the stress after the step is {s:?}")
+    })?;
     let c = law.wave_speed(&state, &s, density);
-    ensure!(c.is_finite() && c >= 0.0, "the wave speed is {c} at {s:?}");
+    ensure(c.is_finite() && c >= 0.0, || {
+        format!("the wave speed is {c} at {s:?}")
+    })?;
     let w = law.stored_energy_density(&state, &s);
-    ensure!(w.is_finite(), "the stored energy is {w} at {s:?}");
+    ensure(w.is_finite(), || {
+        format!("the stored energy is {w} at {s:?}")
+    })?;
     Ok(())
 }
 
@@ -151,20 +158,20 @@ pub(crate) fn zero_increment<M: Material + ?Sized>(
     };
     let (after, s, u) = still.run(law);
     if tol == 0.0 {
-        ensure!(
-            bits(&s) == bits(&stress),
-            "a zero increment moves {stress:?} to {s:?} ({u:?})"
-        );
-        ensure!(
-            state_bytes(&after) == state_bytes(&state),
-            "a zero increment changes the state ({u:?})"
-        );
+        ensure(bits(&s) == bits(&stress), || {
+            format!("a zero increment moves {stress:?} to {s:?} ({u:?})")
+        })?;
+        ensure(state_bytes(&after) == state_bytes(&state), || {
+            format!("a zero increment changes the state ({u:?})")
+        })?;
     } else {
         let err = (s - stress).norm() / stress.norm().max(1.0);
-        ensure!(
-            err <= tol,
-            "a zero increment moves {stress:?} to {s:?} ({u:?}): {err:e} of it (tolerance {tol:e})"
-        );
+        ensure(err <= tol, || {
+            format!(
+                "a zero increment moves {stress:?} to {s:?} ({u:?}): {err:e} of it \
+                 (tolerance {tol:e})"
+            )
+        })?;
     }
     Ok(())
 }
@@ -180,10 +187,9 @@ pub(crate) fn admissibility<M: Material + ?Sized>(
     let (state, s, u) = step.run(law);
     let v = f(&state, &s);
     let bound = tol * (s.norm() + 1.0);
-    ensure!(
-        v <= bound,
-        "after the step ({u:?}) the yield function is {v:e} > {bound:e} at {s:?}"
-    );
+    ensure(v <= bound, || {
+        format!("after the step ({u:?}) the yield function is {v:e} > {bound:e} at {s:?}")
+    })?;
     Ok(())
 }
 
@@ -220,30 +226,32 @@ pub(crate) fn tangent<M: Material + ?Sized>(
     let (k, g) = law.elastic_moduli(&step.state, &step.stress, density);
     let scale = step.stress.norm().max(end.norm()).max(1.0);
     let h = TANGENT_STEP * scale / (k + 4.0 / 3.0 * g);
-    let mut fd = [[0.0; 4]; 4];
+    let moved = |j: usize, sign: f64| at(&(step.de + unit_strain(j) * (sign * h))).to_array();
     let mut gap = 0.0f64;
-    for j in 0..4 {
-        let moved = |sign: f64| at(&(step.de + unit_strain(j) * (sign * h))).to_array();
-        let (up, down) = (moved(1.0), moved(-1.0));
-        for i in 0..4 {
+    let columns: [[f64; 4]; 4] = std::array::from_fn(|j| {
+        let (up, down) = (moved(j, 1.0), moved(j, -1.0));
+        std::array::from_fn(|i| {
             let (fwd, bwd) = ((up[i] - base[i]) / h, (base[i] - down[i]) / h);
-            fd[i][j] = 0.5 * (fwd + bwd);
             gap = gap.max((fwd - bwd).abs());
-        }
-    }
+            0.5 * (fwd + bwd)
+        })
+    });
+    let fd: [[f64; 4]; 4] = std::array::from_fn(|i| std::array::from_fn(|j| columns[j][i]));
     let size = fd.iter().flatten().fold(0.0f64, |m, x| m.max(x.abs()));
-    if !(gap <= KINK_GAP * size) {
+    let smooth = gap <= KINK_GAP * size;
+    if !smooth {
         return Ok(false);
     }
     let given = law.tangent(&step.state, &step.stress, &step.de, step.dt);
     let err = (0..16).fold(0.0f64, |m, n| {
         m.max((given[n / 4][n % 4] - fd[n / 4][n % 4]).abs())
     });
-    ensure!(
-        err <= tol * size,
-        "the tangent is off the central differences by {:e} of its largest entry (tolerance \
+    ensure(err <= tol * size, || {
+        format!(
+            "the tangent is off the central differences by {:e} of its largest entry (tolerance \
          {tol:e}): {given:?} against {fd:?}",
-        err / size
-    );
+            err / size
+        )
+    })?;
     Ok(true)
 }

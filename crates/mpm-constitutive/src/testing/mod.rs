@@ -34,7 +34,7 @@
 //!
 //! A law's crate asks for the kit in its dev-dependencies only:
 //! `mpm-constitutive = { …, features = ["testing"] }` (examples/custom-material
-//! does); the kit re-exports the [`proptest`] it is built with, for the
+//! does); the kit re-exports the [`proptest`](mod@proptest) it is built with, for the
 //! law's own strategies.
 //!
 //! # Choices
