@@ -176,7 +176,8 @@ impl Material for VonMisesHardening {
 mod tests {
     use super::*;
 
-    fn law(hardening: f64) -> VonMisesHardening {
+    /// The block's parameters (hardening.ron) with `hardening`.
+    fn params(hardening: f64) -> Result<VonMisesHardening, VonMisesError> {
         VonMisesHardeningParams {
             young: 1e6,
             poisson: 0.3,
@@ -184,7 +185,10 @@ mod tests {
             hardening,
         }
         .build()
-        .unwrap()
+    }
+
+    fn law(hardening: f64) -> VonMisesHardening {
+        params(hardening).unwrap()
     }
 
     #[test]
@@ -219,17 +223,8 @@ mod tests {
 
     #[test]
     fn params_refuse_a_negative_hardening_modulus() {
-        let p = |hardening| {
-            VonMisesHardeningParams {
-                young: 1e6,
-                poisson: 0.3,
-                yield_stress: 2e3,
-                hardening,
-            }
-            .build()
-        };
-        assert!(matches!(p(-1.0), Err(VonMisesError::Hardening(_))));
-        assert!(matches!(p(f64::NAN), Err(VonMisesError::Hardening(_))));
-        assert!(p(0.0).is_ok());
+        assert!(matches!(params(-1.0), Err(VonMisesError::Hardening(_))));
+        assert!(matches!(params(f64::NAN), Err(VonMisesError::Hardening(_))));
+        assert!(params(0.0).is_ok());
     }
 }

@@ -303,24 +303,16 @@ where
 
     /// From any finite input (stress components of either sign up to
     /// `1e7` Pa, strain increments up to `0.1`, steps from `1e-9` to 1 s)
-    /// a finite stress, and
-    /// a finite non-negative wave speed and a finite stored energy at
-    /// [`DENSITY`].
+    /// a finite stress, and a finite non-negative wave speed and a finite
+    /// stored energy at [`DENSITY`].
     pub fn check_finite(&self) -> Result<(), Failure> {
-        let inputs = (
+        let inputs = steps(
             self.states.clone(),
             stress(-6, 8),
             stress(-8, 0),
             spin(),
             1e-9f64..1.0,
-        )
-            .prop_map(|(state, stress, de, dw, dt)| Step {
-                state,
-                stress,
-                de,
-                dw,
-                dt,
-            });
+        );
         self.run("finite", inputs, |step| {
             checks::finite(self.law, &step, DENSITY).map(|_| true)
         })
@@ -366,19 +358,13 @@ where
         let Some(tol) = self.tangent else {
             return Err(self.not_asked("tangent", "Kit::tangent"));
         };
-        let inputs = (
+        let inputs = steps(
             self.states.clone(),
             self.held(),
             self.increments.clone(),
+            Just(0.0),
             self.time_steps.clone(),
-        )
-            .prop_map(|(state, stress, de, dt)| Step {
-                state,
-                stress,
-                de,
-                dw: 0.0,
-                dt,
-            });
+        );
         self.run("tangent", inputs, |step| {
             checks::tangent(self.law, &step, DENSITY, tol)
         })
@@ -400,20 +386,13 @@ where
         stresses: BoxedStrategy<Sym3>,
         increments: impl Strategy<Value = Sym3>,
     ) -> impl Strategy<Value = Step<M::State>> {
-        (
+        steps(
             self.states.clone(),
             stresses,
             increments,
             spin(),
             self.time_steps.clone(),
         )
-            .prop_map(|(state, stress, de, dw, dt)| Step {
-                state,
-                stress,
-                de,
-                dw,
-                dt,
-            })
     }
 
     /// A check asked for without what it needs.
@@ -456,4 +435,22 @@ where
                 },
             })
     }
+}
+
+/// The steps of the states, stresses, strain and spin increments and time
+/// steps drawn.
+fn steps<S: Clone + fmt::Debug>(
+    states: impl Strategy<Value = S>,
+    stresses: impl Strategy<Value = Sym3>,
+    increments: impl Strategy<Value = Sym3>,
+    spins: impl Strategy<Value = f64>,
+    time_steps: impl Strategy<Value = f64>,
+) -> impl Strategy<Value = Step<S>> {
+    (states, stresses, increments, spins, time_steps).prop_map(|(state, stress, de, dw, dt)| Step {
+        state,
+        stress,
+        de,
+        dw,
+        dt,
+    })
 }
