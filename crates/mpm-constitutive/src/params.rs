@@ -11,6 +11,11 @@ use crate::linear_elastic::{ElasticityError, LinearElastic};
 /// change.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum ParamError {
+    /// A refusal of a law of one's own (a downstream crate's), in its own
+    /// words: its parameters, or an initial state it cannot take
+    /// ([`Material::check_initial`](crate::Material::check_initial)).
+    #[error("{0}")]
+    Law(String),
     /// The elastic constants are refused.
     #[error(transparent)]
     Elasticity(#[from] ElasticityError),

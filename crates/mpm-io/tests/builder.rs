@@ -7,7 +7,7 @@
 use std::ops::ControlFlow;
 use std::path::Path;
 
-use mpm_constitutive::{Material, Sym3, Update};
+use mpm_constitutive::{Material, ParamError, Sym3, Update};
 use mpm_io::prelude::*;
 use mpm_io::{Registries, WallLawRegistry};
 
@@ -36,6 +36,15 @@ impl Material for Hooke {
     }
     fn stored_energy_density(&self, _: &(), _: &Sym3) -> f64 {
         0.0
+    }
+    fn check_initial(&self, stress: &Sym3, _: f64) -> Result<(), ParamError> {
+        match stress.trace().abs() > 1e3 {
+            true => Err(ParamError::Law(format!(
+                "hooke holds at most 1 kPa (trace {:.1} Pa)",
+                stress.trace()
+            ))),
+            false => Ok(()),
+        }
     }
 }
 
@@ -145,6 +154,21 @@ fn a_refusal_names_the_part_by_its_place_in_the_scenario() {
     let m = message(unknown);
     assert!(
         m.contains("bodies[1]") && m.contains("no material named `gravel`"),
+        "{m}"
+    );
+    // A law of one's own refuses an initial state in its own words.
+    let mut pulled = block(Hooke {
+        bulk: 1e6,
+        shear: 4e5,
+    });
+    pulled.scenario_mut().bodies[0].stress = InitialStress::Geostatic {
+        k0: Some(0.5),
+        friction_angle: None,
+    };
+    let m = message(pulled);
+    assert!(
+        m.contains("bodies[0]")
+            && m.contains("starts outside its law's states: hooke holds at most 1 kPa"),
         "{m}"
     );
     let mut light = block(sand());

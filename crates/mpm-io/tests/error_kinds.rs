@@ -28,15 +28,27 @@ fn kind_of(change: (&str, &str)) -> ErrorKind {
 fn each_refusal_is_of_its_kind() {
     assert!(load(BLOCK).is_ok());
     assert_eq!(kind_of(("kinematics:", "kinematic:")), ErrorKind::Syntax);
-    assert_eq!(kind_of(("law: Smooth", "law: Slippery")), ErrorKind::UnknownLaw);
+    assert_eq!(
+        kind_of(("law: Smooth", "law: Slippery")),
+        ErrorKind::UnknownLaw
+    );
     assert_eq!(
         kind_of(("LinearElastic", "LinearElastik")),
         ErrorKind::UnknownLaw
     );
-    assert_eq!(kind_of(("poisson: 0.3", "poisson: 0.6")), ErrorKind::LawParameters);
-    assert_eq!(kind_of(("poisson: 0.3", "poisson: \"a\"")), ErrorKind::LawParameters);
+    assert_eq!(
+        kind_of(("poisson: 0.3", "poisson: 0.6")),
+        ErrorKind::LawParameters
+    );
+    assert_eq!(
+        kind_of(("poisson: 0.3", "poisson: \"a\"")),
+        ErrorKind::LawParameters
+    );
     let invalid = |from: &str, to: &str| kind_of((from, to));
-    assert_eq!(invalid("t_end: 0.1", "t_end: -0.1"), ErrorKind::Invalid(Part::Time));
+    assert_eq!(
+        invalid("t_end: 0.1", "t_end: -0.1"),
+        ErrorKind::Invalid(Part::Time)
+    );
     assert_eq!(
         invalid("density_floor: 0.5", "density_floor: 1.5"),
         ErrorKind::Invalid(Part::Solver)
@@ -57,7 +69,10 @@ fn each_refusal_is_of_its_kind() {
         invalid("cells: (10, 5)", "cells: (0, 5)"),
         ErrorKind::Invalid(Part::Mesh)
     );
-    let missing = mpm_io::load(Path::new("no/such/file.ron"), &mpm_io::MaterialRegistry::with_builtin());
+    let missing = mpm_io::load(
+        Path::new("no/such/file.ron"),
+        &mpm_io::MaterialRegistry::with_builtin(),
+    );
     let e = missing.err().expect("no such file");
     assert_eq!(e.kind, ErrorKind::Read);
     assert!(e.source().is_some_and(|s| s.is::<std::io::Error>()));
@@ -70,7 +85,10 @@ fn a_laws_refusal_is_the_errors_source() {
         .source()
         .and_then(|s| s.downcast_ref::<LawError>())
         .expect("the law's error as the source");
-    assert!(matches!(law, LawError::Invalid(m) if m.contains("Poisson")), "{law:?}");
+    assert!(
+        matches!(law, LawError::Invalid(m) if m.contains("Poisson")),
+        "{law:?}"
+    );
     assert!(e.message.contains(&law.to_string()), "{}", e.message);
 }
 
