@@ -38,66 +38,12 @@ struct Cli {
 #[derive(Subcommand)]
 enum Command {
     /// Run a scenario (the built-in default when none is given).
-    Run {
-        /// A RON scenario file (default: the built-in
-        /// scenarios/plane-discharge-dp.ron).
-        scenario: Option<PathBuf>,
-        /// Continue the run in RUN_DIR from its checkpoint (checkpoint.bin,
-        /// which a run rewrites at each snapshot) to the scenario's end
-        /// time, bit for bit as if it had not stopped: the scenario must be
-        /// the one the run started with (RUN_DIR/scenario.ron); the files
-        /// written up to the checkpoint are kept, series.csv and
-        /// wall_tractions.csv continued, later snapshots replaced.
-        #[arg(long, value_name = "RUN_DIR", conflicts_with_all = ["out", "overwrite", "from"])]
-        restart: Option<PathBuf>,
-        /// Start from the last checkpoint of the run in RUN_DIR, which may
-        /// be of another scenario on the same mesh, materials, walls and
-        /// sources: the state at the checkpoint goes on under this
-        /// scenario, whose changes (a gate's times, t_end, the output) act
-        /// from then on — fill a silo once, then discharge it under
-        /// several gate schedules. Written to a folder of its own (--out),
-        /// with RUN_DIR's snapshots up to the checkpoint copied and its
-        /// series.csv and wall_tractions.csv continued.
-        #[arg(long, value_name = "RUN_DIR")]
-        from: Option<PathBuf>,
-        /// Time each phase of the step and print their shares at the end
-        /// (also in summary.json's `phases`); costs about 1 µs per step.
-        #[arg(long)]
-        profile: bool,
-        #[command(flatten)]
-        folder: Folder,
-        #[command(flatten)]
-        resources: Resources,
-    },
+    Run(RunArgs),
     /// Set up a scenario's initial state only (a quasi-static solve when
     /// its bodies ask for `QuasiStaticFem`) and write what a run writes at
     /// t = 0: the particle snapshot, the wall tractions and their figures,
     /// and summary.json (with the solve's iterations per increment).
-    Init {
-        /// A RON scenario file.
-        scenario: PathBuf,
-        /// Settle a saved state instead of the scenario's fills: a run's
-        /// particle snapshot (RUN_DIR/particles_NNNN.vtu), its particles
-        /// at rest and stress free, loaded with gravity in the scenario's
-        /// QuasiStaticFem increments (5 if it names none), on the
-        /// scenario's mesh, walls and materials.
-        #[arg(long, value_name = "PARTICLES_VTU")]
-        from: Option<PathBuf>,
-        /// With --from: gravity in this many increments.
-        #[arg(long, requires = "from", allow_negative_numbers = true,
-              value_parser = values::at_least_one_u32)]
-        increments: Option<u32>,
-        /// With --from: converged when the out-of-balance force is below
-        /// this share of the weight (a saved flowing state's loose surface
-        /// particles can hold it near 1e-4; 1e-3 settles those).
-        #[arg(long, requires = "from", allow_negative_numbers = true,
-              value_parser = values::positive)]
-        tolerance: Option<f64>,
-        #[command(flatten)]
-        folder: Folder,
-        #[command(flatten)]
-        resources: Resources,
-    },
+    Init(InitArgs),
     /// Validate a scenario, print what would run and estimate what the run
     /// will cost (particle-steps, snapshots and disk, peak memory, wall
     /// time) from a few real steps timed on this machine.
@@ -184,6 +130,68 @@ enum Command {
     },
 }
 
+/// What `mpm run` takes.
+#[derive(Args)]
+struct RunArgs {
+    /// A RON scenario file (default: the built-in
+    /// scenarios/plane-discharge-dp.ron).
+    scenario: Option<PathBuf>,
+    /// Continue the run in RUN_DIR from its checkpoint (checkpoint.bin,
+    /// which a run rewrites at each snapshot) to the scenario's end
+    /// time, bit for bit as if it had not stopped: the scenario must be
+    /// the one the run started with (RUN_DIR/scenario.ron); the files
+    /// written up to the checkpoint are kept, series.csv and
+    /// wall_tractions.csv continued, later snapshots replaced.
+    #[arg(long, value_name = "RUN_DIR", conflicts_with_all = ["out", "overwrite", "from"])]
+    restart: Option<PathBuf>,
+    /// Start from the last checkpoint of the run in RUN_DIR, which may
+    /// be of another scenario on the same mesh, materials, walls and
+    /// sources: the state at the checkpoint goes on under this
+    /// scenario, whose changes (a gate's times, t_end, the output) act
+    /// from then on — fill a silo once, then discharge it under
+    /// several gate schedules. Written to a folder of its own (--out),
+    /// with RUN_DIR's snapshots up to the checkpoint copied and its
+    /// series.csv and wall_tractions.csv continued.
+    #[arg(long, value_name = "RUN_DIR")]
+    from: Option<PathBuf>,
+    /// Time each phase of the step and print their shares at the end
+    /// (also in summary.json's `phases`); costs about 1 µs per step.
+    #[arg(long)]
+    profile: bool,
+    #[command(flatten)]
+    folder: Folder,
+    #[command(flatten)]
+    resources: Resources,
+}
+
+/// What `mpm init` takes.
+#[derive(Args)]
+struct InitArgs {
+    /// A RON scenario file.
+    scenario: PathBuf,
+    /// Settle a saved state instead of the scenario's fills: a run's
+    /// particle snapshot (RUN_DIR/particles_NNNN.vtu), its particles
+    /// at rest and stress free, loaded with gravity in the scenario's
+    /// QuasiStaticFem increments (5 if it names none), on the
+    /// scenario's mesh, walls and materials.
+    #[arg(long, value_name = "PARTICLES_VTU")]
+    from: Option<PathBuf>,
+    /// With --from: gravity in this many increments.
+    #[arg(long, requires = "from", allow_negative_numbers = true,
+          value_parser = values::at_least_one_u32)]
+    increments: Option<u32>,
+    /// With --from: converged when the out-of-balance force is below
+    /// this share of the weight (a saved flowing state's loose surface
+    /// particles can hold it near 1e-4; 1e-3 settles those).
+    #[arg(long, requires = "from", allow_negative_numbers = true,
+          value_parser = values::positive)]
+    tolerance: Option<f64>,
+    #[command(flatten)]
+    folder: Folder,
+    #[command(flatten)]
+    resources: Resources,
+}
+
 /// Where a run writes.
 #[derive(Args)]
 struct Folder {
@@ -260,155 +268,8 @@ fn real_main() -> Result<ExitCode> {
     }
     let registry = MaterialRegistry::with_builtin();
     match cli.command {
-        Command::Run {
-            scenario,
-            restart,
-            from,
-            profile,
-            folder: Folder { out, overwrite },
-            resources,
-        } => {
-            threads::setup(resources.threads)?;
-            let interrupt = interrupt::Interrupt::install(interrupt::Role::Run)?;
-            let (text, file) = read_scenario(scenario.as_deref())?;
-            let mut built = load(&text, &file, &registry, &resources.limits())?;
-            let out = restart
-                .clone()
-                .or(out)
-                .unwrap_or_else(|| default_out(&file));
-            let options = mpm_io::RunOptions {
-                stop: Some(interrupt.flag()),
-                overwrite,
-                initial_only: false,
-                restart: restart.is_some(),
-                from: from.as_deref(),
-                profile,
-            };
-            let resume = mpm_io::resume_point(&built, &text, &out, &options)?;
-            println!("{}", mpm_io::run::describe(&built.info));
-            println!("  output      {}", out.display());
-            if let Some(p) = &resume {
-                let (word, dir) = match &from {
-                    Some(dir) => ("from       ", dir),
-                    None => ("restart     from", &out),
-                };
-                println!(
-                    "  {word} {}",
-                    resume_text(&dir.join("checkpoint.bin"), p, built.t_end)
-                );
-            }
-            print_warnings(&built.info.warnings);
-            let steps = resume.map_or(built.info.steps, |p| p.step + p.steps_left);
-            let mut bar = progress::Bar::new(steps);
-            let (summary, failure) =
-                mpm_io::run_with(&mut built, &text, &out, &mut |p| bar.update(p), options)?;
-            bar.finish();
-            // The build's warnings were printed before the run.
-            print_warnings(&summary.warnings[built.info.warnings.len()..]);
-            match mpm_io::figures::draw_all(&out) {
-                Ok(files) => println!(
-                    "  figures     {} PNG files (redraw with `mpm plot {}`)",
-                    files.len(),
-                    out.display()
-                ),
-                Err(e) => eprintln!("warning: the figures could not be drawn: {e}"),
-            }
-            if let Some(e) = failure {
-                eprintln!("error: {e}");
-                eprintln!("what was written so far is kept in {}", out.display());
-                return Ok(ExitCode::FAILURE);
-            }
-            if summary.interrupted {
-                eprintln!(
-                    "{}; what was written is kept in {}",
-                    summary.error.as_deref().unwrap_or("interrupted"),
-                    out.display()
-                );
-                return Ok(interrupt.exit_code());
-            }
-            // The run's peak, as summary.json has it (the process's peak
-            // after the figures were drawn was printed before: 15.5 MB
-            // against the summary's 9.8 MB for one run).
-            let memory = summary
-                .peak_memory_bytes
-                .map(|b| format!(", peak memory {}", mpm_io::cost::bytes(b as f64)))
-                .unwrap_or_default();
-            println!(
-                "done: {} steps, t = {:.4} s, {:.1} s wall, {:.3e} particle-steps/s on {} thread(s){memory}",
-                summary.steps, summary.t_end, summary.wall_s, summary.particle_steps_per_s, summary.threads
-            );
-            if let Some(phases) = &summary.phases {
-                println!("  phases      {}", mpm_io::run::phases_text(phases));
-            }
-            Ok(ExitCode::SUCCESS)
-        }
-        Command::Init {
-            scenario,
-            from,
-            increments,
-            tolerance,
-            folder: Folder { out, overwrite },
-            resources,
-        } => {
-            threads::setup(resources.threads)?;
-            let (text, file) = read_scenario(Some(&scenario))?;
-            let mut built = match &from {
-                None => load(&text, &file, &registry, &resources.limits())?,
-                Some(path) => {
-                    check_snapshot(path)?;
-                    let frame = mpm_io::output::read_particles_vtu(path)
-                        .with_context(|| format!("reading the saved state {}", path.display()))?;
-                    let saved = mpm_io::SavedState {
-                        frame: &frame,
-                        file: path,
-                        increments,
-                        tolerance,
-                    };
-                    load_saved(&text, &file, &registry, &resources.limits(), saved)?
-                }
-            };
-            let out = out.unwrap_or_else(|| {
-                let run = default_out(&file);
-                run.with_file_name(format!(
-                    "{}-init",
-                    run.file_name().unwrap_or_default().to_string_lossy()
-                ))
-            });
-            println!("{}", mpm_io::run::describe(&built.info));
-            print_warnings(&built.info.warnings);
-            let options = mpm_io::RunOptions {
-                overwrite,
-                initial_only: true,
-                ..Default::default()
-            };
-            let (summary, _) = mpm_io::run_with(&mut built, &text, &out, &mut |_| {}, options)?;
-            let files = mpm_io::figures::draw_all(&out)?;
-            println!(
-                "initial state written to {} ({} figures); largest wall tractions {}",
-                out.display(),
-                files.len(),
-                summary
-                    .traction_max
-                    .first()
-                    .map(|m| format!(
-                        "sigma {:.0} Pa, tau {:.0} Pa (interior nodes: {:.0}, {:.0}; over bands of \
-                         {} m: {:.0}, {:.0})",
-                        m.sigma_max,
-                        m.tau_max,
-                        m.sigma_max_interior,
-                        m.tau_max_interior,
-                        summary.traction_band,
-                        m.sigma_max_band,
-                        m.tau_max_band
-                    ))
-                    .unwrap_or_else(|| {
-                        "none at t = 0 (only a quasi-static solve gives them there; a run \
-                         averages them over its first traction window)"
-                            .into()
-                    })
-            );
-            Ok(ExitCode::SUCCESS)
-        }
+        Command::Run(args) => run(args, &registry),
+        Command::Init(args) => init(args, &registry),
         Command::Check {
             scenario,
             no_estimate,
@@ -456,6 +317,163 @@ fn real_main() -> Result<ExitCode> {
             Ok(ExitCode::SUCCESS)
         }
     }
+}
+
+/// `mpm run`: build the scenario, run it into its folder, draw its
+/// figures, and say how it ended.
+fn run(args: RunArgs, registry: &MaterialRegistry) -> Result<ExitCode> {
+    let RunArgs {
+        scenario,
+        restart,
+        from,
+        profile,
+        folder: Folder { out, overwrite },
+        resources,
+    } = args;
+    threads::setup(resources.threads)?;
+    let interrupt = interrupt::Interrupt::install(interrupt::Role::Run)?;
+    let (text, file) = read_scenario(scenario.as_deref())?;
+    let mut built = load(&text, &file, registry, &resources.limits())?;
+    let out = restart
+        .clone()
+        .or(out)
+        .unwrap_or_else(|| default_out(&file));
+    let options = mpm_io::RunOptions {
+        stop: Some(interrupt.flag()),
+        overwrite,
+        initial_only: false,
+        restart: restart.is_some(),
+        from: from.as_deref(),
+        profile,
+    };
+    let resume = mpm_io::resume_point(&built, &text, &out, &options)?;
+    println!("{}", mpm_io::run::describe(&built.info));
+    println!("  output      {}", out.display());
+    if let Some(p) = &resume {
+        let (word, dir) = match &from {
+            Some(dir) => ("from       ", dir),
+            None => ("restart     from", &out),
+        };
+        println!(
+            "  {word} {}",
+            resume_text(&dir.join("checkpoint.bin"), p, built.t_end)
+        );
+    }
+    print_warnings(&built.info.warnings);
+    let steps = resume.map_or(built.info.steps, |p| p.step + p.steps_left);
+    let mut bar = progress::Bar::new(steps);
+    let (summary, failure) =
+        mpm_io::run_with(&mut built, &text, &out, &mut |p| bar.update(p), options)?;
+    bar.finish();
+    // The build's warnings were printed before the run.
+    print_warnings(&summary.warnings[built.info.warnings.len()..]);
+    match mpm_io::figures::draw_all(&out) {
+        Ok(files) => println!(
+            "  figures     {} PNG files (redraw with `mpm plot {}`)",
+            files.len(),
+            out.display()
+        ),
+        Err(e) => eprintln!("warning: the figures could not be drawn: {e}"),
+    }
+    if let Some(e) = failure {
+        eprintln!("error: {e}");
+        eprintln!("what was written so far is kept in {}", out.display());
+        return Ok(ExitCode::FAILURE);
+    }
+    if summary.interrupted {
+        eprintln!(
+            "{}; what was written is kept in {}",
+            summary.error.as_deref().unwrap_or("interrupted"),
+            out.display()
+        );
+        return Ok(interrupt.exit_code());
+    }
+    // The run's peak, as summary.json has it (the process's peak
+    // after the figures were drawn was printed before: 15.5 MB
+    // against the summary's 9.8 MB for one run).
+    let memory = summary
+        .peak_memory_bytes
+        .map(|b| format!(", peak memory {}", mpm_io::cost::bytes(b as f64)))
+        .unwrap_or_default();
+    println!(
+        "done: {} steps, t = {:.4} s, {:.1} s wall, {:.3e} particle-steps/s on {} thread(s){memory}",
+        summary.steps, summary.t_end, summary.wall_s, summary.particle_steps_per_s, summary.threads
+    );
+    if let Some(phases) = &summary.phases {
+        println!("  phases      {}", mpm_io::run::phases_text(phases));
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+/// `mpm init`: build the scenario (or settle a saved state) and write
+/// what a run writes at `t = 0`.
+fn init(args: InitArgs, registry: &MaterialRegistry) -> Result<ExitCode> {
+    let InitArgs {
+        scenario,
+        from,
+        increments,
+        tolerance,
+        folder: Folder { out, overwrite },
+        resources,
+    } = args;
+    threads::setup(resources.threads)?;
+    let (text, file) = read_scenario(Some(&scenario))?;
+    let mut built = match &from {
+        None => load(&text, &file, registry, &resources.limits())?,
+        Some(path) => {
+            check_snapshot(path)?;
+            let frame = mpm_io::output::read_particles_vtu(path)
+                .with_context(|| format!("reading the saved state {}", path.display()))?;
+            let saved = mpm_io::SavedState {
+                frame: &frame,
+                file: path,
+                increments,
+                tolerance,
+            };
+            load_saved(&text, &file, registry, &resources.limits(), saved)?
+        }
+    };
+    let out = out.unwrap_or_else(|| {
+        let run = default_out(&file);
+        run.with_file_name(format!(
+            "{}-init",
+            run.file_name().unwrap_or_default().to_string_lossy()
+        ))
+    });
+    println!("{}", mpm_io::run::describe(&built.info));
+    print_warnings(&built.info.warnings);
+    let options = mpm_io::RunOptions {
+        overwrite,
+        initial_only: true,
+        ..Default::default()
+    };
+    let (summary, _) = mpm_io::run_with(&mut built, &text, &out, &mut |_| {}, options)?;
+    let files = mpm_io::figures::draw_all(&out)?;
+    println!(
+        "initial state written to {} ({} figures); largest wall tractions {}",
+        out.display(),
+        files.len(),
+        summary
+            .traction_max
+            .first()
+            .map(|m| format!(
+                "sigma {:.0} Pa, tau {:.0} Pa (interior nodes: {:.0}, {:.0}; over bands of \
+                 {} m: {:.0}, {:.0})",
+                m.sigma_max,
+                m.tau_max,
+                m.sigma_max_interior,
+                m.tau_max_interior,
+                summary.traction_band,
+                m.sigma_max_band,
+                m.tau_max_band
+            ))
+            .unwrap_or_else(|| {
+                "none at t = 0 (only a quasi-static solve gives them there; a run \
+                 averages them over its first traction window)"
+                    .into()
+            })
+    );
+    Ok(ExitCode::SUCCESS)
 }
 
 /// The scenario's text and the name errors use for it.
