@@ -444,7 +444,123 @@ fn build_with<K: Kinematics, M: RunMesh, T: Transfer>(
         .as_ref()
         .map(|s| crate::silo_design::design_file(sc, s, silo_wall_friction))
         .transpose()?;
-    if let Some(why) = design.as_ref().and_then(|d| d.refused.as_ref()) {
+    warnings.extend(check_scene(sc, &scene, design.as_ref())?);
+    let base = file.parent().unwrap_or(Path::new("."));
+    let mesh =
+        crate::scene_mesh::build_mesh(&scene, base, ctx.settings.wall_ends.value, K::on_axis)?;
+    if sc.kinematics == KinematicsKind::Axisymmetric {
+        check_radius(&mesh, &scene)?;
+    }
+    let mut sim = simulation::<K, M, T>(sc, ctx, &scene, &mesh, transfer)?;
+
+    // Materials, each a group.
+    let densities = add_materials(&mut sim, sc, ctx, registry)?;
+
+    // Bodies: their shapes first (in the mesh, apart), then their fills.
+    let fem = quasi_static_request(&scene.bodies)?;
+    let seeded = add_bodies(
+        &mut sim,
+        sc,
+        ctx,
+        registry,
+        &scene,
+        &mesh,
+        &densities,
+        &mut warnings,
+    )?;
+    let from = match ctx.saved {
+        Some(saved) => Some(add_saved(&mut sim, saved, &scene.mouths)?),
+        None => None,
+    };
+    let fem = solve_request(fem, ctx.saved);
+    if seeded == 0 && from.is_none() && sc.sources.is_empty() {
+        return Err(BuildError::at(
+            key_path!["bodies"],
+            "the scenario has no particles: add a body (or a source that releases them)",
+        ));
+    }
+
+    add_tractions_and_sources(&mut sim, sc, &scene, &mesh)?;
+
+    // Time step.
+    let (dt, planned, dt_stable) = time_step(&mut sim, sc, &mesh)?;
+
+    // Walls (after the time step: the default penalty depends on it) and
+    // the outlet.
+    let walls = crate::walls::Walls::<K>::new(
+        &mesh,
+        bulk_density(&sim, &sc.sources, &sc.materials),
+        dt,
+        registry.wall_laws(),
+        text,
+        file,
+    );
+    add_walls(&mut sim, &scene, &walls)?;
+    add_outlets(&mut sim, &scene)?;
+
+    // The quasi-static state, with the walls in place.
+    let initial_solve = settle(&mut sim, fem, sc, ctx, &scene, &walls, (dt, planned))?;
+
+    let beverloo = beverloo_rate::<K>(&scene, &densities, sc.gravity);
+    let quads = sim.mesh().quads();
+    let bounding_box = {
+        let (lo, hi) = mesh.bounding_box();
+        ((lo.x, lo.y), (hi.x, hi.y))
+    };
+    let steps = (sc.time.t_end / dt - 1e-9).ceil().max(1.0) as u64;
+    let info = build_info(
+        &sim,
+        sc,
+        ctx,
+        &mesh,
+        quads.as_ref(),
+        (dt, dt_stable, steps),
+        initial_solve.as_ref().map(|r| InitialSolve {
+            from,
+            ..InitialSolve::from(r)
+        }),
+        warnings,
+    );
+    let initial_forces = initial_solve.as_ref().map(|r| {
+        let mut forces = r.wall_forces.clone();
+        forces.truncate(sim.walls().len());
+        forces
+    });
+    Ok(Built {
+        initial_forces,
+        design,
+        solver: Box::new(sim),
+        mesh,
+        quads,
+        t_end: sc.time.t_end,
+        planned_steps: planned.then_some(steps),
+        output: sc.output,
+        traction_band: crate::scenario::band_length(
+            &sc.output,
+            sc.silo.as_ref().map(|s| s.half_width),
+            (bounding_box.0 .0, bounding_box.1 .0),
+            sc.kinematics == KinematicsKind::Axisymmetric,
+        ),
+        load_walls: load_walls(&scene),
+        outlets: scene.outlets.clone(),
+        outlet_places: outlet_places(&scene),
+        reference: sc.reference.clone(),
+        geometry: geometry::<K>(&scene, bounding_box),
+        beverloo,
+        info,
+    })
+}
+
+/// Refuse what is wrong with `sc`'s times, gravity, output and gates
+/// before anything is built; what the user should know before the run
+/// (the design view off, a gate that opens after the end) as warnings.
+fn check_scene(
+    sc: &Scenario,
+    scene: &Scene,
+    design: Option<&crate::output::DesignFile>,
+) -> Result<Vec<String>, BuildError> {
+    let mut warnings = Vec::new();
+    if let Some(why) = design.and_then(|d| d.refused.as_ref()) {
         warnings.push(format!(
             "the design view (design_loads.json, its figures) is not given: {why}"
         ));
@@ -492,32 +608,17 @@ fn build_with<K: Kinematics, M: RunMesh, T: Transfer>(
             ));
         }
     }
-    let base = file.parent().unwrap_or(Path::new("."));
-    let mesh =
-        crate::scene_mesh::build_mesh(&scene, base, ctx.settings.wall_ends.value, K::on_axis)?;
-    if sc.kinematics == KinematicsKind::Axisymmetric {
-        check_radius(&mesh, &scene)?;
-    }
-    let mut solver_params = solver_params(&sc.solver, &ctx.settings, sc.gravity)?;
-    if let Some(lost) = scene.lost_particles {
-        solver_params.lost_particles = lost;
-    }
-    let constraints = constraints(&mesh, &sc.boundaries)?;
-    let mut sim = Simulation::<K, M, T>::with_transfer(
-        M::from_scene(&mesh, sc.mesh.as_ref(), ctx.settings.shape.value)?,
-        solver_params,
-        constraints,
-        transfer,
-    )
-    .map_err(|e| {
-        let at = match e {
-            mpm_core::SetupError::NeedsMusl(_) => key_path!["solver", "scheme"],
-            _ => key_path!["solver"],
-        };
-        BuildError::at(at, e.to_string())
-    })?;
+    Ok(warnings)
+}
 
-    // Materials, each a group.
+/// Add `sc`'s materials to `sim`, a group each, in order (their ids):
+/// their densities.
+fn add_materials<K: Kinematics, M: Mesh, T: Transfer>(
+    sim: &mut Simulation<K, M, T>,
+    sc: &Scenario,
+    ctx: &Ctx,
+    registry: &dyn Laws,
+) -> Result<Vec<f64>, BuildError> {
     let mut densities = Vec::new();
     for (id, m) in sc.materials.iter().enumerate() {
         if !(m.density.is_finite() && m.density > 0.0) {
@@ -539,135 +640,18 @@ fn build_with<K: Kinematics, M: RunMesh, T: Transfer>(
         sim.add_group(group);
         densities.push(m.density);
     }
+    Ok(densities)
+}
 
-    // Bodies: their shapes first (in the mesh, apart), then their fills.
-    let mut outlines = Vec::with_capacity(scene.bodies.len());
-    for (body, at) in &scene.bodies {
-        let poly = body_outline(body, at)?;
-        check_inside(&mesh, &poly, &scene.voids, at)?;
-        outlines.push((poly, at.clone()));
-    }
-    check_apart(&outlines)?;
-    let g_abs = (sc.gravity.0.powi(2) + sc.gravity.1.powi(2)).sqrt();
-    let mut seeded = 0usize;
-    let fem = quasi_static_request(&scene.bodies)?;
-    for ((body, at), (poly, _)) in scene.bodies.iter().zip(&outlines) {
-        let refuse =
-            |key: &'static str, m: String| BuildError::at(at.join(key), format!("{at}: {m}"));
-        let Some(mid) = sc.materials.iter().position(|m| m.name == body.material) else {
-            return Err(refuse(
-                "material",
-                no_material(&body.material, &sc.materials),
-            ));
-        };
-        check_fill(body.fill, &at.join("fill")).map_err(|e| e.about(at))?;
-        if body.layers == 0 {
-            return Err(refuse("layers", "`layers` must be at least 1".into()));
-        }
-        crate::cost::fits_in_memory(&mesh, poly, body.fill, seeded)
-            .map_err(|e| refuse("fill", e.to_string()))?;
-        let seeds = seeds_on(sim.mesh(), poly, &scene.voids, body.fill);
-        if seeds.is_empty() {
-            return Err(refuse(
-                "shape",
-                "its shape holds no particle; check the shape against the mesh and the fill".into(),
-            ));
-        }
-        let (ymin, ymax) = poly
-            .iter()
-            .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), p| {
-                (lo.min(p.y), hi.max(p.y))
-            });
-        let rho = densities[mid];
-        check_stress(body.stress, &at.join("stress")).map_err(|e| e.about(at))?;
-        let state = initial_state::<K>(body.stress);
-        let load = BodyLoad {
-            density: rho,
-            gravity: g_abs,
-            top: ymax,
-        };
-        let inits: Vec<ParticleInit> = seeds
-            .iter()
-            .map(|s| {
-                let volume = K::volume_of_area(s.area, s.position);
-                let layer = (((s.position.y - ymin) / (ymax - ymin)) * body.layers as f64)
-                    .floor()
-                    .clamp(0.0, (body.layers - 1) as f64) as u32;
-                ParticleInit {
-                    position: s.position,
-                    velocity: initial_velocity(body.velocity, s.position),
-                    mass: rho * volume,
-                    volume,
-                    stress: state.stress(s.position, &load),
-                    layer,
-                }
-            })
-            .collect();
-        if ctx.saved.is_some() {
-            continue;
-        }
-        let law = &sc.materials[mid].law;
-        if let Some((i, why)) = check_initial(ctx, registry.materials(), law, rho, &inits)? {
-            let (x, y) = (inits[i].position.x, inits[i].position.y);
-            return Err(refuse(
-                "stress",
-                format!(
-                    "the particle at ({x:.3}, {y:.3}) m starts outside its law's states: {why}"
-                ),
-            ));
-        }
-        if let Some(w) = seeded_mass_warning::<K>(&mesh, poly, &inits, rho, at) {
-            warnings.push(w);
-        }
-        seeded += inits.len();
-        sim.add_particles(mid, &inits)
-            .map_err(|e| BuildError::at(at.clone(), format!("{at}: {e}")))?;
-    }
-    let from = match ctx.saved {
-        Some(saved) => Some(add_saved(&mut sim, saved, &scene.mouths)?),
-        None => None,
-    };
-    // A saved state is always settled.
-    let fem = match (fem, ctx.saved) {
-        (fem, Some(saved)) => {
-            let (qs, at) = fem.unwrap_or_else(|| (QuasiStatic::default(), key_path!["bodies"]));
-            let qs = QuasiStatic {
-                increments: saved.increments.unwrap_or(qs.increments),
-                tolerance: saved.tolerance.unwrap_or(qs.tolerance),
-                ..qs
-            };
-            Some((qs, at))
-        }
-        (fem, None) => fem,
-    };
-    if seeded == 0 && from.is_none() && sc.sources.is_empty() {
-        return Err(BuildError::at(
-            key_path!["bodies"],
-            "the scenario has no particles: add a body (or a source that releases them)",
-        ));
-    }
-
-    // Surface tractions.
-    if !sc.tractions.is_empty() {
-        let forces = traction_forces::<K>(&mesh, &sc.tractions)?;
-        sim.set_external_forces(forces);
-    }
-
-    // Sources.
-    for (k, s) in sc.sources.iter().enumerate() {
-        let at = key_path!["sources", k];
-        let source = inflow::<K>(s, &at, &sc.materials, &scene.walls, sc.time.t_end)
-            .map_err(|e| e.about(&at))?;
-        sim.add_source(Box::new(source)).map_err(|e| {
-            let place = match e {
-                mpm_core::SetupError::SourceOutsideMesh { .. } => at.join("region"),
-                _ => at.clone(),
-            };
-            BuildError::at(place, e.to_string()).about(&at)
-        })?;
-    }
-
-    // Time step.
+/// Set `sim`'s step as `sc.time.dt` asks, refusing one above the stable
+/// limit without `allow_unstable_dt`: the (first) step, whether the run
+/// has a planned number of steps (not an adaptive step), and the Courant-1
+/// limit at the start.
+fn time_step<K: Kinematics, M: Mesh, T: Transfer>(
+    sim: &mut Simulation<K, M, T>,
+    sc: &Scenario,
+    mesh: &TriMesh,
+) -> Result<(f64, bool, f64), BuildError> {
     let dt_stable = sim.stable_dt(1.0);
     let at_dt = || key_path!["time", "dt"];
     let mut planned = true;
@@ -755,23 +739,158 @@ fn build_with<K: Kinematics, M: RunMesh, T: Transfer>(
     if planned {
         sim.set_dt(dt);
     }
+    Ok((dt, planned, dt_stable))
+}
 
-    // Walls (after the time step: the default penalty depends on it) and
-    // the outlet.
-    let walls = crate::walls::Walls::<K>::new(
-        &mesh,
-        bulk_density(&sim, &sc.sources, &sc.materials),
-        dt,
-        registry.wall_laws(),
-        text,
-        file,
-    );
-    for (w, at) in &scene.walls {
-        sim.add_wall(walls.build_wall(w, at)?);
+/// Check the bodies' shapes (in the mesh, apart), then fill each with
+/// particles of its material at its initial state and add them to `sim`
+/// (not with a saved state to solve, which takes their place); a body
+/// whose particles hold a mass off its shape's is warned about. The
+/// particles added.
+#[allow(clippy::too_many_arguments)]
+fn add_bodies<K: Kinematics, M: RunMesh, T: Transfer>(
+    sim: &mut Simulation<K, M, T>,
+    sc: &Scenario,
+    ctx: &Ctx,
+    registry: &dyn Laws,
+    scene: &Scene,
+    mesh: &TriMesh,
+    densities: &[f64],
+    warnings: &mut Vec<String>,
+) -> Result<usize, BuildError> {
+    let mut outlines = Vec::with_capacity(scene.bodies.len());
+    for (body, at) in &scene.bodies {
+        let poly = body_outline(body, at)?;
+        check_inside(mesh, &poly, &scene.voids, at)?;
+        outlines.push((poly, at.clone()));
     }
-    for (name, m, switches) in crate::silo::gates(&scene.mouths) {
-        sim.add_wall(walls.gate(&name, m.a, m.b, switches.to_vec())?);
+    check_apart(&outlines)?;
+    let g_abs = (sc.gravity.0.powi(2) + sc.gravity.1.powi(2)).sqrt();
+    let mut seeded = 0usize;
+    for ((body, at), (poly, _)) in scene.bodies.iter().zip(&outlines) {
+        let refuse =
+            |key: &'static str, m: String| BuildError::at(at.join(key), format!("{at}: {m}"));
+        let Some(mid) = sc.materials.iter().position(|m| m.name == body.material) else {
+            return Err(refuse(
+                "material",
+                no_material(&body.material, &sc.materials),
+            ));
+        };
+        check_fill(body.fill, &at.join("fill")).map_err(|e| e.about(at))?;
+        if body.layers == 0 {
+            return Err(refuse("layers", "`layers` must be at least 1".into()));
+        }
+        crate::cost::fits_in_memory(mesh, poly, body.fill, seeded)
+            .map_err(|e| refuse("fill", e.to_string()))?;
+        let seeds = seeds_on(sim.mesh(), poly, &scene.voids, body.fill);
+        if seeds.is_empty() {
+            return Err(refuse(
+                "shape",
+                "its shape holds no particle; check the shape against the mesh and the fill".into(),
+            ));
+        }
+        let rho = densities[mid];
+        check_stress(body.stress, &at.join("stress")).map_err(|e| e.about(at))?;
+        let inits = body_particles::<K>(body, poly, &seeds, rho, g_abs);
+        if ctx.saved.is_some() {
+            continue;
+        }
+        let law = &sc.materials[mid].law;
+        if let Some((i, why)) = check_initial(ctx, registry.materials(), law, rho, &inits)? {
+            let (x, y) = (inits[i].position.x, inits[i].position.y);
+            return Err(refuse(
+                "stress",
+                format!(
+                    "the particle at ({x:.3}, {y:.3}) m starts outside its law's states: {why}"
+                ),
+            ));
+        }
+        if let Some(w) = seeded_mass_warning::<K>(mesh, poly, &inits, rho, at) {
+            warnings.push(w);
+        }
+        seeded += inits.len();
+        sim.add_particles(mid, &inits)
+            .map_err(|e| BuildError::at(at.clone(), format!("{at}: {e}")))?;
     }
+    Ok(seeded)
+}
+
+/// The particles of `body` (its outline `poly`, of density `rho`, under
+/// gravity `g_abs`) at `seeds`: each one's volume (a ring's in
+/// axisymmetry) and mass, its layer by height, its initial velocity and
+/// its initial stress.
+fn body_particles<K: Kinematics>(
+    body: &BodySpec,
+    poly: &[Vec2],
+    seeds: &[crate::fill::Seed],
+    rho: f64,
+    g_abs: f64,
+) -> Vec<ParticleInit> {
+    let (ymin, ymax) = poly
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), p| {
+            (lo.min(p.y), hi.max(p.y))
+        });
+    let state = initial_state::<K>(body.stress);
+    let load = BodyLoad {
+        density: rho,
+        gravity: g_abs,
+        top: ymax,
+    };
+    seeds
+        .iter()
+        .map(|s| {
+            let volume = K::volume_of_area(s.area, s.position);
+            let layer = (((s.position.y - ymin) / (ymax - ymin)) * body.layers as f64)
+                .floor()
+                .clamp(0.0, (body.layers - 1) as f64) as u32;
+            ParticleInit {
+                position: s.position,
+                velocity: initial_velocity(body.velocity, s.position),
+                mass: rho * volume,
+                volume,
+                stress: state.stress(s.position, &load),
+                layer,
+            }
+        })
+        .collect()
+}
+
+/// `sc`'s surface tractions as nodal forces, and its sources.
+fn add_tractions_and_sources<K: Kinematics, M: Mesh, T: Transfer>(
+    sim: &mut Simulation<K, M, T>,
+    sc: &Scenario,
+    scene: &Scene,
+    mesh: &TriMesh,
+) -> Result<(), BuildError> {
+    // Surface tractions.
+    if !sc.tractions.is_empty() {
+        let forces = traction_forces::<K>(mesh, &sc.tractions)?;
+        sim.set_external_forces(forces);
+    }
+
+    // Sources.
+    for (k, s) in sc.sources.iter().enumerate() {
+        let at = key_path!["sources", k];
+        let source = inflow::<K>(s, &at, &sc.materials, &scene.walls, sc.time.t_end)
+            .map_err(|e| e.about(&at))?;
+        sim.add_source(Box::new(source)).map_err(|e| {
+            let place = match e {
+                mpm_core::SetupError::SourceOutsideMesh { .. } => at.join("region"),
+                _ => at.clone(),
+            };
+            BuildError::at(place, e.to_string()).about(&at)
+        })?;
+    }
+    Ok(())
+}
+
+/// A sink for each of the scene's outlets, their flow windows and
+/// symmetry factors checked.
+fn add_outlets<K: Kinematics, M: Mesh, T: Transfer>(
+    sim: &mut Simulation<K, M, T>,
+    scene: &Scene,
+) -> Result<(), BuildError> {
     for o in &scene.outlets {
         for (key, value, what) in [
             (
@@ -803,12 +922,25 @@ fn build_with<K: Kinematics, M: RunMesh, T: Transfer>(
                 .map(|(a, b)| (Vec2::new(a.0, a.1), Vec2::new(b.0, b.1))),
         }));
     }
+    Ok(())
+}
 
-    // The quasi-static state, with the walls in place.
-    let initial_solve = match fem {
+/// Settle `sim` by the quasi-static solve `fem` asks for (if any), with
+/// its walls in place, and refuse a fixed step `dt` (`planned`) above the
+/// stable limit of the settled state.
+fn settle<K: Kinematics, M: Mesh, T: Transfer>(
+    sim: &mut Simulation<K, M, T>,
+    fem: Option<(QuasiStatic, KeyPath)>,
+    sc: &Scenario,
+    ctx: &Ctx,
+    scene: &Scene,
+    walls: &crate::walls::Walls<K>,
+    (dt, planned): (f64, bool),
+) -> Result<Option<mpm_core::QuasiStaticReport>, BuildError> {
+    Ok(match fem {
         Some((qs, at)) => {
             let report = sim
-                .settle(&qs, &closures(&scene, &walls, sim.time(), &at)?)
+                .settle(&qs, &closures(scene, walls, sim.time(), &at)?)
                 .map_err(|e| {
                     let what = match ctx.saved {
                         Some(saved) => format!("the saved state {}", saved.file.display()),
@@ -819,45 +951,259 @@ fn build_with<K: Kinematics, M: RunMesh, T: Transfer>(
             let dt_now = sim.stable_dt(1.0);
             if planned && dt > dt_now && !sc.time.allow_unstable_dt {
                 return Err(BuildError::at(
-                    at_dt(),
+                    key_path!["time", "dt"],
                     format!(
                         "time.dt = {dt:.4e} s is above the stable limit h_min/c = {dt_now:.4e} s \
-                         of the quasi-static state (the laws' wave speeds grow with the stress); \
-                         use a smaller dt, or set `allow_unstable_dt: true` to run anyway"
+                     of the quasi-static state (the laws' wave speeds grow with the stress); \
+                     use a smaller dt, or set `allow_unstable_dt: true` to run anyway"
                     ),
                 ));
             }
             Some(report)
         }
         None => None,
-    };
+    })
+}
 
-    let beverloo = scene
+/// The solver options of `sim` in one line, each default or preset value
+/// marked as such (`mpm check`'s solver line).
+fn solver_line<K: Kinematics, M: Mesh, T: Transfer>(
+    sim: &Simulation<K, M, T>,
+    sc: &Scenario,
+    ctx: &Ctx,
+) -> String {
+    let (s, p) = (&ctx.settings, sim.params());
+    let floor = if p.density_floor > 0.0 {
+        format!("{}", p.density_floor)
+    } else {
+        "none".into()
+    };
+    let flip_origin = match sc.solver.transfer {
+        TransferKind::PicFlip => s.origin(&s.flip),
+        TransferKind::Apic => String::new(),
+    };
+    let relax = if p.density_relaxation > 0.0 {
+        format!(", densities relaxing over {} s", p.density_relaxation)
+    } else {
+        String::new()
+    };
+    let relax = match p.gap_closing {
+        Some(g) => format!(
+            "{relax}, gaps closing{} over {} s beyond {} in ln ρ",
+            if g.both_ways { " both ways" } else { "" },
+            g.time,
+            g.tolerance
+        ),
+        None => relax,
+    };
+    let mass_origin = if sc.solver.mass.is_some() {
+        ""
+    } else {
+        " (default)"
+    };
+    format!(
+        "{:?}{}, {}{flip_origin}, volumetric strain {:?}{}{relax}, density floor {floor}{}, damping {:?}, {}{mass_origin}, shape functions {:?}{}, wall ends {:?}{}",
+        p.scheme,
+        s.origin(&s.scheme),
+        sim.transfer().describe(),
+        p.volumetric,
+        s.origin(&s.volumetric),
+        s.origin(&s.density_floor),
+        p.damping,
+        crate::solver_settings::describe_mass(p.mass),
+        s.shape.value,
+        s.origin(&s.shape),
+        s.wall_ends.value,
+        s.origin(&s.wall_ends),
+    )
+}
+
+/// What pictures need of the scene: its walls (the outlets' gates
+/// among them), its outlets and the mesh's box.
+fn geometry<K: Kinematics>(scene: &Scene, bounding_box: (Point, Point)) -> Geometry {
+    Geometry {
+        kinematics: K::NAME,
+        axis_labels: (K::AXIS_LABELS.0.into(), K::AXIS_LABELS.1.into()),
+        walls: scene
+            .walls
+            .iter()
+            .map(|(w, _)| WallGeometry {
+                name: w.name.clone(),
+                path: w.path.clone(),
+                open_at: w.open_at,
+            })
+            // The outlet's gate (the wall `walls.gate` builds).
+            .chain(
+                crate::silo::gates(&scene.mouths).map(|(name, m, times)| WallGeometry {
+                    name,
+                    path: vec![m.a, m.b],
+                    open_at: times.first().copied(),
+                }),
+            )
+            .collect(),
+        outlet: scene.outlets.first().map(|o| (o.min, o.max)),
+        outlets: scene.outlets.iter().map(|o| (o.min, o.max)).collect(),
+        bounding_box,
+    }
+}
+
+/// Beverloo's rate for the outlets with an opening (their sum), of the
+/// first material's density under `gravity`.
+fn beverloo_rate<K: Kinematics>(scene: &Scene, densities: &[f64], gravity: Point) -> Option<f64> {
+    scene
         .outlets
         .iter()
         .filter_map(|o| o.opening)
         .map(|b| {
             let rho = densities.first().copied().unwrap_or(0.0);
-            let g = (sc.gravity.0.powi(2) + sc.gravity.1.powi(2)).sqrt();
+            let g = (gravity.0.powi(2) + gravity.1.powi(2)).sqrt();
             let (a0, d_h) = K::outlet_section(b);
             mpm_core::beverloo::beverloo(rho, a0, d_h, g, 0.0)
         })
-        .reduce(|a, b| a + b);
-    let quads = sim.mesh().quads();
+        .reduce(|a, b| a + b)
+}
+
+/// The walls whose loads `series.csv` gives: a silo's inserts and
+/// partitions (indices among the scene's walls).
+fn load_walls(scene: &Scene) -> Vec<usize> {
+    scene
+        .walls
+        .iter()
+        .enumerate()
+        .filter(|(_, (_, at))| {
+            matches!(
+                at.keys(),
+                [Key::Field("silo"), Key::Field("inserts" | "partitions"), ..]
+            )
+        })
+        .map(|(k, _)| k)
+        .collect()
+}
+
+/// Each outlet's centre and half-width (`x`, m): a silo's mouths, or the
+/// outlet boxes.
+fn outlet_places(scene: &Scene) -> Vec<(f64, f64)> {
+    match scene.mouths.is_empty() {
+        true => scene
+            .outlets
+            .iter()
+            .map(|o| (0.5 * (o.min.0 + o.max.0), 0.5 * (o.max.0 - o.min.0)))
+            .collect(),
+        false => scene
+            .mouths
+            .iter()
+            .map(|m| (m.centre, m.half_width))
+            .collect(),
+    }
+}
+
+/// Each material with its law and particle count, for `mpm check`.
+fn material_lines<K: Kinematics, M: Mesh, T: Transfer>(
+    sim: &Simulation<K, M, T>,
+    sc: &Scenario,
+) -> Vec<String> {
+    sim.groups()
+        .iter()
+        .zip(&sc.materials)
+        .map(|(g, m)| {
+            format!(
+                "{} ({}, {} particles)",
+                m.name,
+                g.law_name(),
+                g.particles().len()
+            )
+        })
+        .collect()
+}
+
+/// The scene's walls, then its outlets' gates.
+fn add_walls<K: Kinematics, M: Mesh, T: Transfer>(
+    sim: &mut Simulation<K, M, T>,
+    scene: &Scene,
+    walls: &crate::walls::Walls<K>,
+) -> Result<(), BuildError> {
+    for (w, at) in &scene.walls {
+        sim.add_wall(walls.build_wall(w, at)?);
+    }
+    for (name, m, switches) in crate::silo::gates(&scene.mouths) {
+        sim.add_wall(walls.gate(&name, m.a, m.b, switches.to_vec())?);
+    }
+    Ok(())
+}
+
+/// The simulation of `sc` on `mesh` with `transfer`: the solver's
+/// parameters, the boundary conditions, the mesh the run steps on.
+fn simulation<K: Kinematics, M: RunMesh, T: Transfer>(
+    sc: &Scenario,
+    ctx: &Ctx,
+    scene: &Scene,
+    mesh: &TriMesh,
+    transfer: T,
+) -> Result<Simulation<K, M, T>, BuildError> {
+    let mut solver_params = solver_params(&sc.solver, &ctx.settings, sc.gravity)?;
+    if let Some(lost) = scene.lost_particles {
+        solver_params.lost_particles = lost;
+    }
+    let constraints = constraints(mesh, &sc.boundaries)?;
+    Simulation::<K, M, T>::with_transfer(
+        M::from_scene(mesh, sc.mesh.as_ref(), ctx.settings.shape.value)?,
+        solver_params,
+        constraints,
+        transfer,
+    )
+    .map_err(|e| {
+        let at = match e {
+            mpm_core::SetupError::NeedsMusl(_) => key_path!["solver", "scheme"],
+            _ => key_path!["solver"],
+        };
+        BuildError::at(at, e.to_string())
+    })
+}
+
+/// The quasi-static solve to run: the bodies' (`fem`), or for a saved
+/// state, which is always settled, the bodies' or the default settings
+/// with the saved state's own increments and tolerance.
+fn solve_request(
+    fem: Option<(QuasiStatic, KeyPath)>,
+    saved: Option<SavedState>,
+) -> Option<(QuasiStatic, KeyPath)> {
+    match (fem, saved) {
+        (fem, Some(saved)) => {
+            let (qs, at) = fem.unwrap_or_else(|| (QuasiStatic::default(), key_path!["bodies"]));
+            let qs = QuasiStatic {
+                increments: saved.increments.unwrap_or(qs.increments),
+                tolerance: saved.tolerance.unwrap_or(qs.tolerance),
+                ..qs
+            };
+            Some((qs, at))
+        }
+        (fem, None) => fem,
+    }
+}
+
+/// What `mpm check` prints of the built `sim` on `mesh` (on a grid, its
+/// `quads`): counts, the step `dt` against its limit `dt_stable` over
+/// `steps`, the solver line, the initial solve and the warnings.
+#[allow(clippy::too_many_arguments)]
+fn build_info<K: Kinematics, M: RunMesh, T: Transfer>(
+    sim: &Simulation<K, M, T>,
+    sc: &Scenario,
+    ctx: &Ctx,
+    mesh: &TriMesh,
+    quads: Option<&Vec<[u32; 4]>>,
+    (dt, dt_stable, steps): (f64, f64, u64),
+    initial_state: Option<InitialSolve>,
+    warnings: Vec<String>,
+) -> BuildInfo {
     let stats = mesh.stats();
     // A grid's cells are its quads, not the triangles the scene cuts them
     // into.
-    let (cells, min_angle_deg) = match &quads {
+    let (cells, min_angle_deg) = match quads {
         Some(q) => (q.len(), 90.0),
         None => (stats.cells, stats.min_angle_deg),
     };
-    let bounding_box = {
-        let (lo, hi) = mesh.bounding_box();
-        ((lo.x, lo.y), (hi.x, hi.y))
-    };
-    let steps = (sc.time.t_end / dt - 1e-9).ceil().max(1.0) as u64;
     let particles = sim.particle_count();
-    let info = BuildInfo {
+    BuildInfo {
         name: sc.name.clone(),
         kinematics: K::NAME,
         nodes: stats.nodes,
@@ -865,150 +1211,17 @@ fn build_with<K: Kinematics, M: RunMesh, T: Transfer>(
         cell_kind: M::CELLS,
         min_angle_deg,
         particles,
-        materials: sim
-            .groups()
-            .iter()
-            .zip(&sc.materials)
-            .map(|(g, m)| {
-                format!(
-                    "{} ({}, {} particles)",
-                    m.name,
-                    g.law_name(),
-                    g.particles().len()
-                )
-            })
-            .collect(),
+        materials: material_lines(sim, sc),
         dt,
         dt_stable,
         time_control: sim.time_control().describe(),
         steps,
         particle_steps: steps as f64 * particles as f64,
         mass: sim.observe().mass,
-        solver: {
-            let (s, p) = (&ctx.settings, sim.params());
-            let floor = if p.density_floor > 0.0 {
-                format!("{}", p.density_floor)
-            } else {
-                "none".into()
-            };
-            let flip_origin = match sc.solver.transfer {
-                TransferKind::PicFlip => s.origin(&s.flip),
-                TransferKind::Apic => String::new(),
-            };
-            let relax = if p.density_relaxation > 0.0 {
-                format!(", densities relaxing over {} s", p.density_relaxation)
-            } else {
-                String::new()
-            };
-            let relax = match p.gap_closing {
-                Some(g) => format!(
-                    "{relax}, gaps closing{} over {} s beyond {} in ln ρ",
-                    if g.both_ways { " both ways" } else { "" },
-                    g.time,
-                    g.tolerance
-                ),
-                None => relax,
-            };
-            let mass_origin = if sc.solver.mass.is_some() {
-                ""
-            } else {
-                " (default)"
-            };
-            format!(
-                "{:?}{}, {}{flip_origin}, volumetric strain {:?}{}{relax}, density floor {floor}{}, damping {:?}, {}{mass_origin}, shape functions {:?}{}, wall ends {:?}{}",
-                p.scheme,
-                s.origin(&s.scheme),
-                sim.transfer().describe(),
-                p.volumetric,
-                s.origin(&s.volumetric),
-                s.origin(&s.density_floor),
-                p.damping,
-                crate::solver_settings::describe_mass(p.mass),
-                s.shape.value,
-                s.origin(&s.shape),
-                s.wall_ends.value,
-                s.origin(&s.wall_ends),
-            )
-        },
-        initial_state: initial_solve.as_ref().map(|r| InitialSolve {
-            from,
-            ..InitialSolve::from(r)
-        }),
+        solver: solver_line(sim, sc, ctx),
+        initial_state,
         warnings,
-    };
-    let initial_forces = initial_solve.as_ref().map(|r| {
-        let mut forces = r.wall_forces.clone();
-        forces.truncate(sim.walls().len());
-        forces
-    });
-    Ok(Built {
-        initial_forces,
-        design,
-        solver: Box::new(sim),
-        mesh,
-        quads,
-        t_end: sc.time.t_end,
-        planned_steps: planned.then_some(steps),
-        output: sc.output,
-        traction_band: crate::scenario::band_length(
-            &sc.output,
-            sc.silo.as_ref().map(|s| s.half_width),
-            (bounding_box.0 .0, bounding_box.1 .0),
-            sc.kinematics == KinematicsKind::Axisymmetric,
-        ),
-        load_walls: scene
-            .walls
-            .iter()
-            .enumerate()
-            .filter(|(_, (_, at))| {
-                matches!(
-                    at.keys(),
-                    [Key::Field("silo"), Key::Field("inserts" | "partitions"), ..]
-                )
-            })
-            .map(|(k, _)| k)
-            .collect(),
-        outlets: scene.outlets.clone(),
-        outlet_places: match scene.mouths.is_empty() {
-            true => scene
-                .outlets
-                .iter()
-                .map(|o| (0.5 * (o.min.0 + o.max.0), 0.5 * (o.max.0 - o.min.0)))
-                .collect(),
-            false => scene
-                .mouths
-                .iter()
-                .map(|m| (m.centre, m.half_width))
-                .collect(),
-        },
-        reference: sc.reference.clone(),
-        geometry: Geometry {
-            kinematics: K::NAME,
-            axis_labels: (K::AXIS_LABELS.0.into(), K::AXIS_LABELS.1.into()),
-            walls: scene
-                .walls
-                .iter()
-                .map(|(w, _)| WallGeometry {
-                    name: w.name.clone(),
-                    path: w.path.clone(),
-                    open_at: w.open_at,
-                })
-                // The outlet's gate (the wall `walls.gate` builds).
-                .chain(
-                    crate::silo::gates(&scene.mouths).map(|(name, m, times)| WallGeometry {
-                        name,
-                        path: vec![m.a, m.b],
-                        open_at: times.first().copied(),
-                    }),
-                )
-                .collect(),
-            outlet: scene.outlets.first().map(|o| (o.min, o.max)),
-            outlets: scene.outlets.iter().map(|o| (o.min, o.max)).collect(),
-            bounding_box,
-        },
-        beverloo,
-        info,
-    })
+    }
 }
 
 /// In axisymmetry `x` is the radius: the mesh must lie in `x ≥ 0` (a
