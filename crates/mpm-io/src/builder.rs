@@ -303,8 +303,10 @@ impl OutletSpec {
 }
 
 /// Step `built` to its end time, writing no file: `observe` is called
-/// after every step with where the run stands and the solver (particles,
-/// walls, discharge); returning [`ControlFlow::Break`] stops the run there.
+/// after every step with where the run stands (`output` set at the steps
+/// a run would write a snapshot after, `output.every`) and the solver
+/// (particles, walls, discharge); returning [`ControlFlow::Break`] stops
+/// the run there.
 /// Returns the steps taken, or the error a step stopped with.
 pub fn run_in_memory(
     built: &mut Built,
@@ -312,19 +314,25 @@ pub fn run_in_memory(
 ) -> Result<u64, StepError> {
     let t_end = built.t_end;
     let total = built.planned_steps.unwrap_or(built.info.steps);
+    let every = built.output.every;
     let solver = &mut *built.solver;
-    let mut k = 0u64;
+    let (mut k, mut next_output) = (0u64, every);
     loop {
         solver.step()?;
         k += 1;
         let (t, dt) = (solver.time(), solver.dt());
+        let last = crate::run::ends_here(built.planned_steps, k, t, t_end, dt);
+        let output = crate::run::output_due(last, every, next_output, t, dt);
+        if output {
+            next_output += every;
+        }
         let progress = Progress {
             step: k,
             steps: total.max(k),
             time: t,
             t_end,
+            output,
         };
-        let last = crate::run::ends_here(built.planned_steps, k, t, t_end, dt);
         if observe(progress, solver).is_break() || last {
             return Ok(k);
         }

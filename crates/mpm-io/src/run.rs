@@ -68,6 +68,9 @@ pub struct Progress {
     pub steps: u64,
     pub time: f64,
     pub t_end: f64,
+    /// This step is one of the outputs (`output.every`, and the last):
+    /// [`crate::run()`] wrote a snapshot after it.
+    pub output: bool,
 }
 
 /// What `summary.json` holds.
@@ -523,7 +526,7 @@ pub fn run_with(
             writer.record(&solver.observe(), solver);
             next_row += series_every;
         }
-        let snapped = last || (snap_every > 0.0 && t >= next_snap - 0.5 * dt);
+        let snapped = output_due(last, snap_every, next_snap, t, dt);
         if snapped {
             writer.snapshot(solver)?;
             writer.series.write(&files.series_csv())?;
@@ -550,6 +553,7 @@ pub fn run_with(
             steps: total.max(k),
             time: t,
             t_end,
+            output: snapped,
         });
         if last {
             break;
@@ -693,6 +697,13 @@ pub(crate) fn ends_here(planned: Option<u64>, k: u64, t: f64, t_end: f64, dt: f6
         Some(n) => k >= n,
         None => t >= t_end - 1e-9 * dt,
     }
+}
+
+/// Whether the step that reached time `t` (with step `dt`) is an output:
+/// the last, or the first at or past the next output time `next` when
+/// outputs come every `every` seconds (`0`: only the first and last).
+pub(crate) fn output_due(last: bool, every: f64, next: f64, t: f64, dt: f64) -> bool {
+    last || (every > 0.0 && t >= next - 0.5 * dt)
 }
 
 fn steps_to(left: f64, dt: f64) -> u64 {

@@ -89,9 +89,12 @@ fn a_law_of_ones_own_runs_with_no_law_registered_and_the_observer_sees_every_ste
         .unwrap_or_else(|e| panic!("{e}"));
     assert_eq!(built.info.materials, ["block (hooke, 64 particles)"]);
     let planned = built.planned_steps.expect("a fixed step");
-    let (mut seen, mut lowest) = (0u64, f64::INFINITY);
+    let (mut seen, mut lowest, mut outputs) = (0u64, f64::INFINITY, Vec::new());
     let steps = run_in_memory(&mut built, &mut |p, solver| {
         seen += 1;
+        if p.output {
+            outputs.push(p.step);
+        }
         assert_eq!(p.step, seen);
         let o = solver.observe();
         lowest = lowest.min(o.centre_of_mass.y);
@@ -104,6 +107,8 @@ fn a_law_of_ones_own_runs_with_no_law_registered_and_the_observer_sees_every_ste
     })
     .unwrap();
     assert_eq!((steps, seen), (planned, planned));
+    // `output.every` 0: the last step is the one output.
+    assert_eq!(outputs, [planned]);
     // It fell onto the floor (its centre from 0.2 m) and bounced: MPM's
     // contact begins when the block's cells reach the floor's nodes, one
     // cell (0.1 m) above it, and the elastic block on the smooth floor

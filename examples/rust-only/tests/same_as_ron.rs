@@ -25,12 +25,15 @@ fn from_rust() -> Built {
         .unwrap_or_else(|e| panic!("{e}"))
 }
 
-/// The discharged mass after every step, and the particles' positions
-/// at the end, as bits.
-fn trace(built: &mut Built) -> (Vec<u64>, Vec<[u64; 2]>) {
-    let mut discharged = Vec::new();
-    mpm_io::run_in_memory(built, &mut |_, solver| {
+/// The discharged mass after every step, the steps that are outputs,
+/// and the particles' positions at the end, as bits.
+fn trace(built: &mut Built) -> (Vec<u64>, Vec<u64>, Vec<[u64; 2]>) {
+    let (mut discharged, mut outputs) = (Vec::new(), Vec::new());
+    mpm_io::run_in_memory(built, &mut |p, solver| {
         discharged.push(solver.mass_discharged().to_bits());
+        if p.output {
+            outputs.push(p.step);
+        }
         ControlFlow::Continue(())
     })
     .unwrap_or_else(|e| panic!("{e}"));
@@ -39,7 +42,7 @@ fn trace(built: &mut Built) -> (Vec<u64>, Vec<[u64; 2]>) {
         .iter()
         .map(|p| [p.x.to_bits(), p.y.to_bits()])
         .collect();
-    (discharged, positions)
+    (discharged, outputs, positions)
 }
 
 #[test]
@@ -51,6 +54,8 @@ fn the_rust_silo_runs_as_its_ron_file_bit_for_bit() {
     assert_eq!(a.beverloo.map(f64::to_bits), b.beverloo.map(f64::to_bits));
     let (ta, tb) = (trace(&mut a), trace(&mut b));
     assert_eq!(ta.0.len(), 2400, "0.3 s in steps of 1.25e-4 s");
+    // Outputs every 0.25 s, and the last step.
+    assert_eq!(ta.1, [2000, 2400]);
     let gone = f64::from_bits(*ta.0.last().unwrap());
     println!(
         "{} particles, {gone:.3} kg/m discharged in 0.3 s",
