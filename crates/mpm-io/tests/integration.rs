@@ -24,6 +24,7 @@ mod gate_schedule;
 mod geometry_file;
 mod geometry_refusals;
 mod gmsh_mesh;
+mod import_graph;
 mod initial_state;
 mod message_words;
 mod outlets;
