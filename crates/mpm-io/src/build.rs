@@ -13,6 +13,7 @@ use mpm_core::{
 };
 use mpm_mesh::{Bilinear, Gimp, Mesh, QuadGrid, SmoothTri, TriMesh, Vec2};
 
+use crate::coords::tolerance;
 use crate::error::{BuildError, ErrorKind, Location, Part, ScenarioError};
 use crate::fill::{seeds_on, shape_polygon};
 use crate::geometry_checks::{check_apart, check_inside, check_simple, Corners};
@@ -1111,10 +1112,6 @@ fn check_initial(
     }
 }
 
-pub(crate) fn points(p: &[Point]) -> Vec<Vec2> {
-    p.iter().map(|&(x, y)| Vec2::new(x, y)).collect()
-}
-
 /// That there is no material `name` among `materials`, and which there are.
 fn no_material(name: &str, materials: &[MaterialSpec]) -> String {
     if materials.is_empty() {
@@ -1188,12 +1185,6 @@ fn initial_velocity(v: VelocitySpec, x: Vec2) -> Vec2 {
             wavenumber,
         } => Vec2::new(amplitude * (wavenumber * x.x).sin(), 0.0),
     }
-}
-
-/// A tolerance for matching nodes to regions: a millionth of the mesh size.
-pub(crate) fn tolerance(mesh: &TriMesh) -> f64 {
-    let (lo, hi) = mesh.bounding_box();
-    1e-6 * (hi - lo).norm()
 }
 
 fn in_region(r: &Region, x: Vec2, tol: f64) -> bool {

@@ -8,7 +8,7 @@
 
 use mpm_mesh::{overlap_area, reach_outside, self_crossing, TriMesh, Vec2};
 
-use crate::build::points;
+use crate::coords::{points, tolerance};
 use crate::error::BuildError;
 use crate::locate::KeyPath;
 use crate::scenario::Point;
@@ -84,7 +84,7 @@ pub(crate) fn check_inside(
     voids: &[Vec<Vec2>],
     at: &KeyPath,
 ) -> Result<(), BuildError> {
-    let Some(r) = reach_outside(mesh, polygon, voids, crate::build::tolerance(mesh)) else {
+    let Some(r) = reach_outside(mesh, polygon, voids, tolerance(mesh)) else {
         return Ok(());
     };
     let how_far = if r.distance.is_finite() {

@@ -9,6 +9,7 @@ pub mod build;
 pub mod builder;
 pub mod checkpoint;
 pub mod conventions;
+pub(crate) mod coords;
 pub mod cost;
 pub mod design_report;
 pub mod design_view;

@@ -7,7 +7,7 @@
 use mpm_core::{Kinematics, LostParticles};
 use mpm_mesh::{DomainPart, Vec2};
 
-use crate::build::points;
+use crate::coords::points;
 use crate::error::BuildError;
 use crate::key_path;
 use crate::locate::{Key, KeyPath};

@@ -14,7 +14,7 @@ use mpm_mesh::polygon::{mesh_polygon, MeshOptions, PolygonDomain, MAX_ESTIMATED_
 use mpm_mesh::structured::{rectangle, Diagonal};
 use mpm_mesh::{DomainPart, MeshError, Polyline, TriMesh, Vec2};
 
-use crate::build::{points, tolerance};
+use crate::coords::{points, tolerance};
 use crate::error::BuildError;
 use crate::geometry_checks::{check_simple, short, Corners};
 use crate::locate::KeyPath;

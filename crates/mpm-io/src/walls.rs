@@ -15,7 +15,7 @@ use mpm_contact::{ContactLaw, Smooth, Wall, WallContext, WallError, WallPass};
 use mpm_core::Kinematics;
 use mpm_mesh::{TriMesh, Vec2};
 
-use crate::build::{points, tolerance};
+use crate::coords::{points, tolerance};
 use crate::error::{BuildError, ErrorKind, ScenarioError};
 use crate::geometry_checks::short;
 use crate::key_path;
