@@ -15,13 +15,13 @@ use mpm_mesh::{Bilinear, Gimp, Mesh, QuadGrid, SmoothTri, TriMesh, Vec2};
 
 use crate::coords::tolerance;
 use crate::error::{BuildError, ErrorKind, Location, Part, ScenarioError};
-use crate::fill::{seeds_on, shape_polygon};
+use crate::fill::shape_polygon;
 use crate::geometry_checks::{check_apart, check_inside, check_simple, Corners};
 use crate::key_path;
 use crate::locate::{Key, KeyPath};
 use crate::output::OwnedParticleFrame;
 use crate::registry::{Laws, MaterialRegistry};
-use crate::run_mesh::RunMesh;
+use crate::run_mesh::{seeds_on, RunMesh};
 use crate::scenario::*;
 use crate::scene::scene;
 use crate::scene::Scene;

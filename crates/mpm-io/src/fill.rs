@@ -4,7 +4,6 @@
 use mpm_mesh::polygon::point_in_loop as contains;
 use mpm_mesh::{signed_area, Mesh, TriMesh, Vec2};
 
-use crate::run_mesh::RunMesh;
 use crate::scenario::{FillSpec, ShapeSpec};
 
 /// The most particles a filling source may release: a thousand times the
@@ -68,18 +67,19 @@ pub fn shape_polygon(shape: &ShapeSpec) -> Vec<Vec2> {
 /// Particle seeds for `fill` inside `poly` on the scene's triangles `tri`,
 /// none inside `voids` (holes the shape covers, which have no cells).
 pub fn seeds(tri: &TriMesh, poly: &[Vec2], voids: &[Vec<Vec2>], fill: FillSpec) -> Vec<Seed> {
-    seeds_on(tri, poly, voids, fill)
+    seeds_with(|poly, n| per_triangle(tri, poly, n), poly, voids, fill)
 }
 
-/// [`seeds`] for a run on `mesh` (a `PerElement` fill fills its cells).
-pub(crate) fn seeds_on<M: RunMesh>(
-    mesh: &M,
+/// [`seeds`] with `per_element(poly, n)` the seeds of a `PerElement(n)`
+/// fill (the cells of the mesh a run is on: `run_mesh::seeds_on`).
+pub(crate) fn seeds_with(
+    per_element: impl FnOnce(&[Vec2], usize) -> Vec<Seed>,
     poly: &[Vec2],
     voids: &[Vec<Vec2>],
     fill: FillSpec,
 ) -> Vec<Seed> {
     match fill {
-        FillSpec::PerElement(n) => mesh.per_element(poly, n as usize),
+        FillSpec::PerElement(n) => per_element(poly, n as usize),
         FillSpec::Spacing(h) => {
             let mut s = lattice(poly, h);
             s.retain(|s| !voids.iter().any(|v| contains(v, s.position)));

@@ -14,9 +14,20 @@ use mpm_mesh::polygon::point_in_loop as contains;
 use mpm_mesh::{Bilinear, Gimp, Mesh, QuadGrid, QuadShape, SmoothTri, TriMesh, Vec2};
 
 use crate::error::BuildError;
-use crate::fill::{per_triangle, Seed};
+use crate::fill::{per_triangle, seeds_with, Seed};
 use crate::key_path;
-use crate::scenario::{ElementKind, MeshSpec, ShapeKind};
+use crate::scenario::{ElementKind, FillSpec, MeshSpec, ShapeKind};
+
+/// [`crate::fill::seeds`] for a run on `mesh` (a `PerElement` fill fills
+/// its cells).
+pub(crate) fn seeds_on<M: RunMesh>(
+    mesh: &M,
+    poly: &[Vec2],
+    voids: &[Vec<Vec2>],
+    fill: FillSpec,
+) -> Vec<Seed> {
+    seeds_with(|poly, n| mesh.per_element(poly, n), poly, voids, fill)
+}
 
 /// A mesh a scenario can run on.
 pub(crate) trait RunMesh: Mesh + Clone + 'static {
