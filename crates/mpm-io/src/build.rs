@@ -1083,7 +1083,7 @@ fn law_group(
 ) -> Result<Box<dyn mpm_core::MaterialGroup>, ScenarioError> {
     match law {
         MaterialLaw::Ron(raw) => {
-            crate::registry::resolve(registry, ctx.text, ctx.file, raw.get_ron(), |n, p| {
+            crate::law_lookup::resolve(registry, ctx.text, ctx.file, raw.get_ron(), |n, p| {
                 registry.group(n, p, id, density)
             })
         }
@@ -1104,7 +1104,7 @@ fn check_initial(
     let mut stresses = inits.iter().map(|i| i.stress);
     match law {
         MaterialLaw::Ron(raw) => {
-            crate::registry::resolve(registry, ctx.text, ctx.file, raw.get_ron(), |n, p| {
+            crate::law_lookup::resolve(registry, ctx.text, ctx.file, raw.get_ron(), |n, p| {
                 registry.check_initial(n, p, density, stresses)
             })
         }

@@ -16,10 +16,11 @@ use mpm_constitutive::{
 };
 
 use crate::error::{location_of, Location, ScenarioError};
+use crate::law_lookup::resolve;
 #[cfg(feature = "figures")]
 use crate::output::{draw_two_panel, LineChart, LineStyle, Series2};
 use crate::output::{OutputError, RunLayout, Series};
-use crate::registry::{resolve, MaterialRegistry};
+use crate::registry::MaterialRegistry;
 use crate::scenario::MaterialSpec;
 
 /// Columns of `element.csv`; the simple-shear path adds

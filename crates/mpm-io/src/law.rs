@@ -91,7 +91,7 @@ impl<P: WallLawParams + Send + Sync> GivenWallLaw for P {
         open_at: Option<f64>,
     ) -> Result<Box<dyn WallPass>, String> {
         let law = self.build(context).map_err(|e| e.to_string())?;
-        Ok(crate::walls::gated(
+        Ok(crate::wall_laws::gated(
             mpm_contact::Wall::new(name, law, nodes),
             open_at.map(|t| vec![t]),
         ))
@@ -157,7 +157,7 @@ impl<'a> WallLaw<'a> {
     /// [`GivenWallLaw::law_name`].
     pub fn name(&self) -> &str {
         match self {
-            WallLaw::Ron(raw) => crate::registry::split_law(raw.get_ron()).0,
+            WallLaw::Ron(raw) => crate::law_lookup::split_law(raw.get_ron()).0,
             WallLaw::Given(law) => law.law_name(),
         }
     }

@@ -23,6 +23,7 @@ pub mod flow_mode;
 pub mod gate;
 pub(crate) mod geometry_checks;
 pub mod law;
+pub(crate) mod law_lookup;
 pub mod locate;
 pub mod outlet_flow;
 pub mod outlets_report;

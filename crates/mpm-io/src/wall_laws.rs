@@ -18,9 +18,9 @@ use std::sync::LazyLock;
 use mpm_contact::params::{
     MomentumCoulombParams, PenaltyCoulombParams, RoughParams, SmoothParams, SymmetryParams,
 };
-use mpm_contact::{WallContext, WallLawParams, WallNode, WallPass};
+use mpm_contact::{ContactLaw, Wall, WallContext, WallLawParams, WallNode, WallPass};
 
-use crate::registry::{parse_params, LawError, LawNames, Table};
+use crate::law_lookup::{parse_params, LawError, LawNames, Table};
 
 /// What the registry keeps per law, its type erased; each method
 /// monomorphises the work over it.
@@ -53,7 +53,7 @@ impl<P: WallLawParams> WallLawEntry for Entry<P> {
         open_at: Option<f64>,
     ) -> Result<Box<dyn WallPass>, LawError> {
         let law = parse_params::<P>(params)?.build(context).map_err(invalid)?;
-        Ok(crate::walls::gated(
+        Ok(gated(
             mpm_contact::Wall::new(name, law, nodes),
             open_at.map(|t| vec![t]),
         ))
@@ -150,5 +150,17 @@ impl LawNames for WallLawRegistry {
     const EXAMPLE: &'static str = "PenaltyCoulomb(friction_angle: 20.0)";
     fn law_names(&self) -> Vec<&str> {
         self.names().collect()
+    }
+}
+
+/// `w` boxed, as a gate with the switch times `switches` if given
+/// ([`Wall::switching_at`]).
+pub(crate) fn gated<L: ContactLaw + 'static>(
+    w: Wall<L>,
+    switches: Option<Vec<f64>>,
+) -> Box<dyn WallPass> {
+    match switches {
+        Some(times) => Box::new(w.switching_at(times)),
+        None => Box::new(w),
     }
 }

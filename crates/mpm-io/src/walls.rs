@@ -11,7 +11,7 @@
 use std::marker::PhantomData;
 use std::path::Path;
 
-use mpm_contact::{ContactLaw, Smooth, Wall, WallContext, WallError, WallPass};
+use mpm_contact::{Smooth, Wall, WallContext, WallError, WallPass};
 use mpm_core::Kinematics;
 use mpm_mesh::{TriMesh, Vec2};
 
@@ -20,12 +20,12 @@ use crate::error::{BuildError, ErrorKind, ScenarioError};
 use crate::geometry_checks::short;
 use crate::key_path;
 use crate::law::WallLaw;
+use crate::law_lookup::resolve;
 use crate::locate::KeyPath;
-use crate::registry::resolve;
 use crate::scenario::{Point, WallSpec};
 use crate::scene::wall_name;
 use crate::silo::SiloSpec;
-use crate::wall_laws::WallLawRegistry;
+use crate::wall_laws::{gated, WallLawRegistry};
 
 /// The name of a silo's outlet gate among the walls (of its first
 /// outlet's: [`gate_name`]).
@@ -217,18 +217,6 @@ pub(crate) fn silo_wall_friction(
         e.message = format!("silo.wall: {}", e.message);
         e
     })
-}
-
-/// `w` boxed, as a gate with the switch times `switches` if given
-/// ([`Wall::switching_at`]).
-pub(crate) fn gated<L: ContactLaw + 'static>(
-    w: Wall<L>,
-    switches: Option<Vec<f64>>,
-) -> Box<dyn WallPass> {
-    match switches {
-        Some(times) => Box::new(w.switching_at(times)),
-        None => Box::new(w),
-    }
 }
 
 /// The mass of a node whose surrounding cells are full of material of

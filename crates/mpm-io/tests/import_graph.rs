@@ -49,12 +49,10 @@ const ALLOWED: &[&[&str]] = &[&[
     "fill",
     "flow_mode",
     "geometry_checks",
-    "law",
     "output::design_loads",
     "output::summary_read",
     "output::tractions_read",
     "plausible",
-    "registry",
     "run",
     "run_mesh",
     "same_setup",
@@ -66,7 +64,6 @@ const ALLOWED: &[&[&str]] = &[&[
     "solver_settings",
     "switch_pressure",
     "value_checks",
-    "wall_laws",
     "walls",
 ]];
 
