@@ -26,6 +26,7 @@
 //! (see [`vtu`]), which ParaView and VTK read directly.
 
 pub mod atomic;
+mod design_file;
 pub mod design_loads;
 mod error;
 pub mod folder;
