@@ -1379,7 +1379,7 @@ fn closures<K: Kinematics>(
                 .as_ref()
                 .is_some_and(|times| mpm_contact::is_closed(times, t0))
         })
-        .map(|(k, m)| walls.gate(&crate::walls::gate_name(k), m.a, m.b, vec![f64::INFINITY]))
+        .map(|(k, m)| walls.gate(&crate::gate::gate_name(k), m.a, m.b, vec![f64::INFINITY]))
         .collect()
 }
 

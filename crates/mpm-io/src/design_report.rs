@@ -348,7 +348,7 @@ pub fn design_section(run_dir: &Path) -> Result<String, OutputError> {
         crate::output::read_geometry(&layout.geometry_json())?
             .walls
             .into_iter()
-            .find(|w| w.name == crate::walls::GATE)
+            .find(|w| w.name == crate::gate::GATE)
             .and_then(|w| w.open_at)
     } else {
         None

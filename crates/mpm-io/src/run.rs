@@ -650,7 +650,7 @@ pub fn run_with(
                 .geometry
                 .walls
                 .iter()
-                .filter(|w| crate::walls::is_gate(&w.name))
+                .filter(|w| crate::gate::is_gate(&w.name))
                 .filter_map(|w| w.open_at)
                 .reduce(f64::min)
                 .unwrap_or(0.0),

@@ -10,6 +10,8 @@
 pub use crate::law::{MaterialLaw, WallLaw};
 use serde::Deserialize;
 
+use crate::gate::GateSwitch;
+
 /// `(x, y)` in metres.
 pub type Point = (f64, f64);
 
@@ -35,7 +37,7 @@ pub struct Scenario<'a> {
     /// A silo built from a few numbers: its mesh, walls, outlet and fill
     /// (see `silo.rs`); `mesh`, `walls`, `bodies`, … add to it.
     #[serde(default, borrow)]
-    pub silo: Option<crate::silo::SiloSpec<'a>>,
+    pub silo: Option<SiloSpec<'a>>,
     #[serde(borrow)]
     pub materials: Vec<MaterialSpec<'a>>,
     #[serde(default)]
@@ -739,4 +741,170 @@ fn five() -> u32 {
 
 fn tight() -> f64 {
     1e-8
+}
+
+// The silo block (`silo: Some((…))`), which `crate::silo` expands.
+
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SiloSpec<'a> {
+    /// `Whole`, `Half` (plane strain, symmetric about `x = 0`) or
+    /// `Axisymmetric` (must match the scenario's kinematics).
+    pub model: SiloModel,
+    /// Half the bin's width, or its radius (m).
+    pub half_width: f64,
+    /// Height of the vertical walls' top above the outlet level (m).
+    pub height: f64,
+    /// Half the outlet slot's width, or the outlet's radius (m): one
+    /// outlet, centred on `x = 0` (instead of `outlets`).
+    #[serde(default)]
+    pub outlet: Option<f64>,
+    /// The outlets of a whole plane model, from left to right, each with
+    /// its centre, half-width and gate (instead of `outlet`).
+    #[serde(default)]
+    pub outlets: Vec<SiloOutlet>,
+    /// A hopper between the outlet and the vertical walls; flat bottom if
+    /// absent.
+    #[serde(default)]
+    pub hopper: Option<HopperSpec>,
+    /// Depth of the catch region below the outlet (m).
+    pub catch_depth: f64,
+    /// Inserts: polygons that are holes in the domain, with walls. In a
+    /// half or axisymmetric model an insert may stand on the axis (an edge
+    /// on `x = 0`).
+    #[serde(default)]
+    pub inserts: Vec<Vec<Point>>,
+    /// Thin partitions (silo-in-silo tubes): polylines with walls on both
+    /// faces.
+    #[serde(default)]
+    pub partitions: Vec<Vec<Point>>,
+    /// Target element size (m) and smallest angle (°) of the mesh.
+    pub size: f64,
+    #[serde(default = "default_min_angle")]
+    pub min_angle: f64,
+    /// Every wall and boundary piece divided evenly (`⌈ℓ / h⌉` equal
+    /// edges), none split by the mesh's refinement
+    /// ([`mpm_mesh::MeshOptions::even_boundary`]): the wall nodes stand at
+    /// equal spacing, and the wall pressures in flow scatter less from node
+    /// to node (docs/accuracy-vs-speed.md §Wall pressures node to node).
+    /// Default `false`.
+    #[serde(default)]
+    pub even_boundary: bool,
+    /// The contact law of every wall (bin, hopper, bottom, inserts,
+    /// partitions), from the wall-law registry as a wall's `law:`.
+    #[serde(borrow)]
+    pub wall: WallLaw<'a>,
+    /// A gate closes the outlet until this time (s).
+    #[serde(default)]
+    pub gate_open_at: Option<f64>,
+    /// The gate's schedule: closed at first, then `[Open(t0), Close(t1),
+    /// Open(t2), …]` ([`crate::gate`]; instead of `gate_open_at`).
+    #[serde(default)]
+    pub gate: Option<Vec<GateSwitch>>,
+    /// The fill at the start; `None` (or left out): the silo starts empty,
+    /// to be filled by the scenario's `sources`.
+    #[serde(default)]
+    pub fill: Option<SiloFill>,
+    /// Flow-rate window and averaging interval (see `OutletSpec`).
+    #[serde(default = "default_flow_window")]
+    pub flow_window: f64,
+    #[serde(default)]
+    pub mean_over: Option<(f64, f64)>,
+    /// The solid's values for the design view's code pressures
+    /// (docs/design-loads.md); read only by the design view, never by the
+    /// run.
+    #[serde(default)]
+    pub design: Option<DesignSpec>,
+}
+
+impl SiloSpec<'_> {
+    /// The outlets' outer edges: the `x` of the first one's left edge and
+    /// of the last one's right edge, `(−outlet, outlet)` for one central
+    /// outlet (as written: [`expand`](crate::silo::expand) checks them;
+    /// `(0, 0)` for none).
+    pub fn outlet_edges(&self) -> (f64, f64) {
+        match (self.outlet, self.outlets.first(), self.outlets.last()) {
+            (Some(b), ..) => (-b, b),
+            (None, Some(first), Some(last)) => (
+                first.centre - first.half_width,
+                last.centre + last.half_width,
+            ),
+            _ => (0.0, 0.0),
+        }
+    }
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+pub enum SiloModel {
+    Whole,
+    Half,
+    Axisymmetric,
+}
+
+/// One outlet of `silo.outlets`.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SiloOutlet {
+    /// The slot's centre (`x`, m).
+    pub centre: f64,
+    /// Half the slot's width (m).
+    pub half_width: f64,
+    /// This outlet's gate, `[Open(t0), Close(t1), …]` as `silo.gate`; the
+    /// silo's `gate` or `gate_open_at` if left out.
+    #[serde(default)]
+    pub gate: Option<Vec<GateSwitch>>,
+}
+
+#[derive(Debug, Clone, Copy, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct HopperSpec {
+    /// Height of the hopper's top (the transition) above the outlet (m).
+    pub height: f64,
+}
+
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SiloFill {
+    pub material: String,
+    /// Height of the fill's level surface above the outlet (m).
+    pub height: f64,
+    pub fill: FillSpec,
+    #[serde(default = "ten")]
+    pub layers: u32,
+    #[serde(default)]
+    pub stress: InitialStress,
+}
+
+fn ten() -> u32 {
+    10
+}
+
+/// `silo.design`: the solid's values for the code's pressures that the
+/// scenario does not give elsewhere (all optional).
+#[derive(Debug, Clone, Copy, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DesignSpec {
+    /// The lateral pressure ratio's mean value `K_m`; default
+    /// `1.1 (1 − sin φ_i)`.
+    #[serde(default)]
+    pub k: Option<f64>,
+    /// The angle of internal friction `φ_i` (°); default the fill's
+    /// initial stress's `friction_angle`.
+    #[serde(default)]
+    pub friction_angle: Option<f64>,
+    /// The angle of repose `φ_r` (°); default `φ_i`.
+    #[serde(default)]
+    pub repose_angle: Option<f64>,
+    /// The conversion factors (≥ 1; default 1: mean values only).
+    #[serde(default = "one_factor")]
+    pub a_k: f64,
+    #[serde(default = "one_factor")]
+    pub a_mu: f64,
+    #[serde(default = "one_factor")]
+    pub a_phi: f64,
+}
+
+/// A conversion factor left out: 1.
+fn one_factor() -> f64 {
+    1.0
 }

@@ -14,7 +14,6 @@
 //! beside it.
 
 use mpm_core::design_loads::{DesignLoads, Factors, Hopper, Section, SiloData};
-use serde::Deserialize;
 
 use crate::error::BuildError;
 use crate::key_path;
@@ -22,34 +21,7 @@ use crate::output::{DesignFile, DesignSilo};
 use crate::scenario::{InitialStress, Scenario};
 use crate::silo::{SiloModel, SiloSpec};
 
-/// `silo.design`: the solid's values for the code's pressures that the
-/// scenario does not give elsewhere (all optional).
-#[derive(Debug, Clone, Copy, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct DesignSpec {
-    /// The lateral pressure ratio's mean value `K_m`; default
-    /// `1.1 (1 − sin φ_i)`.
-    #[serde(default)]
-    pub k: Option<f64>,
-    /// The angle of internal friction `φ_i` (°); default the fill's
-    /// initial stress's `friction_angle`.
-    #[serde(default)]
-    pub friction_angle: Option<f64>,
-    /// The angle of repose `φ_r` (°); default `φ_i`.
-    #[serde(default)]
-    pub repose_angle: Option<f64>,
-    /// The conversion factors (≥ 1; default 1: mean values only).
-    #[serde(default = "one")]
-    pub a_k: f64,
-    #[serde(default = "one")]
-    pub a_mu: f64,
-    #[serde(default = "one")]
-    pub a_phi: f64,
-}
-
-fn one() -> f64 {
-    1.0
-}
+pub use crate::scenario::DesignSpec;
 
 /// The names the silo builder gives the bin's walls.
 fn bin_walls(model: SiloModel) -> Vec<String> {

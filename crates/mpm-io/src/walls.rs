@@ -27,25 +27,6 @@ use crate::scene::wall_name;
 use crate::silo::SiloSpec;
 use crate::wall_laws::{gated, WallLawRegistry};
 
-/// The name of a silo's outlet gate among the walls (of its first
-/// outlet's: [`gate_name`]).
-pub(crate) const GATE: &str = "gate";
-
-/// The name of the gate of a silo's outlet `k` among the walls: [`GATE`]
-/// for the first outlet's, `gate{k}` for another's.
-pub(crate) fn gate_name(k: usize) -> String {
-    match k {
-        0 => GATE.into(),
-        k => format!("{GATE}{k}"),
-    }
-}
-
-/// Whether `name` is the name of an outlet's gate ([`gate_name`]).
-pub(crate) fn is_gate(name: &str) -> bool {
-    name.strip_prefix(GATE)
-        .is_some_and(|k| k.is_empty() || k.parse::<usize>().is_ok_and(|k| k > 0))
-}
-
 /// What every wall of one scenario is built with, for kinematics `K`.
 pub(crate) struct Walls<'a, K> {
     mesh: &'a TriMesh,
