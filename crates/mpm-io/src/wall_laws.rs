@@ -18,7 +18,7 @@ use std::sync::LazyLock;
 use mpm_contact::params::{
     MomentumCoulombParams, PenaltyCoulombParams, RoughParams, SmoothParams, SymmetryParams,
 };
-use mpm_contact::{ContactLaw, Wall, WallContext, WallLawParams, WallNode, WallPass};
+use mpm_contact::{Wall, WallContext, WallLawParams, WallNode, WallPass};
 
 use crate::law_lookup::{parse_params, LawError, LawNames, Table};
 
@@ -155,7 +155,7 @@ impl LawNames for WallLawRegistry {
 
 /// `w` boxed, as a gate with the switch times `switches` if given
 /// ([`Wall::switching_at`]).
-pub(crate) fn gated<L: ContactLaw + 'static>(
+pub(crate) fn gated<L: mpm_contact::ContactLaw + 'static>(
     w: Wall<L>,
     switches: Option<Vec<f64>>,
 ) -> Box<dyn WallPass> {
