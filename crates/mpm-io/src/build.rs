@@ -13,14 +13,15 @@ use mpm_core::{
 };
 use mpm_mesh::{Bilinear, Gimp, Mesh, QuadGrid, SmoothTri, TriMesh, Vec2};
 
+use crate::coords::tolerance;
 use crate::error::{BuildError, ErrorKind, Location, Part, ScenarioError};
-use crate::fill::{seeds_on, shape_polygon};
+use crate::fill::shape_polygon;
 use crate::geometry_checks::{check_apart, check_inside, check_simple, Corners};
 use crate::key_path;
 use crate::locate::{Key, KeyPath};
 use crate::output::OwnedParticleFrame;
 use crate::registry::{Laws, MaterialRegistry};
-use crate::run_mesh::RunMesh;
+use crate::run_mesh::{seeds_on, RunMesh};
 use crate::scenario::*;
 use crate::scene::scene;
 use crate::scene::Scene;
@@ -1295,7 +1296,7 @@ fn law_group(
 ) -> Result<Box<dyn mpm_core::MaterialGroup>, ScenarioError> {
     match law {
         MaterialLaw::Ron(raw) => {
-            crate::registry::resolve(registry, ctx.text, ctx.file, raw.get_ron(), |n, p| {
+            crate::law_lookup::resolve(registry, ctx.text, ctx.file, raw.get_ron(), |n, p| {
                 registry.group(n, p, id, density)
             })
         }
@@ -1316,16 +1317,12 @@ fn check_initial(
     let mut stresses = inits.iter().map(|i| i.stress);
     match law {
         MaterialLaw::Ron(raw) => {
-            crate::registry::resolve(registry, ctx.text, ctx.file, raw.get_ron(), |n, p| {
+            crate::law_lookup::resolve(registry, ctx.text, ctx.file, raw.get_ron(), |n, p| {
                 registry.check_initial(n, p, density, stresses)
             })
         }
         MaterialLaw::Given(law) => Ok(law.check_initial(density, &mut stresses)),
     }
-}
-
-pub(crate) fn points(p: &[Point]) -> Vec<Vec2> {
-    p.iter().map(|&(x, y)| Vec2::new(x, y)).collect()
 }
 
 /// That there is no material `name` among `materials`, and which there are.
@@ -1401,12 +1398,6 @@ fn initial_velocity(v: VelocitySpec, x: Vec2) -> Vec2 {
             wavenumber,
         } => Vec2::new(amplitude * (wavenumber * x.x).sin(), 0.0),
     }
-}
-
-/// A tolerance for matching nodes to regions: a millionth of the mesh size.
-pub(crate) fn tolerance(mesh: &TriMesh) -> f64 {
-    let (lo, hi) = mesh.bounding_box();
-    1e-6 * (hi - lo).norm()
 }
 
 fn in_region(r: &Region, x: Vec2, tol: f64) -> bool {
@@ -1601,7 +1592,7 @@ fn closures<K: Kinematics>(
                 .as_ref()
                 .is_some_and(|times| mpm_contact::is_closed(times, t0))
         })
-        .map(|(k, m)| walls.gate(&crate::walls::gate_name(k), m.a, m.b, vec![f64::INFINITY]))
+        .map(|(k, m)| walls.gate(&crate::gate::gate_name(k), m.a, m.b, vec![f64::INFINITY]))
         .collect()
 }
 

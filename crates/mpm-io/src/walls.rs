@@ -11,40 +11,21 @@
 use std::marker::PhantomData;
 use std::path::Path;
 
-use mpm_contact::{ContactLaw, Smooth, Wall, WallContext, WallError, WallPass};
+use mpm_contact::{Smooth, Wall, WallContext, WallError, WallPass};
 use mpm_core::Kinematics;
 use mpm_mesh::{TriMesh, Vec2};
 
-use crate::build::{points, tolerance};
+use crate::coords::{points, tolerance};
 use crate::error::{BuildError, ErrorKind, ScenarioError};
 use crate::geometry_checks::short;
 use crate::key_path;
 use crate::law::WallLaw;
+use crate::law_lookup::resolve;
 use crate::locate::KeyPath;
-use crate::registry::resolve;
 use crate::scenario::{Point, WallSpec};
 use crate::scene::wall_name;
 use crate::silo::SiloSpec;
-use crate::wall_laws::WallLawRegistry;
-
-/// The name of a silo's outlet gate among the walls (of its first
-/// outlet's: [`gate_name`]).
-pub(crate) const GATE: &str = "gate";
-
-/// The name of the gate of a silo's outlet `k` among the walls: [`GATE`]
-/// for the first outlet's, `gate{k}` for another's.
-pub(crate) fn gate_name(k: usize) -> String {
-    match k {
-        0 => GATE.into(),
-        k => format!("{GATE}{k}"),
-    }
-}
-
-/// Whether `name` is the name of an outlet's gate ([`gate_name`]).
-pub(crate) fn is_gate(name: &str) -> bool {
-    name.strip_prefix(GATE)
-        .is_some_and(|k| k.is_empty() || k.parse::<usize>().is_ok_and(|k| k > 0))
-}
+use crate::wall_laws::{gated, WallLawRegistry};
 
 /// What every wall of one scenario is built with, for kinematics `K`.
 pub(crate) struct Walls<'a, K> {
@@ -217,18 +198,6 @@ pub(crate) fn silo_wall_friction(
         e.message = format!("silo.wall: {}", e.message);
         e
     })
-}
-
-/// `w` boxed, as a gate with the switch times `switches` if given
-/// ([`Wall::switching_at`]).
-pub(crate) fn gated<L: ContactLaw + 'static>(
-    w: Wall<L>,
-    switches: Option<Vec<f64>>,
-) -> Box<dyn WallPass> {
-    match switches {
-        Some(times) => Box::new(w.switching_at(times)),
-        None => Box::new(w),
-    }
 }
 
 /// The mass of a node whose surrounding cells are full of material of
