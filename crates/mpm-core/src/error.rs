@@ -60,6 +60,63 @@ pub enum StepError {
     },
 }
 
+/// A parameter of [`SolverParams`](crate::SolverParams) that
+/// [`SolverParams::validate`](crate::SolverParams::validate) refuses; its
+/// `Display` is the field's name.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[non_exhaustive]
+pub enum Param {
+    /// `gravity` (a component not finite).
+    Gravity,
+    /// `relative_mass_cutoff`.
+    RelativeMassCutoff,
+    /// `density_floor`.
+    DensityFloor,
+    /// `gravity_ramp`.
+    GravityRamp,
+    /// `damping_until`.
+    DampingUntil,
+    /// `damping`'s local `α`.
+    LocalDamping,
+    /// `damping`'s viscous coefficient.
+    ViscousDamping,
+    /// `density_relaxation` out of range.
+    DensityRelaxation,
+    /// `density_relaxation` on without the nodal average.
+    DensityRelaxationWithoutNodalAverage,
+    /// `gap_closing.time`.
+    GapClosingTime,
+    /// `gap_closing.tolerance`.
+    GapClosingTolerance,
+    /// `gap_closing` on without the nodal average.
+    GapClosingWithoutNodalAverage,
+    /// `mass`'s nearly consistent `α`.
+    MassAlpha,
+    /// `mass`'s nearly consistent sweeps.
+    MassIterations,
+}
+
+impl std::fmt::Display for Param {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            Param::Gravity => "gravity",
+            Param::RelativeMassCutoff => "relative_mass_cutoff",
+            Param::DensityFloor => "density_floor",
+            Param::GravityRamp => "gravity_ramp",
+            Param::DampingUntil => "damping_until",
+            Param::LocalDamping => "damping (local α)",
+            Param::ViscousDamping => "damping (viscous coefficient)",
+            Param::DensityRelaxation | Param::DensityRelaxationWithoutNodalAverage => {
+                "density_relaxation"
+            }
+            Param::GapClosingTime | Param::GapClosingWithoutNodalAverage => "gap_closing.time",
+            Param::GapClosingTolerance => "gap_closing.tolerance",
+            Param::MassAlpha => "mass (nearly consistent α)",
+            Param::MassIterations => "mass (nearly consistent iterations)",
+        })
+    }
+}
+
 /// Which stability check a particle failed ([`StepError::Unstable`]);
 /// its `Display` says it in words (`its stress is not finite`).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -140,10 +197,10 @@ pub enum SetupError {
     #[error("the time step must be positive and finite (got {0})")]
     BadTimeStep(f64),
     /// A solver parameter outside its range ([`SolverParams::validate`](crate::SolverParams::validate)).
-    #[error("the solver's {name} must be {range} (got {value})")]
+    #[error("the solver's {param} must be {range} (got {value})")]
     BadParameter {
-        /// Which parameter (a field of `SolverParams`).
-        name: &'static str,
+        /// Which parameter.
+        param: Param,
         /// Its value.
         value: f64,
         /// What it must be.

@@ -51,7 +51,7 @@ pub mod transfer;
 pub use consistent_mass::MassMatrix;
 pub use constraints::NodeConstraints;
 pub use damping::Damping;
-pub use error::{Instability, SetupError, StepError};
+pub use error::{Instability, Param, SetupError, StepError};
 pub use group::{Group, MaterialGroup};
 pub use initial_state::{BodyLoad, Geostatic, InitialState, Janssen, ZeroStress};
 pub use mpm_mesh::{Axisymmetric, Kinematics, KinematicsInfo, PlaneStrain};

@@ -12,7 +12,7 @@ use mpm_mesh::{Mesh, Vec2};
 use crate::consistent_mass::{ConsistentMass, MassMatrix};
 use crate::constraints::NodeConstraints;
 use crate::damping::Damping;
-use crate::error::SetupError;
+use crate::error::{Param, SetupError};
 use crate::gap_closing::{GapClosing, GridDensity};
 use crate::grid::Grid;
 use crate::grid_update::SolvedMomenta;
@@ -120,8 +120,12 @@ impl SolverParams {
     /// mass's `α` in `[0, 1)` with at least one sweep.
     /// [`Simulation::new`] refuses what this refuses.
     pub fn validate(&self) -> Result<(), SetupError> {
-        let refuse = |name: &'static str, value: f64, range: &'static str| {
-            Err(SetupError::BadParameter { name, value, range })
+        let refuse = |param: Param, value: f64, range: &'static str| {
+            Err(SetupError::BadParameter {
+                param,
+                value,
+                range,
+            })
         };
         let unit = |x: f64| (0.0..1.0).contains(&x);
         let time = |x: f64| x >= 0.0 && x.is_finite();
@@ -135,53 +139,57 @@ impl SolverParams {
             } else {
                 self.gravity.x
             };
-            return refuse("gravity", g, "finite (m/s²)");
+            return refuse(Param::Gravity, g, "finite (m/s²)");
         }
         if !unit(self.relative_mass_cutoff) {
-            return refuse("relative_mass_cutoff", self.relative_mass_cutoff, "[0, 1)");
+            return refuse(
+                Param::RelativeMassCutoff,
+                self.relative_mass_cutoff,
+                "[0, 1)",
+            );
         }
         if !unit(self.density_floor) {
             return refuse(
-                "density_floor",
+                Param::DensityFloor,
                 self.density_floor,
                 "[0, 1), a fraction of the initial density",
             );
         }
         if !time(self.gravity_ramp) {
-            return refuse("gravity_ramp", self.gravity_ramp, "≥ 0 s");
+            return refuse(Param::GravityRamp, self.gravity_ramp, "≥ 0 s");
         }
         if self.damping_until.is_nan() {
-            return refuse("damping_until", self.damping_until, "a time (s)");
+            return refuse(Param::DampingUntil, self.damping_until, "a time (s)");
         }
         match self.damping {
             Damping::Local { alpha } if !unit(alpha) => {
-                return refuse("damping (local α)", alpha, "[0, 1)")
+                return refuse(Param::LocalDamping, alpha, "[0, 1)")
             }
             Damping::Viscous { coefficient } if !time(coefficient) => {
-                return refuse("damping (viscous coefficient)", coefficient, "≥ 0 1/s")
+                return refuse(Param::ViscousDamping, coefficient, "≥ 0 1/s")
             }
             _ => {}
         }
         if !time(self.density_relaxation) {
-            return refuse("density_relaxation", self.density_relaxation, "≥ 0 s");
+            return refuse(Param::DensityRelaxation, self.density_relaxation, "≥ 0 s");
         }
         if self.density_relaxation > 0.0 && !nodal {
             return refuse(
-                "density_relaxation",
+                Param::DensityRelaxationWithoutNodalAverage,
                 self.density_relaxation,
                 "0 without the nodal average of the volumetric strain",
             );
         }
         if let Some(g) = self.gap_closing {
             if !(g.time > 0.0 && g.time.is_finite()) {
-                return refuse("gap_closing.time", g.time, "> 0 s");
+                return refuse(Param::GapClosingTime, g.time, "> 0 s");
             }
             if !time(g.tolerance) {
-                return refuse("gap_closing.tolerance", g.tolerance, "≥ 0 (in ln ρ)");
+                return refuse(Param::GapClosingTolerance, g.tolerance, "≥ 0 (in ln ρ)");
             }
             if !nodal {
                 return refuse(
-                    "gap_closing.time",
+                    Param::GapClosingWithoutNodalAverage,
                     g.time,
                     "off without the nodal average of the volumetric strain",
                 );
@@ -189,10 +197,10 @@ impl SolverParams {
         }
         if let MassMatrix::NearlyConsistent { alpha, iterations } = self.mass {
             if !unit(alpha) {
-                return refuse("mass (nearly consistent α)", alpha, "[0, 1)");
+                return refuse(Param::MassAlpha, alpha, "[0, 1)");
             }
             if iterations == 0 {
-                return refuse("mass (nearly consistent iterations)", 0.0, "≥ 1");
+                return refuse(Param::MassIterations, 0.0, "≥ 1");
             }
         }
         Ok(())
@@ -693,37 +701,40 @@ mod tests {
             let mut p = SolverParams::silo();
             change(&mut p);
             match p.validate() {
-                Err(SetupError::BadParameter { name, .. }) => name,
+                Err(SetupError::BadParameter { param, .. }) => param,
                 other => panic!("{other:?}"),
             }
         };
-        assert_eq!(refused(&|p| p.density_floor = 1.0), "density_floor");
+        assert_eq!(refused(&|p| p.density_floor = 1.0), Param::DensityFloor);
         assert_eq!(
             refused(&|p| p.relative_mass_cutoff = -1e-9),
-            "relative_mass_cutoff"
+            Param::RelativeMassCutoff
         );
-        assert_eq!(refused(&|p| p.gravity_ramp = f64::NAN), "gravity_ramp");
-        assert_eq!(refused(&|p| p.gravity.y = f64::INFINITY), "gravity");
-        assert_eq!(refused(&|p| p.damping_until = f64::NAN), "damping_until");
+        assert_eq!(refused(&|p| p.gravity_ramp = f64::NAN), Param::GravityRamp);
+        assert_eq!(refused(&|p| p.gravity.y = f64::INFINITY), Param::Gravity);
+        assert_eq!(
+            refused(&|p| p.damping_until = f64::NAN),
+            Param::DampingUntil
+        );
         assert_eq!(
             refused(&|p| p.damping = Damping::Local { alpha: 1.0 }),
-            "damping (local α)"
+            Param::LocalDamping
         );
         assert_eq!(
             refused(&|p| p.damping = Damping::Viscous { coefficient: -1.0 }),
-            "damping (viscous coefficient)"
+            Param::ViscousDamping
         );
         let relax = |p: &mut SolverParams| {
             p.density_relaxation = 0.1;
             p.volumetric = VolumetricStrain::Element;
         };
-        assert_eq!(refused(&relax), "density_relaxation");
+        assert_eq!(refused(&relax), Param::DensityRelaxationWithoutNodalAverage);
         assert_eq!(
             refused(&|p| p.mass = MassMatrix::NearlyConsistent {
                 alpha: 1.0,
                 iterations: 3
             }),
-            "mass (nearly consistent α)"
+            Param::MassAlpha
         );
         assert!(matches!(
             SolverParams {

@@ -46,12 +46,39 @@ impl<M: Material + Clone> GivenMaterial for M {
         density: f64,
         stresses: &mut dyn Iterator<Item = Sym3>,
     ) -> Option<(usize, String)> {
-        stresses.enumerate().find_map(|(i, s)| {
-            Material::check_initial(self, &s, density)
-                .err()
-                .map(|e| (i, e.to_string()))
-        })
+        first_refused(self, density, stresses)
     }
+}
+
+/// The index of the first of `stresses` (of particles of mass density
+/// `density`) that `law` refuses ([`Material::check_initial`]), and why.
+pub(crate) fn first_refused<M: Material>(
+    law: &M,
+    density: f64,
+    stresses: &mut dyn Iterator<Item = Sym3>,
+) -> Option<(usize, String)> {
+    stresses.enumerate().find_map(|(i, s)| {
+        law.check_initial(&s, density)
+            .err()
+            .map(|e| (i, e.to_string()))
+    })
+}
+
+/// The wall `name` on `nodes` with the law `params` build in `context`,
+/// a gate opening at `open_at` if given; `Err` with the parameters'
+/// refusal.
+pub(crate) fn wall_of<P: WallLawParams>(
+    params: &P,
+    context: &WallContext,
+    name: &str,
+    nodes: Vec<WallNode>,
+    open_at: Option<f64>,
+) -> Result<Box<dyn WallPass>, String> {
+    let law = params.build(context).map_err(|e| e.to_string())?;
+    Ok(gated(
+        mpm_contact::Wall::new(name, law, nodes),
+        open_at.map(|t| vec![t]),
+    ))
 }
 
 /// A wall law given by value: its parameters, built into a law once the
@@ -90,15 +117,23 @@ impl<P: WallLawParams + Send + Sync> GivenWallLaw for P {
         nodes: Vec<WallNode>,
         open_at: Option<f64>,
     ) -> Result<Box<dyn WallPass>, String> {
-        let law = self.build(context).map_err(|e| e.to_string())?;
-        Ok(crate::wall_laws::gated(
-            mpm_contact::Wall::new(name, law, nodes),
-            open_at.map(|t| vec![t]),
-        ))
+        wall_of(self, context, name, nodes, open_at)
     }
 
     fn friction_angle(&self) -> Result<f64, String> {
         self.wall_friction_angle().map_err(|e| e.to_string())
+    }
+}
+
+/// `w` boxed, as a gate with the switch times `switches` if given
+/// ([`mpm_contact::Wall::switching_at`]).
+pub(crate) fn gated<L: mpm_contact::ContactLaw + 'static>(
+    w: mpm_contact::Wall<L>,
+    switches: Option<Vec<f64>>,
+) -> Box<dyn WallPass> {
+    match switches {
+        Some(times) => Box::new(w.switching_at(times)),
+        None => Box::new(w),
     }
 }
 

@@ -106,11 +106,7 @@ where
         stresses: &mut dyn Iterator<Item = Sym3>,
     ) -> Result<Option<(usize, String)>, LawError> {
         let law = self.material(params, density)?;
-        Ok(stresses.enumerate().find_map(|(i, s)| {
-            law.check_initial(&s, density)
-                .err()
-                .map(|e| (i, e.to_string()))
-        }))
+        Ok(crate::law::first_refused(&law, density, stresses))
     }
 
     fn reference_pressure(&self, params: &str, density: f64) -> Result<Option<f64>, LawError> {

@@ -8,7 +8,7 @@
 
 use mpm_core::gap_closing::GapClosing;
 use mpm_core::{
-    Damping, LostParticles, MassMatrix, Scheme, SetupError, SolverParams, VolumetricStrain,
+    Damping, LostParticles, MassMatrix, Param, Scheme, SetupError, SolverParams, VolumetricStrain,
 };
 use mpm_mesh::Vec2;
 
@@ -163,8 +163,8 @@ pub(crate) fn solver_params(
     };
     match params.validate() {
         Ok(()) => Ok(params),
-        Err(SetupError::BadParameter { name, value, .. }) => {
-            let (key, message) = refusal(name, value, &params);
+        Err(SetupError::BadParameter { param, value, .. }) => {
+            let (key, message) = refusal(param, value);
             let at = match key {
                 "" => key_path!["solver"],
                 key => key_path!["solver", key],
@@ -175,53 +175,53 @@ pub(crate) fn solver_params(
     }
 }
 
-/// The key of `solver:` that [`SolverParams::validate`]'s parameter `name`
-/// (of `value`, in `params`) is written under, and the refusal in the
+/// The key of `solver:` that [`SolverParams::validate`]'s parameter `param`
+/// (of `value`) is written under, and the refusal in the
 /// scenario's words: what it must be and what to write instead.
-fn refusal(name: &str, value: f64, params: &SolverParams) -> (&'static str, String) {
+fn refusal(param: Param, value: f64) -> (&'static str, String) {
     let v = value;
-    match name {
-        "gravity_ramp" => ("gravity_ramp", format!("solver.gravity_ramp must be ≥ 0 s (got {v})")),
-        "density_floor" => (
+    match param {
+        Param::GravityRamp => ("gravity_ramp", format!("solver.gravity_ramp must be ≥ 0 s (got {v})")),
+        Param::DensityFloor => (
             "density_floor",
             format!("solver.density_floor must lie in [0, 1): a fraction of the initial density (got {v})"),
         ),
-        "density_relaxation" if v >= 0.0 && v.is_finite() => (
+        Param::DensityRelaxationWithoutNodalAverage => (
             "density_relaxation",
             "solver.density_relaxation relaxes densities towards their nodal average: it needs \
              volumetric: NodalAverage"
                 .into(),
         ),
-        "density_relaxation" => (
+        Param::DensityRelaxation => (
             "density_relaxation",
             format!("solver.density_relaxation must be a time ≥ 0 in s (0: off; got {v})"),
         ),
-        "gap_closing.time" if params.gap_closing.is_some_and(|g| g.time > 0.0 && g.time.is_finite()) => (
+        Param::GapClosingWithoutNodalAverage => (
             "gap_closing",
             "solver.gap_closing adds to the nodal average of the volumetric strain: it needs \
              volumetric: NodalAverage"
                 .into(),
         ),
-        "gap_closing.time" => (
+        Param::GapClosingTime => (
             "gap_closing",
             format!("solver.gap_closing.time must be a time > 0 in s (got {v})"),
         ),
-        "gap_closing.tolerance" => (
+        Param::GapClosingTolerance => (
             "gap_closing",
             format!("solver.gap_closing.tolerance must be ≥ 0, a difference of ln ρ (got {v})"),
         ),
-        "relative_mass_cutoff" => ("mass_cutoff", format!("solver.mass_cutoff must lie in [0, 1) (got {v})")),
-        "damping_until" => (
+        Param::RelativeMassCutoff => ("mass_cutoff", format!("solver.mass_cutoff must lie in [0, 1) (got {v})")),
+        Param::DampingUntil => (
             "damping_until",
             "solver.damping_until must be a time in s (got NaN); leave it out to damp the whole run"
                 .into(),
         ),
-        "damping (local α)" => ("damping", format!("solver.damping: Local(α) needs 0 ≤ α < 1 (got {v})")),
-        "damping (viscous coefficient)" => (
+        Param::LocalDamping => ("damping", format!("solver.damping: Local(α) needs 0 ≤ α < 1 (got {v})")),
+        Param::ViscousDamping => (
             "damping",
             format!("solver.damping: Viscous(c) needs c ≥ 0 in 1/s (got {v})"),
         ),
-        "mass (nearly consistent α)" => (
+        Param::MassAlpha => (
             "mass",
             format!(
                 "solver.mass: NearlyConsistent needs 0 ≤ alpha < 1 (got {v}): alpha = 1, the \
@@ -229,7 +229,7 @@ fn refusal(name: &str, value: f64, params: &SolverParams) -> (&'static str, Stri
                  (seed §3.1); 0.5 is usual"
             ),
         ),
-        "mass (nearly consistent iterations)" => (
+        Param::MassIterations => (
             "mass",
             "solver.mass: NearlyConsistent needs iterations ≥ 1 (got 0: that is the lumped \
              mass; write mass: Lumped)"

@@ -18,7 +18,7 @@ use std::sync::LazyLock;
 use mpm_contact::params::{
     MomentumCoulombParams, PenaltyCoulombParams, RoughParams, SmoothParams, SymmetryParams,
 };
-use mpm_contact::{Wall, WallContext, WallLawParams, WallNode, WallPass};
+use mpm_contact::{WallContext, WallLawParams, WallNode, WallPass};
 
 use crate::law_lookup::{parse_params, LawError, LawNames, Table};
 
@@ -52,11 +52,8 @@ impl<P: WallLawParams> WallLawEntry for Entry<P> {
         nodes: Vec<WallNode>,
         open_at: Option<f64>,
     ) -> Result<Box<dyn WallPass>, LawError> {
-        let law = parse_params::<P>(params)?.build(context).map_err(invalid)?;
-        Ok(gated(
-            mpm_contact::Wall::new(name, law, nodes),
-            open_at.map(|t| vec![t]),
-        ))
+        crate::law::wall_of(&parse_params::<P>(params)?, context, name, nodes, open_at)
+            .map_err(LawError::Invalid)
     }
 
     fn friction_angle(&self, params: &str) -> Result<f64, LawError> {
@@ -150,17 +147,5 @@ impl LawNames for WallLawRegistry {
     const EXAMPLE: &'static str = "PenaltyCoulomb(friction_angle: 20.0)";
     fn law_names(&self) -> Vec<&str> {
         self.names().collect()
-    }
-}
-
-/// `w` boxed, as a gate with the switch times `switches` if given
-/// ([`Wall::switching_at`]).
-pub(crate) fn gated<L: mpm_contact::ContactLaw + 'static>(
-    w: Wall<L>,
-    switches: Option<Vec<f64>>,
-) -> Box<dyn WallPass> {
-    match switches {
-        Some(times) => Box::new(w.switching_at(times)),
-        None => Box::new(w),
     }
 }

@@ -19,13 +19,14 @@ use crate::coords::{points, tolerance};
 use crate::error::{BuildError, ErrorKind, ScenarioError};
 use crate::geometry_checks::short;
 use crate::key_path;
+use crate::law::gated;
 use crate::law::WallLaw;
 use crate::law_lookup::resolve;
 use crate::locate::KeyPath;
 use crate::scenario::{Point, WallSpec};
 use crate::scene::wall_name;
 use crate::silo::SiloSpec;
-use crate::wall_laws::{gated, WallLawRegistry};
+use crate::wall_laws::WallLawRegistry;
 
 /// What every wall of one scenario is built with, for kinematics `K`.
 pub(crate) struct Walls<'a, K> {
