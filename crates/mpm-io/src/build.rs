@@ -14,12 +14,14 @@ use mpm_core::{
 use mpm_mesh::{Bilinear, Gimp, Mesh, QuadGrid, SmoothTri, TriMesh, Vec2};
 
 use crate::coords::tolerance;
-use crate::error::{BuildError, ErrorKind, Location, Part, ScenarioError};
+use crate::error::{BuildError, ErrorKind, Part, ScenarioError};
 use crate::fill::shape_polygon;
 use crate::geometry_checks::{check_apart, check_inside, check_simple, Corners};
+pub use crate::initial_solve::{InitialIncrement, InitialSolve, SavedStateUse};
 use crate::key_path;
 use crate::locate::{Key, KeyPath};
 use crate::output::OwnedParticleFrame;
+pub use crate::parse::parse;
 use crate::registry::{Laws, MaterialRegistry};
 use crate::run_mesh::{seeds_on, RunMesh};
 use crate::scenario::*;
@@ -126,113 +128,6 @@ pub struct BuildInfo {
     pub warnings: Vec<String>,
 }
 
-/// What the quasi-static solve of the initial state did
-/// (`mpm_core::QuasiStaticReport` without the wall forces).
-#[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
-pub struct InitialSolve {
-    /// The saved state solved instead of the bodies' fills (`mpm init
-    /// --from`), if any.
-    #[serde(default)]
-    pub from: Option<SavedStateUse>,
-    pub unknowns: usize,
-    pub nonzeros: usize,
-    pub seconds: f64,
-    pub increments: Vec<InitialIncrement>,
-}
-
-#[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
-pub struct InitialIncrement {
-    /// The share of gravity reached.
-    pub load: f64,
-    pub iterations: u32,
-    /// The relative residual it converged to.
-    pub residual: f64,
-    /// Particles on their yield surface (or at the apex) when converged.
-    pub plastic: u64,
-    pub slipping: usize,
-    pub open: usize,
-    pub halvings: u32,
-}
-
-impl From<&mpm_core::QuasiStaticReport> for InitialSolve {
-    fn from(r: &mpm_core::QuasiStaticReport) -> Self {
-        InitialSolve {
-            from: None,
-            unknowns: r.unknowns,
-            nonzeros: r.nonzeros,
-            seconds: r.seconds,
-            increments: r
-                .increments
-                .iter()
-                .map(|i| InitialIncrement {
-                    load: i.load,
-                    iterations: i.iterations,
-                    residual: i.residuals.last().copied().unwrap_or(0.0),
-                    plastic: i.counts.plastic + i.counts.apex,
-                    slipping: i.slipping,
-                    open: i.open,
-                    halvings: i.halvings,
-                })
-                .collect(),
-        }
-    }
-}
-
-impl InitialSolve {
-    /// `5 increments, 100+68+62+51+53 iterations, 0.09 s`.
-    pub fn describe(&self) -> String {
-        let its: Vec<String> = self
-            .increments
-            .iter()
-            .map(|i| i.iterations.to_string())
-            .collect();
-        let halved: u32 = self.increments.iter().map(|i| i.halvings).sum();
-        let from = self.from.as_ref().map_or_else(String::new, |f| {
-            format!(
-                " of the saved state {} ({} particles, {} below the mouth left out)",
-                f.file, f.particles, f.below_mouth
-            )
-        });
-        format!(
-            "quasi-static FEM{from}: {} unknowns, {} increments ({} halvings), {} iterations, {:.2} s",
-            self.unknowns,
-            self.increments.len(),
-            halved,
-            its.join("+"),
-            self.seconds
-        )
-    }
-}
-
-/// Parse a scenario's text. Errors carry the line and column.
-pub fn parse<'a>(text: &'a str, file: &Path) -> Result<Scenario<'a>, ScenarioError> {
-    if text.starts_with('\u{feff}') {
-        return Err(ScenarioError::new(
-            file,
-            Some(Location { line: 1, col: 1 }),
-            "the text begins with a byte-order mark (U+FEFF): remove it (a file read with \
-             mpm_io::read_text has it skipped)",
-        )
-        .of_kind(ErrorKind::Read));
-    }
-    ron::Options::default()
-        .with_default_extension(ron::extensions::Extensions::IMPLICIT_SOME)
-        .from_str::<Scenario>(text)
-        .map_err(|e| {
-            let (at, message) = crate::parse_error::reword(text, &e);
-            ScenarioError::new(
-                file,
-                Some(Location {
-                    line: at.line,
-                    col: at.col,
-                }),
-                message,
-            )
-            .of_kind(ErrorKind::Syntax)
-            .from_source(e)
-        })
-}
-
 /// Build what `scenario` (parsed from `text` of `file`) describes.
 pub fn build(
     scenario: &Scenario,
@@ -259,17 +154,6 @@ pub struct SavedState<'a> {
     /// settings.
     pub increments: Option<u32>,
     pub tolerance: Option<f64>,
-}
-
-/// Which saved state was solved, and what of it was left out.
-#[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
-pub struct SavedStateUse {
-    pub file: String,
-    /// The particles solved.
-    pub particles: usize,
-    /// Particles below the silo's outlet mouth (in the outlet, falling
-    /// from it): left out, as the solve closes the mouth.
-    pub below_mouth: usize,
 }
 
 /// [`build`] with the particles of `saved` (at rest, stress free) in place

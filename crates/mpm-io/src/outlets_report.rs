@@ -11,7 +11,7 @@
 use std::fmt::Write as _;
 use std::path::Path;
 
-use crate::design_report::{load, Design};
+use crate::design_run::{load, Design};
 use crate::design_view::{ratios, Part};
 use crate::output::number::{pa_text, tick_label};
 use crate::output::{read_geometry, OutputError, RunLayout, SummaryFile};

@@ -241,7 +241,7 @@ pub(crate) fn check_outputs(
             .enumerate()
             .filter(|(j, _)| *j != 1)
             .all(|(_, f)| f.parse::<f64>().is_ok_and(f64::is_finite));
-        if fields.len() != crate::run::TRACTION_COLUMNS.len() || !numbers {
+        if fields.len() != crate::output::TRACTION_COLUMNS.len() || !numbers {
             return Err(format!(
                 "line {} of the wall tractions reads {line:?}",
                 k + 1

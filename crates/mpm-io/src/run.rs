@@ -22,6 +22,7 @@ use crate::build::{BuildInfo, Built};
 use crate::checkpoint::{self, CheckpointError};
 use crate::conventions::{removed_warning, series_values, MassFigures, SERIES_CONVENTION_COLUMNS};
 use crate::outlet_flow::OutletFlows;
+use crate::output::TRACTION_COLUMNS;
 use crate::output::{
     claim, write_atomic_bytes, write_design, write_json, write_mesh_vtu, write_particles_vtu,
     FolderError, OutputError, OwnedParticleFrame, PvdCollection, RunLayout, RunLock, Series,
@@ -45,20 +46,6 @@ pub const SERIES_COLUMNS: &[&str] = &[
     "mass_removed",
     "mass_discharged",
     "flow_rate",
-];
-
-/// The columns of `wall_tractions.csv`: the nodal tractions (the first
-/// seven, as they were first written), then the banded ones.
-pub const TRACTION_COLUMNS: &[&str] = &[
-    "t",
-    "wall",
-    "s",
-    "x",
-    "y",
-    "sigma_n",
-    "tau",
-    "sigma_n_band",
-    "tau_band",
 ];
 
 /// Where the run stands, for a progress display.
@@ -121,7 +108,7 @@ pub struct Summary {
     pub mass_balance: MassBalance,
     pub updates: UpdateCounts,
     /// The quasi-static solve of the initial state, if there was one.
-    pub initial_state: Option<crate::build::InitialSolve>,
+    pub initial_state: Option<crate::initial_solve::InitialSolve>,
     pub snapshots: usize,
     /// Mass through the outlet (scaled to the whole silo; `model` and
     /// `whole` hold both conventions).

@@ -25,8 +25,8 @@ use crate::scenario::{KinematicsKind, Scenario};
 /// and those of `other`'s (the checkpoint's), in a sentence; `None` if
 /// nothing does (or `this` does not parse: its build says why).
 pub(crate) fn difference(this: &str, other: &str) -> Option<String> {
-    let this = crate::parse(this, Path::new("scenario")).ok()?;
-    let other = match crate::parse(other, Path::new("scenario")) {
+    let this = crate::parse::parse(this, Path::new("scenario")).ok()?;
+    let other = match crate::parse::parse(other, Path::new("scenario")) {
         Ok(s) => s,
         Err(e) => {
             return Some(format!(

@@ -22,8 +22,9 @@
 
 use std::fmt::Write as _;
 
-use crate::design_report::{same_time, DesignRun};
+use crate::design_run::DesignRun;
 use crate::output::number::{pa_text, tick_label};
+use crate::output::same_time;
 use crate::output::{DesignSilo, TractionSnapshot};
 
 /// How long after the discharge starts the switch is looked for (s).

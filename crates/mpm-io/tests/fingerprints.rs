@@ -51,7 +51,7 @@ fn recorded_columns(series: &str) -> String {
 
 /// `wall_tractions.csv` in the columns it had when the fingerprints were
 /// recorded, the nodal tractions (the first seven of
-/// [`mpm_io::run::TRACTION_COLUMNS`]); the banded ones after them are
+/// [`mpm_io::output::TRACTION_COLUMNS`]); the banded ones after them are
 /// drawn from these and are not fingerprinted. A wall's name holds no
 /// comma in the shipped scenarios.
 fn recorded_traction_columns(tractions: &str) -> String {
@@ -59,7 +59,7 @@ fn recorded_traction_columns(tractions: &str) -> String {
     assert!(header
         .by_ref()
         .take(7)
-        .eq(mpm_io::run::TRACTION_COLUMNS[..7].iter().copied()));
+        .eq(mpm_io::output::TRACTION_COLUMNS[..7].iter().copied()));
     tractions
         .lines()
         .map(|l| l.split(',').take(7).collect::<Vec<_>>().join(",") + "\n")

@@ -19,41 +19,15 @@
 //! components (Tarjan) of that graph: each with more than one file is a
 //! circle.
 //!
-//! Circles that remain are listed in [`ALLOWED`], which may only shrink:
-//! the test fails on a circle not on the list, and on a listed circle that
-//! is gone or changed (remove it, or replace it with what it became, when
-//! you break one).
+//! No circle remains: [`ALLOWED`] is empty and stays so. (It held the
+//! circles left while they were being broken; the test fails on a circle
+//! not on it, and on a listed one that is gone.)
 
 use std::collections::{BTreeMap, BTreeSet};
 use std::path::Path;
 
-/// The circles that remain, each as its files' module paths. Break one,
-/// then delete its line here (or replace it with the smaller circle left).
-const ALLOWED: &[&[&str]] = &[&[
-    "build",
-    "checkpoint",
-    "cost::estimate",
-    "cost::preflight",
-    "design_report",
-    "design_view",
-    "figures",
-    "figures::compare_tractions",
-    "figures::design_loads",
-    "figures::flow_mode",
-    "figures::flow_pattern",
-    "figures::flow_rate",
-    "figures::mass_balance",
-    "figures::traction_profile",
-    "figures::wall_loads",
-    "figures::wall_tractions",
-    "output::design_loads",
-    "output::summary_read",
-    "output::tractions_read",
-    "plausible",
-    "run",
-    "same_setup",
-    "switch_pressure",
-]];
+/// The circles allowed to remain, each as its files' module paths: none.
+const ALLOWED: &[&[&str]] = &[];
 
 #[test]
 fn mpm_io_has_no_import_circle_but_the_listed_ones() {

@@ -15,6 +15,7 @@ use mpm_mesh::Vec2;
 use super::memory::{peak_memory, run_bytes, PARTICLE_BYTES_OUTPUT, PARTICLE_BYTES_STEPPING};
 use crate::build::Built;
 use crate::error::ScenarioError;
+pub use crate::output::number::duration;
 use crate::output::RunLayout;
 use crate::run::{RunError, SERIES_COLUMNS};
 use crate::scenario::{BlockParticles, SourceSpec};
@@ -124,17 +125,6 @@ pub fn long_run_warning(wall_s: f64, threads: usize) -> Option<String> {
             duration(wall_s)
         )
     })
-}
-
-/// `s` seconds for people: `2.4 s`, `3.2 min`, `1.5 h`.
-pub fn duration(s: f64) -> String {
-    if s < 120.0 {
-        format!("{s:.1} s")
-    } else if s < 7200.0 {
-        format!("{:.1} min", s / 60.0)
-    } else {
-        format!("{:.1} h", s / 3600.0)
-    }
 }
 
 /// The particles each source adds, and when: `(time, count)` per release.
@@ -293,7 +283,7 @@ pub fn estimate(mut built: Built, text: &str, file: &Path) -> Result<Estimate, C
 }
 
 fn timed(built: &mut Built, text: &str, file: &Path, dir: &Path) -> Result<Estimate, CostError> {
-    let sc = crate::parse(text, file)?;
+    let sc = crate::parse::parse(text, file)?;
     let info = built.info.clone();
     let (t_end, dt) = (built.t_end, info.dt);
     let steps = built.planned_steps.unwrap_or(info.steps).max(1);

@@ -10,9 +10,9 @@ use mpm_core::{Axisymmetric, PlaneStrain};
 use mpm_mesh::polygon::{estimated_cells, PolygonDomain, MAX_ESTIMATED_CELLS};
 use mpm_mesh::{Mesh, TriMesh, Vec2};
 
-use super::estimate::duration;
 use super::memory::{available_memory, bytes, run_bytes, CELL_BYTES};
 use crate::error::ScenarioError;
+use crate::output::number::duration;
 use crate::scenario::{DiagonalKind, FillSpec, KinematicsKind, MeshSpec, Scenario};
 
 /// Triangles made per estimated one by Delaunay refinement at 25°

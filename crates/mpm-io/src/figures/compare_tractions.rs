@@ -9,7 +9,7 @@
 use std::path::{Path, PathBuf};
 
 use super::canvas::time_text;
-use super::FigureError;
+use super::error::FigureError;
 use crate::output::{
     draw_line_chart, read_summary, read_tractions, LineChart, LineStyle, OutputError, RunLayout,
     Series2, TractionSnapshot,

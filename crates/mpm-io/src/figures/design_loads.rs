@@ -18,7 +18,7 @@
 use std::path::Path;
 
 use super::canvas::time_text;
-use crate::design_report::DesignRun;
+use crate::design_run::DesignRun;
 use crate::design_view::{code_at, mobilised_friction, mobilised_lateral, wall_samples, Part};
 use crate::output::{
     draw_two_panel, LineChart, LineStyle, OutputError, Point, Series2, TractionSnapshot,
@@ -136,7 +136,7 @@ pub(crate) fn draw_design_loads(
     ));
     let x_label = "depth z below the fill's initial level top (m)".to_string();
     let top = LineChart {
-        title: super::title(
+        title: super::title::title(
             name,
             &format!("EN 1991-4 pressures, t = {} s", time_text(snap.t)),
         ),
@@ -204,7 +204,7 @@ pub(crate) fn draw_mobilised(
     ];
     let x_label = "depth z below the fill's initial level top (m)".to_string();
     let top = LineChart {
-        title: super::title(
+        title: super::title::title(
             name,
             &format!("mobilised K and μ, t = {} s", time_text(snap.t)),
         ),

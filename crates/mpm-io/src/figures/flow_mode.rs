@@ -6,7 +6,7 @@
 
 use std::path::Path;
 
-use super::FigureError;
+use super::error::FigureError;
 use crate::flow_mode::FlowModeSummary;
 use crate::output::{draw_line_chart, LineChart, LineStyle, OutputError, Series2};
 
@@ -116,7 +116,7 @@ pub fn draw_flow_mode(
         .map(|c| format!("; the chart: {}", c.pattern.name()))
         .unwrap_or_default();
     let chart = LineChart {
-        title: super::title(name, &format!("flow mode: {mode}{chart}")),
+        title: super::title::title(name, &format!("flow mode: {mode}{chart}")),
         x_label: "time t (s)".into(),
         y_label: "v_y at the wall / v_y on the axis".into(),
         series,

@@ -13,7 +13,7 @@ use super::canvas::{
     dot_side, draw_dots, draw_world, draw_world_in, panel_image_size, time_text, Frame, Root,
     WorldChart, WorldSpec,
 };
-use super::View;
+use super::view::View;
 use crate::output::plot::{render_png, FAMILY};
 use crate::output::{GeometryFile, OutputError, OwnedParticleFrame};
 
@@ -72,7 +72,7 @@ pub(crate) fn draw_flow_pattern(
     view: &View,
     name: &str,
 ) -> Result<(), OutputError> {
-    let title = super::title(name, &format!("flow pattern, t = {} s", time_text(t)));
+    let title = super::title::title(name, &format!("flow pattern, t = {} s", time_text(t)));
     draw_world(
         path,
         view.size(0),
@@ -99,7 +99,7 @@ pub(crate) fn draw_flow_pattern_panels(
     let panel = panel_image_size(view.x, view.y);
     let n = frames.len().clamp(1, MOST_PANELS);
     let size = (panel.0 * n as u32, panel.1 + PANEL_TITLE);
-    let title = super::title(name, "flow pattern, coloured by layer");
+    let title = super::title::title(name, "flow pattern, coloured by layer");
     render_png(path, size, |root| {
         let body = root
             .titled(&title, (FAMILY, 24.0))

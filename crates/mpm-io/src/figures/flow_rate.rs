@@ -8,7 +8,7 @@
 
 use std::path::Path;
 
-use super::FigureError;
+use super::error::FigureError;
 use crate::output::number::tick_label;
 use crate::output::{draw_line_chart, LineChart, LineStyle, Series2, SummaryFile};
 
@@ -94,7 +94,7 @@ pub fn draw_flow_rate(
         ));
     }
     let chart = LineChart {
-        title: super::title(name, "discharge flow rate"),
+        title: super::title::title(name, "discharge flow rate"),
         x_label: "time t (s)".into(),
         y_label: match unit {
             Some(u) => format!("flow rate W ({u})"),

@@ -8,7 +8,7 @@
 
 use std::path::Path;
 
-use super::FigureError;
+use super::error::FigureError;
 use crate::output::{draw_line_chart, read_series_column, LineChart, LineStyle, Series2};
 
 /// The size of `mass_balance.png`.
@@ -102,7 +102,7 @@ pub fn draw_mass_balance(
         ));
     }
     let chart = LineChart {
-        title: super::title(name, "mass released and where it is"),
+        title: super::title::title(name, "mass released and where it is"),
         x_label: "time t (s)".into(),
         y_label: format!("mass ({unit})"),
         series,

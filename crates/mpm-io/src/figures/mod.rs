@@ -29,11 +29,14 @@
 pub mod canvas;
 pub mod compare_tractions;
 pub mod design_loads;
+pub mod error;
 pub mod flow_mode;
 pub mod flow_pattern;
 pub mod flow_rate;
 pub mod mass_balance;
+pub(crate) mod title;
 pub mod traction_profile;
+pub(crate) mod view;
 pub mod wall_loads;
 pub mod wall_tractions;
 
@@ -43,47 +46,21 @@ use rayon::prelude::*;
 
 use crate::output::{
     read_geometry, read_mesh_vtu, read_particles_vtu, read_pvd, read_series_column, read_summary,
-    read_tractions, GeometryFile, OutputError, Point, PvdEntry, RunLayout, SummaryFile,
+    read_tractions, same_time, GeometryFile, OutputError, Point, PvdEntry, RunLayout, SummaryFile,
     TractionSnapshot, WallPath,
 };
-use canvas::{extent, pad, world_image_size};
+use canvas::{extent, pad};
+use view::View;
 use wall_tractions::{diagram_points, SidedWall, DIAGRAM_FRACTION};
 
 pub use canvas::world_image_size as equal_scale_image_size;
 pub use compare_tractions::{draw_compare_tractions, COMPARE_SIZE};
 pub use design_loads::DESIGN_SIZE;
+pub use error::FigureError;
 pub use flow_rate::FLOW_RATE_SIZE;
 pub use mass_balance::MASS_BALANCE_SIZE;
 pub use traction_profile::PROFILE_SIZE;
 pub use wall_tractions::TRACTION_FOOTER;
-
-/// What can go wrong redrawing a run's figures.
-#[derive(Debug, thiserror::Error)]
-pub enum FigureError {
-    /// Reading an input file, or drawing or writing a PNG, failed (the
-    /// error names the file).
-    #[error(transparent)]
-    Output(#[from] OutputError),
-}
-
-/// What the spatial pictures of one run share: the scene, the world box
-/// shown and the particle spacing (for the dot size).
-#[derive(Clone, Debug)]
-pub(crate) struct View {
-    pub geometry: GeometryFile,
-    /// The titles of the x and y axes.
-    pub axis_labels: (String, String),
-    pub x: (f64, f64),
-    pub y: (f64, f64),
-    /// The particles' initial spacing (m).
-    pub spacing: f64,
-}
-
-impl View {
-    pub fn size(&self, footer: u32) -> (u32, u32) {
-        world_image_size(self.x, self.y, footer)
-    }
-}
 
 /// The axis titles a run's files give: `geometry.json`'s, else
 /// `summary.json`'s, else `x (m)` and `y (m)` (older run folders have
@@ -314,7 +291,6 @@ pub fn draw_all(run_dir: &Path) -> Result<Vec<PathBuf>, FigureError> {
         None => view.clone(),
     };
 
-    let same_time = |a: f64, b: f64| (a - b).abs() <= 1e-9 * a.abs().max(b.abs()).max(1.0);
     let traction_figures =
         |j: usize, particles: Option<&[Point]>| -> Result<Vec<PathBuf>, FigureError> {
             let snap = &tractions.snapshots[j];
@@ -395,7 +371,7 @@ fn draw_design(
     layout: &RunLayout,
     name: &str,
 ) -> Result<Vec<PathBuf>, FigureError> {
-    let crate::design_report::Design::Run(run) = crate::design_report::load(run_dir)? else {
+    let crate::design_run::Design::Run(run) = crate::design_run::load(run_dir)? else {
         return Ok(Vec::new());
     };
     let per_time: Vec<Result<Vec<PathBuf>, FigureError>> = (0..run.tractions.snapshots.len())
@@ -407,7 +383,7 @@ fn draw_design(
             let frame = run
                 .frames
                 .iter()
-                .find(|f| crate::design_report::same_time(f.0, snap.t))
+                .find(|f| same_time(f.0, snap.t))
                 .map(|(_, p)| read_particles_vtu(p))
                 .transpose()?;
             let particles = frame.as_ref().map(|f| {
@@ -433,16 +409,6 @@ fn draw_design(
         out.extend(r?);
     }
     Ok(out)
-}
-
-/// `"{name}: {what}"`, or `what` alone when that would not fit across a
-/// figure (long scenario names are cut off otherwise).
-pub(crate) fn title(name: &str, what: &str) -> String {
-    if name.is_empty() || name.chars().count() + what.chars().count() > 56 {
-        what.to_string()
-    } else {
-        format!("{name}: {what}")
-    }
 }
 
 #[cfg(test)]

@@ -55,7 +55,7 @@ pub(crate) fn draw_traction_profile(
         }
     }
     let chart = LineChart {
-        title: super::title(
+        title: super::title::title(
             name,
             &format!("wall tractions, t = {} s", time_text(snap.t)),
         ),

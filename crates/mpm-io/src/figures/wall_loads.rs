@@ -6,7 +6,7 @@
 
 use std::path::Path;
 
-use super::FigureError;
+use super::error::FigureError;
 use crate::output::number::tick_label;
 use crate::output::{draw_line_chart, read_series_column, LineChart, LineStyle, Series2};
 use crate::wall_loads::WallLoad;
@@ -56,7 +56,7 @@ pub fn draw_wall_loads(
     }
     let unit = walls.first().map_or("N/m", |w| w.unit.as_str());
     let chart = LineChart {
-        title: super::title(name, "loads on inserts and partitions"),
+        title: super::title::title(name, "loads on inserts and partitions"),
         x_label: "time t (s)".into(),
         y_label: format!("force of the material on the wall ({unit}), y up"),
         series: lines,

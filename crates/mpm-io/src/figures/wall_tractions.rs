@@ -39,7 +39,7 @@ use plotters::prelude::*;
 
 use super::canvas::{draw_dots, draw_world, nice_below, time_text, WorldSpec};
 use super::flow_pattern::draw_walls;
-use super::View;
+use super::view::View;
 use crate::output::number::pa_text;
 use crate::output::plot::FAMILY;
 use crate::output::{OutputError, Point, TractionRow, TractionSnapshot, WallPath};
@@ -291,7 +291,7 @@ pub(crate) fn draw_wall_tractions(
     run_max: f64,
     name: &str,
 ) -> Result<(), OutputError> {
-    let title = super::title(
+    let title = super::title::title(
         name,
         &format!("wall tractions, t = {} s", time_text(snap.t)),
     );

@@ -55,7 +55,9 @@ pub use pvd::{read_pvd, PvdCollection, PvdEntry};
 pub use series::{read_csv, read_series_column, Series};
 pub use summary::write_json;
 pub use summary_read::{read_summary, MassFiguresFile, ReferenceFile, SummaryFile, TractionMaxRow};
-pub use tractions_read::{read_tractions, TractionRow, TractionSnapshot, TractionTable};
+pub use tractions_read::{
+    read_tractions, same_time, TractionRow, TractionSnapshot, TractionTable, TRACTION_COLUMNS,
+};
 pub use vtu::{write_mesh_vtu, write_particles_vtu, ParticleFrame};
 pub use vtu_read::{
     read_mesh_vtu, read_particles_vtu, read_vtu, OwnedParticleFrame, VtuArray, VtuData, VtuValues,

@@ -1,6 +1,6 @@
 //! Text forms of `f64` values: exact in the CSV, PVD and VTK headers
 //! ([`format_f64`]), short on figures and in the report ([`tick_label`],
-//! `pa_text`).
+//! `pa_text`), and durations for people ([`duration`]).
 
 /// Shortest text that parses back to exactly `v` (Rust's round-trip
 /// formatting), in plain notation for moderate magnitudes and scientific
@@ -46,6 +46,17 @@ pub(crate) fn pa_text(v: f64) -> String {
         format!("{v:.0}")
     } else {
         tick_label(v)
+    }
+}
+
+/// `s` seconds for people: `2.4 s`, `3.2 min`, `1.5 h`.
+pub fn duration(s: f64) -> String {
+    if s < 120.0 {
+        format!("{s:.1} s")
+    } else if s < 7200.0 {
+        format!("{:.1} min", s / 60.0)
+    } else {
+        format!("{:.1} h", s / 3600.0)
     }
 }
 

@@ -28,7 +28,7 @@ pub struct SummaryFile {
     pub step_wall_s: Option<f64>,
     pub threads: Option<u64>,
     /// The quasi-static solve of the initial state, if the run had one.
-    pub initial_state: Option<crate::build::InitialSolve>,
+    pub initial_state: Option<crate::initial_solve::InitialSolve>,
     pub particle_steps_per_s: Option<f64>,
     /// Particle-steps taken, and the process's peak resident memory
     /// (bytes); absent in older summaries.

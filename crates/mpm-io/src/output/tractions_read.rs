@@ -7,6 +7,26 @@ use std::path::Path;
 use super::series::header_and_lines;
 use super::OutputError;
 
+/// The columns of `wall_tractions.csv`: the nodal tractions (the first
+/// seven, as they were first written), then the banded ones.
+pub const TRACTION_COLUMNS: &[&str] = &[
+    "t",
+    "wall",
+    "s",
+    "x",
+    "y",
+    "sigma_n",
+    "tau",
+    "sigma_n_band",
+    "tau_band",
+];
+
+/// Whether two output times are the same (to a relative 1e-9: times
+/// written and read back, or summed step by step).
+pub fn same_time(a: f64, b: f64) -> bool {
+    (a - b).abs() <= 1e-9 * a.abs().max(b.abs()).max(1.0)
+}
+
 /// One row of `wall_tractions.csv`.
 #[derive(Debug, Clone, PartialEq)]
 pub struct TractionRow {
@@ -76,7 +96,7 @@ pub fn read_tractions(path: &Path) -> Result<TractionTable, OutputError> {
     let text = std::fs::read_to_string(path).map_err(|e| OutputError::read(path, e))?;
     let (header, lines) = header_and_lines(path, &text)?;
     let columns: Vec<&str> = header.split(',').map(str::trim).collect();
-    let all = crate::run::TRACTION_COLUMNS;
+    let all = TRACTION_COLUMNS;
     let nodal = &all[..7];
     if columns != all && columns != nodal {
         return Err(OutputError::parse(
