@@ -316,6 +316,62 @@ pub fn run_with(
 ) -> Result<(Summary, Option<StepError>), RunError> {
     let started = Instant::now();
     let files = RunLayout::new(out);
+    let _lock = take_folder(out, &options)?;
+    // The checkpoint to go on from, and the folder of its run.
+    let resume = resume_bytes(built, scenario_text, out, &options)?;
+    let resume_dir = match options.from {
+        Some(dir) if !options.restart => dir,
+        _ => out,
+    };
+    write_scene(built, scenario_text, &files)?;
+    let mut writer = Writer::new(built, &files);
+    built.solver.profile_phases(options.profile);
+    let mut plan = Plan::of(built);
+    let (mut state, restarted_from) = match &resume {
+        Some(bytes) => {
+            let state = go_on(built, &mut writer, &mut plan, bytes, resume_dir, &options)?;
+            if options.from.is_some() {
+                copy_snapshots(&writer.pvd, resume_dir, out)?;
+            }
+            (state, Some(built.solver.time()))
+        }
+        None => (start(built, &mut writer, &plan)?, None),
+    };
+    let saving = Saving {
+        text: scenario_text,
+        mesh_digest: mesh_digest(built),
+        started,
+    };
+    let end = step_to_end(
+        built,
+        &mut writer,
+        &mut state,
+        &plan,
+        &saving,
+        progress,
+        &options,
+    )?;
+    keep_last_state(built.solver.as_ref(), &mut writer, &end)?;
+    writer.series.write(&files.series_csv())?;
+    let wall_s = state.wall_before + started.elapsed().as_secs_f64();
+    let summary = summarise(
+        built,
+        &writer,
+        &state,
+        &plan,
+        &end,
+        restarted_from,
+        &options,
+        wall_s,
+    );
+    write_json(&files.summary_json(), &summary)?;
+    Ok((summary, end.failure))
+}
+
+/// The folder `out` taken for a run under `options`: locked for a restart
+/// (its own files are the run's), claimed otherwise; a run may not go on
+/// (`from`) from its own folder.
+fn take_folder(out: &Path, options: &RunOptions) -> Result<RunLock, RunError> {
     if let Some(dir) = options.from {
         let same = |a: &Path, b: &Path| match (a.canonicalize(), b.canonicalize()) {
             (Ok(a), Ok(b)) => a == b,
@@ -328,19 +384,17 @@ pub fn run_with(
             .into());
         }
     }
-    let _lock = if options.restart {
+    Ok(if options.restart {
         RunLock::acquire(out)?
     } else {
         claim(out, options.overwrite)?
-    };
-    let mesh_digest = mesh_digest(built);
-    // The checkpoint to go on from, and the folder of its run.
-    let resume = resume_bytes(built, scenario_text, out, &options)?;
-    let resume_dir = match options.from {
-        Some(dir) if !options.restart => dir,
-        _ => out,
-    };
-    // A scene built in Rust has no text to copy.
+    })
+}
+
+/// The files that describe the scene: the scenario's text (a scene built
+/// in Rust has none to copy), the geometry, the design view's pressures
+/// and the mesh.
+fn write_scene(built: &Built, scenario_text: &str, files: &RunLayout) -> Result<(), RunError> {
     if !scenario_text.is_empty() {
         write_atomic_bytes(&files.scenario_ron(), scenario_text.as_bytes()).map_err(|source| {
             OutputError::Write {
@@ -361,130 +415,199 @@ pub fn run_with(
         Some(q) => write_mesh_vtu(&files.mesh_vtu(), built.mesh.nodes(), q)?,
         None => write_mesh_vtu(&files.mesh_vtu(), built.mesh.nodes(), built.mesh.cells())?,
     }
+    Ok(())
+}
 
-    let mut writer = Writer::new(built, &files);
+/// What the run loop follows of `built`: its end, its outputs' schedule
+/// and the steps planned.
+#[derive(Clone, Copy, Debug)]
+struct Plan {
+    t_end: f64,
+    /// The first step (the fixed one, if the step is fixed).
+    dt0: f64,
+    snap_every: f64,
+    /// Steps to the end with a fixed step (`None`: adaptive).
+    planned: Option<u64>,
+    /// The traction window before each output (s).
+    window: f64,
+    series_every: f64,
+    /// The (first) outlet's symmetry factor.
+    factor: f64,
+}
+
+impl Plan {
+    fn of(built: &Built) -> Plan {
+        Plan {
+            t_end: built.t_end,
+            dt0: built.solver.dt(),
+            snap_every: built.output.every,
+            planned: built.planned_steps,
+            window: built.output.traction_window.max(0.0),
+            series_every: built.output.series_every,
+            factor: built.outlets.first().map_or(1.0, |o| o.symmetry_factor),
+        }
+    }
+}
+
+/// A run from the start: the state at t = 0 recorded (the series' first
+/// row, the walls' forces of a quasi-static start, the first snapshot).
+fn start(built: &mut Built, writer: &mut Writer, plan: &Plan) -> Result<LoopState, RunError> {
     let solver = built.solver.as_mut();
-    solver.profile_phases(options.profile);
-    let info = built.info.clone();
-    let t_end = built.t_end;
-    // The first step (the fixed one, if the step is fixed).
-    let dt0 = solver.dt();
-    let snap_every = built.output.every;
-    // Steps to the end with a fixed step (`None`: adaptive).
-    let mut planned = built.planned_steps;
-    let window = built.output.traction_window.max(0.0);
-    let series_every = built.output.series_every;
-    let kinematics = solver.kinematics();
-
-    let factor = built.outlets.first().map_or(1.0, |o| o.symmetry_factor);
-    let mut state = LoopState {
+    let first = solver.observe();
+    writer.flow.sample(0.0, 0.0);
+    writer.outlets.sample(0.0, solver);
+    if let Some(forces) = &built.initial_forces {
+        writer.loads.set(solver.walls(), forces);
+    }
+    writer.record(&first, solver);
+    // A quasi-static initial state has its walls' forces at t = 0;
+    // otherwise they are averaged over the first window of the run.
+    if let Some(forces) = &built.initial_forces {
+        writer.window.set(forces);
+        writer.take_tractions(solver)?;
+    }
+    writer.snapshot(solver)?;
+    Ok(LoopState {
         k: 0,
-        next_snap: snap_every,
-        next_row: series_every,
+        next_snap: plan.snap_every,
+        next_row: plan.series_every,
         step_wall: 0.0,
         particle_steps: 0.0,
         wall_before: 0.0,
-        mass_initial: 0.0,
-    };
-    // The checkpoint read (this folder's, or the other run's) and the one
-    // this run writes (always this folder's).
-    let checkpoint_path = RunLayout::new(resume_dir).checkpoint_bin();
-    let checkpoint_out = files.checkpoint_bin();
-    let mut restarted_from = None;
-    if let Some(bytes) = &resume {
-        let bad = |e| match options.from {
-            Some(_) => checkpoint::misfit(&checkpoint_path, e),
-            None => checkpoint::corrupt(&checkpoint_path, e),
-        };
-        let mut r = Reader::new(bytes);
-        state = r.get().map_err(bad)?;
-        writer.load(&mut r).map_err(bad)?;
-        solver.load_checkpoint(&mut r).map_err(bad)?;
-        r.finish().map_err(bad)?;
-        let expected = plausible::Expected {
-            mesh: &built.mesh,
-            cells: built
-                .quads
-                .as_ref()
-                .map_or(built.mesh.cell_count(), Vec::len),
-            initial: options.from.is_none().then_some(info.particles),
-            steps: state.k,
-        };
-        plausible::check_solver(&*solver, &expected)
-            .and_then(|()| plausible::check_last_row(&*solver, &writer.series))
-            .and_then(|()| {
-                plausible::check_outputs(
-                    solver.time(),
-                    writer.flow.factor(),
-                    writer.pvd.entries(),
-                    &writer.series,
-                    &writer.tractions,
-                )
-            })
-            .map_err(|reason| CheckpointError::Implausible {
-                path: checkpoint_path.clone(),
-                reason,
-            })?;
-        if let (Some(_), Some(_)) = (options.from, planned) {
-            // This scenario's fixed step, to its end: the other run's
-            // checkpoint holds that run's step and count.
-            solver.set_dt(dt0);
-            planned = Some(state.k + steps_to(t_end - solver.time(), dt0));
-        }
-        if ends_here(planned, state.k, solver.time(), t_end, solver.dt()) {
-            return Err(CheckpointError::Complete {
-                path: checkpoint_path,
-                t: solver.time(),
-            }
-            .into());
-        }
-        restarted_from = Some(solver.time());
-        if options.from.is_some() {
-            copy_snapshots(&writer.pvd, resume_dir, out)?;
-        }
-    } else {
-        let first = solver.observe();
-        state.mass_initial = first.mass;
-        writer.flow.sample(0.0, 0.0);
-        writer.outlets.sample(0.0, solver);
-        if let Some(forces) = &built.initial_forces {
-            writer.loads.set(solver.walls(), forces);
-        }
-        writer.record(&first, solver);
-        // A quasi-static initial state has its walls' forces at t = 0;
-        // otherwise they are averaged over the first window of the run.
-        if let Some(forces) = &built.initial_forces {
-            writer.window.set(forces);
-            writer.take_tractions(solver)?;
-        }
-        writer.snapshot(solver)?;
-    }
-    let LoopState {
-        mut k,
-        mut next_snap,
-        mut next_row,
-        mut step_wall,
-        mut particle_steps,
-        wall_before,
-        mass_initial,
-    } = state;
-    let (mut checkpoint_bytes, mut checkpoint_s) = (0u64, 0.0);
+        mass_initial: first.mass,
+    })
+}
 
-    let mut failure = None;
-    let mut interrupted = None;
-    let total = planned.unwrap_or(info.steps);
+/// A run that goes on from a checkpoint: its `bytes` (the checkpoint of
+/// the run in `dir`) read into the writer and the solver and checked; a
+/// `--from` run's fixed step and step count are this scenario's.
+fn go_on(
+    built: &mut Built,
+    writer: &mut Writer,
+    plan: &mut Plan,
+    bytes: &[u8],
+    dir: &Path,
+    options: &RunOptions,
+) -> Result<LoopState, RunError> {
+    let path = RunLayout::new(dir).checkpoint_bin();
+    let bad = |e| match options.from {
+        Some(_) => checkpoint::misfit(&path, e),
+        None => checkpoint::corrupt(&path, e),
+    };
+    let solver = built.solver.as_mut();
+    let mut r = Reader::new(bytes);
+    let state: LoopState = r.get().map_err(bad)?;
+    writer.load(&mut r).map_err(bad)?;
+    solver.load_checkpoint(&mut r).map_err(bad)?;
+    r.finish().map_err(bad)?;
+    let expected = plausible::Expected {
+        mesh: &built.mesh,
+        cells: built
+            .quads
+            .as_ref()
+            .map_or(built.mesh.cell_count(), Vec::len),
+        initial: options.from.is_none().then_some(built.info.particles),
+        steps: state.k,
+    };
+    plausible::check_solver(&*solver, &expected)
+        .and_then(|()| plausible::check_last_row(&*solver, &writer.series))
+        .and_then(|()| {
+            plausible::check_outputs(
+                solver.time(),
+                writer.flow.factor(),
+                writer.pvd.entries(),
+                &writer.series,
+                &writer.tractions,
+            )
+        })
+        .map_err(|reason| CheckpointError::Implausible {
+            path: path.clone(),
+            reason,
+        })?;
+    if let (Some(_), Some(_)) = (options.from, plan.planned) {
+        // This scenario's fixed step, to its end: the other run's
+        // checkpoint holds that run's step and count.
+        solver.set_dt(plan.dt0);
+        plan.planned = Some(state.k + steps_to(plan.t_end - solver.time(), plan.dt0));
+    }
+    if ends_here(
+        plan.planned,
+        state.k,
+        solver.time(),
+        plan.t_end,
+        solver.dt(),
+    ) {
+        return Err(CheckpointError::Complete {
+            path,
+            t: solver.time(),
+        }
+        .into());
+    }
+    Ok(state)
+}
+
+/// What a run's checkpoints are written with: the scenario's text, the
+/// mesh's digest and when the run started (for the wall time they keep).
+struct Saving<'a> {
+    text: &'a str,
+    mesh_digest: u64,
+    started: Instant,
+}
+
+/// How the stepping ended.
+struct Ending {
+    failure: Option<StepError>,
+    /// Asked to stop after step `k` at time `t`: `(k, t, recorded,
+    /// snapped)`, whether that step wrote its row and its snapshot.
+    interrupted: Option<(u64, f64, bool, bool)>,
+    /// The last checkpoint's size, and the time all of them took.
+    checkpoint_bytes: u64,
+    checkpoint_s: f64,
+}
+
+/// Step from `state` to the run's end (or a failure, or being asked to
+/// stop), recording the series, tractions and snapshots on the plan's
+/// schedule, a checkpoint with each snapshot, and telling `progress`
+/// after every step.
+fn step_to_end(
+    built: &mut Built,
+    writer: &mut Writer,
+    state: &mut LoopState,
+    plan: &Plan,
+    saving: &Saving,
+    progress: &mut dyn FnMut(Progress),
+    options: &RunOptions,
+) -> Result<Ending, RunError> {
+    let Plan {
+        t_end,
+        snap_every,
+        planned,
+        window,
+        series_every,
+        ..
+    } = *plan;
+    let quasi_static_start = built.initial_forces.is_some();
+    let total = planned.unwrap_or(built.info.steps);
+    let solver = built.solver.as_mut();
+    let mut end = Ending {
+        failure: None,
+        interrupted: None,
+        checkpoint_bytes: 0,
+        checkpoint_s: 0.0,
+    };
     loop {
         if options.initial_only {
             break;
         }
-        k += 1;
+        state.k += 1;
+        let k = state.k;
         let count = solver.particle_count() as f64;
         let t0 = Instant::now();
         let result = solver.step();
-        step_wall += t0.elapsed().as_secs_f64();
-        particle_steps += count;
+        state.step_wall += t0.elapsed().as_secs_f64();
+        state.particle_steps += count;
         if let Err(e) = result {
-            failure = Some(e);
+            end.failure = Some(e);
             break;
         }
         let (t, dt) = (solver.time(), solver.dt());
@@ -495,45 +618,40 @@ pub fn run_with(
             writer.loads.accumulate(solver.walls());
         }
         let next_output = if snap_every > 0.0 {
-            next_snap.min(t_end)
+            state.next_snap.min(t_end)
         } else {
             t_end
         };
         // The initial state's tractions (the step-0 snapshot has no contact
         // forces yet): averaged over the first window, recorded at its end.
-        let initial = t <= window + 0.5 * dt && !last && built.initial_forces.is_none();
+        let initial = t <= window + 0.5 * dt && !last && !quasi_static_start;
         if initial || t >= next_output - window - 0.5 * dt {
             writer.window.accumulate(solver.walls());
         }
         if initial && t + dt > window + 0.5 * dt {
             writer.wall_tractions(solver)?;
         }
-        let recorded = last || series_every <= 0.0 || t >= next_row - 0.5 * dt;
+        let recorded = last || series_every <= 0.0 || t >= state.next_row - 0.5 * dt;
         if recorded {
             writer.record(&solver.observe(), solver);
-            next_row += series_every;
+            state.next_row += series_every;
         }
-        let snapped = output_due(last, snap_every, next_snap, t, dt);
+        let snapped = output_due(last, snap_every, state.next_snap, t, dt);
         if snapped {
             writer.snapshot(solver)?;
-            writer.series.write(&files.series_csv())?;
-            next_snap += snap_every;
+            writer.series.write(&writer.files.series_csv())?;
+            state.next_snap += snap_every;
             // The state as the next step finds it.
             let t0 = Instant::now();
-            let mut w = checkpoint::start(scenario_text, mesh_digest);
+            let mut w = checkpoint::start(saving.text, saving.mesh_digest);
             w.put(&LoopState {
-                k,
-                next_snap,
-                next_row,
-                step_wall,
-                particle_steps,
-                wall_before: wall_before + started.elapsed().as_secs_f64(),
-                mass_initial,
+                wall_before: state.wall_before + saving.started.elapsed().as_secs_f64(),
+                ..*state
             });
             writer.save(&mut w);
             solver.save_checkpoint(&mut w);
-            checkpoint_bytes = checkpoint::write(&checkpoint_out, w)? as u64;
-            checkpoint_s += t0.elapsed().as_secs_f64();
+            end.checkpoint_bytes = checkpoint::write(&writer.files.checkpoint_bin(), w)? as u64;
+            end.checkpoint_s += t0.elapsed().as_secs_f64();
         }
         progress(Progress {
             step: k,
@@ -546,17 +664,21 @@ pub fn run_with(
             break;
         }
         if options.stop.is_some_and(|s| s.load(Ordering::SeqCst)) {
-            interrupted = Some((k, t, recorded, snapped));
+            end.interrupted = Some((k, t, recorded, snapped));
             break;
         }
     }
-    // Keep the state the run reached: one last row and snapshot (unless
-    // the step just wrote them).
-    if failure.is_some() {
+    Ok(end)
+}
+
+/// Keep the state a run that failed or was stopped reached: one last row
+/// and snapshot (unless its last step wrote them).
+fn keep_last_state(solver: &dyn Solver, writer: &mut Writer, end: &Ending) -> Result<(), RunError> {
+    if end.failure.is_some() {
         writer.record(&solver.observe(), solver);
         writer.snapshot(solver)?;
     }
-    if let Some((_, _, recorded, snapped)) = interrupted {
+    if let Some((_, _, recorded, snapped)) = end.interrupted {
         if !recorded {
             writer.record(&solver.observe(), solver);
         }
@@ -564,8 +686,27 @@ pub fn run_with(
             writer.snapshot(solver)?;
         }
     }
-    writer.series.write(&files.series_csv())?;
+    Ok(())
+}
 
+/// The run's [`Summary`]: what was built, how the stepping went, the mass
+/// balance, the flow rates, loads and profiles the writer gathered; the
+/// run took `wall_s` seconds (with the runs before a restart).
+#[allow(clippy::too_many_arguments)]
+fn summarise(
+    built: &Built,
+    writer: &Writer,
+    state: &LoopState,
+    plan: &Plan,
+    end: &Ending,
+    restarted_from: Option<f64>,
+    options: &RunOptions,
+    wall_s: f64,
+) -> Summary {
+    let solver = built.solver.as_ref();
+    let info = &built.info;
+    let (t_end, factor) = (plan.t_end, plan.factor);
+    let mass_initial = state.mass_initial;
     let last = solver.observe();
     let mean_window = built
         .outlets
@@ -585,13 +726,14 @@ pub fn run_with(
         flow_rate_mean: flow_rate_mean.map(|r| r / factor),
     };
     let balance = solver.mass_balance();
-    let summary = Summary {
+    let kinematics = solver.kinematics();
+    Summary {
         name: info.name.clone(),
         kinematics: info.kinematics,
         axis_labels: kinematics.axis_labels,
-        completed: failure.is_none() && interrupted.is_none(),
-        interrupted: interrupted.is_some(),
-        error: match (&failure, interrupted) {
+        completed: end.failure.is_none() && end.interrupted.is_none(),
+        interrupted: end.interrupted.is_some(),
+        error: match (&end.failure, end.interrupted) {
             (Some(e), _) => Some(e.to_string()),
             (None, Some((k, t, ..))) => Some(format!("interrupted at step {k}, t = {t:.6} s")),
             (None, None) => None,
@@ -603,20 +745,20 @@ pub fn run_with(
         transfer: solver.describe_transfer(),
         time_control: solver.describe_time_control(),
         steps: solver.steps(),
-        dt: dt0,
+        dt: plan.dt0,
         dt_min: clock.dt_min,
         dt_max: clock.dt_max,
         dt_mean: clock.dt_mean(),
         t_end: solver.time(),
-        wall_s: wall_before + started.elapsed().as_secs_f64(),
-        step_wall_s: step_wall,
+        wall_s,
+        step_wall_s: state.step_wall,
         threads: rayon::current_num_threads(),
-        particle_steps_per_s: if step_wall > 0.0 {
-            particle_steps / step_wall
+        particle_steps_per_s: if state.step_wall > 0.0 {
+            state.particle_steps / state.step_wall
         } else {
             0.0
         },
-        particle_steps,
+        particle_steps: state.particle_steps,
         peak_memory_bytes: crate::cost::peak_memory(),
         mass_initial,
         mass_final: last.mass,
@@ -666,12 +808,10 @@ pub fn run_with(
             .collect(),
         restarted_from,
         continued_from: options.from.map(|d| d.display().to_string()),
-        checkpoint_bytes,
-        checkpoint_s,
+        checkpoint_bytes: end.checkpoint_bytes,
+        checkpoint_s: end.checkpoint_s,
         phases: solver.phase_times().map(phase_shares),
-    };
-    write_json(&files.summary_json(), &summary)?;
-    Ok((summary, failure))
+    }
 }
 
 /// Steps of `dt` that cover `left` seconds (none if nothing is left).
