@@ -47,7 +47,7 @@ use rayon::prelude::*;
 use crate::output::{
     read_geometry, read_mesh_vtu, read_particles_vtu, read_pvd, read_series_column, read_summary,
     read_tractions, same_time, GeometryFile, OutputError, Point, PvdEntry, RunLayout, SummaryFile,
-    TractionSnapshot, WallPath,
+    TractionSnapshot, TractionTable, WallPath,
 };
 use canvas::{extent, pad};
 use view::View;
@@ -101,86 +101,19 @@ fn input(path: PathBuf) -> Option<PathBuf> {
 /// files written, sorted.
 pub fn draw_all(run_dir: &Path) -> Result<Vec<PathBuf>, FigureError> {
     let layout = RunLayout::new(run_dir);
-    let summary = input(layout.summary_json())
-        .map(|p| read_summary(&p))
-        .transpose()?
-        .unwrap_or_default();
-    let mut geometry = input(layout.geometry_json())
-        .map(|p| read_geometry(&p))
-        .transpose()?;
-    let pvd = input(layout.particles_pvd())
-        .map(|p| read_pvd(&p))
-        .transpose()?
-        .unwrap_or_default();
-    let tractions = input(layout.wall_tractions_csv())
-        .map(|p| read_tractions(&p))
-        .transpose()?
-        .unwrap_or_default();
-    let name = summary
-        .name
-        .clone()
-        .filter(|n| !n.is_empty())
-        .or_else(|| {
-            run_dir
-                .file_name()
-                .map(|n| n.to_string_lossy().into_owned())
-        })
-        .unwrap_or_else(|| "run".into());
-    let axis_labels = axis_labels(geometry.as_ref(), &summary);
-    let mut written = Vec::new();
-
-    // Flow rate.
+    let Inputs {
+        summary,
+        geometry,
+        pvd,
+        tractions,
+        name,
+        axis_labels,
+    } = Inputs::read(run_dir, &layout)?;
     let has_outlet =
         geometry.as_ref().is_some_and(|g| g.outlet.is_some()) || summary.flow_rate_mean.is_some();
-    if has_outlet {
-        if let Some(series) = input(layout.series_csv()) {
-            if let Some(rate) = read_series_column(&series, "flow_rate")? {
-                let path = layout.flow_rate_png();
-                let mut outlets = Vec::new();
-                for k in 0..summary.outlets.len() {
-                    let [_, column] = crate::outlet_flow::columns(k);
-                    outlets.extend(read_series_column(&series, &column)?);
-                }
-                flow_rate::draw_flow_rate(&path, &rate, &outlets, &summary, &name)?;
-                written.push(path);
-            }
-        }
-    }
-
-    // The loads on inserts and partitions.
-    if let Some(series) = input(layout.series_csv()) {
-        let path = layout.wall_loads_png();
-        if !summary.wall_loads.is_empty()
-            && wall_loads::draw_wall_loads(&path, &series, &summary.wall_loads, &name)?
-        {
-            written.push(path);
-        }
-    }
-
-    // The flow mode over time.
-    if let (Some(csv), Some(flow)) = (input(layout.flow_mode_csv()), &summary.flow_mode) {
-        let path = layout.flow_mode_png();
-        flow_mode::draw_flow_mode(&path, &csv, flow, &name)?;
-        written.push(path);
-    }
-
-    // The mass balance of a run with sources.
-    if let Some(series) = input(layout.series_csv()) {
-        if let Some(masses) = mass_balance::MassSeries::read(&series)? {
-            if masses.has_releases() {
-                let unit = match summary.kinematics.as_deref() {
-                    Some(k) if k.to_ascii_lowercase().contains("axi") => "kg",
-                    _ => "kg/m",
-                };
-                let path = layout.mass_balance_png();
-                mass_balance::draw_mass_balance(&path, &masses, unit, &name)?;
-                written.push(path);
-            }
-        }
-    }
-    // The scene: walls (completed from the tractions' nodes), the box shown,
-    // the particle spacing.
-    let frames: Vec<(usize, PvdEntry, PathBuf)> = pvd
+    let mut written = draw_time_series(&layout, &summary, has_outlet, &name)?;
+    // The particle frames there are, with their output numbers.
+    let frames: Vec<Frame> = pvd
         .into_iter()
         .enumerate()
         .filter_map(|(i, e)| {
@@ -198,12 +131,143 @@ pub fn draw_all(run_dir: &Path) -> Result<Vec<PathBuf>, FigureError> {
         ),
         None => None,
     };
-    let g = geometry.get_or_insert_with(GeometryFile::default);
-    let extra = walls_from_nodes(&tractions.snapshots, &g.walls);
-    g.walls.extend(extra);
-    let geometry = geometry.unwrap_or_default();
     let particles0 = first.as_deref().unwrap_or(&[]);
-    let scene = geometry
+    let Some((view, centre)) = scene_view(geometry, &tractions, particles0, axis_labels) else {
+        written.sort();
+        return Ok(written);
+    };
+    let walls = WallFigures::new(&layout, &tractions, &view, particles0, centre)?;
+    written.extend(draw_snapshots(
+        &layout, &frames, &tractions, &view, &walls, &name,
+    )?);
+    if let Some(path) = draw_panels(&layout, &frames, &summary, &view, &name)? {
+        written.push(path);
+    }
+    written.extend(draw_design(run_dir, &layout, &name)?);
+    written.sort();
+    Ok(written)
+}
+
+/// A particle frame of a run: its number among the outputs, its entry in
+/// `particles.pvd`, its file.
+type Frame = (usize, PvdEntry, PathBuf);
+
+/// What the figures read of a run folder: each file if it is there.
+struct Inputs {
+    summary: SummaryFile,
+    geometry: Option<GeometryFile>,
+    pvd: Vec<PvdEntry>,
+    tractions: TractionTable,
+    /// The run's name for the titles: the summary's, else the folder's.
+    name: String,
+    axis_labels: (String, String),
+}
+
+impl Inputs {
+    fn read(run_dir: &Path, layout: &RunLayout) -> Result<Inputs, FigureError> {
+        let summary = input(layout.summary_json())
+            .map(|p| read_summary(&p))
+            .transpose()?
+            .unwrap_or_default();
+        let geometry = input(layout.geometry_json())
+            .map(|p| read_geometry(&p))
+            .transpose()?;
+        let pvd = input(layout.particles_pvd())
+            .map(|p| read_pvd(&p))
+            .transpose()?
+            .unwrap_or_default();
+        let tractions = input(layout.wall_tractions_csv())
+            .map(|p| read_tractions(&p))
+            .transpose()?
+            .unwrap_or_default();
+        let name = summary
+            .name
+            .clone()
+            .filter(|n| !n.is_empty())
+            .or_else(|| {
+                run_dir
+                    .file_name()
+                    .map(|n| n.to_string_lossy().into_owned())
+            })
+            .unwrap_or_else(|| "run".into());
+        let axis_labels = axis_labels(geometry.as_ref(), &summary);
+        Ok(Inputs {
+            summary,
+            geometry,
+            pvd,
+            tractions,
+            name,
+            axis_labels,
+        })
+    }
+}
+
+/// The figures of the time series: the flow rate (with an outlet), the
+/// loads on inserts and partitions, the flow mode, the mass balance of a
+/// run with sources.
+fn draw_time_series(
+    layout: &RunLayout,
+    summary: &SummaryFile,
+    has_outlet: bool,
+    name: &str,
+) -> Result<Vec<PathBuf>, FigureError> {
+    let mut written = Vec::new();
+    let series = input(layout.series_csv());
+    if let (true, Some(series)) = (has_outlet, &series) {
+        if let Some(rate) = read_series_column(series, "flow_rate")? {
+            let path = layout.flow_rate_png();
+            let mut outlets = Vec::new();
+            for k in 0..summary.outlets.len() {
+                let [_, column] = crate::outlet_flow::columns(k);
+                outlets.extend(read_series_column(series, &column)?);
+            }
+            flow_rate::draw_flow_rate(&path, &rate, &outlets, summary, name)?;
+            written.push(path);
+        }
+    }
+    if let Some(series) = &series {
+        let path = layout.wall_loads_png();
+        if !summary.wall_loads.is_empty()
+            && wall_loads::draw_wall_loads(&path, series, &summary.wall_loads, name)?
+        {
+            written.push(path);
+        }
+    }
+    if let (Some(csv), Some(flow)) = (input(layout.flow_mode_csv()), &summary.flow_mode) {
+        let path = layout.flow_mode_png();
+        flow_mode::draw_flow_mode(&path, &csv, flow, name)?;
+        written.push(path);
+    }
+    if let Some(series) = &series {
+        if let Some(masses) = mass_balance::MassSeries::read(series)? {
+            if masses.has_releases() {
+                let unit = match summary.kinematics.as_deref() {
+                    Some(k) if k.to_ascii_lowercase().contains("axi") => "kg",
+                    _ => "kg/m",
+                };
+                let path = layout.mass_balance_png();
+                mass_balance::draw_mass_balance(&path, &masses, unit, name)?;
+                written.push(path);
+            }
+        }
+    }
+    Ok(written)
+}
+
+/// The view of the scene: the walls (the geometry's, completed from the
+/// tractions' nodes), the box shown (the geometry's, else the first
+/// frame's particles and the walls), the particle spacing; and the box's
+/// centre. `None`: nothing to show.
+fn scene_view(
+    geometry: Option<GeometryFile>,
+    tractions: &TractionTable,
+    particles0: &[Point],
+    axis_labels: (String, String),
+) -> Option<(View, Point)> {
+    let mut geometry = geometry.unwrap_or_default();
+    let extra = walls_from_nodes(&tractions.snapshots, &geometry.walls);
+    geometry.walls.extend(extra);
+    let ((x0, x1), (y0, y1)) = geometry
         .bounding_box
         .map(|(a, b)| ((a.0, b.0), (a.1, b.1)))
         .or_else(|| {
@@ -213,11 +277,7 @@ pub fn draw_all(run_dir: &Path) -> Result<Vec<PathBuf>, FigureError> {
                     .copied()
                     .chain(geometry.walls.iter().flat_map(|w| w.path.iter().copied())),
             )
-        });
-    let Some(((x0, x1), (y0, y1))) = scene else {
-        written.sort();
-        return Ok(written);
-    };
+        })?;
     let scene_pts = [(x0, y0), (x1, y1)]
         .into_iter()
         .chain(geometry.walls.iter().flat_map(|w| w.path.iter().copied()))
@@ -248,70 +308,115 @@ pub fn draw_all(run_dir: &Path) -> Result<Vec<PathBuf>, FigureError> {
         y: vy,
         spacing,
     };
+    Some((view, (0.5 * (x0 + x1), 0.5 * (y0 + y1))))
+}
 
-    // Tractions: wall sides, one scale for the whole run, a box that holds
-    // every diagram.
-    let centre = (0.5 * (x0 + x1), 0.5 * (y0 + y1));
-    let mesh = if view.geometry.walls.is_empty() {
-        Vec::new()
-    } else {
-        input(layout.mesh_vtu())
-            .map(|p| read_mesh_vtu(&p))
-            .transpose()?
-            .unwrap_or_default()
-    };
-    let sided: Vec<SidedWall> = view
-        .geometry
-        .walls
-        .iter()
-        .map(|w| SidedWall::new(w, &mesh, particles0, centre))
-        .collect();
-    let (smax, tmax) = tractions.max_abs();
-    let run_max = smax.max(tmax);
-    let k = if run_max > 0.0 {
-        DIAGRAM_FRACTION * (vx.1 - vx.0).max(vy.1 - vy.0) / run_max
-    } else {
-        0.0
-    };
-    let tips = tractions.snapshots.iter().flat_map(|s| {
-        diagram_points(s, &sided, k)
-            .into_iter()
-            .flatten()
-            .flat_map(|(_, a, b, _)| [a, b])
-    });
-    let traction_view = match extent(tips.chain([(vx.0, vy.0), (vx.1, vy.1)])) {
-        Some((tx, ty)) => {
-            let (tx, ty) = pad(tx, ty, 0.02);
-            View {
-                x: tx,
-                y: ty,
-                ..view.clone()
-            }
-        }
-        None => view.clone(),
-    };
+/// What the traction figures of every output time share: the walls with
+/// their sides, one scale for the whole run, a box that holds every
+/// diagram.
+struct WallFigures {
+    sided: Vec<SidedWall>,
+    /// Metres of diagram per pascal.
+    k: f64,
+    /// The largest `|σ_n|` or `|τ|` of the run (Pa).
+    run_max: f64,
+    view: View,
+}
 
-    let traction_figures =
-        |j: usize, particles: Option<&[Point]>| -> Result<Vec<PathBuf>, FigureError> {
-            let snap = &tractions.snapshots[j];
-            let diagram = layout.wall_tractions_png(j);
-            wall_tractions::draw_wall_tractions(
-                &diagram,
-                snap,
-                &sided,
-                particles,
-                &traction_view,
-                k,
-                run_max,
-                &name,
-            )?;
-            let profile = layout.wall_tractions_profile_png(j);
-            traction_profile::draw_traction_profile(&profile, snap, &name)?;
-            Ok(vec![diagram, profile])
+impl WallFigures {
+    fn new(
+        layout: &RunLayout,
+        tractions: &TractionTable,
+        view: &View,
+        particles0: &[Point],
+        centre: Point,
+    ) -> Result<WallFigures, FigureError> {
+        let mesh = if view.geometry.walls.is_empty() {
+            Vec::new()
+        } else {
+            input(layout.mesh_vtu())
+                .map(|p| read_mesh_vtu(&p))
+                .transpose()?
+                .unwrap_or_default()
         };
+        let sided: Vec<SidedWall> = view
+            .geometry
+            .walls
+            .iter()
+            .map(|w| SidedWall::new(w, &mesh, particles0, centre))
+            .collect();
+        let (vx, vy) = (view.x, view.y);
+        let (smax, tmax) = tractions.max_abs();
+        let run_max = smax.max(tmax);
+        let k = if run_max > 0.0 {
+            DIAGRAM_FRACTION * (vx.1 - vx.0).max(vy.1 - vy.0) / run_max
+        } else {
+            0.0
+        };
+        let tips = tractions.snapshots.iter().flat_map(|s| {
+            diagram_points(s, &sided, k)
+                .into_iter()
+                .flatten()
+                .flat_map(|(_, a, b, _)| [a, b])
+        });
+        let view = match extent(tips.chain([(vx.0, vy.0), (vx.1, vy.1)])) {
+            Some((tx, ty)) => {
+                let (tx, ty) = pad(tx, ty, 0.02);
+                View {
+                    x: tx,
+                    y: ty,
+                    ..view.clone()
+                }
+            }
+            None => view.clone(),
+        };
+        Ok(WallFigures {
+            sided,
+            k,
+            run_max,
+            view,
+        })
+    }
 
-    // Snapshots with particles: the flow pattern, and the tractions at the
-    // same time over the particles.
+    /// The tractions of output time `j` along the walls (over `particles`
+    /// if given) and against the arc length.
+    fn draw(
+        &self,
+        layout: &RunLayout,
+        tractions: &TractionTable,
+        j: usize,
+        particles: Option<&[Point]>,
+        name: &str,
+    ) -> Result<Vec<PathBuf>, FigureError> {
+        let snap = &tractions.snapshots[j];
+        let diagram = layout.wall_tractions_png(j);
+        wall_tractions::draw_wall_tractions(
+            &diagram,
+            snap,
+            &self.sided,
+            particles,
+            &self.view,
+            self.k,
+            self.run_max,
+            name,
+        )?;
+        let profile = layout.wall_tractions_profile_png(j);
+        traction_profile::draw_traction_profile(&profile, snap, name)?;
+        Ok(vec![diagram, profile])
+    }
+}
+
+/// The figures of every output: each frame's flow pattern, and the
+/// tractions at the same time over its particles; the tractions of the
+/// output times without a frame alone. In parallel.
+fn draw_snapshots(
+    layout: &RunLayout,
+    frames: &[Frame],
+    tractions: &TractionTable,
+    view: &View,
+    walls: &WallFigures,
+    name: &str,
+) -> Result<Vec<PathBuf>, FigureError> {
     let matched: Vec<Option<usize>> = frames
         .iter()
         .map(|(_, e, _)| tractions.snapshots.iter().position(|s| same_time(s.t, e.t)))
@@ -322,46 +427,55 @@ pub fn draw_all(run_dir: &Path) -> Result<Vec<PathBuf>, FigureError> {
         .map(|((i, e, p), j)| {
             let frame = read_particles_vtu(p)?;
             let path = layout.flow_pattern_png(RunLayout::frame_number(&e.file).unwrap_or(*i));
-            flow_pattern::draw_flow_pattern(&path, &frame, e.t, &view, &name)?;
+            flow_pattern::draw_flow_pattern(&path, &frame, e.t, view, name)?;
             let mut out = vec![path];
             if let Some(j) = *j {
                 let pts: Vec<Point> = frame.positions.iter().map(|v| (v.x, v.y)).collect();
-                out.extend(traction_figures(j, Some(&pts))?);
+                out.extend(walls.draw(layout, tractions, j, Some(&pts), name)?);
             }
             Ok(out)
         })
         .collect();
-    // Output times without a particle snapshot.
     let rest: Vec<usize> = (0..tractions.snapshots.len())
         .filter(|j| !matched.contains(&Some(*j)))
         .collect();
     let per_time: Vec<Result<Vec<PathBuf>, FigureError>> = rest
         .par_iter()
-        .map(|&j| traction_figures(j, None))
+        .map(|&j| walls.draw(layout, tractions, j, None, name))
         .collect();
+    let mut written = Vec::new();
     for r in per_frame.into_iter().chain(per_time) {
         written.extend(r?);
     }
-    // Up to six snapshots side by side.
-    if frames.len() >= 2 {
-        let times: Vec<f64> = frames.iter().map(|(_, e, _)| e.t).collect();
-        let wanted: Vec<f64> = summary
-            .reference
-            .as_ref()
-            .map(|r| r.tractions.iter().map(|x| x.0).collect())
-            .unwrap_or_default();
-        let chosen = flow_pattern::panel_frames(&times, &wanted)
-            .into_par_iter()
-            .map(|i| Ok((frames[i].1.t, read_particles_vtu(&frames[i].2)?)))
-            .collect::<Result<Vec<_>, OutputError>>()?;
-        let panels: Vec<_> = chosen.iter().map(|(t, f)| (*t, f)).collect();
-        let path = layout.flow_pattern_panels_png();
-        flow_pattern::draw_flow_pattern_panels(&path, &panels, &view, &name)?;
-        written.push(path);
-    }
-    written.extend(draw_design(run_dir, &layout, &name)?);
-    written.sort();
     Ok(written)
+}
+
+/// Up to six frames side by side (those nearest the reference's traction
+/// times, else spread over the run), if there are two or more.
+fn draw_panels(
+    layout: &RunLayout,
+    frames: &[Frame],
+    summary: &SummaryFile,
+    view: &View,
+    name: &str,
+) -> Result<Option<PathBuf>, FigureError> {
+    if frames.len() < 2 {
+        return Ok(None);
+    }
+    let times: Vec<f64> = frames.iter().map(|(_, e, _)| e.t).collect();
+    let wanted: Vec<f64> = summary
+        .reference
+        .as_ref()
+        .map(|r| r.tractions.iter().map(|x| x.0).collect())
+        .unwrap_or_default();
+    let chosen = flow_pattern::panel_frames(&times, &wanted)
+        .into_par_iter()
+        .map(|i| Ok((frames[i].1.t, read_particles_vtu(&frames[i].2)?)))
+        .collect::<Result<Vec<_>, OutputError>>()?;
+    let panels: Vec<_> = chosen.iter().map(|(t, f)| (*t, f)).collect();
+    let path = layout.flow_pattern_panels_png();
+    flow_pattern::draw_flow_pattern_panels(&path, &panels, view, name)?;
+    Ok(Some(path))
 }
 
 /// The design view's figures of every output time, if the run has a silo
