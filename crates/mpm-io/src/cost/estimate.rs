@@ -9,7 +9,7 @@ use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
-use mpm_core::{BlockAmount, BlockLayout, Inflow, PlaneStrain, ReleaseTimes};
+use mpm_core::{BlockAmount, BlockLayout, Inflow, PlaneStrain, ReleaseTimes, StepError};
 use mpm_mesh::Vec2;
 
 use super::memory::{peak_memory, run_bytes, PARTICLE_BYTES_OUTPUT, PARTICLE_BYTES_STEPPING};
@@ -17,7 +17,7 @@ use crate::build::Built;
 use crate::error::ScenarioError;
 pub use crate::output::number::duration;
 use crate::output::RunLayout;
-use crate::run::{RunError, SERIES_COLUMNS};
+use crate::run::{RunError, Summary, SERIES_COLUMNS};
 use crate::scenario::{BlockParticles, SourceSpec};
 
 /// Above this the estimate warns about disk use.
@@ -285,42 +285,10 @@ pub fn estimate(mut built: Built, text: &str, file: &Path) -> Result<Estimate, C
 fn timed(built: &mut Built, text: &str, file: &Path, dir: &Path) -> Result<Estimate, CostError> {
     let sc = crate::parse::parse(text, file)?;
     let info = built.info.clone();
-    let (t_end, dt) = (built.t_end, info.dt);
-    let steps = built.planned_steps.unwrap_or(info.steps).max(1);
     let output = built.output;
-
-    // The whole run, from the counts.
-    let schedule = releases(&sc.sources);
-    let released: usize = schedule.iter().map(|r| r.1).sum();
-    let particle_steps = info.particles as f64 * steps as f64
-        + schedule
-            .iter()
-            .map(|&(t, n)| n as f64 * ((t_end - t) / dt).clamp(0.0, steps as f64))
-            .sum::<f64>();
-    let mean_particles = particle_steps / steps as f64;
-    let snapshots = snapshot_count(t_end, dt, steps, output.every);
-    let series_rows = if output.series_every > 0.0 {
-        (t_end / output.series_every).floor() + 2.0
-    } else {
-        steps as f64 + 1.0
-    };
-
-    // A few real steps, through the run loop, with a first and a last
-    // snapshot and their figures.
-    let timed_steps = (TIMED_PARTICLE_STEPS / info.particles.max(1) as f64)
-        .ceil()
-        .clamp(TIMED_STEPS.0 as f64, TIMED_STEPS.1 as f64) as u64;
-    let timed_steps = timed_steps.min(steps);
-    if built.planned_steps.is_some() {
-        built.planned_steps = Some(timed_steps);
-    }
-    built.t_end = timed_steps as f64 * dt;
-    built.output.every = 0.0;
-    let started = Instant::now();
-    let (summary, failure) = crate::run(built, text, dir, &mut |_| {})?;
-    #[cfg(feature = "figures")]
-    crate::figures::draw_all(dir)?;
-    let timed_wall_s = started.elapsed().as_secs_f64();
+    let whole = Counts::of(built, &sc.sources);
+    let steps = whole.steps;
+    let (summary, failure, timed_wall_s) = run_a_few_steps(built, text, dir)?;
     let files = written(dir).map_err(|source| CostError::Temp {
         path: dir.to_path_buf(),
         source,
@@ -332,57 +300,54 @@ fn timed(built: &mut Built, text: &str, file: &Path, dir: &Path) -> Result<Estim
     let (rate, step_wall_s) = if stepped > 0.0 {
         (
             summary.particle_steps_per_s,
-            particle_steps / summary.particle_steps_per_s,
+            whole.particle_steps / summary.particle_steps_per_s,
         )
     } else {
         (0.0, per_step * steps as f64)
     };
     // Output: what the timed run spent beside its steps, per snapshot.
+    let snapshots = whole.snapshots as f64;
     let timed_snapshots = summary.snapshots.max(1) as f64;
     let snapshot_wall_s = (timed_wall_s - summary.step_wall_s).max(0.0) / timed_snapshots;
-    let wall_s = step_wall_s + snapshot_wall_s * snapshots as f64;
-    let wall_s_least =
-        (per_step * steps as f64).min(step_wall_s) + snapshot_wall_s * snapshots as f64;
+    let wall_s = step_wall_s + snapshot_wall_s * snapshots;
+    let wall_s_least = (per_step * steps as f64).min(step_wall_s) + snapshot_wall_s * snapshots;
 
     // Disk: the VTU scales with the particles, the figures do not.
     let timed_particles = (stepped / summary.steps.max(1) as f64).max(1.0);
     let snapshot_bytes =
-        files.snapshot_vtu * mean_particles / timed_particles + files.snapshot_figures;
+        files.snapshot_vtu * whole.mean_particles / timed_particles + files.snapshot_figures;
     let timed_rows = (summary.steps + 1) as f64;
+    let tractions_bytes = files.tractions / timed_snapshots * snapshots;
     let disk_bytes = files.fixed
-        + snapshot_bytes * snapshots as f64
-        + files.series / timed_rows * series_rows
-        + files.tractions / timed_snapshots * snapshots as f64;
+        + snapshot_bytes * snapshots
+        + files.series / timed_rows * whole.series_rows
+        + tractions_bytes;
 
     // Memory: measured so far, plus the particles still to come and what
     // the run keeps for its files (series rows, traction text).
-    let per_particle = PARTICLE_BYTES_STEPPING
-        + if output.particles {
-            PARTICLE_BYTES_OUTPUT
-        } else {
-            0.0
-        };
-    let growth = (info.particles + released) as f64 - timed_particles;
-    let kept = series_rows * (SERIES_COLUMNS.len() * 8) as f64
-        + files.tractions / timed_snapshots * snapshots as f64;
+    let particles_max = info.particles + whole.released;
+    let kept = whole.series_rows * (SERIES_COLUMNS.len() * 8) as f64 + tractions_bytes;
     let measured = peak_memory().map(|b| b as f64);
     let peak_memory = match measured {
-        Some(b) => b + growth.max(0.0) * per_particle + kept,
-        None => {
-            run_bytes(
-                (info.particles + released) as f64,
-                info.cells as f64,
-                output.particles,
-            ) + kept
+        Some(b) => {
+            let per_particle = PARTICLE_BYTES_STEPPING
+                + if output.particles {
+                    PARTICLE_BYTES_OUTPUT
+                } else {
+                    0.0
+                };
+            let growth = particles_max as f64 - timed_particles;
+            b + growth.max(0.0) * per_particle + kept
         }
+        None => run_bytes(particles_max as f64, info.cells as f64, output.particles) + kept,
     };
 
     Ok(Estimate {
         steps,
         particles: info.particles,
-        particles_max: info.particles + released,
-        particle_steps,
-        snapshots,
+        particles_max,
+        particle_steps: whole.particle_steps,
+        snapshots: whole.snapshots,
         snapshot_bytes,
         disk_bytes,
         peak_memory,
@@ -398,6 +363,71 @@ fn timed(built: &mut Built, text: &str, file: &Path, dir: &Path) -> Result<Estim
         threads: summary.threads,
         failure: failure.map(|e| e.to_string()),
     })
+}
+
+/// What the whole run of a build holds, from its counts: steps, particle
+/// steps (the sources' particles from their release on), snapshots and
+/// series rows.
+struct Counts {
+    steps: u64,
+    particle_steps: f64,
+    mean_particles: f64,
+    snapshots: usize,
+    series_rows: f64,
+    /// The particles the sources release.
+    released: usize,
+}
+
+impl Counts {
+    fn of(built: &Built, sources: &[SourceSpec]) -> Counts {
+        let info = &built.info;
+        let (t_end, dt) = (built.t_end, info.dt);
+        let steps = built.planned_steps.unwrap_or(info.steps).max(1);
+        let schedule = releases(sources);
+        let particle_steps = info.particles as f64 * steps as f64
+            + schedule
+                .iter()
+                .map(|&(t, n)| n as f64 * ((t_end - t) / dt).clamp(0.0, steps as f64))
+                .sum::<f64>();
+        let output = built.output;
+        Counts {
+            steps,
+            particle_steps,
+            mean_particles: particle_steps / steps as f64,
+            snapshots: snapshot_count(t_end, dt, steps, output.every),
+            series_rows: if output.series_every > 0.0 {
+                (t_end / output.series_every).floor() + 2.0
+            } else {
+                steps as f64 + 1.0
+            },
+            released: schedule.iter().map(|r| r.1).sum(),
+        }
+    }
+}
+
+/// A few real steps of `built` into `dir`, through the run loop, with a
+/// first and a last snapshot and their figures: the run's summary and
+/// failure, and the wall time of it all (s).
+fn run_a_few_steps(
+    built: &mut Built,
+    text: &str,
+    dir: &Path,
+) -> Result<(Summary, Option<StepError>, f64), CostError> {
+    let steps = built.planned_steps.unwrap_or(built.info.steps).max(1);
+    let timed_steps = (TIMED_PARTICLE_STEPS / built.info.particles.max(1) as f64)
+        .ceil()
+        .clamp(TIMED_STEPS.0 as f64, TIMED_STEPS.1 as f64) as u64;
+    let timed_steps = timed_steps.min(steps);
+    if built.planned_steps.is_some() {
+        built.planned_steps = Some(timed_steps);
+    }
+    built.t_end = timed_steps as f64 * built.info.dt;
+    built.output.every = 0.0;
+    let started = Instant::now();
+    let (summary, failure) = crate::run(built, text, dir, &mut |_| {})?;
+    #[cfg(feature = "figures")]
+    crate::figures::draw_all(dir)?;
+    Ok((summary, failure, started.elapsed().as_secs_f64()))
 }
 
 #[cfg(test)]
