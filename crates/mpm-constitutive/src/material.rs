@@ -60,7 +60,11 @@ pub trait Material: Send + Sync + 'static {
     /// crate docs show one; `()` for a law without history).
     type State: Clone + Send + Sync + crate::Record + 'static;
 
-    /// A short name for reports (`"linear_elastic"`, `"drucker_prager"`, …).
+    /// A short name for reports (`"linear_elastic"`, `"drucker_prager"`, …),
+    /// and the law's identity in a checkpoint: a restart refuses a
+    /// checkpoint whose group was written by a law of another name (the
+    /// states would not decode as this law's). Two laws with different
+    /// states must not share a name.
     fn name(&self) -> &'static str;
 
     /// The state of a particle created with `stress` at mass density
