@@ -192,7 +192,7 @@ impl<'a> WallLaw<'a> {
     /// [`GivenWallLaw::law_name`].
     pub fn name(&self) -> &str {
         match self {
-            WallLaw::Ron(raw) => crate::law_lookup::split_law(raw.get_ron()).0,
+            WallLaw::Ron(raw) => split_law(raw.get_ron()).0,
             WallLaw::Given(law) => law.law_name(),
         }
     }
@@ -228,10 +228,46 @@ impl fmt::Debug for WallLaw<'_> {
     }
 }
 
+/// Split a `law:` value `Name(params…)` into the name and the parameter
+/// text `(params…)`, both borrowed from `raw` (leading white space and
+/// comments before the name are skipped).
+pub fn split_law(raw: &str) -> (&str, &str) {
+    let trimmed = skip_blank(raw);
+    let name_len = trimmed
+        .find(|c: char| !(c.is_alphanumeric() || c == '_'))
+        .unwrap_or(trimmed.len());
+    trimmed.split_at(name_len)
+}
+
+/// `s` without leading white space and RON comments (`// …`, `/* … */`).
+pub(crate) fn skip_blank(mut s: &str) -> &str {
+    loop {
+        let t = s.trim_start();
+        if let Some(rest) = t.strip_prefix("//") {
+            s = rest.find('\n').map_or("", |i| &rest[i..]);
+        } else if let Some(rest) = t.strip_prefix("/*") {
+            s = rest.find("*/").map_or("", |i| &rest[i + 2..]);
+        } else {
+            return t;
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
     use mpm_contact::params::{PenaltyCoulombParams, SmoothParams};
+
+    #[test]
+    fn split_law_skips_blanks_and_comments() {
+        assert_eq!(split_law("  Kolymbas(c1: 1.0)"), ("Kolymbas", "(c1: 1.0)"));
+        assert_eq!(
+            split_law("// seed\n /* law */ DruckerPrager (young: 1.0)"),
+            ("DruckerPrager", " (young: 1.0)")
+        );
+        assert_eq!(split_law("(young: 1.0)").0, "");
+        assert_eq!(split_law("Smooth"), ("Smooth", ""));
+    }
 
     #[test]
     fn a_given_wall_law_is_named_as_a_scenario_names_it() {

@@ -1,8 +1,9 @@
 //! A law as a scenario writes it, `Name(parameters…)`, on its way to a
-//! registry: the name split from the parameters ([`split_law`]), the
-//! parameters parsed into the law's struct with the scenario's RON
-//! options (`parse_params`), the name looked up in a registry's `Table`,
-//! and the failures turned into errors placed in the file ([`resolve`]).
+//! registry: the name split from the parameters ([`split_law`], the
+//! schema's, in [`crate::law`]), the parameters parsed into the law's
+//! struct with the scenario's RON options (`parse_params`), the name
+//! looked up in a registry's `Table`, and the failures turned into errors
+//! placed in the file ([`resolve`]).
 //! Shared by the material laws ([`crate::registry`]) and the wall laws
 //! ([`crate::wall_laws`]), below both.
 
@@ -12,6 +13,8 @@ use std::path::Path;
 use serde::de::DeserializeOwned;
 
 use crate::error::{location_of, shift, ErrorKind, ScenarioError};
+use crate::law::skip_blank;
+pub use crate::law::split_law;
 
 /// Why a law could not be built from its RON text.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -75,31 +78,6 @@ pub trait LawNames {
     const EXAMPLE: &'static str;
     /// The registered names, sorted.
     fn law_names(&self) -> Vec<&str>;
-}
-
-/// Split a `law:` value `Name(params…)` into the name and the parameter
-/// text `(params…)`, both borrowed from `raw` (leading white space and
-/// comments before the name are skipped).
-pub fn split_law(raw: &str) -> (&str, &str) {
-    let trimmed = skip_blank(raw);
-    let name_len = trimmed
-        .find(|c: char| !(c.is_alphanumeric() || c == '_'))
-        .unwrap_or(trimmed.len());
-    trimmed.split_at(name_len)
-}
-
-/// `s` without leading white space and RON comments (`// …`, `/* … */`).
-fn skip_blank(mut s: &str) -> &str {
-    loop {
-        let t = s.trim_start();
-        if let Some(rest) = t.strip_prefix("//") {
-            s = rest.find('\n').map_or("", |i| &rest[i..]);
-        } else if let Some(rest) = t.strip_prefix("/*") {
-            s = rest.find("*/").map_or("", |i| &rest[i + 2..]);
-        } else {
-            return t;
-        }
-    }
 }
 
 /// Resolve the `law:` value `raw`, a slice of `text` (the whole file
@@ -211,17 +189,6 @@ mod tests {
         assert_eq!(at("`beta` must be"), None);
         assert_eq!(at("the limit void ratios must satisfy `e_d0`"), None);
         assert_eq!(at("`a b` is"), None);
-    }
-
-    #[test]
-    fn split_law_skips_blanks_and_comments() {
-        assert_eq!(split_law("  Kolymbas(c1: 1.0)"), ("Kolymbas", "(c1: 1.0)"));
-        assert_eq!(
-            split_law("// seed\n /* law */ DruckerPrager (young: 1.0)"),
-            ("DruckerPrager", " (young: 1.0)")
-        );
-        assert_eq!(split_law("(young: 1.0)").0, "");
-        assert_eq!(split_law("Smooth"), ("Smooth", ""));
     }
 
     #[test]

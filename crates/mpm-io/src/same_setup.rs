@@ -18,7 +18,7 @@ use std::path::Path;
 
 use mpm_core::{Axisymmetric, PlaneStrain};
 
-use crate::law_lookup::split_law;
+use crate::law::split_law;
 use crate::scenario::{KinematicsKind, Scenario};
 
 /// What differs between the materials and walls of `this` scenario's text
