@@ -72,6 +72,93 @@ fn mpm_io_has_no_import_circle_but_the_listed_ones() {
     assert!(problems.is_empty(), "{}", problems.join("\n\n"));
 }
 
+/// The layers of docs/architecture.md §The layers of mpm-io, lowest
+/// first: every file is in one, and takes only from its own or lower ones.
+const LAYERS: &[(&str, &[&str])] = &[
+    (
+        "schema",
+        &[
+            "coords",
+            "error",
+            "gate",
+            "initial_solve",
+            "law",
+            "locate",
+            "output::design_file",
+            "output::number",
+            "parse",
+            "parse_error",
+            "scenario",
+        ],
+    ),
+    (
+        "checks",
+        &[
+            "geometry_checks",
+            "law_lookup",
+            "registry",
+            "solver_settings",
+            "value_checks",
+            "wall_laws",
+        ],
+    ),
+    (
+        "builders",
+        &[
+            "cost::memory",
+            "cost::preflight",
+            "fill",
+            "run_mesh",
+            "scene",
+            "scene_mesh",
+            "silo",
+            "silo_design",
+            "walls",
+        ],
+    ),
+];
+
+#[test]
+fn mpm_io_files_take_only_from_their_layer_or_below() {
+    let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("src");
+    let graph = Graph::from_sources(&read_sources(&src));
+    // Files on no list above are wiring, the top layer.
+    let layer_of = |m: &str| {
+        LAYERS
+            .iter()
+            .position(|(_, files)| files.contains(&m))
+            .unwrap_or(LAYERS.len())
+    };
+    let name = |l: usize| LAYERS.get(l).map_or("wiring", |(n, _)| *n);
+    for (_, files) in LAYERS {
+        for f in *files {
+            assert!(
+                graph.modules.iter().any(|m| m == f),
+                "no file {f} in mpm-io"
+            );
+        }
+    }
+    let upward: Vec<String> = graph
+        .edges
+        .iter()
+        .filter_map(|((a, b), path)| {
+            let (from, to) = (&graph.modules[*a], &graph.modules[*b]);
+            (layer_of(to) > layer_of(from)).then(|| {
+                format!(
+                    "  {from} ({}) -> {to} ({})  ({path})",
+                    name(layer_of(from)),
+                    name(layer_of(to))
+                )
+            })
+        })
+        .collect();
+    assert!(
+        upward.is_empty(),
+        "files that take from a layer above their own:\n{}",
+        upward.join("\n")
+    );
+}
+
 /// Every `.rs` file under `dir`, by module path, with its text.
 fn read_sources(dir: &Path) -> BTreeMap<String, String> {
     let mut files = BTreeMap::new();
