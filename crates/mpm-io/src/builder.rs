@@ -96,7 +96,7 @@ impl<'a> SceneBuilder<'a> {
     }
 
     /// A builder that starts from `scenario` (a scenario file's, parsed
-    /// with [`crate::parse`], to change in code).
+    /// with [`crate::parse()`], to change in code).
     pub fn from_scenario(scenario: Scenario<'a>) -> Self {
         SceneBuilder { scenario }
     }
