@@ -201,90 +201,115 @@ pub fn design_section(run_dir: &Path) -> Result<String, OutputError> {
         }
         Design::Run(r) => r,
     };
-    let (silo, loads) = (&run.silo, &run.loads);
     let _ = writeln!(md, "## Design loads (EN 1991-4)\n");
     let _ = writeln!(
         md,
         "The code's characteristic pressures for this silo (docs/design-loads.md), from the run's own γ, K, μ and geometry:\n"
     );
-    code_figures(&mut md, loads);
-
+    code_figures(&mut md, &run.loads);
     if !run.tractions.snapshots.is_empty() {
-        let _ = writeln!(
-            md,
-            "Largest ratio computed/code at each output time, per bin wall and part (σ_n against the code's normal pressure, |τ| against its frictional one; z is the depth below the fill's initial level top; away from the corners and wall ends, where the code's value is at least {} % of its largest on that part):\n",
-            (100.0 * RATIO_FLOOR).round()
-        );
-        let _ = writeln!(
-            md,
-            "| t (s) | wall | part | σ_n / filling | at | σ_n / discharge | at | τ / filling | at | τ / discharge | at |\n|---|---|---|---|---|---|---|---|---|---|---|"
-        );
-        // The largest σ_n/p_he after t = 0 on each part (wall, floor,
-        // hopper), over the bin's walls.
-        let mut worst: [Option<(f64, String, Largest)>; 3] = [None, None, None];
-        for snap in &run.tractions.snapshots {
-            for r in ratios(silo, loads, snap) {
-                let cells = [
-                    r.sigma_filling,
-                    r.sigma_discharge,
-                    r.tau_filling,
-                    r.tau_discharge,
-                ]
-                .map(|l| largest(l, r.part));
-                let _ = writeln!(
-                    md,
-                    "| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |",
-                    four(snap.t),
-                    r.wall,
-                    r.part.name(),
-                    cells[0].0,
-                    cells[0].1,
-                    cells[1].0,
-                    cells[1].1,
-                    cells[2].0,
-                    cells[2].1,
-                    cells[3].0,
-                    cells[3].1
-                );
-                let slot = &mut worst[r.part as usize];
-                if let (true, Some(l)) = (snap.t > 0.0, r.sigma_discharge) {
-                    if slot.as_ref().is_none_or(|w| l.ratio > w.2.ratio) {
-                        *slot = Some((snap.t, r.wall.clone(), l));
-                    }
+        ratio_table(&mut md, &run);
+    }
+    mobilised_table(&mut md, &run)?;
+    if let Some(sp) = crate::switch_pressure::switch_pressure(&run, discharge_start(run_dir)?) {
+        crate::switch_pressure::section(&mut md, &sp);
+    }
+    Ok(md)
+}
+
+/// A part's largest σ_n/p_he after t = 0: the time, the wall, where.
+type Worst = Option<(f64, String, Largest)>;
+
+/// The largest ratios computed/code per output time, bin wall and part,
+/// then each part's largest σ_n over the code's discharge pressure after
+/// t = 0.
+fn ratio_table(md: &mut String, run: &DesignRun) {
+    let (silo, loads) = (&run.silo, &run.loads);
+    let _ = writeln!(
+        md,
+        "Largest ratio computed/code at each output time, per bin wall and part (σ_n against the code's normal pressure, |τ| against its frictional one; z is the depth below the fill's initial level top; away from the corners and wall ends, where the code's value is at least {} % of its largest on that part):\n",
+        (100.0 * RATIO_FLOOR).round()
+    );
+    let _ = writeln!(
+        md,
+        "| t (s) | wall | part | σ_n / filling | at | σ_n / discharge | at | τ / filling | at | τ / discharge | at |\n|---|---|---|---|---|---|---|---|---|---|---|"
+    );
+    // The largest σ_n/p_he after t = 0 on each part (wall, floor,
+    // hopper), over the bin's walls.
+    let mut worst: [Worst; 3] = [None, None, None];
+    for snap in &run.tractions.snapshots {
+        for r in ratios(silo, loads, snap) {
+            let cells = [
+                r.sigma_filling,
+                r.sigma_discharge,
+                r.tau_filling,
+                r.tau_discharge,
+            ]
+            .map(|l| largest(l, r.part));
+            let _ = writeln!(
+                md,
+                "| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |",
+                four(snap.t),
+                r.wall,
+                r.part.name(),
+                cells[0].0,
+                cells[0].1,
+                cells[1].0,
+                cells[1].1,
+                cells[2].0,
+                cells[2].1,
+                cells[3].0,
+                cells[3].1
+            );
+            let slot = &mut worst[r.part as usize];
+            if let (true, Some(l)) = (snap.t > 0.0, r.sigma_discharge) {
+                if slot.as_ref().is_none_or(|w| l.ratio > w.2.ratio) {
+                    *slot = Some((snap.t, r.wall.clone(), l));
                 }
             }
         }
-        let mut first = true;
-        for (part, w) in [Part::Wall, Part::Floor, Part::Hopper]
-            .into_iter()
-            .zip(worst)
-        {
-            let Some((t, wall, l)) = w else { continue };
-            if first {
-                let _ = writeln!(
-                    md,
-                    "\nLargest σ_n over the code's discharge pressure after t = 0:\n"
-                );
-                first = false;
-            }
+    }
+    worst_list(md, worst);
+    md.push('\n');
+}
+
+/// Each part's largest σ_n over the code's discharge pressure after t = 0,
+/// as a list (nothing where no part has one).
+fn worst_list(md: &mut String, worst: [Worst; 3]) {
+    let mut first = true;
+    for (part, w) in [Part::Wall, Part::Floor, Part::Hopper]
+        .into_iter()
+        .zip(worst)
+    {
+        let Some((t, wall, l)) = w else { continue };
+        if first {
             let _ = writeln!(
                 md,
-                "- {}: {:.3} ({} Pa against {} Pa) at t = {} s on `{wall}`, x = {}, y = {} m{}",
-                part.name(),
-                l.ratio,
-                pa_text(l.computed),
-                pa_text(l.code),
-                four(t),
-                four(l.x),
-                four(l.y),
-                l.depth
-                    .filter(|_| part == Part::Wall)
-                    .map_or(String::new(), |z| format!(", z = {} m", four(z)))
+                "\nLargest σ_n over the code's discharge pressure after t = 0:\n"
             );
+            first = false;
         }
-        md.push('\n');
+        let _ = writeln!(
+            md,
+            "- {}: {:.3} ({} Pa against {} Pa) at t = {} s on `{wall}`, x = {}, y = {} m{}",
+            part.name(),
+            l.ratio,
+            pa_text(l.computed),
+            pa_text(l.code),
+            four(t),
+            four(l.x),
+            four(l.y),
+            l.depth
+                .filter(|_| part == Part::Wall)
+                .map_or(String::new(), |z| format!(", z = {} m", four(z)))
+        );
     }
+}
 
+/// What the material mobilised at each output time (of the particle
+/// frames and the tractions), beside the code's `K` and `μ`.
+fn mobilised_table(md: &mut String, run: &DesignRun) -> Result<(), OutputError> {
+    let (silo, loads) = (&run.silo, &run.loads);
     let _ = writeln!(
         md,
         "What the material mobilised: σ_h/σ_v of the particles within {} m of the vertical walls (particle-weighted mean over {} depth bins, least–largest bin) and τ/σ_n at the vertical walls' nodes (mean, least–largest), beside the code's K = {} and μ = {}:\n",
@@ -309,26 +334,13 @@ pub fn design_section(run_dir: &Path) -> Result<String, OutputError> {
         None => ("—".into(), "—".into()),
     };
     for t in times {
-        let lateral = match run.frames.iter().find(|f| same_time(f.0, t)) {
-            Some((_, p)) => {
-                let frame = read_particles_vtu(p)?;
-                let pos: Vec<(f64, f64)> = frame.positions.iter().map(|v| (v.x, v.y)).collect();
-                let stress: Vec<[f64; 2]> = frame.stress.iter().map(|s| [s.xx, s.yy]).collect();
-                summary_of(
-                    mobilised_lateral(silo, &pos, &stress)
-                        .into_iter()
-                        .map(|b| (b.ratio, b.particles)),
-                )
-            }
-            None => None,
-        };
         let friction = run
             .tractions
             .snapshots
             .iter()
             .find(|s| same_time(s.t, t))
             .and_then(|s| summary_of(mobilised_friction(silo, s).into_iter().map(|(_, r)| (r, 1))));
-        let (l, f) = (fmt(lateral), fmt(friction));
+        let (l, f) = (fmt(lateral_at(run, t)?), fmt(friction));
         let _ = writeln!(
             md,
             "| {} | {} | {} | {} | {} |",
@@ -340,9 +352,29 @@ pub fn design_section(run_dir: &Path) -> Result<String, OutputError> {
         );
     }
     md.push('\n');
+    Ok(())
+}
 
-    // The switch pressure at a hopper's transition: the discharge starts
-    // as the gate opens, or without one with the first mass discharged.
+/// The mobilised `σ_h/σ_v` near the walls (mean, least, largest) of the
+/// particle frame at `t`; `None` without one.
+fn lateral_at(run: &DesignRun, t: f64) -> Result<Option<(f64, f64, f64)>, OutputError> {
+    let Some((_, p)) = run.frames.iter().find(|f| same_time(f.0, t)) else {
+        return Ok(None);
+    };
+    let frame = read_particles_vtu(p)?;
+    let pos: Vec<(f64, f64)> = frame.positions.iter().map(|v| (v.x, v.y)).collect();
+    let stress: Vec<[f64; 2]> = frame.stress.iter().map(|s| [s.xx, s.yy]).collect();
+    Ok(summary_of(
+        mobilised_lateral(&run.silo, &pos, &stress)
+            .into_iter()
+            .map(|b| (b.ratio, b.particles)),
+    ))
+}
+
+/// When the discharge of the run in `run_dir` starts: as the gate opens,
+/// or without one with the first mass discharged (for the switch pressure
+/// at a hopper's transition).
+fn discharge_start(run_dir: &Path) -> Result<Option<f64>, OutputError> {
     let layout = RunLayout::new(run_dir);
     let gate = if layout.geometry_json().is_file() {
         crate::output::read_geometry(&layout.geometry_json())?
@@ -359,10 +391,5 @@ pub fn design_section(run_dir: &Path) -> Result<String, OutputError> {
     } else {
         None
     };
-    let start =
-        gate.or_else(|| discharged.and_then(|r| r.into_iter().find(|r| r.1 > 0.0).map(|r| r.0)));
-    if let Some(sp) = crate::switch_pressure::switch_pressure(&run, start) {
-        crate::switch_pressure::section(&mut md, &sp);
-    }
-    Ok(md)
+    Ok(gate.or_else(|| discharged.and_then(|r| r.into_iter().find(|r| r.1 > 0.0).map(|r| r.0))))
 }

@@ -14,7 +14,7 @@
 //! that keeps all of this (a low bit of an earlier row of the series)
 //! goes through: it is a state a run could have reached.
 
-use mpm_core::Solver;
+use mpm_core::{MassBalance, Particles, Solver};
 use mpm_mesh::{Mesh, TriMesh, Vec2};
 
 use crate::output::{RunLayout, Series};
@@ -50,6 +50,36 @@ fn positive(what: &str, x: f64) -> Result<(), String> {
 
 /// What is wrong with the state restored into `solver`, if anything.
 pub(crate) fn check_solver(solver: &dyn Solver, e: &Expected) -> Result<(), String> {
+    check_clock(solver, e)?;
+    let b = solver.mass_balance();
+    check_counts(solver, &b, e)?;
+    let mut ids = Vec::with_capacity(solver.particle_count());
+    let mut mass = 0.0;
+    for g in solver.groups() {
+        let p = g.particles();
+        for i in 0..p.len() {
+            check_particle(p, i, g.material_id(), e)?;
+            ids.push(p.id[i]);
+            mass += p.mass[i];
+        }
+    }
+    ids.sort_unstable();
+    if let Some(w) = ids.windows(2).find(|w| w[0] == w[1]) {
+        return Err(format!("two particles have the id {}", w[0]));
+    }
+    let expected = b.supplied - b.discharged - b.removed;
+    if (mass - expected).abs() > 1e-9 * b.supplied.max(f64::MIN_POSITIVE) {
+        return Err(format!(
+            "its particles' masses add up to {mass:e} where the mass balance leaves {expected:e} \
+             in the domain"
+        ));
+    }
+    Ok(())
+}
+
+/// The time finite and not negative, the step positive, and as many steps
+/// as the run loop took.
+fn check_clock(solver: &dyn Solver, e: &Expected) -> Result<(), String> {
     let (t, dt) = (solver.time(), solver.dt());
     finite("the time", t)?;
     if t < 0.0 {
@@ -63,7 +93,13 @@ pub(crate) fn check_solver(solver: &dyn Solver, e: &Expected) -> Result<(), Stri
             e.steps
         ));
     }
-    let b = solver.mass_balance();
+    Ok(())
+}
+
+/// The mass balance's masses finite and not negative, and its counts
+/// adding up to the particles held (and, on a restart of the same
+/// scenario, to those it starts with).
+fn check_counts(solver: &dyn Solver, b: &MassBalance, e: &Expected) -> Result<(), String> {
     for (what, m) in [
         ("the mass supplied", b.supplied),
         ("the mass released", b.released),
@@ -101,62 +137,48 @@ pub(crate) fn check_solver(solver: &dyn Solver, e: &Expected) -> Result<(), Stri
             ));
         }
     }
-    let mut ids = Vec::with_capacity(solver.particle_count());
-    let mut mass = 0.0;
-    for g in solver.groups() {
-        let p = g.particles();
-        for i in 0..p.len() {
-            let name = || format!("particle {} (material {})", p.id[i], g.material_id());
-            let x = p.position[i];
-            let v: Vec2 = p.velocity[i];
-            let s = p.stress[i];
-            for (what, value) in [
-                ("x", x.x),
-                ("y", x.y),
-                ("velocity x", v.x),
-                ("velocity y", v.y),
-                ("stress xx", s.xx),
-                ("stress yy", s.yy),
-                ("stress zz", s.zz),
-                ("stress xy", s.xy),
-            ] {
-                finite(&format!("the {what} of {}", name()), value)?;
-            }
-            positive(&format!("the mass of {}", name()), p.mass[i])?;
-            positive(&format!("the volume of {}", name()), p.volume[i])?;
-            positive(
-                &format!("the initial density of {}", name()),
-                p.initial_density[i],
-            )?;
-            if e.mesh.locate(x, None).is_none() {
-                return Err(format!(
-                    "{} lies outside the mesh, at ({}, {})",
-                    name(),
-                    x.x,
-                    x.y
-                ));
-            }
-            if p.cell[i] as usize >= e.cells {
-                return Err(format!(
-                    "{} is in cell {} of a mesh of {} cells",
-                    name(),
-                    p.cell[i],
-                    e.cells
-                ));
-            }
-            ids.push(p.id[i]);
-            mass += p.mass[i];
-        }
+    Ok(())
+}
+
+/// Particle `i` of `p` (of material `material`): its numbers finite, its
+/// mass, volume and density positive, inside the mesh and in a cell of it.
+fn check_particle(p: &Particles, i: usize, material: u32, e: &Expected) -> Result<(), String> {
+    let name = || format!("particle {} (material {material})", p.id[i]);
+    let x = p.position[i];
+    let v: Vec2 = p.velocity[i];
+    let s = p.stress[i];
+    for (what, value) in [
+        ("x", x.x),
+        ("y", x.y),
+        ("velocity x", v.x),
+        ("velocity y", v.y),
+        ("stress xx", s.xx),
+        ("stress yy", s.yy),
+        ("stress zz", s.zz),
+        ("stress xy", s.xy),
+    ] {
+        finite(&format!("the {what} of {}", name()), value)?;
     }
-    ids.sort_unstable();
-    if let Some(w) = ids.windows(2).find(|w| w[0] == w[1]) {
-        return Err(format!("two particles have the id {}", w[0]));
-    }
-    let expected = b.supplied - b.discharged - b.removed;
-    if (mass - expected).abs() > 1e-9 * b.supplied.max(f64::MIN_POSITIVE) {
+    positive(&format!("the mass of {}", name()), p.mass[i])?;
+    positive(&format!("the volume of {}", name()), p.volume[i])?;
+    positive(
+        &format!("the initial density of {}", name()),
+        p.initial_density[i],
+    )?;
+    if e.mesh.locate(x, None).is_none() {
         return Err(format!(
-            "its particles' masses add up to {mass:e} where the mass balance leaves {expected:e} \
-             in the domain"
+            "{} lies outside the mesh, at ({}, {})",
+            name(),
+            x.x,
+            x.y
+        ));
+    }
+    if p.cell[i] as usize >= e.cells {
+        return Err(format!(
+            "{} is in cell {} of a mesh of {} cells",
+            name(),
+            p.cell[i],
+            e.cells
         ));
     }
     Ok(())

@@ -14,8 +14,8 @@ use std::path::{Path, PathBuf};
 
 use crate::output::number::{pa_text, tick_label};
 use crate::output::{
-    read_summary, write_atomic_bytes, MassFiguresFile, OutputError, RunLayout, SummaryFile,
-    TractionMaxRow,
+    read_summary, write_atomic_bytes, MassFiguresFile, OutputError, ReferenceFile, RunLayout,
+    SummaryFile, TractionMaxRow,
 };
 
 /// What can go wrong writing a report.
@@ -189,6 +189,28 @@ pub fn render(s: &SummaryFile, figures: &[String]) -> String {
 /// [`crate::design_report::design_section`]) before the figures.
 pub fn render_with(s: &SummaryFile, design: &str, figures: &[String]) -> String {
     let mut md = String::new();
+    status(&mut md, s);
+    run_table(&mut md, s);
+    mass_balance(&mut md, s);
+    let reference = s.reference.clone().unwrap_or_default();
+    flow_rate(&mut md, s, &reference);
+    let _ = writeln!(md, "## Wall tractions\n");
+    if !reference.tractions.is_empty() {
+        reference_tractions(&mut md, s, &reference);
+    }
+    run_tractions(&mut md, s);
+    wall_loads(&mut md, s);
+    // The flow mode and the hopper on the chart (issue 36, item 2).
+    if let Some(f) = &s.flow_mode {
+        crate::flow_mode::report_section(&mut md, f);
+    }
+    md.push_str(design);
+    figure_list(&mut md, figures);
+    md
+}
+
+/// The title and whether the run completed.
+fn status(md: &mut String, s: &SummaryFile) {
     let name = s
         .name
         .as_deref()
@@ -209,7 +231,10 @@ pub fn render_with(s: &SummaryFile, design: &str, figures: &[String]) -> String 
             let _ = writeln!(md, "Completion unknown (not in summary.json).\n");
         }
     }
+}
 
+/// The run's size, time and cost.
+fn run_table(md: &mut String, s: &SummaryFile) {
     let _ = writeln!(md, "## Run\n\n| | |\n|---|---|");
     let u = |v: Option<u64>| v.map_or("—".to_string(), |v| v.to_string());
     let _ = writeln!(
@@ -237,158 +262,183 @@ pub fn render_with(s: &SummaryFile, design: &str, figures: &[String]) -> String 
         let _ = writeln!(md, "| initial state | {} |", i.describe());
     }
     let _ = writeln!(md);
+}
 
-    mass_balance(&mut md, s);
+/// What the reference is called in the tables.
+fn source_of(reference: &ReferenceFile) -> &str {
+    reference.source.as_deref().unwrap_or("reference")
+}
 
+/// The mean flow rate against Beverloo's and the reference's.
+fn flow_rate(md: &mut String, s: &SummaryFile, reference: &ReferenceFile) {
     let unit = s.unit().unwrap_or("—").to_string();
-    let reference = s.reference.clone().unwrap_or_default();
-    let source = reference.source.as_deref().unwrap_or("reference");
+    let source = source_of(reference);
     let _ = writeln!(md, "## Flow rate\n");
     if s.flow_rate_mean.is_none() && s.beverloo.is_none() && reference.flow_rate.is_none() {
         let _ = writeln!(md, "No outlet: no flow rate.\n");
-    } else {
-        let _ = writeln!(
-            md,
-            "| | {unit} | run / this |\n|---|---|---|\n| run (mean) | {} | |",
-            num(s.flow_rate_mean)
-        );
-        let _ = writeln!(
-            md,
-            "| Beverloo | {} | {} |",
-            num(s.beverloo),
-            ratio(s.flow_rate_mean, s.beverloo)
-        );
-        if reference.flow_rate.is_some() {
-            let _ = writeln!(
-                md,
-                "| {source} | {} | {} |",
-                num(reference.flow_rate),
-                ratio(s.flow_rate_mean, reference.flow_rate)
-            );
-        }
-        md.push('\n');
+        return;
     }
+    let _ = writeln!(
+        md,
+        "| | {unit} | run / this |\n|---|---|---|\n| run (mean) | {} | |",
+        num(s.flow_rate_mean)
+    );
+    let _ = writeln!(
+        md,
+        "| Beverloo | {} | {} |",
+        num(s.beverloo),
+        ratio(s.flow_rate_mean, s.beverloo)
+    );
+    if reference.flow_rate.is_some() {
+        let _ = writeln!(
+            md,
+            "| {source} | {} | {} |",
+            num(reference.flow_rate),
+            ratio(s.flow_rate_mean, reference.flow_rate)
+        );
+    }
+    md.push('\n');
+}
 
-    let _ = writeln!(md, "## Wall tractions\n");
-    if !reference.tractions.is_empty() {
+/// Which of a row's tractions a table compares: σ_max and τ_max.
+type Pick = fn(&TractionMaxRow) -> Option<f64>;
+
+/// The largest wall tractions at the reference's times against the
+/// reference's: over every wall node, and away from corners and wall ends
+/// where the summary has those.
+fn reference_tractions(md: &mut String, s: &SummaryFile, reference: &ReferenceFile) {
+    let source = source_of(reference);
+    let _ = writeln!(
+        md,
+        "Largest wall tractions (Pa, σ compression positive) at the times of {source}, \
+         each at the nearest output time of the run:\n"
+    );
+    let all: (Pick, Pick) = (|r| Some(r.sigma_max), |r| Some(r.tau_max));
+    let interior: (Pick, Pick) = (|r| r.sigma_max_interior, |r| r.tau_max_interior);
+    let has_interior = s
+        .traction_max
+        .iter()
+        .any(|r| r.sigma_max_interior.is_some());
+    // A reference time after the time the run reached is not compared.
+    let missed: Vec<String> = reference
+        .tractions
+        .iter()
+        .filter(|r| !s.reached(r.0))
+        .map(|r| num(Some(r.0)))
+        .collect();
+    if !missed.is_empty() {
         let _ = writeln!(
             md,
-            "Largest wall tractions (Pa, σ compression positive) at the times of {source}, \
-             each at the nearest output time of the run:\n"
+            "The run reached t = {} s only: the reference's time{} {} s {} left out of the ratios.\n",
+            num(s.t_end),
+            if missed.len() > 1 { "s" } else { "" },
+            missed.join(", "),
+            if missed.len() > 1 { "are" } else { "is" },
         );
-        type Pick = fn(&TractionMaxRow) -> Option<f64>;
-        let all: (Pick, Pick) = (|r| Some(r.sigma_max), |r| Some(r.tau_max));
-        let interior: (Pick, Pick) = (|r| r.sigma_max_interior, |r| r.tau_max_interior);
-        let has_interior = s
-            .traction_max
-            .iter()
-            .any(|r| r.sigma_max_interior.is_some());
-        // A reference time after the time the run reached is not compared.
-        let missed: Vec<String> = reference
-            .tractions
-            .iter()
-            .filter(|r| !s.reached(r.0))
-            .map(|r| num(Some(r.0)))
-            .collect();
-        if !missed.is_empty() {
-            let _ = writeln!(
-                md,
-                "The run reached t = {} s only: the reference's time{} {} s {} left out of the ratios.\n",
-                num(s.t_end),
-                if missed.len() > 1 { "s" } else { "" },
-                missed.join(", "),
-                if missed.len() > 1 { "are" } else { "is" },
-            );
-        }
-        for (title, (sigma, tau_of)) in [
-            ("every wall node", all),
-            ("the wall nodes away from corners and wall ends", interior),
-        ] {
-            if title != "every wall node" && !has_interior {
-                continue;
-            }
-            let _ = writeln!(
-                md,
-                "Over {title}:\n\n| t ref (s) | t run (s) | σ_max run | σ_max ref | σ ratio | τ_max run | τ_max ref | τ ratio |\n|---|---|---|---|---|---|---|---|"
-            );
-            for &(t, sig, tau) in &reference.tractions {
-                if !s.reached(t) {
-                    let _ = writeln!(
-                        md,
-                        "| {} | not reached | — | {} | — | — | {} | — |",
-                        num(Some(t)),
-                        pa(Some(sig)),
-                        pa(Some(tau)),
-                    );
-                    continue;
-                }
-                let run = nearest(&s.traction_max, t);
-                let (rs, rt) = (run.and_then(sigma), run.and_then(tau_of));
-                let _ = writeln!(
-                    md,
-                    "| {} | {} | {} | {} | {} | {} | {} | {} |",
-                    num(Some(t)),
-                    num(run.map(|r| r.t)),
-                    pa(rs),
-                    pa(Some(sig)),
-                    ratio(rs, Some(sig)),
-                    pa(rt),
-                    pa(Some(tau)),
-                    ratio(rt, Some(tau)),
-                );
-            }
-            md.push('\n');
-        }
     }
+    reference_table(md, s, reference, "every wall node", all);
+    if has_interior {
+        reference_table(
+            md,
+            s,
+            reference,
+            "the wall nodes away from corners and wall ends",
+            interior,
+        );
+    }
+}
+
+/// One table of [`reference_tractions`]: over `title`, the run's
+/// tractions picked by `sigma` and `tau_of`.
+fn reference_table(
+    md: &mut String,
+    s: &SummaryFile,
+    reference: &ReferenceFile,
+    title: &str,
+    (sigma, tau_of): (Pick, Pick),
+) {
+    let _ = writeln!(
+        md,
+        "Over {title}:\n\n| t ref (s) | t run (s) | σ_max run | σ_max ref | σ ratio | τ_max run | τ_max ref | τ ratio |\n|---|---|---|---|---|---|---|---|"
+    );
+    for &(t, sig, tau) in &reference.tractions {
+        if !s.reached(t) {
+            let _ = writeln!(
+                md,
+                "| {} | not reached | — | {} | — | — | {} | — |",
+                num(Some(t)),
+                pa(Some(sig)),
+                pa(Some(tau)),
+            );
+            continue;
+        }
+        let run = nearest(&s.traction_max, t);
+        let (rs, rt) = (run.and_then(sigma), run.and_then(tau_of));
+        let _ = writeln!(
+            md,
+            "| {} | {} | {} | {} | {} | {} | {} | {} |",
+            num(Some(t)),
+            num(run.map(|r| r.t)),
+            pa(rs),
+            pa(Some(sig)),
+            ratio(rs, Some(sig)),
+            pa(rt),
+            pa(Some(tau)),
+            ratio(rt, Some(tau)),
+        );
+    }
+    md.push('\n');
+}
+
+/// The run's largest wall tractions at each output (and banded, where
+/// the summary has them).
+fn run_tractions(md: &mut String, s: &SummaryFile) {
     if s.traction_max.is_empty() {
         let _ = writeln!(md, "No walls: no wall tractions.\n");
-    } else {
-        let banded = s.traction_max.iter().any(|r| r.sigma_max_band.is_some());
-        let band = match s.traction_band {
-            Some(b) if banded => format!(
-                "; banded: averaged over {} m of wall, as a wall panel feels them",
-                tick_label(b)
-            ),
-            _ => String::new(),
-        };
-        let _ = writeln!(
+        return;
+    }
+    let banded = s.traction_max.iter().any(|r| r.sigma_max_band.is_some());
+    let band = match s.traction_band {
+        Some(b) if banded => format!(
+            "; banded: averaged over {} m of wall, as a wall panel feels them",
+            tick_label(b)
+        ),
+        _ => String::new(),
+    };
+    let _ = writeln!(
+        md,
+        "Largest wall tractions of the run at each output (Pa; interior: away from corners and wall ends{band}):\n\n| t (s) | σ_max | τ_max | σ_max interior | τ_max interior |{}\n|---|---|---|---|---|{}",
+        if banded { " σ_max banded | τ_max banded |" } else { "" },
+        if banded { "---|---|" } else { "" },
+    );
+    for r in &s.traction_max {
+        let _ = write!(
             md,
-            "Largest wall tractions of the run at each output (Pa; interior: away from corners and wall ends{band}):\n\n| t (s) | σ_max | τ_max | σ_max interior | τ_max interior |{}\n|---|---|---|---|---|{}",
-            if banded { " σ_max banded | τ_max banded |" } else { "" },
-            if banded { "---|---|" } else { "" },
+            "| {} | {} | {} | {} | {} |",
+            num(Some(r.t)),
+            pa(Some(r.sigma_max)),
+            pa(Some(r.tau_max)),
+            pa(r.sigma_max_interior),
+            pa(r.tau_max_interior)
         );
-        for r in &s.traction_max {
-            let _ = write!(
-                md,
-                "| {} | {} | {} | {} | {} |",
-                num(Some(r.t)),
-                pa(Some(r.sigma_max)),
-                pa(Some(r.tau_max)),
-                pa(r.sigma_max_interior),
-                pa(r.tau_max_interior)
-            );
-            if banded {
-                let _ = write!(md, " {} | {} |", pa(r.sigma_max_band), pa(r.tau_max_band));
-            }
-            md.push('\n');
+        if banded {
+            let _ = write!(md, " {} | {} |", pa(r.sigma_max_band), pa(r.tau_max_band));
         }
         md.push('\n');
     }
+    md.push('\n');
+}
 
-    wall_loads(&mut md, s);
-    // The flow mode and the hopper on the chart (issue 36, item 2).
-    if let Some(f) = &s.flow_mode {
-        crate::flow_mode::report_section(&mut md, f);
+/// The PNGs of the run folder, as images.
+fn figure_list(md: &mut String, figures: &[String]) {
+    if figures.is_empty() {
+        return;
     }
-    md.push_str(design);
-    if !figures.is_empty() {
-        let _ = writeln!(md, "## Figures\n");
-        for f in figures {
-            let _ = writeln!(md, "![{f}]({f})");
-        }
-        md.push('\n');
+    let _ = writeln!(md, "## Figures\n");
+    for f in figures {
+        let _ = writeln!(md, "![{f}]({f})");
     }
-    md
+    md.push('\n');
 }
 
 /// Write `report.md` into `run_dir` (atomically) and return its text.
@@ -424,7 +474,6 @@ pub fn report(run_dir: &Path) -> Result<String, ReportError> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::output::ReferenceFile;
 
     #[test]
     fn missing_fields_show_as_dashes_and_ratios_use_the_nearest_time() {

@@ -19,7 +19,9 @@ use std::path::Path;
 
 use super::canvas::time_text;
 use crate::design_report::DesignRun;
-use crate::design_view::{code_at, mobilised_friction, mobilised_lateral, wall_samples, Part};
+use crate::design_view::{
+    code_at, mobilised_friction, mobilised_lateral, wall_samples, Code, Part,
+};
 use crate::output::{
     draw_two_panel, LineChart, LineStyle, OutputError, Point, Series2, TractionSnapshot,
 };
@@ -38,102 +40,10 @@ pub(crate) fn draw_design_loads(
     snap: &TractionSnapshot,
     name: &str,
 ) -> Result<(), OutputError> {
-    let (silo, loads) = (&run.silo, &run.loads);
-    let depth = |y: f64| silo.surface - y;
-    // The code's curves along the first bin wall (all are alike).
-    let mut curve: Vec<(f64, crate::design_view::Code)> = wall_samples(silo)
-        .into_iter()
-        .filter(|(w, _, _)| Some(w) == silo.walls.first())
-        .filter_map(|(_, x, y)| code_at(silo, loads, (x, y)).map(|c| (depth(y), c)))
-        .filter(|(_, c)| c.part != Part::Floor)
-        .collect();
-    curve.sort_by(|a, b| a.0.total_cmp(&b.0));
-    let line = |f: fn(&crate::design_view::Code) -> Option<f64>| -> Vec<(f64, f64)> {
-        curve
-            .iter()
-            .map(|(z, c)| (*z, f(c).unwrap_or(f64::NAN)))
-            .collect()
-    };
-    let mut top = Vec::new();
-    let mut bottom = Vec::new();
-    for (i, wall) in silo.walls.iter().enumerate() {
-        let rows: Vec<&crate::output::TractionRow> = snap
-            .rows_of(wall)
-            .into_iter()
-            .filter(|r| code_at(silo, loads, (r.x, r.y)).is_some_and(|c| c.part != Part::Floor))
-            .collect();
-        let nodes: Vec<(f64, f64, f64)> = rows
-            .iter()
-            .map(|r| (depth(r.y), r.sigma_n, r.tau.abs()))
-            .collect();
-        let mut banded: Vec<(f64, f64, f64)> = rows
-            .iter()
-            .filter_map(|r| Some((depth(r.y), r.sigma_n_band?, r.tau_band?.abs())))
-            .collect();
-        banded.sort_by(|a, b| a.0.total_cmp(&b.0));
-        if !banded.is_empty() {
-            top.push(Series2::new(
-                format!("{wall}: σ_n banded"),
-                banded.iter().map(|n| (n.0, n.1)).collect(),
-                LineStyle::Solid,
-                i,
-            ));
-            bottom.push(Series2::new(
-                format!("{wall}: |τ| banded"),
-                banded.iter().map(|n| (n.0, n.2)).collect(),
-                LineStyle::Solid,
-                i,
-            ));
-        }
-        top.push(Series2::new(
-            format!("{wall}: σ_n computed"),
-            nodes.iter().map(|n| (n.0, n.1)).collect(),
-            LineStyle::Points,
-            i,
-        ));
-        bottom.push(Series2::new(
-            format!("{wall}: |τ| computed"),
-            nodes.iter().map(|n| (n.0, n.2)).collect(),
-            LineStyle::Points,
-            i,
-        ));
-    }
-    top.push(Series2::new(
-        "code, filling",
-        line(|c| Some(c.n_filling)),
-        LineStyle::Solid,
-        CODE,
-    ));
-    top.push(Series2::new(
-        "code, discharge",
-        line(|c| Some(c.n_discharge)),
-        LineStyle::Dotted,
-        CODE,
-    ));
-    top.push(Series2::new(
-        "Janssen",
-        line(|c| c.n_janssen),
-        LineStyle::Dashed,
-        JANSSEN,
-    ));
-    bottom.push(Series2::new(
-        "code, filling",
-        line(|c| c.t_filling),
-        LineStyle::Solid,
-        CODE,
-    ));
-    bottom.push(Series2::new(
-        "code, discharge",
-        line(|c| c.t_discharge),
-        LineStyle::Dotted,
-        CODE,
-    ));
-    bottom.push(Series2::new(
-        "Janssen",
-        line(|c| c.t_janssen),
-        LineStyle::Dashed,
-        JANSSEN,
-    ));
+    let (mut top, mut bottom) = computed(run, snap);
+    let (code_top, code_bottom) = code_series(&code_curve(run));
+    top.extend(code_top);
+    bottom.extend(code_bottom);
     let x_label = "depth z below the fill's initial level top (m)".to_string();
     let top = LineChart {
         title: super::title(
@@ -151,6 +61,99 @@ pub(crate) fn draw_design_loads(
         series: bottom,
     };
     draw_two_panel(path, &top, &bottom, DESIGN_SIZE)
+}
+
+/// The code's values along the first bin wall (all are alike) against
+/// depth, floor left out, shallowest first.
+fn code_curve(run: &DesignRun) -> Vec<(f64, Code)> {
+    let (silo, loads) = (&run.silo, &run.loads);
+    let mut curve: Vec<(f64, Code)> = wall_samples(silo)
+        .into_iter()
+        .filter(|(w, _, _)| Some(w) == silo.walls.first())
+        .filter_map(|(_, x, y)| code_at(silo, loads, (x, y)).map(|c| (silo.surface - y, c)))
+        .filter(|(_, c)| c.part != Part::Floor)
+        .collect();
+    curve.sort_by(|a, b| a.0.total_cmp(&b.0));
+    curve
+}
+
+/// The code's filling, discharge and Janssen's curves of `curve`: normal
+/// (top panel) and frictional (bottom).
+fn code_series(curve: &[(f64, Code)]) -> ([Series2; 3], [Series2; 3]) {
+    let line = |f: fn(&Code) -> Option<f64>| -> Vec<(f64, f64)> {
+        curve
+            .iter()
+            .map(|(z, c)| (*z, f(c).unwrap_or(f64::NAN)))
+            .collect()
+    };
+    let three = |filling: fn(&Code) -> Option<f64>,
+                 discharge: fn(&Code) -> Option<f64>,
+                 janssen: fn(&Code) -> Option<f64>| {
+        [
+            Series2::new("code, filling", line(filling), LineStyle::Solid, CODE),
+            Series2::new("code, discharge", line(discharge), LineStyle::Dotted, CODE),
+            Series2::new("Janssen", line(janssen), LineStyle::Dashed, JANSSEN),
+        ]
+    };
+    (
+        three(
+            |c| Some(c.n_filling),
+            |c| Some(c.n_discharge),
+            |c| c.n_janssen,
+        ),
+        three(|c| c.t_filling, |c| c.t_discharge, |c| c.t_janssen),
+    )
+}
+
+/// The computed `σ_n` (top panel) and `|τ|` (bottom) at each bin wall's
+/// nodes off the floor, as points, with their banded means as a line
+/// where `snap` has them; one colour per wall.
+fn computed(run: &DesignRun, snap: &TractionSnapshot) -> (Vec<Series2>, Vec<Series2>) {
+    let (silo, loads) = (&run.silo, &run.loads);
+    let depth = |y: f64| silo.surface - y;
+    let mut top = Vec::new();
+    let mut bottom = Vec::new();
+    for (i, wall) in silo.walls.iter().enumerate() {
+        let rows: Vec<&crate::output::TractionRow> = snap
+            .rows_of(wall)
+            .into_iter()
+            .filter(|r| code_at(silo, loads, (r.x, r.y)).is_some_and(|c| c.part != Part::Floor))
+            .collect();
+        let nodes: Vec<(f64, f64, f64)> = rows
+            .iter()
+            .map(|r| (depth(r.y), r.sigma_n, r.tau.abs()))
+            .collect();
+        let mut banded: Vec<(f64, f64, f64)> = rows
+            .iter()
+            .filter_map(|r| Some((depth(r.y), r.sigma_n_band?, r.tau_band?.abs())))
+            .collect();
+        banded.sort_by(|a, b| a.0.total_cmp(&b.0));
+        let pair = |points: &[(f64, f64, f64)], what: &str, style: LineStyle| {
+            (
+                Series2::new(
+                    format!("{wall}: σ_n {what}"),
+                    points.iter().map(|n| (n.0, n.1)).collect(),
+                    style,
+                    i,
+                ),
+                Series2::new(
+                    format!("{wall}: |τ| {what}"),
+                    points.iter().map(|n| (n.0, n.2)).collect(),
+                    style,
+                    i,
+                ),
+            )
+        };
+        if !banded.is_empty() {
+            let (t, b) = pair(&banded, "banded", LineStyle::Solid);
+            top.push(t);
+            bottom.push(b);
+        }
+        let (t, b) = pair(&nodes, "computed", LineStyle::Points);
+        top.push(t);
+        bottom.push(b);
+    }
+    (top, bottom)
 }
 
 pub(crate) fn draw_mobilised(

@@ -163,21 +163,41 @@ fn draw_chart<DB: DrawingBackend>(
     x_label: &str,
     scale: f64,
 ) -> Result<(), String> {
-    let err = |e: DrawingAreaErrorKind<DB::ErrorType>| e.to_string();
-    let px = |v: f64| (v * scale).round() as u32;
     let y = padded_range(
         chart
             .series
             .iter()
             .flat_map(|s| finite_points(s).map(|(_, y)| y)),
     );
+    let mut ctx = axes(area, chart, (x, y), x_label, scale)?;
+    let pens = Pens::at(scale);
+    let mut labelled = false;
+    for s in &chart.series {
+        labelled |= draw_series(&mut ctx, s, pens)?;
+    }
+    if labelled {
+        draw_legend(&mut ctx, area, chart, (x, y), scale)?;
+    }
+    Ok(())
+}
+
+/// The chart's caption, axes and grid on `area`, over the ranges `x` and
+/// `y`.
+fn axes<'a, DB: DrawingBackend>(
+    area: &'a DrawingArea<DB, Shift>,
+    chart: &LineChart,
+    (x, y): ((f64, f64), (f64, f64)),
+    x_label: &str,
+    scale: f64,
+) -> Result<Ctx<'a, DB>, String> {
+    let px = |v: f64| (v * scale).round() as u32;
     let mut ctx = ChartBuilder::on(area)
         .caption(&chart.title, (FAMILY, 22.0 * scale))
         .margin(px(12.0))
         .x_label_area_size(px(if x_label.is_empty() { 30.0 } else { 50.0 }))
         .y_label_area_size(px(75.0))
         .build_cartesian_2d(x.0..x.1, y.0..y.1)
-        .map_err(err)?;
+        .map_err(|e| e.to_string())?;
     ctx.configure_mesh()
         .x_desc(x_label)
         .y_desc(&chart.y_label)
@@ -188,89 +208,127 @@ fn draw_chart<DB: DrawingBackend>(
         .x_label_formatter(&|v| tick_label(*v))
         .y_label_formatter(&|v| tick_label(*v))
         .draw()
-        .map_err(err)?;
+        .map_err(|e| e.to_string())?;
+    Ok(ctx)
+}
 
-    let width = px(2.0).max(1);
-    let dash = px(9.0).max(2) as i32;
-    let gap = px(6.0).max(2) as i32;
-    let radius = px(3.5).max(2) as i32;
-    let mut labelled = false;
-    for s in &chart.series {
-        let colour = palette(s.colour);
-        let line = colour.stroke_width(width);
-        let annotation = match s.style {
-            LineStyle::Points => ctx
-                .draw_series(finite_points(s).map(|p| Circle::new(p, radius, colour.filled())))
-                .map_err(err)?,
-            LineStyle::Solid | LineStyle::Dashed | LineStyle::Dotted => {
-                let mut runs = finite_runs(&s.points);
-                // Always draw at least one (possibly empty) run, so that the
-                // series still has a legend entry.
-                let last = runs.pop().unwrap_or_default();
-                for run in runs {
-                    draw_run(&mut ctx, run, s.style, line, dash, gap).map_err(err)?;
-                }
-                draw_run(&mut ctx, last, s.style, line, dash, gap).map_err(err)?
-            }
-        };
-        if s.name.is_empty() {
-            continue;
-        }
-        labelled = true;
-        let sample = px(24.0) as i32;
-        let anno = annotation.label(s.name.as_str());
-        match s.style {
-            LineStyle::Solid => {
-                anno.legend(move |(lx, ly)| {
-                    PathElement::new(vec![(lx, ly), (lx + sample, ly)], line)
-                });
-            }
-            LineStyle::Dashed => {
-                anno.legend(move |(lx, ly)| {
-                    EmptyElement::at((lx, ly))
-                        + PathElement::new(vec![(0, 0), (sample * 2 / 5, 0)], line)
-                        + PathElement::new(vec![(sample * 3 / 5, 0), (sample, 0)], line)
-                });
-            }
-            LineStyle::Dotted => {
-                anno.legend(move |(lx, ly)| {
-                    let dot = |k: i32| {
-                        PathElement::new(vec![(k * sample / 7, 0), ((k + 1) * sample / 7, 0)], line)
-                    };
-                    EmptyElement::at((lx, ly)) + dot(0) + dot(2) + dot(4) + dot(6)
-                });
-            }
-            LineStyle::Points => {
-                anno.legend(move |(lx, ly)| {
-                    Circle::new((lx + sample / 2, ly), radius, colour.filled())
-                });
-            }
+/// The sizes, in pixels, a chart drawn at a scale draws with.
+#[derive(Clone, Copy)]
+struct Pens {
+    /// A line's width.
+    width: u32,
+    /// A dash and the gap after it.
+    dash: i32,
+    gap: i32,
+    /// A point's radius.
+    radius: i32,
+    /// The length of a legend's sample line.
+    sample: i32,
+}
+
+impl Pens {
+    fn at(scale: f64) -> Pens {
+        let px = |v: f64| (v * scale).round() as u32;
+        Pens {
+            width: px(2.0).max(1),
+            dash: px(9.0).max(2) as i32,
+            gap: px(6.0).max(2) as i32,
+            radius: px(3.5).max(2) as i32,
+            sample: px(24.0) as i32,
         }
     }
-    if labelled {
-        let (w, h) = area.dim_in_pixel();
-        let plot_w = (f64::from(w) - 75.0 * scale - 24.0 * scale).max(1.0);
-        let plot_h = (f64::from(h) - 90.0 * scale).max(1.0);
-        let named: Vec<&Series2> = chart.series.iter().filter(|s| !s.name.is_empty()).collect();
-        let longest = named
-            .iter()
-            .map(|s| s.name.chars().count())
-            .max()
-            .unwrap_or(0);
-        // Legend box: sample + text (≈0.6 em per character) + padding, one
-        // ≈1.4 em row per entry; as fractions of the plotting area.
-        let box_w = ((40.0 + 0.6 * 14.0 * longest as f64) * scale / plot_w).min(1.0);
-        let box_h = ((16.0 + 20.0 * named.len() as f64) * scale / plot_h).min(1.0);
-        ctx.configure_series_labels()
-            .position(legend_corner(&chart.series, x, y, (box_w, box_h)))
-            .margin(px(8.0))
-            .label_font((FAMILY, 14.0 * scale))
-            .background_style(WHITE.mix(0.85))
-            .border_style(RGBColor(160, 160, 160))
-            .draw()
-            .map_err(err)?;
+}
+
+/// Draw series `s` into `ctx` and give it its legend entry if it is
+/// named; whether it was.
+fn draw_series<'a, DB: DrawingBackend + 'a>(
+    ctx: &mut Ctx<'a, DB>,
+    s: &Series2,
+    pens: Pens,
+) -> Result<bool, String> {
+    let err = |e: DrawingAreaErrorKind<DB::ErrorType>| e.to_string();
+    let colour = palette(s.colour);
+    let line = colour.stroke_width(pens.width);
+    let (dash, gap) = (pens.dash, pens.gap);
+    let annotation = match s.style {
+        LineStyle::Points => ctx
+            .draw_series(finite_points(s).map(|p| Circle::new(p, pens.radius, colour.filled())))
+            .map_err(err)?,
+        LineStyle::Solid | LineStyle::Dashed | LineStyle::Dotted => {
+            let mut runs = finite_runs(&s.points);
+            // Always draw at least one (possibly empty) run, so that the
+            // series still has a legend entry.
+            let last = runs.pop().unwrap_or_default();
+            for run in runs {
+                draw_run(ctx, run, s.style, line, dash, gap).map_err(err)?;
+            }
+            draw_run(ctx, last, s.style, line, dash, gap).map_err(err)?
+        }
+    };
+    if s.name.is_empty() {
+        return Ok(false);
     }
-    Ok(())
+    let anno = annotation.label(s.name.as_str());
+    let (sample, radius) = (pens.sample, pens.radius);
+    match s.style {
+        LineStyle::Solid => {
+            anno.legend(move |(lx, ly)| PathElement::new(vec![(lx, ly), (lx + sample, ly)], line));
+        }
+        LineStyle::Dashed => {
+            anno.legend(move |(lx, ly)| {
+                EmptyElement::at((lx, ly))
+                    + PathElement::new(vec![(0, 0), (sample * 2 / 5, 0)], line)
+                    + PathElement::new(vec![(sample * 3 / 5, 0), (sample, 0)], line)
+            });
+        }
+        LineStyle::Dotted => {
+            anno.legend(move |(lx, ly)| {
+                let dot = |k: i32| {
+                    PathElement::new(vec![(k * sample / 7, 0), ((k + 1) * sample / 7, 0)], line)
+                };
+                EmptyElement::at((lx, ly)) + dot(0) + dot(2) + dot(4) + dot(6)
+            });
+        }
+        LineStyle::Points => {
+            anno.legend(move |(lx, ly)| {
+                Circle::new((lx + sample / 2, ly), radius, colour.filled())
+            });
+        }
+    }
+    Ok(true)
+}
+
+/// The legend box of the chart's named series, in the corner of `area`
+/// it covers least of (the ranges `x` and `y`).
+fn draw_legend<'a, DB: DrawingBackend + 'a>(
+    ctx: &mut Ctx<'a, DB>,
+    area: &DrawingArea<DB, Shift>,
+    chart: &LineChart,
+    (x, y): ((f64, f64), (f64, f64)),
+    scale: f64,
+) -> Result<(), String> {
+    let px = |v: f64| (v * scale).round() as u32;
+    let (w, h) = area.dim_in_pixel();
+    let plot_w = (f64::from(w) - 75.0 * scale - 24.0 * scale).max(1.0);
+    let plot_h = (f64::from(h) - 90.0 * scale).max(1.0);
+    let named: Vec<&Series2> = chart.series.iter().filter(|s| !s.name.is_empty()).collect();
+    let longest = named
+        .iter()
+        .map(|s| s.name.chars().count())
+        .max()
+        .unwrap_or(0);
+    // Legend box: sample + text (≈0.6 em per character) + padding, one
+    // ≈1.4 em row per entry; as fractions of the plotting area.
+    let box_w = ((40.0 + 0.6 * 14.0 * longest as f64) * scale / plot_w).min(1.0);
+    let box_h = ((16.0 + 20.0 * named.len() as f64) * scale / plot_h).min(1.0);
+    ctx.configure_series_labels()
+        .position(legend_corner(&chart.series, x, y, (box_w, box_h)))
+        .margin(px(8.0))
+        .label_font((FAMILY, 14.0 * scale))
+        .background_style(WHITE.mix(0.85))
+        .border_style(RGBColor(160, 160, 160))
+        .draw()
+        .map_err(|e| e.to_string())
 }
 
 /// The corner of the plotting area where a legend box of `size` (fractions
