@@ -431,24 +431,64 @@ pub fn run(options: &Options) -> Result<()> {
     let registry = MaterialRegistry::with_builtin();
     let pools = pools()?;
     let cases = cases(options);
+    let states = warm_up(&cases, &pools, &registry)?;
+    let measured = measure(&cases, &pools, &registry, states)?;
+    let json_rows = print_rows(&cases, &measured);
+    let bandwidth = if options.rows.iter().any(|r| r.includes(RowSet::Stream)) {
+        stream::run(&pools, ROUNDS, options.stream_mib)?
+    } else {
+        Vec::new()
+    };
+    for b in &bandwidth {
+        println!(
+            "STREAM {}, {} thread(s): {:.2} GB/s  ({:.2}× 1 thread; median of {ROUNDS}{})",
+            b.kernel,
+            b.threads,
+            b.gb_per_s,
+            b.gb_per_s / b.baseline_gb_per_s,
+            busy_text(b.cores_busy),
+        );
+    }
+    let wall = started.elapsed();
+    println!("bench took {:.1} s", wall.as_secs_f64());
+    if let Some(path) = &options.json {
+        write_json(path, wall.as_secs_f64(), json_rows, &bandwidth)?;
+    }
+    Ok(())
+}
 
-    // One state per non-fresh case, warmed up once on the largest pool.
+/// One state per non-fresh case, warmed up once on the largest pool.
+fn warm_up(
+    cases: &[Case],
+    pools: &[rayon::ThreadPool],
+    registry: &MaterialRegistry,
+) -> Result<Vec<Option<State>>> {
     let last = pools.len() - 1;
     let mut states: Vec<Option<State>> = Vec::with_capacity(cases.len());
-    for case in &cases {
+    for case in cases {
         states.push(if case.fresh {
             None
         } else {
             eprintln!("warming up {} ({} steps)…", case.label, case.warmup);
             let state = pools[last].install(|| -> Result<State> {
-                let mut s = State::build(&case.text, &registry)?;
+                let mut s = State::build(&case.text, registry)?;
                 s.advance(case.warmup)?;
                 Ok(s)
             })?;
             Some(state)
         });
     }
+    Ok(states)
+}
 
+/// [`ROUNDS`] rounds of every case at every thread count, each round
+/// stepping the warmed-up `states` on (or a fresh state per chunk).
+fn measure(
+    cases: &[Case],
+    pools: &[rayon::ThreadPool],
+    registry: &MaterialRegistry,
+    mut states: Vec<Option<State>>,
+) -> Result<Vec<Vec<Measured>>> {
     let mut measured: Vec<Vec<Measured>> = cases
         .iter()
         .map(|_| THREADS.iter().map(|_| Measured::default()).collect())
@@ -464,7 +504,7 @@ pub fn run(options: &Options) -> Result<()> {
                     match &mut states[k] {
                         Some(state) => state.time(case.steps, m),
                         None => {
-                            let mut s = State::build(&case.text, &registry)?;
+                            let mut s = State::build(&case.text, registry)?;
                             s.advance(case.warmup)?;
                             s.time(case.steps, m)
                         }
@@ -474,17 +514,21 @@ pub fn run(options: &Options) -> Result<()> {
             }
         }
     }
-    drop(states);
+    Ok(measured)
+}
 
+/// Print a row per case and thread count (its rate, speedup and phase
+/// shares) and return them as JSON.
+fn print_rows(cases: &[Case], measured: &[Vec<Measured>]) -> Vec<Value> {
     let mut json_rows = Vec::new();
     let first = measured.first().map(|m| m[0].median());
     // The linear silo's rate at each thread count, for the smooth row's ratio.
     let linear: Option<Vec<f64>> = cases
         .iter()
-        .zip(&measured)
+        .zip(measured)
         .find(|(c, _)| c.set == RowSet::Silo)
         .map(|(_, m)| m.iter().map(Measured::median).collect());
-    for (case, m) in cases.iter().zip(&measured) {
+    for (case, m) in cases.iter().zip(measured) {
         let baseline = m[0].median();
         for (t, &threads) in THREADS.iter().enumerate() {
             let row = Row {
@@ -516,38 +560,27 @@ pub fn run(options: &Options) -> Result<()> {
             json_rows.push(row.json());
         }
     }
+    json_rows
+}
 
-    let bandwidth = if options.rows.iter().any(|r| r.includes(RowSet::Stream)) {
-        stream::run(&pools, ROUNDS, options.stream_mib)?
-    } else {
-        Vec::new()
-    };
-    for b in &bandwidth {
-        println!(
-            "STREAM {}, {} thread(s): {:.2} GB/s  ({:.2}× 1 thread; median of {ROUNDS}{})",
-            b.kernel,
-            b.threads,
-            b.gb_per_s,
-            b.gb_per_s / b.baseline_gb_per_s,
-            busy_text(b.cores_busy),
-        );
-    }
-
-    let wall = started.elapsed();
-    println!("bench took {:.1} s", wall.as_secs_f64());
-    if let Some(path) = &options.json {
-        let doc = json!({
-            "command": "mpm bench",
-            "version": env!("CARGO_PKG_VERSION"),
-            "cores": crate::threads::cores(),
-            "rounds": ROUNDS,
-            "wall_s": wall.as_secs_f64(),
-            "rows": json_rows,
-            "bandwidth": bandwidth.iter().map(stream::Bandwidth::json).collect::<Vec<_>>(),
-        });
-        let text = serde_json::to_string_pretty(&doc)? + "\n";
-        std::fs::write(path, text).with_context(|| format!("cannot write {}", path.display()))?;
-        println!("wrote {}", path.display());
-    }
+/// Write the bench's rows and bandwidths as JSON to `path`.
+fn write_json(
+    path: &Path,
+    wall_s: f64,
+    rows: Vec<Value>,
+    bandwidth: &[stream::Bandwidth],
+) -> Result<()> {
+    let doc = json!({
+        "command": "mpm bench",
+        "version": env!("CARGO_PKG_VERSION"),
+        "cores": crate::threads::cores(),
+        "rounds": ROUNDS,
+        "wall_s": wall_s,
+        "rows": rows,
+        "bandwidth": bandwidth.iter().map(stream::Bandwidth::json).collect::<Vec<_>>(),
+    });
+    let text = serde_json::to_string_pretty(&doc)? + "\n";
+    std::fs::write(path, text).with_context(|| format!("cannot write {}", path.display()))?;
+    println!("wrote {}", path.display());
     Ok(())
 }

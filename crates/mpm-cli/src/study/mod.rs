@@ -25,7 +25,7 @@ use mpm_io::MaterialRegistry;
 
 use emit::Emit;
 use execute::{Plan, State};
-use sweep::{StudyDir, Sweep};
+use sweep::{StudyDir, Sweep, Variant};
 
 /// `mpm study`'s arguments.
 #[derive(Args)]
@@ -94,13 +94,7 @@ pub struct StudyArgs {
 
 pub fn run(args: StudyArgs, registry: &MaterialRegistry) -> Result<ExitCode> {
     if let Some(dir) = &args.collect {
-        let dir = StudyDir(dir.clone());
-        if let Some(r) = &args.reference {
-            let mut sweep = Sweep::load(&dir)?;
-            sweep.reference = r.clone();
-            sweep.save(&dir)?;
-        }
-        report(&collect::write_all(&dir)?, &dir);
+        collect_only(&StudyDir(dir.clone()), args.reference.as_deref())?;
         return Ok(ExitCode::SUCCESS);
     }
     let (Some(scenario), Some(out)) = (&args.scenario, &args.out) else {
@@ -123,41 +117,8 @@ pub fn run(args: StudyArgs, registry: &MaterialRegistry) -> Result<ExitCode> {
     // Held to the end: a second study into the folder is refused.
     let _lock = mpm_io::output::RunLock::acquire(&dir.0)?;
     dir.claim(&sweep, args.overwrite)?;
-
-    // Every variant checked (parsed and built as `mpm run` would) before
-    // anything is written: a bad value stops the study at once and leaves
-    // the folder as it was.
-    let limits = Limits {
-        max_cells: args.max_cells,
-    };
-    let mut variants = Vec::new();
-    for v in &sweep.variants {
-        let named = || format!("variant {} of the study", v.slug);
-        let variant = sweep.text(&text, v).with_context(named)?;
-        let finished =
-            args.emit.is_none() && execute::state(&dir.run(&v.slug), &variant) == State::Finished;
-        if !finished {
-            crate::load(&variant, &dir.variant(&v.slug), registry, &limits).with_context(named)?;
-        }
-        variants.push((v, variant, finished));
-    }
-    for sub in ["variants", "runs", "logs"] {
-        let d = dir.0.join(sub);
-        std::fs::create_dir_all(&d).with_context(|| format!("cannot create {}", d.display()))?;
-    }
-    sweep.save(&dir)?;
-    let mut todo = Vec::new();
-    let mut finished = 0;
-    for (v, variant, done) in variants {
-        let path = dir.variant(&v.slug);
-        mpm_io::output::write_atomic_bytes(&path, variant.as_bytes())
-            .with_context(|| format!("cannot write {}", path.display()))?;
-        if done {
-            finished += 1;
-        } else {
-            todo.push((v, variant));
-        }
-    }
+    let variants = checked_variants(&args, &sweep, &text, &dir, registry)?;
+    let (todo, finished) = write_variants(&sweep, &dir, variants)?;
     println!(
         "study {}: {} run(s), into {}",
         sweep.describe(),
@@ -177,6 +138,78 @@ pub fn run(args: StudyArgs, registry: &MaterialRegistry) -> Result<ExitCode> {
     if finished > 0 {
         println!("  {finished} run(s) finished earlier: not run again");
     }
+    run_sweep(&args, &dir, &todo)
+}
+
+/// `--collect DIR`: the study's table and figures anew (against
+/// `reference` if given, which the study keeps).
+fn collect_only(dir: &StudyDir, reference: Option<&str>) -> Result<()> {
+    if let Some(r) = reference {
+        let mut sweep = Sweep::load(dir)?;
+        sweep.reference = r.to_string();
+        sweep.save(dir)?;
+    }
+    report(&collect::write_all(dir)?, dir);
+    Ok(())
+}
+
+/// Every variant's text, checked (parsed and built as `mpm run` would)
+/// before anything is written: a bad value stops the study at once and
+/// leaves the folder as it was; and whether its run finished earlier.
+fn checked_variants<'s>(
+    args: &StudyArgs,
+    sweep: &'s Sweep,
+    text: &str,
+    dir: &StudyDir,
+    registry: &MaterialRegistry,
+) -> Result<Vec<(&'s Variant, String, bool)>> {
+    let limits = Limits {
+        max_cells: args.max_cells,
+    };
+    let mut variants = Vec::new();
+    for v in &sweep.variants {
+        let named = || format!("variant {} of the study", v.slug);
+        let variant = sweep.text(text, v).with_context(named)?;
+        let finished =
+            args.emit.is_none() && execute::state(&dir.run(&v.slug), &variant) == State::Finished;
+        if !finished {
+            crate::load(&variant, &dir.variant(&v.slug), registry, &limits).with_context(named)?;
+        }
+        variants.push((v, variant, finished));
+    }
+    Ok(variants)
+}
+
+/// The study folder's parts, the sweep and each variant's scenario
+/// written; the variants still to run, and how many finished earlier.
+fn write_variants<'s>(
+    sweep: &Sweep,
+    dir: &StudyDir,
+    variants: Vec<(&'s Variant, String, bool)>,
+) -> Result<(Vec<(&'s Variant, String)>, usize)> {
+    for sub in ["variants", "runs", "logs"] {
+        let d = dir.0.join(sub);
+        std::fs::create_dir_all(&d).with_context(|| format!("cannot create {}", d.display()))?;
+    }
+    sweep.save(dir)?;
+    let mut todo = Vec::new();
+    let mut finished = 0;
+    for (v, variant, done) in variants {
+        let path = dir.variant(&v.slug);
+        mpm_io::output::write_atomic_bytes(&path, variant.as_bytes())
+            .with_context(|| format!("cannot write {}", path.display()))?;
+        if done {
+            finished += 1;
+        } else {
+            todo.push((v, variant));
+        }
+    }
+    Ok((todo, finished))
+}
+
+/// Run the variants in `todo`, gather the table, and say what failed or
+/// was interrupted.
+fn run_sweep(args: &StudyArgs, dir: &StudyDir, todo: &[(&Variant, String)]) -> Result<ExitCode> {
     let cores = crate::threads::cores();
     let jobs = args.jobs.unwrap_or(cores).max(1);
     let plan = Plan {
@@ -185,9 +218,9 @@ pub fn run(args: StudyArgs, registry: &MaterialRegistry) -> Result<ExitCode> {
         max_cells: args.max_cells,
     };
     let interrupt = crate::interrupt::Interrupt::install(crate::interrupt::Role::Study)?;
-    let outcomes = execute::run_all(&dir, &todo, plan, interrupt.flag())?;
-    let table = collect::write_all(&dir)?;
-    report(&table, &dir);
+    let outcomes = execute::run_all(dir, todo, plan, interrupt.flag())?;
+    let table = collect::write_all(dir)?;
+    report(&table, dir);
     if interrupt.flag().load(std::sync::atomic::Ordering::SeqCst) {
         eprintln!("interrupted: run the same command again to go on where it stopped");
         return Ok(interrupt.exit_code());
