@@ -210,6 +210,16 @@ impl Material for Kolymbas {
         false
     }
 
+    /// 2 %: the stiffness grows with the pressure, so the driver's 5 %
+    /// would take an element test from 100 kPa to 2.9 MPa.
+    fn compression_strain(&self) -> Option<(f64, &'static str)> {
+        Some((
+            0.02,
+            "the hypoplastic stiffness grows with the pressure: 2 % takes 100 kPa to about \
+             0.4 MPa, 5 % to 2.9 MPa",
+        ))
+    }
+
     fn wave_speed(&self, _state: &(), stress: &Sym3, density: f64) -> f64 {
         (self.stiffness_bound(stress) / density).sqrt()
     }

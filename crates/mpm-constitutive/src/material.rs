@@ -167,6 +167,15 @@ pub trait Material: Send + Sync + 'static {
         None
     }
 
+    /// The strain an element test (`mpm element`) compresses this law to
+    /// by default on the isotropic and oedometric paths, with why, for a
+    /// law the driver's own default (5 % volumetric) does not suit; `None`
+    /// (the default) takes the driver's. Kolymbas's hypoplasticity, whose
+    /// stiffness grows with the pressure, answers 2 %.
+    fn compression_strain(&self) -> Option<(f64, &'static str)> {
+        None
+    }
+
     /// Whether a particle made at `stress` and mass density `density` is a
     /// state the law holds: yes by default; a law whose state has limits
     /// (the void ratio of von Wolffersdorff's hypoplasticity, between the

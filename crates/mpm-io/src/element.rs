@@ -164,25 +164,21 @@ pub struct ElementDefaults {
 /// (docs/scenarios.md, Drucker–Prager single point).
 pub const DEFAULT_CONFINING: f64 = 100e3;
 
-/// The strain to drive law `law` (its registered name) along `kind` to
-/// by default, and why.
-fn default_strain(law: &str, kind: PathKind) -> (f64, &'static str) {
-    match (kind, law) {
-        (PathKind::Triaxial | PathKind::PlaneStrain | PathKind::Undrained, _) => (
+/// The strain to drive a law along `kind` to by default, and why: on the
+/// compression paths the law's own where it states one (`compression`,
+/// [`mpm_constitutive::Material::compression_strain`]).
+fn default_strain(compression: Option<(f64, &'static str)>, kind: PathKind) -> (f64, &'static str) {
+    match kind {
+        PathKind::Triaxial | PathKind::PlaneStrain | PathKind::Undrained => (
             0.3,
             "well past failure (the seed's Drucker–Prager sand fails near 15 % at 100 kPa)",
         ),
-        (PathKind::SimpleShear, _) => (0.3, "γ well past failure"),
-        (PathKind::Isotropic | PathKind::Oedometric, "Kolymbas") => (
-            0.02,
-            "the hypoplastic stiffness grows with the pressure: 2 % takes 100 kPa to about \
-             0.4 MPa, 5 % to 2.9 MPa",
-        ),
-        (PathKind::Isotropic | PathKind::Oedometric, _) => (
+        PathKind::SimpleShear => (0.3, "γ well past failure"),
+        PathKind::Isotropic | PathKind::Oedometric => compression.unwrap_or((
             0.05,
             "a sand compacts by a few per cent; the filling law goes from 600 Pa to about \
              62 kPa (isotropic), a silo's pressures",
-        ),
+        )),
     }
 }
 
@@ -197,11 +193,16 @@ pub fn element_defaults(
     kind: PathKind,
 ) -> Result<ElementDefaults, ElementError> {
     let entry = read_entry(text, file)?;
-    let (law, reference) = resolve(registry, text, file, law_text(&entry), |name, params| {
-        registry
-            .reference_pressure(name, params, entry.density)
-            .map(|r| r.map(|p| (name.to_string(), p)))
-    })?;
+    let (law, (reference, compression)) =
+        resolve(registry, text, file, law_text(&entry), |name, params| {
+            let density = entry.density;
+            let reference = match registry.reference_pressure(name, params, density)? {
+                Ok(p) => p,
+                Err(e) => return Some(Err(e)),
+            };
+            let compression = registry.compression_strain(name, params, density)?;
+            Some(compression.map(|c| (name.to_string(), (reference, c))))
+        })?;
     let (confining, confining_why) = match reference {
         Some(p) => (
             p,
@@ -215,7 +216,7 @@ pub fn element_defaults(
             "the seed's triaxial tests (docs/scenarios.md)".into(),
         ),
     };
-    let (strain, strain_why) = default_strain(&law, kind);
+    let (strain, strain_why) = default_strain(compression, kind);
     Ok(ElementDefaults {
         confining,
         confining_why,
@@ -460,4 +461,90 @@ pub fn draw_element(path: &Path, run: &ElementRun) -> Result<(), OutputError> {
         )],
     };
     draw_two_panel(path, &top, &bottom, (900, 900))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use mpm_constitutive::{
+        KolymbasParams, LinearElastic, LinearElasticParams, Material, Sym3, Update,
+    };
+
+    /// A downstream law that states its own compression strain: linear
+    /// elasticity under another name.
+    struct Stiffening(LinearElastic);
+
+    impl Material for Stiffening {
+        type State = ();
+        fn name(&self) -> &'static str {
+            "stiffening"
+        }
+        fn init(&self, _stress: &Sym3, _density: f64) {}
+        fn update(&self, s: &mut (), stress: &mut Sym3, de: &Sym3, dt: f64) -> Update {
+            self.0.update(s, stress, de, dt)
+        }
+        fn wave_speed(&self, s: &(), stress: &Sym3, density: f64) -> f64 {
+            self.0.wave_speed(s, stress, density)
+        }
+        fn stored_energy_density(&self, s: &(), stress: &Sym3) -> f64 {
+            self.0.stored_energy_density(s, stress)
+        }
+        fn compression_strain(&self) -> Option<(f64, &'static str)> {
+            Some((0.01, "its own words"))
+        }
+    }
+
+    fn defaults(registry: &MaterialRegistry, law: &str, kind: PathKind) -> (f64, &'static str) {
+        let text = format!("(name: \"sand\", density: 1500.0, law: {law})");
+        let d = element_defaults(&text, Path::new("law.ron"), registry, kind).unwrap();
+        (d.strain, d.strain_why)
+    }
+
+    /// The default compression strain is the law's to state, whatever
+    /// name it is registered under: Kolymbas's 2 % under its own name and
+    /// another, a downstream law's own, and the driver's 5 % for a law
+    /// that states none; the shear paths keep 0.3 for every law.
+    #[test]
+    fn the_compression_strain_is_the_laws_own_not_its_names() {
+        let mut registry = MaterialRegistry::with_builtin();
+        registry.register("Hypo", |p: KolymbasParams| p.build());
+        registry.register("Stiffening", |p: LinearElasticParams| {
+            p.build().map(Stiffening)
+        });
+        let kolymbas = "(c1: -208.2, c2: 7.450, c3: 233.1, c4: -671.8)";
+        let words = "the hypoplastic stiffness grows with the pressure: 2 % takes 100 kPa to \
+                     about 0.4 MPa, 5 % to 2.9 MPa";
+        for name in ["Kolymbas", "Hypo"] {
+            for kind in [PathKind::Isotropic, PathKind::Oedometric] {
+                let law = format!("{name}{kolymbas}");
+                assert_eq!(defaults(&registry, &law, kind), (0.02, words), "{name}");
+            }
+            let law = format!("{name}{kolymbas}");
+            assert_eq!(defaults(&registry, &law, PathKind::Triaxial).0, 0.3);
+        }
+        let elastic = "(young: 1.0e6, poisson: 0.3)";
+        let own = defaults(
+            &registry,
+            &format!("Stiffening{elastic}"),
+            PathKind::Isotropic,
+        );
+        assert_eq!(own, (0.01, "its own words"));
+        let plain = defaults(
+            &registry,
+            &format!("LinearElastic{elastic}"),
+            PathKind::Oedometric,
+        );
+        assert_eq!(plain.0, 0.05);
+        assert!(
+            plain.1.starts_with("a sand compacts by a few per cent"),
+            "{}",
+            plain.1
+        );
+        let shear = defaults(
+            &registry,
+            &format!("Stiffening{elastic}"),
+            PathKind::SimpleShear,
+        );
+        assert_eq!(shear, (0.3, "γ well past failure"));
+    }
 }

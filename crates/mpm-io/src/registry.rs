@@ -44,6 +44,11 @@ trait LawEntry: Send + Sync {
     ) -> Result<Box<dyn MaterialGroup>, LawError>;
     fn element(&self, params: &str, spec: &PathSpec) -> Result<Vec<ElementRow>, LawError>;
     fn reference_pressure(&self, params: &str, density: f64) -> Result<Option<f64>, LawError>;
+    fn compression_strain(
+        &self,
+        params: &str,
+        density: f64,
+    ) -> Result<Option<(f64, &'static str)>, LawError>;
     fn check_initial(
         &self,
         params: &str,
@@ -111,6 +116,14 @@ where
 
     fn reference_pressure(&self, params: &str, density: f64) -> Result<Option<f64>, LawError> {
         Ok(self.material(params, density)?.reference_pressure(density))
+    }
+
+    fn compression_strain(
+        &self,
+        params: &str,
+        density: f64,
+    ) -> Result<Option<(f64, &'static str)>, LawError> {
+        Ok(self.material(params, density)?.compression_strain())
     }
 }
 
@@ -256,6 +269,20 @@ impl MaterialRegistry {
         self.laws
             .get(name)
             .map(|e| e.reference_pressure(params, density))
+    }
+
+    /// Build law `name` from its parameter text and give the strain an
+    /// element test compresses it to by default, with why
+    /// ([`Material::compression_strain`]). `None` if `name` is unknown.
+    pub fn compression_strain(
+        &self,
+        name: &str,
+        params: &str,
+        density: f64,
+    ) -> Option<Result<Option<(f64, &'static str)>, LawError>> {
+        self.laws
+            .get(name)
+            .map(|e| e.compression_strain(params, density))
     }
 
     /// Build law `name` from its parameter text for a material of density
