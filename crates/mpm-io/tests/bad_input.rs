@@ -7,10 +7,11 @@ use crate::common;
 use std::path::Path;
 
 use common::{
-    assert_refused_at, error, load, silo_with, with_solver, FED, GOOD, SILO, USL_ELEMENT,
+    assert_kind_at, assert_refused_at, error, load, silo_with, with_solver, FED, GOOD, SILO,
+    USL_ELEMENT,
 };
 use mpm_io::output::RunLayout;
-use mpm_io::Location;
+use mpm_io::{ErrorKind, Location, Part};
 
 #[test]
 fn the_good_scenario_builds() {
@@ -33,7 +34,7 @@ fn unknown_field_is_refused_with_its_position() {
         "kinematics: PlaneStrain,\n    gravty: (0.0, -9.81),",
     ));
     assert_eq!(e.location.map(|l| l.line), Some(3));
-    assert!(e.message.contains("gravty"), "{e}");
+    assert_eq!(e.kind, ErrorKind::Syntax, "{e}");
 }
 
 #[test]
@@ -45,7 +46,7 @@ fn a_typo_inside_a_law_points_into_the_law() {
     let line5 = GOOD.lines().nth(4).unwrap();
     let col = line5.find("poisson").unwrap() + 1;
     assert_eq!(l, Location { line: 5, col });
-    assert!(e.message.contains("poison"), "{e}");
+    assert_eq!(e.kind, ErrorKind::LawParameters, "{e}");
 }
 
 #[test]
@@ -61,7 +62,7 @@ fn unknown_law_lists_the_known_ones() {
 #[test]
 fn incompressible_poisson_ratio_is_refused() {
     let e = error(&GOOD.replace("poisson: 0.3", "poisson: 0.5"));
-    assert!(e.message.contains("0.499"), "{e}");
+    assert_eq!(e.kind, ErrorKind::LawParameters, "{e}");
     assert_eq!(e.location.map(|l| l.line), Some(5));
 }
 
@@ -69,16 +70,16 @@ fn incompressible_poisson_ratio_is_refused() {
 fn non_positive_density_is_refused() {
     for d in ["0.0", "-1500.0"] {
         let e = error(&GOOD.replace("density: 1500.0", &format!("density: {d}")));
-        assert!(e.message.contains("density must be positive"), "{e}");
+        assert_eq!(e.kind, ErrorKind::Invalid(Part::Materials), "{e}");
     }
 }
 
 #[test]
 fn non_positive_spacing_is_refused() {
     let e = error(&GOOD.replace("PerElement(2)", "Spacing(-0.01)"));
-    assert!(e.message.contains("spacing must be positive"), "{e}");
+    assert_eq!(e.kind, ErrorKind::Invalid(Part::Bodies), "{e}");
     let e = error(&GOOD.replace("PerElement(2)", "PerElement(0)"));
-    assert!(e.message.contains("PerElement(0)"), "{e}");
+    assert_eq!(e.kind, ErrorKind::Invalid(Part::Bodies), "{e}");
 }
 
 #[test]
@@ -97,7 +98,7 @@ fn a_time_step_above_the_stable_limit_needs_an_override() {
     assert!(load(&ok).is_ok());
     assert!(load(&GOOD.replace("dt: Courant(0.5)", "dt: Fixed(0.001)")).is_ok());
     let e = error(&GOOD.replace("Courant(0.5)", "Courant(1.5)"));
-    assert!(e.message.contains("Courant"), "{e}");
+    assert_eq!(e.kind, ErrorKind::Invalid(Part::Time), "{e}");
 }
 
 #[test]
@@ -110,13 +111,13 @@ fn a_body_outside_the_mesh_is_refused() {
                 "x: (0.5, 1.5), y: (0.0, 0.5)",
             ),
     );
-    assert!(e.message.contains("outside the mesh"), "{e}");
+    assert_eq!(e.kind, ErrorKind::Invalid(Part::Bodies), "{e}");
 }
 
 #[test]
 fn a_boundary_that_matches_no_node_is_refused() {
     let e = error(&GOOD.replace("at: Y(0.0)", "at: Y(-1.0)"));
-    assert!(e.message.contains("matches no mesh node"), "{e}");
+    assert_eq!(e.kind, ErrorKind::Invalid(Part::Boundaries), "{e}");
 }
 
 /// Particles that leave the mesh stop the run with the step and the
@@ -207,10 +208,10 @@ fn density_floor_outside_zero_one_is_refused() {
 /// against the mesh`, at the boundary's `at:`.
 #[test]
 fn a_boundary_that_matches_no_node_is_reported_at_its_region() {
-    assert_refused_at(
+    assert_kind_at(
         &GOOD.replace("at: Y(0.0)", "at: Y(-1.0)"),
         (8, 19),
-        "boundaries[0]: Y(-1.0) matches no mesh node",
+        ErrorKind::Invalid(Part::Boundaries),
     );
 }
 
@@ -224,7 +225,7 @@ fn a_bad_density_floor_is_reported_at_its_key() {
         "    // solver: (density_floor: 0.5) is the usual\n    \
          solver: (density_floor: 1.5),\n    time:",
     );
-    assert_refused_at(&text, (10, 14), "solver.density_floor must lie in [0, 1)");
+    assert_kind_at(&text, (10, 14), ErrorKind::Invalid(Part::Solver));
 }
 
 /// `test.ron:9:35: solver.damping: Local(α) needs 0 ≤ α < 1 (got 1.5)`, at
@@ -235,31 +236,27 @@ fn a_bad_damping_is_reported_at_damping_not_at_damping_until() {
         "    time:",
         "    solver: (damping_until: 0.05, damping: Local(1.5)),\n    time:",
     );
-    assert_refused_at(
-        &text,
-        (9, 35),
-        "solver.damping: Local(α) needs 0 ≤ α < 1 (got 1.5)",
-    );
+    assert_kind_at(&text, (9, 35), ErrorKind::Invalid(Part::Solver));
 }
 
 /// `test.ron:9:24: time.dt = 1.0000e-2 s is above the stable limit h_min/c
 /// = 5.9010e-3 s (…); use a smaller dt or Courant(0.5), …`, at `dt:`.
 #[test]
 fn a_fixed_step_above_the_stable_limit_is_reported_at_dt() {
-    assert_refused_at(
+    assert_kind_at(
         &GOOD.replace("dt: Courant(0.5)", "dt: Fixed(0.01)"),
         (9, 24),
-        "time.dt = 1.0000e-2 s is above the stable limit",
+        ErrorKind::Invalid(Part::Time),
     );
 }
 
 /// `test.ron:9:12: time.t_end must be positive (got -1 s)`, at `t_end:`.
 #[test]
 fn a_negative_end_time_is_reported_at_t_end() {
-    assert_refused_at(
+    assert_kind_at(
         &GOOD.replace("t_end: 0.1", "t_end: -1.0"),
         (9, 12),
-        "time.t_end must be positive (got -1 s)",
+        ErrorKind::Invalid(Part::Time),
     );
 }
 
@@ -273,21 +270,17 @@ fn a_body_outside_the_mesh_is_reported_at_the_body() {
             "x: (0.0, 1.0), y: (0.0, 0.5)",
             "x: (0.5, 1.5), y: (0.0, 0.5)",
         );
-    assert_refused_at(
-        &text,
-        (7, 14),
-        "bodies[0]: its shape reaches 0.5 m outside the mesh (at (1.5, 0))",
-    );
+    assert_kind_at(&text, (7, 14), ErrorKind::Invalid(Part::Bodies));
 }
 
 /// `test.ron:7:15: bodies[0]: no material named `gravel` (known: sand)`, at the
 /// body's `material:`.
 #[test]
 fn an_unknown_material_in_a_body_is_reported_at_its_material() {
-    assert_refused_at(
+    assert_kind_at(
         &GOOD.replace("(material: \"sand\"", "(material: \"gravel\""),
         (7, 15),
-        "bodies[0]: no material named `gravel` (known: sand)",
+        ErrorKind::Invalid(Part::Bodies),
     );
 }
 
@@ -296,10 +289,10 @@ fn an_unknown_material_in_a_body_is_reported_at_its_material() {
 /// at its law).
 #[test]
 fn a_non_positive_density_is_reported_at_density() {
-    assert_refused_at(
+    assert_kind_at(
         &GOOD.replace("density: 1500.0", "density: 0.0"),
         (5, 24),
-        "material `sand`: density must be positive",
+        ErrorKind::Invalid(Part::Materials),
     );
 }
 
@@ -307,18 +300,18 @@ fn a_non_positive_density_is_reported_at_density() {
 /// a structured mesh without cells at its `cells:`.
 #[test]
 fn a_mesh_error_is_reported_at_the_mesh() {
-    assert_refused_at(
+    assert_kind_at(
         &GOOD.replace(
             "Structured(x: (0.0, 1.0), y: (0.0, 1.0), cells: (4, 4))",
             "Gmsh(\"missing.msh\")",
         ),
         (3, 5),
-        "mesh: ",
+        ErrorKind::Invalid(Part::Mesh),
     );
-    assert_refused_at(
+    assert_kind_at(
         &GOOD.replace("cells: (4, 4)", "cells: (0, 4)"),
         (3, 52),
-        "mesh.cells = (0, 4): give at least one cell each way",
+        ErrorKind::Invalid(Part::Mesh),
     );
 }
 
@@ -342,11 +335,7 @@ fn an_incomplete_janssen_state_is_reported_at_the_stress() {
         "fill: PerElement(2))",
         "fill: PerElement(2), stress: Janssen(k0: 0.5))",
     );
-    assert_refused_at(
-        &text,
-        (7, 102),
-        "bodies[0]: Janssen needs wall_friction_angle",
-    );
+    assert_kind_at(&text, (7, 102), ErrorKind::Invalid(Part::Bodies));
 }
 
 #[test]
@@ -358,10 +347,10 @@ fn the_small_silo_builds() {
 /// (0.4 m)`, at the silo's `outlet:`.
 #[test]
 fn a_silo_outlet_wider_than_the_bin_is_reported_at_the_outlet() {
-    assert_refused_at(
+    assert_kind_at(
         &SILO.replace("outlet: 0.1", "outlet: 0.5"),
         (7, 52),
-        "silo.outlet (0.5 m) must be smaller than half_width (0.4 m)",
+        ErrorKind::Invalid(Part::Silo),
     );
 }
 
@@ -369,10 +358,10 @@ fn a_silo_outlet_wider_than_the_bin_is_reported_at_the_outlet() {
 /// m)`, at the fill's `height:`, not the silo's.
 #[test]
 fn a_silo_overfilled_is_reported_at_the_fill_height() {
-    assert_refused_at(
+    assert_kind_at(
         &SILO.replace("height: 0.5", "height: 0.7"),
         (9, 34),
-        "silo.fill.height (0.7 m) is above the walls' top (0.6 m)",
+        ErrorKind::Invalid(Part::Silo),
     );
 }
 
@@ -382,11 +371,7 @@ fn a_silo_overfilled_is_reported_at_the_fill_height() {
 #[test]
 fn a_silo_partition_that_is_refused_is_reported_at_the_partition() {
     let text = silo_with("partitions: [[(0.2, 0.1), (0.2, 0.3)], [(0.3, 0.1)]]");
-    assert_refused_at(
-        &text,
-        (9, 48),
-        "silo.partitions[1]: a partition needs at least two points",
-    );
+    assert_kind_at(&text, (9, 48), ErrorKind::Invalid(Part::Silo));
 }
 
 #[test]
@@ -408,11 +393,7 @@ fn a_source_overlapping_a_wall_is_reported_at_its_region() {
 #[test]
 fn an_unknown_material_in_a_source_is_reported_at_its_material() {
     let text = FED.replace("material: \"sand\", region", "material: \"gravel\", region");
-    assert_refused_at(
-        &text,
-        (7, 30),
-        "sources[0]: source `feed`: no material named `gravel` (known: sand)",
-    );
+    assert_kind_at(&text, (7, 30), ErrorKind::Invalid(Part::Sources));
 }
 
 /// `test.ron:9:28: walls[0] `side`: no boundary edge of the mesh lies on
@@ -424,7 +405,7 @@ fn a_wall_off_the_mesh_boundary_is_reported_at_its_path() {
         "    time:",
         "    walls: [(name: \"side\", path: [(0.5, 1.0), (0.5, 0.0)], law: Smooth)],\n    time:",
     );
-    assert_refused_at(&text, (9, 28), "walls[0] `side`: ");
+    assert_kind_at(&text, (9, 28), ErrorKind::Invalid(Part::Walls));
 }
 
 /// Issue 34 item 2: two walls of one name would write their rows under

@@ -28,7 +28,7 @@ use crate::common;
 use std::path::{Path, PathBuf};
 
 use common::{root, shipped_scenarios};
-use mpm_io::MaterialRegistry;
+use mpm_io::{ErrorKind, MaterialRegistry, Part};
 use proptest::prelude::*;
 use proptest::test_runner::{Config, RngSeed, TestRunner};
 
@@ -373,11 +373,7 @@ fn what_the_fuzzing_found_is_refused_or_built() {
     )
     .err()
     .expect("a wall out of the mesh");
-    assert!(
-        e.message
-            .starts_with("walls[1] `partition`: point 1 (0.5, 1e300) lies outside mesh.outline"),
-        "{e}"
-    );
+    assert_eq!(e.kind, ErrorKind::Invalid(Part::Walls), "{e}");
     let b = load(
         "scenarios/silo-in-silo-open-tube.ron",
         &[("size: 0.047", "size: 1e300")],
@@ -393,11 +389,7 @@ fn what_the_fuzzing_found_is_refused_or_built() {
     )
     .err()
     .expect("a step of 0 s");
-    assert!(
-        e.message
-            .starts_with("time.dt: the step comes out as 0e0 s"),
-        "{e}"
-    );
+    assert_eq!(e.kind, ErrorKind::Invalid(Part::Time), "{e}");
 }
 
 /// Issue 34: a mutated scenario going on from a run's checkpoint (`mpm

@@ -10,8 +10,8 @@ use crate::common;
 
 use std::path::{Path, PathBuf};
 
-use common::{assert_refused_at, position_of};
-use mpm_io::MaterialRegistry;
+use common::{assert_kind_at, position_of};
+use mpm_io::{ErrorKind, MaterialRegistry, Part};
 
 const SCHEDULE: &str = "gate: Some([Open(0.02), Close(0.2), Open(0.4)]),";
 
@@ -114,40 +114,40 @@ fn the_flow_stops_when_the_gate_closes_and_resumes_when_it_opens_again() {
 #[test]
 fn a_schedule_that_does_not_alternate_from_open_or_go_forward_is_refused_at_its_switch() {
     let text = silo("gate: Some([Close(0.1)]),", 0.1);
-    assert_refused_at(
+    assert_kind_at(
         &text,
         position_of(&text, "Close(0.1)"),
-        "silo.gate[0] must be Open(…)",
+        ErrorKind::Invalid(Part::Silo),
     );
     let text = silo("gate: Some([Open(0.1), Open(0.2)]),", 0.1);
-    assert_refused_at(
+    assert_kind_at(
         &text,
         position_of(&text, "Open(0.2)"),
-        "silo.gate[1] must be Close(…)",
+        ErrorKind::Invalid(Part::Silo),
     );
     let text = silo("gate: Some([Open(0.3), Close(0.2)]),", 0.1);
-    assert_refused_at(
+    assert_kind_at(
         &text,
         position_of(&text, "Close(0.2)"),
-        "silo.gate[1] at 0.2 s is not after",
+        ErrorKind::Invalid(Part::Silo),
     );
     let text = silo("gate: Some([Open(-1.0)]),", 0.1);
-    assert_refused_at(
+    assert_kind_at(
         &text,
         position_of(&text, "Open(-1.0)"),
-        "silo.gate[0] must be a time ≥ 0 s",
+        ErrorKind::Invalid(Part::Silo),
     );
     let text = silo("gate_open_at: 0.02, gate: Some([Open(0.1)]),", 0.1);
-    assert_refused_at(
+    assert_kind_at(
         &text,
         position_of(&text, "gate: Some"),
-        "silo.gate and silo.gate_open_at both given",
+        ErrorKind::Invalid(Part::Silo),
     );
     let text = silo("gate: Some([]),", 0.1);
-    assert_refused_at(
+    assert_kind_at(
         &text,
         position_of(&text, "gate: Some"),
-        "silo.gate lists no switch",
+        ErrorKind::Invalid(Part::Silo),
     );
 }
 

@@ -9,7 +9,8 @@ use crate::common;
 
 use std::path::PathBuf;
 
-use common::{assert_refused_at, error, load, position_of, silo_with, GOOD};
+use common::{assert_kind_at, assert_refused_at, error, load, position_of, silo_with, GOOD};
+use mpm_io::{ErrorKind, Part};
 
 const BOW_TIE: &str = "[(0.0, 0.0), (1.0, 1.0), (1.0, 0.0), (0.0, 1.0)]";
 
@@ -154,25 +155,25 @@ fn what_a_grid_of_quads_cannot_have_is_refused_at_its_key() {
         )
     };
     let text = grid("Bilinear", "diagonal: Crossed, ");
-    assert_refused_at(
+    assert_kind_at(
         &text,
         position_of(&text, "diagonal: Crossed"),
-        "mesh.diagonal: Crossed cuts each quad into four triangles",
+        ErrorKind::Invalid(Part::Mesh),
     );
     let text = grid("Gimp(2)", "").replace(
         "    bodies:",
         "    partitions: [[(0.5, 0.0), (0.5, 1.0)]],\n    bodies:",
     );
-    assert_refused_at(
+    assert_kind_at(
         &text,
         position_of(&text, "[(0.5, 0.0)"),
-        "partitions[0]: a partition splits the mesh along its line",
+        ErrorKind::Invalid(Part::Partitions),
     );
     let text = grid("Gimp(0)", "");
-    assert_refused_at(
+    assert_kind_at(
         &text,
         position_of(&text, "elements: Gimp(0)"),
-        "mesh.elements = Gimp(0): Gimp(n) takes the particles per cell side, at least 1",
+        ErrorKind::Invalid(Part::Mesh),
     );
     // The same grid with a particle per side builds, with 16 quads.
     let b = load(&grid("Gimp(1)", "")).unwrap_or_else(|e| panic!("{e}"));

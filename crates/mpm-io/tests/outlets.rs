@@ -10,8 +10,9 @@ use crate::common;
 
 use std::collections::HashMap;
 
-use common::{assert_refused_at, load, position_of};
+use common::{assert_kind_at, load, position_of};
 use mpm_io::output::{read_csv, read_summary, RunLayout};
+use mpm_io::{ErrorKind, Part};
 
 /// A coarse whole plane silo (1.0 m wide, flat bottom) with two slots
 /// 0.2 m wide centred at x = ±0.25 m: the left one's gate opens at 0.02 s;
@@ -276,16 +277,16 @@ fn the_axisymmetric_and_half_models_refuse_several_or_off_axis_outlets() {
     let text = axisymmetric(
         "outlets: [(centre: 0.0, half_width: 0.05), (centre: 0.2, half_width: 0.05)],",
     );
-    assert_refused_at(
+    assert_kind_at(
         &text,
         position_of(&text, "outlets:"),
-        "silo.outlets lists 2 outlets, but the axisymmetric model has one outlet",
+        ErrorKind::Invalid(Part::Silo),
     );
     let text = axisymmetric("outlets: [(centre: 0.1, half_width: 0.05)],");
-    assert_refused_at(
+    assert_kind_at(
         &text,
         position_of(&text, "centre: 0.1"),
-        "silo.outlets[0].centre is 0.1 m, but the axisymmetric model has its outlet centred",
+        ErrorKind::Invalid(Part::Silo),
     );
     // One on the axis is the central outlet.
     let central = load(&axisymmetric("outlets: [(centre: 0.0, half_width: 0.08)],"))
@@ -302,10 +303,10 @@ fn the_axisymmetric_and_half_models_refuse_several_or_off_axis_outlets() {
         "outlet: 0.1,",
         "outlets: [(centre: 0.15, half_width: 0.1)],",
     );
-    assert_refused_at(
+    assert_kind_at(
         &text,
         position_of(&text, "centre: 0.15"),
-        "silo.outlets[0].centre is 0.15 m, but the half (symmetric about x = 0) model",
+        ErrorKind::Invalid(Part::Silo),
     );
 }
 
@@ -320,51 +321,51 @@ fn outlets_outside_the_bin_overlapping_or_above_a_hopper_are_refused_at_the_key(
         "(centre: -0.25, half_width: 0.1)",
         "(centre: -0.45, half_width: 0.1)",
     );
-    assert_refused_at(
+    assert_kind_at(
         &text,
         position_of(&text, "centre: -0.45"),
-        "silo.outlets[0] spans x = -0.55 … -0.35 m, not inside the bin",
+        ErrorKind::Invalid(Part::Silo),
     );
     let text = with(
         "(centre: 0.25, half_width: 0.1,",
         "(centre: -0.1, half_width: 0.1,",
     );
-    assert_refused_at(
+    assert_kind_at(
         &text,
         position_of(&text, "centre: -0.1"),
-        "silo.outlets[1] (x = -0.2 … 0 m) is not to the right of silo.outlets[0]",
+        ErrorKind::Invalid(Part::Silo),
     );
     let text = with(
         "        catch_depth:",
         "        hopper: (height: 0.2),\n        catch_depth:",
     );
-    assert_refused_at(
+    assert_kind_at(
         &text,
         position_of(&text, "outlets:"),
-        "a hopper leads to one outlet",
+        ErrorKind::Invalid(Part::Silo),
     );
     let text = with(
         "        catch_depth:",
         "        outlet: 0.1,\n        catch_depth:",
     );
-    assert_refused_at(
+    assert_kind_at(
         &text,
         position_of(&text, "outlets:"),
-        "silo.outlet and silo.outlets both given",
+        ErrorKind::Invalid(Part::Silo),
     );
     let text = with(&format!("Close({CLOSE})"), "Open(0.5)");
-    assert_refused_at(
+    assert_kind_at(
         &text,
         position_of(&text, "Open(0.5)"),
-        "silo.outlets[1].gate[1] must be Close(…)",
+        ErrorKind::Invalid(Part::Silo),
     );
     let text = with(
         "(centre: -0.25, half_width: 0.1)",
         "(centre: -0.25, half_width: 0.0)",
     );
-    assert_refused_at(
+    assert_kind_at(
         &text,
         position_of(&text, "half_width: 0.0"),
-        "silo.outlets[0].half_width must be positive",
+        ErrorKind::Invalid(Part::Silo),
     );
 }

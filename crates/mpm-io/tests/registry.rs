@@ -10,7 +10,9 @@ use mpm_constitutive::{
 };
 use mpm_io::element::{run_element, write_element, ELEMENT_COLUMNS};
 use mpm_io::output::{read_csv, RunLayout};
-use mpm_io::{Laws, Location, MaterialRegistry, Registries, ScenarioError, WallLawRegistry};
+use mpm_io::{
+    ErrorKind, Laws, Location, MaterialRegistry, Registries, ScenarioError, WallLawRegistry,
+};
 
 /// The seed's parameter sets (docs/scenarios.md common data, docs/equations.md).
 const LAWS: &[(&str, &str)] = &[
@@ -162,10 +164,7 @@ fn an_unknown_field_inside_a_law_points_at_it_in_the_file() {
     let text = scenario("DruckerPrager(young: 1.0e6, poisson: 0.3, frction_angle: 29.38)");
     let e = error(&text, &r);
     assert_eq!(e.location, Some(position_of(&text, "frction_angle")));
-    assert!(
-        e.message.contains("in `DruckerPrager`") && e.message.contains("frction_angle"),
-        "{e}"
-    );
+    assert_eq!(e.kind, ErrorKind::LawParameters, "{e}");
     assert!(e.to_string().starts_with("test.ron:5:"), "{e}");
     // A law written over several lines: the position is on the field's own
     // line, at its column.
@@ -638,12 +637,7 @@ fn a_parse_error_inside_a_wall_law_points_at_it() {
     let e = error(&text, &r);
     assert_eq!(e.location, Some(position_of(&text, "c_tt")));
     assert_eq!(e.location, Some(Location { line: 9, col: 99 }));
-    assert!(
-        e.message
-            .starts_with("walls[0] `floor`: in `PenaltyCoulomb`: ")
-            && e.message.contains("c_tt"),
-        "{e}"
-    );
+    assert_eq!(e.kind, ErrorKind::LawParameters, "{e}");
     // Over several lines, at the field's own line and column.
     let text = wall_scenario("MomentumCoulomb(\n            frictoin_angle: 20.0,\n        )");
     let e = error(&text, &r);
@@ -658,7 +652,7 @@ fn a_parse_error_inside_a_wall_law_points_at_it() {
     // A unit-like law refuses parameters.
     let text = wall_scenario("Smooth(bilateral: true)");
     let e = error(&text, &r);
-    assert!(e.message.contains("in `Smooth`"), "{e}");
+    assert_eq!(e.kind, ErrorKind::LawParameters, "{e}");
     assert_eq!(e.location.map(|l| l.line), Some(9));
 }
 
@@ -757,11 +751,13 @@ fn a_downstream_wall_law_registration_extends_and_replaces() {
         &wall_scenario("CoulombMu(mu: 0.3)"),
         &MaterialRegistry::with_builtin(),
     );
-    assert!(e.message.contains("unknown wall law `CoulombMu`"), "{e}");
+    assert_eq!(e.kind, ErrorKind::UnknownLaw, "{e}");
     // Replacing a built-in name: the later registration wins, in the
     // silo's symmetry line too.
     r.wall_laws.register::<ByCoefficient>("Symmetry");
     let e = error(&silo_scenario("Smooth", ""), &r);
+    // Kind Invalid(Silo), not LawParameters, for a wall law the silo
+    // makes: the words are what say it is the law's.
     assert!(
         e.message
             .contains("the silo's wall `symmetry`: in `Symmetry`"),
@@ -825,11 +821,7 @@ fn a_refused_hypoplastic_parameter_is_placed_at_its_key() {
         params.replace("h_s: 1.0e9", "h_s: -1.0e9")
     ));
     let e = error(&text, &r);
-    assert!(
-        e.message
-            .starts_with("`Wolffersdorff`: `h_s` of the hypoplastic law"),
-        "{e}"
-    );
+    assert_eq!(e.kind, ErrorKind::LawParameters, "{e}");
     assert_eq!(e.location, Some(position_of(&text, "h_s:")));
     // A refusal that names no key first stays at the law's name.
     let text = scenario(&format!(
@@ -837,6 +829,6 @@ fn a_refused_hypoplastic_parameter_is_placed_at_its_key() {
         params.replace("e_c0: 0.96", "e_c0: 1.5")
     ));
     let e = error(&text, &r);
-    assert!(e.message.contains("0 < e_d0 < e_c0 < e_i0"), "{e}");
+    assert_eq!(e.kind, ErrorKind::LawParameters, "{e}");
     assert_eq!(e.location, Some(position_of(&text, "Wolffersdorff")));
 }

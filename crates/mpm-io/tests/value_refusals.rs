@@ -7,8 +7,8 @@
 
 use crate::common;
 
-use common::{assert_refused_at, error, load, position_of, silo_with, FED, GOOD};
-use mpm_io::Location;
+use common::{assert_kind_at, assert_refused_at, error, load, position_of, silo_with, FED, GOOD};
+use mpm_io::{ErrorKind, Location, Part};
 
 /// `test.ron:3:14: gravity must be a finite vector (got (NaN, -9.81) m/s²)
 /// …`, at `gravity:`; before, a NaN gravity built and ran NaNs.
@@ -70,12 +70,12 @@ fn a_mean_over_interval_reversed_or_outside_the_run_is_refused() {
 #[test]
 fn a_gate_that_opens_before_the_start_is_refused() {
     let text = silo_with("gate_open_at: -0.5");
-    assert_refused_at(&text, (9, 9), "silo.gate_open_at must be");
+    assert_kind_at(&text, (9, 9), ErrorKind::Invalid(Part::Silo));
     let text = FED.replace("law: Smooth)", "law: Smooth, open_at: -1.0)");
-    assert_refused_at(
+    assert_kind_at(
         &text,
         position_of(&text, "open_at"),
-        "walls[0] `left`: open_at must be",
+        ErrorKind::Invalid(Part::Walls),
     );
 }
 
@@ -131,7 +131,7 @@ fn a_fraction_where_an_integer_belongs_says_an_integer_was_expected() {
         );
     }
     let e = error(&GOOD.replace("cells: (4, 4)", "cells: (-4, 4)"));
-    assert!(e.message.contains("integer"), "{e}");
+    assert_eq!(e.kind, ErrorKind::Syntax, "{e}");
 }
 
 /// A source whose portion, or whose portions over the run, would hold more
@@ -140,19 +140,19 @@ fn a_fraction_where_an_integer_belongs_says_an_integer_was_expected() {
 #[test]
 fn a_source_of_too_many_particles_is_refused() {
     let text = FED.replace("particles: Grid(9, 3)", "particles: Spacing(1e-6)");
-    assert_refused_at(
+    assert_kind_at(
         &text,
         position_of(&text, "particles: Spacing"),
-        "sources[0]: source `feed`: a portion would hold about",
+        ErrorKind::Invalid(Part::Sources),
     );
     let text = FED.replace(
         "first: 0.0, last: 0.0",
         "first: 0.0, period: 1e-9, last: 1.0",
     );
-    assert_refused_at(
+    assert_kind_at(
         &text,
         position_of(&text, "period:"),
-        "sources[0]: source `feed`: all the portions released would hold about",
+        ErrorKind::Invalid(Part::Sources),
     );
 }
 

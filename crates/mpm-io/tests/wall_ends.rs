@@ -103,7 +103,11 @@ fn smooth_shape_functions_run_a_silo_and_are_refused_on_a_grid() {
     assert!((b.solver.observe().mass - m0).abs() < 1e-9 * m0);
     let grid = common::GOOD.replace("cells: (4, 4))", "cells: (4, 4), elements: Gimp(2))");
     let e = error(&with_solver(&grid, "shape: Smooth(2)"));
-    assert!(e.to_string().contains("solver.shape"), "{e}");
+    assert_eq!(
+        e.kind,
+        mpm_io::ErrorKind::Invalid(mpm_io::Part::Solver),
+        "{e}"
+    );
 }
 
 /// The seed's filling (`scenarios/filling.ron`) on smooth shape functions

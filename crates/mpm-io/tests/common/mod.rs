@@ -5,7 +5,7 @@
 
 use std::path::{Path, PathBuf};
 
-use mpm_io::{Location, MaterialRegistry, ScenarioError};
+use mpm_io::{ErrorKind, Location, MaterialRegistry, ScenarioError};
 
 /// The workspace's root.
 pub fn root() -> PathBuf {
@@ -136,6 +136,17 @@ pub fn assert_refused_at(text: &str, (line, col): (usize, usize), message: &str)
     assert!(
         e.to_string()
             .starts_with(&format!("test.ron:{line}:{col}: {message}")),
+        "{e}"
+    );
+}
+
+/// Assert that `text` is refused at `line:col` with an error of kind
+/// `kind` (where the test is about the place and the kind, not the words).
+pub fn assert_kind_at(text: &str, (line, col): (usize, usize), kind: ErrorKind) {
+    let e = error(text);
+    assert_eq!(
+        (e.location, e.kind),
+        (Some(Location { line, col }), kind),
         "{e}"
     );
 }
