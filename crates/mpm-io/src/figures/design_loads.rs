@@ -44,20 +44,34 @@ pub(crate) fn draw_design_loads(
     let (code_top, code_bottom) = code_series(&code_curve(run));
     top.extend(code_top);
     bottom.extend(code_bottom);
+    let title = format!("EN 1991-4 pressures, t = {} s", time_text(snap.t));
+    draw_against_depth(
+        path,
+        super::title(name, &title),
+        ("normal: σ_n, p_h (Pa)", top),
+        ("frictional: |τ|, p_w (Pa)", bottom),
+    )
+}
+
+/// Two panels against the depth below the fill's initial level top, the
+/// top one titled `title`, each with its y label and series.
+fn draw_against_depth(
+    path: &Path,
+    title: String,
+    (top_label, top): (&str, Vec<Series2>),
+    (bottom_label, bottom): (&str, Vec<Series2>),
+) -> Result<(), OutputError> {
     let x_label = "depth z below the fill's initial level top (m)".to_string();
     let top = LineChart {
-        title: super::title(
-            name,
-            &format!("EN 1991-4 pressures, t = {} s", time_text(snap.t)),
-        ),
+        title,
         x_label: x_label.clone(),
-        y_label: "normal: σ_n, p_h (Pa)".into(),
+        y_label: top_label.into(),
         series: top,
     };
     let bottom = LineChart {
         title: String::new(),
         x_label,
-        y_label: "frictional: |τ|, p_w (Pa)".into(),
+        y_label: bottom_label.into(),
         series: bottom,
     };
     draw_two_panel(path, &top, &bottom, DESIGN_SIZE)
@@ -205,21 +219,11 @@ pub(crate) fn draw_mobilised(
             CODE,
         ),
     ];
-    let x_label = "depth z below the fill's initial level top (m)".to_string();
-    let top = LineChart {
-        title: super::title(
-            name,
-            &format!("mobilised K and μ, t = {} s", time_text(snap.t)),
-        ),
-        x_label: x_label.clone(),
-        y_label: "lateral ratio σ_h/σ_v".into(),
-        series: top,
-    };
-    let bottom = LineChart {
-        title: String::new(),
-        x_label,
-        y_label: "wall friction τ/σ_n".into(),
-        series: bottom,
-    };
-    draw_two_panel(path, &top, &bottom, DESIGN_SIZE)
+    let title = format!("mobilised K and μ, t = {} s", time_text(snap.t));
+    draw_against_depth(
+        path,
+        super::title(name, &title),
+        ("lateral ratio σ_h/σ_v", top),
+        ("wall friction τ/σ_n", bottom),
+    )
 }
