@@ -262,6 +262,17 @@ struct LoopState {
     mass_initial: f64,
 }
 
+impl LoopState {
+    /// Particle-steps per second of stepping (0 before any).
+    fn rate(&self) -> f64 {
+        if self.step_wall > 0.0 {
+            self.particle_steps / self.step_wall
+        } else {
+            0.0
+        }
+    }
+}
+
 impl Record for LoopState {
     fn write(&self, w: &mut codec::Writer) {
         w.u64(self.k);
@@ -554,6 +565,26 @@ struct Saving<'a> {
     started: Instant,
 }
 
+impl Saving<'_> {
+    /// Write the checkpoint of the state as the next step finds it: the
+    /// loop's `state`, the writer's and the solver's; its size in bytes.
+    fn write(
+        &self,
+        state: &LoopState,
+        writer: &Writer,
+        solver: &dyn Solver,
+    ) -> Result<u64, RunError> {
+        let mut w = checkpoint::start(self.text, self.mesh_digest);
+        w.put(&LoopState {
+            wall_before: state.wall_before + self.started.elapsed().as_secs_f64(),
+            ..*state
+        });
+        writer.save(&mut w);
+        solver.save_checkpoint(&mut w);
+        Ok(checkpoint::write(&writer.files.checkpoint_bin(), w)? as u64)
+    }
+}
+
 /// How the stepping ended.
 struct Ending {
     failure: Option<StepError>,
@@ -563,6 +594,17 @@ struct Ending {
     /// The last checkpoint's size, and the time all of them took.
     checkpoint_bytes: u64,
     checkpoint_s: f64,
+}
+
+impl Ending {
+    /// Why the run stopped before its end, if it did.
+    fn error(&self) -> Option<String> {
+        match (&self.failure, self.interrupted) {
+            (Some(e), _) => Some(e.to_string()),
+            (None, Some((k, t, ..))) => Some(format!("interrupted at step {k}, t = {t:.6} s")),
+            (None, None) => None,
+        }
+    }
 }
 
 /// Step from `state` to the run's end (or a failure, or being asked to
@@ -641,16 +683,8 @@ fn step_to_end(
             writer.snapshot(solver)?;
             writer.series.write(&writer.files.series_csv())?;
             state.next_snap += snap_every;
-            // The state as the next step finds it.
             let t0 = Instant::now();
-            let mut w = checkpoint::start(saving.text, saving.mesh_digest);
-            w.put(&LoopState {
-                wall_before: state.wall_before + saving.started.elapsed().as_secs_f64(),
-                ..*state
-            });
-            writer.save(&mut w);
-            solver.save_checkpoint(&mut w);
-            end.checkpoint_bytes = checkpoint::write(&writer.files.checkpoint_bin(), w)? as u64;
+            end.checkpoint_bytes = saving.write(state, writer, solver)?;
             end.checkpoint_s += t0.elapsed().as_secs_f64();
         }
         progress(Progress {
@@ -733,11 +767,7 @@ fn summarise(
         axis_labels: kinematics.axis_labels,
         completed: end.failure.is_none() && end.interrupted.is_none(),
         interrupted: end.interrupted.is_some(),
-        error: match (&end.failure, end.interrupted) {
-            (Some(e), _) => Some(e.to_string()),
-            (None, Some((k, t, ..))) => Some(format!("interrupted at step {k}, t = {t:.6} s")),
-            (None, None) => None,
-        },
+        error: end.error(),
         particles: info.particles,
         particles_final: solver.particle_count(),
         nodes: info.nodes,
@@ -753,11 +783,7 @@ fn summarise(
         wall_s,
         step_wall_s: state.step_wall,
         threads: rayon::current_num_threads(),
-        particle_steps_per_s: if state.step_wall > 0.0 {
-            state.particle_steps / state.step_wall
-        } else {
-            0.0
-        },
+        particle_steps_per_s: state.rate(),
         particle_steps: state.particle_steps,
         peak_memory_bytes: crate::cost::peak_memory(),
         mass_initial,
@@ -779,14 +805,7 @@ fn summarise(
         wall_loads: crate::wall_loads::wall_loads(
             &writer.load_names,
             writer.axisymmetric,
-            built
-                .geometry
-                .walls
-                .iter()
-                .filter(|w| crate::gate::is_gate(&w.name))
-                .filter_map(|w| w.open_at)
-                .reduce(f64::min)
-                .unwrap_or(0.0),
+            first_opening(&built.geometry),
             |name| writer.series.column(name),
         ),
         beverloo: built.beverloo,
@@ -812,6 +831,18 @@ fn summarise(
         checkpoint_s: end.checkpoint_s,
         phases: solver.phase_times().map(phase_shares),
     }
+}
+
+/// When the first gate opens (s; 0 without gates): the discharge's
+/// start for the loads on inserts and partitions.
+fn first_opening(geometry: &crate::build::Geometry) -> f64 {
+    geometry
+        .walls
+        .iter()
+        .filter(|w| crate::gate::is_gate(&w.name))
+        .filter_map(|w| w.open_at)
+        .reduce(f64::min)
+        .unwrap_or(0.0)
 }
 
 /// Steps of `dt` that cover `left` seconds (none if nothing is left).

@@ -18,7 +18,7 @@ use crate::coords::{points, tolerance};
 use crate::error::BuildError;
 use crate::geometry_checks::{check_simple, short, Corners};
 use crate::locate::KeyPath;
-use crate::scenario::{DiagonalKind, MeshSpec, Point, WallEndsKind};
+use crate::scenario::{DiagonalKind, ElementKind, MeshSpec, Point, WallEndsKind};
 use crate::scene::{wall_name, Scene};
 
 /// The scene's mesh, split along its partitions, and at its walls' ends
@@ -105,68 +105,17 @@ fn check_finite(line: &[Point], at: &KeyPath, name: &str) -> Result<(), BuildErr
 
 /// The scene's mesh before it is split along the partitions.
 fn base_mesh(scene: &Scene, base: &Path) -> Result<TriMesh, BuildError> {
-    let at = &scene.mesh_at;
     match &scene.mesh {
         MeshSpec::Gmsh(path) => mpm_mesh::read_msh_file(&base.join(path))
             .map(|g| g.mesh)
-            .map_err(|e| BuildError::at(at.clone(), format!("mesh: {e}"))),
+            .map_err(|e| BuildError::at(scene.mesh_at.clone(), format!("mesh: {e}"))),
         MeshSpec::Structured {
             x,
             y,
             cells,
             diagonal,
             elements,
-        } => {
-            if elements.is_grid() {
-                check_grid(scene, *diagonal)?;
-            }
-            for (key, (lo, hi)) in [("x", x), ("y", y)] {
-                if !(lo.is_finite() && hi.is_finite() && lo < hi) {
-                    return Err(BuildError::at(
-                        at.join(key),
-                        format!("mesh.{key} = ({lo}, {hi}): give the box's extent as (min, max), min < max (m)"),
-                    ));
-                }
-            }
-            let per_quad = if *diagonal == DiagonalKind::Crossed {
-                4.0
-            } else {
-                2.0
-            };
-            let triangles = cells.0 as f64 * cells.1 as f64 * per_quad;
-            if cells.0 == 0 || cells.1 == 0 || triangles > MAX_ESTIMATED_CELLS {
-                return Err(BuildError::at(
-                    at.join("cells"),
-                    format!(
-                        "mesh.cells = ({}, {}): give at least one cell each way and at most \
-                         {MAX_ESTIMATED_CELLS:.0e} triangles in all",
-                        cells.0, cells.1
-                    ),
-                ));
-            }
-            // Walls and partitions must lie on mesh edges; a structured mesh
-            // cannot be told, so wall_nodes / split_along check it.
-            // A grid's triangles (its node numbering, boundary, walls and
-            // fills' outlines) are its quads cut alike.
-            let d = match diagonal {
-                _ if elements.is_grid() => Diagonal::Right,
-                DiagonalKind::Right => Diagonal::Right,
-                DiagonalKind::Left => Diagonal::Left,
-                DiagonalKind::Alternating => Diagonal::Alternating,
-                DiagonalKind::Crossed => Diagonal::Crossed,
-            };
-            rectangle(x.0, y.0, x.1, y.1, cells.0, cells.1, d).map_err(|e| match e {
-                MeshError::DegenerateCell { .. } => BuildError::at(
-                    at.clone(),
-                    format!(
-                        "mesh: the box ({}, {}) × ({}, {}) cannot be cut into {} × {} cells of \
-                         measurable area: give its extent in metres, and fewer cells for a small box",
-                        x.0, x.1, y.0, y.1, cells.0, cells.1
-                    ),
-                ),
-                e => BuildError::at(at.clone(), format!("mesh: {e}")),
-            })
-        }
+        } => structured_mesh(scene, (*x, *y), *cells, *diagonal, *elements),
         MeshSpec::Polygon {
             outline,
             holes,
@@ -174,39 +123,110 @@ fn base_mesh(scene: &Scene, base: &Path) -> Result<TriMesh, BuildError> {
             size,
             min_angle,
             even_boundary,
-        } => {
-            let (outline_at, outline_name) = &scene.outline;
-            check_finite(outline, outline_at, outline_name)?;
-            let corners = match outline_at.keys().len() {
-                1 => Corners::Unnumbered, // a silo's
-                _ => Corners::Numbered,
-            };
-            check_simple(outline, outline_at, outline_name, corners)?;
-            for (h, hole_at) in holes.iter().zip(&scene.holes_at) {
-                check_finite(h, hole_at, &hole_at.to_string())?;
-                check_simple(h, hole_at, &hole_at.to_string(), Corners::Numbered)?;
-            }
-            let domain = PolygonDomain {
-                outline: points(outline),
-                holes: holes.iter().map(|h| points(h)).collect(),
-                constraints: constraints
-                    .iter()
-                    .chain(scene.walls.iter().map(|(w, _)| &w.path))
-                    .chain(scene.partitions.iter().map(|(p, _)| p))
-                    .map(|c| points(c))
-                    .collect(),
-            };
-            mesh_polygon(
-                &domain,
-                &MeshOptions {
-                    target_size: *size,
-                    min_angle_deg: *min_angle,
-                    even_boundary: *even_boundary,
-                },
-            )
-            .map_err(|e| in_scenario_words(e, scene))
+        } => polygon_mesh(
+            scene,
+            (outline, holes, constraints),
+            &MeshOptions {
+                target_size: *size,
+                min_angle_deg: *min_angle,
+                even_boundary: *even_boundary,
+            },
+        ),
+    }
+}
+
+/// A structured mesh of the box `x × y` in `cells` quads, each cut along
+/// `diagonal` (a grid's quads always alike), its extent and count checked.
+fn structured_mesh(
+    scene: &Scene,
+    (x, y): (Point, Point),
+    cells: (usize, usize),
+    diagonal: DiagonalKind,
+    elements: ElementKind,
+) -> Result<TriMesh, BuildError> {
+    let at = &scene.mesh_at;
+    if elements.is_grid() {
+        check_grid(scene, diagonal)?;
+    }
+    for (key, (lo, hi)) in [("x", x), ("y", y)] {
+        if !(lo.is_finite() && hi.is_finite() && lo < hi) {
+            return Err(BuildError::at(
+                at.join(key),
+                format!(
+                    "mesh.{key} = ({lo}, {hi}): give the box's extent as (min, max), min < max (m)"
+                ),
+            ));
         }
     }
+    let per_quad = if diagonal == DiagonalKind::Crossed {
+        4.0
+    } else {
+        2.0
+    };
+    let triangles = cells.0 as f64 * cells.1 as f64 * per_quad;
+    if cells.0 == 0 || cells.1 == 0 || triangles > MAX_ESTIMATED_CELLS {
+        return Err(BuildError::at(
+            at.join("cells"),
+            format!(
+                "mesh.cells = ({}, {}): give at least one cell each way and at most \
+                 {MAX_ESTIMATED_CELLS:.0e} triangles in all",
+                cells.0, cells.1
+            ),
+        ));
+    }
+    // Walls and partitions must lie on mesh edges; a structured mesh
+    // cannot be told, so wall_nodes / split_along check it.
+    // A grid's triangles (its node numbering, boundary, walls and
+    // fills' outlines) are its quads cut alike.
+    let d = match diagonal {
+        _ if elements.is_grid() => Diagonal::Right,
+        DiagonalKind::Right => Diagonal::Right,
+        DiagonalKind::Left => Diagonal::Left,
+        DiagonalKind::Alternating => Diagonal::Alternating,
+        DiagonalKind::Crossed => Diagonal::Crossed,
+    };
+    rectangle(x.0, y.0, x.1, y.1, cells.0, cells.1, d).map_err(|e| match e {
+        MeshError::DegenerateCell { .. } => BuildError::at(
+            at.clone(),
+            format!(
+                "mesh: the box ({}, {}) × ({}, {}) cannot be cut into {} × {} cells of \
+                 measurable area: give its extent in metres, and fewer cells for a small box",
+                x.0, x.1, y.0, y.1, cells.0, cells.1
+            ),
+        ),
+        e => BuildError::at(at.clone(), format!("mesh: {e}")),
+    })
+}
+
+/// A polygon's Delaunay mesh: its outline and holes checked, the walls'
+/// and partitions' paths kept as edges beside its own constraints.
+fn polygon_mesh(
+    scene: &Scene,
+    (outline, holes, constraints): (&[Point], &[Vec<Point>], &[Vec<Point>]),
+    options: &MeshOptions,
+) -> Result<TriMesh, BuildError> {
+    let (outline_at, outline_name) = &scene.outline;
+    check_finite(outline, outline_at, outline_name)?;
+    let corners = match outline_at.keys().len() {
+        1 => Corners::Unnumbered, // a silo's
+        _ => Corners::Numbered,
+    };
+    check_simple(outline, outline_at, outline_name, corners)?;
+    for (h, hole_at) in holes.iter().zip(&scene.holes_at) {
+        check_finite(h, hole_at, &hole_at.to_string())?;
+        check_simple(h, hole_at, &hole_at.to_string(), Corners::Numbered)?;
+    }
+    let domain = PolygonDomain {
+        outline: points(outline),
+        holes: holes.iter().map(|h| points(h)).collect(),
+        constraints: constraints
+            .iter()
+            .chain(scene.walls.iter().map(|(w, _)| &w.path))
+            .chain(scene.partitions.iter().map(|(p, _)| p))
+            .map(|c| points(c))
+            .collect(),
+    };
+    mesh_polygon(&domain, options).map_err(|e| in_scenario_words(e, scene))
 }
 
 /// What a grid of quads cannot have: a `Crossed` diagonal's centre nodes
