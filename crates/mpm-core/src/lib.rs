@@ -21,6 +21,7 @@
 mod awake;
 pub use awake::{keep_awake, run as with_workers_awake};
 pub mod beverloo;
+pub mod body;
 pub mod checkpoint;
 pub mod consistent_mass;
 pub mod constraints;

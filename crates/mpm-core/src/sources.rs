@@ -10,6 +10,7 @@
 //! §Filling).
 
 use mpm_checkpoint::{DecodeError, Reader, Writer};
+use mpm_mesh::seeding::{lattice, lattice_counts};
 use mpm_mesh::{Kinematics, Vec2};
 
 use crate::error::SetupError;
@@ -119,10 +120,7 @@ impl Inflow {
             BlockLayout::Grid { nx, ny } => {
                 return bad(format!("the block needs nx, ny ≥ 1 (got {nx} × {ny})"))
             }
-            BlockLayout::Spacing(s) if s > 0.0 && s.is_finite() => (
-                ((w / s).round() as usize).max(1),
-                ((h / s).round() as usize).max(1),
-            ),
+            BlockLayout::Spacing(s) if s > 0.0 && s.is_finite() => lattice_counts(max - min, s),
             BlockLayout::Spacing(s) => {
                 return bad(format!("the spacing must be positive (got {s} m)"))
             }
@@ -145,23 +143,21 @@ impl Inflow {
         if releases_per_layer == 0 {
             return bad("releases_per_layer must be at least 1".into());
         }
-        let (dx, dy) = (w / nx as f64, h / ny as f64);
-        let area = dx * dy;
-        let mut portion = Vec::with_capacity(nx * ny);
-        for j in 0..ny {
-            for i in 0..nx {
-                let x = Vec2::new(min.x + (i as f64 + 0.5) * dx, min.y + (j as f64 + 0.5) * dy);
-                let volume = K::volume_of_area(area, x);
-                portion.push(ParticleInit {
-                    position: x,
+        let cell = Vec2::new(w / nx as f64, h / ny as f64);
+        let mut portion: Vec<ParticleInit> = lattice(min, cell, (nx, ny), 1, |_| true)
+            .into_iter()
+            .map(|s| {
+                let volume = K::volume_of_area(s.area, s.position);
+                ParticleInit {
+                    position: s.position,
                     velocity,
                     mass: volume,
                     volume,
                     stress: mpm_constitutive::Sym3::ZERO,
                     layer: first_layer,
-                });
-            }
-        }
+                }
+            })
+            .collect();
         let rho = match amount {
             BlockAmount::Density(rho) => rho,
             BlockAmount::Mass(m) => m / portion.iter().map(|p| p.volume).sum::<f64>(),

@@ -38,20 +38,17 @@ struct Seed {
 /// `Gimp::PerSide(n)` stands for).
 fn lattice(lo: Vec2, hi: Vec2, h: Vec2, n: usize) -> Vec<Seed> {
     let a = Vec2::new(h.x / n as f64, h.y / n as f64);
-    let (mx, my) = (
+    let counts = (
         ((hi.x - lo.x) / a.x).round() as usize,
         ((hi.y - lo.y) / a.y).round() as usize,
     );
-    let mut s = Vec::with_capacity(mx * my);
-    for j in 0..my {
-        for i in 0..mx {
-            s.push(Seed {
-                x: Vec2::new(lo.x + (i as f64 + 0.5) * a.x, lo.y + (j as f64 + 0.5) * a.y),
-                area: a.x * a.y,
-            });
-        }
-    }
-    s
+    mpm_mesh::seeding::lattice(lo, a, counts, 1, |_| true)
+        .into_iter()
+        .map(|s| Seed {
+            x: s.position,
+            area: s.area,
+        })
+        .collect()
 }
 
 /// The scenario files' `PerElement(2)`: four particles in each triangle

@@ -6,10 +6,11 @@
 
 use std::path::Path;
 
+use mpm_core::body::InitialVelocity;
 use mpm_core::{
-    Apic, Axisymmetric, BlockAmount, BlockLayout, BodyLoad, CourantStep, Geostatic, Inflow,
-    InitialState, Janssen, Kinematics, NodeConstraints, ParticleInit, PicFlip, PlaneStrain,
-    QuasiStatic, ReleaseTimes, Simulation, Solver, Transfer, ZeroStress,
+    Apic, Axisymmetric, BlockAmount, BlockLayout, CourantStep, Geostatic, Inflow, InitialState,
+    Janssen, Kinematics, NodeConstraints, ParticleInit, PicFlip, PlaneStrain, QuasiStatic,
+    ReleaseTimes, Simulation, Solver, Transfer, ZeroStress,
 };
 use mpm_mesh::{Bilinear, Gimp, Mesh, QuadGrid, SmoothTri, TriMesh, Vec2};
 
@@ -817,9 +818,7 @@ fn add_bodies<K: Kinematics, M: RunMesh, T: Transfer>(
 }
 
 /// The particles of `body` (its outline `poly`, of density `rho`, under
-/// gravity `g_abs`) at `seeds`: each one's volume (a ring's in
-/// axisymmetry) and mass, its layer by height, its initial velocity and
-/// its initial stress.
+/// gravity `g_abs`) at `seeds` ([`mpm_core::body::particles`]).
 fn body_particles<K: Kinematics>(
     body: &BodySpec,
     poly: &[Vec2],
@@ -827,34 +826,15 @@ fn body_particles<K: Kinematics>(
     rho: f64,
     g_abs: f64,
 ) -> Vec<ParticleInit> {
-    let (ymin, ymax) = poly
-        .iter()
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), p| {
-            (lo.min(p.y), hi.max(p.y))
-        });
     let state = initial_state::<K>(body.stress);
-    let load = BodyLoad {
+    let fill = mpm_core::body::Body {
         density: rho,
         gravity: g_abs,
-        top: ymax,
+        layers: body.layers,
+        velocity: initial_velocity(body.velocity),
+        state: state.as_ref(),
     };
-    seeds
-        .iter()
-        .map(|s| {
-            let volume = K::volume_of_area(s.area, s.position);
-            let layer = (((s.position.y - ymin) / (ymax - ymin)) * body.layers as f64)
-                .floor()
-                .clamp(0.0, (body.layers - 1) as f64) as u32;
-            ParticleInit {
-                position: s.position,
-                velocity: initial_velocity(body.velocity, s.position),
-                mass: rho * volume,
-                volume,
-                stress: state.stress(s.position, &load),
-                layer,
-            }
-        })
-        .collect()
+    mpm_core::body::particles::<K>(poly, seeds, &fill)
 }
 
 /// `sc`'s surface tractions as nodal forces, and its sources.
@@ -1382,21 +1362,26 @@ fn check_fill(fill: FillSpec, at: &KeyPath) -> Result<(), BuildError> {
     }
 }
 
-fn initial_velocity(v: VelocitySpec, x: Vec2) -> Vec2 {
+/// The core's initial velocity of `v`.
+fn initial_velocity(v: VelocitySpec) -> InitialVelocity {
     match v {
-        VelocitySpec::Rest => Vec2::zeros(),
+        VelocitySpec::Rest => InitialVelocity::Rest,
         VelocitySpec::Rigid {
             translation,
             angular,
             centre,
-        } => {
-            let r = x - Vec2::new(centre.0, centre.1);
-            Vec2::new(translation.0 - angular * r.y, translation.1 + angular * r.x)
-        }
+        } => InitialVelocity::Rigid {
+            translation: Vec2::new(translation.0, translation.1),
+            angular,
+            centre: Vec2::new(centre.0, centre.1),
+        },
         VelocitySpec::AxialSine {
             amplitude,
             wavenumber,
-        } => Vec2::new(amplitude * (wavenumber * x.x).sin(), 0.0),
+        } => InitialVelocity::AxialSine {
+            amplitude,
+            wavenumber,
+        },
     }
 }
 
@@ -1780,7 +1765,8 @@ fn inflow<K: Kinematics>(
     let portion = match *particles {
         BlockParticles::Grid(nx, ny) => nx as f64 * ny as f64,
         BlockParticles::Spacing(h) => {
-            ((max.x - min.x) / h).round().max(1.0) * ((max.y - min.y) / h).round().max(1.0)
+            let (nx, ny) = mpm_mesh::seeding::lattice_counts(max - min, h);
+            nx as f64 * ny as f64
         }
     };
     let releases = if last > first && *period > 0.0 {

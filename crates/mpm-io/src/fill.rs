@@ -2,6 +2,7 @@
 //! triangles that lie in it, or by a square lattice.
 
 use mpm_mesh::polygon::point_in_loop as contains;
+use mpm_mesh::seeding::{bounding_box, lattice_counts, lattice_in, per_triangle};
 use mpm_mesh::{signed_area, Mesh, TriMesh, Vec2};
 
 use crate::scenario::{FillSpec, ShapeSpec};
@@ -33,23 +34,14 @@ pub fn estimated_count(mesh: &TriMesh, poly: &[Vec2], fill: FillSpec) -> (f64, f
             (n, n)
         }
         FillSpec::Spacing(h) => {
-            let (mut lo, mut hi) = (poly[0], poly[0]);
-            for p in poly {
-                lo = lo.inf(p);
-                hi = hi.sup(p);
-            }
-            let tries = ((hi.x - lo.x) / h).round().max(1.0) * ((hi.y - lo.y) / h).round().max(1.0);
-            (signed_area(poly).abs() / (h * h), tries)
+            let (lo, hi) = bounding_box(poly);
+            let (nx, ny) = lattice_counts(hi - lo, h);
+            (signed_area(poly).abs() / (h * h), nx as f64 * ny as f64)
         }
     }
 }
 
-/// A particle position and the area of the section it represents.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Seed {
-    pub position: Vec2,
-    pub area: f64,
-}
+pub use mpm_mesh::Seed;
 
 /// The shape as a closed polygon (counter-clockwise or not).
 pub fn shape_polygon(shape: &ShapeSpec) -> Vec<Vec2> {
@@ -81,67 +73,11 @@ pub(crate) fn seeds_with(
     match fill {
         FillSpec::PerElement(n) => per_element(poly, n as usize),
         FillSpec::Spacing(h) => {
-            let mut s = lattice(poly, h);
+            let mut s = lattice_in(poly, h);
             s.retain(|s| !voids.iter().any(|v| contains(v, s.position)));
             s
         }
     }
-}
-
-/// `n²` particles per triangle whose centroid is inside `poly`, at the
-/// centroids of the `n²` congruent sub-triangles, each with `A / n²`.
-pub(crate) fn per_triangle(mesh: &TriMesh, poly: &[Vec2], n: usize) -> Vec<Seed> {
-    let nodes = mesh.nodes();
-    let nf = n as f64;
-    let mut out = Vec::new();
-    for (c, tri) in mesh.cells().iter().enumerate() {
-        let [a, b, d] = tri.map(|k| nodes[k as usize]);
-        if !contains(poly, (a + b + d) / 3.0) {
-            continue;
-        }
-        let area = mesh.cell_area(c as u32) / (nf * nf);
-        let at = |u: f64, v: f64| a + (b - a) * u + (d - a) * v;
-        for i in 0..n {
-            for j in 0..n - i {
-                let (fi, fj) = (i as f64, j as f64);
-                out.push(Seed {
-                    position: at((3.0 * fi + 1.0) / (3.0 * nf), (3.0 * fj + 1.0) / (3.0 * nf)),
-                    area,
-                });
-                if i + j + 2 <= n {
-                    out.push(Seed {
-                        position: at((3.0 * fi + 2.0) / (3.0 * nf), (3.0 * fj + 2.0) / (3.0 * nf)),
-                        area,
-                    });
-                }
-            }
-        }
-    }
-    out
-}
-
-/// Cell centres of a square lattice of spacing `h` that lie in `poly`.
-fn lattice(poly: &[Vec2], h: f64) -> Vec<Seed> {
-    let (mut lo, mut hi) = (poly[0], poly[0]);
-    for p in poly {
-        lo = lo.inf(p);
-        hi = hi.sup(p);
-    }
-    let nx = ((hi.x - lo.x) / h).round().max(1.0) as usize;
-    let ny = ((hi.y - lo.y) / h).round().max(1.0) as usize;
-    let mut out = Vec::new();
-    for j in 0..ny {
-        for i in 0..nx {
-            let p = Vec2::new(lo.x + (i as f64 + 0.5) * h, lo.y + (j as f64 + 0.5) * h);
-            if contains(poly, p) {
-                out.push(Seed {
-                    position: p,
-                    area: h * h,
-                });
-            }
-        }
-    }
-    out
 }
 
 /// The part of `poly` the mesh covers, cut into pieces: each `(area,
@@ -150,11 +86,7 @@ fn lattice(poly: &[Vec2], h: f64) -> Vec<Seed> {
 /// mesh followed its outline: [`crate::build`] compares a body's seeded
 /// volume with it (issue 34 item 9).
 pub(crate) fn covered(mesh: &TriMesh, poly: &[Vec2]) -> Vec<(f64, Vec2)> {
-    let (mut lo, mut hi) = (poly[0], poly[0]);
-    for p in poly {
-        lo = lo.inf(p);
-        hi = hi.sup(p);
-    }
+    let (lo, hi) = bounding_box(poly);
     let nodes = mesh.nodes();
     let mut out = Vec::new();
     for tri in mesh.cells() {
@@ -210,18 +142,6 @@ mod tests {
                 / area;
             assert!((c - Vec2::new(0.5, 1.0)).norm() < 1e-12);
         }
-    }
-
-    #[test]
-    fn lattice_counts_points_in_a_triangle() {
-        let poly = vec![
-            Vec2::new(0.0, 0.0),
-            Vec2::new(1.0, 0.0),
-            Vec2::new(0.0, 1.0),
-        ];
-        let s = lattice(&poly, 0.1);
-        // Centres (i+½)/10 with i + j ≤ 8 (strictly below x + y = 1): 45.
-        assert_eq!(s.len(), 45);
     }
 
     #[test]

@@ -11,10 +11,11 @@
 //! fills and the picture of the mesh see the quads.
 
 use mpm_mesh::polygon::point_in_loop as contains;
+use mpm_mesh::seeding::{lattice, per_triangle, Seed};
 use mpm_mesh::{Bilinear, Gimp, Mesh, QuadGrid, QuadShape, SmoothTri, TriMesh, Vec2};
 
 use crate::error::BuildError;
-use crate::fill::{per_triangle, seeds_with, Seed};
+use crate::fill::seeds_with;
 use crate::key_path;
 use crate::scenario::{ElementKind, FillSpec, MeshSpec, ShapeKind};
 
@@ -152,30 +153,10 @@ impl<S: GridShape> RunMesh for QuadGrid<S> {
     }
 
     fn per_element(&self, poly: &[Vec2], n: usize) -> Vec<Seed> {
-        let (nx, ny) = self.divisions();
-        let h = self.cell_size();
         let origin = self.nodes()[0];
-        let nf = n as f64;
-        let area = h.x * h.y / (nf * nf);
-        let at = |u: f64, v: f64| origin + Vec2::new(u * h.x, v * h.y);
-        let mut out = Vec::new();
-        for j in 0..ny {
-            for i in 0..nx {
-                let (fi, fj) = (i as f64, j as f64);
-                if !contains(poly, at(fi + 0.5, fj + 0.5)) {
-                    continue;
-                }
-                for b in 0..n {
-                    for a in 0..n {
-                        out.push(Seed {
-                            position: at(fi + (a as f64 + 0.5) / nf, fj + (b as f64 + 0.5) / nf),
-                            area,
-                        });
-                    }
-                }
-            }
-        }
-        out
+        lattice(origin, self.cell_size(), self.divisions(), n, |c| {
+            contains(poly, c)
+        })
     }
 
     fn quads(&self) -> Option<Vec<[u32; 4]>> {

@@ -16,6 +16,8 @@
 //!   of cell crossing.
 //! - [`split_wall_end`]: a wall's end where the material goes on past it
 //!   gets a node of its own for the cells beyond.
+//! - [`seeding`]: particle seeds — the one lattice ([`seeding::lattice`])
+//!   and the sub-triangles of a mesh's cells ([`seeding::per_triangle`]).
 //! - [`mesh_polygon`]: constrained-Delaunay meshes of polygonal domains
 //!   with holes and interior walls.
 //! - [`self_crossing`], [`overlap_area`], [`reach_outside`]: checks of the
@@ -36,6 +38,7 @@ pub mod polygon;
 pub mod polyline;
 pub mod quad_grid;
 pub mod quad_shape;
+pub mod seeding;
 pub mod smooth_tri;
 pub mod split;
 pub mod structured;
@@ -57,6 +60,7 @@ pub use polygon::{
 };
 pub use polyline::{Coverage, Gap, Polyline};
 pub use quad_grid::{Bilinear, Gimp, QuadGrid, QuadShape, QuadStencil};
+pub use seeding::Seed;
 pub use smooth_tri::{SmoothStencil, SmoothTri};
 pub use split::{split_along, SplitError};
 pub use structured::{rectangle, Diagonal};
