@@ -37,8 +37,7 @@ pub fn segment_nodes<K: Kinematics>(
             tol,
         });
     }
-    let d = b - a;
-    let normal = Vec2::new(d.y, -d.x) / d.norm();
+    let normal = mpm_mesh::outward_normal(a, b);
     let x: Vec<Vec2> = ids.iter().map(|&i| mesh.nodes()[i as usize]).collect();
     Ok((0..ids.len())
         .map(|k| {

@@ -197,13 +197,11 @@ pub fn wall_nodes<K: Kinematics>(
             continue;
         };
         covered.add(&line, seg, pa, pb);
-        let d = pb - pa;
-        let length = d.norm();
         edges.push(WallEdge {
             a,
             b,
-            length,
-            normal: Vec2::new(d.y, -d.x) / length,
+            length: (pb - pa).norm(),
+            normal: mpm_mesh::outward_normal(pa, pb),
         });
     }
     if edges.is_empty() {

@@ -487,7 +487,7 @@ impl<K: Kinematics, M: Mesh, T: Transfer> Simulation<K, M, T> {
                     }
                     let ab = b.position - a.position;
                     let len2 = ab.norm_squared();
-                    let n = Vec2::new(ab.y, -ab.x) / len2.sqrt();
+                    let n = mpm_mesh::outward_normal(a.position, b.position);
                     // The edge's outward normal, the side its nodes' normals face.
                     let n = if n.dot(&(a.normal + b.normal)) < 0.0 {
                         -n

@@ -1432,33 +1432,23 @@ fn constraints(mesh: &TriMesh, specs: &[BoundarySpec]) -> Result<NodeConstraints
     Ok(c)
 }
 
+/// `specs` as nodal forces on `mesh` ([`mpm_core::traction::add_boundary_load`]),
+/// a traction whose region holds no boundary edge refused.
 fn traction_forces<K: Kinematics>(
     mesh: &TriMesh,
     specs: &[TractionSpec],
 ) -> Result<Vec<Vec2>, BuildError> {
+    use mpm_core::traction::{add_boundary_load, SurfaceLoad};
     let tol = tolerance(mesh);
-    let nodes = mesh.nodes();
     let mut f = vec![Vec2::zeros(); mesh.node_count()];
     for (k, t) in specs.iter().enumerate() {
-        let on = match t {
-            TractionSpec::Pressure { on, .. } | TractionSpec::Vector { on, .. } => on,
-        };
-        let mut hit = 0;
-        for &[a, b] in mesh.boundary_edges() {
-            let (xa, xb) = (nodes[a as usize], nodes[b as usize]);
-            if !(in_region(on, xa, tol) && in_region(on, xb, tol)) {
-                continue;
+        let (on, load) = match *t {
+            TractionSpec::Pressure { ref on, pressure } => (on, SurfaceLoad::Pressure(pressure)),
+            TractionSpec::Vector { ref on, traction } => {
+                (on, SurfaceLoad::Vector(Vec2::new(traction.0, traction.1)))
             }
-            hit += 1;
-            let traction = match *t {
-                TractionSpec::Pressure { pressure, .. } => {
-                    -mpm_core::traction::outward_normal(xa, xb) * pressure
-                }
-                TractionSpec::Vector { traction, .. } => Vec2::new(traction.0, traction.1),
-            };
-            mpm_core::traction::add_edge_traction::<K>(&mut f, nodes, [a, b], traction);
-        }
-        if hit == 0 {
+        };
+        if add_boundary_load::<K>(&mut f, mesh, |x| in_region(on, x, tol), load) == 0 {
             return Err(BuildError::at(
                 key_path!["tractions", k, "on"],
                 format!(

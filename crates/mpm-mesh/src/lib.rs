@@ -27,6 +27,7 @@
 
 pub mod bucket_grid;
 pub mod crossing;
+pub mod edge;
 pub mod error;
 pub mod gmsh;
 pub mod kinematics;
@@ -47,6 +48,7 @@ pub mod wall_ends;
 
 pub use bucket_grid::BucketGrid;
 pub use crossing::{self_crossing, Crossing};
+pub use edge::outward_normal;
 pub use error::MeshError;
 pub use gmsh::{read_msh, read_msh_file, GmshError, GmshMesh};
 pub use kinematics::{ring_moment, Axisymmetric, Kinematics, KinematicsInfo, PlaneStrain};

@@ -496,8 +496,7 @@ mod tests {
         assert_eq!(m.boundary_edges().len(), 4);
         for &[a, b] in m.boundary_edges() {
             let (pa, pb) = (m.nodes()[a as usize], m.nodes()[b as usize]);
-            let d = pb - pa;
-            let n = Vec2::new(d.y, -d.x) / d.norm();
+            let n = crate::outward_normal(pa, pb);
             // outward: the midpoint moved along n leaves the unit square centre further away
             let mid = (pa + pb) * 0.5;
             let c = Vec2::new(0.5, 0.5);
