@@ -18,6 +18,7 @@
 //!   [`PenaltyCoulomb`] (the seed's stick/slip penalty law),
 //!   [`MomentumCoulomb`] (Bardenhagen et al. 2000), [`Smooth`] (free slip,
 //!   optionally bilateral for symmetry lines) and [`Rough`] (no slip).
+//! - [`gate()`]: a smooth floor across an outlet while closed.
 //! - [`WallPass`] is the object-safe per-wall pass, implemented by
 //!   [`Wall<L>`] with a generic inner loop; it also recovers
 //!   [`WallTraction`]s for the wall diagrams; [`banded_tractions`] averages
@@ -32,6 +33,7 @@
 
 pub mod band;
 pub mod error;
+pub mod gate;
 pub mod law;
 pub mod momentum_coulomb;
 pub mod params;
@@ -45,9 +47,10 @@ pub mod wall_nodes;
 
 pub use band::{banded_tractions, faces};
 pub use error::WallError;
+pub use gate::gate;
 pub use law::{approach, check_friction, tangent, ContactForce, ContactLaw, Support};
 pub use momentum_coulomb::MomentumCoulomb;
-pub use params::{friction_coefficient, WallContext, WallLawParams};
+pub use params::{friction_coefficient, typical_node_mass, WallContext, WallLawParams};
 pub use pass::{is_closed, tractions, PassStep, Phase, Wall, WallPass, WallTraction};
 pub use penalty_coulomb::{PenaltyCoulomb, PenaltyState, SlipVelocity, DEFAULT_PENALTY_RATIO};
 pub use rough::Rough;

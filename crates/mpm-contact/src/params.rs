@@ -24,6 +24,7 @@
 
 use std::convert::Infallible;
 
+use mpm_mesh::{Kinematics, TriMesh};
 use serde::de::DeserializeOwned;
 
 use crate::{ContactLaw, MomentumCoulomb, PenaltyCoulomb, Rough, SlipVelocity, Smooth, WallError};
@@ -36,6 +37,32 @@ pub struct WallContext {
     /// The mass of a wall node whose surrounding cells are full (kg per
     /// metre, or per ring in axisymmetry).
     pub typical_node_mass: f64,
+}
+
+impl WallContext {
+    /// The context of walls on `mesh` (kinematics `K`) for the time step
+    /// `dt` and material of bulk density `density`
+    /// ([`typical_node_mass`]).
+    pub fn on<K: Kinematics>(mesh: &TriMesh, density: f64, dt: f64) -> WallContext {
+        WallContext {
+            dt,
+            typical_node_mass: typical_node_mass::<K>(mesh, density),
+        }
+    }
+}
+
+/// The mass of a node of `mesh` whose surrounding cells are full of
+/// material of bulk density `density`: about two cells' worth (on a
+/// triangle mesh six cells share a node, each giving it a third) of the
+/// mean cell area, per metre, or per ring at the mesh's mean radius in
+/// axisymmetry (`K`). The default penalty's mass scale
+/// ([`PenaltyCoulomb::default_c_t`]).
+pub fn typical_node_mass<K: Kinematics>(mesh: &TriMesh, density: f64) -> f64 {
+    let stats = mesh.stats();
+    let area = stats.area / stats.cells as f64;
+    let (lo, hi) = mesh.bounding_box();
+    let centre = (lo + hi) / 2.0;
+    2.0 * density * K::volume_of_area(area, centre)
 }
 
 /// A wall law's RON parameters (module docs).
@@ -214,5 +241,19 @@ mod tests {
         assert_eq!(law.c_t, PenaltyCoulomb::default_c_t(2.0, 1e-3));
         assert_eq!(law.slip_velocity, SlipVelocity::Final);
         assert_eq!(p.wall_friction_angle(), Ok(20.0));
+    }
+
+    #[test]
+    fn a_typical_node_carries_two_mean_cells_of_material() {
+        use mpm_mesh::{rectangle, Axisymmetric, Diagonal, PlaneStrain};
+        // 2 m × 1 m in 4 × 2 squares cut in two: cells of 1/8 m².
+        let mesh = rectangle(0.0, 0.0, 2.0, 1.0, 4, 2, Diagonal::Alternating).unwrap();
+        let m = typical_node_mass::<PlaneStrain>(&mesh, 1000.0);
+        assert!((m - 250.0).abs() < 1e-9, "{m}");
+        // In axisymmetry a ring at the mean radius r = 1 m: 2π r times.
+        let m = typical_node_mass::<Axisymmetric>(&mesh, 1000.0);
+        assert!((m - 250.0 * 2.0 * std::f64::consts::PI).abs() < 1e-9, "{m}");
+        let c = WallContext::on::<PlaneStrain>(&mesh, 1000.0, 1e-4);
+        assert_eq!((c.dt, c.typical_node_mass), (1e-4, 250.0));
     }
 }

@@ -11,7 +11,7 @@
 use std::marker::PhantomData;
 use std::path::Path;
 
-use mpm_contact::{Smooth, Wall, WallContext, WallError, WallPass};
+use mpm_contact::{WallContext, WallError, WallPass};
 use mpm_core::Kinematics;
 use mpm_mesh::{TriMesh, Vec2};
 
@@ -19,7 +19,6 @@ use crate::coords::{points, tolerance};
 use crate::error::{BuildError, ErrorKind, ScenarioError};
 use crate::geometry_checks::short;
 use crate::key_path;
-use crate::law::gated;
 use crate::law::WallLaw;
 use crate::law_lookup::resolve;
 use crate::locate::KeyPath;
@@ -53,10 +52,7 @@ impl<'a, K: Kinematics> Walls<'a, K> {
         Walls {
             mesh,
             laws,
-            context: WallContext {
-                dt,
-                typical_node_mass: typical_node_mass::<K>(mesh, density),
-            },
+            context: WallContext::on::<K>(mesh, density, dt),
             text,
             file,
             _kinematics: PhantomData,
@@ -117,18 +113,15 @@ impl<'a, K: Kinematics> Walls<'a, K> {
         b: Point,
         switches: Vec<f64>,
     ) -> Result<Box<dyn WallPass>, BuildError> {
-        let (a, b) = (Vec2::new(a.0, a.1), Vec2::new(b.0, b.1));
-        let nodes = mpm_contact::segment_nodes::<K>(self.mesh, a, b, tolerance(self.mesh))
+        let ends = (Vec2::new(a.0, a.1), Vec2::new(b.0, b.1));
+        let gate = mpm_contact::gate::<K>(self.mesh, name, ends, tolerance(self.mesh), switches)
             .map_err(|e| {
                 BuildError::at(
                     key_path!["silo", "gate_open_at"],
                     format!("the outlet's gate meets no mesh edge: {e}"),
                 )
             })?;
-        Ok(gated(
-            Wall::new(name, Smooth { bilateral: false }, nodes),
-            Some(switches),
-        ))
+        Ok(Box::new(gate))
     }
 }
 
@@ -199,17 +192,4 @@ pub(crate) fn silo_wall_friction(
         e.message = format!("silo.wall: {}", e.message);
         e
     })
-}
-
-/// The mass of a node whose surrounding cells are full of material of
-/// bulk density `density`: the density times the mean cell area (per
-/// metre, or per ring at the mesh's mean radius in axisymmetry).
-fn typical_node_mass<K: Kinematics>(mesh: &TriMesh, density: f64) -> f64 {
-    let stats = mesh.stats();
-    let area = stats.area / stats.cells as f64;
-    let (lo, hi) = mesh.bounding_box();
-    let centre = (lo + hi) / 2.0;
-    // A node carries about two cells' worth of mass on a triangle mesh
-    // (six cells share it, each giving a third).
-    2.0 * density * K::volume_of_area(area, centre)
 }
