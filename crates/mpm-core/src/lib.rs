@@ -39,6 +39,7 @@ pub mod p2g;
 pub mod particles;
 pub mod profile;
 pub mod quasi_static;
+pub mod silo_geometry;
 pub mod simulation;
 pub mod sinks;
 pub mod smoothing;

@@ -611,46 +611,26 @@ fn symmetry_law() -> &'static RawValue {
 }
 
 /// The fill body: the bin below the fill level (the hopper's slopes if
-/// any), the whole width or its right half.
+/// any), the whole width or its right half
+/// ([`mpm_core::silo_geometry::SiloSection::fill_outline`]).
 fn fill_body<K: Kinematics>(
     s: &SiloSpec,
     fill: &SiloFill,
     half: bool,
-    (lo, hi): (f64, f64),
+    outlet_edges: (f64, f64),
     transition: f64,
     wall_friction_angle: Option<f64>,
 ) -> BodySpec {
-    let w = s.half_width;
-    let fh = fill.height;
-    // One side of the fill, from the outlets' outer edge `edge` to the
-    // wall at `wall` and up it to the fill level.
-    let side = |edge: f64, wall: f64| -> Vec<Point> {
-        let mut p = vec![(edge, 0.0)];
-        if transition > 0.0 {
-            if fh <= transition {
-                let x = edge + (wall - edge) * fh / transition;
-                p.push((x, fh));
-            } else {
-                p.push((wall, transition));
-                p.push((wall, fh));
-            }
-        } else {
-            p.push((wall, 0.0));
-            p.push((wall, fh));
-        }
-        p
+    let section = mpm_core::silo_geometry::SiloSection {
+        half_width: s.half_width,
+        outlet_edges,
+        transition,
     };
-    let right = side(hi, w);
-    let shape: Vec<Point> = if half {
-        let mut p = vec![(0.0, 0.0)];
-        p.extend(right.iter().copied());
-        p.push((0.0, fh));
-        p
-    } else {
-        let mut p = right;
-        p.extend(side(lo, -w).into_iter().rev());
-        p
-    };
+    let shape: Vec<Point> = section
+        .fill_outline(fill.height, half)
+        .iter()
+        .map(|p| (p.x, p.y))
+        .collect();
     BodySpec {
         material: fill.material.clone(),
         shape: ShapeSpec::Polygon(shape),

@@ -13,7 +13,7 @@
 //! build — and the run is untouched: the design view is only written
 //! beside it.
 
-use mpm_core::design_loads::{DesignLoads, Factors, Hopper, Section, SiloData};
+use mpm_core::design_loads::{inputs, DesignLoads, Factors, Section, SiloData};
 
 use crate::error::BuildError;
 use crate::key_path;
@@ -121,12 +121,12 @@ fn design_silo(
         ));
     }
     let phi_w = wall_friction.unwrap_or(0.0);
-    if !(phi_w > 0.0 && phi_w < 90.0) {
+    let Some(mu) = inputs::wall_friction(phi_w) else {
         return Ok(Err(format!(
             "silo.wall `{law}` has no wall friction (friction angle {phi_w}°): the code's \
              pressures need a wall friction coefficient μ = tan φ_w > 0"
         )));
-    }
+    };
     // What the scenario asks the view for, but does not give it: refused
     // at the design block when there is one.
     let asked = |m: String| -> Result<Result<_, String>, BuildError> {
@@ -174,7 +174,6 @@ fn design_silo(
             fill.material
         )));
     };
-    let g = sc.gravity.0.hypot(sc.gravity.1);
     let transition = silo.hopper.map_or(0.0, |h| h.height);
     let w = silo.half_width;
     let (lo, hi) = silo.outlet_edges();
@@ -192,20 +191,16 @@ fn design_silo(
         SiloModel::Axisymmetric => Section::Circular { radius: w },
         SiloModel::Whole | SiloModel::Half => Section::PlaneBin { width: 2.0 * w },
     };
-    let hopper = silo.hopper.map(|h| {
-        let tan_beta = (w - b) / h.height;
-        Hopper {
-            h_h: w / tan_beta,
-            beta_deg: tan_beta.atan().to_degrees(),
-        }
-    });
+    let hopper = silo
+        .hopper
+        .map(|h| mpm_core::silo_geometry::hopper(w, b, h.height));
     let data = SiloData {
         section,
         h_c: fill.height - transition,
         h_o: 0.0,
-        gamma: density * g,
+        gamma: inputs::unit_weight(density, sc.gravity),
         k: spec.k,
-        mu: phi_w.to_radians().tan(),
+        mu,
         phi_i_deg: phi_i,
         phi_r_deg: spec.repose_angle.unwrap_or(phi_i),
         factors: Factors {

@@ -27,6 +27,7 @@
 
 pub mod flow_pattern;
 pub mod hopper;
+pub mod inputs;
 pub mod vertical;
 
 pub use flow_pattern::{ChartPlace, FlowPattern};
