@@ -50,7 +50,9 @@ pub use error::WallError;
 pub use gate::gate;
 pub use law::{approach, check_friction, tangent, ContactForce, ContactLaw, Support};
 pub use momentum_coulomb::MomentumCoulomb;
-pub use params::{friction_coefficient, typical_node_mass, WallContext, WallLawParams};
+pub use params::{
+    friction_coefficient, typical_node_mass, WallContext, WallFriction, WallLawParams,
+};
 pub use pass::{is_closed, tractions, PassStep, Phase, Wall, WallPass, WallTraction};
 pub use penalty_coulomb::{PenaltyCoulomb, PenaltyState, SlipVelocity, DEFAULT_PENALTY_RATIO};
 pub use rough::Rough;

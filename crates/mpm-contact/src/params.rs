@@ -78,6 +78,41 @@ pub trait WallLawParams: DeserializeOwned + 'static {
     /// The wall friction angle (°) a silo's Janssen initial state assumes
     /// for this wall, checked as [`WallLawParams::build`] checks it.
     fn wall_friction_angle(&self) -> Result<f64, Self::Error>;
+
+    /// What the law says of friction along the wall: by default Coulomb
+    /// friction of [`WallLawParams::wall_friction_angle`]; a law that
+    /// holds the material without slip (no friction coefficient: what
+    /// reads `μ = tan φ_w`, such as EN 1991-4's pressures, cannot take it)
+    /// answers [`WallFriction::Sticks`].
+    fn friction(&self) -> Result<WallFriction, Self::Error> {
+        self.wall_friction_angle().map(WallFriction::Coulomb)
+    }
+}
+
+/// What a wall law says of friction along the wall
+/// ([`WallLawParams::friction`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum WallFriction {
+    /// Coulomb friction of this wall friction angle `φ_w` (°), `μ = tan
+    /// φ_w`; 0° is free slip.
+    Coulomb(f64),
+    /// No slip at all while in contact: no friction coefficient. Janssen's
+    /// state takes the angle given here for it (a large but finite `μ_w`).
+    Sticks {
+        /// The wall friction angle (°) Janssen's state assumes.
+        janssen_angle: f64,
+    },
+}
+
+impl WallFriction {
+    /// The wall friction angle (°) a silo's Janssen initial state assumes:
+    /// the Coulomb angle, or a sticking law's stand-in.
+    pub fn angle(self) -> f64 {
+        match self {
+            WallFriction::Coulomb(a) => a,
+            WallFriction::Sticks { janssen_angle } => janssen_angle,
+        }
+    }
 }
 
 /// `μ = tan φ_w` for a wall friction angle `φ_w ∈ [0, 90)` in degrees.
@@ -168,9 +203,10 @@ impl WallLawParams for MomentumCoulombParams {
 }
 
 /// A law written by its name alone: its parameter type (a unit struct),
-/// the law it builds and the wall friction angle it reports.
+/// the law it builds and its friction (the wall friction angle it reports
+/// is the friction's [`WallFriction::angle`]).
 macro_rules! unit_params {
-    ($(#[$doc:meta])* $params:ident => $law:ty = $value:expr, friction_angle: $angle:expr) => {
+    ($(#[$doc:meta])* $params:ident => $law:ty = $value:expr, friction: $friction:expr) => {
         $(#[$doc])*
         #[derive(Clone, Copy, Debug, PartialEq, serde::Deserialize)]
         pub struct $params;
@@ -184,7 +220,11 @@ macro_rules! unit_params {
             }
 
             fn wall_friction_angle(&self) -> Result<f64, Infallible> {
-                Ok($angle)
+                Ok($friction.angle())
+            }
+
+            fn friction(&self) -> Result<WallFriction, Infallible> {
+                Ok($friction)
             }
         }
     };
@@ -192,18 +232,18 @@ macro_rules! unit_params {
 
 unit_params! {
     /// `Smooth`: free slip; the material may leave the wall.
-    SmoothParams => Smooth = Smooth { bilateral: false }, friction_angle: 0.0
+    SmoothParams => Smooth = Smooth { bilateral: false }, friction: WallFriction::Coulomb(0.0)
 }
 
 unit_params! {
     /// `Symmetry`: free slip, bilateral (a symmetry line).
-    SymmetryParams => Smooth = Smooth { bilateral: true }, friction_angle: 0.0
+    SymmetryParams => Smooth = Smooth { bilateral: true }, friction: WallFriction::Coulomb(0.0)
 }
 
 unit_params! {
-    /// `Rough`: no slip while in contact; it reports 89°, since Janssen's
-    /// state needs a finite `μ_w = tan φ_w`.
-    RoughParams => Rough = Rough, friction_angle: 89.0
+    /// `Rough`: no slip while in contact ([`WallFriction::Sticks`]); it
+    /// reports 89°, since Janssen's state needs a finite `μ_w = tan φ_w`.
+    RoughParams => Rough = Rough, friction: WallFriction::Sticks { janssen_angle: 89.0 }
 }
 
 #[cfg(test)]
@@ -241,6 +281,28 @@ mod tests {
         assert_eq!(law.c_t, PenaltyCoulomb::default_c_t(2.0, 1e-3));
         assert_eq!(law.slip_velocity, SlipVelocity::Final);
         assert_eq!(p.wall_friction_angle(), Ok(20.0));
+    }
+
+    #[test]
+    fn a_law_says_whether_it_sticks_or_has_a_friction_coefficient() {
+        assert_eq!(
+            PenaltyCoulombParams::new(20.0).friction(),
+            Ok(WallFriction::Coulomb(20.0))
+        );
+        assert_eq!(SmoothParams.friction(), Ok(WallFriction::Coulomb(0.0)));
+        let rough = RoughParams.friction().unwrap();
+        assert_eq!(
+            rough,
+            WallFriction::Sticks {
+                janssen_angle: 89.0
+            }
+        );
+        assert_eq!(RoughParams.wall_friction_angle(), Ok(rough.angle()));
+        // A refused angle is refused by the default as by the angle.
+        let bad = MomentumCoulombParams {
+            friction_angle: 95.0,
+        };
+        assert_eq!(bad.friction(), Err(WallError::FrictionAngle(95.0)));
     }
 
     #[test]

@@ -439,7 +439,7 @@ fn build_with<K: Kinematics, M: RunMesh, T: Transfer>(
     let (text, file) = (ctx.text, ctx.file);
     let silo_wall_friction =
         crate::walls::silo_wall_friction(sc.silo.as_ref(), registry.wall_laws(), text, file)?;
-    let scene = scene::<K>(sc, silo_wall_friction)?;
+    let scene = scene::<K>(sc, silo_wall_friction.map(|f| f.angle()))?;
     let mut warnings = Vec::new();
     let design = sc
         .silo

@@ -98,9 +98,8 @@ pub trait GivenWallLaw: Send + Sync {
         nodes: Vec<WallNode>,
         open_at: Option<f64>,
     ) -> Result<Box<dyn WallPass>, String>;
-    /// The wall friction angle (°) a silo's Janssen initial state assumes
-    /// ([`WallLawParams::wall_friction_angle`]).
-    fn friction_angle(&self) -> Result<f64, String>;
+    /// The friction the law says it has ([`WallLawParams::friction`]).
+    fn friction(&self) -> Result<mpm_contact::WallFriction, String>;
 }
 
 impl<P: WallLawParams + Send + Sync> GivenWallLaw for P {
@@ -120,8 +119,8 @@ impl<P: WallLawParams + Send + Sync> GivenWallLaw for P {
         wall_of(self, context, name, nodes, open_at)
     }
 
-    fn friction_angle(&self) -> Result<f64, String> {
-        self.wall_friction_angle().map_err(|e| e.to_string())
+    fn friction(&self) -> Result<mpm_contact::WallFriction, String> {
+        WallLawParams::friction(self).map_err(|e| e.to_string())
     }
 }
 

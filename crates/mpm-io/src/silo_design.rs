@@ -13,6 +13,7 @@
 //! build — and the run is untouched: the design view is only written
 //! beside it.
 
+use mpm_contact::WallFriction;
 use mpm_core::design_loads::{inputs, DesignLoads, Factors, Section, SiloData};
 
 use crate::error::BuildError;
@@ -31,8 +32,8 @@ fn bin_walls(model: SiloModel) -> Vec<String> {
     }
 }
 
-/// The design view's input for `silo` of `sc`, `wall_friction` the angle
-/// (°) its wall law reports. A value of `silo.design` out of its range,
+/// The design view's input for `silo` of `sc`, `wall_friction` the
+/// friction its wall law says it has. A value of `silo.design` out of its range,
 /// and a `design` block the code cannot use (no fill, no `φ_i`), are
 /// refused at their keys (issue 34 item 6); a silo the code cannot
 /// describe for what the scenario is otherwise (a wall without friction, a
@@ -42,7 +43,7 @@ fn bin_walls(model: SiloModel) -> Vec<String> {
 pub fn design_file(
     sc: &Scenario,
     silo: &SiloSpec,
-    wall_friction: Option<f64>,
+    wall_friction: Option<WallFriction>,
 ) -> Result<DesignFile, BuildError> {
     if let Some(spec) = &silo.design {
         check_design(spec)?;
@@ -109,18 +110,20 @@ fn check_design(spec: &DesignSpec) -> Result<(), BuildError> {
 fn design_silo(
     sc: &Scenario,
     silo: &SiloSpec,
-    wall_friction: Option<f64>,
+    wall_friction: Option<WallFriction>,
 ) -> Result<Result<(DesignSilo, DesignLoads), String>, BuildError> {
     let law = silo.wall.name();
-    if law == "Rough" {
-        return Ok(Err(
-            "silo.wall is Rough (no slip at all): the code's pressures need a wall \
-                    friction coefficient; describe the wall with a Coulomb law, e.g. \
-                    PenaltyCoulomb(friction_angle: 20.0)"
-                .into(),
-        ));
-    }
-    let phi_w = wall_friction.unwrap_or(0.0);
+    let phi_w = match wall_friction {
+        Some(WallFriction::Sticks { .. }) => {
+            return Ok(Err(format!(
+                "silo.wall is {law} (no slip at all): the code's pressures need a wall \
+                 friction coefficient; describe the wall with a Coulomb law, e.g. \
+                 PenaltyCoulomb(friction_angle: 20.0)"
+            )))
+        }
+        Some(WallFriction::Coulomb(angle)) => angle,
+        None => 0.0,
+    };
     let Some(mu) = inputs::wall_friction(phi_w) else {
         return Ok(Err(format!(
             "silo.wall `{law}` has no wall friction (friction angle {phi_w}°): the code's \

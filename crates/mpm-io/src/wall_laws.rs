@@ -18,7 +18,7 @@ use std::sync::LazyLock;
 use mpm_contact::params::{
     MomentumCoulombParams, PenaltyCoulombParams, RoughParams, SmoothParams, SymmetryParams,
 };
-use mpm_contact::{WallContext, WallLawParams, WallNode, WallPass};
+use mpm_contact::{WallContext, WallFriction, WallLawParams, WallNode, WallPass};
 
 use crate::law_lookup::{parse_params, LawError, LawNames, Table};
 
@@ -34,7 +34,7 @@ trait WallLawEntry: Send + Sync {
         open_at: Option<f64>,
     ) -> Result<Box<dyn WallPass>, LawError>;
 
-    fn friction_angle(&self, params: &str) -> Result<f64, LawError>;
+    fn friction(&self, params: &str) -> Result<WallFriction, LawError>;
 }
 
 struct Entry<P>(PhantomData<fn() -> P>);
@@ -56,10 +56,8 @@ impl<P: WallLawParams> WallLawEntry for Entry<P> {
             .map_err(LawError::Invalid)
     }
 
-    fn friction_angle(&self, params: &str) -> Result<f64, LawError> {
-        parse_params::<P>(params)?
-            .wall_friction_angle()
-            .map_err(invalid)
+    fn friction(&self, params: &str) -> Result<WallFriction, LawError> {
+        parse_params::<P>(params)?.friction().map_err(invalid)
     }
 }
 
@@ -134,11 +132,19 @@ impl WallLawRegistry {
             .map(|e| e.wall(params, context, wall_name, nodes, open_at))
     }
 
+    /// The friction law `name` with these parameters says it has
+    /// ([`WallLawParams::friction`]: its angle is the one a silo's Janssen
+    /// initial state assumes). `None` if `name` is unknown.
+    pub fn friction(&self, name: &str, params: &str) -> Option<Result<WallFriction, LawError>> {
+        self.laws.get(name).map(|e| e.friction(params))
+    }
+
     /// The wall friction angle (°) law `name` with these parameters
-    /// reports, for a silo's Janssen initial state. `None` if `name` is
-    /// unknown.
+    /// reports, for a silo's Janssen initial state (its
+    /// [`WallFriction::angle`]). `None` if `name` is unknown.
     pub fn friction_angle(&self, name: &str, params: &str) -> Option<Result<f64, LawError>> {
-        self.laws.get(name).map(|e| e.friction_angle(params))
+        self.friction(name, params)
+            .map(|f| f.map(WallFriction::angle))
     }
 }
 

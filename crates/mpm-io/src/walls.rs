@@ -11,7 +11,7 @@
 use std::marker::PhantomData;
 use std::path::Path;
 
-use mpm_contact::{WallContext, WallError, WallPass};
+use mpm_contact::{WallContext, WallError, WallFriction, WallPass};
 use mpm_core::Kinematics;
 use mpm_mesh::{TriMesh, Vec2};
 
@@ -163,29 +163,29 @@ fn in_scenario_words(e: WallError) -> String {
     }
 }
 
-/// The wall friction angle (°) the law of `silo`'s `wall:` reports, for
-/// Janssen's initial state (`None` without a silo), with errors placed at
-/// that law in `text` of `file`.
+/// The friction the law of `silo`'s `wall:` says it has (its angle the
+/// one Janssen's initial state assumes; `None` without a silo), with
+/// errors placed at that law in `text` of `file`.
 pub(crate) fn silo_wall_friction(
     silo: Option<&SiloSpec>,
     laws: &WallLawRegistry,
     text: &str,
     file: &Path,
-) -> Result<Option<f64>, ScenarioError> {
+) -> Result<Option<WallFriction>, ScenarioError> {
     let Some(silo) = silo else {
         return Ok(None);
     };
     let raw = match &silo.wall {
         WallLaw::Ron(raw) => raw.get_ron(),
         WallLaw::Given(law) => {
-            return law.friction_angle().map(Some).map_err(|m| {
+            return law.friction().map(Some).map_err(|m| {
                 ScenarioError::new(file, None, format!("silo.wall: `{}`: {m}", law.law_name()))
                     .of_kind(ErrorKind::LawParameters)
             })
         }
     };
     resolve(laws, text, file, raw, |law, params| {
-        laws.friction_angle(law, params)
+        laws.friction(law, params)
     })
     .map(Some)
     .map_err(|mut e| {

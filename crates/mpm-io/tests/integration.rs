@@ -47,5 +47,6 @@ mod transfer;
 mod value_refusals;
 mod verification;
 mod wall_ends;
+mod wall_law_identity;
 mod wall_loads;
 mod walls;
