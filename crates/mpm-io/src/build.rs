@@ -459,49 +459,32 @@ fn build_with<K: Kinematics, M: RunMesh, T: Transfer>(
     let densities = add_materials(&mut sim, sc, ctx, registry)?;
 
     // Bodies: their shapes first (in the mesh, apart), then their fills.
-    let fem = quasi_static_request(&scene.bodies)?;
-    let seeded = add_bodies(
+    let (fem, from) = add_particles(
         &mut sim,
         sc,
         ctx,
         registry,
-        &scene,
-        &mesh,
+        (&scene, &mesh),
         &densities,
         &mut warnings,
     )?;
-    let from = match ctx.saved {
-        Some(saved) => Some(add_saved(&mut sim, saved, &scene.mouths)?),
-        None => None,
-    };
-    let fem = solve_request(fem, ctx.saved);
-    if seeded == 0 && from.is_none() && sc.sources.is_empty() {
-        return Err(BuildError::at(
-            key_path!["bodies"],
-            "the scenario has no particles: add a body (or a source that releases them)",
-        ));
-    }
 
     add_tractions_and_sources(&mut sim, sc, &scene, &mesh)?;
 
     // Time step.
     let (dt, planned, dt_stable) = time_step(&mut sim, sc, &mesh)?;
 
-    // Walls (after the time step: the default penalty depends on it) and
-    // the outlet.
-    let walls = crate::walls::Walls::<K>::new(
-        &mesh,
-        bulk_density(&sim, &sc.sources, &sc.materials),
-        dt,
-        registry.wall_laws(),
-        text,
-        file,
-    );
-    add_walls(&mut sim, &scene, &walls)?;
-    add_outlets(&mut sim, &scene)?;
-
-    // The quasi-static state, with the walls in place.
-    let initial_solve = settle(&mut sim, fem, sc, ctx, &scene, &walls, (dt, planned))?;
+    // Walls (after the time step: the default penalty depends on it), the
+    // outlet, and the quasi-static state with the walls in place.
+    let initial_solve = walls_and_settle(
+        &mut sim,
+        sc,
+        ctx,
+        registry,
+        (&scene, &mesh),
+        fem,
+        (dt, planned),
+    )?;
 
     let beverloo = beverloo_rate::<K>(&scene, &densities, sc.gravity);
     let quads = sim.mesh().quads();
@@ -551,6 +534,61 @@ fn build_with<K: Kinematics, M: RunMesh, T: Transfer>(
         beverloo,
         info,
     })
+}
+
+/// The bodies' particles (or a saved state's) added to `sim`: the
+/// quasi-static solve to run, and the saved state used; a scenario
+/// without particles (nor a source of them) refused.
+#[allow(clippy::type_complexity)]
+fn add_particles<K: Kinematics, M: RunMesh, T: Transfer>(
+    sim: &mut Simulation<K, M, T>,
+    sc: &Scenario,
+    ctx: &Ctx,
+    registry: &dyn Laws,
+    (scene, mesh): (&Scene, &TriMesh),
+    densities: &[f64],
+    warnings: &mut Vec<String>,
+) -> Result<(Option<(QuasiStatic, KeyPath)>, Option<SavedStateUse>), BuildError> {
+    let fem = quasi_static_request(&scene.bodies)?;
+    let seeded = add_bodies(sim, sc, ctx, registry, scene, mesh, densities, warnings)?;
+    let from = match ctx.saved {
+        Some(saved) => Some(add_saved(sim, saved, &scene.mouths)?),
+        None => None,
+    };
+    let fem = solve_request(fem, ctx.saved);
+    if seeded == 0 && from.is_none() && sc.sources.is_empty() {
+        return Err(BuildError::at(
+            key_path!["bodies"],
+            "the scenario has no particles: add a body (or a source that releases them)",
+        ));
+    }
+    Ok((fem, from))
+}
+
+/// Add the scene's walls (their default penalty from the step `dt` and
+/// the particles' bulk density) and outlets to `sim`, then settle it by
+/// the quasi-static solve `fem` asks for, if any ([`settle`]).
+#[allow(clippy::too_many_arguments)]
+fn walls_and_settle<K: Kinematics, M: Mesh, T: Transfer>(
+    sim: &mut Simulation<K, M, T>,
+    sc: &Scenario,
+    ctx: &Ctx,
+    registry: &dyn Laws,
+    (scene, mesh): (&Scene, &TriMesh),
+    fem: Option<(QuasiStatic, KeyPath)>,
+    (dt, planned): (f64, bool),
+) -> Result<Option<mpm_core::QuasiStaticReport>, BuildError> {
+    let walls = crate::walls::Walls::<K>::new(
+        mesh,
+        bulk_density(sim, &sc.sources, &sc.materials),
+        dt,
+        registry.wall_laws(),
+        ctx.text,
+        ctx.file,
+    );
+    add_walls(sim, scene, &walls)?;
+    add_outlets(sim, scene)?;
+    settle(sim, fem, sc, ctx, scene, &walls, (dt, planned))
 }
 
 /// Refuse what is wrong with `sc`'s times, gravity, output and gates
@@ -1735,6 +1773,41 @@ fn inflow<K: Kinematics>(
         Vec2::new(region.0 .0, region.0 .1),
         Vec2::new(region.1 .0, region.1 .1),
     );
+    check_block(name, (min, max), walls, at)?;
+    check_release_count(s, (min, max), at)?;
+    let layout = match *particles {
+        BlockParticles::Grid(nx, ny) => BlockLayout::Grid { nx, ny },
+        BlockParticles::Spacing(h) => BlockLayout::Spacing(h),
+    };
+    let amount = match *amount {
+        BlockAmountSpec::Density(rho) => BlockAmount::Density(rho),
+        BlockAmountSpec::Mass(m) => BlockAmount::Mass(m),
+    };
+    Inflow::block::<K>(
+        name.clone(),
+        group,
+        (min, max),
+        layout,
+        amount,
+        Vec2::new(velocity.0, velocity.1),
+        ReleaseTimes {
+            first: *first,
+            period: *period,
+            last: *last,
+        },
+        (*first_layer, *releases_per_layer),
+    )
+    .map_err(|e| BuildError::at(at.clone(), e.to_string()))
+}
+
+/// Refuse the block `min`–`max` of source `name` (the entry `at`) if it
+/// overlaps a wall of `walls`.
+fn check_block(
+    name: &str,
+    (min, max): (Vec2, Vec2),
+    walls: &[(WallSpec, KeyPath)],
+    at: &KeyPath,
+) -> Result<(), BuildError> {
     for (w, _) in walls {
         for seg in w.path.windows(2) {
             let (a, b) = (Vec2::new(seg[0].0, seg[0].1), Vec2::new(seg[1].0, seg[1].1));
@@ -1750,8 +1823,25 @@ fn inflow<K: Kinematics>(
             }
         }
     }
-    // Against a typo that would exhaust memory: a portion, and all the
-    // portions released, of at most MAX_PARTICLES.
+    Ok(())
+}
+
+/// Against a typo that would exhaust memory: a portion of the source `s`
+/// (its block `min`–`max`, the entry `at`), and all the portions it
+/// releases, of at most [`crate::fill::MAX_PARTICLES`].
+fn check_release_count(
+    s: &SourceSpec,
+    (min, max): (Vec2, Vec2),
+    at: &KeyPath,
+) -> Result<(), BuildError> {
+    let SourceSpec::Inflow {
+        name,
+        particles,
+        first,
+        period,
+        last,
+        ..
+    } = s;
     let portion = match *particles {
         BlockParticles::Grid(nx, ny) => nx as f64 * ny as f64,
         BlockParticles::Spacing(h) => {
@@ -1779,27 +1869,5 @@ fn inflow<K: Kinematics>(
             ));
         }
     }
-    let layout = match *particles {
-        BlockParticles::Grid(nx, ny) => BlockLayout::Grid { nx, ny },
-        BlockParticles::Spacing(h) => BlockLayout::Spacing(h),
-    };
-    let amount = match *amount {
-        BlockAmountSpec::Density(rho) => BlockAmount::Density(rho),
-        BlockAmountSpec::Mass(m) => BlockAmount::Mass(m),
-    };
-    Inflow::block::<K>(
-        name.clone(),
-        group,
-        (min, max),
-        layout,
-        amount,
-        Vec2::new(velocity.0, velocity.1),
-        ReleaseTimes {
-            first: *first,
-            period: *period,
-            last: *last,
-        },
-        (*first_layer, *releases_per_layer),
-    )
-    .map_err(|e| BuildError::at(at.clone(), e.to_string()))
+    Ok(())
 }

@@ -152,61 +152,78 @@ fn slots(
     }
     let mut out: Vec<Slot> = Vec::with_capacity(list.len());
     for (k, o) in list.iter().enumerate() {
-        let at = key_path!["silo", "outlets", k];
-        positive(at.join("half_width"), o.half_width)?;
-        if !o.centre.is_finite() {
-            return Err(BuildError::at(
-                at.join("centre"),
-                format!("{at}.centre must be a number (got {})", o.centre),
-            ));
-        }
-        if !whole && o.centre != 0.0 {
-            return Err(BuildError::at(
-                at.join("centre"),
-                format!(
-                    "{at}.centre is {} m, but the {} model has its outlet centred on the axis \
-                     (centre: 0.0): an eccentric outlet needs a whole plane model (model: Whole)",
-                    o.centre,
-                    model_words(s.model)
-                ),
-            ));
-        }
-        let gate = match &o.gate {
-            Some(g) => Some(crate::gate::schedule_times(g, &at.join("gate"))?),
-            None => silo_gate()?,
-        };
-        let slot = Slot {
-            c: o.centre,
-            b: o.half_width,
-            gate,
-        };
-        let (lo, hi) = slot.edges();
-        let inside = if whole { lo > -w } else { true };
-        if !(inside && hi < w) {
-            return Err(BuildError::at(
-                at.join("centre"),
-                format!(
-                    "{at} spans x = {lo} … {hi} m, not inside the bin (its walls at x = ±{w} m): \
-                     move it or make it narrower"
-                ),
-            ));
-        }
-        if let Some(before) = out.last() {
-            if lo <= before.edges().1 {
-                return Err(BuildError::at(
-                    at.join("centre"),
-                    format!(
-                        "{at} (x = {lo} … {hi} m) is not to the right of silo.outlets[{}] \
-                         (up to x = {} m): list the outlets from left to right, apart",
-                        k - 1,
-                        before.edges().1
-                    ),
-                ));
-            }
-        }
+        let slot = listed_slot(s, k, o, out.last(), &positive)?;
         out.push(slot);
     }
     Ok(out)
+}
+
+/// Outlet `k` of `s.outlets`, `o`, checked: positive, centred on the axis
+/// unless the model is whole, inside the bin and to the right of the one
+/// `before` it.
+fn listed_slot(
+    s: &SiloSpec,
+    k: usize,
+    o: &SiloOutlet,
+    before: Option<&Slot>,
+    positive: impl Fn(KeyPath, f64) -> Result<(), BuildError>,
+) -> Result<Slot, BuildError> {
+    let w = s.half_width;
+    let whole = s.model == SiloModel::Whole;
+    let silo_gate = || crate::gate::switch_times(s.gate.as_deref(), s.gate_open_at);
+    let at = key_path!["silo", "outlets", k];
+    positive(at.join("half_width"), o.half_width)?;
+    if !o.centre.is_finite() {
+        return Err(BuildError::at(
+            at.join("centre"),
+            format!("{at}.centre must be a number (got {})", o.centre),
+        ));
+    }
+    if !whole && o.centre != 0.0 {
+        return Err(BuildError::at(
+            at.join("centre"),
+            format!(
+                "{at}.centre is {} m, but the {} model has its outlet centred on the axis \
+                 (centre: 0.0): an eccentric outlet needs a whole plane model (model: Whole)",
+                o.centre,
+                model_words(s.model)
+            ),
+        ));
+    }
+    let gate = match &o.gate {
+        Some(g) => Some(crate::gate::schedule_times(g, &at.join("gate"))?),
+        None => silo_gate()?,
+    };
+    let slot = Slot {
+        c: o.centre,
+        b: o.half_width,
+        gate,
+    };
+    let (lo, hi) = slot.edges();
+    let inside = if whole { lo > -w } else { true };
+    if !(inside && hi < w) {
+        return Err(BuildError::at(
+            at.join("centre"),
+            format!(
+                "{at} spans x = {lo} … {hi} m, not inside the bin (its walls at x = ±{w} m): \
+                 move it or make it narrower"
+            ),
+        ));
+    }
+    if let Some(before) = before {
+        if lo <= before.edges().1 {
+            return Err(BuildError::at(
+                at.join("centre"),
+                format!(
+                    "{at} (x = {lo} … {hi} m) is not to the right of silo.outlets[{}] \
+                     (up to x = {} m): list the outlets from left to right, apart",
+                    k - 1,
+                    before.edges().1
+                ),
+            ));
+        }
+    }
+    Ok(slot)
 }
 
 /// What an error calls a model that has one central outlet.
@@ -225,6 +242,62 @@ pub fn expand<'a, K: Kinematics>(
     s: &SiloSpec<'a>,
     wall_friction_angle: Option<f64>,
 ) -> Result<Expanded<'a>, BuildError> {
+    let (slots, transition) = checked_sizes(s)?;
+    let (w, d, h) = (s.half_width, s.catch_depth, s.height);
+    let half = s.model != SiloModel::Whole;
+    // The outer edges of the outlets: the bottom or hopper runs from them
+    // to the walls.
+    let (lo, hi) = (slots[0].edges().0, slots[slots.len() - 1].edges().1);
+
+    // The outline, counter-clockwise from the last outlet's catch region's
+    // bottom: up the right wall, down the left one (or the axis), round
+    // each outlet's catch region from left to right.
+    let mut right = vec![(hi, -d), (hi, 0.0)];
+    right.push((w, transition));
+    right.push((w, h));
+    let outline: Vec<Point> = if half {
+        let mut o = vec![(0.0, -d)];
+        o.extend(right.iter().copied());
+        o.push((0.0, h));
+        o
+    } else {
+        let mut o = right.clone();
+        o.extend([(-w, h), (-w, transition), (lo, 0.0), (lo, -d)]);
+        for pair in slots.windows(2) {
+            let (a, b) = (pair[0].edges().1, pair[1].edges().0);
+            o.extend([(a, -d), (a, 0.0), (b, 0.0), (b, -d)]);
+        }
+        o
+    };
+    let (outline, holes, holes_at) = with_inserts(s, outline)?;
+
+    // Walls: the bin (from the outlet's edge over the bottom or hopper up
+    // the vertical wall), on both sides of a whole model.
+    let bin = right[1..].to_vec();
+    let bins = if half {
+        vec![bin]
+    } else {
+        vec![vec![(lo, 0.0), (-w, transition), (-w, h)], bin]
+    };
+    let mut e = finish::<K>(
+        s,
+        Shape {
+            outline,
+            holes,
+            bin_walls: bins,
+            slots,
+            transition,
+        },
+        wall_friction_angle,
+    )?;
+    e.holes_at = holes_at;
+    Ok(e)
+}
+
+/// The sizes of `s` checked (positive, the hopper and the fill below the
+/// walls' top): its outlets ([`slots`]) and the transition's height (0
+/// for a flat bottom).
+fn checked_sizes(s: &SiloSpec) -> Result<(Vec<Slot>, f64), BuildError> {
     let positive_at = |path: KeyPath, v: f64| {
         if v.is_finite() && v > 0.0 {
             Ok(())
@@ -278,36 +351,18 @@ pub fn expand<'a, K: Kinematics>(
             ),
         ));
     }
-    let (w, d, h) = (s.half_width, s.catch_depth, s.height);
+    Ok((slots, transition))
+}
+
+/// The inserts of `s` checked and put in the mesh: holes (with where
+/// each comes from), or notches in `outline` where they stand on the axis
+/// of a half model.
+#[allow(clippy::type_complexity)]
+fn with_inserts(
+    s: &SiloSpec,
+    mut outline: Vec<Point>,
+) -> Result<(Vec<Point>, Vec<Vec<Point>>, Vec<KeyPath>), BuildError> {
     let half = s.model != SiloModel::Whole;
-    // The outer edges of the outlets: the bottom or hopper runs from them
-    // to the walls.
-    let (lo, hi) = (slots[0].edges().0, slots[slots.len() - 1].edges().1);
-
-    // The outline, counter-clockwise from the last outlet's catch region's
-    // bottom: up the right wall, down the left one (or the axis), round
-    // each outlet's catch region from left to right.
-    let mut right = vec![(hi, -d), (hi, 0.0)];
-    right.push((w, transition));
-    right.push((w, h));
-    let outline: Vec<Point> = if half {
-        let mut o = vec![(0.0, -d)];
-        o.extend(right.iter().copied());
-        o.push((0.0, h));
-        o
-    } else {
-        let mut o = right.clone();
-        o.extend([(-w, h), (-w, transition), (lo, 0.0), (lo, -d)]);
-        for pair in slots.windows(2) {
-            let (a, b) = (pair[0].edges().1, pair[1].edges().0);
-            o.extend([(a, -d), (a, 0.0), (b, 0.0), (b, -d)]);
-        }
-        o
-    };
-
-    // Inserts: holes, or notches in the outline where they stand on the
-    // axis of a half model.
-    let mut outline = outline;
     let mut holes = Vec::new();
     let mut holes_at = Vec::new();
     for (k, ins) in s.inserts.iter().enumerate() {
@@ -340,28 +395,7 @@ pub fn expand<'a, K: Kinematics>(
             ));
         }
     }
-
-    // Walls: the bin (from the outlet's edge over the bottom or hopper up
-    // the vertical wall), on both sides of a whole model.
-    let bin = right[1..].to_vec();
-    let bins = if half {
-        vec![bin]
-    } else {
-        vec![vec![(lo, 0.0), (-w, transition), (-w, h)], bin]
-    };
-    let mut e = finish::<K>(
-        s,
-        Shape {
-            outline,
-            holes,
-            bin_walls: bins,
-            slots,
-            transition,
-        },
-        wall_friction_angle,
-    )?;
-    e.holes_at = holes_at;
-    Ok(e)
+    Ok((outline, holes, holes_at))
 }
 
 /// The faces of an insert that stands on the axis: its points from the
@@ -423,6 +457,8 @@ struct Shape {
     transition: f64,
 }
 
+/// The walls, partitions, fill body, mouths and sinks of a silo of
+/// shape `shape`.
 fn finish<'a, K: Kinematics>(
     s: &SiloSpec<'a>,
     shape: Shape,
@@ -435,6 +471,41 @@ fn finish<'a, K: Kinematics>(
         slots,
         transition,
     } = shape;
+    let half = s.model != SiloModel::Whole;
+    let (walls, partitions) = silo_walls(s, bin_walls, &slots)?;
+    let body = s.fill.as_ref().map(|fill| {
+        let edges = (slots[0].edges().0, slots[slots.len() - 1].edges().1);
+        fill_body::<K>(s, fill, half, edges, transition, wall_friction_angle)
+    });
+    let (mouths, outlets) = mouths_and_sinks(s, slots);
+    Ok(Expanded {
+        holes_at: Vec::new(),
+        voids: s.inserts.clone(),
+        mesh: MeshSpec::Polygon {
+            outline,
+            holes,
+            constraints: mouths.iter().map(|m| vec![m.a, m.b]).collect(),
+            size: s.size,
+            min_angle: s.min_angle,
+            even_boundary: s.even_boundary,
+        },
+        walls,
+        partitions,
+        body,
+        outlets,
+        mouths,
+    })
+}
+
+/// The walls of a silo, each with the key path of what makes it: the bin
+/// (`bin_walls`), the floor between two outlets, the inserts, the
+/// partitions and a half model's symmetry line; and the partitions.
+#[allow(clippy::type_complexity)]
+fn silo_walls<'a>(
+    s: &SiloSpec<'a>,
+    bin_walls: Vec<Vec<Point>>,
+    slots: &[Slot],
+) -> Result<(Vec<(WallSpec<'a>, KeyPath)>, Vec<(Vec<Point>, KeyPath)>), BuildError> {
     let half = s.model != SiloModel::Whole;
     // A half plane model is cut at a symmetry line; an axisymmetric one
     // at the axis, which the kinematics hold.
@@ -518,14 +589,16 @@ fn finish<'a, K: Kinematics>(
             ));
         }
     }
+    Ok((walls, partitions))
+}
 
-    let body = s.fill.as_ref().map(|fill| {
-        let edges = (slots[0].edges().0, slots[slots.len() - 1].edges().1);
-        fill_body::<K>(s, fill, half, edges, transition, wall_friction_angle)
-    });
-    // The mouths (from the axis in a half or axisymmetric model) and
-    // sinks.
-    let (mouths, outlets): (Vec<Mouth>, Vec<OutletSpec>) = slots
+/// Each outlet's mouth (from the axis in a half or axisymmetric model)
+/// and sink, from left to right.
+fn mouths_and_sinks(s: &SiloSpec, slots: Vec<Slot>) -> (Vec<Mouth>, Vec<OutletSpec>) {
+    let half = s.model != SiloModel::Whole;
+    let cut_at_symmetry_line = s.model == SiloModel::Half;
+    let d = s.catch_depth;
+    slots
         .into_iter()
         .map(|slot| {
             let (lo, hi) = slot.edges();
@@ -554,24 +627,7 @@ fn finish<'a, K: Kinematics>(
             };
             (mouth, sink)
         })
-        .unzip();
-    Ok(Expanded {
-        holes_at: Vec::new(),
-        voids: s.inserts.clone(),
-        mesh: MeshSpec::Polygon {
-            outline,
-            holes,
-            constraints: mouths.iter().map(|m| vec![m.a, m.b]).collect(),
-            size: s.size,
-            min_angle: s.min_angle,
-            even_boundary: s.even_boundary,
-        },
-        walls,
-        partitions,
-        body,
-        outlets,
-        mouths,
-    })
+        .unzip()
 }
 
 /// The stretches `(top, bottom)` of the axis `x = 0` from `top` down to
