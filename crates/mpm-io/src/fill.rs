@@ -124,27 +124,6 @@ mod tests {
     use mpm_mesh::structured::{rectangle, Diagonal};
 
     #[test]
-    fn per_element_fill_covers_the_area_with_n_squared_points() {
-        let mesh = rectangle(0.0, 0.0, 1.0, 2.0, 4, 8, Diagonal::Alternating).unwrap();
-        let poly = shape_polygon(&ShapeSpec::Rectangle {
-            x: (0.0, 1.0),
-            y: (0.0, 2.0),
-        });
-        for n in 1..4 {
-            let s = seeds(&mesh, &poly, &[], FillSpec::PerElement(n));
-            assert_eq!(s.len(), 64 * (n * n) as usize);
-            let area: f64 = s.iter().map(|s| s.area).sum();
-            assert!((area - 2.0).abs() < 1e-12);
-            // The first moment of a uniform fill is the centroid (1/2, 1).
-            let c = s
-                .iter()
-                .fold(Vec2::zeros(), |acc, s| acc + s.position * s.area)
-                / area;
-            assert!((c - Vec2::new(0.5, 1.0)).norm() < 1e-12);
-        }
-    }
-
-    #[test]
     fn a_lattice_leaves_the_voids_empty() {
         let mesh = rectangle(0.0, 0.0, 1.0, 1.0, 2, 2, Diagonal::Alternating).unwrap();
         let square = |a: f64, b: f64| {

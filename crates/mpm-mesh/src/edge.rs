@@ -5,7 +5,7 @@
 use crate::Vec2;
 
 /// The outward unit normal of the edge `a → b` of a boundary oriented
-/// with the domain on its left ([`crate::TriMesh::boundary_edges`] run
+/// with the domain on its left ([`crate::Mesh::boundary_edges`] run
 /// counter-clockwise round the outline, clockwise round holes): the edge
 /// direction turned a quarter clockwise, `(d_y, −d_x) / |d|`.
 pub fn outward_normal(a: Vec2, b: Vec2) -> Vec2 {
