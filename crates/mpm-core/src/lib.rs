@@ -21,6 +21,7 @@
 mod awake;
 pub use awake::{keep_awake, run as with_workers_awake};
 pub mod beverloo;
+pub mod body;
 pub mod checkpoint;
 pub mod consistent_mass;
 pub mod constraints;
@@ -38,6 +39,7 @@ pub mod p2g;
 pub mod particles;
 pub mod profile;
 pub mod quasi_static;
+pub mod silo_geometry;
 pub mod simulation;
 pub mod sinks;
 pub mod smoothing;

@@ -6,10 +6,11 @@
 
 use std::path::Path;
 
+use mpm_core::body::InitialVelocity;
 use mpm_core::{
-    Apic, Axisymmetric, BlockAmount, BlockLayout, BodyLoad, CourantStep, Geostatic, Inflow,
-    InitialState, Janssen, Kinematics, NodeConstraints, ParticleInit, PicFlip, PlaneStrain,
-    QuasiStatic, ReleaseTimes, Simulation, Solver, Transfer, ZeroStress,
+    Apic, Axisymmetric, BlockAmount, BlockLayout, CourantStep, Geostatic, Inflow, InitialState,
+    Janssen, Kinematics, NodeConstraints, ParticleInit, PicFlip, PlaneStrain, QuasiStatic,
+    ReleaseTimes, Simulation, Solver, Transfer, ZeroStress,
 };
 use mpm_mesh::{Bilinear, Gimp, Mesh, QuadGrid, SmoothTri, TriMesh, Vec2};
 
@@ -322,7 +323,7 @@ fn build_with<K: Kinematics, M: RunMesh, T: Transfer>(
     let (text, file) = (ctx.text, ctx.file);
     let silo_wall_friction =
         crate::walls::silo_wall_friction(sc.silo.as_ref(), registry.wall_laws(), text, file)?;
-    let scene = scene::<K>(sc, silo_wall_friction)?;
+    let scene = scene::<K>(sc, silo_wall_friction.map(|f| f.angle()))?;
     let mut warnings = Vec::new();
     let design = sc
         .silo
@@ -342,49 +343,32 @@ fn build_with<K: Kinematics, M: RunMesh, T: Transfer>(
     let densities = add_materials(&mut sim, sc, ctx, registry)?;
 
     // Bodies: their shapes first (in the mesh, apart), then their fills.
-    let fem = quasi_static_request(&scene.bodies)?;
-    let seeded = add_bodies(
+    let (fem, from) = add_particles(
         &mut sim,
         sc,
         ctx,
         registry,
-        &scene,
-        &mesh,
+        (&scene, &mesh),
         &densities,
         &mut warnings,
     )?;
-    let from = match ctx.saved {
-        Some(saved) => Some(add_saved(&mut sim, saved, &scene.mouths)?),
-        None => None,
-    };
-    let fem = solve_request(fem, ctx.saved);
-    if seeded == 0 && from.is_none() && sc.sources.is_empty() {
-        return Err(BuildError::at(
-            key_path!["bodies"],
-            "the scenario has no particles: add a body (or a source that releases them)",
-        ));
-    }
 
     add_tractions_and_sources(&mut sim, sc, &scene, &mesh)?;
 
     // Time step.
     let (dt, planned, dt_stable) = time_step(&mut sim, sc, &mesh)?;
 
-    // Walls (after the time step: the default penalty depends on it) and
-    // the outlet.
-    let walls = crate::walls::Walls::<K>::new(
-        &mesh,
-        bulk_density(&sim, &sc.sources, &sc.materials),
-        dt,
-        registry.wall_laws(),
-        text,
-        file,
-    );
-    add_walls(&mut sim, &scene, &walls)?;
-    add_outlets(&mut sim, &scene)?;
-
-    // The quasi-static state, with the walls in place.
-    let initial_solve = settle(&mut sim, fem, sc, ctx, &scene, &walls, (dt, planned))?;
+    // Walls (after the time step: the default penalty depends on it), the
+    // outlet, and the quasi-static state with the walls in place.
+    let initial_solve = walls_and_settle(
+        &mut sim,
+        sc,
+        ctx,
+        registry,
+        (&scene, &mesh),
+        fem,
+        (dt, planned),
+    )?;
 
     let beverloo = beverloo_rate::<K>(&scene, &densities, sc.gravity);
     let quads = sim.mesh().quads();
@@ -434,6 +418,61 @@ fn build_with<K: Kinematics, M: RunMesh, T: Transfer>(
         beverloo,
         info,
     })
+}
+
+/// The bodies' particles (or a saved state's) added to `sim`: the
+/// quasi-static solve to run, and the saved state used; a scenario
+/// without particles (nor a source of them) refused.
+#[allow(clippy::type_complexity)]
+fn add_particles<K: Kinematics, M: RunMesh, T: Transfer>(
+    sim: &mut Simulation<K, M, T>,
+    sc: &Scenario,
+    ctx: &Ctx,
+    registry: &dyn Laws,
+    (scene, mesh): (&Scene, &TriMesh),
+    densities: &[f64],
+    warnings: &mut Vec<String>,
+) -> Result<(Option<(QuasiStatic, KeyPath)>, Option<SavedStateUse>), BuildError> {
+    let fem = quasi_static_request(&scene.bodies)?;
+    let seeded = add_bodies(sim, sc, ctx, registry, scene, mesh, densities, warnings)?;
+    let from = match ctx.saved {
+        Some(saved) => Some(add_saved(sim, saved, &scene.mouths)?),
+        None => None,
+    };
+    let fem = solve_request(fem, ctx.saved);
+    if seeded == 0 && from.is_none() && sc.sources.is_empty() {
+        return Err(BuildError::at(
+            key_path!["bodies"],
+            "the scenario has no particles: add a body (or a source that releases them)",
+        ));
+    }
+    Ok((fem, from))
+}
+
+/// Add the scene's walls (their default penalty from the step `dt` and
+/// the particles' bulk density) and outlets to `sim`, then settle it by
+/// the quasi-static solve `fem` asks for, if any ([`settle`]).
+#[allow(clippy::too_many_arguments)]
+fn walls_and_settle<K: Kinematics, M: Mesh, T: Transfer>(
+    sim: &mut Simulation<K, M, T>,
+    sc: &Scenario,
+    ctx: &Ctx,
+    registry: &dyn Laws,
+    (scene, mesh): (&Scene, &TriMesh),
+    fem: Option<(QuasiStatic, KeyPath)>,
+    (dt, planned): (f64, bool),
+) -> Result<Option<mpm_core::QuasiStaticReport>, BuildError> {
+    let walls = crate::walls::Walls::<K>::new(
+        mesh,
+        bulk_density(sim, &sc.sources, &sc.materials),
+        dt,
+        registry.wall_laws(),
+        ctx.text,
+        ctx.file,
+    );
+    add_walls(sim, scene, &walls)?;
+    add_outlets(sim, scene)?;
+    settle(sim, fem, sc, ctx, scene, &walls, (dt, planned))
 }
 
 /// Refuse what is wrong with `sc`'s times, gravity, output and gates
@@ -701,9 +740,7 @@ fn add_bodies<K: Kinematics, M: RunMesh, T: Transfer>(
 }
 
 /// The particles of `body` (its outline `poly`, of density `rho`, under
-/// gravity `g_abs`) at `seeds`: each one's volume (a ring's in
-/// axisymmetry) and mass, its layer by height, its initial velocity and
-/// its initial stress.
+/// gravity `g_abs`) at `seeds` ([`mpm_core::body::particles`]).
 fn body_particles<K: Kinematics>(
     body: &BodySpec,
     poly: &[Vec2],
@@ -711,34 +748,15 @@ fn body_particles<K: Kinematics>(
     rho: f64,
     g_abs: f64,
 ) -> Vec<ParticleInit> {
-    let (ymin, ymax) = poly
-        .iter()
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), p| {
-            (lo.min(p.y), hi.max(p.y))
-        });
     let state = initial_state::<K>(body.stress);
-    let load = BodyLoad {
+    let fill = mpm_core::body::Body {
         density: rho,
         gravity: g_abs,
-        top: ymax,
+        layers: body.layers,
+        velocity: initial_velocity(body.velocity),
+        state: state.as_ref(),
     };
-    seeds
-        .iter()
-        .map(|s| {
-            let volume = K::volume_of_area(s.area, s.position);
-            let layer = (((s.position.y - ymin) / (ymax - ymin)) * body.layers as f64)
-                .floor()
-                .clamp(0.0, (body.layers - 1) as f64) as u32;
-            ParticleInit {
-                position: s.position,
-                velocity: initial_velocity(body.velocity, s.position),
-                mass: rho * volume,
-                volume,
-                stress: state.stress(s.position, &load),
-                layer,
-            }
-        })
-        .collect()
+    mpm_core::body::particles::<K>(poly, seeds, &fill)
 }
 
 /// `sc`'s surface tractions as nodal forces, and its sources.
@@ -1266,21 +1284,26 @@ fn check_fill(fill: FillSpec, at: &KeyPath) -> Result<(), BuildError> {
     }
 }
 
-fn initial_velocity(v: VelocitySpec, x: Vec2) -> Vec2 {
+/// The core's initial velocity of `v`.
+fn initial_velocity(v: VelocitySpec) -> InitialVelocity {
     match v {
-        VelocitySpec::Rest => Vec2::zeros(),
+        VelocitySpec::Rest => InitialVelocity::Rest,
         VelocitySpec::Rigid {
             translation,
             angular,
             centre,
-        } => {
-            let r = x - Vec2::new(centre.0, centre.1);
-            Vec2::new(translation.0 - angular * r.y, translation.1 + angular * r.x)
-        }
+        } => InitialVelocity::Rigid {
+            translation: Vec2::new(translation.0, translation.1),
+            angular,
+            centre: Vec2::new(centre.0, centre.1),
+        },
         VelocitySpec::AxialSine {
             amplitude,
             wavenumber,
-        } => Vec2::new(amplitude * (wavenumber * x.x).sin(), 0.0),
+        } => InitialVelocity::AxialSine {
+            amplitude,
+            wavenumber,
+        },
     }
 }
 
@@ -1331,33 +1354,23 @@ fn constraints(mesh: &TriMesh, specs: &[BoundarySpec]) -> Result<NodeConstraints
     Ok(c)
 }
 
+/// `specs` as nodal forces on `mesh` ([`mpm_core::traction::add_boundary_load`]),
+/// a traction whose region holds no boundary edge refused.
 fn traction_forces<K: Kinematics>(
     mesh: &TriMesh,
     specs: &[TractionSpec],
 ) -> Result<Vec<Vec2>, BuildError> {
+    use mpm_core::traction::{add_boundary_load, SurfaceLoad};
     let tol = tolerance(mesh);
-    let nodes = mesh.nodes();
     let mut f = vec![Vec2::zeros(); mesh.node_count()];
     for (k, t) in specs.iter().enumerate() {
-        let on = match t {
-            TractionSpec::Pressure { on, .. } | TractionSpec::Vector { on, .. } => on,
-        };
-        let mut hit = 0;
-        for &[a, b] in mesh.boundary_edges() {
-            let (xa, xb) = (nodes[a as usize], nodes[b as usize]);
-            if !(in_region(on, xa, tol) && in_region(on, xb, tol)) {
-                continue;
+        let (on, load) = match *t {
+            TractionSpec::Pressure { ref on, pressure } => (on, SurfaceLoad::Pressure(pressure)),
+            TractionSpec::Vector { ref on, traction } => {
+                (on, SurfaceLoad::Vector(Vec2::new(traction.0, traction.1)))
             }
-            hit += 1;
-            let traction = match *t {
-                TractionSpec::Pressure { pressure, .. } => {
-                    -mpm_core::traction::outward_normal(xa, xb) * pressure
-                }
-                TractionSpec::Vector { traction, .. } => Vec2::new(traction.0, traction.1),
-            };
-            mpm_core::traction::add_edge_traction::<K>(&mut f, nodes, [a, b], traction);
-        }
-        if hit == 0 {
+        };
+        if add_boundary_load::<K>(&mut f, mesh, |x| in_region(on, x, tol), load) == 0 {
             return Err(BuildError::at(
                 key_path!["tractions", k, "on"],
                 format!(
@@ -1644,49 +1657,8 @@ fn inflow<K: Kinematics>(
         Vec2::new(region.0 .0, region.0 .1),
         Vec2::new(region.1 .0, region.1 .1),
     );
-    for (w, _) in walls {
-        for seg in w.path.windows(2) {
-            let (a, b) = (Vec2::new(seg[0].0, seg[0].1), Vec2::new(seg[1].0, seg[1].1));
-            if mpm_mesh::polyline::segment_meets_box(a, b, min, max) {
-                return Err(BuildError::at(
-                    at.join("region"),
-                    format!(
-                        "source `{name}`: its block ({:.4}, {:.4})–({:.4}, {:.4}) overlaps wall `{}` \
-                         (segment ({:.4}, {:.4})–({:.4}, {:.4})); move the block inside the walls",
-                        min.x, min.y, max.x, max.y, w.name, a.x, a.y, b.x, b.y
-                    ),
-                ));
-            }
-        }
-    }
-    // Against a typo that would exhaust memory: a portion, and all the
-    // portions released, of at most MAX_PARTICLES.
-    let portion = match *particles {
-        BlockParticles::Grid(nx, ny) => nx as f64 * ny as f64,
-        BlockParticles::Spacing(h) => {
-            ((max.x - min.x) / h).round().max(1.0) * ((max.y - min.y) / h).round().max(1.0)
-        }
-    };
-    let releases = if last > first && *period > 0.0 {
-        ((last - first) / period).floor() + 1.0
-    } else {
-        1.0
-    };
-    for (key, n, what) in [
-        ("particles", portion, "a portion"),
-        ("period", portion * releases, "all the portions released"),
-    ] {
-        if n > crate::fill::MAX_PARTICLES {
-            return Err(BuildError::at(
-                at.join(key),
-                format!(
-                    "source `{name}`: {what} would hold about {n:.2e} particles, more than {:.0e}: \
-                     use fewer particles per portion, or fewer portions",
-                    crate::fill::MAX_PARTICLES
-                ),
-            ));
-        }
-    }
+    check_block(name, (min, max), walls, at)?;
+    check_release_count(s, (min, max), at)?;
     let layout = match *particles {
         BlockParticles::Grid(nx, ny) => BlockLayout::Grid { nx, ny },
         BlockParticles::Spacing(h) => BlockLayout::Spacing(h),
@@ -1710,4 +1682,76 @@ fn inflow<K: Kinematics>(
         (*first_layer, *releases_per_layer),
     )
     .map_err(|e| BuildError::at(at.clone(), e.to_string()))
+}
+
+/// Refuse the block `min`–`max` of source `name` (the entry `at`) if it
+/// overlaps a wall of `walls`.
+fn check_block(
+    name: &str,
+    (min, max): (Vec2, Vec2),
+    walls: &[(WallSpec, KeyPath)],
+    at: &KeyPath,
+) -> Result<(), BuildError> {
+    for (w, _) in walls {
+        for seg in w.path.windows(2) {
+            let (a, b) = (Vec2::new(seg[0].0, seg[0].1), Vec2::new(seg[1].0, seg[1].1));
+            if mpm_mesh::polyline::segment_meets_box(a, b, min, max) {
+                return Err(BuildError::at(
+                    at.join("region"),
+                    format!(
+                        "source `{name}`: its block ({:.4}, {:.4})–({:.4}, {:.4}) overlaps wall `{}` \
+                         (segment ({:.4}, {:.4})–({:.4}, {:.4})); move the block inside the walls",
+                        min.x, min.y, max.x, max.y, w.name, a.x, a.y, b.x, b.y
+                    ),
+                ));
+            }
+        }
+    }
+    Ok(())
+}
+
+/// Against a typo that would exhaust memory: a portion of the source `s`
+/// (its block `min`–`max`, the entry `at`), and all the portions it
+/// releases, of at most [`crate::fill::MAX_PARTICLES`].
+fn check_release_count(
+    s: &SourceSpec,
+    (min, max): (Vec2, Vec2),
+    at: &KeyPath,
+) -> Result<(), BuildError> {
+    let SourceSpec::Inflow {
+        name,
+        particles,
+        first,
+        period,
+        last,
+        ..
+    } = s;
+    let portion = match *particles {
+        BlockParticles::Grid(nx, ny) => nx as f64 * ny as f64,
+        BlockParticles::Spacing(h) => {
+            let (nx, ny) = mpm_mesh::seeding::lattice_counts(max - min, h);
+            nx as f64 * ny as f64
+        }
+    };
+    let releases = if last > first && *period > 0.0 {
+        ((last - first) / period).floor() + 1.0
+    } else {
+        1.0
+    };
+    for (key, n, what) in [
+        ("particles", portion, "a portion"),
+        ("period", portion * releases, "all the portions released"),
+    ] {
+        if n > crate::fill::MAX_PARTICLES {
+            return Err(BuildError::at(
+                at.join(key),
+                format!(
+                    "source `{name}`: {what} would hold about {n:.2e} particles, more than {:.0e}: \
+                     use fewer particles per portion, or fewer portions",
+                    crate::fill::MAX_PARTICLES
+                ),
+            ));
+        }
+    }
+    Ok(())
 }
