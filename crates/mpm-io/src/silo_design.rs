@@ -105,6 +105,37 @@ fn check_design(spec: &DesignSpec) -> Result<(), BuildError> {
     Ok(())
 }
 
+/// The wall friction coefficient `μ = tan φ_w` the code's pressures take
+/// from the silo's wall law `law`, or why it has none (a wall that sticks,
+/// or one without friction).
+fn wall_mu(law: &str, wall_friction: Option<WallFriction>) -> Result<f64, String> {
+    let phi_w = match wall_friction {
+        Some(WallFriction::Sticks { .. }) => {
+            return Err(format!(
+                "silo.wall is {law} (no slip at all): the code's pressures need a wall \
+                 friction coefficient; describe the wall with a Coulomb law, e.g. \
+                 PenaltyCoulomb(friction_angle: 20.0)"
+            ))
+        }
+        Some(WallFriction::Coulomb(angle)) => angle,
+        None => 0.0,
+    };
+    inputs::wall_friction(phi_w).ok_or_else(|| {
+        format!(
+            "silo.wall `{law}` has no wall friction (friction angle {phi_w}°): the code's \
+             pressures need a wall friction coefficient μ = tan φ_w > 0"
+        )
+    })
+}
+
+/// The density of the material named `material`, if the scenario has one.
+fn fill_density(sc: &Scenario, material: &str) -> Option<f64> {
+    sc.materials
+        .iter()
+        .find(|m| m.name == material)
+        .map(|m| m.density)
+}
+
 /// The silo as the code reads it and its pressures; `Err` inside: why the
 /// code cannot describe it (a view off, not an error of the scenario).
 fn design_silo(
@@ -112,23 +143,9 @@ fn design_silo(
     silo: &SiloSpec,
     wall_friction: Option<WallFriction>,
 ) -> Result<Result<(DesignSilo, DesignLoads), String>, BuildError> {
-    let law = silo.wall.name();
-    let phi_w = match wall_friction {
-        Some(WallFriction::Sticks { .. }) => {
-            return Ok(Err(format!(
-                "silo.wall is {law} (no slip at all): the code's pressures need a wall \
-                 friction coefficient; describe the wall with a Coulomb law, e.g. \
-                 PenaltyCoulomb(friction_angle: 20.0)"
-            )))
-        }
-        Some(WallFriction::Coulomb(angle)) => angle,
-        None => 0.0,
-    };
-    let Some(mu) = inputs::wall_friction(phi_w) else {
-        return Ok(Err(format!(
-            "silo.wall `{law}` has no wall friction (friction angle {phi_w}°): the code's \
-             pressures need a wall friction coefficient μ = tan φ_w > 0"
-        )));
+    let mu = match wall_mu(silo.wall.name(), wall_friction) {
+        Ok(mu) => mu,
+        Err(why) => return Ok(Err(why)),
     };
     // What the scenario asks the view for, but does not give it: refused
     // at the design block when there is one.
@@ -166,12 +183,7 @@ fn design_silo(
                 .to_string(),
         );
     };
-    let Some(density) = sc
-        .materials
-        .iter()
-        .find(|m| m.name == fill.material)
-        .map(|m| m.density)
-    else {
+    let Some(density) = fill_density(sc, &fill.material) else {
         return Ok(Err(format!(
             "the fill's material `{}` is not defined",
             fill.material
