@@ -664,6 +664,18 @@ impl<K: Kinematics, M: Mesh, T: Transfer> Simulation<K, M, T> {
             .fold(0.0, f64::max)
     }
 
+    /// The particles' mass over their volume (kg/m³): the bulk density of
+    /// what the simulation holds; `None` without particles.
+    pub fn bulk_density(&self) -> Option<f64> {
+        let (mut m, mut v) = (0.0, 0.0);
+        for g in self.groups() {
+            let p = g.particles();
+            m += p.mass.iter().sum::<f64>();
+            v += p.volume.iter().sum::<f64>();
+        }
+        (v > 0.0).then(|| m / v)
+    }
+
     /// `C h_min / c_max` (docs/equations.md §One explicit time step),
     /// times the mass matrix's [`MassMatrix::step_factor`] (`1` lumped).
     pub fn stable_dt(&self, courant: f64) -> f64 {

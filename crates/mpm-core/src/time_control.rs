@@ -233,9 +233,39 @@ impl Clock {
     }
 }
 
+/// The step `dt` rounded down so that a whole number of steps ends at
+/// `t_end` (`dt` itself when `t_end` is not a positive time): a
+/// `Courant(c)` step, `t_end / ⌈t_end / dt⌉`.
+pub fn whole_steps(dt: f64, t_end: f64) -> f64 {
+    if t_end.is_finite() && t_end > 0.0 {
+        t_end / (t_end / dt).ceil()
+    } else {
+        dt
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn whole_steps_end_at_t_end_and_never_exceed_the_step() {
+        for (dt, t_end) in [(3e-4, 1.0), (1.25e-4, 2.5), (0.7, 0.7), (0.3, 0.1)] {
+            let d = whole_steps(dt, t_end);
+            let n = (t_end / d).round();
+            assert!(
+                d <= dt && (n * d - t_end).abs() < 1e-12 * t_end,
+                "{dt} {t_end}: {d}"
+            );
+            // No more steps than needed: one step fewer would be longer than `dt`.
+            assert!(
+                t_end / (n - 1.0) > dt || n == 1.0,
+                "{dt} {t_end}: {n} steps"
+            );
+        }
+        assert_eq!(whole_steps(0.25, f64::INFINITY), 0.25);
+        assert_eq!(whole_steps(0.25, 0.0), 0.25);
+    }
 
     #[test]
     fn equal_steps_add_up_without_drift() {

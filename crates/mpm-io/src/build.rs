@@ -595,13 +595,7 @@ fn time_step<K: Kinematics, M: Mesh, T: Transfer>(
                 ));
             }
             // Rounded down so that a whole number of steps ends at t_end.
-            let t_end = sc.time.t_end;
-            let dt = c * dt_stable;
-            if t_end.is_finite() && t_end > 0.0 {
-                t_end / (t_end / dt).ceil()
-            } else {
-                dt
-            }
+            mpm_core::time_control::whole_steps(c * dt_stable, sc.time.t_end)
         }
         DtSpec::Fixed(dt) => {
             if !(dt.is_finite() && dt > 0.0) {
@@ -1389,14 +1383,8 @@ fn bulk_density<K: Kinematics, M: Mesh, T: Transfer>(
     sources: &[SourceSpec],
     materials: &[MaterialSpec],
 ) -> f64 {
-    let (mut m, mut v) = (0.0, 0.0);
-    for g in sim.groups() {
-        let p = g.particles();
-        m += p.mass.iter().sum::<f64>();
-        v += p.volume.iter().sum::<f64>();
-    }
-    if v > 0.0 {
-        return m / v;
+    if let Some(rho) = sim.bulk_density() {
+        return rho;
     }
     sources
         .iter()
